@@ -1,0 +1,47 @@
+# Helpers for bench/*.sh (sourced). A case prints one JSON object; the script prints a list.
+#   median_time CMD...      -> median wall seconds of N runs (BENCH_RUNS, default 5)
+#   peak_mib CMD...         -> peak resident MiB of one run (GNU time)
+#   bench_pair NAME PEER "OURS CMD" "PEER CMD"  -> alternates runs, prints the case object
+BENCH_RUNS=${BENCH_RUNS:-5}
+
+wall() {  # seconds for one run of "$@"
+  local t0 t1
+  t0=$(date +%s.%N)
+  "$@" >/dev/null 2>&1 || { echo "bench: failed: $*" >&2; return 1; }
+  t1=$(date +%s.%N)
+  echo "$t1 - $t0" | bc -l
+}
+
+median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
+
+peak_mib() {
+  /usr/bin/time -f '%M' "$@" 2>&1 >/dev/null | tail -n 1 | awk '{printf "%.1f", $1/1024}'
+}
+
+# bench_pair CASE PEER OURS_CMD PEER_CMD: alternate ours/peer BENCH_RUNS times, medians + peaks.
+bench_pair() {
+  local name=$1 peer=$2 ours=$3 theirs=$4 i to=() tp=()
+  for ((i = 0; i < BENCH_RUNS; i++)); do
+    to+=("$(wall bash -c "$ours")")
+    tp+=("$(wall bash -c "$theirs")")
+  done
+  local mo mp po pp
+  mo=$(printf '%s\n' "${to[@]}" | median)
+  mp=$(printf '%s\n' "${tp[@]}" | median)
+  po=$(peak_mib bash -c "$ours")
+  pp=$(peak_mib bash -c "$theirs")
+  printf '{"case": "%s", "ours_s": %.4f, "peer": "%s", "peer_s": %.4f, "ratio": %.3f, "ours_peak_mib": %s, "peer_peak_mib": %s}' \
+    "$name" "$mo" "$peer" "$mp" "$(echo "$mp / $mo" | bc -l)" "$po" "$pp"
+}
+
+# json_list: joins the objects given as arguments into a JSON list on stdout.
+json_list() {
+  local first=1
+  echo "["
+  for o in "$@"; do
+    [ $first = 1 ] || echo ","
+    first=0
+    echo "  $o"
+  done
+  echo "]"
+}

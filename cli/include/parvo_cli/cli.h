@@ -1,0 +1,70 @@
+// parvo_cli/cli.h — what every tool's main() shares: parse, run, report errors, exit codes.
+//
+//   int main(int argc, char** argv) {
+//       Options o;
+//       return parvo::cli::run("mkmip", "build texture pyramids", argc, argv,
+//           [&](CLI::App& app) { app.add_option("input", o.in)->required(); ... },
+//           [&](const parvo::cli::Common& c) { ...one library call...; return 0; });
+//   }
+//
+// Exit status: 0 success, 1 runtime error ("tool: error: FILE: reason"), 2 usage error.
+#pragma once
+#include <parvo/enums.h>
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace parvo::cli {
+
+struct Common {
+    bool quiet = false;
+    int verbose = 0;
+    std::string report;  // --report FILE.json ("" = none)
+    bool progress_tty() const;  // stderr is a terminal and not --quiet
+};
+
+int run(const char* tool, const char* description, int argc, char** argv,
+        const std::function<void(CLI::App&, Common&)>& setup, const std::function<int(const Common&)>& body);
+
+// Prints "tool: warning: msg" unless quiet.
+void warn(const Common& c, const std::string& msg);
+
+// A progress line on stderr when it is a terminal: "tool: what 42%". Call with 1.0 to finish.
+class Progress {
+public:
+    Progress(const Common& c, std::string what);
+    void operator()(double fraction);
+    ~Progress();
+
+private:
+    bool on_;
+    std::string what_;
+    int last_ = -1;
+};
+
+// A validator for finite numbers in [lo, hi] (CLI::Range lets NaN through).
+CLI::Validator finite_range(double lo, double hi);
+
+// An option whose value is one of the enum's names, listed in --help from the library.
+template <class E>
+CLI::Option* add_enum(CLI::App& app, const std::string& name, E& value, const std::string& desc) {
+    std::string choices = enum_choice_list<E>();
+    auto* opt = app.add_option_function<std::string>(
+        name, [&value](const std::string& s) { value = parse_enum<E>(s); },
+        desc + " {" + choices + "} (default: " + std::string(to_string(value)) + ")");
+    opt->check(CLI::Validator(
+        [](std::string& s) -> std::string {
+            for (const auto& c : enum_choices<E>())
+                if (c == s) return "";
+            return "'" + s + "' is not one of: " + enum_choice_list<E>();
+        },
+        "", ""));
+    opt->type_name("NAME");
+    return opt;
+}
+
+const char* tool_name();  // set by run()
+
+}  // namespace parvo::cli

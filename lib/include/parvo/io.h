@@ -1,0 +1,83 @@
+// parvo/io.h — reading and writing images, atomically, within a memory budget.
+//
+// Every format OpenImageIO reads or writes (EXR, TIFF, PNG, JPEG, HDR, ...) goes through here;
+// nothing else in the library touches files.
+//
+//   parvo::Image img = parvo::read_image("in.png");          // 8-bit PNG -> ColorSpace::srgb
+//   parvo::ReadOptions ro;  ro.colorspace = parvo::ColorSpace::raw;   // heights, normals
+//   parvo::write_image("out.exr", img);                       // temp file + rename
+//
+// Pitfalls:
+// - "-" means standard input/output. Output to "-" needs WriteOptions::format ("exr", "tif",
+//   "png", ...); input from "-" is recognised by content.
+// - Pixels are kept in the file's type (uint8/uint16/uint32/half/float/double); signed integer
+//   files are widened to float. A file whose pixels would exceed `max_memory` is refused
+//   before anything is allocated.
+// - Malformed EXR files are checked before OpenImageIO sees them (it can crash on some).
+// - Only string-valued attributes are kept in ImageSpec::metadata.
+#pragma once
+#include <parvo/image.h>
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace parvo {
+
+std::size_t default_memory_cap();  // half the machine's physical memory
+std::size_t parse_memory_size(const std::string& text);  // "512M", "4G", "1000000" (bytes)
+
+struct ReadOptions {
+    std::optional<ColorSpace> colorspace;  // override what the file says
+    std::size_t max_memory = default_memory_cap();
+    int subimage = 0, miplevel = 0;
+    bool keep_storage = true;  // false: always float32
+};
+
+// What a file holds, without reading pixels.
+struct ImageInfo {
+    ImageSpec spec;
+    std::string format;                      // OIIO format name: "openexr", "tiff", "png", ...
+    int subimages = 1;
+    std::vector<std::pair<int, int>> levels;  // MIP level sizes of subimage 0 (1 entry if none)
+    bool tiled = false;
+};
+
+ImageInfo probe_image(const std::string& path, const ReadOptions& opt = {});
+Image read_image(const std::string& path, const ReadOptions& opt = {});
+
+struct WriteOptions {
+    std::optional<DataType> type;  // default: spec().original_type, narrowed to what the format takes
+    std::string compression;       // "" = format default ("zip" for EXR, "none" for TIFF)
+    int tile_width = 0, tile_height = 0;  // 0 = scanline
+    std::string format;            // file extension to use when the path is "-"
+};
+void write_image(const std::string& path, const Image& img, const WriteOptions& opt = {});
+
+// A temporary file beside `dest` that becomes `dest` on commit(): flushed, fsynced, renamed.
+// Destroyed without commit(), it removes the temporary file and leaves `dest` untouched.
+// For dest "-", the temporary lives in $TMPDIR and commit() copies it to standard output.
+class AtomicOutput {
+public:
+    explicit AtomicOutput(std::string dest, std::string ext_for_stdout = "exr");
+    ~AtomicOutput();
+    AtomicOutput(const AtomicOutput&) = delete;
+    AtomicOutput& operator=(const AtomicOutput&) = delete;
+    const std::string& path() const { return temp_; }  // write here
+    const std::string& dest() const { return dest_; }
+    void commit();
+
+private:
+    std::string dest_, temp_;
+    bool done_ = false;
+};
+
+// Throws UsageError when `out` names the same file as any input (also through links).
+void refuse_overwriting_input(const std::vector<std::string>& inputs, const std::string& out);
+
+// The extension of a path, lower case, without the dot ("" for none; "exr" for "-" unless given).
+std::string file_extension(const std::string& path);
+
+}  // namespace parvo

@@ -1,0 +1,59 @@
+#include <parvo/color.h>
+
+#include <array>
+#include <cmath>
+
+namespace parvo {
+
+double srgb_to_linear(double v) {
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+double linear_to_srgb(double v) {
+    return v <= 0.0031308 ? v * 12.92 : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+}
+float srgb_to_linear(float v) { return float(srgb_to_linear(double(v))); }
+float linear_to_srgb(float v) { return float(linear_to_srgb(double(v))); }
+
+const float* srgb8_to_linear_table() {
+    static const auto table = [] {
+        std::array<float, 256> t{};
+        for (int i = 0; i < 256; ++i) t[i] = float(srgb_to_linear(i / 255.0));
+        return t;
+    }();
+    return table.data();
+}
+
+bool is_color_channel(const ImageSpec& spec, int c) {
+    return spec.colorspace == ColorSpace::srgb && c != spec.alpha_channel;
+}
+
+void decode_row(const ImageSpec& spec, float* row, int width, bool premultiply) {
+    const int nc = spec.channels, a = spec.alpha_channel;
+    const bool srgb = spec.colorspace == ColorSpace::srgb;
+    const bool premul = premultiply && a >= 0 && !spec.alpha_premultiplied && spec.colorspace != ColorSpace::raw;
+    for (int x = 0; x < width; ++x) {
+        float* p = row + std::size_t(x) * nc;
+        for (int c = 0; c < nc; ++c) {
+            if (c == a) continue;
+            if (srgb) p[c] = srgb_to_linear(p[c]);
+            if (premul) p[c] *= p[a];
+        }
+    }
+}
+
+void encode_row(const ImageSpec& spec, float* row, int width, bool unpremultiply) {
+    const int nc = spec.channels, a = spec.alpha_channel;
+    const bool srgb = spec.colorspace == ColorSpace::srgb;
+    const bool premul = unpremultiply && a >= 0 && !spec.alpha_premultiplied && spec.colorspace != ColorSpace::raw;
+    for (int x = 0; x < width; ++x) {
+        float* p = row + std::size_t(x) * nc;
+        const float inv = premul && p[a] > 0.f ? 1.f / p[a] : 1.f;
+        for (int c = 0; c < nc; ++c) {
+            if (c == a) continue;
+            if (premul) p[c] = p[a] > 0.f ? p[c] * inv : 0.f;
+            if (srgb) p[c] = linear_to_srgb(std::max(p[c], 0.f));
+        }
+    }
+}
+
+}  // namespace parvo

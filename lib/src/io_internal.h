@@ -1,0 +1,34 @@
+// Shared by the io sources only: not a public header.
+#pragma once
+#include <parvo/io.h>
+
+#include <string>
+
+
+namespace parvo::detail {
+
+// For "-", copies standard input to a temporary file (removed on destruction); otherwise a
+// pass-through of the path.
+class StdinFile {
+public:
+    explicit StdinFile(const std::string& path);
+    ~StdinFile();
+    StdinFile(const StdinFile&) = delete;
+    StdinFile& operator=(const StdinFile&) = delete;
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_;
+    bool temp_ = false;
+};
+
+// Writes one image with OIIO to `file` (a temporary path); errors name `shown` (the destination).
+void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt);
+
+// The OIIO name of a storage type, e.g. "uint8", "half".
+const char* oiio_type_name(DataType t);
+
+// A unique temporary path in `dir` (created empty), keeping the extension `ext`.
+std::string make_temp_path(const std::string& dir, const std::string& base, const std::string& ext);
+
+}  // namespace parvo::detail
