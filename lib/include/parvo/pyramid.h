@@ -1,0 +1,82 @@
+// parvo/pyramid.h — MIP and RIP pyramids (Williams 1983), built in linear light.
+//
+//   parvo::PyramidOptions o;  o.filter = parvo::Filter::lanczos3;
+//   parvo::Pyramid p = parvo::build_mip(img, o);    // p.levels[0] is the input (or o.finest)
+//   parvo::RipMap r = parvo::build_rip(img, o);     // r.at(lx, ly): width/2^lx × height/2^ly
+//
+// Levels are stored like the source: same storage type, channels, colour space and alpha
+// association, so level 0 is bit-identical to the input. Filtering itself runs in float on
+// linear, premultiplied values (sRGB decoded, alpha associated) and is encoded back per level.
+// Cascade (default) filters level k+1 from the float level k; direct filters every level from
+// level 0 (slower, no drift). Level sizes follow OpenEXR's ROUND_DOWN/ROUND_UP rules.
+//
+// Pitfalls: non-finite input is refused unless fix_nan says how to repair it; negative lobes
+// (lanczos3, kaiser, mitchell) are clamped to the input's local range unless allow_negative.
+#pragma once
+#include <parvo/filter.h>
+#include <parvo/image.h>
+
+#include <functional>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace parvo {
+
+enum class Rounding { down, up };
+template <> struct EnumNames<Rounding> {
+    static constexpr std::string_view what = "rounding";
+    static constexpr std::pair<Rounding, std::string_view> names[] = {{Rounding::down, "down"},
+                                                                      {Rounding::up, "up"}};
+};
+
+enum class FixNan { none, black, box3 };
+template <> struct EnumNames<FixNan> {
+    static constexpr std::string_view what = "fixnan mode";
+    static constexpr std::pair<FixNan, std::string_view> names[] = {
+        {FixNan::none, "none"}, {FixNan::black, "black"}, {FixNan::box3, "box3"}};
+};
+
+struct PyramidOptions {
+    Filter filter = Filter::box;
+    Rounding rounding = Rounding::down;
+    Wrap wrap;
+    bool cascade = true;            // false: every level filtered directly from level 0
+    bool allow_negative = false;    // keep negative-lobe overshoot (no clamping)
+    FixNan fix_nan = FixNan::none;  // none: non-finite input is an error
+    std::optional<float> coverage_alpha;  // keep alpha-test coverage at this threshold per level
+    int finest = 0, coarsest = -1;  // keep levels [finest, coarsest]; -1 = to 1×1
+    std::optional<DataType> storage;  // level storage type; default: the source's
+    std::function<void(double)> progress;  // fraction done, may be empty
+};
+
+// Level sizes from (w, h) to 1×1 by OpenEXR's rule: down = floor(w/2^k), up = ceil(w/2^k), min 1.
+std::vector<std::pair<int, int>> mip_sizes(int w, int h, Rounding r);
+int level_size(int n, int level, Rounding r);
+
+struct Pyramid {
+    std::vector<Image> levels;  // levels[0] is level `first_level` of the full chain
+    int first_level = 0;        // index of levels[0] in the full chain (PyramidOptions::finest)
+    Filter filter = Filter::box;
+    Rounding rounding = Rounding::down;
+    Wrap wrap;
+};
+
+struct RipMap {
+    int nx = 0, ny = 0;         // level counts along x and y
+    std::vector<Image> levels;  // row-major: levels[ly * nx + lx]
+    Rounding rounding = Rounding::down;
+    Wrap wrap;
+    Image& at(int lx, int ly) { return levels[std::size_t(ly) * nx + lx]; }
+    const Image& at(int lx, int ly) const { return levels[std::size_t(ly) * nx + lx]; }
+};
+
+Pyramid build_mip(const Image& src, const PyramidOptions& opt = {});
+RipMap build_rip(const Image& src, const PyramidOptions& opt = {});
+
+// Resamples a whole image to w×h with the options' filter/wrap in linear light (what one
+// pyramid step does); `ref` variants accumulate in double from the source, for error reports.
+Image resample(const Image& src, int w, int h, const PyramidOptions& opt);
+std::vector<double> resample_reference(const Image& src, int w, int h, const PyramidOptions& opt);
+
+}  // namespace parvo
