@@ -17,6 +17,7 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 if(PARVO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(PARVO_SANITIZE=1)  # io keeps stderr visible for sanitizer reports
 endif()
 
 include(GNUInstallDirs)

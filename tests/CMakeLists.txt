@@ -5,7 +5,8 @@ include(Catch)
 file(GLOB parvo_unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(parvo_tests unit/main.cpp ${parvo_unit_sources})
 target_include_directories(parvo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt)
+# OIIO only to fabricate inputs parvo cannot write itself (signed TIFFs, deep EXRs).
+target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt OpenImageIO::OpenImageIO)
 target_compile_definitions(parvo_tests PRIVATE
   PARVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PARVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 catch_discover_tests(parvo_tests PROPERTIES ENVIRONMENT "PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
@@ -30,5 +31,10 @@ foreach(script ${parvo_script_tests})
   add_test(NAME ${kind}.${name} COMMAND bash ${script})
   set_tests_properties(${kind}.${name} PROPERTIES
     FIXTURES_REQUIRED staged SKIP_RETURN_CODE 77 TIMEOUT 900
-    ENVIRONMENT "PARVO_BIN=${PARVO_STAGE}/bin;PARVO_CORPUS=${PARVO_CORPUS_DIR};PARVO_SOURCE_DIR=${PROJECT_SOURCE_DIR};PARVO_STAGE=${PARVO_STAGE};PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/${kind}.${name}")
+    ENVIRONMENT "PARVO_BIN=${PARVO_STAGE}/bin;PARVO_TEST_BIN=${CMAKE_CURRENT_BINARY_DIR}/tools;PARVO_CORPUS=${PARVO_CORPUS_DIR};PARVO_SOURCE_DIR=${PROJECT_SOURCE_DIR};PARVO_STAGE=${PARVO_STAGE};PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/${kind}.${name}")
 endforeach()
+
+# Test helpers: built for the script tests, never installed.
+add_executable(parvo-read-check tools/parvo-read-check.cpp)
+target_link_libraries(parvo-read-check PRIVATE parvo_cli)
+set_target_properties(parvo-read-check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)

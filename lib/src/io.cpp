@@ -6,14 +6,18 @@
 #include "io_internal.h"
 
 #include <OpenImageIO/imageio.h>
-#include <OpenEXR/ImfCheckFile.h>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <climits>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -32,22 +36,144 @@ DataType storage_for(OIIO::TypeDesc t) {
     }
 }
 
-bool exr_magic(const std::string& path) {
+// Formats recognised from their first bytes, by OIIO plugin name. Content decides the reader;
+// the extension only has to agree (a PNG named .exr is refused rather than guessed at).
+std::string sniff_format(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
-    unsigned char m[4] = {0, 0, 0, 0};
-    f.read(reinterpret_cast<char*>(m), 4);
-    return f.gcount() == 4 && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01;
+    unsigned char m[16] = {};
+    f.read(reinterpret_cast<char*>(m), sizeof m);
+    const auto n = std::size_t(f.gcount());
+    auto is = [&](std::initializer_list<int> bytes, std::size_t at = 0) {
+        if (at + bytes.size() > n) return false;
+        std::size_t i = at;
+        for (int b : bytes)
+            if (b >= 0 && m[i++] != b) return false;
+            else if (b < 0) ++i;
+        return true;
+    };
+    if (is({0x76, 0x2f, 0x31, 0x01})) return "openexr";
+    if (is({0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a})) return "png";
+    if (is({0xff, 0xd8, 0xff})) return "jpeg";
+    if (is({'I', 'I', 42, 0}) || is({'M', 'M', 0, 42}) || is({'I', 'I', 43, 0}) || is({'M', 'M', 0, 43})) return "tiff";
+    if (is({'#', '?', 'R', 'A', 'D', 'I', 'A', 'N', 'C', 'E'}) || is({'#', '?', 'R', 'G', 'B', 'E'})) return "hdr";
+    if (is({'G', 'I', 'F', '8'})) return "gif";
+    if (is({'B', 'M'}) && n >= 14) return "bmp";
+    if (is({'D', 'D', 'S', ' '})) return "dds";
+    if (is({'8', 'B', 'P', 'S'})) return "psd";
+    if (is({'R', 'I', 'F', 'F', -1, -1, -1, -1, 'W', 'E', 'B', 'P'})) return "webp";
+    if (n >= 3 && m[0] == 'P' && m[1] >= '1' && m[1] <= '7' && std::isspace(m[2])) return "pnm";
+    return "";
 }
 
+// The OIIO format a file name's extension stands for ("" if none or unknown).
+std::string format_for_extension(const std::string& ext) {
+    static const std::map<std::string, std::string> table = [] {
+        std::map<std::string, std::string> t;
+        std::string list;
+        OIIO::getattribute("extension_list", list);  // "openexr:exr,sxr;tiff:tif,tiff,tx;..."
+        std::size_t pos = 0;
+        while (pos < list.size()) {
+            std::size_t end = list.find(';', pos);
+            if (end == std::string::npos) end = list.size();
+            const std::string entry = list.substr(pos, end - pos);
+            const std::size_t colon = entry.find(':');
+            if (colon != std::string::npos) {
+                std::size_t e = colon + 1;
+                while (e < entry.size()) {
+                    std::size_t comma = entry.find(',', e);
+                    if (comma == std::string::npos) comma = entry.size();
+                    t.emplace(entry.substr(e, comma - e), entry.substr(0, colon));
+                    e = comma + 1;
+                }
+            }
+            pos = end + 1;
+        }
+        return t;
+    }();
+    const auto it = table.find(ext);
+    return it == table.end() ? "" : it->second;
+}
+
+// OIIO settings every read relies on, set once: no guessing through all 30 readers when the
+// named one fails (some misbehave on arbitrary bytes), and channel counts limited by the memory
+// cap rather than OIIO's fixed 1024.
+void configure_oiio() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        OIIO::attribute("try_all_readers", 0);
+        OIIO::attribute("limits:channels", 1 << 20);
+        // Sizes are checked against ReadOptions::max_memory after open(), with a better message.
+        OIIO::attribute("limits:imagesize_MB", INT_MAX);
+    });
+}
+
+// libpng reads only up to the last IDAT, so a PNG cut inside its final chunk reads "fine":
+// require the IEND chunk among the last bytes.
+void check_png_end(const std::string& path, const std::string& shown) {
+    std::ifstream f(path, std::ios::binary | std::ios::ate);
+    const std::streamoff size = f.tellg();
+    const std::streamoff tail = std::min<std::streamoff>(size, 4096);
+    std::string buf(std::size_t(tail), '\0');
+    f.seekg(size - tail);
+    f.read(buf.data(), tail);
+    if (buf.find(std::string("\0\0\0\0IEND\xae\x42\x60\x82", 12)) == std::string::npos)
+        throw Error(shown, "truncated PNG file (no IEND chunk at the end)");
+}
+
+// Some codec libraries print straight to stderr (libpng's default handlers: "libpng error: ...",
+// "libpng warning: iCCP: known incorrect sRGB profile"). The library never prints, so while OIIO
+// works fd 2 points at a scratch file whose contents are dropped (errors reach OIIO's message
+// too). Sanitizer builds keep stderr: a report written into the scratch file would be lost.
+class QuietStderr {
+public:
+    QuietStderr() {
+#ifndef PARVO_SANITIZE
+        std::lock_guard<std::mutex> lock(mutex());
+        if (depth()++ > 0) return;
+        saved() = ::dup(2);
+        const int scratch = ::memfd_create("parvo-stderr", MFD_CLOEXEC);
+        if (saved() < 0 || scratch < 0 || ::dup2(scratch, 2) < 0) {
+            if (saved() >= 0) ::close(saved());
+            saved() = -1;
+        }
+        if (scratch >= 0) ::close(scratch);
+#endif
+    }
+    ~QuietStderr() {
+#ifndef PARVO_SANITIZE
+        std::lock_guard<std::mutex> lock(mutex());
+        if (--depth() > 0 || saved() < 0) return;
+        ::dup2(saved(), 2);
+        ::close(saved());
+        saved() = -1;
+#endif
+    }
+    QuietStderr(const QuietStderr&) = delete;
+    QuietStderr& operator=(const QuietStderr&) = delete;
+
+private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+    static int& depth() {
+        static int d = 0;
+        return d;
+    }
+    static int& saved() {
+        static int fd = -1;
+        return fd;
+    }
+};
+
 // Check the file exists and is a readable regular file, with a reason worth printing.
-void check_readable(const std::string& path) {
+void check_readable(const std::string& path, const std::string& shown) {
     struct stat st{};
-    if (::stat(path.c_str(), &st) != 0) throw Error(path, std::strerror(errno));
-    if (S_ISDIR(st.st_mode)) throw Error(path, "is a directory");
-    if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode) && !S_ISCHR(st.st_mode))
-        throw Error(path, "not a regular file");
-    if (::access(path.c_str(), R_OK) != 0) throw Error(path, std::strerror(errno));
-    if (S_ISREG(st.st_mode) && st.st_size == 0) throw Error(path, "empty file");
+    if (::stat(path.c_str(), &st) != 0) throw Error(shown, std::strerror(errno));
+    if (S_ISDIR(st.st_mode)) throw Error(shown, "is a directory");
+    if (!S_ISREG(st.st_mode)) throw Error(shown, "not a regular file");
+    if (::access(path.c_str(), R_OK) != 0) throw Error(shown, std::strerror(errno));
+    if (st.st_size == 0) throw Error(shown, "empty file");
 }
 
 ColorSpace guess_colorspace(const OIIO::ImageSpec& s, const std::string& format) {
@@ -82,34 +208,61 @@ ImageSpec to_spec(const OIIO::ImageSpec& s, const std::string& format, const Rea
     return spec;
 }
 
-// Opens a file for reading with every guard; the path must be a real file (not "-").
-std::unique_ptr<OIIO::ImageInput> open_guarded(const std::string& path, const ReadOptions& opt) {
-    check_readable(path);
-    if (exr_magic(path) && Imf::checkOpenEXRFile(path.c_str(), true, true, true))
-        throw Error(path, "malformed OpenEXR file (failed the OpenEXR consistency check)");
+// Opens a file for reading with every guard; `path` is a real file, `shown` the name for messages.
+std::unique_ptr<OIIO::ImageInput> open_guarded(const std::string& path, const std::string& shown,
+                                               const ReadOptions& opt) {
+    configure_oiio();
+    check_readable(path, shown);
+    const std::string format = sniff_format(path);
+    const std::string ext = path == shown ? file_extension(path) : "";
+    const std::string named = format_for_extension(ext);
+    if (!format.empty() && !named.empty() && named != format)
+        throw Error(shown, fmt::format("the contents are {} but the name ends in .{} ({})", format, ext, named));
+    if (format.empty() && named.empty())
+        throw Error(shown, ext.empty() ? "not an image format parvo recognises from its contents"
+                                       : "." + ext + " is not an image format OpenImageIO reads");
+    if (named == "null" || named == "term") throw Error(shown, "." + ext + " is not an image file format");
+    if (format == "openexr") detail::check_exr(path, shown, opt);
+    if (format == "png") check_png_end(path, shown);
+
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // PNG/TIFF: give us alpha as stored
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) {
-        std::string msg = OIIO::geterror();
-        if (msg.empty()) msg = "not an image file OpenImageIO can read";
-        throw Error(path, msg);
+    std::unique_ptr<OIIO::ImageInput> in;
+    try {
+        in = OIIO::ImageInput::create(format.empty() ? named : format, false, &config);
+        OIIO::ImageSpec spec;
+        if (in && !in->open(path, spec, config)) {
+            const std::string msg = in->geterror();
+            throw Error(shown, msg.empty() ? "OpenImageIO could not open it" : detail::one_line(msg, path, shown));
+        }
+    } catch (const Error&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw Error(shown, "out of memory while reading the header");
+    } catch (const std::exception& e) {
+        throw Error(shown, detail::one_line(e.what(), path, shown));
     }
+    if (!in) throw Error(shown, detail::one_line(OIIO::geterror(), path, shown));
     if (opt.subimage > 0 && !in->seek_subimage(opt.subimage, 0))
-        throw Error(path, fmt::format("has no subimage {}", opt.subimage));
+        throw Error(shown, fmt::format("has no subimage {}", opt.subimage));
     if (opt.miplevel > 0 && !in->seek_subimage(opt.subimage, opt.miplevel))
-        throw Error(path, fmt::format("has no MIP level {}", opt.miplevel));
+        throw Error(shown, fmt::format("has no MIP level {}", opt.miplevel));
     const auto& s = in->spec();
-    if (s.deep) throw Error(path, "deep images are not supported");
+    if (s.deep) throw Error(shown, "deep images are not supported");
     if (s.width <= 0 || s.height <= 0 || s.nchannels <= 0 || s.depth <= 0)
-        throw Error(path, fmt::format("empty image ({}x{}, {} channels)", s.width, s.height, s.nchannels));
-    if (s.depth > 1) throw Error(path, "volume images are not supported");
+        throw Error(shown, fmt::format("empty image ({}x{}, {} channels)", s.width, s.height, s.nchannels));
+    if (s.depth > 1) throw Error(shown, "volume images are not supported");
+    // Found by the round-trip tests: OIIO 2.4.7 returns zeros for every pixel of a one-row TIFF
+    // with 64-bit float samples (the file itself is fine). Refuse rather than hand out zeros.
+    if (format == "tiff" && s.format == OIIO::TypeDesc::DOUBLE && s.height == 1 && OIIO::openimageio_version() < 20500)
+        throw Error(shown, "one-row TIFF with 64-bit float samples: OpenImageIO 2.4 reads it as zeros "
+                           "(store it as 32-bit float or OpenEXR)");
     const DataType st = opt.keep_storage ? storage_for(s.format) : DataType::float32;
     const double need = double(s.width) * s.height * s.nchannels * type_size(st);
     if (need > double(opt.max_memory))
-        throw Error(path, fmt::format("{}x{} with {} channels needs {:.0f} MiB, over the memory cap of {} MiB "
-                                      "(--max-memory)",
-                                      s.width, s.height, s.nchannels, need / 1048576.0, opt.max_memory >> 20));
+        throw Error(shown, fmt::format("{}x{} with {} channels needs {:.0f} MiB, over the memory cap of {} MiB "
+                                       "(--max-memory)",
+                                       s.width, s.height, s.nchannels, need / 1048576.0, opt.max_memory >> 20));
     return in;
 }
 
@@ -117,27 +270,38 @@ std::unique_ptr<OIIO::ImageInput> open_guarded(const std::string& path, const Re
 
 std::size_t default_memory_cap() {
     const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
-    if (pages <= 0 || size <= 0) return std::size_t(4) << 30;
-    return std::size_t(pages) * std::size_t(size) / 2;
+    double ram = pages > 0 && size > 0 ? double(pages) * double(size) : double(std::size_t(8) << 30);
+    // In a container the cgroup limit, not the machine, is what an allocation runs into.
+    std::ifstream cg("/sys/fs/cgroup/memory.max");
+    double limit = 0;
+    if (cg >> limit && limit > 0) ram = std::min(ram, limit);
+    return std::size_t(ram / 2);
 }
 
 std::size_t parse_memory_size(const std::string& text) {
-    std::size_t pos = 0;
-    double v = 0;
-    try {
-        v = std::stod(text, &pos);
-    } catch (...) {
-        throw UsageError("memory size '" + text + "' is not a number (e.g. 512M, 4G)");
+    const std::string bad = "memory size '" + text + "' ";
+    // Digits, an optional fraction, an optional unit: no signs, exponents, hex or spaces.
+    std::size_t i = 0;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+    const std::size_t int_end = i;
+    if (i < text.size() && text[i] == '.') {
+        ++i;
+        while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
     }
-    std::string unit = text.substr(pos);
-    double mul = 1;
-    if (unit == "K" || unit == "k" || unit == "KiB") mul = 1024.0;
+    if (int_end == 0 || i > 24) throw UsageError(bad + "is not a number with an optional unit (e.g. 512M, 4G)");
+    const double v = std::strtod(text.substr(0, i).c_str(), nullptr);
+    const std::string unit = text.substr(i);
+    double mul = 0;
+    if (unit.empty() || unit == "B") mul = 1;
+    else if (unit == "K" || unit == "k" || unit == "KiB") mul = 1024.0;
     else if (unit == "M" || unit == "m" || unit == "MiB") mul = 1048576.0;
     else if (unit == "G" || unit == "g" || unit == "GiB") mul = 1073741824.0;
-    else if (!unit.empty()) throw UsageError("memory size '" + text + "' has an unknown unit (K, M, G)");
-    if (!std::isfinite(v) || v <= 0 || v * mul > 1e18)
-        throw UsageError("memory size '" + text + "' must be positive and finite");
-    return std::size_t(v * mul);
+    else if (unit == "T" || unit == "t" || unit == "TiB") mul = 1099511627776.0;
+    else throw UsageError(bad + "has an unknown unit '" + unit + "' (K, M, G, T)");
+    const double bytes = v * mul;
+    if (!(bytes >= 1)) throw UsageError(bad + "must be at least 1 byte");
+    if (bytes > 1e18) throw UsageError(bad + "is too large");
+    return std::size_t(bytes);
 }
 
 std::string file_extension(const std::string& path) {
@@ -150,49 +314,53 @@ std::string file_extension(const std::string& path) {
 }
 
 ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
-    detail::StdinFile stdin_copy(path);
-    const std::string& real = stdin_copy.path();
-    auto in = open_guarded(real, opt);
+    const detail::StdinFile source(path, opt.max_memory);
+    const QuietStderr quiet;
+    auto in = open_guarded(source.path(), source.shown(), opt);
     ImageInfo info;
     info.format = in->format_name();
     info.spec = to_spec(in->spec(), info.format, opt);
     info.tiled = in->spec().tile_width > 0;
-    while (in->seek_subimage(info.subimages, 0)) ++info.subimages;
+    while (info.subimages < 100000 && in->seek_subimage(info.subimages, 0)) ++info.subimages;
     in->seek_subimage(opt.subimage, 0);
-    for (int m = 0; in->seek_subimage(opt.subimage, m); ++m)
+    for (int m = 0; m < 64 && in->seek_subimage(opt.subimage, m); ++m)
         info.levels.emplace_back(in->spec().width, in->spec().height);
     in->close();
     return info;
 }
 
 Image read_image(const std::string& path, const ReadOptions& opt) {
-    detail::StdinFile stdin_copy(path);
-    const std::string& real = stdin_copy.path();
-    auto in = open_guarded(real, opt);
+    const detail::StdinFile source(path, opt.max_memory);
+    const std::string& shown = source.shown();
+    const QuietStderr quiet;
+    auto in = open_guarded(source.path(), shown, opt);
     const std::string format = in->format_name();
     const OIIO::ImageSpec& s = in->spec();
     ImageSpec spec = to_spec(s, format, opt);
     const DataType st = opt.keep_storage ? storage_for(s.format) : DataType::float32;
-    Image img;
     try {
-        img = Image(spec, st);
+        Image img(spec, st);
+        const bool ok = in->read_image(opt.subimage, opt.miplevel, 0, s.nchannels, detail::oiio_type(st), img.raw());
+        // A reader may succeed yet record a complaint (libjpeg: "Premature end of JPEG file", then
+        // grey padding): the pixels are not the file's, so that is an error too.
+        const std::string msg = in->geterror();
+        if (!ok || !msg.empty())
+            throw Error(shown, msg.empty() ? "could not read the pixels" : detail::one_line(msg, source.path(), shown));
+        in->close();
+        return img;
+    } catch (const Error&) {
+        throw;
     } catch (const std::bad_alloc&) {
-        throw Error(path, "out of memory");
+        throw Error(shown, "out of memory while reading the pixels (try a lower --max-memory to refuse earlier)");
+    } catch (const std::exception& e) {
+        throw Error(shown, detail::one_line(e.what(), source.path(), shown));
     }
-    static const OIIO::TypeDesc oiio_type[] = {OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT16,
-                                               OIIO::TypeDesc::UINT32, OIIO::TypeDesc::HALF,
-                                               OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::DOUBLE};
-    if (!in->read_image(opt.subimage, opt.miplevel, 0, s.nchannels, oiio_type[int(st)], img.raw())) {
-        std::string msg = in->geterror();
-        throw Error(path == "-" ? "<stdin>" : path, msg.empty() ? "could not read pixels" : msg);
-    }
-    in->close();
-    return img;
 }
 
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt) {
     AtomicOutput out(path, opt.format.empty() ? "exr" : opt.format);
-    detail::write_oiio(out.path(), path, img, opt);
+    const QuietStderr quiet;
+    detail::write_oiio(out.path(), path == "-" ? "<stdout>" : path, img, opt);
     out.commit();
 }
 

@@ -2,33 +2,50 @@
 #pragma once
 #include <parvo/io.h>
 
+#include <OpenImageIO/typedesc.h>
+
 #include <string>
 
 
 namespace parvo::detail {
 
-// For "-", copies standard input to a temporary file (removed on destruction); otherwise a
-// pass-through of the path.
+// For "-" (standard input) and named pipes, copies the stream to a temporary file (removed on
+// destruction; readers need to seek), refusing more than `max_bytes`; otherwise a pass-through.
 class StdinFile {
 public:
-    explicit StdinFile(const std::string& path);
+    StdinFile(const std::string& path, std::size_t max_bytes);
     ~StdinFile();
     StdinFile(const StdinFile&) = delete;
     StdinFile& operator=(const StdinFile&) = delete;
-    const std::string& path() const { return path_; }
+    const std::string& path() const { return path_; }    // what to open
+    const std::string& shown() const { return shown_; }  // what to name in messages
 
 private:
-    std::string path_;
+    std::string path_, shown_;
     bool temp_ = false;
+    int slot_ = -1;
 };
+
+// Checks an OpenEXR file's structure before OpenEXR parses it: header attributes, data window
+// against channels and sampling, the memory `opt.max_memory` allows, the chunk offset table and
+// every chunk header (position, size, what its compression could possibly expand to).
+// Throws Error(shown, reason); reads no pixel data.
+void check_exr(const std::string& path, const std::string& shown, const ReadOptions& opt);
 
 // Writes one image with OIIO to `file` (a temporary path); errors name `shown` (the destination).
 void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt);
 
-// The OIIO name of a storage type, e.g. "uint8", "half".
-const char* oiio_type_name(DataType t);
+// An OIIO/codec message as one printable line, naming `shown` instead of the `real` temporary.
+std::string one_line(std::string msg, const std::string& real, const std::string& shown);
 
-// A unique temporary path in `dir` (created empty), keeping the extension `ext`.
-std::string make_temp_path(const std::string& dir, const std::string& base, const std::string& ext);
+// The OIIO type of a storage type.
+OIIO::TypeDesc oiio_type(DataType t);
+
+// A new empty file "<dir>/.<base>.parvo-tmp-<random>.<ext>" (mode 0666 less the umask; O_EXCL, so
+// parallel runs never share a name), registered so SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE
+// remove it before the process dies; `*slot` names the registration (-1 if the table was full).
+std::string make_temp_path(const std::string& dir, const std::string& base, const std::string& ext, int* slot);
+void forget_temp(int slot);                         // renamed into place: no cleanup any more
+void remove_temp(const std::string& path, int slot);  // unlink and forget
 
 }  // namespace parvo::detail

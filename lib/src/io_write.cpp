@@ -3,15 +3,18 @@
 
 #include "io_internal.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 namespace parvo {
@@ -23,8 +26,11 @@ std::string temp_dir() {
     return t && *t ? t : "/tmp";
 }
 
-void copy_fd(int from, int to, const std::string& what) {
+// Copies until end of input; more than `limit` bytes is refused (an endless pipe must not fill
+// the temporary folder).
+void copy_fd(int from, int to, const std::string& what, std::size_t limit = SIZE_MAX) {
     char buf[1 << 16];
+    std::size_t total = 0;
     for (;;) {
         ssize_t n = ::read(from, buf, sizeof buf);
         if (n == 0) return;
@@ -32,6 +38,9 @@ void copy_fd(int from, int to, const std::string& what) {
             if (errno == EINTR) continue;
             throw Error(what, std::strerror(errno));
         }
+        total += std::size_t(n);
+        if (total > limit)
+            throw Error(what, fmt::format("input is larger than the memory cap of {} MiB (--max-memory)", limit >> 20));
         for (ssize_t off = 0; off < n;) {
             ssize_t w = ::write(to, buf + off, size_t(n - off));
             if (w < 0) {
@@ -44,46 +53,130 @@ void copy_fd(int from, int to, const std::string& what) {
 }
 }  // namespace
 
-std::string make_temp_path(const std::string& dir, const std::string& base, const std::string& ext) {
-    std::string tmpl = dir + "/." + base + ".parvo-tmp-XXXXXX" + (ext.empty() ? "" : "." + ext);
-    const int suffix = ext.empty() ? 0 : int(ext.size() + 1);
-    int fd = ::mkstemps(tmpl.data(), suffix);
-    if (fd < 0) throw Error(dir, std::string("cannot create a temporary file: ") + std::strerror(errno));
-    ::close(fd);
-    return tmpl;
-}
-
-StdinFile::StdinFile(const std::string& path) : path_(path) {
-    if (path != "-") return;
-    path_ = make_temp_path(temp_dir(), "stdin", "");
+StdinFile::StdinFile(const std::string& path, std::size_t max_bytes) : path_(path), shown_(path) {
+    struct stat st{};
+    const bool pipe = path != "-" && ::stat(path.c_str(), &st) == 0 && S_ISFIFO(st.st_mode);
+    if (path != "-" && !pipe) return;
+    if (path == "-") shown_ = "<stdin>";
+    const int in = path == "-" ? 0 : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (in < 0) throw Error(shown_, std::strerror(errno));
+    path_ = make_temp_path(temp_dir(), "stdin", "", &slot_);
     temp_ = true;
-    int fd = ::open(path_.c_str(), O_WRONLY | O_TRUNC);
-    if (fd < 0) throw Error("<stdin>", std::strerror(errno));
+    const int fd = ::open(path_.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
     try {
-        copy_fd(0, fd, "<stdin>");
+        if (fd < 0) throw Error(shown_, std::strerror(errno));
+        copy_fd(in, fd, shown_, max_bytes);
     } catch (...) {
-        ::close(fd);
-        ::unlink(path_.c_str());
+        if (fd >= 0) ::close(fd);
+        if (in != 0) ::close(in);
+        remove_temp(path_, slot_);
         throw;
     }
     ::close(fd);
+    if (in != 0) ::close(in);
 }
 
 StdinFile::~StdinFile() {
-    if (temp_) ::unlink(path_.c_str());
+    if (temp_) remove_temp(path_, slot_);
 }
 
-const char* oiio_type_name(DataType t) {
-    static const char* names[] = {"uint8", "uint16", "uint32", "half", "float", "double"};
-    return names[int(t)];
+// The file is named once, in front; drop the copies OIIO's messages repeat.
+std::string one_line(std::string msg, const std::string& real, const std::string& shown) {
+    auto replace_all = [&msg](const std::string& from, const std::string& to) {
+        for (std::size_t p = 0; !from.empty() && (p = msg.find(from, p)) != std::string::npos; p += to.size())
+            msg.replace(p, from.size(), to);
+    };
+    replace_all(" (\"" + real + "\")", "");
+    replace_all(" for \"" + real + "\"", "");
+    replace_all(" from image file \"" + real + "\"", "");
+    replace_all("\"" + real + "\"", "the file");
+    replace_all(real, shown);
+    std::string out;
+    for (char c : msg) {
+        if (c == '\n' || c == '\r') {
+            if (!out.empty() && out.back() != ' ') out += "; ";
+        } else {
+            out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
+        }
+    }
+    while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+    if (out.size() > 400) out = out.substr(0, 400) + "...";
+    return out;
 }
 
-void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
+OIIO::TypeDesc oiio_type(DataType t) {
+    static const OIIO::TypeDesc types[] = {OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT32,
+                                           OIIO::TypeDesc::HALF,  OIIO::TypeDesc::FLOAT,  OIIO::TypeDesc::DOUBLE};
+    return types[int(t)];
+}
+
+namespace {
+
+// A write-only file on a plain descriptor that remembers the first failure and its errno. Some
+// OIIO writers ignore short writes (PNG on a full disk "succeeded" with a truncated file);
+// through this proxy none can.
+class CheckedFile final : public OIIO::Filesystem::IOProxy {
+public:
+    explicit CheckedFile(const std::string& path) : IOProxy(path, Write) {
+        fd_ = ::open(path.c_str(), O_RDWR | O_TRUNC | O_CLOEXEC);
+        if (fd_ < 0) {
+            error_ = errno;
+            m_mode = Closed;
+        }
+    }
+    ~CheckedFile() override { close(); }
+    const char* proxytype() const override { return "parvo-checked"; }
+    void close() override {
+        if (fd_ >= 0 && ::close(fd_) != 0 && error_ == 0) error_ = errno;
+        fd_ = -1;
+        m_mode = Closed;
+    }
+    size_t write(const void* buf, size_t size) override {
+        const size_t n = pwrite(buf, size, m_pos);
+        m_pos += int64_t(n);
+        return n;
+    }
+    size_t pwrite(const void* buf, size_t size, int64_t offset) override {
+        const char* p = static_cast<const char*>(buf);
+        size_t done = 0;
+        while (done < size && fd_ >= 0) {
+            const ssize_t w = ::pwrite(fd_, p + done, size - done, off_t(offset) + off_t(done));
+            if (w < 0 && errno == EINTR) continue;
+            if (w <= 0) {
+                if (error_ == 0) error_ = w < 0 ? errno : EIO;
+                break;
+            }
+            done += size_t(w);
+        }
+        end_ = std::max(end_, offset + int64_t(done));
+        return done;
+    }
+    size_t read(void* buf, size_t size) override {
+        const size_t n = pread(buf, size, m_pos);
+        m_pos += int64_t(n);
+        return n;
+    }
+    size_t pread(void* buf, size_t size, int64_t offset) override {
+        const ssize_t r = fd_ >= 0 ? ::pread(fd_, buf, size, off_t(offset)) : -1;
+        return r > 0 ? size_t(r) : 0;
+    }
+    size_t size() const override { return size_t(end_); }
+    int error_number() const { return error_; }
+
+private:
+    int fd_ = -1, error_ = 0;
+    int64_t end_ = 0;
+};
+
+void write_unguarded(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
+    auto fail = [&](const std::string& msg) {
+        return Error(shown, msg.empty() ? "could not write it" : one_line(msg, file, shown));
+    };
     auto out = OIIO::ImageOutput::create(file);
-    if (!out) throw Error(shown, "no image format for this file name: " + OIIO::geterror());
+    if (!out) throw Error(shown, "no image format for this file name");
     const ImageSpec& s = img.spec();
     const DataType type = opt.type ? *opt.type : s.original_type;
-    OIIO::ImageSpec spec(img.width(), img.height(), img.channels(), OIIO::TypeDesc(oiio_type_name(type)));
+    OIIO::ImageSpec spec(img.width(), img.height(), img.channels(), oiio_type(type));
     spec.channelnames = s.channel_names;
     spec.alpha_channel = s.alpha_channel;
     spec.x = s.data_window.x;
@@ -92,7 +185,10 @@ void write_oiio(const std::string& file, const std::string& shown, const Image& 
     spec.full_y = s.display_window.y;
     spec.full_width = s.display_window.width > 0 ? s.display_window.width : img.width();
     spec.full_height = s.display_window.height > 0 ? s.display_window.height : img.height();
-    for (const auto& [k, v] : s.metadata) spec.attribute(k, v);
+    // Metadata travels, but not the input's compression (outputs get the format default unless
+    // asked) nor OIIO's own bookkeeping.
+    for (const auto& [k, v] : s.metadata)
+        if (k != "compression" && k.rfind("oiio:", 0) != 0) spec.attribute(k, v);
     spec.attribute("oiio:ColorSpace", s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear");
     if (s.alpha_channel >= 0 && !s.alpha_premultiplied) spec.attribute("oiio:UnassociatedAlpha", 1);
     if (!opt.compression.empty()) spec.attribute("compression", opt.compression);
@@ -100,12 +196,51 @@ void write_oiio(const std::string& file, const std::string& shown, const Image& 
         spec.tile_width = opt.tile_width;
         spec.tile_height = opt.tile_height > 0 ? opt.tile_height : opt.tile_width;
     }
-    static const OIIO::TypeDesc src_type[] = {OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT16,
-                                              OIIO::TypeDesc::UINT32, OIIO::TypeDesc::HALF,
-                                              OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::DOUBLE};
-    if (!out->open(file, spec)) throw Error(shown, out->geterror());
-    if (!out->write_image(src_type[int(img.storage())], img.raw())) throw Error(shown, out->geterror());
-    if (!out->close()) throw Error(shown, out->geterror());
+    CheckedFile proxy(file);
+    if (!proxy.opened()) throw Error(shown, std::strerror(proxy.error_number()));
+    const bool proxied = out->supports("ioproxy") && out->set_ioproxy(&proxy);
+    if (!proxied) proxy.close();  // this writer opens the path itself
+    auto written = [&] {
+        if (proxied && proxy.error_number()) throw Error(shown, std::strerror(proxy.error_number()));
+    };
+    if (!out->open(file, spec)) written(), throw fail(out->geterror());
+    if (!out->write_image(oiio_type(img.storage()), img.raw())) written(), throw fail(out->geterror());
+    if (!out->close()) written(), throw fail(out->geterror());
+    proxy.close();
+    written();
+}
+
+bool nearly_full(const std::string& file) {
+    struct statvfs fs{};
+    return ::statvfs(file.c_str(), &fs) == 0 && double(fs.f_bavail) * double(fs.f_frsize) < 1048576.0;
+}
+}  // namespace
+
+void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
+    const std::string no_space = std::strerror(ENOSPC);
+    try {
+        write_unguarded(file, shown, img, opt);
+        // Writers without the checked proxy may have lost a short write silently: on a nearly
+        // full file system, read the result back before trusting it.
+        if (nearly_full(file)) {
+            try {
+                ReadOptions ro;
+                ro.keep_storage = true;
+                read_image(file, ro);
+            } catch (const Error&) {
+                throw Error(shown, no_space + " (the written file is incomplete)");
+            }
+        }
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        if (what.find(no_space) == std::string::npos && nearly_full(file))
+            throw Error(shown, no_space + " (" + what.substr(std::min(what.size(), shown.size() + 2)) + ")");
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw Error(shown, "out of memory while writing");
+    } catch (const std::exception& e) {
+        throw Error(shown, one_line(e.what(), file, shown));
+    }
 }
 
 }  // namespace detail
@@ -113,26 +248,56 @@ void write_oiio(const std::string& file, const std::string& shown, const Image& 
 AtomicOutput::AtomicOutput(std::string dest, std::string ext_for_stdout) : dest_(std::move(dest)) {
     if (dest_.empty()) throw UsageError("output path is empty");
     if (dest_ == "-") {
-        temp_ = detail::make_temp_path(detail::temp_dir(), "stdout", ext_for_stdout);
+        temp_ = detail::make_temp_path(detail::temp_dir(), "stdout", ext_for_stdout, &slot_);
         return;
     }
     const auto slash = dest_.find_last_of('/');
     const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : dest_.substr(0, slash));
     const std::string base = slash == std::string::npos ? dest_ : dest_.substr(slash + 1);
+    if (base.empty()) throw Error(dest_, "names a folder, not a file");
     struct stat st{};
     if (::stat(dest_.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw Error(dest_, "is a directory");
-    temp_ = detail::make_temp_path(dir, base, file_extension(base));
+    try {
+        temp_ = detail::make_temp_path(dir, base, file_extension(base), &slot_);
+    } catch (const Error& e) {
+        throw Error(dest_, std::string("cannot write beside it: ") + e.what());
+    }
 }
 
 AtomicOutput::~AtomicOutput() {
-    if (!done_ && !temp_.empty()) ::unlink(temp_.c_str());
+    if (!done_ && !temp_.empty()) detail::remove_temp(temp_, slot_);
 }
 
-void AtomicOutput::commit() {
-    const std::string shown = dest_ == "-" ? "<stdout>" : dest_;
-    int fd = ::open(temp_.c_str(), O_RDONLY);
+namespace {
+void flush_file(const std::string& path, const std::string& shown) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw Error(shown, std::strerror(errno));
+    if (::fsync(fd) != 0) {
+        const int e = errno;
+        ::close(fd);
+        throw Error(shown, std::string("cannot flush to disk: ") + std::strerror(e));
+    }
+    ::close(fd);
+}
+
+// After the rename, make the new directory entry durable too. Best effort: some file systems
+// cannot fsync a directory, and the destination is already complete either way.
+void flush_directory(const std::string& dest) {
+    const auto slash = dest.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : dest.substr(0, slash));
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;
+    ::fsync(fd);
+    ::close(fd);
+}
+}  // namespace
+
+void AtomicOutput::commit() {
+    if (done_) return;
+    const std::string shown = dest_ == "-" ? "<stdout>" : dest_;
     if (dest_ == "-") {
+        const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) throw Error(shown, std::strerror(errno));
         try {
             detail::copy_fd(fd, 1, shown);
         } catch (...) {
@@ -140,21 +305,19 @@ void AtomicOutput::commit() {
             throw;
         }
         ::close(fd);
-        ::unlink(temp_.c_str());
+        detail::remove_temp(temp_, slot_);
         done_ = true;
         return;
     }
-    if (::fsync(fd) != 0) {
-        const int e = errno;
-        ::close(fd);
-        throw Error(shown, std::string("cannot flush: ") + std::strerror(e));
-    }
-    ::close(fd);
+    flush_file(temp_, shown);
+    // An existing destination keeps its permission bits; a new one has the umask's (set at creation).
     struct stat st{};
-    if (::stat(dest_.c_str(), &st) == 0) ::chmod(temp_.c_str(), st.st_mode & 07777);
-    else ::chmod(temp_.c_str(), 0666 & ~[] { mode_t m = ::umask(0); ::umask(m); return m; }());
+    if (::stat(dest_.c_str(), &st) == 0 && ::chmod(temp_.c_str(), st.st_mode & 07777) != 0)
+        throw Error(shown, std::string("cannot copy the permissions of the old file: ") + std::strerror(errno));
     if (::rename(temp_.c_str(), dest_.c_str()) != 0) throw Error(shown, std::strerror(errno));
+    detail::forget_temp(slot_);
     done_ = true;
+    flush_directory(dest_);
 }
 
 void refuse_overwriting_input(const std::vector<std::string>& inputs, const std::string& out) {

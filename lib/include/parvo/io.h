@@ -56,8 +56,14 @@ struct WriteOptions {
 };
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt = {});
 
-// A temporary file beside `dest` that becomes `dest` on commit(): flushed, fsynced, renamed.
-// Destroyed without commit(), it removes the temporary file and leaves `dest` untouched.
+// A temporary file beside `dest` that becomes `dest` on commit(): fsynced, given the old file's
+// permissions (a new file gets 0666 less the umask), renamed over `dest`, directory fsynced.
+// Destroyed without commit() (an exception), it removes the temporary and leaves `dest` as it
+// was. SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE remove live temporaries before the process
+// dies (handlers are installed only where the signal still has its default action); after
+// kill -9 a hidden ".NAME.parvo-tmp-XXXX.ext" may remain, but never a partial `dest`.
+// Temporary names are random and created with O_EXCL: parallel writers into one folder never
+// collide. A `dest` that is a symbolic link is replaced by the new file, not written through.
 // For dest "-", the temporary lives in $TMPDIR and commit() copies it to standard output.
 class AtomicOutput {
 public:
@@ -72,6 +78,7 @@ public:
 private:
     std::string dest_, temp_;
     bool done_ = false;
+    int slot_ = -1;  // signal-cleanup registration
 };
 
 // Throws UsageError when `out` names the same file as any input (also through links).
