@@ -6,7 +6,7 @@ target_include_directories(parvo PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(parvo PRIVATE -O3)
 # OIIO and OpenEXR stay private: only src/io*.cpp include them.
-target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
+target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
   fmt::fmt nlohmann_json::nlohmann_json PUBLIC TBB::tbb)
 set_target_properties(parvo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME parvo)

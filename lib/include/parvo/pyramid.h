@@ -71,8 +71,8 @@ struct RipMap {
     const Image& at(int lx, int ly) const { return levels[std::size_t(ly) * nx + lx]; }
 };
 
-Pyramid build_mip(const Image& src, const PyramidOptions& opt = {});
-RipMap build_rip(const Image& src, const PyramidOptions& opt = {});
+Pyramid build_mip(Image src, const PyramidOptions& opt = {});  // move the source in to avoid a copy
+RipMap build_rip(Image src, const PyramidOptions& opt = {});
 
 // Resamples a whole image to w×h with the options' filter/wrap in linear light (what one
 // pyramid step does); `ref` variants accumulate in double from the source, for error reports.

@@ -1,0 +1,278 @@
+#include <parvo/pyramid.h>
+
+#include "resample_internal.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace parvo {
+
+int level_size(int n, int level, Rounding r) {
+    if (level <= 0) return n;
+    if (level >= 31) return 1;
+    const long long d = 1LL << level;
+    const long long s = r == Rounding::down ? n / d : (n + d - 1) / d;
+    return int(std::max(1LL, s));
+}
+
+std::vector<std::pair<int, int>> mip_sizes(int w, int h, Rounding r) {
+    std::vector<std::pair<int, int>> out;
+    for (int k = 0;; ++k) {
+        out.emplace_back(level_size(w, k, r), level_size(h, k, r));
+        if (out.back().first == 1 && out.back().second == 1) break;
+    }
+    return out;
+}
+
+namespace {
+
+using detail::ResampleJob;
+
+// A level being built: linear premultiplied float, the cascade's input for the next level.
+struct Working {
+    int w = 0, h = 0, nc = 0;
+    std::vector<float> px;
+    float* row(int y) { return px.data() + std::size_t(y) * w * nc; }
+    const float* row(int y) const { return px.data() + std::size_t(y) * w * nc; }
+};
+
+double max_abs_value(const Image& img) {
+    if (is_integer(img.storage())) return 1.0;
+    return tbb::parallel_reduce(
+        tbb::blocked_range<int>(0, img.height()), 0.0,
+        [&](const tbb::blocked_range<int>& r, double m) {
+            std::vector<float> row(std::size_t(img.width()) * img.channels());
+            for (int y = r.begin(); y < r.end(); ++y) {
+                img.get_row(y, row.data());
+                for (float v : row) m = std::max(m, double(std::abs(v)));
+            }
+            return m;
+        },
+        [](double a, double b) { return std::max(a, b); });
+}
+
+// Repairs non-finite values (or refuses them). Returns the image to filter.
+Image checked_source(Image src, FixNan fix) {
+    const NonFinite nf = find_nonfinite(src);
+    if (nf.count == 0) return src;
+    if (fix == FixNan::none)
+        throw Error(fmt::format("{} non-finite value{} (first at x={}, y={}, channel {}); use --fixnan black|box3 "
+                                "to repair",
+                                nf.count, nf.count == 1 ? "" : "s", nf.x, nf.y, nf.c));
+    Image out = src.converted(DataType::float32);
+    out.spec().original_type = src.spec().original_type;
+    const Image& in = out;
+    Image fixed = out;
+    const int w = in.width(), h = in.height(), nc = in.channels();
+    tbb::parallel_for(0, h, [&](int y) {
+        const float* r = in.row<float>(y);
+        float* o = fixed.row<float>(y);
+        for (int i = 0; i < w * nc; ++i) {
+            if (std::isfinite(r[i])) continue;
+            float sum = 0.f;
+            int n = 0;
+            if (fix == FixNan::box3) {
+                const int x = i / nc, c = i % nc;
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int xx = x + dx, yy = y + dy;
+                        if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+                        const float v = in.row<float>(yy)[std::size_t(xx) * nc + c];
+                        if (std::isfinite(v)) sum += v, ++n;
+                    }
+            }
+            o[i] = n ? sum / float(n) : 0.f;
+        }
+    });
+    fixed.spec().original_type = src.spec().original_type;
+    return fixed;
+}
+
+// Fraction of texels whose alpha exceeds `threshold` after scaling alpha by `scale`.
+double coverage(const Working& lv, int a, float threshold, float scale) {
+    std::size_t n = 0;
+    for (std::size_t i = a; i < lv.px.size(); i += lv.nc) n += std::min(1.f, lv.px[i] * scale) > threshold;
+    return double(n) / double(std::size_t(lv.w) * lv.h);
+}
+
+// NVTT's scaleAlphaToCoverage: bisection on the alpha scale.
+float coverage_scale(const Working& lv, int a, float threshold, double target) {
+    float lo = 0.f, hi = 4.f;
+    for (int i = 0; i < 12; ++i) {
+        const float mid = 0.5f * (lo + hi);
+        (coverage(lv, a, threshold, mid) < target ? lo : hi) = mid;
+    }
+    return 0.5f * (lo + hi);
+}
+
+struct Builder {
+    const Image& src;
+    const PyramidOptions& opt;
+    bool clamp;
+    bool wide;  // values near float's range: accumulate in double
+    DataType storage;
+    double pixels_total = 0, pixels_done = 0;
+
+    Builder(const Image& s, const PyramidOptions& o)
+        : src(s), opt(o), clamp(detail::has_negative_lobes(o.filter) && !o.allow_negative),
+          wide(max_abs_value(s) > 1e30), storage(o.storage ? *o.storage : s.storage()) {}
+
+    ImageSpec level_spec(int w, int h) const {
+        ImageSpec s = src.spec();
+        s.width = w;
+        s.height = h;
+        s.data_window = s.display_window = Window{0, 0, w, h};
+        return s;
+    }
+
+    void tick(int w, int h) {
+        pixels_done += double(w) * h;
+        if (opt.progress && pixels_total > 0) opt.progress(std::min(1.0, pixels_done / pixels_total));
+    }
+
+    // Resamples from `from` (the source when null) to w×h: float result, optionally encoded.
+    Working step(const Working* from, int w, int h, Image* encoded) const {
+        Working out{w, h, src.channels(), {}};
+        out.px.resize(std::size_t(w) * h * out.nc);
+        const int nw = from ? from->w : src.width(), nh = from ? from->h : src.height();
+        auto put = [&](int y, const float* row) {
+            std::copy(row, row + std::size_t(w) * out.nc, out.row(y));
+        };
+        if (wide) {  // double accumulation so sums of ±1e38 don't overflow on the way
+            ResampleJob<double> job{nw, nh, out.nc, w, h, kernel(opt.filter), opt.wrap, clamp, {}, {}};
+            job.load = [&](int y, double* row) {
+                if (from) std::copy(from->row(y), from->row(y) + std::size_t(nw) * out.nc, row);
+                else detail::load_linear_row(src, y, row);
+            };
+            job.store = [&](int y, const double* row) {
+                float* o = out.row(y);
+                for (std::size_t i = 0; i < std::size_t(w) * out.nc; ++i)
+                    o[i] = float(std::clamp(row[i], -3.4028234663852886e38, 3.4028234663852886e38));
+            };
+            detail::resample(job);
+        } else {
+            ResampleJob<float> job{nw, nh, out.nc, w, h, kernel(opt.filter), opt.wrap, clamp, {}, put};
+            job.load = [&](int y, float* row) {
+                if (from) std::copy(from->row(y), from->row(y) + std::size_t(nw) * out.nc, row);
+                else detail::load_linear_row(src, y, row);
+            };
+            detail::resample(job);
+        }
+        if (encoded) *encoded = encode(out);
+        return out;
+    }
+
+    Image encode(const Working& lv) const {
+        Image img(level_spec(lv.w, lv.h), storage);
+        float scale = 1.f;
+        const int a = src.spec().alpha_channel;
+        if (opt.coverage_alpha && a >= 0) scale = coverage_scale(lv, a, *opt.coverage_alpha, target_coverage);
+        tbb::parallel_for(0, lv.h, [&](int y) { detail::store_encoded_row(img, y, lv.row(y), scale); });
+        return img;
+    }
+
+    double target_coverage = 0;
+    void measure_coverage() {
+        const int a = src.spec().alpha_channel;
+        if (!opt.coverage_alpha || a < 0) return;
+        std::size_t n = 0;
+        for (int y = 0; y < src.height(); ++y)
+            for (int x = 0; x < src.width(); ++x) n += src.get(x, y, a) > *opt.coverage_alpha;
+        target_coverage = double(n) / (double(src.width()) * src.height());
+    }
+};
+
+void check_options(const PyramidOptions& opt) {
+    if (opt.finest < 0) throw UsageError("finest level must be >= 0");
+    if (opt.coarsest >= 0 && opt.coarsest < opt.finest) throw UsageError("coarsest level is finer than the finest");
+    if (opt.coverage_alpha && !(*opt.coverage_alpha > 0.f && *opt.coverage_alpha < 1.f))
+        throw UsageError("alpha coverage threshold must be in (0, 1)");
+}
+
+}  // namespace
+
+Pyramid build_mip(Image source, const PyramidOptions& opt) {
+    check_options(opt);
+    Image src = checked_source(std::move(source), opt.fix_nan);
+    const auto sizes = mip_sizes(src.width(), src.height(), opt.rounding);
+    const int last = opt.coarsest < 0 ? int(sizes.size()) - 1 : std::min(opt.coarsest, int(sizes.size()) - 1);
+    if (opt.finest > last) throw UsageError(fmt::format("finest level {} does not exist (the pyramid has {} levels)",
+                                                        opt.finest, sizes.size()));
+    Builder b(src, opt);
+    b.measure_coverage();
+    for (int k = 1; k <= last; ++k) b.pixels_total += double(sizes[k].first) * sizes[k].second;
+    Pyramid p;
+    p.first_level = opt.finest;
+    p.filter = opt.filter;
+    p.rounding = opt.rounding;
+    p.wrap = opt.wrap;
+    Working prev;
+    for (int k = 1; k <= last; ++k) {
+        Image enc;
+        const bool keep = k >= opt.finest;
+        Working cur = b.step(opt.cascade && k > 1 ? &prev : nullptr, sizes[k].first, sizes[k].second,
+                             keep ? &enc : nullptr);
+        if (keep) p.levels.push_back(std::move(enc));
+        prev = std::move(cur);
+        b.tick(sizes[k].first, sizes[k].second);
+    }
+    if (opt.finest == 0) {
+        if (b.storage != src.storage()) src = src.converted(b.storage);
+        p.levels.insert(p.levels.begin(), std::move(src));
+    }
+    return p;
+}
+
+RipMap build_rip(Image source, const PyramidOptions& opt) {
+    check_options(opt);
+    Image src = checked_source(std::move(source), opt.fix_nan);
+    const auto xs = mip_sizes(src.width(), 1, opt.rounding), ys = mip_sizes(1, src.height(), opt.rounding);
+    RipMap r;
+    r.nx = int(xs.size());
+    r.ny = int(ys.size());
+    r.rounding = opt.rounding;
+    r.wrap = opt.wrap;
+    r.levels.resize(std::size_t(r.nx) * r.ny);
+    Builder b(src, opt);
+    b.measure_coverage();
+    for (auto [w, _] : xs)
+        for (auto [__, h] : ys) b.pixels_total += double(w) * h;
+    Working column;  // level (0, ly), the start of row ly
+    for (int ly = 0; ly < r.ny; ++ly) {
+        const int h = ys[ly].second;
+        if (ly > 0) column = b.step(opt.cascade && ly > 1 ? &column : nullptr, src.width(), h, &r.at(0, ly));
+        Working prev;
+        for (int lx = 1; lx < r.nx; ++lx) {
+            const Working* from = ly == 0 ? (lx > 1 && opt.cascade ? &prev : nullptr) : (opt.cascade ? (lx > 1 ? &prev : &column) : nullptr);
+            prev = b.step(from, xs[lx].first, h, &r.at(lx, ly));
+            b.tick(xs[lx].first, h);
+        }
+    }
+    r.at(0, 0) = b.storage != src.storage() ? src.converted(b.storage) : std::move(src);
+    return r;
+}
+
+Image resample(const Image& src, int w, int h, const PyramidOptions& opt) {
+    Builder b(src, opt);
+    Image out;
+    b.step(nullptr, w, h, &out);
+    return out;
+}
+
+std::vector<double> resample_reference(const Image& src, int w, int h, const PyramidOptions& opt) {
+    std::vector<double> out(std::size_t(w) * h * src.channels());
+    const bool clamp = detail::has_negative_lobes(opt.filter) && !opt.allow_negative;
+    ResampleJob<double> job{src.width(), src.height(), src.channels(), w, h, kernel(opt.filter), opt.wrap, clamp, {}, {}};
+    job.load = [&](int y, double* row) { detail::load_linear_row(src, y, row); };
+    job.store = [&](int y, const double* row) {
+        std::copy(row, row + std::size_t(w) * src.channels(), out.data() + std::size_t(y) * w * src.channels());
+    };
+    detail::resample(job);
+    return out;
+}
+
+}  // namespace parvo

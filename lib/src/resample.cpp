@@ -1,0 +1,235 @@
+// The separable resampler: output rows in parallel blocks; each block filters the input rows
+// it needs horizontally into a local buffer (so memory stays a few rows per thread), then
+// combines them vertically.
+#include "resample_internal.h"
+
+#include <parvo/color.h>
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace parvo::detail {
+
+bool has_negative_lobes(Filter f) {
+    return f == Filter::lanczos3 || f == Filter::kaiser || f == Filter::mitchell;
+}
+
+namespace {
+
+// Accumulation is in double with double weights whatever T is: then a constant image stays
+// exactly constant (float weights sum to 1 only to rounding), and the cost is small beside
+// memory traffic.
+using Acc = double;
+inline const double* weights_of(const Weights& w) { return w.weight_d.data(); }
+
+// One horizontal pass: in has nw+1 pixels (the last is zero, for black taps).
+template <class T, int NC>
+void filter_row(const T* in, int nc_dyn, const Weights& wx, int nw, int mw, T* out, T* lo, T* hi) {
+    const int nc = NC > 0 ? NC : nc_dyn, taps = wx.taps;
+    const Acc* wt = weights_of(wx);
+    for (int x = 0; x < mw; ++x) {
+        std::array<Acc, 8> acc{};
+        T* o = out + std::size_t(x) * nc;
+        const int* ix = wx.index.data() + std::size_t(x) * taps;
+        const Acc* w = wt + std::size_t(x) * taps;
+        if (NC > 0) {
+            for (int t = 0; t < taps; ++t) {
+                const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * NC;
+                for (int c = 0; c < NC; ++c) acc[c] += w[t] * p[c];
+            }
+            for (int c = 0; c < NC; ++c) o[c] = T(acc[c]);
+        } else {
+            for (int c0 = 0; c0 < nc; c0 += 8) {
+                const int cn = std::min(8, nc - c0);
+                acc.fill(0);
+                for (int t = 0; t < taps; ++t) {
+                    const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * nc + c0;
+                    for (int c = 0; c < cn; ++c) acc[c] += w[t] * p[c];
+                }
+                for (int c = 0; c < cn; ++c) o[c0 + c] = T(acc[c]);
+            }
+        }
+        if (lo) {
+            for (int c = 0; c < nc; ++c) {
+                lo[std::size_t(x) * nc + c] = std::numeric_limits<T>::max();
+                hi[std::size_t(x) * nc + c] = std::numeric_limits<T>::lowest();
+            }
+            for (int t = 0; t < taps; ++t) {
+                if (w[t] == 0) continue;
+                const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * nc;
+                for (int c = 0; c < nc; ++c) {
+                    lo[std::size_t(x) * nc + c] = std::min(lo[std::size_t(x) * nc + c], p[c]);
+                    hi[std::size_t(x) * nc + c] = std::max(hi[std::size_t(x) * nc + c], p[c]);
+                }
+            }
+        }
+    }
+}
+
+template <class T, int NC>
+void run(const ResampleJob<T>& job) {
+    const Weights wx = resample_weights(job.nw, job.mw, job.kernel, job.wrap.s);
+    const Weights wy = resample_weights(job.nh, job.mh, job.kernel, job.wrap.t);
+    const int nc = job.nc, mw = job.mw;
+    const std::size_t out_row = std::size_t(mw) * nc;
+    const bool clamp = job.clamp_to_range;
+    // Blocks of output rows sized so one block's input rows are a few MiB.
+    const int block = std::max(1, std::min(64, int((8u << 20) / (sizeof(T) * (out_row + 1) * std::max(1, wy.taps)))));
+    tbb::parallel_for(0, (job.mh + block - 1) / block, [&](int b) {
+        const int y0 = b * block, y1 = std::min(job.mh, y0 + block);
+        std::vector<int> need;
+        for (int y = y0; y < y1; ++y)
+            for (int t = 0; t < wy.taps; ++t)
+                if (wy.index[std::size_t(y) * wy.taps + t] >= 0) need.push_back(wy.index[std::size_t(y) * wy.taps + t]);
+        std::sort(need.begin(), need.end());
+        need.erase(std::unique(need.begin(), need.end()), need.end());
+        std::vector<T> in((std::size_t(job.nw) + 1) * nc, T(0));
+        std::vector<T> rows((need.size() + 1) * out_row, T(0));  // last row: zeros (black)
+        std::vector<T> lo, hi;
+        if (clamp) {
+            lo.assign((need.size() + 1) * out_row, T(0));
+            hi.assign((need.size() + 1) * out_row, T(0));
+        }
+        for (std::size_t r = 0; r < need.size(); ++r) {
+            job.load(need[r], in.data());
+            filter_row<T, NC>(in.data(), nc, wx, job.nw, mw, rows.data() + r * out_row,
+                              clamp ? lo.data() + r * out_row : nullptr, clamp ? hi.data() + r * out_row : nullptr);
+        }
+        std::vector<Acc> out(out_row);
+        std::vector<T> res(out_row), olo(clamp ? out_row : 0), ohi(clamp ? out_row : 0);
+        const Acc* wt = weights_of(wy);
+        for (int y = y0; y < y1; ++y) {
+            std::fill(out.begin(), out.end(), Acc(0));
+            if (clamp) {
+                std::fill(olo.begin(), olo.end(), std::numeric_limits<T>::max());
+                std::fill(ohi.begin(), ohi.end(), std::numeric_limits<T>::lowest());
+            }
+            for (int t = 0; t < wy.taps; ++t) {
+                const int iy = wy.index[std::size_t(y) * wy.taps + t];
+                const Acc w = wt[std::size_t(y) * wy.taps + t];
+                if (w == 0) continue;
+                const std::size_t slot =
+                    iy < 0 ? need.size() : std::size_t(std::lower_bound(need.begin(), need.end(), iy) - need.begin());
+                const T* src = rows.data() + slot * out_row;
+                for (std::size_t i = 0; i < out_row; ++i) out[i] += w * src[i];
+                if (clamp) {
+                    const T* l = lo.data() + slot * out_row;
+                    const T* h = hi.data() + slot * out_row;
+                    for (std::size_t i = 0; i < out_row; ++i) {
+                        olo[i] = std::min(olo[i], l[i]);
+                        ohi[i] = std::max(ohi[i], h[i]);
+                    }
+                }
+            }
+            for (std::size_t i = 0; i < out_row; ++i) res[i] = T(out[i]);
+            if (clamp)
+                for (std::size_t i = 0; i < out_row; ++i) res[i] = std::clamp(res[i], olo[i], ohi[i]);
+            job.store(y, res.data());
+        }
+    });
+}
+
+}  // namespace
+
+template <class T>
+void resample(const ResampleJob<T>& job) {
+    switch (job.nc) {
+        case 1: return run<T, 1>(job);
+        case 2: return run<T, 2>(job);
+        case 3: return run<T, 3>(job);
+        case 4: return run<T, 4>(job);
+        default: return run<T, 0>(job);
+    }
+}
+template void resample<float>(const ResampleJob<float>&);
+template void resample<double>(const ResampleJob<double>&);
+
+namespace {
+template <class T>
+void load_linear_row_impl(const Image& src, int y, T* out) {
+    const ImageSpec& s = src.spec();
+    const std::size_t n = std::size_t(src.width()) * src.channels();
+    if (src.storage() == DataType::uint8 && s.colorspace == ColorSpace::srgb) {
+        const float* lut = srgb8_to_linear_table();
+        const uint8_t* p = src.row<uint8_t>(y);
+        for (std::size_t i = 0; i < n; ++i)
+            out[i] = int(i % s.channels) == s.alpha_channel ? T(p[i] * (1.0 / 255.0)) : T(lut[p[i]]);
+        if (s.alpha_channel >= 0 && !s.alpha_premultiplied)
+            for (std::size_t i = 0; i < n; i += s.channels)
+                for (int c = 0; c < s.channels; ++c)
+                    if (c != s.alpha_channel) out[i + c] *= out[i + s.alpha_channel];
+        return;
+    }
+    std::vector<float> tmp(n);
+    src.get_row(y, tmp.data());
+    if (s.colorspace != ColorSpace::linear || (s.alpha_channel >= 0 && !s.alpha_premultiplied))
+        decode_row(s, tmp.data(), src.width());
+    std::copy(tmp.begin(), tmp.end(), out);
+}
+}  // namespace
+
+void load_linear_row(const Image& src, int y, float* out) { load_linear_row_impl(src, y, out); }
+void load_linear_row(const Image& src, int y, double* out) {
+    if (is_integer(src.storage()) || src.spec().colorspace != ColorSpace::linear || src.spec().alpha_channel >= 0) {
+        load_linear_row_impl(src, y, out);
+        return;
+    }
+    src.get_row(y, out);  // float data stays exact in double
+}
+
+namespace {
+// Thresholds for exact linear -> 8-bit sRGB: code c when T[c-1] <= v < T[c].
+const std::array<float, 255>& srgb8_thresholds() {
+    static const auto t = [] {
+        std::array<float, 255> a{};
+        for (int c = 0; c < 255; ++c) a[c] = float(srgb_to_linear((c + 0.5) / 255.0));
+        return a;
+    }();
+    return t;
+}
+}  // namespace
+
+void store_encoded_row(Image& dst, int y, const float* row, float alpha_scale) {
+    const ImageSpec& s = dst.spec();
+    const int nc = s.channels, a = s.alpha_channel, w = dst.width();
+    const std::size_t n = std::size_t(w) * nc;
+    std::vector<float> tmp(row, row + n);
+    const bool unpremul = a >= 0 && !s.alpha_premultiplied && s.colorspace != ColorSpace::raw;
+    if (unpremul || alpha_scale != 1.f) {
+        for (int x = 0; x < w; ++x) {
+            float* p = tmp.data() + std::size_t(x) * nc;
+            const float al = p[a];
+            if (unpremul)
+                for (int c = 0; c < nc; ++c)
+                    if (c != a) p[c] = al > 0.f ? p[c] / al : 0.f;
+            p[a] = std::clamp(al * alpha_scale, 0.f, 1.f);
+            if (!unpremul && alpha_scale != 1.f && al > 0.f)  // premultiplied: colour follows alpha
+                for (int c = 0; c < nc; ++c)
+                    if (c != a) p[c] *= p[a] / al;
+        }
+    }
+    if (s.colorspace == ColorSpace::srgb && dst.storage() == DataType::uint8) {
+        const auto& th = srgb8_thresholds();
+        uint8_t* o = dst.row<uint8_t>(y);
+        for (std::size_t i = 0; i < n; ++i) {
+            const float v = tmp[i];
+            if (int(i % nc) == a) {
+                o[i] = uint8_t(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f);
+                continue;
+            }
+            // upper_bound counts thresholds <= v; NaN compares false everywhere, so map it to 0.
+            o[i] = v == v ? uint8_t(std::upper_bound(th.begin(), th.end(), v) - th.begin()) : 0;
+        }
+        return;
+    }
+    if (s.colorspace == ColorSpace::srgb)
+        for (std::size_t i = 0; i < n; ++i)
+            if (int(i % nc) != a) tmp[i] = linear_to_srgb(std::max(tmp[i], 0.f));
+    dst.set_row(y, tmp.data());
+}
+
+}  // namespace parvo::detail

@@ -1,0 +1,39 @@
+// Separable polyphase resampling of interleaved float/double rows; shared by pyramid.cpp.
+#pragma once
+#include <parvo/filter.h>
+#include <parvo/image.h>
+
+#include <functional>
+#include <vector>
+
+namespace parvo::detail {
+
+// Row callbacks: load(y, out) fills input row y (n_w * nc values, linear premultiplied);
+// store(y, row) receives output row y (m_w * nc values). store is called concurrently for
+// different rows.
+template <class T>
+struct ResampleJob {
+    int nw = 0, nh = 0, nc = 0, mw = 0, mh = 0;
+    Kernel kernel;
+    Wrap wrap;
+    bool clamp_to_range = false;  // clamp each output to the min/max of its footprint
+    std::function<void(int, T*)> load;
+    std::function<void(int, const T*)> store;
+};
+
+template <class T> void resample(const ResampleJob<T>& job);
+extern template void resample<float>(const ResampleJob<float>&);
+extern template void resample<double>(const ResampleJob<double>&);
+
+// Whether the kernel has negative lobes (and so can overshoot).
+bool has_negative_lobes(Filter f);
+
+// Linear premultiplied float working copy of one row of `src` (sRGB decoded, alpha associated).
+void load_linear_row(const Image& src, int y, float* out);
+void load_linear_row(const Image& src, int y, double* out);
+
+// Encodes a linear premultiplied row into row y of `dst` (un-premultiply, sRGB, quantize);
+// alpha is multiplied by alpha_scale (coverage preservation) and clamped to [0, 1].
+void store_encoded_row(Image& dst, int y, const float* row, float alpha_scale = 1.f);
+
+}  // namespace parvo::detail
