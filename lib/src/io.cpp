@@ -6,7 +6,6 @@
 #include "io_internal.h"
 
 #include <OpenImageIO/imageio.h>
-#include <OpenEXR/ImfCheckFile.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -85,8 +84,6 @@ ImageSpec to_spec(const OIIO::ImageSpec& s, const std::string& format, const Rea
 // Opens a file for reading with every guard; the path must be a real file (not "-").
 std::unique_ptr<OIIO::ImageInput> open_guarded(const std::string& path, const ReadOptions& opt) {
     check_readable(path);
-    if (exr_magic(path) && Imf::checkOpenEXRFile(path.c_str(), true, true, true))
-        throw Error(path, "malformed OpenEXR file (failed the OpenEXR consistency check)");
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // PNG/TIFF: give us alpha as stored
     auto in = OIIO::ImageInput::open(path, &config);
@@ -152,6 +149,8 @@ std::string file_extension(const std::string& path) {
 ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
     detail::StdinFile stdin_copy(path);
     const std::string& real = stdin_copy.path();
+    check_readable(real);
+    if (exr_magic(real)) return detail::probe_exr(real, opt);  // OIIO never parses EXR headers
     auto in = open_guarded(real, opt);
     ImageInfo info;
     info.format = in->format_name();
@@ -168,6 +167,8 @@ ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
 Image read_image(const std::string& path, const ReadOptions& opt) {
     detail::StdinFile stdin_copy(path);
     const std::string& real = stdin_copy.path();
+    check_readable(real);
+    if (exr_magic(real)) return detail::read_exr(real, opt);
     auto in = open_guarded(real, opt);
     const std::string format = in->format_name();
     const OIIO::ImageSpec& s = in->spec();

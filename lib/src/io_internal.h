@@ -31,4 +31,8 @@ const char* oiio_type_name(DataType t);
 // A unique temporary path in `dir` (created empty), keeping the extension `ext`.
 std::string make_temp_path(const std::string& dir, const std::string& base, const std::string& ext);
 
+// OpenEXR through OpenEXR's C core (io_exr.cpp): validated headers, parallel chunk decoding.
+ImageInfo probe_exr(const std::string& path, const ReadOptions& opt);
+Image read_exr(const std::string& path, const ReadOptions& opt);
+
 }  // namespace parvo::detail

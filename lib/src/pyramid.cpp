@@ -1,4 +1,5 @@
 #include <parvo/pyramid.h>
+#include <parvo/report.h>
 
 #include "resample_internal.h"
 
@@ -213,16 +214,21 @@ Pyramid build_mip(Image source, const PyramidOptions& opt) {
     Working prev;
     for (int k = 1; k <= last; ++k) {
         Image enc;
+        Stopwatch sw;
         const bool keep = k >= opt.finest;
         Working cur = b.step(opt.cascade && k > 1 ? &prev : nullptr, sizes[k].first, sizes[k].second,
                              keep ? &enc : nullptr);
-        if (keep) p.levels.push_back(std::move(enc));
+        if (keep) {
+            p.levels.push_back(std::move(enc));
+            p.seconds.push_back(sw.seconds());
+        }
         prev = std::move(cur);
         b.tick(sizes[k].first, sizes[k].second);
     }
     if (opt.finest == 0) {
         if (b.storage != src.storage()) src = src.converted(b.storage);
         p.levels.insert(p.levels.begin(), std::move(src));
+        p.seconds.insert(p.seconds.begin(), 0.0);
     }
     return p;
 }

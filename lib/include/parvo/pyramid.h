@@ -60,6 +60,7 @@ struct Pyramid {
     Filter filter = Filter::box;
     Rounding rounding = Rounding::down;
     Wrap wrap;
+    std::vector<double> seconds;  // build time per entry of `levels` (0 for the source)
 };
 
 struct RipMap {

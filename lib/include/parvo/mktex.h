@@ -1,0 +1,36 @@
+// parvo/mktex.h — the whole mkmip job: read, check, build, write, measure.
+//
+//   parvo::MakeTextureOptions o;  o.pyramid.filter = parvo::Filter::lanczos3;
+//   parvo::Json report = parvo::make_texture("in.png", "out.tx", o);
+//
+// With `measure`, every level is compared against a reference filtered directly from the
+// original image in double precision with the same filter (not by cascading), and the other
+// construction (direct when cascading, and vice versa) is timed too, so the report says what
+// each costs and how far the cascade drifts. `compare_with` names another pyramid file (say,
+// maketx's) whose levels are measured against the same reference.
+// Errors are measured in linear light, premultiplied, on the values as stored (quantization
+// included); RMSE/PSNR use peak 1.
+#pragma once
+#include <parvo/io.h>
+#include <parvo/pyramid.h>
+#include <parvo/report.h>
+#include <parvo/texfile.h>
+
+#include <string>
+
+namespace parvo {
+
+struct MakeTextureOptions {
+    ReadOptions read;
+    PyramidOptions pyramid;
+    TextureWriteOptions write;
+    bool measure = false;
+    std::string compare_with;  // another pyramid file to measure against the same reference
+};
+
+Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o);
+
+// Error of `level` (any storage/encoding, decoded to linear premultiplied) against `ref`.
+ErrorStats level_error(const Image& level, const std::vector<double>& ref);
+
+}  // namespace parvo

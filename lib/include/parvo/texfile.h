@@ -1,0 +1,52 @@
+// parvo/texfile.h — pyramids to and from files: tiled MIP EXR/TIFF (.tx), RIP-mapped EXR, the
+// single-image layout of Williams' paper, and one file per level.
+//
+//   parvo::TextureWriteOptions o;  o.layout = parvo::Layout::mip;
+//   parvo::write_pyramid("brick.tx", pyramid, o);          // tiled MIP TIFF, maketx metadata
+//   parvo::write_rip("brick.exr", ripmap, o);              // RIPMAP_LEVELS OpenEXR
+//   parvo::Pyramid p = parvo::read_pyramid("brick.tx");    // any of the layouts back
+//
+// The .tx/.exr MIP files carry what maketx writes (`textureformat` "Plain Texture",
+// `wrapmodes`, `oiio:AverageColor`) so OIIO's TextureSystem and renderers use them directly;
+// parvo adds `parvo:filter` and `parvo:rounding`.
+// Williams layout (Williams 1983, Fig. 1): a 2W×2H image, R in the top-left quadrant, G top-right,
+// B bottom-left, and the next level recursively in the bottom-right; RGB only.
+// Pitfalls: OpenEXR has no 8/16-bit integer channels (uint8/uint16 become half); PNG/JPEG per-level
+// files can't hold float. Sizes follow the pyramid's rounding rule, recorded in the file.
+#pragma once
+#include <parvo/io.h>
+#include <parvo/pyramid.h>
+
+namespace parvo {
+
+enum class Layout { mip, rip, williams, levels };
+template <> struct EnumNames<Layout> {
+    static constexpr std::string_view what = "layout";
+    static constexpr std::pair<Layout, std::string_view> names[] = {
+        {Layout::mip, "mip"}, {Layout::rip, "rip"}, {Layout::williams, "williams"}, {Layout::levels, "levels"}};
+};
+
+// The layout a path implies: '%d' in the name -> levels, otherwise mip.
+Layout layout_for_path(const std::string& path);
+
+struct TextureWriteOptions {
+    Layout layout = Layout::mip;
+    std::optional<DataType> type;  // default: the levels' original type
+    std::string compression;       // "" = zip for EXR, none for TIFF
+    int tile = 64;
+    std::string format;            // extension for "-" (standard output)
+};
+
+void write_pyramid(const std::string& path, const Pyramid& p, const TextureWriteOptions& o = {});
+void write_rip(const std::string& path, const RipMap& r, const TextureWriteOptions& o = {});
+
+// Reads a MIP file (levels of subimage 0), a Williams image (by its metadata), a RIP EXR's
+// diagonal, or a plain image (one level). Levels keep the file's storage type.
+Pyramid read_pyramid(const std::string& path, const ReadOptions& ro = {});
+RipMap read_rip(const std::string& path, const ReadOptions& ro = {});
+
+// Williams layout in memory (exposed for tests): pack the first 3 channels of every level.
+Image williams_pack(const Pyramid& p);
+Pyramid williams_unpack(const Image& img, int w, int h, int levels, Rounding r);
+
+}  // namespace parvo

@@ -1,0 +1,260 @@
+// OpenEXR reading through OpenEXR's C core (openexr.h): it validates headers and chunk tables
+// against the file instead of trusting them (the fuzzer-hardened path, unlike the C++ API
+// Debian's OIIO uses), and decodes chunks in parallel.
+#include "io_internal.h"
+
+#include <openexr.h>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cstring>
+#include <mutex>
+#include <sys/stat.h>
+#include <tuple>
+
+namespace parvo::detail {
+
+namespace {
+
+thread_local std::string g_exr_message;
+
+void on_error(exr_const_context_t, exr_result_t code, const char* msg) {
+    g_exr_message = msg ? msg : exr_get_default_error_message(code);
+}
+
+struct Context {
+    exr_context_t ctx = nullptr;
+    std::string path;
+    Context(const std::string& p) : path(p) {
+        exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+        init.error_handler_fn = on_error;
+        g_exr_message.clear();
+        check(exr_start_read(&ctx, path.c_str(), &init), "not a readable OpenEXR file");
+    }
+    ~Context() {
+        if (ctx) exr_finish(&ctx);
+    }
+    void check(exr_result_t r, const char* what) const {
+        if (r == EXR_ERR_SUCCESS) return;
+        std::string m = g_exr_message.empty() ? exr_get_default_error_message(r) : g_exr_message;
+        throw Error(path, fmt::format("{} ({})", what, m));
+    }
+};
+
+// OIIO's order: R, G, B, A first (Y for luminance), the rest as stored (alphabetical).
+int channel_rank(const std::string& n) {
+    static const char* order[] = {"R", "G", "B", "A", "Y"};
+    for (int i = 0; i < 5; ++i)
+        if (n == order[i]) return n == "Y" ? -1 : i;
+    return 10;
+}
+
+struct Layout {
+    int part = 0, levels = 1, lx = 0, ly = 0;
+    exr_storage_t storage = EXR_STORAGE_SCANLINE;
+    exr_attr_box2i_t dw{}, disp{};
+    int width = 0, height = 0;  // of the level read
+    std::vector<std::string> names;
+    std::vector<int> order;  // our channel c is file channel order[c]
+    DataType type = DataType::half;
+    exr_tile_level_mode_t level_mode = EXR_TILE_ONE_LEVEL;
+    exr_tile_round_mode_t round_mode = EXR_TILE_ROUND_DOWN;
+    std::vector<std::pair<int, int>> level_sizes;
+};
+
+Layout describe(const Context& f, const ReadOptions& opt) {
+    Layout L;
+    int parts = 0;
+    f.check(exr_get_count(f.ctx, &parts), "cannot count parts");
+    if (opt.subimage >= parts) throw Error(f.path, fmt::format("has no subimage {}", opt.subimage));
+    L.part = opt.subimage;
+    f.check(exr_get_storage(f.ctx, L.part, &L.storage), "bad storage type");
+    if (L.storage == EXR_STORAGE_DEEP_SCANLINE || L.storage == EXR_STORAGE_DEEP_TILED)
+        throw Error(f.path, "deep images are not supported");
+    f.check(exr_get_data_window(f.ctx, L.part, &L.dw), "bad data window");
+    f.check(exr_get_display_window(f.ctx, L.part, &L.disp), "bad display window");
+    const exr_attr_chlist_t* ch = nullptr;
+    f.check(exr_get_channels(f.ctx, L.part, &ch), "bad channel list");
+    if (!ch || ch->num_channels <= 0) throw Error(f.path, "no channels");
+    bool any_float = false, any_uint = false, all_half = true;
+    for (int c = 0; c < ch->num_channels; ++c) {
+        const auto& e = ch->entries[c];
+        if (e.x_sampling != 1 || e.y_sampling != 1) throw Error(f.path, "subsampled channels are not supported");
+        L.names.emplace_back(e.name.str, std::size_t(e.name.length));
+        any_float |= e.pixel_type == EXR_PIXEL_FLOAT;
+        any_uint |= e.pixel_type == EXR_PIXEL_UINT;
+        all_half &= e.pixel_type == EXR_PIXEL_HALF;
+    }
+    L.type = all_half ? DataType::half : (any_uint && !any_float ? DataType::uint32 : DataType::float32);
+    L.order.resize(L.names.size());
+    for (std::size_t i = 0; i < L.order.size(); ++i) L.order[i] = int(i);
+    std::stable_sort(L.order.begin(), L.order.end(),
+                     [&](int a, int b) { return channel_rank(L.names[a]) < channel_rank(L.names[b]); });
+    const long long w0 = (long long)L.dw.max.x - L.dw.min.x + 1, h0 = (long long)L.dw.max.y - L.dw.min.y + 1;
+    if (w0 <= 0 || h0 <= 0 || w0 > (1 << 30) || h0 > (1 << 30)) throw Error(f.path, "empty or invalid data window");
+    L.width = int(w0);
+    L.height = int(h0);
+    L.level_sizes = {{L.width, L.height}};
+    if (L.storage == EXR_STORAGE_TILED) {
+        uint32_t tw = 0, th = 0;
+        f.check(exr_get_tile_descriptor(f.ctx, L.part, &tw, &th, &L.level_mode, &L.round_mode), "bad tile description");
+        int32_t nx = 1, ny = 1;
+        f.check(exr_get_tile_levels(f.ctx, L.part, &nx, &ny), "bad tile levels");
+        L.levels = L.level_mode == EXR_TILE_ONE_LEVEL ? 1 : std::min(nx, ny);
+        L.level_sizes.clear();
+        for (int k = 0; k < L.levels; ++k) {
+            int32_t lw = 0, lh = 0;
+            f.check(exr_get_level_sizes(f.ctx, L.part, k, k, &lw, &lh), "bad level size");
+            L.level_sizes.emplace_back(lw, lh);
+        }
+    }
+    if (opt.miplevel >= L.levels) throw Error(f.path, fmt::format("has no MIP level {}", opt.miplevel));
+    L.lx = L.ly = opt.miplevel;
+    std::tie(L.width, L.height) = L.level_sizes[opt.miplevel];
+    return L;
+}
+
+ImageSpec spec_of(const Context& f, const Layout& L, const ReadOptions& opt) {
+    ImageSpec s;
+    s.width = L.width;
+    s.height = L.height;
+    s.channels = int(L.names.size());
+    for (int i : L.order) s.channel_names.push_back(L.names[i]);
+    for (int c = 0; c < s.channels; ++c)
+        if (s.channel_names[c] == "A") s.alpha_channel = c;
+    s.alpha_premultiplied = true;
+    s.colorspace = opt.colorspace ? *opt.colorspace : ColorSpace::linear;
+    s.original_type = L.type;
+    if (opt.miplevel == 0) {
+        s.data_window = Window{L.dw.min.x, L.dw.min.y, L.width, L.height};
+        s.display_window = Window{L.disp.min.x, L.disp.min.y, L.disp.max.x - L.disp.min.x + 1, L.disp.max.y - L.disp.min.y + 1};
+    } else {
+        s.data_window = s.display_window = Window{0, 0, L.width, L.height};
+    }
+    int32_t n = 0;
+    if (exr_get_attribute_count(f.ctx, L.part, &n) == EXR_ERR_SUCCESS)
+        for (int32_t i = 0; i < n; ++i) {
+            const exr_attribute_t* a = nullptr;
+            if (exr_get_attribute_by_index(f.ctx, L.part, EXR_ATTR_LIST_FILE_ORDER, i, &a) != EXR_ERR_SUCCESS || !a) continue;
+            if (a->type == EXR_ATTR_STRING && a->string && a->string->str)
+                s.metadata[a->name] = std::string(a->string->str, std::size_t(std::max(0, a->string->length)));
+        }
+    return s;
+}
+
+}  // namespace
+
+ImageInfo probe_exr(const std::string& path, const ReadOptions& opt) {
+    Context f(path);
+    const Layout L = describe(f, opt);
+    ImageInfo info;
+    info.format = "openexr";
+    info.spec = spec_of(f, L, opt);
+    exr_get_count(f.ctx, &info.subimages);
+    info.levels = L.level_sizes;
+    info.tiled = L.storage == EXR_STORAGE_TILED;
+    return info;
+}
+
+Image read_exr(const std::string& path, const ReadOptions& opt) {
+    Context f(path);
+    const Layout L = describe(f, opt);
+    ImageSpec spec = spec_of(f, L, opt);
+    const DataType st = opt.keep_storage ? L.type : DataType::float32;
+    const double need = double(L.width) * L.height * spec.channels * type_size(st);
+    if (need > double(opt.max_memory))
+        throw Error(path, fmt::format("{}x{} with {} channels needs {:.0f} MiB, over the memory cap of {} MiB (--max-memory)",
+                                      L.width, L.height, spec.channels, need / 1048576.0, opt.max_memory >> 20));
+    // A header can claim any size; the file has to hold it. Every chunk needs an 8-byte offset,
+    // and no OpenEXR codec expands data by more than ~1e5 (RLE 64:1, ZIP ~1000:1, DWA on flat
+    // colour a few 10^4), so a 355-byte file can't be 3 GiB of pixels.
+    struct stat st_file{};
+    const double file_size = ::stat(path.c_str(), &st_file) == 0 ? double(st_file.st_size) : 0.0;
+    int32_t nchunks = 0;
+    f.check(exr_get_chunk_count(f.ctx, L.part, &nchunks), "bad chunk table");
+    if (double(nchunks) * 8.0 > file_size)
+        throw Error(path, fmt::format("truncated or malformed: {} chunks need a {:.0f}-byte offset table, the file has {:.0f} bytes",
+                                      nchunks, double(nchunks) * 8.0, file_size));
+    const double raw_level0 = double(L.level_sizes[0].first) * L.level_sizes[0].second * spec.channels * 2.0;
+    if (raw_level0 > file_size * 1e5)
+        throw Error(path, fmt::format("malformed: {:.0f} MiB of pixels can't come from a {:.0f}-byte file", raw_level0 / 1048576.0,
+                                      file_size));
+    Image img(spec, st);
+    const int nc = spec.channels, esize = int(type_size(st));
+    const uint16_t user_type = st == DataType::half ? EXR_PIXEL_HALF : st == DataType::uint32 ? EXR_PIXEL_UINT : EXR_PIXEL_FLOAT;
+    std::vector<int> file_to_ours(L.names.size());
+    for (int c = 0; c < nc; ++c) file_to_ours[L.order[c]] = c;
+
+    // The chunks of the level: scanline blocks or tiles.
+    struct Chunk { int a, b; };
+    std::vector<Chunk> chunks;
+    int32_t tw = 0, th = 0;
+    if (L.storage == EXR_STORAGE_TILED) {
+        f.check(exr_get_tile_sizes(f.ctx, L.part, L.lx, L.ly, &tw, &th), "bad tile size");
+        if (tw <= 0 || th <= 0) throw Error(path, "bad tile size");
+        for (int ty = 0; ty < (L.height + th - 1) / th; ++ty)
+            for (int tx = 0; tx < (L.width + tw - 1) / tw; ++tx) chunks.push_back({tx, ty});
+    } else {
+        int32_t lines = 0;
+        f.check(exr_get_scanlines_per_chunk(f.ctx, L.part, &lines), "bad chunk size");
+        if (lines <= 0) throw Error(path, "bad chunk size");
+        for (long long y = L.dw.min.y; y <= L.dw.max.y; y += lines) chunks.push_back({int(y), 0});
+    }
+    std::string failure;
+    std::mutex failure_mutex;
+    unsigned char* base = static_cast<unsigned char*>(img.raw());
+    const std::size_t row_bytes = img.row_bytes();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+        exr_decode_pipeline_t dec = EXR_DECODE_PIPELINE_INITIALIZER;
+        bool init = false;
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            exr_chunk_info_t ci{};
+            exr_result_t rv = L.storage == EXR_STORAGE_TILED
+                                  ? exr_read_tile_chunk_info(f.ctx, L.part, chunks[i].a, chunks[i].b, L.lx, L.ly, &ci)
+                                  : exr_read_scanline_chunk_info(f.ctx, L.part, chunks[i].a, &ci);
+            if (rv == EXR_ERR_SUCCESS) rv = init ? exr_decoding_update(f.ctx, L.part, &ci, &dec)
+                                                 : exr_decoding_initialize(f.ctx, L.part, &ci, &dec);
+            if (rv == EXR_ERR_SUCCESS) {
+                init = true;
+                // Chunk origin within the level: tiles count from 0, scanlines from the data window.
+                const long long x0 = L.storage == EXR_STORAGE_TILED ? (long long)chunks[i].a * tw : ci.start_x - L.dw.min.x;
+                const long long y0 = L.storage == EXR_STORAGE_TILED ? (long long)chunks[i].b * th : ci.start_y - L.dw.min.y;
+                if (x0 < 0 || y0 < 0 || x0 + ci.width > L.width || y0 + ci.height > L.height) {
+                    rv = EXR_ERR_BAD_CHUNK_LEADER;
+                    g_exr_message = "chunk outside the data window";
+                } else {
+                    for (int c = 0; c < dec.channel_count; ++c) {
+                        exr_coding_channel_info_t& oc = dec.channels[c];
+                        int ours = -1;
+                        for (std::size_t k = 0; k < L.names.size(); ++k)
+                            if (L.names[k] == oc.channel_name) ours = file_to_ours[k];
+                        if (ours < 0) {
+                            oc.decode_to_ptr = nullptr;
+                            continue;
+                        }
+                        oc.decode_to_ptr = base + std::size_t(y0) * row_bytes + (std::size_t(x0) * nc + ours) * esize;
+                        oc.user_pixel_stride = nc * esize;
+                        oc.user_line_stride = int32_t(row_bytes);
+                        oc.user_bytes_per_element = int16_t(esize);
+                        oc.user_data_type = user_type;
+                    }
+                    rv = exr_decoding_choose_default_routines(f.ctx, L.part, &dec);
+                    if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(f.ctx, L.part, &dec);
+                }
+            }
+            if (rv != EXR_ERR_SUCCESS) {
+                std::lock_guard<std::mutex> lock(failure_mutex);
+                if (failure.empty())
+                    failure = g_exr_message.empty() ? exr_get_default_error_message(rv) : g_exr_message;
+                break;
+            }
+        }
+        if (init) exr_decoding_destroy(f.ctx, &dec);
+    });
+    if (!failure.empty()) throw Error(path, "corrupt pixel data (" + failure + ")");
+    return img;
+}
+
+}  // namespace parvo::detail

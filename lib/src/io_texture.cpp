@@ -1,0 +1,206 @@
+// Pyramid files: MIP EXR/TIFF through OIIO (AppendMIPLevel), Williams and per-level images.
+// RIP maps are in io_rip.cpp.
+#include <parvo/texfile.h>
+
+#include "io_internal.h"
+
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace parvo {
+
+Layout layout_for_path(const std::string& path) {
+    return path.find("%d") != std::string::npos ? Layout::levels : Layout::mip;
+}
+
+namespace {
+
+const OIIO::TypeDesc oiio_types[] = {OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT32,
+                                     OIIO::TypeDesc::HALF,  OIIO::TypeDesc::FLOAT,  OIIO::TypeDesc::DOUBLE};
+
+std::string average_color(const Image& coarsest) {
+    std::string s;
+    std::vector<double> sum(coarsest.channels(), 0.0), row(std::size_t(coarsest.width()) * coarsest.channels());
+    for (int y = 0; y < coarsest.height(); ++y) {
+        coarsest.get_row(y, row.data());
+        for (std::size_t i = 0; i < row.size(); ++i) sum[i % coarsest.channels()] += row[i];
+    }
+    for (double v : sum) s += (s.empty() ? "" : ",") + fmt::format("{:g}", v / (double(coarsest.width()) * coarsest.height()));
+    return s;
+}
+
+OIIO::ImageSpec level_spec(const Image& lv, const Pyramid& p, DataType type, const TextureWriteOptions& o) {
+    const ImageSpec& s = lv.spec();
+    OIIO::ImageSpec spec(lv.width(), lv.height(), lv.channels(), oiio_types[int(type)]);
+    spec.channelnames = s.channel_names;
+    spec.alpha_channel = s.alpha_channel;
+    if (&lv == &p.levels.front() && p.first_level == 0) {  // level 0 keeps its windows
+        spec.x = s.data_window.x;
+        spec.y = s.data_window.y;
+        spec.full_x = s.display_window.x;
+        spec.full_y = s.display_window.y;
+        spec.full_width = s.display_window.width > 0 ? s.display_window.width : lv.width();
+        spec.full_height = s.display_window.height > 0 ? s.display_window.height : lv.height();
+    }
+    for (const auto& [k, v] : s.metadata) spec.attribute(k, v);
+    spec.tile_width = spec.tile_height = o.tile;
+    spec.attribute("textureformat", "Plain Texture");
+    spec.attribute("wrapmodes", to_string(p.wrap));
+    spec.attribute("openexr:roundingmode", p.rounding == Rounding::down ? 0 : 1);
+    spec.attribute("parvo:filter", std::string(to_string(p.filter)));
+    spec.attribute("parvo:rounding", std::string(to_string(p.rounding)));
+    const std::string avg = average_color(p.levels.back());
+    spec.attribute("oiio:AverageColor", avg);
+    spec.attribute("ImageDescription", "oiio:AverageColor=" + avg);  // where maketx puts it in TIFF
+    spec.attribute("oiio:ColorSpace", s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear");
+    if (s.alpha_channel >= 0 && !s.alpha_premultiplied) spec.attribute("oiio:UnassociatedAlpha", 1);
+    spec.attribute("planarconfig", "contig");
+    return spec;
+}
+
+void write_mip_file(const std::string& file, const std::string& shown, const Pyramid& p, const TextureWriteOptions& o) {
+    auto out = OIIO::ImageOutput::create(file);
+    if (!out) throw Error(shown, "no image format for this file name");
+    // TIFF stores MIP levels as reduced-resolution subimages (as maketx writes them).
+    const bool mip = out->supports("mipmap");
+    if (!out->supports("tiles") || (!mip && !out->supports("multiimage")))
+        throw UsageError(shown + ": format " + out->format_name() + " holds no tiled MIP maps (use .exr, .tx or .tif)");
+    const auto append = mip ? OIIO::ImageOutput::AppendMIPLevel : OIIO::ImageOutput::AppendSubimage;
+    const bool exr = std::string(out->format_name()) == "openexr";
+    for (std::size_t k = 0; k < p.levels.size(); ++k) {
+        const Image& lv = p.levels[k];
+        DataType type = o.type ? *o.type : lv.spec().original_type;
+        if (exr && (type == DataType::uint8 || type == DataType::uint16)) type = DataType::half;
+        if (exr && type == DataType::float64) type = DataType::float32;
+        OIIO::ImageSpec spec = level_spec(lv, p, type, o);
+        spec.attribute("compression", !o.compression.empty() ? o.compression : exr ? "zip" : "none");
+        if (!out->open(file, spec, k == 0 ? OIIO::ImageOutput::Create : append))
+            throw Error(shown, out->geterror());
+        if (!out->write_image(oiio_types[int(lv.storage())], lv.raw())) throw Error(shown, out->geterror());
+    }
+    if (!out->close()) throw Error(shown, out->geterror());
+}
+
+std::string level_path(const std::string& pattern, int level) {
+    const auto at = pattern.find("%d");
+    return pattern.substr(0, at) + std::to_string(level) + pattern.substr(at + 2);
+}
+
+}  // namespace
+
+Image williams_pack(const Pyramid& p) {
+    const Image& l0 = p.levels.at(0);
+    if (l0.channels() < 3) throw UsageError("the Williams layout holds RGB: the image has " + std::to_string(l0.channels()) +
+                                            " channel(s)");
+    Image out(2 * l0.width(), 2 * l0.height(), 1, l0.storage());
+    out.spec().channel_names = {"Y"};
+    out.spec().colorspace = l0.spec().colorspace;
+    out.spec().original_type = l0.spec().original_type;
+    int ox = 0, oy = 0;  // where this level's 2w×2h block starts
+    for (const Image& lv : p.levels) {
+        const int w = lv.width(), h = lv.height();
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                out.set(ox + x, oy + y, 0, lv.get(x, y, 0));          // R top-left
+                out.set(ox + w + x, oy + y, 0, lv.get(x, y, 1));      // G top-right
+                out.set(ox + x, oy + h + y, 0, lv.get(x, y, 2));      // B bottom-left
+            }
+        ox += w;
+        oy += h;
+    }
+    return out;
+}
+
+Pyramid williams_unpack(const Image& img, int w0, int h0, int levels, Rounding r) {
+    Pyramid p;
+    p.rounding = r;
+    int ox = 0, oy = 0;
+    for (int k = 0; k < levels; ++k) {
+        const int w = level_size(w0, k, r), h = level_size(h0, k, r);
+        if (ox + 2 * w > img.width() || oy + 2 * h > img.height())
+            throw Error("Williams image is too small for its recorded levels");
+        Image lv(w, h, 3, img.storage());
+        lv.spec().colorspace = img.spec().colorspace;
+        lv.spec().original_type = img.spec().original_type;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                lv.set(x, y, 0, img.get(ox + x, oy + y, 0));
+                lv.set(x, y, 1, img.get(ox + w + x, oy + y, 0));
+                lv.set(x, y, 2, img.get(ox + x, oy + h + y, 0));
+            }
+        p.levels.push_back(std::move(lv));
+        ox += w;
+        oy += h;
+    }
+    return p;
+}
+
+void write_pyramid(const std::string& path, const Pyramid& p, const TextureWriteOptions& o) {
+    if (p.levels.empty()) throw Error(path, "no levels to write");
+    switch (o.layout) {
+        case Layout::levels: {
+            if (path.find("%d") == std::string::npos) throw UsageError("per-level output needs '%d' in the file name");
+            std::vector<std::unique_ptr<AtomicOutput>> outs;  // commit all only when all are written
+            for (std::size_t k = 0; k < p.levels.size(); ++k) {
+                const std::string dest = level_path(path, p.first_level + int(k));
+                outs.push_back(std::make_unique<AtomicOutput>(dest));
+                WriteOptions wo;
+                wo.type = o.type;
+                wo.compression = o.compression;
+                detail::write_oiio(outs.back()->path(), dest, p.levels[k], wo);
+            }
+            for (auto& out : outs) out->commit();
+            return;
+        }
+        case Layout::williams: {
+            Image img = williams_pack(p);
+            img.spec().metadata["parvo:layout"] = "williams";
+            img.spec().metadata["parvo:levels"] = std::to_string(p.levels.size());
+            img.spec().metadata["parvo:width"] = std::to_string(p.levels[0].width());
+            img.spec().metadata["parvo:height"] = std::to_string(p.levels[0].height());
+            img.spec().metadata["parvo:rounding"] = std::string(to_string(p.rounding));
+            img.spec().metadata["parvo:filter"] = std::string(to_string(p.filter));
+            WriteOptions wo;
+            wo.type = o.type;
+            wo.compression = o.compression;
+            wo.format = o.format;
+            write_image(path, img, wo);
+            return;
+        }
+        case Layout::mip: {
+            AtomicOutput out(path, o.format.empty() ? "exr" : o.format);
+            write_mip_file(out.path(), path == "-" ? "<stdout>" : path, p, o);
+            out.commit();
+            return;
+        }
+        case Layout::rip: throw UsageError("a RIP map is written with write_rip");
+    }
+}
+
+Pyramid read_pyramid(const std::string& path, const ReadOptions& ro) {
+    const ImageInfo info = probe_image(path, ro);
+    Pyramid p;
+    const auto& md = info.spec.metadata;
+    auto get = [&](const char* k) { auto it = md.find(k); return it == md.end() ? std::string() : it->second; };
+    if (get("parvo:rounding") == "up") p.rounding = Rounding::up;
+    if (!get("parvo:filter").empty()) p.filter = parse_enum<Filter>(get("parvo:filter"));
+    if (!get("wrapmodes").empty()) p.wrap = parse_wrap(get("wrapmodes"));
+    if (get("parvo:layout") == "williams") {
+        const Image img = read_image(path, ro);
+        Pyramid w = williams_unpack(img, std::stoi(get("parvo:width")), std::stoi(get("parvo:height")),
+                                    std::stoi(get("parvo:levels")), p.rounding);
+        w.filter = p.filter;
+        return w;
+    }
+    if (path == "-" && info.levels.size() > 1) throw Error("<stdin>", "MIP files can't be read from standard input");
+    for (std::size_t k = 0; k < info.levels.size(); ++k) {
+        ReadOptions r = ro;
+        r.miplevel = int(k);
+        p.levels.push_back(read_image(path, r));
+    }
+    return p;
+}
+
+}  // namespace parvo

@@ -1,0 +1,127 @@
+#include <parvo/mktex.h>
+
+#include "resample_internal.h"
+
+#include <fmt/format.h>
+
+namespace parvo {
+
+ErrorStats level_error(const Image& level, const std::vector<double>& ref) {
+    const std::size_t n = std::size_t(level.width()) * level.channels();
+    if (ref.size() != n * level.height()) throw Error("reference and level sizes differ");
+    std::vector<double> row(n);
+    std::vector<float> rowf(n);
+    ErrorStats total;
+    double sq = 0, abs = 0;
+    for (int y = 0; y < level.height(); ++y) {
+        detail::load_linear_row(level, y, row.data());
+        for (std::size_t i = 0; i < n; ++i) rowf[i] = float(row[i]);
+        const ErrorStats e = compare(rowf.data(), ref.data() + y * n, n);
+        sq += e.rmse * e.rmse * double(e.samples);
+        abs += e.mean_abs * double(e.samples);
+        total.samples += e.samples;
+        total.nonfinite += e.nonfinite;
+        total.max_abs = std::max(total.max_abs, e.max_abs);
+    }
+    total.rmse = total.samples ? std::sqrt(sq / double(total.samples)) : 0;
+    total.mean_abs = total.samples ? abs / double(total.samples) : 0;
+    total.psnr = total.rmse > 0 ? 20 * std::log10(1.0 / total.rmse) : std::numeric_limits<double>::infinity();
+    return total;
+}
+
+namespace {
+
+Json level_json(const Image& lv, int level, double seconds) {
+    Json j;
+    j["level"] = level;
+    j["width"] = lv.width();
+    j["height"] = lv.height();
+    j["seconds"] = seconds;
+    return j;
+}
+
+}  // namespace
+
+Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
+    refuse_overwriting_input({input}, output);
+    Json rep;
+    Stopwatch total, sw;
+    Image src = read_image(input, o.read);
+    const double read_s = sw.seconds();
+    rep["input"] = {{"path", input},
+                    {"width", src.width()},
+                    {"height", src.height()},
+                    {"channels", src.channels()},
+                    {"type", to_string(src.spec().original_type)},
+                    {"colorspace", to_string(src.spec().colorspace)}};
+    const PyramidOptions& po = o.pyramid;
+    rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
+                       {"wrap", to_string(po.wrap)},      {"construction", po.cascade ? "cascade" : "direct"},
+                       {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
+    Image reference_src = o.measure ? src : Image();
+    sw.reset();
+    double build_s = 0, write_s = 0;
+    auto fail = [&](const Error& e) { return Error(input, e.what()); };
+    if (o.write.layout == Layout::rip) {
+        RipMap r;
+        try {
+            r = build_rip(std::move(src), po);
+        } catch (const Error& e) {
+            throw fail(e);
+        }
+        build_s = sw.seconds();
+        sw.reset();
+        write_rip(output, r, o.write);
+        write_s = sw.seconds();
+        rep["levels"] = {{"x", r.nx}, {"y", r.ny}};
+    } else {
+        Pyramid p;
+        try {
+            p = build_mip(std::move(src), po);
+        } catch (const Error& e) {
+            throw fail(e);
+        }
+        build_s = sw.seconds();
+        sw.reset();
+        write_pyramid(output, p, o.write);
+        write_s = sw.seconds();
+        Json levels = Json::array();
+        for (std::size_t k = 0; k < p.levels.size(); ++k)
+            levels.push_back(level_json(p.levels[k], p.first_level + int(k), p.seconds[k]));
+        if (o.measure) {
+            // The other construction, timed and measured against the same reference.
+            PyramidOptions other = po;
+            other.cascade = !po.cascade;
+            other.progress = nullptr;
+            Stopwatch so;
+            Pyramid q = build_mip(reference_src, other);
+            const double other_s = so.seconds();
+            Pyramid cmp;
+            if (!o.compare_with.empty()) cmp = read_pyramid(o.compare_with);
+            for (std::size_t k = 0; k < p.levels.size(); ++k) {
+                const Image& lv = p.levels[k];
+                const auto ref = resample_reference(reference_src, lv.width(), lv.height(), po);
+                levels[k]["error"] = to_json(level_error(lv, ref));
+                levels[k][po.cascade ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
+                const std::size_t ck = std::size_t(p.first_level) + k;
+                if (ck < cmp.levels.size() && cmp.levels[ck].width() == lv.width() &&
+                    cmp.levels[ck].height() == lv.height() && cmp.levels[ck].channels() == lv.channels()) {
+                    Image c = std::move(cmp.levels[ck]);
+                    c.spec().colorspace = lv.spec().colorspace;  // judge it the way it will be sampled
+                    c.spec().alpha_channel = lv.spec().alpha_channel;
+                    c.spec().alpha_premultiplied = lv.spec().alpha_premultiplied;
+                    levels[k]["compare_error"] = to_json(level_error(c, ref));
+                }
+            }
+            rep[po.cascade ? "direct_build_seconds" : "cascade_build_seconds"] = other_s;
+            if (!o.compare_with.empty()) rep["compare_with"] = o.compare_with;
+        }
+        rep["levels"] = levels;
+    }
+    rep["output"] = output;
+    rep["seconds"] = {{"read", read_s}, {"build", build_s}, {"write", write_s}, {"total", total.seconds()}};
+    rep["peak_mib"] = peak_memory_mib();
+    return rep;
+}
+
+}  // namespace parvo
