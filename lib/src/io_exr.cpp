@@ -88,10 +88,7 @@ Layout describe(const Context& f, const ReadOptions& opt) {
         all_half &= e.pixel_type == EXR_PIXEL_HALF;
     }
     L.type = all_half ? DataType::half : (any_uint && !any_float ? DataType::uint32 : DataType::float32);
-    L.order.resize(L.names.size());
-    for (std::size_t i = 0; i < L.order.size(); ++i) L.order[i] = int(i);
-    std::stable_sort(L.order.begin(), L.order.end(),
-                     [&](int a, int b) { return channel_rank(L.names[a]) < channel_rank(L.names[b]); });
+    L.order = standard_channel_order(L.names);
     const long long w0 = (long long)L.dw.max.x - L.dw.min.x + 1, h0 = (long long)L.dw.max.y - L.dw.min.y + 1;
     if (w0 <= 0 || h0 <= 0 || w0 > (1 << 30) || h0 > (1 << 30)) throw Error(f.path, "empty or invalid data window");
     L.width = int(w0);
@@ -145,6 +142,14 @@ ImageSpec spec_of(const Context& f, const Layout& L, const ReadOptions& opt) {
 }
 
 }  // namespace
+
+std::vector<int> standard_channel_order(const std::vector<std::string>& names) {
+    std::vector<int> order(names.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return channel_rank(names[a]) < channel_rank(names[b]); });
+    return order;
+}
 
 ImageInfo probe_exr(const std::string& path, const ReadOptions& opt) {
     Context f(path);

@@ -1,6 +1,10 @@
 // Shared by the io sources only: not a public header.
 #pragma once
 #include <parvo/io.h>
+#include <parvo/texfile.h>
+
+#include <map>
+#include <vector>
 
 #include <string>
 
@@ -31,8 +35,16 @@ const char* oiio_type_name(DataType t);
 // A unique temporary path in `dir` (created empty), keeping the extension `ext`.
 std::string make_temp_path(const std::string& dir, const std::string& base, const std::string& ext);
 
+// OIIO's channel order for EXR's alphabetical names: R, G, B, A (Y first), then the rest.
+std::vector<int> standard_channel_order(const std::vector<std::string>& names);
+
 // OpenEXR through OpenEXR's C core (io_exr.cpp): validated headers, parallel chunk decoding.
 ImageInfo probe_exr(const std::string& path, const ReadOptions& opt);
 Image read_exr(const std::string& path, const ReadOptions& opt);
+
+// Tiled MIP/RIP OpenEXR writer (io_exr_write.cpp).
+void write_exr_tiled(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                     int nx, int ny, bool rip, Rounding rounding, const std::map<std::string, std::string>& attrs,
+                     const TextureWriteOptions& o);
 
 }  // namespace parvo::detail

@@ -61,6 +61,23 @@ OIIO::ImageSpec level_spec(const Image& lv, const Pyramid& p, DataType type, con
 }
 
 void write_mip_file(const std::string& file, const std::string& shown, const Pyramid& p, const TextureWriteOptions& o) {
+    if (file_extension(file) == "exr") {
+        std::vector<const Image*> levels;
+        for (const Image& lv : p.levels) levels.push_back(&lv);
+        const OIIO::ImageSpec spec = level_spec(p.levels[0], p, DataType::half, o);
+        std::map<std::string, std::string> attrs;
+        for (const auto& a : spec.extra_attribs)
+            if (a.type() == OIIO::TypeString && a.name().string().rfind("oiio:", 0) != 0 && a.name() != "planarconfig")
+                attrs[a.name().string()] = a.get_string();
+        attrs["parvo:first_level"] = std::to_string(p.first_level);
+        const int n = int(p.levels.size());
+        const auto chain = mip_sizes(p.levels[0].width(), p.levels[0].height(), p.rounding);
+        if (n != int(chain.size()))
+            throw UsageError(shown + ": an OpenEXR MIP file holds every level down to 1x1; for a partial chain "
+                                     "(--coarsest) write .tx/.tif or one file per level");
+        detail::write_exr_tiled(file, shown, levels, n, n, false, p.rounding, attrs, o);
+        return;
+    }
     auto out = OIIO::ImageOutput::create(file);
     if (!out) throw Error(shown, "no image format for this file name");
     // TIFF stores MIP levels as reduced-resolution subimages (as maketx writes them).
@@ -94,7 +111,16 @@ Image williams_pack(const Pyramid& p) {
     const Image& l0 = p.levels.at(0);
     if (l0.channels() < 3) throw UsageError("the Williams layout holds RGB: the image has " + std::to_string(l0.channels()) +
                                             " channel(s)");
-    Image out(2 * l0.width(), 2 * l0.height(), 1, l0.storage());
+    // Each level's 2w×2h block starts where the previous one's colour quadrants end; once one
+    // side reaches 1 texel the blocks stop halving, so size the image from the sums.
+    int W = 0, H = 0, sx = 0, sy = 0;
+    for (const Image& lv : p.levels) {
+        W = std::max(W, sx + 2 * lv.width());
+        H = std::max(H, sy + 2 * lv.height());
+        sx += lv.width();
+        sy += lv.height();
+    }
+    Image out(W, H, 1, l0.storage());
     out.spec().channel_names = {"Y"};
     out.spec().colorspace = l0.spec().colorspace;
     out.spec().original_type = l0.spec().original_type;
