@@ -41,24 +41,48 @@ struct Working {
     const float* row(int y) const { return px.data() + std::size_t(y) * w * nc; }
 };
 
-double max_abs_value(const Image& img) {
-    if (is_integer(img.storage())) return 1.0;
+// One parallel pass: non-finite census (count, first in row-major order) and the largest
+// finite magnitude, which decides whether sums may overflow float.
+struct Scan {
+    NonFinite nf;
+    double max_abs = 0;
+};
+
+Scan scan(const Image& img) {
+    if (is_integer(img.storage())) return {{}, 1.0};
+    const int nc = img.channels();
     return tbb::parallel_reduce(
-        tbb::blocked_range<int>(0, img.height()), 0.0,
-        [&](const tbb::blocked_range<int>& r, double m) {
-            std::vector<float> row(std::size_t(img.width()) * img.channels());
+        tbb::blocked_range<int>(0, img.height()), Scan{},
+        [&](const tbb::blocked_range<int>& r, Scan s) {
+            std::vector<float> row(std::size_t(img.width()) * nc);
             for (int y = r.begin(); y < r.end(); ++y) {
                 img.get_row(y, row.data());
-                for (float v : row) m = std::max(m, double(std::abs(v)));
+                for (std::size_t i = 0; i < row.size(); ++i) {
+                    const float v = row[i];
+                    if (std::isfinite(v)) {
+                        s.max_abs = std::max(s.max_abs, double(std::abs(v)));
+                    } else if (s.nf.count++ == 0 || y < s.nf.y) {
+                        s.nf.x = int(i / nc), s.nf.y = y, s.nf.c = int(i % nc);
+                    }
+                }
             }
-            return m;
+            return s;
         },
-        [](double a, double b) { return std::max(a, b); });
+        [](Scan a, const Scan& b) {
+            const bool b_first = b.nf.count && (!a.nf.count || b.nf.y < a.nf.y);
+            a.max_abs = std::max(a.max_abs, b.max_abs);
+            const std::size_t n = a.nf.count + b.nf.count;
+            if (b_first) a.nf = b.nf;
+            a.nf.count = n;
+            return a;
+        });
 }
 
 // Repairs non-finite values (or refuses them). Returns the image to filter.
-Image checked_source(Image src, FixNan fix) {
-    const NonFinite nf = find_nonfinite(src);
+Image checked_source(Image src, FixNan fix, double* max_abs) {
+    const Scan sc = scan(src);
+    const NonFinite& nf = sc.nf;
+    *max_abs = sc.max_abs;
     if (nf.count == 0) return src;
     if (fix == FixNan::none)
         throw Error(fmt::format("{} non-finite value{} (first at x={}, y={}, channel {}); use --fixnan black|box3 "
@@ -118,9 +142,9 @@ struct Builder {
     DataType storage;
     double pixels_total = 0, pixels_done = 0;
 
-    Builder(const Image& s, const PyramidOptions& o)
+    Builder(const Image& s, const PyramidOptions& o, double max_abs)
         : src(s), opt(o), clamp(detail::has_negative_lobes(o.filter) && !o.allow_negative),
-          wide(max_abs_value(s) > 1e30), storage(o.storage ? *o.storage : s.storage()) {}
+          wide(max_abs > 1e30), storage(o.storage ? *o.storage : s.storage()) {}
 
     ImageSpec level_spec(int w, int h) const {
         ImageSpec s = src.spec();
@@ -198,12 +222,13 @@ void check_options(const PyramidOptions& opt) {
 
 Pyramid build_mip(Image source, const PyramidOptions& opt) {
     check_options(opt);
-    Image src = checked_source(std::move(source), opt.fix_nan);
+    double max_abs = 0;
+    Image src = checked_source(std::move(source), opt.fix_nan, &max_abs);
     const auto sizes = mip_sizes(src.width(), src.height(), opt.rounding);
     const int last = opt.coarsest < 0 ? int(sizes.size()) - 1 : std::min(opt.coarsest, int(sizes.size()) - 1);
     if (opt.finest > last) throw UsageError(fmt::format("finest level {} does not exist (the pyramid has {} levels)",
                                                         opt.finest, sizes.size()));
-    Builder b(src, opt);
+    Builder b(src, opt, max_abs);
     b.measure_coverage();
     for (int k = 1; k <= last; ++k) b.pixels_total += double(sizes[k].first) * sizes[k].second;
     Pyramid p;
@@ -235,7 +260,8 @@ Pyramid build_mip(Image source, const PyramidOptions& opt) {
 
 RipMap build_rip(Image source, const PyramidOptions& opt) {
     check_options(opt);
-    Image src = checked_source(std::move(source), opt.fix_nan);
+    double max_abs = 0;
+    Image src = checked_source(std::move(source), opt.fix_nan, &max_abs);
     const auto xs = mip_sizes(src.width(), 1, opt.rounding), ys = mip_sizes(1, src.height(), opt.rounding);
     RipMap r;
     r.nx = int(xs.size());
@@ -243,7 +269,7 @@ RipMap build_rip(Image source, const PyramidOptions& opt) {
     r.rounding = opt.rounding;
     r.wrap = opt.wrap;
     r.levels.resize(std::size_t(r.nx) * r.ny);
-    Builder b(src, opt);
+    Builder b(src, opt, max_abs);
     b.measure_coverage();
     for (auto [w, _] : xs)
         for (auto [__, h] : ys) b.pixels_total += double(w) * h;
@@ -263,7 +289,7 @@ RipMap build_rip(Image source, const PyramidOptions& opt) {
 }
 
 Image resample(const Image& src, int w, int h, const PyramidOptions& opt) {
-    Builder b(src, opt);
+    Builder b(src, opt, scan(src).max_abs);
     Image out;
     b.step(nullptr, w, h, &out);
     return out;
