@@ -7,7 +7,6 @@
 namespace {
 
 enum class ColorOpt { auto_, linear, srgb, raw };
-enum class Construction { cascade, direct };
 
 }  // namespace
 
@@ -16,17 +15,11 @@ template <> struct parvo::EnumNames<ColorOpt> {
     static constexpr std::pair<ColorOpt, std::string_view> names[] = {
         {ColorOpt::auto_, "auto"}, {ColorOpt::linear, "linear"}, {ColorOpt::srgb, "srgb"}, {ColorOpt::raw, "raw"}};
 };
-template <> struct parvo::EnumNames<Construction> {
-    static constexpr std::string_view what = "construction";
-    static constexpr std::pair<Construction, std::string_view> names[] = {{Construction::cascade, "cascade"},
-                                                                          {Construction::direct, "direct"}};
-};
 
 int main(int argc, char** argv) {
     std::string input, output, wrap = "clamp", type, max_memory, compare;
     std::optional<float> coverage;
     ColorOpt color = ColorOpt::auto_;
-    Construction construction = Construction::cascade;
     parvo::MakeTextureOptions o;
     std::optional<parvo::Layout> layout;
     return parvo::cli::run(
@@ -54,7 +47,9 @@ int main(int argc, char** argv) {
                     "} (default: mip, or levels when the name has %d)");
             lay->type_name("NAME");
             parvo::cli::add_enum(app, "--colorspace", color, "Input colour space (raw: data, never linearized)");
-            parvo::cli::add_enum(app, "--construction", construction, "Build each level from the previous one or from level 0");
+            parvo::cli::add_enum(app, "--construction", o.pyramid.construction,
+                                 "Build each level from the previous one (cascade) or from level 0 (direct); auto "
+                                 "cascades box only");
             parvo::cli::add_enum(app, "--fixnan", o.pyramid.fix_nan, "Repair non-finite pixels (none: refuse them)");
             app.add_flag("--allow-negative", o.pyramid.allow_negative,
                          "Keep negative-lobe overshoot (lanczos3, kaiser, mitchell) instead of clamping to the local range");
@@ -75,7 +70,6 @@ int main(int argc, char** argv) {
         },
         [&](const parvo::cli::Common& c) {
             o.pyramid.wrap = parvo::parse_wrap(wrap);
-            o.pyramid.cascade = construction == Construction::cascade;
             o.pyramid.coverage_alpha = coverage;
             if (!type.empty()) o.write.type = parvo::parse_enum<parvo::DataType>(type);
             if (color != ColorOpt::auto_)

@@ -103,24 +103,22 @@ Kernel kernel(Filter f) {
 
 namespace {
 
-// ∫_a^b k(x) dx: exact for the box, composite Simpson (64 panels) otherwise. The kernels are
-// smooth between their knots at integers and half-integers, so this is accurate to ~1e-10.
-double integrate(const Kernel& k, double a, double b) {
-    a = std::max(a, -k.radius);
-    b = std::min(b, k.radius);
-    if (b <= a) return 0.0;
-    if (k.filter == Filter::box) return b - a;
-    constexpr int n = 64;
-    const double h = (b - a) / n;
-    double s = k(a) + k(b);
-    for (int i = 1; i < n; ++i) s += k(a + i * h) * (i % 2 ? 4.0 : 2.0);
-    return s * h / 3.0;
+// Weight of input texel [j0, j1) (in kernel units, centre at 0). The box is integrated
+// exactly, so it is the true area average on any size ratio. Other kernels are sampled at the
+// texel centre: integrating them over the texel would add a one-texel box blur at every step,
+// which a cascade compounds into a whole texel of blur per level.
+double texel_weight(const Kernel& k, double j0, double j1) {
+    if (k.filter == Filter::box) {
+        const double a = std::max(j0, -k.radius), b = std::min(j1, k.radius);
+        return b > a ? b - a : 0.0;
+    }
+    return k(0.5 * (j0 + j1)) * (j1 - j0);
 }
 
 }  // namespace
 
 // Output texel i covers input [i·s, (i+1)·s) with s = n/m; the kernel is stretched by s when
-// minifying, and input texel j (a box over [j, j+1)) gets the kernel's integral over it.
+// minifying, and input texel j gets the kernel's weight over [j, j+1) (texel_weight).
 Weights resample_weights(int n, int m, const Kernel& k, WrapMode wrap) {
     if (n == m) {  // same size: identity, whatever the kernel
         Weights w;
@@ -139,7 +137,7 @@ Weights resample_weights(int n, int m, const Kernel& k, WrapMode wrap) {
         const int j0 = int(std::floor(c - support)), j1 = int(std::ceil(c + support));
         double sum = 0;
         for (int j = j0; j < j1; ++j) {
-            const double w = integrate(k, (j - c) / stretch, (j + 1 - c) / stretch);
+            const double w = texel_weight(k, (j - c) / stretch, (j + 1 - c) / stretch);
             if (w == 0.0) continue;
             rows[i].emplace_back(wrap_index(j, n, wrap), w);
             sum += w;

@@ -56,7 +56,7 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
                     {"colorspace", to_string(src.spec().colorspace)}};
     const PyramidOptions& po = o.pyramid;
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
-                       {"wrap", to_string(po.wrap)},      {"construction", po.cascade ? "cascade" : "direct"},
+                       {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
     Image reference_src = o.measure ? src : Image();
     sw.reset();
@@ -91,7 +91,7 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
         if (o.measure) {
             // The other construction, timed and measured against the same reference.
             PyramidOptions other = po;
-            other.cascade = !po.cascade;
+            other.construction = cascades(po) ? Construction::direct : Construction::cascade;
             other.progress = nullptr;
             Stopwatch so;
             Pyramid q = build_mip(reference_src, other);
@@ -102,7 +102,7 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
                 const Image& lv = p.levels[k];
                 const auto ref = resample_reference(reference_src, lv.width(), lv.height(), po);
                 levels[k]["error"] = to_json(level_error(lv, ref));
-                levels[k][po.cascade ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
+                levels[k][cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
                 const std::size_t ck = std::size_t(p.first_level) + k;
                 if (ck < cmp.levels.size() && cmp.levels[ck].width() == lv.width() &&
                     cmp.levels[ck].height() == lv.height() && cmp.levels[ck].channels() == lv.channels()) {
@@ -113,7 +113,7 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
                     levels[k]["compare_error"] = to_json(level_error(c, ref));
                 }
             }
-            rep[po.cascade ? "direct_build_seconds" : "cascade_build_seconds"] = other_s;
+            rep[cascades(po) ? "direct_build_seconds" : "cascade_build_seconds"] = other_s;
             if (!o.compare_with.empty()) rep["compare_with"] = o.compare_with;
         }
         rep["levels"] = levels;

@@ -12,6 +12,11 @@
 
 namespace parvo {
 
+bool cascades(const PyramidOptions& o) {
+    return o.construction == Construction::cascade ||
+           (o.construction == Construction::auto_ && o.filter == Filter::box);
+}
+
 int level_size(int n, int level, Rounding r) {
     if (level <= 0) return n;
     if (level >= 31) return 1;
@@ -241,7 +246,7 @@ Pyramid build_mip(Image source, const PyramidOptions& opt) {
         Image enc;
         Stopwatch sw;
         const bool keep = k >= opt.finest;
-        Working cur = b.step(opt.cascade && k > 1 ? &prev : nullptr, sizes[k].first, sizes[k].second,
+        Working cur = b.step(cascades(opt) && k > 1 ? &prev : nullptr, sizes[k].first, sizes[k].second,
                              keep ? &enc : nullptr);
         if (keep) {
             p.levels.push_back(std::move(enc));
@@ -276,10 +281,10 @@ RipMap build_rip(Image source, const PyramidOptions& opt) {
     Working column;  // level (0, ly), the start of row ly
     for (int ly = 0; ly < r.ny; ++ly) {
         const int h = ys[ly].second;
-        if (ly > 0) column = b.step(opt.cascade && ly > 1 ? &column : nullptr, src.width(), h, &r.at(0, ly));
+        if (ly > 0) column = b.step(cascades(opt) && ly > 1 ? &column : nullptr, src.width(), h, &r.at(0, ly));
         Working prev;
         for (int lx = 1; lx < r.nx; ++lx) {
-            const Working* from = ly == 0 ? (lx > 1 && opt.cascade ? &prev : nullptr) : (opt.cascade ? (lx > 1 ? &prev : &column) : nullptr);
+            const Working* from = ly == 0 ? (lx > 1 && cascades(opt) ? &prev : nullptr) : (cascades(opt) ? (lx > 1 ? &prev : &column) : nullptr);
             prev = b.step(from, xs[lx].first, h, &r.at(lx, ly));
             b.tick(xs[lx].first, h);
         }

@@ -33,7 +33,8 @@ cat "$T/in.png" | mkmip - -o - --format exr >"$T/piped.exr" 2>"$T/stderr" && ok 
 
 # Report: per-level error against the double-precision direct reference, both constructions.
 expect_status 0 mkmip "$T/in.png" -o "$T/rep.tx" -f lanczos3 --report "$T/rep.json" --compare "$T/out.tx"
-for key in '"levels"' '"error"' '"direct_error"' '"compare_error"' '"rmse"' '"direct_build_seconds"' '"peak_mib"'; do
+# Lanczos-3 builds directly by default, so the other construction measured is the cascade.
+for key in '"levels"' '"error"' '"cascade_error"' '"compare_error"' '"rmse"' '"cascade_build_seconds"' '"peak_mib"'; do
   grep -q "$key" "$T/rep.json" && ok || fail "report lacks $key"
 done
 

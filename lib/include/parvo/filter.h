@@ -2,9 +2,10 @@
 //
 // A kernel is a function of distance in *output* texels, with its support radius:
 //   parvo::Kernel k = parvo::kernel(parvo::Filter::lanczos3);   // k.radius == 3
-// Resampling n input texels to m output texels (any ratio, odd sizes included) uses weights
-// from integrating the kernel over each input texel's footprint, so every input texel
-// contributes with its true weight (a box filter is an exact area average):
+// Resampling n input texels to m output texels (any ratio, odd sizes included) gives each
+// input texel its true weight: the box is integrated over each texel's footprint (an exact
+// area average, fractional texels included); other kernels are sampled at texel centres and
+// normalized (integrating them would blur by a texel per cascade step):
 //   parvo::Weights w = parvo::resample_weights(n, m, k, parvo::WrapMode::clamp);
 //   out[i] = Σ_j w.weight[i][j] * in[w.index[i][j]]
 //

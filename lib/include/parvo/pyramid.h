@@ -7,8 +7,8 @@
 // Levels are stored like the source: same storage type, channels, colour space and alpha
 // association, so level 0 is bit-identical to the input. Filtering itself runs in float on
 // linear, premultiplied values (sRGB decoded, alpha associated) and is encoded back per level.
-// Cascade (default) filters level k+1 from the float level k; direct filters every level from
-// level 0 (slower, no drift). Level sizes follow OpenEXR's ROUND_DOWN/ROUND_UP rules.
+// Cascade filters level k+1 from the float level k; direct filters every level from level 0
+// (slower, no drift); auto (default) cascades the box filter only. Level sizes follow OpenEXR's ROUND_DOWN/ROUND_UP rules.
 //
 // Pitfalls: non-finite input is refused unless fix_nan says how to repair it; negative lobes
 // (lanczos3, kaiser, mitchell) are clamped to the input's local range unless allow_negative.
@@ -30,6 +30,16 @@ template <> struct EnumNames<Rounding> {
                                                                       {Rounding::up, "up"}};
 };
 
+// How levels are made: each from the previous float level (cascade: fast, but a cascade of
+// 2:1 steps of a windowed-sinc kernel drifts from the kernel at the level's scale) or each
+// from level 0 (direct). auto cascades only the box filter, which cascades exactly on even sizes.
+enum class Construction { auto_, cascade, direct };
+template <> struct EnumNames<Construction> {
+    static constexpr std::string_view what = "construction";
+    static constexpr std::pair<Construction, std::string_view> names[] = {
+        {Construction::auto_, "auto"}, {Construction::cascade, "cascade"}, {Construction::direct, "direct"}};
+};
+
 enum class FixNan { none, black, box3 };
 template <> struct EnumNames<FixNan> {
     static constexpr std::string_view what = "fixnan mode";
@@ -41,7 +51,7 @@ struct PyramidOptions {
     Filter filter = Filter::box;
     Rounding rounding = Rounding::down;
     Wrap wrap;
-    bool cascade = true;            // false: every level filtered directly from level 0
+    Construction construction = Construction::auto_;
     bool allow_negative = false;    // keep negative-lobe overshoot (no clamping)
     FixNan fix_nan = FixNan::none;  // none: non-finite input is an error
     std::optional<float> coverage_alpha;  // keep alpha-test coverage at this threshold per level
@@ -49,6 +59,8 @@ struct PyramidOptions {
     std::optional<DataType> storage;  // level storage type; default: the source's
     std::function<void(double)> progress;  // fraction done, may be empty
 };
+
+bool cascades(const PyramidOptions& o);  // the construction auto resolves to
 
 // Level sizes from (w, h) to 1×1 by OpenEXR's rule: down = floor(w/2^k), up = ceil(w/2^k), min 1.
 std::vector<std::pair<int, int>> mip_sizes(int w, int h, Rounding r);
