@@ -27,7 +27,10 @@ for input in in4096.exr in8192.png; do
       [ $out = tx ] && comp=none
       name="mkmip ${input%.*} $filter -> $out ($comp)"
       ours="$M -q $input -o ours.$out -f $filter --compression $comp"
-      peer="maketx $input -o peer.$out --filter $filter --compression $comp"
+      dtype=half
+      [ "${input##*.}" = png ] && dtype=uint8
+      # Same output type for both (maketx writes float TIFF from half input by default).
+      peer="maketx $input -o peer.$out --filter $filter --compression $comp -d $dtype"
       obj=$(bench_pair "$name" maketx "$ours" "$peer")
       # Error of both against the same double-precision reference (not timed).
       $M -q "$input" -o ours.$out -f $filter --compression $comp --report rep.json --compare peer.$out
