@@ -1,0 +1,238 @@
+// Higher-order filters by repeated integration (Heckbert 1986).
+//
+// The order-n table is the n-fold discrete prefix sum T_n (T_n(k) = sum_{k' <= k} T_{n-1}(k')).
+// Those numbers are exactly the B-spline coefficients of the n-fold integral I_n of the
+// box-reconstructed texture: I_n(x) = sum_k T_n(k+1) B^n(x - k), B^n the uniform degree-n
+// B-spline (differentiating a spline of coefficients c gives coefficients c_k - c_{k-1}). So
+// I_n is known exactly at every real x from n+1 entries, and an order-m B-spline filter of
+// box width h is the m-th central difference (1/h^m) sum_j (-1)^j C(m,j) I_m(c + (m/2 - j) h).
+//
+// The entries are huge (an 8-bit 4096² order-2 table needs 54 bits) and the filter is their
+// small difference. Before any floating point, the local Newton polynomial through the first
+// m stencil entries is subtracted in modular integers: the filter annihilates polynomials of
+// degree < m, and what remains is a local m-fold sum over the stencil only. Edges: entries
+// beyond the table follow from the extended texture (black, clamp, periodic) as integer
+// combinations of entries inside it.
+#include "sat_internal.h"
+
+#include <parvo/error.h>
+
+#include <tbb/parallel_for.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace parvo {
+namespace detail {
+
+void integrate_repeatedly(SatData& d) {
+    with_word(d.storage, [&]<class W>() {
+        if constexpr (!std::is_floating_point_v<W>) {
+            const std::size_t n = d.row_words();
+            const int c = d.c;
+            for (int k = 1; k < d.order; ++k) {
+                tbb::parallel_for(0, d.h + 1, [&](int y) {
+                    W* r = d.row<W>(y);
+                    for (std::size_t i = std::size_t(c); i < n; ++i) r[i] += r[i - std::size_t(c)];
+                });
+                const std::size_t block = 4096;
+                tbb::parallel_for(std::size_t(0), (n + block - 1) / block, [&](std::size_t b) {
+                    const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+                    for (int y = 1; y <= d.h; ++y) {
+                        W* r = d.row<W>(y);
+                        const W* p = d.row<W>(y - 1);
+                        for (std::size_t i = i0; i < i1; ++i) r[i] += p[i];
+                    }
+                });
+            }
+        }
+    });
+}
+
+namespace {
+
+// B-spline weights of degree m at fraction t for the m+1 coefficients left to right.
+void bspline_weights(int m, double t, double* w) {
+    const double s = 1 - t;
+    switch (m) {
+        case 1: w[0] = s, w[1] = t; break;
+        case 2: w[0] = s * s / 2, w[1] = (-2 * t * t + 2 * t + 1) / 2, w[2] = t * t / 2; break;
+        default:
+            w[0] = s * s * s / 6, w[1] = (3 * t * t * t - 6 * t * t + 4) / 6;
+            w[2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6, w[3] = t * t * t / 6;
+    }
+}
+
+// An integer combination of table entries along one axis: sum coef * T_n(index).
+template <class W> struct Comb {
+    std::vector<std::pair<long, W>> terms;
+    void add(long i, W c) {
+        if (i <= 0 || c == W(0)) return;  // T_n(k <= 0) = 0 inside the image
+        for (auto& t : terms)
+            if (t.first == i) {
+                t.second += c;
+                return;
+            }
+        terms.emplace_back(i, c);
+    }
+    void add(const Comb& o, W c) {
+        for (const auto& t : o.terms) add(t.first, W(t.second * c));
+    }
+};
+
+// One axis of a query: the stencil (logical T_m indices with real weights) and, for each
+// stencil index, the localised entry as an integer combination of in-range T_n entries.
+template <class W> struct AxisStencil {
+    std::vector<long> index;
+    std::vector<long double> weight;
+    std::vector<Comb<W>> local;
+};
+
+template <class W> Comb<W> backward(long N, int r) {  // the r-th backward difference at N
+    Comb<W> c;
+    for (int q = 0; q <= r; ++q) c.add(N - q, W(((q & 1) ? -1 : 1) * binom(r, q)));
+    return c;
+}
+
+// T_n of the extended texture at logical index k (any k for black/clamp, k >= 0 periodic).
+template <class W> Comb<W> extended(long k, long N, int n, WrapMode mode) {
+    Comb<W> out;
+    if (k >= 0 && k <= N) {
+        out.add(k, W(1));
+        return out;
+    }
+    auto black_beyond = [&](long dd, W scale) {  // black extension at N + dd, times scale
+        for (int r = 0; r < n; ++r) out.add(backward<W>(N, r), W(W(binom(dd + r - 1, r)) * scale));
+    };
+    if (mode == WrapMode::black) {
+        if (k > N) black_beyond(k - N, W(1));
+    } else if (mode == WrapMode::clamp) {
+        if (k > N) {
+            black_beyond(k - N, W(1));
+            out.add(backward<W>(N, n), W(binom(k - N + n - 1, n)));  // the edge texel, repeated
+        } else {
+            out.add(1, W(binom(k + n - 1, n)));  // T_n(1) is the first texel
+        }
+    } else {  // periodic, k > N: the partial period plus every whole period's black tail
+        const long q = k / N, r = k - q * N;
+        out.add(r, W(1));
+        for (long p = 1; p <= q; ++p) black_beyond((p - 1) * N + r, W(1));
+    }
+    return out;
+}
+
+template <class W>
+AxisStencil<W> make_axis(const SatData& d, int m, double c, double h, long N, WrapMode mode) {
+    const int n = d.order;
+    // Periodic: move the centre by whole periods so every needed entry has index >= 0.
+    const long kmin0 = long(std::floor(c - 0.5 * m * h)) - m + 1 - (n - m);
+    if (mode == WrapMode::periodic && (kmin0 < 0 || kmin0 >= N)) c -= double((kmin0 >= 0 ? kmin0 / N : -((-kmin0 + N - 1) / N)) * N);
+    AxisStencil<W> a;
+    const long double scale = 1.0L / std::pow((long double)h, m);
+    for (int j = 0; j <= m; ++j) {
+        const double p = c + (0.5 * m - j) * h;
+        const long i = long(std::floor(p));
+        double bw[4];
+        bspline_weights(m, p - double(i), bw);
+        const long double aj = ((j & 1) ? -1.0L : 1.0L) * (long double)binom(m, j) * scale;
+        for (int s = 0; s <= m; ++s) {
+            const long k = i - m + 1 + s;
+            auto it = std::find(a.index.begin(), a.index.end(), k);
+            if (it == a.index.end()) {
+                a.index.push_back(k);
+                a.weight.push_back(aj * bw[s]);
+            } else {
+                a.weight[std::size_t(it - a.index.begin())] += aj * bw[s];
+            }
+        }
+    }
+    // T_m(k) = (n-m)-th backward difference of T_n, then the extension.
+    auto entry_m = [&](long k) {
+        Comb<W> e;
+        for (int q = 0; q <= n - m; ++q)
+            e.add(extended<W>(k - q, N, n, mode), W(((q & 1) ? -1 : 1) * binom(n - m, q)));
+        return e;
+    };
+    const long b = *std::min_element(a.index.begin(), a.index.end());
+    std::vector<Comb<W>> base;  // T_m(b), ..., T_m(b+m-1)
+    for (int q = 0; q < m; ++q) base.push_back(entry_m(b + q));
+    for (long k : a.index) {
+        Comb<W> loc = entry_m(k);
+        // minus sum_{r<m} C(k-b, r) Delta^r T_m(b), Delta^r T(b) = sum_q (-1)^(r-q) C(r,q) T(b+q)
+        for (int r = 0; r < m; ++r)
+            for (int q = 0; q <= r; ++q)
+                loc.add(base[std::size_t(q)], W(-W(binom(k - b, r)) * W((((r - q) & 1) ? -1 : 1) * binom(r, q))));
+        a.local.push_back(std::move(loc));
+    }
+    return a;
+}
+
+template <class W>
+void bspline_query(const SatData& d, int m, Vec2 c, Vec2 h, Wrap wrap, double* out, double* err) {
+    const AxisStencil<W> ax = make_axis<W>(d, m, c.x, h.x, d.w, wrap.s);
+    const AxisStencil<W> ay = make_axis<W>(d, m, c.y, h.y, d.h, wrap.t);
+    std::vector<long> ys;
+    for (const auto& l : ay.local)
+        for (const auto& t : l.terms)
+            if (std::find(ys.begin(), ys.end(), t.first) == ys.end()) ys.push_back(t.first);
+    auto yslot = [&](long y) { return std::size_t(std::find(ys.begin(), ys.end(), y) - ys.begin()); };
+    using Signed = std::conditional_t<sizeof(W) == 16, i128, std::make_signed_t<W>>;
+    std::vector<W> v(ys.size());
+    for (int ch = 0; ch < d.c; ++ch) {
+        long double total = 0, mag = 0;
+        for (std::size_t kx = 0; kx < ax.index.size(); ++kx) {
+            // v[y] = localised x-combination at every needed row
+            for (std::size_t yi = 0; yi < ys.size(); ++yi) {
+                W s = 0;
+                const W* row = d.row<W>(int(ys[yi]));
+                for (const auto& t : ax.local[kx].terms) s += t.second * row[std::size_t(t.first) * d.c + ch];
+                v[yi] = s;
+            }
+            for (std::size_t ky = 0; ky < ay.index.size(); ++ky) {
+                W s = 0;
+                for (const auto& t : ay.local[ky].terms) s += t.second * v[yslot(t.first)];
+                const long double term = ax.weight[kx] * ay.weight[ky] * (long double)static_cast<Signed>(s);
+                total += term;
+                mag += std::abs(term);
+            }
+        }
+        out[ch] = double(total) * d.unit;
+        if (err) err[ch] = (double(mag) * 0x1p-60 + std::abs(double(total)) * 0x1p-53) * d.unit + (d.is_signed ? 0.5 * d.unit : 0.0);
+    }
+}
+
+}  // namespace
+}  // namespace detail
+
+void Sat::bspline_average(int m, Vec2 centre, Vec2 width, Wrap wrap, double* out, double* err) const {
+    using namespace detail;
+    const auto& d = *d_;
+    if (m < 1 || m > d.order)
+        throw UsageError(fmt::format("a B-spline of order {} needs a table of order >= {} (this one: {})", m, m, d.order));
+    if (m == 1) {
+        const double hx = std::abs(width.x) / 2, hy = std::abs(width.y) / 2;
+        box_average(centre.x - hx, centre.y - hy, centre.x + hx, centre.y + hy, wrap, out, err);
+        return;
+    }
+    const double hmax = std::max(d.w, d.h);
+    const double hx = std::clamp(std::abs(width.x), 1.0 / 64, hmax), hy = std::clamp(std::abs(width.y), 1.0 / 64, hmax);
+    if (wrap.s == WrapMode::mirror || wrap.t == WrapMode::mirror)
+        throw UsageError("mirror wrap is not available for order 2 and 3 filters (use clamp or periodic)");
+    if (!(std::isfinite(centre.x) && std::isfinite(centre.y) && std::isfinite(width.x) && std::isfinite(width.y))) {
+        for (int ch = 0; ch < d.c; ++ch) {
+            out[ch] = std::numeric_limits<double>::quiet_NaN();
+            if (err) err[ch] = std::numeric_limits<double>::infinity();
+        }
+        return;
+    }
+    const Vec2 c{std::clamp(centre.x, -1e12, 1e12), std::clamp(centre.y, -1e12, 1e12)};
+    with_word(d.storage, [&]<class W>() {
+        if constexpr (!std::is_floating_point_v<W>) bspline_query<W>(d, m, c, {hx, hy}, wrap, out, err);
+    });
+}
+
+}  // namespace parvo
