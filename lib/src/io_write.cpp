@@ -74,7 +74,8 @@ StdinFile::~StdinFile() {
 }
 
 const char* oiio_type_name(DataType t) {
-    static const char* names[] = {"uint8", "uint16", "uint32", "half", "float", "double"};
+    // OIIO spells 32-bit unsigned "uint": TypeDesc("uint32") is UNKNOWN and EXR then writes half.
+    static const char* names[] = {"uint8", "uint16", "uint", "half", "float", "double"};
     return names[int(t)];
 }
 

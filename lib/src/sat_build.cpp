@@ -70,6 +70,11 @@ std::uint64_t SatData::max_exact_area() const {
     return a >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(a);
 }
 
+bool kernels::avx2::available() {
+    static const bool cpu = __builtin_cpu_supports("avx2");
+    return cpu && !std::getenv("PARVO_NO_SIMD");  // the variable forces the scalar twins (tests)
+}
+
 std::int64_t binom(std::int64_t x, int k) {
     // x (x-1) ... (x-k+1) / k!, exact: each partial product of j consecutive integers is
     // divisible by j!.
@@ -206,10 +211,12 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
         t.buf.resize(n);
         t.scratch.resize(K::needs_scratch ? n : 0);
         t.mx.assign(std::size_t(c), 0.0);
-        t.abs.assign(std::size_t(c), 0.0);
+        t.abs.assign(std::size_t(std::max(c, 4)), 0.0);
         free_list.push_back(&t);
     }
     std::mutex pool_mutex;
+    const int lanes = std::max(c, 4);
+    std::vector<double> strip_abs(std::size_t(strips) * lanes, 0.0);
     std::vector<A> above(n, A(0));  // column totals of every strip so far
     int next = 0;
 
@@ -255,6 +262,10 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
                     for (int ch = 0; ch < c; ++ch) out[ch] = Word(0);
                     k.rows(k.row(y, t->scratch.data()), t->buf.data(), out + c, w, c, t->mx.data(), t->abs.data());
                 }
+                // Sums |v - offset| per strip, reduced in strip order below: the same bits
+                // whatever the threads did.
+                std::copy(t->abs.begin(), t->abs.end(), strip_abs.begin() + std::ptrdiff_t(t->strip) * lanes);
+                std::fill(t->abs.begin(), t->abs.end(), 0.0);
                 progress.step();
                 std::lock_guard<std::mutex> lock(pool_mutex);
                 free_list.push_back(t);
@@ -263,10 +274,8 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
     d.max_abs.assign(std::size_t(c), 0.0);
     d.abs_sum.assign(std::size_t(c), 0.0);
     for (const auto& t : pool)
-        for (int ch = 0; ch < c; ++ch) {
-            d.max_abs[ch] = std::max(d.max_abs[ch], t.mx[ch]);
-            d.abs_sum[ch] += t.abs[ch];
-        }
+        for (int ch = 0; ch < c; ++ch) d.max_abs[ch] = std::max(d.max_abs[ch], t.mx[ch]);
+    for (std::size_t i = 0; i < strip_abs.size(); ++i) d.abs_sum[(i % lanes) % c] += strip_abs[i];
     Word* top = d.row<Word>(0);
     std::fill(top, top + d.row_words(), Word(0));
 }
@@ -282,6 +291,10 @@ struct IntKernel {
     const In* row(int y, In*) const { return img.row<In>(y); }
     void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals(in, tot, w, c); }
     void rows(const In* in, A* acc, Word* out, int w, int c, double*, double*) const {
+        if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
+            if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c1(in, acc, out, w);
+            if (c == 4 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c4(in, acc, out, w);
+        }
         kernels::sat_row_int(in, acc, out, w, c);
     }
 };
@@ -314,21 +327,31 @@ struct FloatKernel {
     using In = InT;
     using A = double;
     using Word = W;
-    static constexpr bool needs_scratch = std::is_same_v<InT, float>;
+    static constexpr bool needs_scratch = std::is_same_v<InT, double>;
     const Image& img;
     const double* offset;
     const In* row(int y, In* scratch) const {
         if constexpr (std::is_same_v<InT, float>) {
-            if (img.storage() == DataType::float32) return img.row<float>(y);
+            return img.row<float>(y);
+        } else {  // double, or any other type converted exactly to double
+            if (img.storage() == DataType::float64) return img.row<double>(y);
             img.get_row(y, scratch);
             return scratch;
-        } else {
-            return img.row<double>(y);
         }
     }
     void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals_offset(in, tot, w, c, offset); }
     void rows(const In* in, A* acc, Word* out, int w, int c, double* mx, double* abs) const {
-        kernels::sat_row_float(in, acc, out, w, c, offset, mx, abs);
+        if constexpr (std::is_same_v<In, float>) {
+            if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_f32_c1(in, acc, out, w, offset[0], mx, abs);
+            if (c == 4 && kernels::avx2::available()) return kernels::avx2::row_f32_c4(in, acc, out, w, offset, mx, abs);
+        }
+        if (c == 1) {
+            kernels::float_row_c1_tail(in, acc, out, w, offset[0], 0.0, mx, abs);
+        } else if (c == 4) {
+            kernels::float_row_c4(in, acc, out, w, offset, mx, abs);
+        } else {
+            kernels::float_row_any(in, acc, out, w, c, offset, mx, abs);
+        }
     }
 };
 
@@ -358,11 +381,17 @@ namespace detail {
 void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress);
 }
 
-Sat build_sat(const Image& src, const SatOptions& opt) {
+Sat build_sat(const Image& src, const SatOptions& opt) { return build_sat(src, opt, Sat()); }
+
+Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
     using namespace detail;
     if (src.empty()) throw Error("cannot build a summed-area table of an empty image");
     if (opt.order < 1 || opt.order > 3) throw UsageError(fmt::format("order {} is not 1, 2 or 3", opt.order));
     auto d = std::make_shared<SatData>();
+    if (auto old = recycle.data(); old && old.use_count() == 2) {  // recycle's handle and ours
+        recycle = Sat();
+        d->table = std::move(const_cast<SatData&>(*old).table);
+    }
     d->w = src.width();
     d->h = src.height();
     d->c = src.channels();
@@ -435,7 +464,8 @@ namespace detail {
 
 void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress) {
     d.offset.assign(std::size_t(d.c), 0.0);
-    d.table = SatBuffer(std::size_t(d.w + 1) * (d.h + 1) * d.c * d.word());
+    const std::size_t bytes = std::size_t(d.w + 1) * (d.h + 1) * d.c * d.word();
+    if (d.table.size() != bytes) d.table = SatBuffer(bytes);
     if (is_integer(img.storage()) && is_exact(d.storage)) {
         d.unit = 1.0 / integer_max_code(img.storage());
         d.max_code = integer_max_code(img.storage());
@@ -497,8 +527,8 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
     }
     with_word(d.storage, [&]<class W>() {
         if constexpr (std::is_floating_point_v<W>) {
-            if (img.storage() == DataType::float64) run_strips(d, FloatKernel<double, W>{img, d.offset.data()}, progress);
-            else run_strips(d, FloatKernel<float, W>{img, d.offset.data()}, progress);
+            if (img.storage() == DataType::float32) run_strips(d, FloatKernel<float, W>{img, d.offset.data()}, progress);
+            else run_strips(d, FloatKernel<double, W>{img, d.offset.data()}, progress);
         }
     });
 }

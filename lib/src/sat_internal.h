@@ -93,7 +93,7 @@ template <class S> double to_real(S v, bool is_signed) {
 // Binomial coefficient C(x, k) for any integer x (as a polynomial in x), k <= 4.
 std::int64_t binom(std::int64_t x, int k);
 
-// Sums of the box-reconstructed texture: offset-free value units, for the quad integrator.
+// Sums of the box-reconstructed texture in value units, for the quad integrator.
 // rect: integer box [x0,x1)x[y0,y1) with wrap; `err` gets the bound (may be null).
 void rect_sum(const SatData& d, long x0, long y0, long x1, long y1, Wrap wrap, double* out, double* err);
 void box_integral(const SatData& d, double x0, double y0, double x1, double y1, Wrap wrap, double* out,

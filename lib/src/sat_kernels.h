@@ -69,33 +69,92 @@ template <class In, class A, class Word> void sat_row_int(const In* in, A* acc, 
     });
 }
 
-// The float version: values minus the offset, summed in double, stored as Word (float or
-// double); tracks max |entry| (NaN propagates to it) and sum |v - offset| per channel.
+// Float rows: values minus the offset, summed in double, stored as Word (float or double);
+// track max |entry| (a NaN never replaces it: overflow shows as inf first) and sum |v - offset|
+// in lanes. The 1- and 4-channel versions fix an order of additions that the AVX2 twins in
+// sat_kernels_avx2.cpp reproduce exactly, so tables have the same bits on every x86-64.
+inline void track_max(double* mx, double v) { *mx = v > *mx ? v : *mx; }
+
+// One channel, blocks of 8: two 4-prefixes [d0, d0+d1, (d1+d2)+d0, (d2+d3)+(d0+d1)], the
+// second plus the first's total, then the running carry. Padding with zeros changes nothing.
 template <class In, class Word>
-void sat_row_float(const In* in, double* acc, Word* out, int w, int c, const double* off, double* mx, double* abs) {
-    by_channels(c, [&]<int C>() {
-        constexpr int CS = C ? C : 1;
-        const int cc = C ? C : c;
-        for (int ch0 = 0; ch0 < cc; ch0 += CS) {
-            double s[CS] = {}, m[CS] = {}, a[CS] = {}, o[CS];
-            for (int k = 0; k < CS; ++k) o[k] = off[ch0 + k];
-            for (int x = 0; x < w; ++x)
-                for (int k = 0; k < CS; ++k) {
-                    const std::size_t i = std::size_t(x) * cc + ch0 + k;
-                    const double v = double(in[i]) - o[k];
-                    s[k] += v;
-                    a[k] += std::abs(v);
-                    acc[i] += s[k];
-                    const double t = std::abs(acc[i]);
-                    m[k] = (t > m[k] || t != t) ? t : m[k];
-                    out[i] = Word(acc[i]);
-                }
-            for (int k = 0; k < CS; ++k) {
-                mx[ch0 + k] = (m[k] > mx[ch0 + k] || m[k] != m[k]) ? m[k] : mx[ch0 + k];
-                abs[ch0 + k] += a[k];
-            }
+void float_row_c1_tail(const In* in, double* acc, Word* out, int w, double off, double carry, double* mx, double* abs4) {
+    for (int x = 0; x < w; x += 8) {
+        double d[8], f[8];
+        for (int k = 0; k < 8; ++k) {
+            d[k] = x + k < w ? double(in[x + k]) - off : 0.0;
+            if (x + k < w) abs4[k % 4] += std::abs(d[k]);
         }
-    });
+        for (int b = 0; b < 8; b += 4) {
+            const double e0 = d[b], e1 = d[b + 1] + d[b], e2 = d[b + 2] + d[b + 1], e3 = d[b + 3] + d[b + 2];
+            f[b] = e0, f[b + 1] = e1, f[b + 2] = e2 + e0, f[b + 3] = e3 + e1;
+        }
+        for (int k = 4; k < 8; ++k) f[k] += f[3];
+        for (int k = 0; k < 8 && x + k < w; ++k) {
+            const double a = acc[x + k] += f[k] + carry;
+            track_max(mx, std::abs(a));
+            out[x + k] = Word(a);
+        }
+        carry = f[7] + carry;
+    }
 }
+
+// Four channels, pixels in pairs: s0 = s + p0, s = s + (p0 + p1).
+template <class In, class Word>
+void float_row_c4_tail(const In* in, double* acc, Word* out, const double* off, double* s, double* mx, double* abs) {
+    for (int c = 0; c < 4; ++c) {  // one last pixel
+        const double p = double(in[c]) - off[c];
+        abs[c] += std::abs(p);
+        const double a = acc[c] += s[c] + p;
+        track_max(mx + c, std::abs(a));
+        out[c] = Word(a);
+    }
+}
+template <class In, class Word>
+void float_row_c4(const In* in, double* acc, Word* out, int w, const double* off, double* mx, double* abs) {
+    double s[4] = {0, 0, 0, 0};
+    int x = 0;
+    for (; x + 2 <= w; x += 2)
+        for (int c = 0; c < 4; ++c) {
+            const std::size_t i = std::size_t(x) * 4 + c;
+            const double p0 = double(in[i]) - off[c], p1 = double(in[i + 4]) - off[c];
+            abs[c] += std::abs(p0);
+            abs[c] += std::abs(p1);
+            const double s0 = s[c] + p0;
+            s[c] = s[c] + (p0 + p1);
+            const double a0 = acc[i] += s0, a1 = acc[i + 4] += s[c];
+            track_max(mx + c, std::abs(a0));
+            track_max(mx + c, std::abs(a1));
+            out[i] = Word(a0);
+            out[i + 4] = Word(a1);
+        }
+    if (x < w) float_row_c4_tail(in + std::size_t(x) * 4, acc + std::size_t(x) * 4, out + std::size_t(x) * 4, off, s, mx, abs);
+}
+
+// Any other channel count: plain running sums.
+template <class In, class Word>
+void float_row_any(const In* in, double* acc, Word* out, int w, int c, const double* off, double* mx, double* abs) {
+    std::vector<double> s(std::size_t(c), 0.0);
+    for (int x = 0; x < w; ++x)
+        for (int ch = 0; ch < c; ++ch) {
+            const std::size_t i = std::size_t(x) * c + ch;
+            const double v = double(in[i]) - off[ch];
+            abs[ch] += std::abs(v);
+            s[ch] += v;
+            const double a = acc[i] += s[ch];
+            track_max(mx + ch, std::abs(a));
+            out[i] = Word(a);
+        }
+}
+
+namespace avx2 {
+bool available();  // the CPU has AVX2 (checked once)
+void row_u8_u32_c1(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w);
+void row_u8_u32_c4(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w);
+template <class Word>
+void row_f32_c1(const float* in, double* acc, Word* out, int w, double off, double* mx, double* abs4);
+template <class Word>
+void row_f32_c4(const float* in, double* acc, Word* out, int w, const double* off, double* mx, double* abs);
+}  // namespace avx2
 
 }  // namespace parvo::detail::kernels

@@ -56,8 +56,8 @@ void integrate_repeatedly(SatData& d) {
 namespace {
 
 // B-spline weights of degree m at fraction t for the m+1 coefficients left to right.
-void bspline_weights(int m, double t, double* w) {
-    const double s = 1 - t;
+void bspline_weights(int m, long double t, long double* w) {
+    const long double s = 1 - t;
     switch (m) {
         case 1: w[0] = s, w[1] = t; break;
         case 2: w[0] = s * s / 2, w[1] = (-2 * t * t + 2 * t + 1) / 2, w[2] = t * t / 2; break;
@@ -88,7 +88,8 @@ template <class W> struct Comb {
 // stencil index, the localised entry as an integer combination of in-range T_n entries.
 template <class W> struct AxisStencil {
     std::vector<long> index;
-    std::vector<long double> weight;
+    std::vector<long double> weight, weight_abs;  // weight_abs: sum of |terms|, for the bound
+    long double reach = 0;                          // largest |evaluation point|
     std::vector<Comb<W>> local;
 };
 
@@ -126,18 +127,22 @@ template <class W> Comb<W> extended(long k, long N, int n, WrapMode mode) {
 }
 
 template <class W>
-AxisStencil<W> make_axis(const SatData& d, int m, double c, double h, long N, WrapMode mode) {
+AxisStencil<W> make_axis(const SatData& d, int m, double centre, double width, long N, WrapMode mode) {
     const int n = d.order;
+    long double c = centre;
+    const long double h = width;
     // Periodic: move the centre by whole periods so every needed entry has index >= 0.
-    const long kmin0 = long(std::floor(c - 0.5 * m * h)) - m + 1 - (n - m);
-    if (mode == WrapMode::periodic && (kmin0 < 0 || kmin0 >= N)) c -= double((kmin0 >= 0 ? kmin0 / N : -((-kmin0 + N - 1) / N)) * N);
+    const long kmin0 = long(std::floor(c - 0.5L * m * h)) - m + 1 - (n - m);
+    if (mode == WrapMode::periodic && (kmin0 < 0 || kmin0 >= N))
+        c -= (long double)((kmin0 >= 0 ? kmin0 / N : -((-kmin0 + N - 1) / N)) * N);
     AxisStencil<W> a;
-    const long double scale = 1.0L / std::pow((long double)h, m);
+    const long double scale = 1.0L / std::pow(h, (long double)m);
     for (int j = 0; j <= m; ++j) {
-        const double p = c + (0.5 * m - j) * h;
-        const long i = long(std::floor(p));
-        double bw[4];
-        bspline_weights(m, p - double(i), bw);
+        const long double p = c + (0.5L * m - j) * h;  // long double: the weights must annihilate
+        const long i = long(std::floor(p));            // low-degree polynomials to ~2^-64
+        long double bw[4];
+        bspline_weights(m, p - (long double)i, bw);
+        a.reach = std::max(a.reach, std::abs(p));
         const long double aj = ((j & 1) ? -1.0L : 1.0L) * (long double)binom(m, j) * scale;
         for (int s = 0; s <= m; ++s) {
             const long k = i - m + 1 + s;
@@ -145,8 +150,10 @@ AxisStencil<W> make_axis(const SatData& d, int m, double c, double h, long N, Wr
             if (it == a.index.end()) {
                 a.index.push_back(k);
                 a.weight.push_back(aj * bw[s]);
+                a.weight_abs.push_back(std::abs(aj * bw[s]));
             } else {
                 a.weight[std::size_t(it - a.index.begin())] += aj * bw[s];
+                a.weight_abs[std::size_t(it - a.index.begin())] += std::abs(aj * bw[s]);
             }
         }
     }
@@ -195,13 +202,18 @@ void bspline_query(const SatData& d, int m, Vec2 c, Vec2 h, Wrap wrap, double* o
             for (std::size_t ky = 0; ky < ay.index.size(); ++ky) {
                 W s = 0;
                 for (const auto& t : ay.local[ky].terms) s += t.second * v[yslot(t.first)];
-                const long double term = ax.weight[kx] * ay.weight[ky] * (long double)static_cast<Signed>(s);
-                total += term;
-                mag += std::abs(term);
+                const long double v = (long double)static_cast<Signed>(s);
+                total += ax.weight[kx] * ay.weight[ky] * v;
+                mag += ax.weight_abs[kx] * ay.weight_abs[ky] * std::abs(v);
             }
         }
         out[ch] = double(total) * d.unit;
-        if (err) err[ch] = (double(mag) * 0x1p-60 + std::abs(double(total)) * 0x1p-53) * d.unit + (d.is_signed ? 0.5 * d.unit : 0.0);
+        // Weights carry ~8 roundings of 2^-64 plus the evaluation points' own (|p| 2^-64, and
+        // the B-spline slope is <= 1); the sum adds one per term; the result one of 2^-53.
+        if (err) {
+            const long double eps = 0x1p-61L * (2 + ax.reach + ay.reach) + 0x1p-64L * (ax.index.size() * ay.index.size());
+            err[ch] = double(mag * eps + std::abs(total) * 0x1p-53L) * d.unit + (d.is_signed ? 0.5 * d.unit : 0.0);
+        }
     }
 }
 

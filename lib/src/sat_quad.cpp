@@ -123,7 +123,7 @@ void Sat::quad_average(const std::array<Vec2, 4>& q, Wrap wrap, double* out, dou
     Integrator g(d, wrap, long(std::floor(xmin)), long(std::floor(ymin)));
     for (int k = 0; k < 4; ++k) g.edge(q[k], q[(k + 1) % 4]);
     for (int ch = 0; ch < d.c; ++ch) {
-        out[ch] = g.acc[ch] / area + d.offset[ch];
+        out[ch] = g.acc[ch] / area;
         if (err) err[ch] = (g.acc_err[ch] + 0x1p-48 * g.mag * (perimeter + 4)) / std::abs(area);
     }
 }

@@ -120,7 +120,7 @@ template <class W> inline Sum<W> t1(const SatData& d, long x, long y, int ch) {
     return s;
 }
 
-// sum_ab coef_a coef_b S_ab per channel, plus the error bound. `out` is offset-free.
+// sum_ab coef_a coef_b S_ab per channel (plus the offset), and the error bound.
 template <class W>
 void eval(const SatData& d, const Axis& ax, const Axis& ay, double* out, double* err) {
     using S = Sum<W>;
@@ -165,8 +165,12 @@ void eval(const SatData& d, const Axis& ax, const Axis& ay, double* out, double*
                 }
             }
         }
-        out[ch] = total;
-        if (err) err[ch] = ebound + 0x1p-50 * mag;
+        // The offset enters wherever the wrapped box covers texels (not black outside).
+        double area = 0;
+        for (int a = 0; a < ax.nm; ++a)
+            for (int b = 0; b < ay.nm; ++b) area += ax.coef[a] * ay.coef[b] * double(ax.count[a]) * double(ay.count[b]);
+        out[ch] = total + d.offset[ch] * area;
+        if (err) err[ch] = ebound + 0x1p-50 * (mag + std::abs(d.offset[ch] * area));
     }
 }
 
@@ -195,8 +199,6 @@ void box_integral(const SatData& d, double x0, double y0, double x1, double y1, 
 
 void Sat::box_sum(long x0, long y0, long x1, long y1, Wrap wrap, double* out, double* err) const {
     detail::rect_sum(*d_, x0, y0, x1, y1, wrap, out, err);
-    const double area = double(std::abs(x1 - x0)) * double(std::abs(y1 - y0));
-    for (int ch = 0; ch < d_->c; ++ch) out[ch] += d_->offset[ch] * area;
 }
 
 void Sat::box_sum_codes(long x0, long y0, long x1, long y1, Wrap wrap, __int128* out) const {
@@ -232,7 +234,6 @@ void Sat::box_average(double x0, double y0, double x1, double y1, Wrap wrap, dou
     real_axis(ax, x0, x1, d_->w, wrap.s, true);
     real_axis(ay, y0, y1, d_->h, wrap.t, true);
     eval_any(*d_, ax, ay, out, err);
-    for (int ch = 0; ch < d_->c; ++ch) out[ch] += d_->offset[ch];
 }
 
 }  // namespace parvo

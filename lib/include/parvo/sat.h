@@ -117,6 +117,9 @@ private:
 };
 
 Sat build_sat(const Image& img, const SatOptions& opt = {});
+// The same, reusing `recycle`'s memory when it holds the only handle to a table of that size
+// (rebuilding every frame without fresh pages).
+Sat build_sat(const Image& img, const SatOptions& opt, Sat&& recycle);
 
 // The storage `automatic` resolves to for this input and order (what build_sat would pick
 // before any float32 overflow check), and the bits an order-n exact table needs.

@@ -1,0 +1,56 @@
+// mksat — build a summed-area table (or an order-2/3 repeated-integration table) of an image.
+#include <parvo/mksat.h>
+#include <parvo_cli/cli.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+int main(int argc, char** argv) {
+    std::string input, output, max_memory;
+    parvo::MakeSatOptions o;
+    return parvo::cli::run(
+        "mksat", "Build a summed-area table that stays exact (or within a stated bound) from an image.", argc, argv,
+        [&](CLI::App& app, parvo::cli::Common& c) {
+            app.add_option("input", input, "Input image ('-' for standard input)")->required();
+            app.add_option("-o,--output", output, "Output table, OpenEXR ('-' for standard output)")->required();
+            parvo::cli::add_enum(app, "--mode", o.sat.storage,
+                                 "Storage: exact integers (modular), float64, or float32 of mean-offset values");
+            app.add_option("--order", o.sat.order,
+                           "1: box (Crow), 2: tent, 3: quadratic B-spline by repeated integration (default: 1)")
+                ->check(CLI::IsMember({1, 2, 3}));
+            parvo::cli::add_enum(app, "--fixnan", o.sat.fix_nan, "Repair non-finite pixels (none: refuse them)");
+            app.add_option("--max-memory", max_memory,
+                           "Refuse inputs or tables needing more memory than this (e.g. 4G; default: half the RAM)");
+            app.add_option("--report", c.report,
+                           "Write a JSON report: storage, bounds, times and the error measured against brute-force "
+                           "sums on sample boxes");
+            app.add_option("--samples", o.check.boxes, "Random boxes per size in the report (default: 200)")
+                ->check(CLI::Range(1, 100000));
+            app.add_option("--seed", o.check.seed, "Seed of the report's random boxes (default: 1)");
+        },
+        [&](const parvo::cli::Common& c) {
+            if (!max_memory.empty()) o.read.max_memory = o.sat.max_memory = parvo::parse_memory_size(max_memory);
+            else o.sat.max_memory = o.read.max_memory;
+            o.measure = !c.report.empty();
+            o.check.footprints = std::max(10, o.check.boxes / 2);
+            parvo::cli::Progress progress(c, "summing");
+            o.sat.progress = [&](double f) { progress(f); };
+            parvo::Json rep = parvo::make_sat(input, output, o);
+            const std::string note = rep["storage_note"].get<std::string>();
+            if (note.find("overflow") != std::string::npos || note.find("wrap") != std::string::npos)
+                parvo::cli::warn(c, note);
+            if (rep["repaired_nonfinite"].get<std::size_t>() > 0)
+                parvo::cli::warn(c, fmt::format("repaired {} non-finite values", rep["repaired_nonfinite"].get<std::size_t>()));
+            if (!c.report.empty()) {
+                parvo::Report r("mksat");
+                for (auto& [k, v] : rep.items()) r.json()[k] = v;
+                r.write(c.report);
+            }
+            if (c.verbose)
+                fmt::print(stderr, "mksat: {} order {} table in {:.3f} s ({:.2f} Gpixel/s)\n",
+                           rep["storage"].get<std::string>(), rep["order"].get<int>(),
+                           rep["seconds"]["build"].get<double>(), rep["build_gpix_per_s"].get<double>());
+            return 0;
+        });
+}

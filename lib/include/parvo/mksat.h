@@ -1,0 +1,28 @@
+// parvo/mksat.h — the mksat job: read an image, build its summed-area table, write it, report.
+//
+//   parvo::MakeSatOptions o;  o.sat.order = 2;  o.measure = true;
+//   parvo::Json report = parvo::make_sat("in.png", "in.sat.exr", o);
+//
+// The report holds the storage chosen (and why), sizes, times (read/build/write), throughput,
+// peak memory, the stated bounds and, with `measure`, the error measured against brute-force
+// sums (parvo/sat_check.h). Pitfalls: the output must be OpenEXR; it may not be the input.
+#pragma once
+#include <parvo/io.h>
+#include <parvo/report.h>
+#include <parvo/sat.h>
+#include <parvo/sat_check.h>
+
+#include <string>
+
+namespace parvo {
+
+struct MakeSatOptions {
+    SatOptions sat;
+    ReadOptions read = [] { ReadOptions r; r.colorspace = ColorSpace::raw; return r; }();
+    bool measure = false;  // brute-force error report (costs about one pass per sampled box)
+    SatCheckOptions check;
+};
+
+Json make_sat(const std::string& input, const std::string& output, const MakeSatOptions& opt);
+
+}  // namespace parvo
