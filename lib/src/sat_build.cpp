@@ -152,6 +152,17 @@ NonFinite scan_nonfinite(const Image& img) {
     return nf;
 }
 
+bool last_entry_finite(const SatData& d) {
+    return with_word(d.storage, [&]<class W>() {
+        if constexpr (std::is_floating_point_v<W>) {
+            const W* e = d.row<W>(d.h) + std::size_t(d.w) * d.c;
+            for (int ch = 0; ch < d.c; ++ch)
+                if (!std::isfinite(e[ch])) return false;
+        }
+        return true;
+    });
+}
+
 double integer_max_code(DataType t) {
     switch (t) {
         case DataType::uint8: return 255.0;
@@ -192,7 +203,7 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
     const int w = d.w, h = d.h, c = d.c;
     const std::size_t n = std::size_t(w) * c;
     const std::size_t in_row_bytes = std::max<std::size_t>(1, n * sizeof(In));
-    int sh = int(std::clamp<std::size_t>((std::size_t(512) << 10) / in_row_bytes, 1, 1024));
+    int sh = int(std::clamp<std::size_t>((std::size_t(768) << 10) / in_row_bytes, 1, 1024));
     sh = std::max(1, std::min(sh, (h + 7) / 8));
     const int strips = (h + sh - 1) / sh;
     d.strips = strips;
@@ -239,8 +250,9 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
                                                  std::fill(t->buf.begin(), t->buf.end(), A(0));
                                                  if (t->strip + 1 < strips) {  // the last strip's totals feed nobody
                                                      const int y0 = t->strip * sh, y1 = std::min(h, y0 + sh);
-                                                     for (int y = y0; y < y1; ++y)
-                                                         k.totals(k.row(y, t->scratch.data()), t->buf.data(), w, c);
+                                                     if (!k.strip_totals(y0, y1, t->buf.data()))
+                                                         for (int y = y0; y < y1; ++y)
+                                                             k.totals(k.row(y, t->scratch.data()), t->buf.data(), w, c);
                                                  }
                                                  return t;
                                              }) &
@@ -289,6 +301,14 @@ struct IntKernel {
     static constexpr bool needs_scratch = false;
     const Image& img;
     const In* row(int y, In*) const { return img.row<In>(y); }
+    bool strip_totals(int y0, int y1, A* tot) const {  // whole strips in registers where possible
+        if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
+            if (!kernels::avx2::available()) return false;
+            kernels::avx2::totals_u8_u32(img.row<In>(y0), img.row_bytes(), y1 - y0, tot, img.row_bytes());
+            return true;
+        }
+        return false;
+    }
     void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals(in, tot, w, c); }
     void rows(const In* in, A* acc, Word* out, int w, int c, double*, double*) const {
         if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
@@ -315,6 +335,7 @@ struct FixedKernel {
         for (std::size_t i = 0; i < tmp.size(); ++i) scratch[i] = std::llrint(tmp[i] * inv_unit);
         return scratch;
     }
+    bool strip_totals(int, int, A*) const { return false; }
     void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals(in, tot, w, c); }
     void rows(const In* in, A* acc, Word* out, int w, int c, double*, double*) const {
         kernels::sat_row_int(in, acc, out, w, c);
@@ -339,7 +360,22 @@ struct FloatKernel {
             return scratch;
         }
     }
-    void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals_offset(in, tot, w, c, offset); }
+    const double* offset_row;  // offset[ch] repeated per pixel: pass 1 is one vector loop
+    bool strip_totals(int y0, int y1, A* tot) const {
+        const int c = img.channels();
+        if constexpr (std::is_same_v<In, float>) {
+            if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available()) {
+                kernels::avx2::totals_f32(img.row<float>(y0), std::size_t(img.width()) * c, y1 - y0, tot,
+                                          std::size_t(img.width()) * c, offset, c);
+                return true;
+            }
+        }
+        return false;
+    }
+    void totals(const In* in, A* tot, int w, int c) const {
+        const std::size_t n = std::size_t(w) * c;
+        for (std::size_t i = 0; i < n; ++i) tot[i] += double(in[i]) - offset_row[i];
+    }
     void rows(const In* in, A* acc, Word* out, int w, int c, double* mx, double* abs) const {
         if constexpr (std::is_same_v<In, float>) {
             if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_f32_c1(in, acc, out, w, offset[0], mx, abs);
@@ -401,15 +437,20 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
 
     const Image* img = &src;
     Image fixed;
-    const NonFinite nf = scan_nonfinite(src);
-    if (nf.count > 0) {
+    // Non-finite input: float tables show it in their last entry (a NaN poisons everything
+    // below and right of it), so the input is only scanned when that entry is not finite; the
+    // fixed-point path scans anyway for its scale.
+    auto repair_or_refuse = [&]() -> bool {
+        const NonFinite nf = scan_nonfinite(src);
+        if (nf.count == 0) return false;
         if (opt.fix_nan == FixNan::none)
             throw Error(fmt::format("{} non-finite values (first at x={}, y={}, channel {}); a NaN poisons "
                                     "every entry below and right of it (repair with --fixnan)",
                                     nf.count, nf.x, nf.y, d->names.at(std::size_t(nf.c))));
         fixed = repair_nonfinite(src, opt.fix_nan, d->repaired);
         img = &fixed;
-    }
+        return true;
+    };
 
     SatStorage st = opt.storage == SatStorage::automatic ? default_storage(src.spec(), d->input, opt.order) : opt.storage;
     if (opt.order > 1 && !is_exact(st))
@@ -428,6 +469,7 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
                                    std::uint64_t(std::ldexp(1.0, word_bits(st)) / integer_max_code(d->input)), bits);
     }
 
+    if (!is_integer(d->input) && is_exact(st)) repair_or_refuse();
     for (;;) {
         const double bytes = double(d->w + 1) * (d->h + 1) * d->c * word_size(d->storage);
         if (opt.max_memory > 0 && bytes > double(opt.max_memory))
@@ -435,7 +477,8 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
                                     "(--max-memory)",
                                     d->w, d->h, d->c, to_string(d->storage), bytes / 1048576.0, opt.max_memory >> 20));
         build_into(*d, *img, opt.progress);
-        // A NaN or overflow reaches the bottom-right entry; float32 overflow shows in max |T|.
+        if (!is_exact(d->storage) && img == &src && !last_entry_finite(*d) && repair_or_refuse()) continue;
+        // Overflow of finite sums: float32's shows in max |T| (inf), float64's too.
         if (d->storage == SatStorage::float32 || d->storage == SatStorage::float64) {
             const double limit = d->storage == SatStorage::float32 ? double(std::numeric_limits<float>::max())
                                                                    : std::numeric_limits<double>::max();
@@ -525,10 +568,14 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
             d.offset[ch] = std::isfinite(m) ? double(float(m)) : 0.0;  // float: exact in either word
         }
     }
+    std::vector<double> offset_row(std::size_t(d.w) * d.c);
+    for (std::size_t i = 0; i < offset_row.size(); ++i) offset_row[i] = d.offset[i % d.c];
     with_word(d.storage, [&]<class W>() {
         if constexpr (std::is_floating_point_v<W>) {
-            if (img.storage() == DataType::float32) run_strips(d, FloatKernel<float, W>{img, d.offset.data()}, progress);
-            else run_strips(d, FloatKernel<double, W>{img, d.offset.data()}, progress);
+            if (img.storage() == DataType::float32)
+                run_strips(d, FloatKernel<float, W>{img, d.offset.data(), offset_row.data()}, progress);
+            else
+                run_strips(d, FloatKernel<double, W>{img, d.offset.data(), offset_row.data()}, progress);
         }
     });
 }

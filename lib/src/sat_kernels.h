@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace parvo::detail::kernels {
@@ -19,8 +20,38 @@ template <class F> inline void by_channels(int c, F&& f) {
     }
 }
 
-// buf[x][ch] = sum over i <= x of buf[i][ch].
+// buf[x][ch] = sum over i <= x of buf[i][ch]. Doubles in a fixed order with short dependency
+// chains: one channel in blocks of 8 (as float_row_c1_tail), four channels in pixel pairs.
 template <class A> void row_prefix_inplace(A* buf, int w, int c) {
+    if constexpr (std::is_floating_point_v<A>) {
+        if (c == 1) {
+            A carry = 0;
+            for (int x = 0; x < w; x += 8) {
+                A d[8], f[8];
+                for (int k = 0; k < 8; ++k) d[k] = x + k < w ? buf[x + k] : A(0);
+                for (int b = 0; b < 8; b += 4) {
+                    const A e0 = d[b], e1 = d[b + 1] + d[b], e2 = d[b + 2] + d[b + 1], e3 = d[b + 3] + d[b + 2];
+                    f[b] = e0, f[b + 1] = e1, f[b + 2] = e2 + e0, f[b + 3] = e3 + e1;
+                }
+                for (int k = 4; k < 8; ++k) f[k] += f[3];
+                for (int k = 0; k < 8 && x + k < w; ++k) buf[x + k] = f[k] + carry;
+                carry = f[7] + carry;
+            }
+            return;
+        }
+        if (c == 4) {
+            A s[4] = {0, 0, 0, 0};
+            for (int x = 0; x < w; x += 2)
+                for (int ch = 0; ch < 4; ++ch) {
+                    const std::size_t i = std::size_t(x) * 4 + ch;
+                    const A p0 = buf[i], p1 = x + 1 < w ? buf[i + 4] : A(0);
+                    buf[i] = s[ch] + p0;
+                    s[ch] = s[ch] + (p0 + p1);
+                    if (x + 1 < w) buf[i + 4] = s[ch];
+                }
+            return;
+        }
+    }
     for (int x = 1; x < w; ++x)
         for (int ch = 0; ch < c; ++ch) buf[std::size_t(x) * c + ch] += buf[std::size_t(x - 1) * c + ch];
 }
@@ -29,18 +60,6 @@ template <class A> void row_prefix_inplace(A* buf, int w, int c) {
 template <class In, class A> void column_totals(const In* in, A* tot, int w, int c) {
     const std::size_t n = std::size_t(w) * c;
     for (std::size_t i = 0; i < n; ++i) tot[i] += A(in[i]);
-}
-
-// tot[x][ch] += in[x][ch] - off[ch], in double.
-template <class In> void column_totals_offset(const In* in, double* tot, int w, int c, const double* off) {
-    by_channels(c, [&]<int C>() {
-        const int cc = C ? C : c;
-        for (int x = 0; x < w; ++x)
-            for (int ch = 0; ch < cc; ++ch) {
-                const std::size_t i = std::size_t(x) * cc + ch;
-                tot[i] += double(in[i]) - off[ch];
-            }
-    });
 }
 
 // One table row: s = running row sum, acc = column accumulator (the previous table row),
@@ -149,6 +168,8 @@ void float_row_any(const In* in, double* acc, Word* out, int w, int c, const dou
 
 namespace avx2 {
 bool available();  // the CPU has AVX2 (checked once)
+void totals_u8_u32(const std::uint8_t* in, std::size_t stride, int rows, std::uint32_t* tot, std::size_t n);
+void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c);
 void row_u8_u32_c1(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w);
 void row_u8_u32_c4(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w);
 template <class Word>

@@ -32,13 +32,76 @@ template <class Word> inline void store4(Word* p, __m256d v) {
     if constexpr (sizeof(Word) == 4) _mm_storeu_ps(reinterpret_cast<float*>(p), _mm256_cvtpd_ps(v));
     else _mm256_storeu_pd(reinterpret_cast<double*>(p), v);
 }
+// Streaming: four-channel entries are 16 (float) or 32 (double) bytes, always aligned.
+template <class Word> inline void stream4(Word* p, __m256d v) {
+    if constexpr (sizeof(Word) == 4) _mm_stream_ps(reinterpret_cast<float*>(p), _mm256_cvtpd_ps(v));
+    else _mm256_stream_pd(reinterpret_cast<double*>(p), v);
+}
 
 }  // namespace
 
+// Column totals of rows [0, n) of 8-bit data (stride in bytes), 32 columns at a time in
+// registers: the input is read once and the totals written once.
+void totals_u8_u32(const std::uint8_t* in, std::size_t stride, int rows, std::uint32_t* tot, std::size_t n) {
+    std::size_t x = 0;
+    for (; x + 32 <= n; x += 32) {
+        __m256i t0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x));
+        __m256i t1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x + 8));
+        __m256i t2 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x + 16));
+        __m256i t3 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x + 24));
+        for (int y = 0; y < rows; ++y) {
+            const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + std::size_t(y) * stride + x));
+            const __m128i lo = _mm256_castsi256_si128(b), hi = _mm256_extracti128_si256(b, 1);
+            t0 = _mm256_add_epi32(t0, _mm256_cvtepu8_epi32(lo));
+            t1 = _mm256_add_epi32(t1, _mm256_cvtepu8_epi32(_mm_srli_si128(lo, 8)));
+            t2 = _mm256_add_epi32(t2, _mm256_cvtepu8_epi32(hi));
+            t3 = _mm256_add_epi32(t3, _mm256_cvtepu8_epi32(_mm_srli_si128(hi, 8)));
+        }
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x), t0);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x + 8), t1);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x + 16), t2);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x + 24), t3);
+    }
+    for (int y = 0; y < rows; ++y)
+        for (std::size_t i = x; i < n; ++i) tot[i] += in[std::size_t(y) * stride + i];
+}
+
+// Column totals of float rows minus the offset, in double, 16 values at a time in registers
+// (per value the same additions, in the same row order, as the scalar loop). c must divide 4.
+void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c) {
+    const __m256d o = c == 1 ? _mm256_set1_pd(off[0])
+                             : c == 2 ? _mm256_setr_pd(off[0], off[1], off[0], off[1]) : _mm256_loadu_pd(off);
+    std::size_t x = 0;
+    for (; x + 16 <= n; x += 16) {
+        __m256d t0 = _mm256_loadu_pd(tot + x), t1 = _mm256_loadu_pd(tot + x + 4);
+        __m256d t2 = _mm256_loadu_pd(tot + x + 8), t3 = _mm256_loadu_pd(tot + x + 12);
+        for (int y = 0; y < rows; ++y) {
+            const float* r = in + std::size_t(y) * stride + x;
+            t0 = _mm256_add_pd(t0, _mm256_sub_pd(load4(r), o));
+            t1 = _mm256_add_pd(t1, _mm256_sub_pd(load4(r + 4), o));
+            t2 = _mm256_add_pd(t2, _mm256_sub_pd(load4(r + 8), o));
+            t3 = _mm256_add_pd(t3, _mm256_sub_pd(load4(r + 12), o));
+        }
+        _mm256_storeu_pd(tot + x, t0);
+        _mm256_storeu_pd(tot + x + 4, t1);
+        _mm256_storeu_pd(tot + x + 8, t2);
+        _mm256_storeu_pd(tot + x + 12, t3);
+    }
+    for (int y = 0; y < rows; ++y)
+        for (std::size_t i = x; i < n; ++i) tot[i] += double(in[std::size_t(y) * stride + i]) - off[i % c];
+}
+
+// The table row goes out with streaming stores (it is not read again soon, and this saves
+// reading every output line before writing it); acc, the previous row, stays in cache.
 void row_u8_u32_c1(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w) {
-    __m256i carry = _mm256_setzero_si256();
-    const __m256i last = _mm256_set1_epi32(7);
+    std::uint32_t s = 0;
     int x = 0;
+    for (; x < w && (reinterpret_cast<std::uintptr_t>(out + x) & 31) != 0; ++x) {
+        s += in[x];
+        out[x] = acc[x] += s;
+    }
+    __m256i carry = _mm256_set1_epi32(int(s));
+    const __m256i last = _mm256_set1_epi32(7);
     for (; x + 16 <= w; x += 16) {
         const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + x));
         __m256i p0 = prefix8(_mm256_cvtepu8_epi32(b));
@@ -51,14 +114,15 @@ void row_u8_u32_c1(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* ou
         const __m256i a1 = _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(acc + x + 8)), p1);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + x), a0);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + x + 8), a1);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + x), a0);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + x + 8), a1);
+        _mm256_stream_si256(reinterpret_cast<__m256i*>(out + x), a0);
+        _mm256_stream_si256(reinterpret_cast<__m256i*>(out + x + 8), a1);
     }
-    std::uint32_t s = std::uint32_t(_mm256_extract_epi32(carry, 0));
+    s = std::uint32_t(_mm256_extract_epi32(carry, 0));
     for (; x < w; ++x) {
         s += in[x];
         out[x] = acc[x] += s;
     }
+    _mm_sfence();
 }
 
 void row_u8_u32_c4(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w) {
@@ -120,9 +184,10 @@ void row_f32_c4(const float* in, double* acc, Word* out, int w, const double* of
         _mm256_storeu_pd(acc + 4 * x + 4, a1);
         m = _mm256_max_pd(_mm256_andnot_pd(sign, a0), m);
         m = _mm256_max_pd(_mm256_andnot_pd(sign, a1), m);
-        store4(out + 4 * x, a0);
-        store4(out + 4 * x + 4, a1);
+        stream4(out + 4 * x, a0);
+        stream4(out + 4 * x + 4, a1);
     }
+    _mm_sfence();
     _mm256_storeu_pd(mx, m);
     _mm256_storeu_pd(abs, a);
     if (x < w) {
