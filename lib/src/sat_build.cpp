@@ -85,56 +85,6 @@ std::int64_t binom(std::int64_t x, int k) {
 
 namespace {
 
-// Replaces non-finite values: black -> 0, box3 -> mean of the finite 3x3 neighbours (0 if none).
-Image repair_nonfinite(const Image& img, FixNan mode, std::size_t& count) {
-    Image out = img;
-    const int w = img.width(), h = img.height(), c = img.channels();
-    std::vector<double> rows[3], fixed(std::size_t(w) * c);
-    for (auto& r : rows) r.resize(std::size_t(w) * c);
-    auto load = [&](int y, std::vector<double>& r) { img.get_row(std::clamp(y, 0, h - 1), r.data()); };
-    load(-1, rows[0]);
-    load(0, rows[1]);
-    count = 0;
-    for (int y = 0; y < h; ++y) {
-        load(y + 1, rows[2]);
-        bool any = false;
-        for (std::size_t i = 0; i < fixed.size(); ++i) {
-            double v = rows[1][i];
-            if (!std::isfinite(v)) {
-                any = true;
-                ++count;
-                double s = 0;
-                int n = 0;
-                if (mode == FixNan::box3) {
-                    const int x = int(i / c), ch = int(i % c);
-                    for (int dy = 0; dy < 3; ++dy) {
-                        if ((dy == 0 && y == 0) || (dy == 2 && y == h - 1)) continue;
-                        for (int dx = -1; dx <= 1; ++dx) {
-                            const int xx = x + dx;
-                            if (xx < 0 || xx >= w) continue;
-                            const double u = rows[dy][std::size_t(xx) * c + ch];
-                            if (std::isfinite(u)) s += u, ++n;
-                        }
-                    }
-                }
-                v = n ? s / n : 0.0;
-            }
-            fixed[i] = v;
-        }
-        if (any) {
-            std::vector<float> f(fixed.begin(), fixed.end());
-            if (img.storage() == DataType::float64) {
-                std::memcpy(out.row<double>(y), fixed.data(), fixed.size() * sizeof(double));
-            } else {
-                out.set_row(y, f.data());
-            }
-        }
-        std::swap(rows[0], rows[1]);
-        std::swap(rows[1], rows[2]);
-    }
-    return out;
-}
-
 // find_nonfinite reads rows as float, which turns finite doubles beyond 3.4e38 into inf.
 NonFinite scan_nonfinite(const Image& img) {
     NonFinite nf;
@@ -394,6 +344,56 @@ struct FloatKernel {
 }  // namespace
 }  // namespace detail
 
+Image repair_nonfinite(const Image& img, FixNan mode, std::size_t& count) {
+    Image out = img;
+    const int w = img.width(), h = img.height(), c = img.channels();
+    std::vector<double> rows[3], fixed(std::size_t(w) * c);
+    for (auto& r : rows) r.resize(std::size_t(w) * c);
+    auto load = [&](int y, std::vector<double>& r) { img.get_row(std::clamp(y, 0, h - 1), r.data()); };
+    load(-1, rows[0]);
+    load(0, rows[1]);
+    count = 0;
+    for (int y = 0; y < h; ++y) {
+        load(y + 1, rows[2]);
+        bool any = false;
+        for (std::size_t i = 0; i < fixed.size(); ++i) {
+            double v = rows[1][i];
+            if (!std::isfinite(v)) {
+                any = true;
+                ++count;
+                double s = 0;
+                int n = 0;
+                if (mode == FixNan::box3) {
+                    const int x = int(i / c), ch = int(i % c);
+                    for (int dy = 0; dy < 3; ++dy) {
+                        if ((dy == 0 && y == 0) || (dy == 2 && y == h - 1)) continue;
+                        for (int dx = -1; dx <= 1; ++dx) {
+                            const int xx = x + dx;
+                            if (xx < 0 || xx >= w) continue;
+                            const double u = rows[dy][std::size_t(xx) * c + ch];
+                            if (std::isfinite(u)) s += u, ++n;
+                        }
+                    }
+                }
+                v = n ? s / n : 0.0;
+            }
+            fixed[i] = v;
+        }
+        if (any) {
+            std::vector<float> f(fixed.begin(), fixed.end());
+            if (img.storage() == DataType::float64) {
+                std::memcpy(out.row<double>(y), fixed.data(), fixed.size() * sizeof(double));
+            } else {
+                out.set_row(y, f.data());
+            }
+        }
+        std::swap(rows[0], rows[1]);
+        std::swap(rows[1], rows[2]);
+    }
+    return out;
+}
+
+
 int exact_bits_needed(int width, int height, double max_code, int order, bool is_signed) {
     if (max_code <= 0) return 1;
     if (order <= 1) return int(std::ceil(std::log2(double(width) * height * max_code + 1))) + (is_signed ? 1 : 0);
@@ -410,12 +410,31 @@ SatStorage default_storage(const ImageSpec& spec, DataType input, int order) {
         return bits <= 64 ? SatStorage::exact64 : SatStorage::exact128;
     }
     if (order > 1) return SatStorage::exact128;
+    if (input == DataType::half) return SatStorage::exact64;  // build_sat checks it is lossless
     return input == DataType::float64 ? SatStorage::float64 : SatStorage::float32;
 }
 
 namespace detail {
-void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress);
+void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress, double vmax);
+
+// The largest e such that codes round(v * 2^e) of |v| <= vmax keep every sum within `bits`.
+int fixed_exponent(int w, int h, double vmax, int order, int bits) {
+    if (!(vmax > 0)) return 62;
+    int e = 62 - int(std::ceil(std::log2(vmax))) - 1;
+    while (exact_bits_needed(w, h, std::ldexp(vmax, e), order, true) > bits || std::ldexp(vmax, e) > 0x1p62) --e;
+    return e;
 }
+
+double max_abs_value(const Image& img) {
+    double vmax = 0;
+    std::vector<double> row(std::size_t(img.width()) * img.channels());
+    for (int y = 0; y < img.height(); ++y) {
+        img.get_row(y, row.data());
+        for (double v : row) vmax = std::max(vmax, std::abs(v));
+    }
+    return vmax;
+}
+}  // namespace detail
 
 Sat build_sat(const Image& src, const SatOptions& opt) { return build_sat(src, opt, Sat()); }
 
@@ -447,7 +466,7 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
             throw Error(fmt::format("{} non-finite values (first at x={}, y={}, channel {}); a NaN poisons "
                                     "every entry below and right of it (repair with --fixnan)",
                                     nf.count, nf.x, nf.y, d->names.at(std::size_t(nf.c))));
-        fixed = repair_nonfinite(src, opt.fix_nan, d->repaired);
+        fixed = parvo::repair_nonfinite(src, opt.fix_nan, d->repaired);
         img = &fixed;
         return true;
     };
@@ -469,14 +488,30 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
                                    std::uint64_t(std::ldexp(1.0, word_bits(st)) / integer_max_code(d->input)), bits);
     }
 
-    if (!is_integer(d->input) && is_exact(st)) repair_or_refuse();
+    // Float input in exact storage is fixed point. Half values are all multiples of 2^-24, so
+    // a unit of 2^-24 or finer is lossless: automatic storage then makes half input exact.
+    double vmax = -1;
+    if (!is_integer(d->input) && (is_exact(st) || (opt.storage == SatStorage::automatic && d->input == DataType::half))) {
+        repair_or_refuse();
+        vmax = max_abs_value(*img);
+        if (opt.storage == SatStorage::automatic && d->input == DataType::half) {
+            const SatStorage exact = opt.order == 1 ? SatStorage::exact64 : st;
+            if (fixed_exponent(d->w, d->h, vmax, opt.order, word_bits(exact)) >= 24) {
+                st = d->storage = exact;
+                d->note = "half input: exact in fixed point (every half value is a multiple of 2^-24)";
+            } else if (opt.order == 1) {
+                st = d->storage = SatStorage::float64;
+                d->note = "half input too large for exact64 fixed point: float64";
+            }
+        }
+    }
     for (;;) {
         const double bytes = double(d->w + 1) * (d->h + 1) * d->c * word_size(d->storage);
         if (opt.max_memory > 0 && bytes > double(opt.max_memory))
             throw Error(fmt::format("a {}x{}x{} {} table needs {:.0f} MiB, over the memory cap of {} MiB "
                                     "(--max-memory)",
                                     d->w, d->h, d->c, to_string(d->storage), bytes / 1048576.0, opt.max_memory >> 20));
-        build_into(*d, *img, opt.progress);
+        build_into(*d, *img, opt.progress, vmax);
         if (!is_exact(d->storage) && img == &src && !last_entry_finite(*d) && repair_or_refuse()) continue;
         // Overflow of finite sums: float32's shows in max |T| (inf), float64's too.
         if (d->storage == SatStorage::float32 || d->storage == SatStorage::float64) {
@@ -505,7 +540,7 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
 
 namespace detail {
 
-void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress) {
+void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress, double vmax) {
     d.offset.assign(std::size_t(d.c), 0.0);
     const std::size_t bytes = std::size_t(d.w + 1) * (d.h + 1) * d.c * d.word();
     if (d.table.size() != bytes) d.table = SatBuffer(bytes);
@@ -526,20 +561,9 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
     }
     if (is_exact(d.storage)) {
         // Fixed point: the largest power-of-two scale whose sums still fit the word.
-        double vmax = 0;
-        std::vector<double> row(std::size_t(d.w) * d.c);
-        for (int y = 0; y < d.h; ++y) {
-            img.get_row(y, row.data());
-            for (double v : row) vmax = std::max(vmax, std::abs(v));
-        }
-        int e = 62;
-        if (vmax > 0) {
-            const int bits = word_bits(d.storage);
-            e = 62 - int(std::ceil(std::log2(vmax))) - 1;
-            while (exact_bits_needed(d.w, d.h, std::ldexp(vmax, e), d.order, true) > bits ||
-                   std::ldexp(vmax, e) > 0x1p62)
-                --e;
-        }
+        if (vmax < 0) vmax = max_abs_value(img);
+        const int e = fixed_exponent(d.w, d.h, vmax, d.order, word_bits(d.storage));
+        d.lossless = img.storage() == DataType::half && e >= 24;
         d.unit = std::ldexp(1.0, -e);
         d.max_code = std::max(1.0, std::round(std::ldexp(vmax, e)));
         d.is_signed = true;

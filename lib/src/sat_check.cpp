@@ -26,11 +26,13 @@ long wrap_index_long(long i, long n, WrapMode m) {
 }
 
 // Signed area of polygon p clipped to the unit square at (x, y) (Sutherland-Hodgman: the
-// square is convex, so any simple polygon clips to the right area).
+// square is convex, so any simple polygon clips to the right area). Works in the square's own
+// coordinates, so the shoelace terms stay small.
 double clipped_area(std::vector<Vec2> p, double x, double y) {
+    for (auto& v : p) v = {v.x - x, v.y - y};
     for (int e = 0; e < 4 && !p.empty(); ++e) {
         const bool along_x = e < 2, keep_above = e % 2 == 0;
-        const double lim = along_x ? (e == 0 ? x : x + 1) : (e == 2 ? y : y + 1);
+        const double lim = along_x ? (e == 0 ? 0.0 : 1.0) : (e == 2 ? 0.0 : 1.0);
         auto coord = [&](Vec2 v) { return along_x ? v.x : v.y; };
         auto inside = [&](Vec2 v) { return keep_above ? coord(v) >= lim : coord(v) <= lim; };
         std::vector<Vec2> out;

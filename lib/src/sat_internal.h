@@ -39,6 +39,7 @@ struct SatData {
     SatStorage storage = SatStorage::float64;
     DataType input = DataType::float32;
     bool is_signed = false;  // codes may be negative (fixed-point float input)
+    bool lossless = false;   // fixed point that represents every input value exactly (half)
     double unit = 1;         // value of one code (exact storage); 1 for float storage
     double max_code = 0;     // largest |code| in the input (exact storage)
     int strips = 1;          // row strips of the build (enters the float64 bound)

@@ -32,7 +32,7 @@ const void* Sat::entry(int x, int y) const {
 
 double Sat::entry_error(int c) const {
     const auto& d = *d_;
-    if (detail::is_exact(d.storage)) return d.is_signed ? 0.5 * d.unit * d.w * d.h : 0.0;
+    if (detail::is_exact(d.storage)) return d.is_signed && !d.lossless ? 0.5 * d.unit * d.w * d.h : 0.0;
     double e = d.accumulation_error(c);
     if (d.storage == SatStorage::float32) e += 0x1p-24 * d.max_abs.at(std::size_t(c));
     return e;
@@ -84,6 +84,7 @@ void write_sat(const std::string& path, const Sat& sat) {
     j["unit"] = d.unit;
     j["max_code"] = d.max_code;
     j["signed"] = d.is_signed;
+    j["lossless"] = d.lossless;
     j["offset"] = d.offset;
     j["abs_sum"] = d.abs_sum;
     j["max_abs"] = d.max_abs;
@@ -122,6 +123,7 @@ Sat read_sat(const std::string& path, std::size_t max_memory) {
         d->unit = j.at("unit").get<double>();
         d->max_code = j.at("max_code").get<double>();
         d->is_signed = j.at("signed").get<bool>();
+        d->lossless = j.value("lossless", false);
         d->offset = j.at("offset").get<std::vector<double>>();
         d->abs_sum = j.at("abs_sum").get<std::vector<double>>();
         d->max_abs = j.at("max_abs").get<std::vector<double>>();

@@ -47,7 +47,9 @@ Json make_sat(const std::string& input, const std::string& output, const MakeSat
     r["build_gpix_per_s"] = double(img.width()) * img.height() / std::max(t_build, 1e-9) / 1e9;
     if (opt.measure) {
         sw.reset();
-        r["error"] = measure_sat(sat, img, opt.check);
+        std::size_t n = 0;  // the reference sums what the table summed: the repaired pixels
+        r["error"] = sat.repaired() > 0 ? measure_sat(sat, repair_nonfinite(img, opt.sat.fix_nan, n), opt.check)
+                                        : measure_sat(sat, img, opt.check);
         sec["measure"] = sw.seconds();
     }
     sec["total"] = total.seconds();

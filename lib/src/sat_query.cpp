@@ -150,7 +150,7 @@ void eval(const SatData& d, const Axis& ax, const Axis& ay, double* out, double*
                 const double cells = double(ax.count[a]) * double(ay.count[b]);
                 if (is_exact(d.storage)) {
                     if (cells > max_area) ebound = std::numeric_limits<double>::infinity();
-                    if (d.is_signed) ebound += std::abs(cw) * cells * d.unit * 0.5;  // fixed-point rounding
+                    if (d.is_signed && !d.lossless) ebound += std::abs(cw) * cells * d.unit * 0.5;  // fixed-point rounding
                 } else {
                     double e = 0;
                     for (int i = 0; i < ax.np; ++i)

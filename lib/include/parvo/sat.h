@@ -117,6 +117,9 @@ private:
 };
 
 Sat build_sat(const Image& img, const SatOptions& opt = {});
+// What build_sat sums when fix_nan repairs: non-finite values replaced by 0 (black) or by the
+// mean of their finite 3x3 neighbours (box3; 0 if none). `count` gets how many.
+Image repair_nonfinite(const Image& img, FixNan mode, std::size_t& count);
 // The same, reusing `recycle`'s memory when it holds the only handle to a table of that size
 // (rebuilding every frame without fresh pages).
 Sat build_sat(const Image& img, const SatOptions& opt, Sat&& recycle);
