@@ -85,6 +85,8 @@ Errors measure(const Case& c, const Inputs& in, const parvo::Sat& t, const cv::M
         std::uniform_int_distribution<int> pos(0, c.n - size);
         const int x0 = pos(rng), y0 = pos(rng), x1 = x0 + size, y1 = y0 + size;
         t.box_sum(x0, y0, x1, y1, {}, ours.data(), err.data());
+        std::vector<__int128> codes(static_cast<std::size_t>(c.channels));
+        if (!c.is_float) t.box_sum_codes(x0, y0, x1, y1, {}, codes.data());  // exact: compare integers
         for (int ch = 0; ch < c.channels; ++ch) {
             long double ref = 0;
             for (int y = y0; y < y1; ++y) {
@@ -109,7 +111,8 @@ Errors measure(const Case& c, const Inputs& in, const parvo::Sat& t, const cv::M
             } else {
                 peer = at(y1, x1) - at(y0, x1) - at(y1, x0) + at(y0, x0);
             }
-            e.ours = std::max(e.ours, double(std::abs((long double)ours[ch] - ref * scale)));
+            const long double mine = c.is_float ? (long double)ours[ch] : (long double)codes[std::size_t(ch)] * scale;
+            e.ours = std::max(e.ours, double(std::abs(mine - ref * scale)));
             e.peer = std::max(e.peer, double(std::abs((long double)peer - ref) * scale));
             e.bound = std::max(e.bound, err[ch]);
         }

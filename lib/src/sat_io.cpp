@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace parvo {
@@ -26,6 +27,17 @@ std::size_t Sat::repaired() const { return d_->repaired; }
 const std::string& Sat::note() const { return d_->note; }
 std::size_t Sat::table_bytes() const { return d_->table.size(); }
 std::size_t Sat::word_bytes() const { return d_->word(); }
+std::size_t Sat::nonfinite_entries() const {
+    return detail::with_word(d_->storage, [&]<class W>() -> std::size_t {
+        std::size_t n = 0;
+        if constexpr (std::is_floating_point_v<W>) {
+            const W* p = d_->row<W>(0);
+            const std::size_t total = d_->row_words() * std::size_t(d_->h + 1);
+            for (std::size_t i = 0; i < total; ++i) n += !std::isfinite(p[i]);
+        }
+        return n;
+    });
+}
 const void* Sat::entry(int x, int y) const {
     return d_->table.data() + (std::size_t(y) * d_->row_words() + std::size_t(x) * d_->c) * d_->word();
 }

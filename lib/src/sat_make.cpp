@@ -31,6 +31,7 @@ Json make_sat(const std::string& input, const std::string& output, const MakeSat
     r["order"] = sat.order();
     r["repaired_nonfinite"] = sat.repaired();
     r["table_mib"] = double(sat.table_bytes()) / 1048576.0;
+    r["table_nonfinite_entries"] = sat.nonfinite_entries();
     r["unit"] = sat.unit();
     Json offsets = Json::array(), bounds = Json::array();
     for (int c = 0; c < sat.channels(); ++c) {

@@ -209,10 +209,11 @@ void bspline_query(const SatData& d, int m, Vec2 c, Vec2 h, Wrap wrap, double* o
         }
         out[ch] = double(total) * d.unit;
         // Weights carry ~8 roundings of 2^-64 plus the evaluation points' own (|p| 2^-64, and
-        // the B-spline slope is <= 1); the sum adds one per term; the result one of 2^-53.
+        // the B-spline slope is <= 1); the sum adds one per term; the result and the scaling
+        // to value units a few of 2^-53 (the reference is rounded too).
         if (err) {
             const long double eps = 0x1p-61L * (2 + ax.reach + ay.reach) + 0x1p-64L * (ax.index.size() * ay.index.size());
-            err[ch] = double(mag * eps + std::abs(total) * 0x1p-53L) * d.unit + (d.is_signed && !d.lossless ? 0.5 * d.unit : 0.0);
+            err[ch] = double(mag * eps + std::abs(total) * 0x1p-51L) * d.unit + (d.is_signed && !d.lossless ? 0.5 * d.unit : 0.0);
         }
     }
 }

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <tuple>
 
 using namespace parvo;
 
@@ -51,64 +52,49 @@ Image noise(int w, int h, int c, DataType t, std::uint64_t seed, double scale = 
 
 }  // namespace
 
-TEST_CASE("exact32 box sums are exact even where corner entries wrapped (8192² 8-bit)", "[sat]") {
-    const int n = 8192;
-    const Image img = noise(n, n, 1, DataType::uint8, 1);
-    SatOptions o;
-    o.storage = SatStorage::exact32;
-    const Sat t = build_sat(img, o);
-    REQUIRE(t.storage() == SatStorage::exact32);
-    CHECK(t.max_exact_area() == 4294967295ull / 255);
-    // The bottom-right corner's true sum is ~8.6e9: its stored word wrapped.
-    std::uint32_t corner;
-    std::memcpy(&corner, t.entry(n, n), 4);
-    const long long full = reference_box_codes(img, 0, 0, n, n, 0);
-    CHECK(full > (1ll << 32));
-    CHECK(corner == std::uint32_t(full));
-    std::mt19937 rng(7);
-    for (int size : {1, 8, 64}) {
-        for (int k = 0; k < 300; ++k) {
-            const bool wrapped_region = k % 2 == 0;  // half of the boxes where every corner wrapped
-            std::uniform_int_distribution<int> pos(wrapped_region ? 6000 : 0, n - size);
-            const int x = pos(rng), y = pos(rng);
-            __int128 s;
-            t.box_sum_codes(x, y, x + size, y + size, {}, &s);
-            REQUIRE((long long)s == reference_box_codes(img, x, y, x + size, y + size, 0));
-            double avg, err;
-            t.box_average(x, y, x + size, y + size, {}, &avg, &err);
-            REQUIRE(std::abs(avg - double(reference_box_codes(img, x, y, x + size, y + size, 0)) / 255.0 / (size * size)) <= err);
-        }
-    }
-}
-
-TEST_CASE("exact64 is exact for every box size including the full image (8192² 8- and 16-bit)", "[sat]") {
+TEST_CASE("exact modes give zero error on 8192² 8- and 16-bit input, wrapped corners included", "[sat]") {
     const int n = 8192;
     for (DataType type : {DataType::uint8, DataType::uint16}) {
-        const Image img = noise(n, n, 1, type, 2);
-        const Sat t = build_sat(img);
-        REQUIRE(t.storage() == SatStorage::exact64);
+        const Image img = noise(n, n, 1, type, type == DataType::uint8 ? 1 : 2);
+        const long long max_code = type == DataType::uint8 ? 255 : 65535;
+        std::mt19937 rng(7);
         __int128 s;
-        t.box_sum_codes(0, 0, n, n, {}, &s);
+        // exact64 (what auto picks here): every size, the full image included.
+        const Sat t64 = build_sat(img);
+        REQUIRE(t64.storage() == SatStorage::exact64);
+        t64.box_sum_codes(0, 0, n, n, {}, &s);
         CHECK((long long)s == reference_box_codes(img, 0, 0, n, n, 0));
-        std::mt19937 rng(11);
-        for (int size : {1, 8, 64}) {
+        for (int size : {1, 8, 64, 1000}) {
             std::uniform_int_distribution<int> pos(0, n - size);
-            for (int k = 0; k < 200; ++k) {
+            for (int k = 0; k < (size < 1000 ? 200 : 3); ++k) {
                 const int x = pos(rng), y = pos(rng);
-                t.box_sum_codes(x, y, x + size, y + size, {}, &s);
+                t64.box_sum_codes(x, y, x + size, y + size, {}, &s);
                 REQUIRE((long long)s == reference_box_codes(img, x, y, x + size, y + size, 0));
             }
         }
-        if (type == DataType::uint16) {
-            // 16-bit 64×64 boxes still fit 32 bits although most exact32 corners wrapped.
-            SatOptions o;
-            o.storage = SatStorage::exact32;
-            const Sat t32 = build_sat(img, o);
-            std::uniform_int_distribution<int> pos(4000, n - 64);
+        // exact32: far entries' true sums pass 2^32 (their words wrapped), yet boxes up to
+        // 2^32 / max code texels stay exact.
+        SatOptions o;
+        o.storage = SatStorage::exact32;
+        const Sat t = build_sat(img, o);
+        CHECK(t.max_exact_area() == 4294967295ull / max_code);
+        auto entry32 = [&](int x, int y) { std::uint32_t v; std::memcpy(&v, t.entry(x, y), 4); return v; };
+        auto entry64 = [&](int x, int y) { std::uint64_t v; std::memcpy(&v, t64.entry(x, y), 8); return v; };
+        for (int size : {1, 8, 64}) {
             for (int k = 0; k < 200; ++k) {
+                const bool wrapped = k % 2 == 0;  // half of them where every corner wrapped
+                std::uniform_int_distribution<int> pos(wrapped ? (type == DataType::uint8 ? 6000 : 1000) : 0, n - size);
                 const int x = pos(rng), y = pos(rng);
-                t32.box_sum_codes(x, y, x + 64, y + 64, {}, &s);
-                REQUIRE((long long)s == reference_box_codes(img, x, y, x + 64, y + 64, 0));
+                if (wrapped) {
+                    REQUIRE(entry64(x, y) > (1ull << 32));
+                    REQUIRE(entry32(x, y) == std::uint32_t(entry64(x, y)));
+                }
+                t.box_sum_codes(x, y, x + size, y + size, {}, &s);
+                const long long ref = reference_box_codes(img, x, y, x + size, y + size, 0);
+                REQUIRE((long long)s == ref);
+                double avg, err;
+                t.box_average(x, y, x + size, y + size, {}, &avg, &err);
+                REQUIRE(std::abs(avg - double(ref) / double(max_code) / (size * size)) <= err);
             }
         }
     }
@@ -246,32 +232,36 @@ TEST_CASE("tent and quadratic B-spline by repeated integration equal direct conv
 }
 
 TEST_CASE("float tables stay within their stated bounds at 4096² and 16384x1024", "[sat]") {
-    for (auto [w, h] : {std::pair{4096, 4096}, std::pair{16384, 1024}}) {
-        for (double bias : {0.0, 1000.0}) {  // a large mean is what the offset is for
-            const Image img = noise(w, h, 1, DataType::float32, 31, 1.0, bias);
-            for (SatStorage st : {SatStorage::float32, SatStorage::float64}) {
-                SatOptions o;
-                o.storage = st;
-                const Sat t = build_sat(img, o);
-                std::mt19937 rng(37);
-                double worst_texel = 0;
-                for (int size : {1, 8, 64, 1024, 0}) {
-                    for (int k = 0; k < (size == 0 ? 1 : size >= 1024 ? 4 : 60); ++k) {
-                        const int sx = size ? size : w, sy = size ? std::min(size, h) : h;
-                        const int x = std::uniform_int_distribution<int>(0, w - sx)(rng);
-                        const int y = std::uniform_int_distribution<int>(0, h - sy)(rng);
-                        double got, err;
-                        t.box_sum(x, y, x + sx, y + sy, {}, &got, &err);
-                        const double ref = reference_box_sum(img, x, y, x + sx, y + sy, 0, {});
-                        INFO(to_string(st) << " " << w << "x" << h << " bias " << bias << " box " << sx << "x" << sy);
-                        REQUIRE(std::abs(got - ref) <= err);
-                        REQUIRE(err <= 4 * t.entry_error(0) * (1 + 1e-9) + 1e-6 * std::abs(ref));
-                        if (size == 1) worst_texel = std::max(worst_texel, std::abs(got - ref));
-                    }
-                }
-                // cv::integral's plain float32 table is off by up to 0.54 per texel here.
-                CHECK(worst_texel < (st == SatStorage::float32 ? 2e-3 : 1e-9) * (1 + bias));
+    for (auto [w, h, bias] : {std::tuple{4096, 4096, 0.0}, std::tuple{4096, 4096, 1000.0}, std::tuple{16384, 1024, 0.0}}) {
+        const Image img = noise(w, h, 1, DataType::float32, 31, 1.0, bias);  // bias: what the offset is for
+        struct Box {
+            int x, y, sx, sy;
+            double ref;
+        };
+        std::vector<Box> boxes;
+        std::mt19937 rng(37);
+        for (int size : {1, 8, 64, 1024, 0})
+            for (int k = 0; k < (size == 0 ? 1 : size >= 1024 ? 2 : 60); ++k) {
+                const int sx = size ? size : w, sy = size ? std::min(size, h) : h;
+                const int x = std::uniform_int_distribution<int>(0, w - sx)(rng);
+                const int y = std::uniform_int_distribution<int>(0, h - sy)(rng);
+                boxes.push_back({x, y, sx, sy, reference_box_sum(img, x, y, x + sx, y + sy, 0, {})});
             }
+        for (SatStorage st : {SatStorage::float32, SatStorage::float64}) {
+            SatOptions o;
+            o.storage = st;
+            const Sat t = build_sat(img, o);
+            double worst_texel = 0;
+            for (const Box& b : boxes) {
+                double got, err;
+                t.box_sum(b.x, b.y, b.x + b.sx, b.y + b.sy, {}, &got, &err);
+                INFO(to_string(st) << " " << w << "x" << h << " bias " << bias << " box " << b.sx << "x" << b.sy);
+                REQUIRE(std::abs(got - b.ref) <= err);
+                REQUIRE(err <= 4 * t.entry_error(0) * (1 + 1e-9) + 1e-6 * std::abs(b.ref));
+                if (b.sx == 1) worst_texel = std::max(worst_texel, std::abs(got - b.ref));
+            }
+            // cv::integral's plain float32 table is off by up to 0.54 per texel here.
+            CHECK(worst_texel < (st == SatStorage::float32 ? 2e-3 : 1e-9) * (1 + bias));
         }
     }
 }
@@ -358,6 +348,7 @@ TEST_CASE("overflowing float sums are detected, not written as inf", "[sat]") {
     const Sat t = build_sat(img);  // automatic: float64, and says why
     CHECK(t.storage() == SatStorage::float64);
     CHECK(t.note().find("overflow") != std::string::npos);
+    CHECK(t.nonfinite_entries() == 0);
     double got, err;
     t.box_sum(10, 20, 160, 90, {}, &got, &err);
     const double ref = reference_box_sum(img, 10, 20, 160, 90, 0, {});

@@ -96,6 +96,7 @@ public:
     std::size_t repaired() const;   // non-finite texels fix_nan replaced
     const std::string& note() const;  // why this storage was chosen
     std::size_t table_bytes() const;
+    std::size_t nonfinite_entries() const;  // NaN/Inf entries: 0 for every table build_sat makes
 
     // Sum over integer box [x0,x1)x[y0,y1) (any order of corners, wrap applied), value units.
     void box_sum(long x0, long y0, long x1, long y1, Wrap wrap, double* out, double* err = nullptr) const;
