@@ -176,7 +176,7 @@ Image Image::converted(DataType storage) const {
 NonFinite find_nonfinite(const Image& img) {
     NonFinite nf;
     if (is_integer(img.storage())) return nf;
-    std::vector<float> row(std::size_t(img.width()) * img.channels());
+    std::vector<double> row(std::size_t(img.width()) * img.channels());  // float rows would turn doubles > 3.4e38 into inf
     for (int y = 0; y < img.height(); ++y) {
         img.get_row(y, row.data());
         for (std::size_t i = 0; i < row.size(); ++i)

@@ -85,23 +85,6 @@ std::int64_t binom(std::int64_t x, int k) {
 
 namespace {
 
-// find_nonfinite reads rows as float, which turns finite doubles beyond 3.4e38 into inf.
-NonFinite scan_nonfinite(const Image& img) {
-    NonFinite nf;
-    if (is_integer(img.storage())) return nf;
-    std::vector<double> row(std::size_t(img.width()) * img.channels());
-    for (int y = 0; y < img.height(); ++y) {
-        img.get_row(y, row.data());
-        for (std::size_t i = 0; i < row.size(); ++i)
-            if (!std::isfinite(row[i]) && nf.count++ == 0) {
-                nf.x = int(i / img.channels());
-                nf.y = y;
-                nf.c = int(i % img.channels());
-            }
-    }
-    return nf;
-}
-
 bool last_entry_finite(const SatData& d) {
     return with_word(d.storage, [&]<class W>() {
         if constexpr (std::is_floating_point_v<W>) {
@@ -410,7 +393,7 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
     // below and right of it), so the input is only scanned when that entry is not finite; the
     // fixed-point path scans anyway for its scale.
     auto repair_or_refuse = [&]() -> bool {
-        const NonFinite nf = scan_nonfinite(src);
+        const NonFinite nf = find_nonfinite(src);
         if (nf.count == 0) return false;
         if (opt.fix_nan == FixNan::none)
             throw Error(fmt::format("{} non-finite values (first at x={}, y={}, channel {}); a NaN poisons "

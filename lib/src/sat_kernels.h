@@ -66,25 +66,17 @@ template <class In, class A> void column_totals(const In* in, A* tot, int w, int
 // out = acc after adding s. Integer words wrap modulo 2^bits, which keeps box sums exact.
 template <class In, class A, class Word> void sat_row_int(const In* in, A* acc, Word* out, int w, int c) {
     by_channels(c, [&]<int C>() {
-        if constexpr (C > 0) {
-            A s[C] = {};
-            for (int x = 0; x < w; ++x)
-                for (int ch = 0; ch < C; ++ch) {
-                    const std::size_t i = std::size_t(x) * C + ch;
-                    s[ch] += A(in[i]);
-                    acc[i] += s[ch];
-                    out[i] = Word(acc[i]);
-                }
-        } else {
-            std::vector<A> s(std::size_t(c), A(0));
-            for (int x = 0; x < w; ++x)
-                for (int ch = 0; ch < c; ++ch) {
-                    const std::size_t i = std::size_t(x) * c + ch;
-                    s[ch] += A(in[i]);
-                    acc[i] += s[ch];
-                    out[i] = Word(acc[i]);
-                }
-        }
+        const int cc = C ? C : c;  // compile-time for 1-4 channels: the running sums stay in registers
+        A regs[C ? C : 1] = {};
+        std::vector<A> heap(C ? 0 : std::size_t(c), A(0));
+        A* s = C ? regs : heap.data();
+        for (int x = 0; x < w; ++x)
+            for (int ch = 0; ch < cc; ++ch) {
+                const std::size_t i = std::size_t(x) * cc + ch;
+                s[ch] += A(in[i]);
+                acc[i] += s[ch];
+                out[i] = Word(acc[i]);
+            }
     });
 }
 

@@ -83,7 +83,7 @@ assert r["error"]["all_within_bound"]
 PY
 
 # --quiet silences warnings; --help names the modes; --version.
-oiiotool --pattern constant:color=1 4200x4100 1 -d uint8 -o big.png || fail "cannot make big.png"
+oiiotool --pattern constant:color=1 300x300 1 -d uint16 -o big.png || fail "cannot make big.png"  # 65535 x 90000 > 2^32
 "$bin" big.png -o big.exr --mode exact32 2>warn.txt || fail "exact32 big"
 grep -q "mksat: warning: .*wrap" warn.txt || fail "no wrap warning: $(cat warn.txt)"
 "$bin" big.png -o big.exr --mode exact32 -q 2>warn.txt || fail "exact32 big quiet"
