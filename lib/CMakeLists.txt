@@ -5,9 +5,21 @@ target_include_directories(parvo PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(parvo PRIVATE -O3)
+# Noise and solid kernels: comparisons in vectorised loops need -fno-trapping-math (it changes
+# no value, only whether FP exception flags count as side effects).
+file(GLOB parvo_noise_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/noise*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/solid*.cpp)
+set_source_files_properties(${parvo_noise_sources} PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# OpenVDB (io_vdb.cpp) ships no CMake config Debian can use without Boost.Iostreams; its
+# headers need Boost's. tinyobjloader reads OBJ meshes (io_obj.cpp).
+find_path(PARVO_OPENVDB_INCLUDE openvdb/openvdb.h REQUIRED)
+find_path(PARVO_BOOST_INCLUDE boost/numeric/conversion/conversion_traits.hpp REQUIRED)
+find_library(PARVO_OPENVDB_LIBRARY openvdb REQUIRED)
+find_package(tinyobjloader CONFIG REQUIRED)
+target_include_directories(parvo SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE})
 # OIIO and OpenEXR stay private: only src/io*.cpp include them.
 target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
-  fmt::fmt nlohmann_json::nlohmann_json PUBLIC TBB::tbb)
+  fmt::fmt nlohmann_json::nlohmann_json ${PARVO_OPENVDB_LIBRARY} tinyobjloader::tinyobjloader PUBLIC TBB::tbb)
 set_target_properties(parvo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME parvo)
 

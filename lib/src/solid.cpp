@@ -1,0 +1,215 @@
+// Solid patterns: the octave plan, band-limited sums, marble and wood.
+#include <parvo/solid.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace parvo {
+
+namespace {
+
+constexpr std::size_t kChunk = 256;
+constexpr double kMaxFrequency = 1099511627776.0;  // 2^40 cells per unit
+
+bool finite(double v) { return v - v == 0; }
+bool finite(Vec3 v) { return finite(v.x) && finite(v.y) && finite(v.z); }
+
+// Octave amplitudes are summed with |n| (turbulence, marble) or n (fbm, wood).
+bool uses_abs(Pattern p) { return p == Pattern::turbulence || p == Pattern::marble; }
+
+}  // namespace
+
+double sin_turns(double t) {
+    if (!finite(t)) return std::numeric_limits<double>::quiet_NaN();
+    double r = t - std::floor(t);  // exact, in [0, 1)
+    if (r >= 0.5) r -= 1.0;        // [-1/2, 1/2)
+    if (r > 0.25) r = 0.5 - r;     // sin(π - x) = sin x
+    if (r < -0.25) r = -0.5 - r;
+    const double x = 6.283185307179586 * r, x2 = x * x;  // |x| <= π/2
+    // Taylor series to x^19: the first omitted term is below 3e-16 at π/2.
+    double s = 1.0 / 121645100408832000.0;
+    s = s * x2 - 1.0 / 355687428096000.0;
+    s = s * x2 + 1.0 / 1307674368000.0;
+    s = s * x2 - 1.0 / 6227020800.0;
+    s = s * x2 + 1.0 / 39916800.0;
+    s = s * x2 - 1.0 / 362880.0;
+    s = s * x2 + 1.0 / 5040.0;
+    s = s * x2 - 1.0 / 120.0;
+    s = s * x2 + 1.0 / 6.0;
+    return x - (x * x2) * s;
+}
+
+double cos_turns(double t) { return sin_turns(t + 0.25); }
+
+SolidSampler::SolidSampler(const Solid& s) : s_(s) {
+    auto bad = [](const std::string& m) { throw UsageError(m); };
+    if (!finite(s.frequency) || s.frequency <= 0 || s.frequency > kMaxFrequency)
+        bad(fmt::format("frequency {} must be in (0, 2^40]", s.frequency));
+    if (!finite(s.lacunarity) || s.lacunarity <= 1 || s.lacunarity > 16)
+        bad(fmt::format("lacunarity {} must be in (1, 16]", s.lacunarity));
+    if (!finite(s.gain) || s.gain <= 0 || s.gain > 4) bad(fmt::format("gain {} must be in (0, 4]", s.gain));
+    if (s.octaves < 0 || s.octaves > kMaxOctaves)
+        bad(fmt::format("octaves {} must be in 1..{} (or auto)", s.octaves, kMaxOctaves));
+    if (s.octaves == 0 && !s.clamp) bad("automatic octaves need band-limiting (drop --no-clamp or give a count)");
+    if (!finite(s.stripes) || s.stripes < 0) bad(fmt::format("stripes {} must be finite and >= 0", s.stripes));
+    if (!finite(s.amplitude)) bad("amplitude must be finite");
+    if (!finite(s.axis) || length(s.axis) == 0) bad("axis must be a finite, non-zero vector");
+    if (!finite(s.center) || !finite(s.tile.origin)) bad("centre and tile origin must be finite");
+    for (int a = 0; a < 3; ++a)
+        if (!finite(s.tile.size[a]) || s.tile.size[a] < 0) bad("tile sizes must be finite and >= 0");
+    const bool tiled = s.tile.size.x > 0 || s.tile.size.y > 0 || s.tile.size.z > 0;
+    if (tiled && s.pattern == Pattern::wood) bad("wood cannot tile: its rings are not periodic");
+    axis_ = normalize(s.axis);
+
+    const int planned = s.pattern == Pattern::noise ? 1 : (s.octaves == 0 ? kMaxOctaves : s.octaves);
+    double f = s.frequency, amp = 1, sum = 0;
+    for (int i = 0; i < planned; ++i, f *= s.lacunarity, amp *= s.gain) {
+        if (f > kMaxFrequency) {
+            if (s.octaves == 0) break;  // auto: the plan just ends here
+            bad(fmt::format("octave {} would have {:.3g} cells per unit (over 2^40): use fewer octaves or a "
+                            "lower frequency", i + 1, f));
+        }
+        Octave o{{f, f, f}, Lattice{octave_seed(s.seed, i), {0, 0, 0}}, amp};
+        for (int a = 0; a < 3; ++a) {
+            const double size = s.tile.size[a];
+            if (size <= 0) continue;
+            const double cells = std::max(1.0, std::floor(f * size + 0.5));
+            if (cells > 4e18) bad("tile too large for its frequency");
+            o.lattice.period[a] = std::int64_t(cells);
+            o.f[a] = cells / size;
+        }
+        oct_.push_back(o);
+        sum += amp;
+    }
+    norm_ = 1.0 / sum;
+    mean_abs_ = noise_range(s.noise).mean_abs;
+    k_ = s.stripes * axis_;
+    for (int a = 0; a < 3; ++a)
+        if (s.tile.size[a] > 0) k_[a] = std::floor(k_[a] * s.tile.size[a] + 0.5) / s.tile.size[a];
+}
+
+Bands SolidSampler::bands(double footprint) const {
+    Bands b;
+    b.requested = s_.pattern == Pattern::noise ? 1 : (s_.octaves == 0 ? kMaxOctaves : s_.octaves);
+    for (const auto& o : oct_) {
+        const double w = octave_weight(std::max({o.f[0], o.f[1], o.f[2]}), footprint);
+        if (w > 0) ++b.below_nyquist;
+        if (w > 0 || !s_.clamp) {
+            ++b.used;
+            b.last_weight = s_.clamp ? w : 1.0;
+        }
+    }
+    if (s_.clamp && b.used < int(oct_.size()) && b.used == 0) b.last_weight = 0;
+    b.stripe_weight = s_.clamp ? octave_weight(length(k_), footprint) : 1.0;
+    return b;
+}
+
+void SolidSampler::values(const double* x, const double* y, const double* z, std::size_t n, double footprint,
+                          float* out, const double* footprints) const {
+    alignas(64) double xs[kChunk], ys[kChunk], zs[kChunk], sum[kChunk], w[kChunk];
+    alignas(64) float nv[kChunk];
+    const bool abs_sum = uses_abs(s_.pattern);
+    const Vec3 o = s_.tile.origin;
+    for (std::size_t s0 = 0; s0 < n; s0 += kChunk) {
+        const std::size_t m = std::min(kChunk, n - s0);
+        const double *px = x + s0, *py = y + s0, *pz = z + s0, *fp = footprints ? footprints + s0 : nullptr;
+        std::fill(sum, sum + m, 0.0);
+        for (const Octave& oc : oct_) {
+            const double fmax = std::max({oc.f[0], oc.f[1], oc.f[2]});
+            double wmax = !s_.clamp ? 1.0 : octave_weight(fmax, footprint);
+            if (fp) {
+                wmax = 0;
+                for (std::size_t q = 0; q < m; ++q) wmax = std::max(wmax, w[q] = octave_weight(fmax, fp[q]));
+            } else {
+                std::fill(w, w + m, wmax);
+            }
+            if (wmax == 0) {  // the whole chunk is past Nyquist: only the mean of |n| remains
+                if (abs_sum)
+                    for (std::size_t q = 0; q < m; ++q) sum[q] += oc.amp * mean_abs_;
+                continue;
+            }
+            for (std::size_t q = 0; q < m; ++q) {
+                xs[q] = (px[q] - o.x) * oc.f[0];
+                ys[q] = (py[q] - o.y) * oc.f[1];
+                zs[q] = (pz[q] - o.z) * oc.f[2];
+            }
+            noise(s_.noise, oc.lattice, xs, ys, zs, m, nv);
+            if (abs_sum)
+                for (std::size_t q = 0; q < m; ++q)
+                    sum[q] += oc.amp * (w[q] * std::fabs(double(nv[q])) + (1.0 - w[q]) * mean_abs_);
+            else
+                for (std::size_t q = 0; q < m; ++q) sum[q] += oc.amp * (w[q] * double(nv[q]));
+        }
+        float* dst = out + s0;
+        switch (s_.pattern) {
+            case Pattern::noise:
+            case Pattern::fbm:
+                for (std::size_t q = 0; q < m; ++q) dst[q] = float(0.5 + 0.5 * norm_ * sum[q]);
+                break;
+            case Pattern::turbulence:
+                for (std::size_t q = 0; q < m; ++q) dst[q] = float(norm_ * sum[q]);
+                break;
+            case Pattern::marble:
+                for (std::size_t q = 0; q < m; ++q) {
+                    const double along = k_.x * (px[q] - o.x) + k_.y * (py[q] - o.y) + k_.z * (pz[q] - o.z);
+                    const double stripe = s_.clamp ? octave_weight(length(k_), fp ? fp[q] : footprint) : 1.0;
+                    const double phase = along + s_.stripes * s_.amplitude * sum[q];
+                    dst[q] = float(0.5 + 0.5 * stripe * sin_turns(phase));
+                }
+                break;
+            case Pattern::wood:
+                for (std::size_t q = 0; q < m; ++q) {
+                    const Vec3 d{px[q] - s_.center.x, py[q] - s_.center.y, pz[q] - s_.center.z};
+                    const double r = length(d - dot(d, axis_) * axis_);
+                    const double stripe = s_.clamp ? octave_weight(s_.stripes, fp ? fp[q] : footprint) : 1.0;
+                    const double phase = s_.stripes * (r + s_.amplitude * norm_ * sum[q]);
+                    dst[q] = float(0.5 + 0.5 * stripe * sin_turns(phase));
+                }
+                break;
+        }
+        for (std::size_t q = 0; q < m; ++q)
+            if (!(finite(px[q]) && finite(py[q]) && finite(pz[q]))) dst[q] = std::numeric_limits<float>::quiet_NaN();
+    }
+}
+
+float SolidSampler::value(Vec3 p, double footprint) const {
+    float v;
+    values(&p.x, &p.y, &p.z, 1, footprint, &v);
+    return v;
+}
+
+double SolidSampler::reference(Vec3 p, double footprint) const {
+    if (!finite(p)) return std::numeric_limits<double>::quiet_NaN();
+    const bool abs_sum = uses_abs(s_.pattern);
+    const Vec3 o = s_.tile.origin;
+    double sum = 0;
+    for (const Octave& oc : oct_) {
+        const double fmax = std::max({oc.f[0], oc.f[1], oc.f[2]});
+        const double w = s_.clamp ? octave_weight(fmax, footprint) : 1.0;
+        const double n = w > 0 ? noise_reference(s_.noise, oc.lattice, (p.x - o.x) * oc.f[0],
+                                                 (p.y - o.y) * oc.f[1], (p.z - o.z) * oc.f[2])
+                               : 0.0;
+        sum += abs_sum ? oc.amp * (w * std::fabs(n) + (1.0 - w) * mean_abs_) : oc.amp * w * n;
+    }
+    switch (s_.pattern) {
+        case Pattern::noise:
+        case Pattern::fbm: return 0.5 + 0.5 * norm_ * sum;
+        case Pattern::turbulence: return norm_ * sum;
+        case Pattern::marble: {
+            const double stripe = s_.clamp ? octave_weight(length(k_), footprint) : 1.0;
+            return 0.5 + 0.5 * stripe * sin_turns(dot(k_, p - o) + s_.stripes * s_.amplitude * sum);
+        }
+        case Pattern::wood: {
+            const Vec3 d = p - s_.center;
+            const double r = length(d - dot(d, axis_) * axis_);
+            const double stripe = s_.clamp ? octave_weight(s_.stripes, footprint) : 1.0;
+            return 0.5 + 0.5 * stripe * sin_turns(s_.stripes * (r + s_.amplitude * norm_ * sum));
+        }
+    }
+    return 0;
+}
+
+}  // namespace parvo
