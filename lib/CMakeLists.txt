@@ -18,7 +18,7 @@ find_library(PARVO_OPENVDB_LIBRARY openvdb REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 target_include_directories(parvo SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE})
 # OIIO and OpenEXR stay private: only src/io*.cpp include them.
-target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
+target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
   fmt::fmt nlohmann_json::nlohmann_json ${PARVO_OPENVDB_LIBRARY} tinyobjloader::tinyobjloader PUBLIC TBB::tbb)
 set_target_properties(parvo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME parvo)

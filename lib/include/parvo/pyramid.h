@@ -60,6 +60,7 @@ struct Pyramid {
     Filter filter = Filter::box;
     Rounding rounding = Rounding::down;
     Wrap wrap;
+    std::vector<double> seconds;  // build time per entry of `levels` (0 for the source)
 };
 
 struct RipMap {
@@ -71,8 +72,8 @@ struct RipMap {
     const Image& at(int lx, int ly) const { return levels[std::size_t(ly) * nx + lx]; }
 };
 
-Pyramid build_mip(const Image& src, const PyramidOptions& opt = {});
-RipMap build_rip(const Image& src, const PyramidOptions& opt = {});
+Pyramid build_mip(Image src, const PyramidOptions& opt = {});  // move the source in to avoid a copy
+RipMap build_rip(Image src, const PyramidOptions& opt = {});
 
 // Resamples a whole image to w×h with the options' filter/wrap in linear light (what one
 // pyramid step does); `ref` variants accumulate in double from the source, for error reports.
