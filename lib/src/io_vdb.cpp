@@ -87,7 +87,7 @@ Volume read_vdb(const std::string& path) {
         v.origin = {m[12] - 0.5 * m[0] + s.full_x * m[0], m[13] - 0.5 * m[5] + s.full_y * m[5],
                     m[14] - 0.5 * m[10] + s.full_z * m[10]};
     }
-    const std::string cs = s.get_string_attribute("parvo:colorspace");
+    const std::string cs = s.get_string_attribute("openvdb:parvo:colorspace");
     if (!cs.empty()) v.colorspace = parse_enum<ColorSpace>(cs);
     return v;
 }
