@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace parvo {
@@ -236,6 +237,7 @@ PARVO_INLINE void batch(const Lattice& L, const double* xs, const double* ys, co
     const float scale = float(1.0 / kRawBound[int(Cell::type)]);
     alignas(64) double ci[kChunk], cj[kChunk], ck[kChunk];
     alignas(64) float fx[kChunk], fy[kChunk], fz[kChunk];
+    alignas(64) unsigned char change[kChunk];
     Block<Cell> block;
     for (std::size_t s = 0; s < n; s += kChunk) {
         const std::size_t m = std::min(kChunk, n - s);
@@ -246,10 +248,14 @@ PARVO_INLINE void batch(const Lattice& L, const double* xs, const double* ys, co
             split_slow(x, m, Cell::shift, ci, fx), split_slow(y, m, Cell::shift, cj, fy);
             split_slow(z, m, Cell::shift, ck, fz);
         }
+        // Where the cell changes: a vectorised compare, then memchr finds each run's end.
+        change[0] = 1;
+        for (std::size_t q = 1; q < m; ++q)
+            change[q] = (ci[q] != ci[q - 1]) | (cj[q] != cj[q - 1]) | (ck[q] != ck[q - 1]);
         float* o = out + s;
         for (std::size_t q = 0; q < m;) {
-            std::size_t e = q + 1;
-            while (e < m && ci[e] == ci[q] && cj[e] == cj[q] && ck[e] == ck[q]) ++e;
+            const void* next = q + 1 < m ? std::memchr(change + q + 1, 1, m - q - 1) : nullptr;
+            const std::size_t e = next ? std::size_t(static_cast<const unsigned char*>(next) - change) : m;
             const auto i = std::int64_t(ci[q]), j = std::int64_t(cj[q]), k = std::int64_t(ck[q]);
             if (!block.valid || i != block.i || j != block.j || k != block.k) block.go(L, i, j, k);
             const Cell& c = block.cell;

@@ -32,14 +32,7 @@ std::uint64_t octave_seed(std::uint64_t seed, int octave) {
     return detail::fmix64(seed ^ detail::fmix64(std::uint64_t(octave) + 0x632BE59BD9B4E019ull));
 }
 
-double octave_weight(double f, double w) {
-    // q: lattice cells per sample. Whole below q0, gone at q1 = 1/kNyquistCells.
-    const double q = f * w, q1 = 1.0 / kNyquistCells, q0 = 0.5 * q1;
-    if (!(q < q1)) return 0.0;  // also NaN
-    if (q <= q0) return 1.0;
-    const double t = (q1 - q) / (q1 - q0);
-    return t * t * (3.0 - 2.0 * t);
-}
+double octave_weight(double f, double w) { return detail::octave_weight_inline(f, w); }
 
 int octaves_below_nyquist(double f0, double lacunarity, double w, int limit) {
     int n = 0;

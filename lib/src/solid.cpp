@@ -1,6 +1,8 @@
 // Solid patterns: the octave plan, band-limited sums, marble and wood.
 #include <parvo/solid.h>
 
+#include "noise_internal.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -22,25 +24,7 @@ bool uses_abs(Pattern p) { return p == Pattern::turbulence || p == Pattern::marb
 
 }  // namespace
 
-double sin_turns(double t) {
-    if (!finite(t)) return std::numeric_limits<double>::quiet_NaN();
-    double r = t - std::floor(t);  // exact, in [0, 1)
-    if (r >= 0.5) r -= 1.0;        // [-1/2, 1/2)
-    if (r > 0.25) r = 0.5 - r;     // sin(π - x) = sin x
-    if (r < -0.25) r = -0.5 - r;
-    const double x = 6.283185307179586 * r, x2 = x * x;  // |x| <= π/2
-    // Taylor series to x^19: the first omitted term is below 3e-16 at π/2.
-    double s = 1.0 / 121645100408832000.0;
-    s = s * x2 - 1.0 / 355687428096000.0;
-    s = s * x2 + 1.0 / 1307674368000.0;
-    s = s * x2 - 1.0 / 6227020800.0;
-    s = s * x2 + 1.0 / 39916800.0;
-    s = s * x2 - 1.0 / 362880.0;
-    s = s * x2 + 1.0 / 5040.0;
-    s = s * x2 - 1.0 / 120.0;
-    s = s * x2 + 1.0 / 6.0;
-    return x - (x * x2) * s;
-}
+double sin_turns(double t) { return detail::sin_turns_inline(t); }
 
 double cos_turns(double t) { return sin_turns(t + 0.25); }
 
@@ -113,22 +97,28 @@ void SolidSampler::values(const double* x, const double* y, const double* z, std
     alignas(64) float nv[kChunk];
     const bool abs_sum = uses_abs(s_.pattern);
     const Vec3 o = s_.tile.origin;
+    const double mean = mean_abs_;
     for (std::size_t s0 = 0; s0 < n; s0 += kChunk) {
         const std::size_t m = std::min(kChunk, n - s0);
         const double *px = x + s0, *py = y + s0, *pz = z + s0, *fp = footprints ? footprints + s0 : nullptr;
+        // One footprint for the chunk (planes, volumes) keeps the weights scalar.
+        double f0 = fp ? fp[0] : footprint;
+        bool uniform = true;
+        if (fp)
+            for (std::size_t q = 0; q < m; ++q) uniform &= fp[q] == f0;
+        const bool per_point = s_.clamp && !uniform;
         std::fill(sum, sum + m, 0.0);
         for (const Octave& oc : oct_) {
             const double fmax = std::max({oc.f[0], oc.f[1], oc.f[2]});
-            double wmax = !s_.clamp ? 1.0 : octave_weight(fmax, footprint);
-            if (fp) {
+            double wmax = !s_.clamp ? 1.0 : detail::octave_weight_inline(fmax, f0);
+            if (per_point) {
                 wmax = 0;
-                for (std::size_t q = 0; q < m; ++q) wmax = std::max(wmax, w[q] = octave_weight(fmax, fp[q]));
-            } else {
-                std::fill(w, w + m, wmax);
+                for (std::size_t q = 0; q < m; ++q) wmax = std::max(wmax, w[q] = detail::octave_weight_inline(fmax, fp[q]));
             }
+            const double amp = oc.amp;
             if (wmax == 0) {  // the whole chunk is past Nyquist: only the mean of |n| remains
                 if (abs_sum)
-                    for (std::size_t q = 0; q < m; ++q) sum[q] += oc.amp * mean_abs_;
+                    for (std::size_t q = 0; q < m; ++q) sum[q] += amp * mean;
                 continue;
             }
             for (std::size_t q = 0; q < m; ++q) {
@@ -137,13 +127,22 @@ void SolidSampler::values(const double* x, const double* y, const double* z, std
                 zs[q] = (pz[q] - o.z) * oc.f[2];
             }
             noise(s_.noise, oc.lattice, xs, ys, zs, m, nv);
-            if (abs_sum)
-                for (std::size_t q = 0; q < m; ++q)
-                    sum[q] += oc.amp * (w[q] * std::fabs(double(nv[q])) + (1.0 - w[q]) * mean_abs_);
+            if (per_point && abs_sum)
+                for (std::size_t q = 0; q < m; ++q) sum[q] += amp * (w[q] * std::fabs(double(nv[q])) + (1.0 - w[q]) * mean);
+            else if (per_point)
+                for (std::size_t q = 0; q < m; ++q) sum[q] += amp * (w[q] * double(nv[q]));
+            else if (abs_sum)
+                for (std::size_t q = 0; q < m; ++q) sum[q] += amp * (wmax * std::fabs(double(nv[q])) + (1.0 - wmax) * mean);
             else
-                for (std::size_t q = 0; q < m; ++q) sum[q] += oc.amp * (w[q] * double(nv[q]));
+                for (std::size_t q = 0; q < m; ++q) sum[q] += amp * (wmax * double(nv[q]));
         }
         float* dst = out + s0;
+        const double stripe_f = s_.pattern == Pattern::marble ? length(k_) : s_.stripes;
+        const double stripe0 = s_.clamp ? detail::octave_weight_inline(stripe_f, f0) : 1.0;
+        if (per_point)
+            for (std::size_t q = 0; q < m; ++q) w[q] = detail::octave_weight_inline(stripe_f, fp[q]);
+        else
+            std::fill(w, w + m, stripe0);
         switch (s_.pattern) {
             case Pattern::noise:
             case Pattern::fbm:
@@ -152,26 +151,26 @@ void SolidSampler::values(const double* x, const double* y, const double* z, std
             case Pattern::turbulence:
                 for (std::size_t q = 0; q < m; ++q) dst[q] = float(norm_ * sum[q]);
                 break;
-            case Pattern::marble:
+            case Pattern::marble: {
+                const double disp = s_.stripes * s_.amplitude;
                 for (std::size_t q = 0; q < m; ++q) {
                     const double along = k_.x * (px[q] - o.x) + k_.y * (py[q] - o.y) + k_.z * (pz[q] - o.z);
-                    const double stripe = s_.clamp ? octave_weight(length(k_), fp ? fp[q] : footprint) : 1.0;
-                    const double phase = along + s_.stripes * s_.amplitude * sum[q];
-                    dst[q] = float(0.5 + 0.5 * stripe * sin_turns(phase));
+                    dst[q] = float(0.5 + 0.5 * w[q] * detail::sin_turns_inline(along + disp * sum[q]));
                 }
                 break;
-            case Pattern::wood:
+            }
+            case Pattern::wood: {
+                const double disp = s_.amplitude * norm_;
                 for (std::size_t q = 0; q < m; ++q) {
                     const Vec3 d{px[q] - s_.center.x, py[q] - s_.center.y, pz[q] - s_.center.z};
                     const double r = length(d - dot(d, axis_) * axis_);
-                    const double stripe = s_.clamp ? octave_weight(s_.stripes, fp ? fp[q] : footprint) : 1.0;
-                    const double phase = s_.stripes * (r + s_.amplitude * norm_ * sum[q]);
-                    dst[q] = float(0.5 + 0.5 * stripe * sin_turns(phase));
+                    dst[q] = float(0.5 + 0.5 * w[q] * detail::sin_turns_inline(s_.stripes * (r + disp * sum[q])));
                 }
                 break;
+            }
         }
         for (std::size_t q = 0; q < m; ++q)
-            if (!(finite(px[q]) && finite(py[q]) && finite(pz[q]))) dst[q] = std::numeric_limits<float>::quiet_NaN();
+            dst[q] = finite(px[q]) && finite(py[q]) && finite(pz[q]) ? dst[q] : std::numeric_limits<float>::quiet_NaN();
     }
 }
 

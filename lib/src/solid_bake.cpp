@@ -35,19 +35,23 @@ private:
 
 // Pattern values to output channels: scalar or ramp colour (display values; linear for
 // float storage), plus coverage alpha when `alpha`.
-void compose(const BakeOptions& o, bool linear_out, bool alpha, const float* v,
-             const unsigned char* covered, int n, float* out) {
+void compose(const BakeOptions& o, bool linear_out, bool alpha, const float* v, const unsigned char* covered,
+             int n, float* out, std::vector<float>& rgb) {
     const int nc = (o.ramp ? 3 : 1) + (alpha ? 1 : 0);
+    if (o.ramp) {
+        rgb.resize(3 * std::size_t(n));
+        o.ramp->apply(v, std::size_t(n), rgb.data());
+    }
     for (int x = 0; x < n; ++x) {
         float* p = out + std::size_t(x) * nc;
         const bool in = covered[x] != 0;
-        if (o.ramp) {
-            o.ramp->eval(v[x], p);
-            if (linear_out)
-                for (int c = 0; c < 3; ++c) p[c] = srgb_to_linear(p[c]);
-        } else {
+        if (o.ramp)
+            for (int c = 0; c < 3; ++c) {
+                const float e = rgb[3 * std::size_t(x) + std::size_t(c)];
+                p[c] = linear_out ? srgb_to_linear(e) : e;
+            }
+        else
             p[0] = v[x];
-        }
         if (!in)
             for (int c = 0; c < nc; ++c) p[c] = 0;
         if (alpha) p[nc - 1] = in ? 1.0f : 0.0f;
@@ -137,13 +141,13 @@ Image bake_image(const Solid& solid, const Surface& surface, const BakeOptions& 
         const std::size_t w = std::size_t(o.width);
         std::vector<double> px(w), py(w), pz(w), fp(w);
         std::vector<unsigned char> cov(w);
-        std::vector<float> v(w), out(w * nc);
+        std::vector<float> v(w), out(w * nc), rgb;
         double lo = std::numeric_limits<double>::infinity(), hi = 0;
         std::size_t in = 0;
         for (int y = r.begin(); y < r.end(); ++y) {
             map.row(y, px.data(), py.data(), pz.data(), fp.data(), cov.data());
             sampler.values(px.data(), py.data(), pz.data(), w, 0, v.data(), fp.data());
-            compose(o, linear_out, alpha, v.data(), cov.data(), o.width, out.data());
+            compose(o, linear_out, alpha, v.data(), cov.data(), o.width, out.data(), rgb);
             img.set_row(y, out.data());
             for (std::size_t x = 0; x < w; ++x)
                 if (cov[x]) lo = std::min(lo, fp[x]), hi = std::max(hi, fp[x]), ++in;
@@ -200,11 +204,11 @@ Volume bake_volume(const Solid& solid, const Box& box, const BakeOptions& o, Bak
         const std::size_t w = std::size_t(box.nx);
         std::vector<double> px(w), py(w), pz(w), fp(w);
         std::vector<unsigned char> cov(w);
-        std::vector<float> v(w);
+        std::vector<float> v(w), rgb;
         for (int yz = r.begin(); yz < r.end(); ++yz) {
             row(yz, px.data(), py.data(), pz.data(), fp.data(), cov.data());
             sampler.values(px.data(), py.data(), pz.data(), w, footprint, v.data());
-            compose(o, true, false, v.data(), cov.data(), box.nx, vol.at(0, yz % box.ny, yz / box.ny));
+            compose(o, true, false, v.data(), cov.data(), box.nx, vol.at(0, yz % box.ny, yz / box.ny), rgb);
         }
         progress.add(std::size_t(r.size()));
     });

@@ -68,46 +68,73 @@ ColorRamp parse_ramp(const std::string& text, RampInterp interp) {
     return r;
 }
 
-void ColorRamp::eval(float v, float rgb[3]) const {
-    const int n = int(stops.size());
-    if (n == 0) {
-        rgb[0] = rgb[1] = rgb[2] = v;
-        return;
-    }
-    const double x = std::isnan(v) ? 0.0 : double(v);
-    int i = 0;
-    while (i + 2 < n && x >= stops[i + 1].t) ++i;
-    const double t0 = stops[i].t, t1 = stops[std::min(i + 1, n - 1)].t;
-    const double u = n == 1 ? 0.0 : std::clamp((x - t0) / (t1 - t0), 0.0, 1.0);
-    for (int c = 0; c < 3; ++c) {
-        // Control points i-1..i+2 with reflected phantoms at the ends.
-        auto at = [&](int k) -> double {
-            if (k < 0) return 2.0 * stops[0].rgb[c] - stops[std::min(1, n - 1)].rgb[c];
-            if (k >= n) return 2.0 * stops[n - 1].rgb[c] - stops[std::max(n - 2, 0)].rgb[c];
-            return stops[k].rgb[c];
-        };
-        const double p0 = at(i - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
-        const double u2 = u * u, u3 = u2 * u;
-        double out = 0;
-        switch (interp) {
-            case RampInterp::linear: out = p1 + u * (p2 - p1); break;
-            case RampInterp::catmull_rom:
-                out = 0.5 * ((2.0 * p1) + (p2 - p0) * u + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * u2 +
-                             (3.0 * p1 - p0 - 3.0 * p2 + p3) * u3);
-                break;
-            case RampInterp::bspline:
-                out = ((1.0 - u) * (1.0 - u) * (1.0 - u) * p0 + (3.0 * u3 - 6.0 * u2 + 4.0) * p1 +
-                       (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) * p2 + u3 * p3) / 6.0;
-                break;
+namespace {
+
+// The stops with a reflected phantom at each end (control points -1 and n), per channel, and
+// the per-channel range (the clamp against spline overshoot).
+struct Prepared {
+    std::vector<double> t, c;  // t: n positions; c: (n + 2) × 3 control values
+    double lo[3], hi[3];
+    explicit Prepared(const ColorRamp& r) {
+        const std::size_t n = r.stops.size();
+        c.resize((n + 2) * 3);
+        for (std::size_t k = 0; k < n; ++k) {
+            t.push_back(r.stops[k].t);
+            for (int ch = 0; ch < 3; ++ch) c[(k + 1) * 3 + std::size_t(ch)] = r.stops[k].rgb[ch];
         }
-        double lo = stops[0].rgb[c], hi = lo;
-        for (const auto& s : stops) lo = std::min(lo, double(s.rgb[c])), hi = std::max(hi, double(s.rgb[c]));
-        rgb[c] = float(std::clamp(out, lo, hi));
+        for (int ch = 0; ch < 3; ++ch) {
+            const std::size_t a = std::min<std::size_t>(1, n - 1), b = n >= 2 ? n - 2 : 0;
+            c[std::size_t(ch)] = 2.0 * r.stops[0].rgb[ch] - r.stops[a].rgb[ch];
+            c[(n + 1) * 3 + std::size_t(ch)] = 2.0 * r.stops[n - 1].rgb[ch] - r.stops[b].rgb[ch];
+            lo[ch] = hi[ch] = r.stops[0].rgb[ch];
+            for (const auto& s : r.stops) lo[ch] = std::min(lo[ch], double(s.rgb[ch])), hi[ch] = std::max(hi[ch], double(s.rgb[ch]));
+        }
+    }
+};
+
+// Weights of control points i-1..i+2 at local parameter u.
+void basis(RampInterp in, double u, double w[4]) {
+    const double u2 = u * u, u3 = u2 * u;
+    switch (in) {
+        case RampInterp::linear: w[0] = 0, w[1] = 1 - u, w[2] = u, w[3] = 0; return;
+        case RampInterp::catmull_rom:
+            w[0] = 0.5 * (-u + 2 * u2 - u3), w[1] = 0.5 * (2 - 5 * u2 + 3 * u3);
+            w[2] = 0.5 * (u + 4 * u2 - 3 * u3), w[3] = 0.5 * (u3 - u2);
+            return;
+        case RampInterp::bspline:
+            w[0] = (1 - u) * (1 - u) * (1 - u) / 6, w[1] = (3 * u3 - 6 * u2 + 4) / 6;
+            w[2] = (-3 * u3 + 3 * u2 + 3 * u + 1) / 6, w[3] = u3 / 6;
+            return;
     }
 }
 
+void eval_ramp(const Prepared& p, RampInterp in, float v, float rgb[3]) {
+    const int n = int(p.t.size());
+    const double x = std::isnan(v) ? 0.0 : double(v);
+    int i = 0;
+    while (i + 2 < n && x >= p.t[std::size_t(i) + 1]) ++i;
+    const double t0 = p.t[std::size_t(i)], t1 = p.t[std::size_t(std::min(i + 1, n - 1))];
+    const double u = n == 1 ? 0.0 : std::clamp((x - t0) / (t1 - t0), 0.0, 1.0);
+    double w[4];
+    basis(in, u, w);
+    const double* c = p.c.data() + std::size_t(i) * 3;  // control point i-1
+    for (int ch = 0; ch < 3; ++ch) {
+        const double out = w[0] * c[ch] + w[1] * c[3 + ch] + w[2] * c[6 + ch] + w[3] * c[9 + ch];
+        rgb[ch] = float(std::clamp(out, p.lo[ch], p.hi[ch]));
+    }
+}
+
+}  // namespace
+
+void ColorRamp::eval(float v, float rgb[3]) const { apply(&v, 1, rgb); }
+
 void ColorRamp::apply(const float* v, std::size_t n, float* rgb) const {
-    for (std::size_t q = 0; q < n; ++q) eval(v[q], rgb + 3 * q);
+    if (stops.empty()) {
+        for (std::size_t q = 0; q < n; ++q) rgb[3 * q] = rgb[3 * q + 1] = rgb[3 * q + 2] = v[q];
+        return;
+    }
+    const Prepared p(*this);
+    for (std::size_t q = 0; q < n; ++q) eval_ramp(p, interp, v[q], rgb + 3 * q);
 }
 
 }  // namespace parvo

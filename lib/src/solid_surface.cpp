@@ -138,13 +138,14 @@ void SurfaceMap::row(int y, double* px, double* py, double* pz, double* fp, unsi
     double radius = s.radius, slope = 0;
     if (s.kind == SurfaceKind::revolution) profile_at(s.profile, t, radius, slope);
     const double sin_theta = sin_turns(0.5 * t), cos_theta = cos_turns(0.5 * t);
+    const double plane_fp = std::max(length(s.u_axis) / w_, length(s.v_axis) / h_);
     for (int x = 0; x < w_; ++x) {
         const double u = (x + 0.5) / w_;
         Vec3 p;
         switch (s.kind) {
             case SurfaceKind::plane:
                 p = s.origin + u * s.u_axis + t * s.v_axis;
-                fp[x] = std::max(length(s.u_axis) / w_, length(s.v_axis) / h_);
+                fp[x] = plane_fp;
                 break;
             case SurfaceKind::sphere:
                 p = s.center + s.radius * Vec3{sin_theta * cos_turns(u), cos_theta, sin_theta * sin_turns(u)};
