@@ -254,8 +254,11 @@ PARVO_INLINE void batch(const Lattice& L, const double* xs, const double* ys, co
             change[q] = (ci[q] != ci[q - 1]) | (cj[q] != cj[q - 1]) | (ck[q] != ck[q - 1]);
         float* o = out + s;
         for (std::size_t q = 0; q < m;) {
-            const void* next = q + 1 < m ? std::memchr(change + q + 1, 1, m - q - 1) : nullptr;
-            const std::size_t e = next ? std::size_t(static_cast<const unsigned char*>(next) - change) : m;
+            std::size_t e = q + 1;
+            if (e < m && !change[e]) {  // a run: find its end (scattered points skip this)
+                const void* next = std::memchr(change + e, 1, m - e);
+                e = next ? std::size_t(static_cast<const unsigned char*>(next) - change) : m;
+            }
             const auto i = std::int64_t(ci[q]), j = std::int64_t(cj[q]), k = std::int64_t(ck[q]);
             if (!block.valid || i != block.i || j != block.j || k != block.k) block.go(L, i, j, k);
             const Cell& c = block.cell;

@@ -56,7 +56,11 @@ SolidSampler::SolidSampler(const Solid& s) : s_(s) {
             bad(fmt::format("octave {} would have {:.3g} cells per unit (over 2^40): use fewer octaves or a "
                             "lower frequency", i + 1, f));
         }
-        Octave o{{f, f, f}, Lattice{octave_seed(s.seed, i), {0, 0, 0}}, amp};
+        const std::uint64_t seed = octave_seed(s.seed, i);
+        // A fractional lattice offset per octave: no plane is a lattice plane of every octave
+        // (slices at z = 0 would show the lattice), and octaves are not all zero at the origin.
+        Octave o{{f, f, f}, {0, 0, 0}, Lattice{seed, {0, 0, 0}}, amp};
+        for (int a = 0; a < 3; ++a) o.offset[a] = double(octave_seed(seed, a + 1) >> 11) * 0x1p-53;
         for (int a = 0; a < 3; ++a) {
             const double size = s.tile.size[a];
             if (size <= 0) continue;
@@ -122,9 +126,9 @@ void SolidSampler::values(const double* x, const double* y, const double* z, std
                 continue;
             }
             for (std::size_t q = 0; q < m; ++q) {
-                xs[q] = (px[q] - o.x) * oc.f[0];
-                ys[q] = (py[q] - o.y) * oc.f[1];
-                zs[q] = (pz[q] - o.z) * oc.f[2];
+                xs[q] = (px[q] - o.x) * oc.f[0] + oc.offset[0];
+                ys[q] = (py[q] - o.y) * oc.f[1] + oc.offset[1];
+                zs[q] = (pz[q] - o.z) * oc.f[2] + oc.offset[2];
             }
             noise(s_.noise, oc.lattice, xs, ys, zs, m, nv);
             if (per_point && abs_sum)
@@ -188,8 +192,9 @@ double SolidSampler::reference(Vec3 p, double footprint) const {
     for (const Octave& oc : oct_) {
         const double fmax = std::max({oc.f[0], oc.f[1], oc.f[2]});
         const double w = s_.clamp ? octave_weight(fmax, footprint) : 1.0;
-        const double n = w > 0 ? noise_reference(s_.noise, oc.lattice, (p.x - o.x) * oc.f[0],
-                                                 (p.y - o.y) * oc.f[1], (p.z - o.z) * oc.f[2])
+        const double n = w > 0 ? noise_reference(s_.noise, oc.lattice, (p.x - o.x) * oc.f[0] + oc.offset[0],
+                                                 (p.y - o.y) * oc.f[1] + oc.offset[1],
+                                                 (p.z - o.z) * oc.f[2] + oc.offset[2])
                                : 0.0;
         sum += abs_sum ? oc.amp * (w * std::fabs(n) + (1.0 - w) * mean_abs_) : oc.amp * w * n;
     }

@@ -16,7 +16,7 @@ struct Preset {
     const char* stops;
 };
 constexpr Preset kPresets[] = {
-    {"marble", "0:39404c,0.1:7f8796,0.25:c9c8c6,0.5:ece9e3,1:f8f6f2"},
+    {"marble", "0:2a303b,0.03:4f5766,0.1:9a9ca3,0.3:d9d6d0,0.6:efece6,1:f8f7f3"},
     {"wood", "0:5a3217,0.3:8a5a2e,0.65:b98450,1:d6a66a"},
     {"grey", "0:000000,1:ffffff"},
     {"fire", "0:000000,0.3:6e0a00,0.55:e04800,0.8:ffc030,1:fffbe0"},
@@ -115,7 +115,7 @@ void eval_ramp(const Prepared& p, RampInterp in, float v, float rgb[3]) {
     while (i + 2 < n && x >= p.t[std::size_t(i) + 1]) ++i;
     const double t0 = p.t[std::size_t(i)], t1 = p.t[std::size_t(std::min(i + 1, n - 1))];
     const double u = n == 1 ? 0.0 : std::clamp((x - t0) / (t1 - t0), 0.0, 1.0);
-    double w[4];
+    double w[4] = {0, 0, 0, 0};
     basis(in, u, w);
     const double* c = p.c.data() + std::size_t(i) * 3;  // control point i-1
     for (int ch = 0; ch < 3; ++ch) {

@@ -116,7 +116,7 @@ TEST_CASE("noise is continuous across cell faces at |p| = 1e9 (C0 linear, C1 oth
     }
 }
 
-TEST_CASE("noise stays finite and varying up to |p| = 1e12; NaN in gives NaN out", "[noise]") {
+TEST_CASE("noise stays finite and varying up to |p| = 1e12 - NaN in gives NaN out", "[noise]") {
     Lattice l;
     for (NoiseType t : kAll) {
         for (double base : {1e8, 1e10, 1e12, -1e12}) {

@@ -153,7 +153,8 @@ TEST_CASE("marble and wood follow their formulas", "[solid]") {
     const Vec3 p{0.21, 0.73, 0.5};
     double turb = 0;
     for (const auto& o : m2.plan())
-        turb += o.amp * std::fabs(noise_reference(s.noise, o.lattice, p.x * o.f[0], p.y * o.f[1], p.z * o.f[2]));
+        turb += o.amp * std::fabs(noise_reference(s.noise, o.lattice, p.x * o.f[0] + o.offset[0],
+                                                   p.y * o.f[1] + o.offset[1], p.z * o.f[2] + o.offset[2]));
     CHECK(m2.reference(p, 0) == Approx(0.5 + 0.5 * std::sin(2 * M_PI * 3 * (p.x + 0.4 * turb))).margin(1e-12));
     CHECK(m2.value(p, 0) == Approx(m2.reference(p, 0)).margin(2e-6));
 
@@ -170,7 +171,7 @@ TEST_CASE("marble and wood follow their formulas", "[solid]") {
     }
 }
 
-TEST_CASE("dropped turbulence octaves keep their mean; band-limiting is continuous", "[solid][bandlimit]") {
+TEST_CASE("dropped turbulence octaves keep their mean - band-limiting is continuous", "[solid][bandlimit]") {
     Solid s;
     s.pattern = Pattern::turbulence;
     s.octaves = 6;
@@ -191,7 +192,7 @@ TEST_CASE("dropped turbulence octaves keep their mean; band-limiting is continuo
         CHECK(std::fabs(t.value(p, fp) - t.value(p, fp * 1.0001)) < 1e-3);
 }
 
-TEST_CASE("tiled solids repeat with the tile; tileable bakes wrap seamlessly", "[solid]") {
+TEST_CASE("tiled solids repeat with the tile - tileable bakes wrap seamlessly", "[solid]") {
     for (Pattern pat : {Pattern::noise, Pattern::fbm, Pattern::turbulence, Pattern::marble}) {
         Solid s;
         s.pattern = pat;
@@ -291,7 +292,7 @@ TEST_CASE("carving through a sphere, cylinder and surface of revolution", "[soli
     }
 }
 
-TEST_CASE("an OBJ mesh carves like its UV layout says; padding and alpha", "[solid][bake]") {
+TEST_CASE("an OBJ mesh carves like its UV layout says - padding and alpha", "[solid][bake]") {
     const auto dir = test::temp_dir("solid_mesh");
     const std::string obj = (dir / "quad.obj").string();
     {
@@ -338,7 +339,7 @@ TEST_CASE("an OBJ mesh carves like its UV layout says; padding and alpha", "[sol
     CHECK_THROWS_AS(read_obj((dir / "missing.obj").string()), Error);
 }
 
-TEST_CASE("volumes: OpenVDB written, read back through OpenImageIO; image stacks", "[solid][bake]") {
+TEST_CASE("volumes: OpenVDB written, read back through OpenImageIO - image stacks", "[solid][bake]") {
     const auto dir = test::temp_dir("solid_volume");
     Solid s;
     s.pattern = Pattern::marble;

@@ -94,6 +94,7 @@ public:
 
     struct Octave {
         double f[3];          // lattice frequency per axis (equal unless tiled)
+        double offset[3];     // lattice coordinate = (p - tile.origin)·f + offset, offset in [0, 1)
         Lattice lattice;      // octave seed and periods
         double amp;           // gain^i
     };
