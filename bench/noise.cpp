@@ -25,6 +25,7 @@
 #include <cstdlib>
 #include <functional>
 #include <random>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -32,14 +33,26 @@ namespace {
 
 constexpr int kSide = 1024;
 
-double median_seconds(int reps, const std::function<void()>& f) {
-    std::vector<double> t;
+double cpu_now() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// Median wall seconds of `reps` runs; `cpu` gets the median CPU seconds (all threads), which a
+// loaded machine disturbs less.
+double median_seconds(int reps, const std::function<void()>& f, double& cpu) {
+    std::vector<double> t, c;
     for (int i = 0; i < reps; ++i) {
         parvo::Stopwatch sw;
+        const double c0 = cpu_now();
         f();
         t.push_back(sw.seconds());
+        c.push_back(cpu_now() - c0);
     }
     std::sort(t.begin(), t.end());
+    std::sort(c.begin(), c.end());
+    cpu = c[c.size() / 2];
     return t[t.size() / 2];
 }
 
@@ -75,7 +88,7 @@ int main(int argc, char** argv) {
     parvo::Json out;
     double checksum = 0, err = -1;
     std::size_t samples = 0, evaluations = 0;
-    double seconds = 0;
+    double seconds = 0, cpu = 0;
     if (which == "rows1" || which == "rows8") {
         const int octaves = which == "rows1" ? 1 : 8;
         const double freq = octaves == 1 ? 16 : 4;
@@ -103,7 +116,7 @@ int main(int argc, char** argv) {
                 }
                 for (float f : v) checksum += f;
             }
-        });
+        }, cpu);
         if (ours) {  // the float fast path against the double reference, on one row
             slice_row(kSide / 3, xs, ys, zs);
             fbm.values(xs.data(), ys.data(), zs.data(), kSide, 0, v.data());
@@ -126,7 +139,7 @@ int main(int argc, char** argv) {
                 for (std::size_t i = 0; i < samples; ++i) v[i] = float(perlin.GetValue(xs[i], ys[i], zs[i]));
             checksum = 0;
             for (float f : v) checksum += f;
-        });
+        }, cpu);
         if (ours) {
             err = 0;
             for (std::size_t i = 0; i < 4096; ++i)
@@ -166,13 +179,14 @@ int main(int argc, char** argv) {
                 }
             });
             checksum = img.get(n / 2, n / 2, 0);
-        });
+        }, cpu);
         if (ours) err = rep.error.max_abs;
     } else {
         fmt::print(stderr, "noise: unknown case '{}'\n", which);
         return 2;
     }
     out["seconds"] = seconds;
+    out["cpu_seconds"] = cpu;
     out["samples"] = samples;
     out["evaluations"] = evaluations;
     out["threads"] = threads;

@@ -32,6 +32,8 @@ case = {"case": "noise: " + label, "ours_s": round(o["seconds"], 4), "peer": "li
         "peer_samples_per_s": round(p["samples"] / p["seconds"]),
         "ours_noise_evals_per_s_per_thread": round(o["evaluations"] / o["seconds"] / o["threads"]),
         "peer_noise_evals_per_s_per_thread": round(p["evaluations"] / p["seconds"] / p["threads"]),
+        "ours_cpu_s": round(o["cpu_seconds"], 4), "peer_cpu_s": round(p["cpu_seconds"], 4),
+        "ratio_cpu": round(p["cpu_seconds"] / o["cpu_seconds"], 3),
         "ours_max_err_vs_double": o.get("max_err_vs_double")}
 print(json.dumps(case))
 PY

@@ -5,11 +5,12 @@ target_include_directories(parvo PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(parvo PRIVATE -O3)
-# Noise and solid kernels: comparisons in vectorised loops need -fno-trapping-math (it changes
-# no value, only whether FP exception flags count as side effects).
+# Noise and solid kernels: comparisons and square roots in vectorised loops need
+# -fno-trapping-math and -fno-math-errno. Neither changes a value (they drop FP exception
+# flags and errno as side effects), so results stay bit-identical.
 file(GLOB parvo_noise_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/noise*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/solid*.cpp)
-set_source_files_properties(${parvo_noise_sources} PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+set_source_files_properties(${parvo_noise_sources} PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 # OpenVDB (io_vdb.cpp) ships no CMake config Debian can use without Boost.Iostreams; its
 # headers need Boost's. tinyobjloader reads OBJ meshes (io_obj.cpp).
 find_path(PARVO_OPENVDB_INCLUDE openvdb/openvdb.h REQUIRED)

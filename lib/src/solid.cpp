@@ -22,6 +22,12 @@ bool finite(Vec3 v) { return finite(v.x) && finite(v.y) && finite(v.z); }
 // Octave amplitudes are summed with |n| (turbulence, marble) or n (fbm, wood).
 bool uses_abs(Pattern p) { return p == Pattern::turbulence || p == Pattern::marble; }
 
+// Lattice coordinates of one axis: (p - origin)·f + offset.
+void to_lattice(const double* __restrict p, double origin, double f, double offset, std::size_t m,
+                double* __restrict out) {
+    for (std::size_t q = 0; q < m; ++q) out[q] = (p[q] - origin) * f + offset;
+}
+
 }  // namespace
 
 double sin_turns(double t) { return detail::sin_turns_inline(t); }
@@ -125,11 +131,9 @@ void SolidSampler::values(const double* x, const double* y, const double* z, std
                     for (std::size_t q = 0; q < m; ++q) sum[q] += amp * mean;
                 continue;
             }
-            for (std::size_t q = 0; q < m; ++q) {
-                xs[q] = (px[q] - o.x) * oc.f[0] + oc.offset[0];
-                ys[q] = (py[q] - o.y) * oc.f[1] + oc.offset[1];
-                zs[q] = (pz[q] - o.z) * oc.f[2] + oc.offset[2];
-            }
+            to_lattice(px, o.x, oc.f[0], oc.offset[0], m, xs);
+            to_lattice(py, o.y, oc.f[1], oc.offset[1], m, ys);
+            to_lattice(pz, o.z, oc.f[2], oc.offset[2], m, zs);
             noise(s_.noise, oc.lattice, xs, ys, zs, m, nv);
             if (per_point && abs_sum)
                 for (std::size_t q = 0; q < m; ++q) sum[q] += amp * (w[q] * std::fabs(double(nv[q])) + (1.0 - w[q]) * mean);
