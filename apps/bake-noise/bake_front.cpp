@@ -16,22 +16,30 @@ namespace parvo::bake_cli {
 
 namespace {
 
-std::vector<double> parse_numbers(const std::string& what, const std::string& text, std::size_t lo, std::size_t hi) {
-    std::vector<double> v;
+// Splits `text` at `sep` and parses each item with `parse` (which returns false when bad).
+template <class T, class Parse, class Message>
+std::vector<T> split(const std::string& text, char sep, Parse parse, Message bad_item) {
+    std::vector<T> v;
     std::stringstream ss(text);
     std::string item;
-    while (std::getline(ss, item, ',')) {
+    while (std::getline(ss, item, sep)) {
+        T value{};
         std::size_t pos = 0;
-        double d = 0;
+        bool ok = false;
         try {
-            d = std::stod(item, &pos);
+            ok = parse(item, value, pos) && pos == item.size();
         } catch (...) {
-            pos = 0;
         }
-        if (item.empty() || pos != item.size() || !std::isfinite(d))
-            throw UsageError(fmt::format("{} '{}': '{}' is not a finite number", what, text, item));
-        v.push_back(d);
+        if (!ok) throw UsageError(bad_item(item));
+        v.push_back(value);
     }
+    return v;
+}
+
+std::vector<double> parse_numbers(const std::string& what, const std::string& text, std::size_t lo, std::size_t hi) {
+    const auto v = split<double>(
+        text, ',', [](const std::string& s, double& d, std::size_t& pos) { return std::isfinite(d = std::stod(s, &pos)); },
+        [&](const std::string& item) { return what + " '" + text + "': '" + item + "' is not a finite number"; });
     if (v.size() < lo || v.size() > hi)
         throw UsageError(fmt::format("{} '{}' needs {} comma-separated numbers", what, text,
                                      lo == hi ? std::to_string(lo) : fmt::format("{} to {}", lo, hi)));
@@ -45,22 +53,11 @@ Vec3 vec3(const std::string& what, const std::string& text) {
 
 // "512", "512x256" or "64x64x32".
 std::vector<int> parse_resolution(const std::string& text) {
-    std::vector<int> r;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, 'x')) {
-        std::size_t pos = 0;
-        long n = 0;
-        try {
-            n = std::stol(item, &pos);
-        } catch (...) {
-            pos = 0;
-        }
-        if (item.empty() || pos != item.size() || n < 1 || n > (1 << 20))
-            throw UsageError("resolution '" + text + "' must be W, WxH or WxHxD with sides 1..1048576");
-        r.push_back(int(n));
-    }
-    if (r.empty() || r.size() > 3) throw UsageError("resolution '" + text + "' must be W, WxH or WxHxD");
+    const std::string bad = "resolution '" + text + "' must be W, WxH or WxHxD with sides 1..1048576";
+    auto r = split<int>(
+        text, 'x', [](const std::string& s, int& n, std::size_t& pos) { return (n = std::stoi(s, &pos)) >= 1 && n <= (1 << 20); },
+        [&](const std::string& item) { return bad + " (not '" + item + "')"; });
+    if (r.empty() || r.size() > 3) throw UsageError(bad);
     if (r.size() == 1) r.push_back(r[0]);
     return r;
 }

@@ -118,6 +118,22 @@ struct LinearCell {
     }
 };
 
+// Σ_abc wx[a]·wy[b]·wz[c]·v[a + N(b + Nc)], summed along x, then y, then z (a fixed order).
+template <int N, class T> PARVO_INLINE T tensor(const float* v, const T* wx, const T* wy, const T* wz) {
+    T acc = 0;
+    for (int c = 0; c < N; ++c) {
+        T plane = 0;
+        for (int b = 0; b < N; ++b) {
+            const float* r = v + N * (b + N * c);
+            T row = wx[0] * r[0];
+            for (int a = 1; a < N; ++a) row += wx[a] * r[a];
+            plane += wy[b] * row;
+        }
+        acc += wz[c] * plane;
+    }
+    return acc;
+}
+
 // --- triquadratic value noise: uniform quadratic B-spline, centred on lattice points --------
 struct QuadraticCell {
     static constexpr NoiseType type = NoiseType::triquadratic;
@@ -134,18 +150,9 @@ struct QuadraticCell {
         w[2] = T(0.5) * b * b;
     }
     template <class T> PARVO_INLINE T eval(T x, T y, T z) const {
-        T wx[3], wy[3], wz[3];
+        T wx[N], wy[N], wz[N];
         weights(x, wx), weights(y, wy), weights(z, wz);
-        T acc = 0;
-        for (int c = 0; c < 3; ++c) {
-            T plane = 0;
-            for (int b = 0; b < 3; ++b) {
-                const float* r = v + 3 * (b + 3 * c);
-                plane += wy[b] * (wx[0] * r[0] + wx[1] * r[1] + wx[2] * r[2]);
-            }
-            acc += wz[c] * plane;
-        }
-        return acc;
+        return tensor<N, T>(v, wx, wy, wz);
     }
 };
 
@@ -166,18 +173,9 @@ struct CubicCell {
         w[3] = T(0.5) * (t3 - t2);
     }
     template <class T> PARVO_INLINE T eval(T x, T y, T z) const {
-        T wx[4], wy[4], wz[4];
+        T wx[N], wy[N], wz[N];
         weights(x, wx), weights(y, wy), weights(z, wz);
-        T acc = 0;
-        for (int c = 0; c < 4; ++c) {
-            T plane = 0;
-            for (int b = 0; b < 4; ++b) {
-                const float* r = v + 4 * (b + 4 * c);
-                plane += wy[b] * (wx[0] * r[0] + wx[1] * r[1] + wx[2] * r[2] + wx[3] * r[3]);
-            }
-            acc += wz[c] * plane;
-        }
-        return acc;
+        return tensor<N, T>(v, wx, wy, wz);
     }
 };
 

@@ -25,7 +25,11 @@
 // vector to whole stripes per tile (wood cannot tile: rings are not periodic).
 //
 // Pitfalls: octaves = 0 ("auto") needs clamp; frequencies above 2^40 cells per unit are
-// refused (the lattice loses its meaning). Everything is deterministic (noise.h).
+// refused (the lattice loses its meaning). |n| has kinks where n crosses 0, so turbulence and
+// marble keep a little energy above Nyquist even with every octave below it. A volume's
+// footprint is its longest voxel edge: a thin box of few slices gets few octaves. Each octave
+// has its own seed and a fractional lattice offset (plan()), so slices at z = 0 show no
+// lattice planes. Everything is deterministic (noise.h).
 #pragma once
 #include <parvo/enums.h>
 #include <parvo/noise.h>
