@@ -85,7 +85,9 @@ ImageSpec to_spec(const OIIO::ImageSpec& s, const std::string& format, const Rea
 // Opens a file for reading with every guard; the path must be a real file (not "-").
 std::unique_ptr<OIIO::ImageInput> open_guarded(const std::string& path, const ReadOptions& opt) {
     check_readable(path);
-    if (exr_magic(path) && Imf::checkOpenEXRFile(path.c_str(), true, true, true))
+    // reduceTime = true flags every valid multi-level tiled file in OpenEXR 3.1 (maketx's and
+    // the corpus' MIP maps alike), so the full check runs.
+    if (exr_magic(path) && Imf::checkOpenEXRFile(path.c_str(), true, false, true))
         throw Error(path, "malformed OpenEXR file (failed the OpenEXR consistency check)");
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // PNG/TIFF: give us alpha as stored

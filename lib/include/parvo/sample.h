@@ -1,0 +1,119 @@
+// parvo/sample.h — texture lookups: nearest, bilinear, MIP, trilinear, RIP, anisotropic, EWA.
+//
+//   parvo::Texture tex = parvo::Texture::load("bricks.exr");   // mkmip output or a plain image
+//   parvo::SampleOptions so;  so.method = parvo::Method::ewa;
+//   parvo::Sampler sample(tex, so);                            // validates, precomputes tables
+//   float rgba[4];
+//   sample(u, v, parvo::Derivs{dudx, dvdx, dudy, dvdy}, rgba);
+//
+// Coordinates: u right, v down, [0,1]² covers the texture (v = 0 is the first row, as in OIIO);
+// texel centres at (i + 0.5)/width. Derivatives are per screen pixel, in uv units.
+// A Texture holds every level once in float linear RGBA, premultiplied (sRGB decoded, alpha
+// associated): grey is replicated into RGB and a missing alpha is 1. Lookups return that.
+//
+// Methods (each one short function in sample.cpp):
+//   nearest      level 0, the nearest texel: no filtering, aliases under minification
+//   bilinear     level 0, bilinear: still aliases
+//   mip-nearest  the nearest MIP level (λ rounded), bilinear inside it
+//   trilinear    bilinear in levels ⌊λ⌋ and ⌊λ⌋+1, blended by frac(λ) (Williams)
+//   ripmap       separate levels along u and v (needs RIP levels): sharper on axis-aligned tilt
+//   aniso        up to max_aniso trilinear probes along the footprint's major axis
+//   ewa          Heckbert's elliptical weighted average: a Gaussian over the footprint ellipse
+//                at the two levels around log2(minor axis), eccentricity capped at max_aniso
+//
+// Pitfalls: wrap modes come from the file's "wrapmodes" (as OIIO writes them) unless
+// TextureOptions::wrap overrides them. Non-finite (u, v) return the texture's mean; NaN texels
+// are replaced by 0 at load (nonfinite_texels() counts them) and values are clamped to ±1e38 so
+// that differences of texels cannot overflow. A Sampler must not outlive its Texture.
+#pragma once
+#include <parvo/io.h>
+#include <parvo/lod.h>
+#include <parvo/pyramid.h>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace parvo {
+
+enum class Method { nearest, bilinear, mip_nearest, trilinear, ripmap, aniso, ewa };
+template <> struct EnumNames<Method> {
+    static constexpr std::string_view what = "sampling method";
+    static constexpr std::pair<Method, std::string_view> names[] = {
+        {Method::nearest, "nearest"},     {Method::bilinear, "bilinear"}, {Method::mip_nearest, "mip-nearest"},
+        {Method::trilinear, "trilinear"}, {Method::ripmap, "ripmap"},     {Method::aniso, "aniso"},
+        {Method::ewa, "ewa"}};
+};
+
+struct SampleOptions {
+    Method method = Method::trilinear;
+    LodOptions lod;
+    int max_aniso = 16;     // aniso: most probes; ewa: largest major/minor ratio
+    float ewa_alpha = 2.f;  // ewa: Gaussian exp(-alpha r²) over the unit ellipse
+};
+
+struct TextureOptions {
+    std::optional<Wrap> wrap;  // default: the file's wrapmodes, else clamp
+    bool rip = false;          // plain image: also build RIP levels (for Method::ripmap)
+    PyramidOptions pyramid;    // plain image: how the levels are built
+    ReadOptions read;
+};
+
+// One level: width × height texels of 4 floats.
+struct TexLevel {
+    int width = 0, height = 0;
+    std::vector<float> texels;
+    const float* texel(int x, int y) const { return texels.data() + (std::size_t(y) * width + x) * 4; }
+};
+
+class Texture {
+public:
+    Texture() = default;
+    // mkmip outputs (tiled MIP files read level by level) or a plain image built in memory.
+    static Texture load(const std::string& path, const TextureOptions& opt = {});
+    Texture(const std::vector<Image>& mip_levels, Wrap wrap);  // finest first, each half the last
+    explicit Texture(const Pyramid& p);
+    explicit Texture(const RipMap& r);  // also fills the MIP chain from its diagonal
+
+    int width() const { return mip_.empty() ? 0 : mip_[0].width; }
+    int height() const { return mip_.empty() ? 0 : mip_[0].height; }
+    int channels() const { return channels_; }  // of the source (1..4 are used)
+    int levels() const { return int(mip_.size()); }
+    const TexLevel& level(int k) const { return mip_[std::size_t(k)]; }
+    bool has_rip() const { return rip_nx_ > 0; }
+    int rip_nx() const { return rip_nx_; }
+    int rip_ny() const { return rip_ny_; }
+    const TexLevel& rip(int lx, int ly) const { return rip_[std::size_t(ly) * rip_nx_ + lx]; }
+    const Wrap& wrap() const { return wrap_; }
+    const std::array<float, 4>& mean() const { return mean_; }
+    std::size_t nonfinite_texels() const { return nonfinite_; }
+
+    // The base texture as a continuous function: bilinear on level 0, in double (references).
+    void reference(double u, double v, double out[4]) const;
+
+private:
+    void finish();
+    std::vector<TexLevel> mip_, rip_;
+    int rip_nx_ = 0, rip_ny_ = 0, channels_ = 0;
+    Wrap wrap_;
+    std::array<float, 4> mean_{};
+    std::size_t nonfinite_ = 0;
+    friend struct TextureBuilder;
+};
+
+// Lookups with fixed options. Throws UsageError when the texture cannot serve the method
+// (ripmap without RIP levels) or an option is out of range.
+class Sampler {
+public:
+    Sampler(const Texture& tex, const SampleOptions& opt);
+    void operator()(float u, float v, const Derivs& d, float out[4]) const;
+    const SampleOptions& options() const { return opt_; }
+
+private:
+    const Texture* tex_;
+    SampleOptions opt_;
+    std::vector<float> gauss_;  // EWA weights by r² in [0,1)
+};
+
+}  // namespace parvo

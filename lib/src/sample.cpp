@@ -1,0 +1,216 @@
+// The lookup methods, each a short function over float linear RGBA levels.
+#include <parvo/sample.h>
+
+#include "sample_internal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace parvo {
+
+namespace {
+
+const float kBlack[4] = {0, 0, 0, 0};
+
+// Texel at integer-valued (x, y), any magnitude, through the wrap modes.
+inline const float* fetch(const TexLevel& L, const Wrap& w, float x, float y) {
+    const int xi = detail::wrap_coord(x, L.width, w.s), yi = detail::wrap_coord(y, L.height, w.t);
+    return xi < 0 || yi < 0 ? kBlack : L.texel(xi, yi);
+}
+
+// a + t·(b − a): exact when a == b, so constant textures stay exact through every blend.
+inline void lerp4(const float* a, const float* b, float t, float* out) {
+    for (int c = 0; c < 4; ++c) out[c] = a[c] + t * (b[c] - a[c]);
+}
+
+void nearest(const TexLevel& L, const Wrap& w, float u, float v, float out[4]) {
+    const float x = std::floor(u * float(L.width)), y = std::floor(v * float(L.height));
+    const bool inside = x >= 0 && y >= 0 && x < float(L.width) && y < float(L.height);
+    const float* p = inside ? L.texel(int(x), int(y)) : fetch(L, w, x, y);
+    std::copy(p, p + 4, out);
+}
+
+// The four texels around (u, v) (centres at (i + 0.5)/width), weighted by the fractions.
+void bilinear(const TexLevel& L, const Wrap& w, float u, float v, float out[4]) {
+    const float x = u * float(L.width) - 0.5f, y = v * float(L.height) - 0.5f;
+    const float x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;
+    const float *p00, *p10, *p01, *p11;
+    if (x0 >= 0 && y0 >= 0 && x0 + 1 < float(L.width) && y0 + 1 < float(L.height)) {
+        p00 = L.texel(int(x0), int(y0));
+        p10 = p00 + 4;
+        p01 = p00 + std::size_t(L.width) * 4;
+        p11 = p01 + 4;
+    } else {
+        p00 = fetch(L, w, x0, y0), p10 = fetch(L, w, x0 + 1, y0);
+        p01 = fetch(L, w, x0, y0 + 1), p11 = fetch(L, w, x0 + 1, y0 + 1);
+    }
+    float top[4], bottom[4];
+    lerp4(p00, p10, fx, top);
+    lerp4(p01, p11, fx, bottom);
+    lerp4(top, bottom, fy, out);
+}
+
+float mip_lod(const Texture& t, const SampleOptions& o, const Derivs& d) {
+    const float rho = footprint_texels(d, float(t.width()), float(t.height()), o.lod.formula);
+    return select_lod(rho, t.levels() - 1, o.lod);
+}
+
+// Williams: bilinear in the two levels around λ, blended by its fraction.
+void trilinear(const Texture& t, float u, float v, float lod, float out[4]) {
+    const int l0 = int(lod);
+    const float f = lod - float(l0);
+    bilinear(t.level(l0), t.wrap(), u, v, out);
+    if (f > 0 && l0 + 1 < t.levels()) {
+        float b[4];
+        bilinear(t.level(l0 + 1), t.wrap(), u, v, b);
+        lerp4(out, b, f, out);
+    }
+}
+
+// RIP map: levels chosen separately along u (λu) and v (λv), bilinear between four of them.
+void ripmap(const Texture& t, const SampleOptions& o, float u, float v, const Derivs& d, float out[4]) {
+    const RipLod r = select_rip_lod(d, float(t.width()), float(t.height()), t.rip_nx() - 1, t.rip_ny() - 1, o.lod);
+    const int x0 = int(r.u), y0 = int(r.v);
+    const int x1 = std::min(x0 + 1, t.rip_nx() - 1), y1 = std::min(y0 + 1, t.rip_ny() - 1);
+    const float fx = r.u - float(x0), fy = r.v - float(y0);
+    auto row = [&](int ly, float* res) {
+        bilinear(t.rip(x0, ly), t.wrap(), u, v, res);
+        if (fx > 0) {
+            float b[4];
+            bilinear(t.rip(x1, ly), t.wrap(), u, v, b);
+            lerp4(res, b, fx, res);
+        }
+    };
+    row(y0, out);
+    if (fy > 0) {
+        float b[4];
+        row(y1, b);
+        lerp4(out, b, fy, out);
+    }
+}
+
+// N trilinear probes spread evenly along the major axis of the footprint, averaged.
+void aniso(const Texture& t, const SampleOptions& o, float u, float v, const Derivs& d, float out[4]) {
+    const AnisoFootprint a = aniso_footprint(d, float(t.width()), float(t.height()), t.levels() - 1, o.max_aniso, o.lod);
+    for (int i = 0; i < a.probes; ++i) {
+        const float k = (float(i) + 0.5f) / float(a.probes) - 0.5f;
+        float p[4];
+        trilinear(t, u + k * a.du, v + k * a.dv, a.lod, i == 0 ? out : p);
+        if (i > 0) lerp4(out, p, 1.f / float(i + 1), out);  // running mean
+    }
+}
+
+// Heckbert's EWA in one level: Σ g(Q/F)·texel / Σ g(Q/F) over the texels inside the ellipse
+// Q(s, t) = A s² + B s t + C t² < F spanned by the axes a, b (level texels), widened by one
+// texel for reconstruction (the +1 terms). F = A·C − B²/4 written without cancellation.
+void ewa_level(const TexLevel& L, const Wrap& w, const std::vector<float>& g, float u, float v, double ax,
+               double ay, double bx, double by, float out[4]) {
+    const double s = double(u) * L.width - 0.5, t = double(v) * L.height - 0.5;
+    const double A = ay * ay + by * by + 1, B = -2 * (ax * ay + bx * by), C = ax * ax + bx * bx + 1;
+    const double cross = ax * by - ay * bx;
+    const double inv_f = 1.0 / (cross * cross + ax * ax + ay * ay + bx * bx + by * by + 1);
+    const double hs = std::min(std::sqrt(C), L.width + 2.0), ht = std::min(std::sqrt(A), L.height + 2.0);
+    const double s0 = std::ceil(s - hs), s1 = std::floor(s + hs), t0 = std::ceil(t - ht), t1 = std::floor(t + ht);
+    const bool inside = s0 >= 0 && t0 >= 0 && s1 < L.width && t1 < L.height;
+    // Sums relative to the centre texel: exact for constants, no overflow for ±1e38 texels.
+    const float* centre = fetch(L, w, float(std::round(s)), float(std::round(t)));
+    const double n = double(g.size());
+    double acc[4] = {0, 0, 0, 0}, wsum = 0;
+    for (double it = t0; it <= t1; ++it) {
+        const double tt = it - t;
+        for (double is = s0; is <= s1; ++is) {
+            const double ss = is - s, r2 = (A * ss * ss + B * ss * tt + C * tt * tt) * inv_f;
+            if (r2 >= 1) continue;
+            const double wt = g[std::size_t(std::min(r2 * n, n - 1))];
+            const float* p = inside ? L.texel(int(is), int(it)) : fetch(L, w, float(is), float(it));
+            for (int c = 0; c < 4; ++c) acc[c] += wt * (double(p[c]) - double(centre[c]));
+            wsum += wt;
+        }
+    }
+    for (int c = 0; c < 4; ++c) out[c] = float(double(centre[c]) + acc[c] / wsum);
+}
+
+// EWA at the two levels around log2(minor axis), the eccentricity capped at max_aniso.
+void ewa(const Texture& t, const SampleOptions& o, const std::vector<float>& g, float u, float v, const Derivs& d,
+         float out[4]) {
+    const double w0 = t.width(), h0 = t.height();
+    double ax = d.dudx * w0, ay = d.dvdx * h0, bx = d.dudy * w0, by = d.dvdy * h0;  // level-0 texels
+    if (!std::isfinite(ax + ay + bx + by)) return bilinear(t.level(t.levels() - 1), t.wrap(), u, v, out);
+    if (ax * ax + ay * ay < bx * bx + by * by) std::swap(ax, bx), std::swap(ay, by);
+    const double major = std::hypot(ax, ay), cap = o.max_aniso;
+    double minor = std::hypot(bx, by);
+    if (minor * cap < major) {  // too eccentric: widen the minor axis so the cost stays bounded
+        if (minor > 0) bx *= major / (minor * cap), by *= major / (minor * cap);
+        else bx = -ay / cap, by = ax / cap;
+        minor = major / cap;
+    }
+    const float lod = select_lod(float(minor), t.levels() - 1, o.lod);
+    const int l0 = int(lod);
+    const float f = lod - float(l0);
+    auto at = [&](int k, float* res) {
+        const TexLevel& L = t.level(k);
+        const double sx = L.width / w0, sy = L.height / h0;
+        ewa_level(L, t.wrap(), g, u, v, ax * sx, ay * sy, bx * sx, by * sy, res);
+    };
+    at(l0, out);
+    if (f > 0 && l0 + 1 < t.levels()) {
+        float b[4];
+        at(l0 + 1, b);
+        lerp4(out, b, f, out);
+    }
+}
+
+// Periodic and mirror coordinates folded into [0, 1] once, so lookups take the no-wrap path.
+// A mirrored copy also mirrors the footprint.
+inline void fold(float& u, WrapMode m, float& d1, float& d2) {
+    if (m == WrapMode::periodic) {
+        u -= std::floor(u);
+    } else if (m == WrapMode::mirror) {
+        u -= 2.f * std::floor(u * 0.5f);
+        if (u > 1.f) u = 2.f - u, d1 = -d1, d2 = -d2;
+    }
+}
+
+}  // namespace
+
+Sampler::Sampler(const Texture& tex, const SampleOptions& opt) : tex_(&tex), opt_(opt) {
+    if (tex.levels() == 0) throw Error("empty texture");
+    if (opt.method == Method::ripmap && !tex.has_rip())
+        throw UsageError("ripmap lookups need RIP levels (mkmip --rip, or build them when loading)");
+    if (opt.max_aniso < 1 || opt.max_aniso > 64) throw UsageError("max_aniso must be in [1, 64]");
+    if (!(opt.ewa_alpha > 0) || !std::isfinite(opt.ewa_alpha)) throw UsageError("ewa_alpha must be positive");
+    if (!std::isfinite(opt.lod.bias) || std::isnan(opt.lod.min_lod) || std::isnan(opt.lod.max_lod))
+        throw UsageError("LOD bias and clamps must be numbers");
+    const int n = 256;
+    gauss_.resize(n);
+    for (int i = 0; i < n; ++i) {
+        const double r2 = (i + 0.5) / n;
+        gauss_[std::size_t(i)] = float(std::exp(-opt.ewa_alpha * r2) - std::exp(-double(opt.ewa_alpha)));
+    }
+}
+
+void Sampler::operator()(float u, float v, const Derivs& d0, float out[4]) const {
+    const Texture& t = *tex_;
+    if (!std::isfinite(u) || !std::isfinite(v)) {
+        std::copy(t.mean().begin(), t.mean().end(), out);
+        return;
+    }
+    Derivs d = d0;
+    fold(u, t.wrap().s, d.dudx, d.dudy);
+    fold(v, t.wrap().t, d.dvdx, d.dvdy);
+    switch (opt_.method) {
+        case Method::nearest: return nearest(t.level(0), t.wrap(), u, v, out);
+        case Method::bilinear: return bilinear(t.level(0), t.wrap(), u, v, out);
+        case Method::mip_nearest: {
+            const int k = std::min(int(mip_lod(t, opt_, d) + 0.5f), t.levels() - 1);
+            return bilinear(t.level(k), t.wrap(), u, v, out);
+        }
+        case Method::trilinear: return trilinear(t, u, v, mip_lod(t, opt_, d), out);
+        case Method::ripmap: return ripmap(t, opt_, u, v, d, out);
+        case Method::aniso: return aniso(t, opt_, u, v, d, out);
+        case Method::ewa: return ewa(t, opt_, gauss_, u, v, d, out);
+    }
+}
+
+}  // namespace parvo

@@ -1,0 +1,147 @@
+// Texture: levels converted once to float linear premultiplied RGBA, for fast lookups.
+#include <parvo/color.h>
+#include <parvo/sample.h>
+
+#include "sample_internal.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace parvo {
+
+namespace {
+
+constexpr float kLimit = 1e38f;  // |texel| bound: differences of two texels stay finite
+
+TexLevel to_level(const Image& img, std::size_t& nonfinite) {
+    const ImageSpec& s = img.spec();
+    const int w = img.width(), h = img.height(), nc = img.channels(), a = s.alpha_channel;
+    int col[3] = {0, 0, 0}, ncol = 0;
+    for (int c = 0; c < nc && ncol < 3; ++c)
+        if (c != a) col[ncol++] = c;
+    if (ncol == 1) col[1] = col[2] = col[0];  // grey: replicate
+    TexLevel L;
+    L.width = w;
+    L.height = h;
+    L.texels.resize(std::size_t(w) * h * 4);
+    std::atomic<std::size_t> bad{0};
+    tbb::parallel_for(0, h, [&](int y) {
+        std::vector<float> row(std::size_t(w) * nc);
+        img.get_row(y, row.data());
+        decode_row(s, row.data(), w, true);
+        std::size_t n_bad = 0;
+        for (int x = 0; x < w; ++x) {
+            const float* p = row.data() + std::size_t(x) * nc;
+            float* q = L.texels.data() + (std::size_t(y) * w + x) * 4;
+            for (int c = 0; c < 3; ++c) q[c] = (c < ncol || ncol == 1) ? p[col[c]] : 0.f;
+            q[3] = a >= 0 ? p[a] : 1.f;
+            for (int c = 0; c < 4; ++c) {
+                if (std::isnan(q[c])) q[c] = 0.f, ++n_bad;
+                q[c] = std::clamp(q[c], -kLimit, kLimit);
+            }
+        }
+        bad += n_bad;
+    });
+    nonfinite += bad;
+    return L;
+}
+
+Wrap file_wrap(const ImageSpec& spec, const std::string& path) {
+    auto it = spec.metadata.find("wrapmodes");
+    if (it == spec.metadata.end() || it->second.empty()) return {};
+    std::string text = it->second;
+    // OIIO's "default" leaves the choice to the renderer: ours is clamp.
+    for (std::size_t p; (p = text.find("default")) != std::string::npos;) text.replace(p, 7, "clamp");
+    try {
+        return parse_wrap(text);
+    } catch (const UsageError& e) {
+        throw Error(path, std::string("wrapmodes: ") + e.what());
+    }
+}
+
+}  // namespace
+
+struct TextureBuilder {
+    static Texture from(const std::vector<const Image*>& mip, const RipMap* rip, Wrap wrap) {
+        if (mip.empty() && !rip) throw Error("texture has no levels");
+        Texture t;
+        t.wrap_ = wrap;
+        for (const Image* img : mip) t.mip_.push_back(to_level(*img, t.nonfinite_));
+        if (rip) {
+            t.rip_nx_ = rip->nx;
+            t.rip_ny_ = rip->ny;
+            for (const Image& img : rip->levels) t.rip_.push_back(to_level(img, t.nonfinite_));
+            if (mip.empty())
+                for (int k = 0; k < std::min(rip->nx, rip->ny); ++k) t.mip_.push_back(t.rip(k, k));
+        }
+        t.channels_ = mip.empty() ? rip->levels[0].channels() : mip[0]->channels();
+        t.finish();
+        return t;
+    }
+};
+
+Texture::Texture(const std::vector<Image>& mip_levels, Wrap wrap) {
+    std::vector<const Image*> p;
+    for (const Image& img : mip_levels) p.push_back(&img);
+    *this = TextureBuilder::from(p, nullptr, wrap);
+}
+
+Texture::Texture(const Pyramid& p) : Texture(p.levels, p.wrap) {}
+
+Texture::Texture(const RipMap& r) { *this = TextureBuilder::from({}, &r, r.wrap); }
+
+void Texture::finish() {
+    for (std::size_t k = 1; k < mip_.size(); ++k)
+        if (mip_[k].width > mip_[k - 1].width || mip_[k].height > mip_[k - 1].height)
+            throw Error("texture levels must get smaller from the finest to the coarsest");
+    const TexLevel& c = mip_.back();
+    double sum[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < c.texels.size(); ++i) sum[i % 4] += c.texels[i];
+    const double n = double(c.width) * c.height;
+    for (int k = 0; k < 4; ++k) mean_[std::size_t(k)] = float(sum[k] / n);
+}
+
+Texture Texture::load(const std::string& path, const TextureOptions& opt) {
+    const ImageInfo info = probe_image(path, opt.read);
+    const Wrap wrap = opt.wrap ? *opt.wrap : file_wrap(info.spec, path);
+    PyramidOptions po = opt.pyramid;
+    po.wrap = wrap;
+    if (!po.storage) po.storage = DataType::float32;  // in memory: no requantisation per level
+    if (info.levels.size() > 1) {
+        std::vector<Image> levels;
+        for (std::size_t k = 0; k < info.levels.size(); ++k) {
+            ReadOptions r = opt.read;
+            r.miplevel = int(k);
+            levels.push_back(read_image(path, r));
+        }
+        std::vector<const Image*> p;
+        for (const Image& img : levels) p.push_back(&img);
+        if (!opt.rip) return TextureBuilder::from(p, nullptr, wrap);
+        const RipMap rip = build_rip(levels[0], po);
+        return TextureBuilder::from(p, &rip, wrap);
+    }
+    Image img = read_image(path, opt.read);
+    if (opt.rip) return Texture(build_rip(std::move(img), po));
+    return Texture(build_mip(std::move(img), po));
+}
+
+void Texture::reference(double u, double v, double out[4]) const {
+    const TexLevel& L = mip_[0];
+    const double x = u * L.width - 0.5, y = v * L.height - 0.5;
+    const double x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;
+    const int xi[2] = {detail::wrap_coord(x0, L.width, wrap_.s), detail::wrap_coord(x0 + 1, L.width, wrap_.s)};
+    const int yi[2] = {detail::wrap_coord(y0, L.height, wrap_.t), detail::wrap_coord(y0 + 1, L.height, wrap_.t)};
+    const double wx[2] = {1 - fx, fx}, wy[2] = {1 - fy, fy};
+    for (int c = 0; c < 4; ++c) out[c] = 0;
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) {
+            if (xi[i] < 0 || yi[j] < 0) continue;  // black border
+            const float* p = L.texel(xi[i], yi[j]);
+            for (int c = 0; c < 4; ++c) out[c] += wx[i] * wy[j] * double(p[c]);
+        }
+}
+
+}  // namespace parvo
