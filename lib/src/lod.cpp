@@ -13,6 +13,9 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // A footprint length that is NaN or overflows is unbounded: it asks for the coarsest level.
 float finite_or_inf(float x) { return std::isfinite(x) ? x : kInf; }
 
+// |(x, y)|; overflows to +inf (the coarsest level) instead of std::hypot's slower exact path.
+inline float length(float x, float y) { return std::sqrt(x * x + y * y); }
+
 float clamp_lod(float lambda, float lo, float hi) {
     if (std::isnan(lambda)) return hi;
     return std::clamp(lambda, lo, std::max(lo, hi));
@@ -25,9 +28,9 @@ float footprint_texels(const Derivs& d, float width, float height, LodFormula f)
     const float du = std::max(std::abs(ux), std::abs(uy)), dv = std::max(std::abs(vx), std::abs(vy));
     float rho = 0;
     switch (f) {
-        case LodFormula::euclidean: rho = std::hypot(du, dv); break;
+        case LodFormula::euclidean: rho = length(du, dv); break;
         case LodFormula::max: rho = std::max(du, dv); break;
-        case LodFormula::footprint: rho = std::max(std::hypot(ux, vx), std::hypot(uy, vy)); break;
+        case LodFormula::footprint: rho = std::max(length(ux, vx), length(uy, vy)); break;
     }
     // std::max drops a NaN second argument; check every input as well as the result.
     if (!std::isfinite(ux) || !std::isfinite(vx) || !std::isfinite(uy) || !std::isfinite(vy)) return kInf;
@@ -49,8 +52,8 @@ RipLod select_rip_lod(const Derivs& d, float width, float height, int coarsest_u
 
 AnisoFootprint aniso_footprint(const Derivs& d, float width, float height, int coarsest, int max_aniso,
                                const LodOptions& o) {
-    const float px = std::hypot(d.dudx * width, d.dvdx * height);
-    const float py = std::hypot(d.dudy * width, d.dvdy * height);
+    const float px = length(d.dudx * width, d.dvdx * height);
+    const float py = length(d.dudy * width, d.dvdy * height);
     AnisoFootprint a;
     if (!std::isfinite(px) || !std::isfinite(py)) {  // unbounded: one probe at the coarsest level
         a.lod = select_lod(kInf, coarsest, o);

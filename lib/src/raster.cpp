@@ -51,8 +51,8 @@ void raster_triangle(const ClipVertex* c[3], const Viewport& vp, int primitive,
     Gradient gv = gradient(v, v[0].a[1] * v[0].w, v[1].a[1] * v[1].w, v[2].a[1] * v[2].w, area2);
 
     std::sort(v, v + 3, [](const ScreenVertex& p, const ScreenVertex& q) { return p.y < q.y; });
-    const int y_begin = int(std::max(0.0, std::ceil(v[0].y - vp.sample_y)));
-    const int y_end = int(std::min(double(vp.height), std::ceil(v[2].y - vp.sample_y)));
+    const int y_begin = int(std::max(double(std::max(0, vp.row_begin)), std::ceil(v[0].y - vp.sample_y)));
+    const int y_end = int(std::min(double(std::min(vp.height, vp.row_end)), std::ceil(v[2].y - vp.sample_y)));
     Fragment f;
     f.primitive = primitive;
     for (int y = y_begin; y < y_end; ++y) {

@@ -104,24 +104,27 @@ void aniso(const Texture& t, const SampleOptions& o, float u, float v, const Der
 // Heckbert's EWA in one level: Σ g(Q/F)·texel / Σ g(Q/F) over the texels inside the ellipse
 // Q(s, t) = A s² + B s t + C t² < F spanned by the axes a, b (level texels), widened by one
 // texel for reconstruction (the +1 terms). F = A·C − B²/4 written without cancellation.
+// Each row visits only the texels between the ellipse's two crossings of it.
 void ewa_level(const TexLevel& L, const Wrap& w, const std::vector<float>& g, float u, float v, double ax,
                double ay, double bx, double by, float out[4]) {
     const double s = double(u) * L.width - 0.5, t = double(v) * L.height - 0.5;
     const double A = ay * ay + by * by + 1, B = -2 * (ax * ay + bx * by), C = ax * ax + bx * bx + 1;
-    const double cross = ax * by - ay * bx;
-    const double inv_f = 1.0 / (cross * cross + ax * ax + ay * ay + bx * bx + by * by + 1);
+    const double cross = ax * by - ay * bx, F = cross * cross + ax * ax + ay * ay + bx * bx + by * by + 1;
     const double hs = std::min(std::sqrt(C), L.width + 2.0), ht = std::min(std::sqrt(A), L.height + 2.0);
     const double s0 = std::ceil(s - hs), s1 = std::floor(s + hs), t0 = std::ceil(t - ht), t1 = std::floor(t + ht);
     const bool inside = s0 >= 0 && t0 >= 0 && s1 < L.width && t1 < L.height;
     // Sums relative to the centre texel: exact for constants, no overflow for ±1e38 texels.
     const float* centre = fetch(L, w, float(std::round(s)), float(std::round(t)));
-    const double n = double(g.size());
+    const double n = double(g.size()), inv_f = 1.0 / F;
     double acc[4] = {0, 0, 0, 0}, wsum = 0;
     for (double it = t0; it <= t1; ++it) {
-        const double tt = it - t;
-        for (double is = s0; is <= s1; ++is) {
+        const double tt = it - t, disc = F * (A - tt * tt);  // Q(s, tt) = F: s = mid ± half
+        if (disc <= 0) continue;
+        const double mid = s - B * tt / (2 * A), half = std::sqrt(disc) / A;
+        const double is_end = std::min(s1, std::floor(mid + half));
+        for (double is = std::max(s0, std::ceil(mid - half)); is <= is_end; ++is) {
             const double ss = is - s, r2 = (A * ss * ss + B * ss * tt + C * tt * tt) * inv_f;
-            if (r2 >= 1) continue;
+            if (r2 >= 1) continue;  // rounding at the crossings
             const double wt = g[std::size_t(std::min(r2 * n, n - 1))];
             const float* p = inside ? L.texel(int(is), int(it)) : fetch(L, w, float(is), float(it));
             for (int c = 0; c < 4; ++c) acc[c] += wt * (double(p[c]) - double(centre[c]));
@@ -131,7 +134,9 @@ void ewa_level(const TexLevel& L, const Wrap& w, const std::vector<float>& g, fl
     for (int c = 0; c < 4; ++c) out[c] = float(double(centre[c]) + acc[c] / wsum);
 }
 
-// EWA at the two levels around log2(minor axis), the eccentricity capped at max_aniso.
+// EWA at the two levels around log2(minor / 2), the eccentricity capped at max_aniso. The minor
+// axis then spans two or more texels, so the box prefilter of the coarser texels adds little
+// blur on top of the Gaussian.
 void ewa(const Texture& t, const SampleOptions& o, const std::vector<float>& g, float u, float v, const Derivs& d,
          float out[4]) {
     const double w0 = t.width(), h0 = t.height();
@@ -145,7 +150,7 @@ void ewa(const Texture& t, const SampleOptions& o, const std::vector<float>& g, 
         else bx = -ay / cap, by = ax / cap;
         minor = major / cap;
     }
-    const float lod = select_lod(float(minor), t.levels() - 1, o.lod);
+    const float lod = select_lod(float(minor / 2), t.levels() - 1, o.lod);
     const int l0 = int(lod);
     const float f = lod - float(l0);
     auto at = [&](int k, float* res) {

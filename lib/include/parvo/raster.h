@@ -36,6 +36,7 @@ struct Viewport {
     int width = 0, height = 0;
     double sample_x = 0.5, sample_y = 0.5;  // sample position inside each pixel
     double near = 1e-3;                     // clip plane W = near
+    int row_begin = 0, row_end = 1 << 30;   // only these rows (bands rasterized in parallel)
 };
 
 struct Fragment {

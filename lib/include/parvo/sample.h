@@ -19,7 +19,7 @@
 //   ripmap       separate levels along u and v (needs RIP levels): sharper on axis-aligned tilt
 //   aniso        up to max_aniso trilinear probes along the footprint's major axis
 //   ewa          Heckbert's elliptical weighted average: a Gaussian over the footprint ellipse
-//                at the two levels around log2(minor axis), eccentricity capped at max_aniso
+//                at the two levels around log2(minor axis / 2), eccentricity capped at max_aniso
 //
 // Pitfalls: wrap modes come from the file's "wrapmodes" (as OIIO writes them) unless
 // TextureOptions::wrap overrides them. Non-finite (u, v) return the texture's mean; NaN texels
@@ -50,7 +50,8 @@ struct SampleOptions {
     Method method = Method::trilinear;
     LodOptions lod;
     int max_aniso = 16;     // aniso: most probes; ewa: largest major/minor ratio
-    float ewa_alpha = 2.f;  // ewa: Gaussian exp(-alpha r²) over the unit ellipse
+    float ewa_alpha = 6.f;  // ewa: Gaussian exp(-alpha r²) over the unit ellipse; 6 matches
+                            // the variance of a box pixel (1/12), pbrt's 2 is blurrier
 };
 
 struct TextureOptions {

@@ -1,0 +1,79 @@
+// parvo/render.h — texrender's engine: G-buffer, shading through a Sampler, the reference.
+//
+//   parvo::Scene scene = parvo::make_scene(so);
+//   parvo::GBuffer g = parvo::rasterize_scene(scene, 640, 480);     // uv, derivatives, normals
+//   parvo::Image img = parvo::shade(g, scene, {&tex}, sample_opts);  // linear RGB float
+//   parvo::Reference ref = parvo::render_reference(scene, 640, 480, {&tex}, {});
+//
+// The reference integrates the base texture (level 0, bilinear, in double) and the shading over
+// each pixel with strata² stratified samples (a box pixel filter): what a perfect filter of
+// the same texture would give. Pixels that the surface covers only partly are marked (hits <
+// samples) so comparisons can leave silhouettes, which no texture filter can fix, out.
+//
+// Pitfalls: rendering is multithreaded (oneTBB) and deterministic; timings in RenderStats
+// are wall-clock over all threads. Maps must outlive the call.
+#pragma once
+#include <parvo/report.h>
+#include <parvo/sample.h>
+#include <parvo/scene.h>
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace parvo {
+
+struct GSample {
+    float w = 0;  // 1/W of the nearest surface, 0 = background
+    float u = 0, v = 0;
+    Derivs d;
+    float n[3] = {0, 0, 0}, p[3] = {0, 0, 0};
+};
+
+struct GBuffer {
+    int width = 0, height = 0;
+    std::vector<GSample> px;
+    const GSample& at(int x, int y) const { return px[std::size_t(y) * width + x]; }
+};
+
+// One sample per pixel at (x + sample_x, y + sample_y), nearest surface wins.
+GBuffer rasterize_scene(const Scene& s, int width, int height, double sample_x = 0.5, double sample_y = 0.5);
+
+struct Maps {
+    const Texture* color = nullptr;      // kd or the label (Material::role)
+    const Texture* ks = nullptr;         // first channel scales ks
+    const Texture* shininess = nullptr;  // first channel scales the shininess
+};
+
+struct RenderStats {
+    double raster_s = 0, shade_s = 0;
+    std::size_t lookups = 0;
+};
+
+// Linear RGB float image; every map is sampled with the same options.
+Image shade(const GBuffer& g, const Scene& s, const Maps& m, const SampleOptions& so, RenderStats* stats = nullptr);
+Image render(const Scene& s, int width, int height, const Maps& m, const SampleOptions& so,
+             RenderStats* stats = nullptr);
+
+struct ReferenceOptions {
+    int strata = 16;  // strata² samples per pixel
+    unsigned seed = 1;
+};
+
+struct Reference {
+    Image image;             // linear RGB float, box-filtered pixels
+    std::vector<int> hits;   // samples per pixel that hit the surface
+    int samples = 0;
+    bool full(std::size_t i) const { return hits[i] == samples; }
+};
+
+Reference render_reference(const Scene& s, int width, int height, const Maps& m, const ReferenceOptions& o,
+                           const std::function<void(double)>& progress = {});
+
+// Side by side, left to right, `gap` pixels of `colour` between (all the same height).
+Image side_by_side(const std::vector<const Image*>& panels, int gap = 4, Vec3 colour = {1, 1, 1});
+
+// Linear float RGB to 8-bit sRGB for display formats (PNG, JPEG).
+Image to_display(const Image& linear);
+
+}  // namespace parvo

@@ -1,0 +1,83 @@
+// parvo/scene.h — the seed scenes: a tilted plane, a sphere, a cylinder; the brick texture.
+//
+//   parvo::SceneOptions so;  so.shape = parvo::Shape::plane;  so.angle = 80;
+//   parvo::Scene scene = parvo::make_scene(so);
+//   parvo::Image bricks = parvo::brick_texture({});       // 512², periodic, linear RGB
+//
+// World: y up; the default camera sits at the origin looking along +z with a 60° vertical
+// field of view. Each shape is centred `distance` in front of the camera.
+//   plane     starts facing the camera (angle 0) and tilts back about its horizontal axis
+//             towards the horizon; 90° is edge-on. Long enough to reach the horizon.
+//   sphere    radius 1, rotated by `angle` about the vertical axis.
+//   cylinder  radius 1, height 3, open, rotated by `angle` about the vertical axis.
+// `tiles`: texture repeats per world unit (plane) or around the circumference (sphere, cylinder).
+//
+// Pitfalls: angle near 90 makes the plane a sliver with derivatives → ∞ (what the degenerate
+// tests want). The brick texture tiles seamlessly only with periodic wrap.
+#pragma once
+#include <parvo/image.h>
+#include <parvo/raster.h>
+#include <parvo/shade.h>
+
+#include <array>
+#include <vector>
+
+namespace parvo {
+
+enum class Shape { plane, sphere, cylinder };
+template <> struct EnumNames<Shape> {
+    static constexpr std::string_view what = "scene";
+    static constexpr std::pair<Shape, std::string_view> names[] = {
+        {Shape::plane, "plane"}, {Shape::sphere, "sphere"}, {Shape::cylinder, "cylinder"}};
+};
+
+struct Camera {
+    Vec3 eye{0, 0, 0}, target{0, 0, 1}, up{0, 1, 0};
+    double fov = 60;     // vertical, degrees
+    double near = 1e-3;  // clip plane distance
+};
+
+struct SceneOptions {
+    Shape shape = Shape::plane;
+    double angle = 80;     // degrees
+    double distance = 3;   // camera to the shape's centre
+    double tiles = 1;      // texture repeats (see above)
+    int segments = 96;     // sphere/cylinder tessellation around
+    Camera camera;
+    std::vector<Light> lights = {Light{}};
+    Vec3 ambient{1, 1, 1};  // Ia
+    Vec3 background{0.02, 0.02, 0.03};
+    Material material;
+};
+
+struct MeshVertex {
+    Vec3 p, n;
+    double u = 0, v = 0;
+};
+
+struct Scene {
+    std::vector<MeshVertex> vertices;
+    std::vector<std::array<int, 3>> triangles;
+    Camera camera;
+    std::vector<Light> lights;
+    Vec3 ambient, background;
+    Material material;
+};
+
+Scene make_scene(const SceneOptions& o);
+
+// Clip-space vertex for the rasterizer: a[0..1] = uv, a[2..4] = normal, a[5..7] = position.
+ClipVertex to_clip(const Camera& c, double aspect, const MeshVertex& v);
+
+struct BrickOptions {
+    int size = 512;           // square texture
+    int rows = 8, columns = 4;  // bricks per tile (running bond: odd rows offset by half a brick)
+    double mortar = 1.0 / 32;  // joint width as a fraction of the brick height: thin
+    Vec3 brick{0.45, 0.11, 0.06}, mortar_colour{0.75, 0.74, 0.70};  // linear RGB
+    double variation = 0.25;  // per-brick brightness spread
+    unsigned seed = 1;
+};
+// Linear float RGB, each texel the exact-ish (4×4 supersampled) area mix; wrapmodes periodic.
+Image brick_texture(const BrickOptions& o);
+
+}  // namespace parvo

@@ -1,0 +1,133 @@
+#include <parvo/scene.h>
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+namespace parvo {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+void add_quad(Scene& s, int a, int b, int c, int d) {  // a b / d c, counter-clockwise
+    s.triangles.push_back({a, b, c});
+    s.triangles.push_back({a, c, d});
+}
+
+// A plane through c with axes e1 (u) and e2 (up, v runs down the texture), big enough to reach
+// the horizon and to pass behind the camera when tilted.
+void plane(Scene& s, const SceneOptions& o, const Vec3& c) {
+    const double a = o.angle * kPi / 180;
+    const Vec3 e1{1, 0, 0}, e2{0, std::cos(a), std::sin(a)}, n{0, std::sin(a), -std::cos(a)};
+    const double half_width = 400, below = 2 * o.distance, above = 4000;
+    const double s1[4] = {-half_width, half_width, half_width, -half_width}, s2[4] = {-below, -below, above, above};
+    for (int i = 0; i < 4; ++i)
+        s.vertices.push_back({c + e1 * s1[i] + e2 * s2[i], n, s1[i] * o.tiles, -s2[i] * o.tiles});
+    add_quad(s, 0, 1, 2, 3);
+}
+
+// A surface of revolution about the vertical axis through c: radius(t), height(t) for t in [0,1].
+template <class Profile>
+void revolve(Scene& s, const SceneOptions& o, const Vec3& c, int rings, double v_scale, Profile profile) {
+    const int n = std::max(3, o.segments);
+    const double turn = o.angle * kPi / 180;
+    const int base = int(s.vertices.size());
+    for (int j = 0; j <= rings; ++j) {
+        const double t = double(j) / rings;
+        const auto [r, y, nr, ny] = profile(t);  // radius, height, normal (radial, vertical)
+        for (int i = 0; i <= n; ++i) {
+            const double phi = 2 * kPi * i / n + turn;
+            const Vec3 radial{std::sin(phi), 0, -std::cos(phi)};
+            s.vertices.push_back({c + radial * r + Vec3{0, y, 0}, radial * nr + Vec3{0, ny, 0},
+                                  o.tiles * double(i) / n, v_scale * t});
+        }
+    }
+    for (int j = 0; j < rings; ++j)
+        for (int i = 0; i < n; ++i) {
+            const int a = base + j * (n + 1) + i;
+            add_quad(s, a, a + 1, a + n + 2, a + n + 1);
+        }
+}
+
+std::uint32_t hash(std::uint32_t x) {  // a 32-bit integer mix (Wang/Jenkins style)
+    x ^= x >> 16;
+    x *= 0x7feb352dU;
+    x ^= x >> 15;
+    x *= 0x846ca68bU;
+    x ^= x >> 16;
+    return x;
+}
+
+}  // namespace
+
+Scene make_scene(const SceneOptions& o) {
+    Scene s;
+    s.camera = o.camera;
+    s.lights = o.lights;
+    s.ambient = o.ambient;
+    s.background = o.background;
+    s.material = o.material;
+    const Vec3 c{0, 0, o.distance};
+    switch (o.shape) {
+        case Shape::plane: plane(s, o, c); break;
+        case Shape::sphere:
+            revolve(s, o, c, std::max(2, o.segments / 2), o.tiles / 2, [](double t) {
+                const double th = kPi * t;
+                return std::array<double, 4>{std::sin(th), std::cos(th), std::sin(th), std::cos(th)};
+            });
+            break;
+        case Shape::cylinder: {
+            const double h = 3;
+            revolve(s, o, c, 1, o.tiles * h / (2 * kPi),
+                    [h](double t) { return std::array<double, 4>{1.0, h / 2 - h * t, 1.0, 0.0}; });
+            break;
+        }
+    }
+    return s;
+}
+
+ClipVertex to_clip(const Camera& c, double aspect, const MeshVertex& v) {
+    const Vec3 f = normalize(c.target - c.eye), r = normalize(cross(c.up, f)), u = cross(f, r);
+    const Vec3 d = v.p - c.eye;
+    const double fy = 1.0 / std::tan(c.fov * kPi / 360);
+    ClipVertex out;
+    out.x = dot(d, r) * fy / aspect;
+    out.y = dot(d, u) * fy;
+    out.cw = dot(d, f);
+    out.a = {v.u, v.v, v.n.x, v.n.y, v.n.z, v.p.x, v.p.y, v.p.z};
+    return out;
+}
+
+Image brick_texture(const BrickOptions& o) {
+    Image img(o.size, o.size, 3, DataType::float32);
+    img.spec().metadata["wrapmodes"] = "periodic,periodic";
+    const double aspect = double(o.rows) / o.columns;  // brick length in brick heights
+    const int ss = 4;
+    tbb::parallel_for(0, o.size, [&](int y) {
+        std::vector<float> row(std::size_t(o.size) * 3);
+        for (int x = 0; x < o.size; ++x) {
+            Vec3 sum;
+            for (int j = 0; j < ss; ++j)
+                for (int i = 0; i < ss; ++i) {
+                    const double ty = (y + (j + 0.5) / ss) / o.size * o.rows;
+                    const int brick_row = int(ty);
+                    const double tx = (x + (i + 0.5) / ss) / o.size * o.columns + (brick_row % 2 ? 0.5 : 0.0);
+                    const int brick_col = int(tx);
+                    const double fy = ty - brick_row, fx = (tx - brick_col) * aspect, half = o.mortar / 2;
+                    const bool mortar = fy < half || fy > 1 - half || fx < half || fx > aspect - half;
+                    const std::uint32_t id = hash(o.seed * 7919u + brick_row * 131u + brick_col % o.columns);
+                    const double shade = 1 + o.variation * (2 * (id / 4294967295.0) - 1);
+                    sum += mortar ? o.mortar_colour : o.brick * shade;
+                }
+            float* out = row.data() + std::size_t(x) * 3;
+            out[0] = float(sum.x / (ss * ss)), out[1] = float(sum.y / (ss * ss)), out[2] = float(sum.z / (ss * ss));
+        }
+        img.set_row(y, row.data());
+    });
+    return img;
+}
+
+}  // namespace parvo
