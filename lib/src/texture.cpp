@@ -1,6 +1,7 @@
 // Texture: levels converted once to float linear premultiplied RGBA, for fast lookups.
 #include <parvo/color.h>
 #include <parvo/sample.h>
+#include <parvo/texfile.h>
 
 #include "sample_internal.h"
 
@@ -49,19 +50,6 @@ TexLevel to_level(const Image& img, std::size_t& nonfinite) {
     return L;
 }
 
-Wrap file_wrap(const ImageSpec& spec, const std::string& path) {
-    auto it = spec.metadata.find("wrapmodes");
-    if (it == spec.metadata.end() || it->second.empty()) return {};
-    std::string text = it->second;
-    // OIIO's "default" leaves the choice to the renderer: ours is clamp.
-    for (std::size_t p; (p = text.find("default")) != std::string::npos;) text.replace(p, 7, "clamp");
-    try {
-        return parse_wrap(text);
-    } catch (const UsageError& e) {
-        throw Error(path, std::string("wrapmodes: ") + e.what());
-    }
-}
-
 }  // namespace
 
 struct TextureBuilder {
@@ -106,26 +94,32 @@ void Texture::finish() {
 
 Texture Texture::load(const std::string& path, const TextureOptions& opt) {
     const ImageInfo info = probe_image(path, opt.read);
-    const Wrap wrap = opt.wrap ? *opt.wrap : file_wrap(info.spec, path);
     PyramidOptions po = opt.pyramid;
-    po.wrap = wrap;
     if (!po.storage) po.storage = DataType::float32;  // in memory: no requantisation per level
-    if (info.levels.size() > 1) {
-        std::vector<Image> levels;
-        for (std::size_t k = 0; k < info.levels.size(); ++k) {
-            ReadOptions r = opt.read;
-            r.miplevel = int(k);
-            levels.push_back(read_image(path, r));
+    if (info.format == "openexr" && info.tiled && info.levels.size() > 1) {
+        std::optional<RipMap> rip;
+        try {
+            rip = read_rip(path, opt.read);
+        } catch (const Error&) {  // not RIP-mapped: a MIP file, read below
         }
-        std::vector<const Image*> p;
-        for (const Image& img : levels) p.push_back(&img);
-        if (!opt.rip) return TextureBuilder::from(p, nullptr, wrap);
-        const RipMap rip = build_rip(levels[0], po);
-        return TextureBuilder::from(p, &rip, wrap);
+        if (rip) {
+            if (opt.wrap) rip->wrap = *opt.wrap;
+            return Texture(*rip);
+        }
     }
-    Image img = read_image(path, opt.read);
-    if (opt.rip) return Texture(build_rip(std::move(img), po));
-    return Texture(build_mip(std::move(img), po));
+    Pyramid p = read_pyramid(path, opt.read);  // MIP levels, Williams layout, or one plain image
+    if (opt.wrap) p.wrap = *opt.wrap;
+    po.wrap = p.wrap;
+    if (p.levels.size() == 1 && (p.levels[0].width() > 1 || p.levels[0].height() > 1)) {
+        Image img = std::move(p.levels[0]);  // a plain image: the pyramid is built here
+        if (opt.rip) return Texture(build_rip(std::move(img), po));
+        return Texture(build_mip(std::move(img), po));
+    }
+    std::vector<const Image*> levels;
+    for (const Image& img : p.levels) levels.push_back(&img);
+    if (!opt.rip) return TextureBuilder::from(levels, nullptr, p.wrap);
+    const RipMap rip = build_rip(p.levels[0], po);  // a MIP file asked for RIP lookups too
+    return TextureBuilder::from(levels, &rip, p.wrap);
 }
 
 void Texture::reference(double u, double v, double out[4]) const {

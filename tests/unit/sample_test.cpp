@@ -1,4 +1,4 @@
-#include <parvo/raster.h>
+#include <parvo/render.h>
 #include <parvo/sample.h>
 
 #include "test_util.h"
@@ -247,4 +247,66 @@ TEST_CASE("loads a tiled MIP file level by level with its wrap modes", "[sample]
     CHECK(t.level(9).width == 1);
     CHECK(t.wrap().s == WrapMode::periodic);
     CHECK(t.wrap().t == WrapMode::periodic);
+}
+
+namespace {
+// Which channels are lit: the hue code of ColorCodedLevels' levels (grey 7, cyan 6, ...).
+int hue(const float* c) {
+    const float m = std::max({c[0], c[1], c[2]});
+    return (c[0] > 0.5f * m) | (c[1] > 0.5f * m) << 1 | (c[2] > 0.5f * m) << 2;
+}
+}  // namespace
+
+TEST_CASE("ColorCodedLevels on the tilted plane shows the levels the formulas predict", "[sample][corpus]") {
+    const std::string corpus = test::corpus_dir();
+    const std::string path = corpus + "/openexr-images/MultiResolution/ColorCodedLevels.exr";
+    if (corpus.empty() || !std::filesystem::exists(path)) {
+        WARN("SKIPPED: corpus absent (" << path << ")");
+        return;
+    }
+    const Texture tex = Texture::load(path);
+    std::vector<int> level_hue;
+    for (int k = 0; k < tex.levels(); ++k) {
+        double sum[3] = {0, 0, 0};
+        const TexLevel& L = tex.level(k);
+        for (std::size_t i = 0; i < L.texels.size(); ++i)
+            if (i % 4 < 3) sum[i % 4] += L.texels[i];
+        const float mean[3] = {float(sum[0]), float(sum[1]), float(sum[2])};
+        level_hue.push_back(hue(mean));
+    }
+    SceneOptions so;
+    so.angle = 75;
+    so.tiles = 0.5;
+    const GBuffer g = rasterize_scene(make_scene(so), 320, 240);
+    const double n = tex.width();
+    for (LodFormula f : {LodFormula::footprint, LodFormula::euclidean, LodFormula::max}) {
+        SampleOptions opt;
+        opt.method = Method::mip_nearest;
+        opt.lod.formula = f;
+        const Sampler sample(tex, opt);
+        std::size_t checked = 0, matched = 0;
+        std::vector<int> seen(tex.levels(), 0);
+        for (const GSample& p : g.px) {
+            if (p.w <= 0) continue;
+            // The formulas, written out again: per-axis extents du, dv, or the two footprint lengths.
+            const double ux = p.d.dudx * n, vx = p.d.dvdx * n, uy = p.d.dudy * n, vy = p.d.dvdy * n;
+            const double du = std::max(std::abs(ux), std::abs(uy)), dv = std::max(std::abs(vx), std::abs(vy));
+            const double rho = f == LodFormula::euclidean ? std::sqrt(du * du + dv * dv)
+                               : f == LodFormula::max     ? std::max(du, dv)
+                                                          : std::max(std::hypot(ux, vx), std::hypot(uy, vy));
+            const double lambda = std::clamp(std::log2(rho), 0.0, double(tex.levels() - 1));
+            if (std::abs(lambda - std::floor(lambda) - 0.5) < 0.1) continue;  // too close to call
+            const int level = int(std::lround(lambda));
+            float c[4];
+            sample(p.u, p.v, p.d, c);
+            if (std::max({c[0], c[1], c[2]}) < 0.15f) continue;  // a dark part of the level's pattern
+            ++checked;
+            ++seen[std::size_t(level)];
+            if (hue(c) == level_hue[std::size_t(level)]) ++matched;
+        }
+        CAPTURE(to_string(f));
+        CHECK(checked > 10000);
+        CHECK(matched == checked);
+        CHECK(std::count_if(seen.begin(), seen.end(), [](int k) { return k > 100; }) >= 4);
+    }
 }

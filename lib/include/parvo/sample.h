@@ -71,7 +71,8 @@ struct TexLevel {
 class Texture {
 public:
     Texture() = default;
-    // mkmip outputs (tiled MIP files read level by level) or a plain image built in memory.
+    // mkmip outputs (tiled MIP EXR/TIFF, RIP EXR, Williams layout) or maketx's; a plain image
+    // gets its pyramid built in memory with opt.pyramid.
     static Texture load(const std::string& path, const TextureOptions& opt = {});
     Texture(const std::vector<Image>& mip_levels, Wrap wrap);  // finest first, each half the last
     explicit Texture(const Pyramid& p);
