@@ -117,14 +117,14 @@ Texture load_texture(const Options& o, const std::string& path, bool raw, bool r
     return tex;
 }
 
-Table result_table(const Comparison& cmp) {
+Table result_table(const Comparison& cmp, bool swept) {
+    auto sweep = [&](double v) { return swept ? fmt::format("{:.5f}", v) : std::string("-"); };
     Table t = {{"method", "render ms", "Mlookups/s", "RMSE", "PSNR dB", "max error", "popping", "flicker"}};
     for (const MethodResult& m : cmp.methods)
         t.push_back({std::string(to_string(m.method)), fmt::format("{:.2f}", m.render_s * 1e3),
                      fmt::format("{:.2f}", m.lookups_per_s / 1e6), fmt::format("{:.5f}", m.error.rmse),
                      std::isfinite(m.error.psnr) ? fmt::format("{:.2f}", m.error.psnr) : "inf",
-                     fmt::format("{:.4f}", m.error.max_abs), fmt::format("{:.5f}", m.popping),
-                     fmt::format("{:.5f}", m.flicker)});
+                     fmt::format("{:.4f}", m.error.max_abs), sweep(m.popping), sweep(m.flicker)});
     return t;
 }
 
@@ -170,7 +170,7 @@ int run(const Options& o, const cli::Common& c) {
     if (!o.each.empty())
         for (const MethodResult& m : cmp.methods) write_picture(o.each + std::string(to_string(m.method)) + ".png", m.image);
     if (!o.save_reference.empty()) write_picture(o.save_reference, cmp.reference);
-    const Table table = result_table(cmp);
+    const Table table = result_table(cmp, co.sweep_frames >= 2);
     if (!o.markdown.empty()) write_text(o.markdown, markdown_table(table));
     if (!o.csv.empty()) write_text(o.csv, csv_table(table));
     if (!o.plot.empty()) {

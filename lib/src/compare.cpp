@@ -106,6 +106,7 @@ Comparison compare_methods(const SceneOptions& so, int width, int height, const 
         SampleOptions opt = co.sample;
         opt.method = m.method;
         progress(std::string(to_string(m.method)), double(k) / co.methods.size());
+        m.image = render(scene, width, height, maps, opt);  // warm-up: caches, pages, threads
         std::vector<double> times;
         for (int r = 0; r < std::max(1, co.repeat); ++r) {
             RenderStats st;

@@ -112,21 +112,37 @@ void ewa_level(const TexLevel& L, const Wrap& w, const std::vector<float>& g, fl
     const double cross = ax * by - ay * bx, F = cross * cross + ax * ax + ay * ay + bx * bx + by * by + 1;
     const double hs = std::min(std::sqrt(C), L.width + 2.0), ht = std::min(std::sqrt(A), L.height + 2.0);
     const double s0 = std::ceil(s - hs), s1 = std::floor(s + hs), t0 = std::ceil(t - ht), t1 = std::floor(t + ht);
+    // Texel columns wrapped once per lookup (a footprint crossing the edge is the rule, not the
+    // exception, on coarse levels of periodic textures).
+    constexpr int kMaxCols = 512;
+    int cols[kMaxCols];
     const bool inside = s0 >= 0 && t0 >= 0 && s1 < L.width && t1 < L.height;
+    const bool listed = !inside && s1 - s0 < kMaxCols;
+    if (listed)
+        for (int k = 0; k <= int(s1 - s0); ++k) cols[k] = detail::wrap_coord(s0 + k, L.width, w.s);
+    auto column = [&](double is) {
+        return inside ? int(is) : listed ? cols[int(is - s0)] : detail::wrap_coord(is, L.width, w.s);
+    };
     // Sums relative to the centre texel: exact for constants, no overflow for ±1e38 texels.
     const float* centre = fetch(L, w, float(std::round(s)), float(std::round(t)));
-    const double n = double(g.size()), inv_f = 1.0 / F;
+    const double n = double(g.size()), inv_f = 1.0 / F, inv_a = 1.0 / A;
     double acc[4] = {0, 0, 0, 0}, wsum = 0;
     for (double it = t0; it <= t1; ++it) {
         const double tt = it - t, disc = F * (A - tt * tt);  // Q(s, tt) = F: s = mid ± half
         if (disc <= 0) continue;
-        const double mid = s - B * tt / (2 * A), half = std::sqrt(disc) / A;
+        const int yi = inside ? int(it) : detail::wrap_coord(it, L.height, w.t);
+        const float* row = yi >= 0 ? L.texel(0, yi) : nullptr;
+        const double mid = s - 0.5 * B * tt * inv_a, half = std::sqrt(disc) * inv_a;
         const double is_end = std::min(s1, std::floor(mid + half));
-        for (double is = std::max(s0, std::ceil(mid - half)); is <= is_end; ++is) {
-            const double ss = is - s, r2 = (A * ss * ss + B * ss * tt + C * tt * tt) * inv_f;
-            if (r2 >= 1) continue;  // rounding at the crossings
-            const double wt = g[std::size_t(std::min(r2 * n, n - 1))];
-            const float* p = inside ? L.texel(int(is), int(it)) : fetch(L, w, float(is), float(it));
+        double is = std::max(s0, std::ceil(mid - half)), ss = is - s;
+        // Q/F along the row, stepped: Q(ss + 1) = Q(ss) + A(2 ss + 1) + B tt.
+        double r2 = (A * ss * ss + B * ss * tt + C * tt * tt) * inv_f, dr2 = (A * (2 * ss + 1) + B * tt) * inv_f;
+        const double ddr2 = 2 * A * inv_f;
+        for (; is <= is_end; ++is, r2 += dr2, dr2 += ddr2) {
+            if (!(r2 < 1)) continue;  // rounding at the crossings
+            const double wt = g[std::size_t(std::max(0.0, std::min(r2 * n, n - 1)))];
+            const int xi = column(is);
+            const float* p = row && xi >= 0 ? row + std::size_t(xi) * 4 : kBlack;
             for (int c = 0; c < 4; ++c) acc[c] += wt * (double(p[c]) - double(centre[c]));
             wsum += wt;
         }
