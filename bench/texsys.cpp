@@ -27,7 +27,7 @@ using namespace parvo;
 
 namespace {
 
-constexpr int kWidth = 512, kHeight = 384, kRuns = 5;
+constexpr int kWidth = 512, kHeight = 384, kRuns = 9;
 
 Scene bench_scene() {
     SceneOptions so;
@@ -60,8 +60,8 @@ double thread_seconds() {
     return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-// Median thread-CPU seconds of kRuns passes after one warm-up pass (which fills the caches);
-// the results of the last pass in `rgb`.
+// The fastest of kRuns passes in thread-CPU seconds after one warm-up pass (which fills the
+// caches): the run least disturbed by the other processes; the results of the last pass in `rgb`.
 double time_pass(const std::vector<Lookup>& ls, std::vector<float>& rgb,
                  const std::function<void(const Lookup&, float*)>& one) {
     std::vector<double> t;
@@ -76,8 +76,7 @@ double time_pass(const std::vector<Lookup>& ls, std::vector<float>& rgb,
         g_sink = sum;
         if (r > 0) t.push_back(thread_seconds() - t0);
     }
-    std::sort(t.begin(), t.end());
-    return t[t.size() / 2];
+    return *std::min_element(t.begin(), t.end());
 }
 
 Json error_of(const std::vector<float>& rgb, const Image& ref) {

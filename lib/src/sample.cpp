@@ -7,6 +7,10 @@
 #include <cmath>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace parvo {
 
 namespace {
@@ -20,8 +24,27 @@ inline const float* fetch(const TexLevel& L, const Wrap& w, float x, float y) {
 }
 
 // a + t·(b − a): exact when a == b, so constant textures stay exact through every blend.
+// One SSE operation per step for the four channels (same IEEE results as the scalar loop).
+#if defined(__SSE2__)
+struct F4 {
+    __m128 v;
+    static F4 load(const float* p) { return {_mm_loadu_ps(p)}; }
+    void store(float* p) const { _mm_storeu_ps(p, v); }
+};
+inline F4 lerp(F4 a, F4 b, float t) { return {_mm_add_ps(a.v, _mm_mul_ps(_mm_set1_ps(t), _mm_sub_ps(b.v, a.v)))}; }
+#else
+struct F4 {
+    float v[4];
+    static F4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+    void store(float* p) const { std::copy(v, v + 4, p); }
+};
+inline F4 lerp(F4 a, F4 b, float t) {
+    for (int c = 0; c < 4; ++c) a.v[c] = a.v[c] + t * (b.v[c] - a.v[c]);
+    return a;
+}
+#endif
 inline void lerp4(const float* a, const float* b, float t, float* out) {
-    for (int c = 0; c < 4; ++c) out[c] = a[c] + t * (b[c] - a[c]);
+    lerp(F4::load(a), F4::load(b), t).store(out);
 }
 
 void nearest(const TexLevel& L, const Wrap& w, float u, float v, float out[4]) {
@@ -34,21 +57,22 @@ void nearest(const TexLevel& L, const Wrap& w, float u, float v, float out[4]) {
 // The four texels around (u, v) (centres at (i + 0.5)/width), weighted by the fractions.
 void bilinear(const TexLevel& L, const Wrap& w, float u, float v, float out[4]) {
     const float x = u * float(L.width) - 0.5f, y = v * float(L.height) - 0.5f;
-    const float x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;
+    float fx, fy;
     const float *p00, *p10, *p01, *p11;
-    if (x0 >= 0 && y0 >= 0 && x0 + 1 < float(L.width) && y0 + 1 < float(L.height)) {
-        p00 = L.texel(int(x0), int(y0));
+    if (x >= 0 && y >= 0 && x < float(L.width - 1) && y < float(L.height - 1)) {  // no wrap: floor = trunc
+        const int x0 = int(x), y0 = int(y);
+        fx = x - float(x0), fy = y - float(y0);
+        p00 = L.texel(x0, y0);
         p10 = p00 + 4;
         p01 = p00 + std::size_t(L.width) * 4;
         p11 = p01 + 4;
     } else {
+        const float x0 = std::floor(x), y0 = std::floor(y);
+        fx = x - x0, fy = y - y0;
         p00 = fetch(L, w, x0, y0), p10 = fetch(L, w, x0 + 1, y0);
         p01 = fetch(L, w, x0, y0 + 1), p11 = fetch(L, w, x0 + 1, y0 + 1);
     }
-    float top[4], bottom[4];
-    lerp4(p00, p10, fx, top);
-    lerp4(p01, p11, fx, bottom);
-    lerp4(top, bottom, fy, out);
+    lerp(lerp(F4::load(p00), F4::load(p10), fx), lerp(F4::load(p01), F4::load(p11), fx), fy).store(out);
 }
 
 float mip_lod(const Texture& t, const SampleOptions& o, const Derivs& d) {
