@@ -71,6 +71,12 @@ int main(int argc, char** argv) {
             app.add_option("--max-memory", max_memory, "Refuse inputs needing more memory than this (e.g. 4G; default: half the RAM)");
             app.add_option("--report", c.report, "Write a JSON report: per-level sizes, times and error against a "
                                                  "double-precision direct reference");
+            app.add_flag("--normal-map", o.normal_map,
+                         "Input is a normal map: average, renormalize each level, add a roughness channel");
+            parvo::cli::add_enum(app, "--roughness", o.normal.roughness, "With --normal-map: the lost length r as");
+            app.add_option("--specular-power", o.normal.specular_power,
+                           "With --normal-map --roughness toksvig: the specular exponent (default: 32)")
+                ->check(parvo::cli::finite_range(1e-6, 1e9));
             app.add_option("--compare", compare, "With --report: also measure this pyramid file (e.g. maketx's) against the reference");
         },
         [&](const parvo::cli::Common& c) {

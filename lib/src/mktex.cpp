@@ -44,9 +44,12 @@ Json level_json(const Image& lv, int level, double seconds) {
 
 Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
     refuse_overwriting_input({input}, output);
+    if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("--normal-map makes MIP pyramids, not RIP maps");
     Json rep;
     Stopwatch total, sw;
-    Image src = read_image(input, o.read);
+    ReadOptions ro = o.read;
+    if (o.normal_map) ro.colorspace = ColorSpace::raw;  // normals are data
+    Image src = read_image(input, ro);
     const double read_s = sw.seconds();
     rep["input"] = {{"path", input},
                     {"width", src.width()},
@@ -77,7 +80,16 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
     } else {
         Pyramid p;
         try {
-            p = build_mip(std::move(src), po);
+            if (o.normal_map) {
+                NormalMipOptions no = o.normal;
+                no.pyramid = po;
+                p = build_normal_mip(src, no);
+                rep["settings"]["normal_map"] = {{"roughness", to_string(no.roughness)},
+                                                 {"specular_power", no.specular_power},
+                                                 {"encoding", to_string(no.encoding ? *no.encoding : guess_encoding(src))}};
+            } else {
+                p = build_mip(std::move(src), po);
+            }
         } catch (const Error& e) {
             throw fail(e);
         }
@@ -88,7 +100,7 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
         Json levels = Json::array();
         for (std::size_t k = 0; k < p.levels.size(); ++k)
             levels.push_back(level_json(p.levels[k], p.first_level + int(k), p.seconds[k]));
-        if (o.measure) {
+        if (o.measure && !o.normal_map) {
             // The other construction, timed and measured against the same reference.
             PyramidOptions other = po;
             other.cascade = !po.cascade;

@@ -10,8 +10,11 @@
 // maketx's) whose levels are measured against the same reference.
 // Errors are measured in linear light, premultiplied, on the values as stored (quantization
 // included); RMSE/PSNR use peak 1.
+// With `normal_map`, the input is read as raw data and built by build_normal_mip (normal.h):
+// renormalized levels with a roughness channel; MIP layouts only, no filtering error report.
 #pragma once
 #include <parvo/io.h>
+#include <parvo/normal.h>
 #include <parvo/pyramid.h>
 #include <parvo/report.h>
 #include <parvo/texfile.h>
@@ -26,6 +29,8 @@ struct MakeTextureOptions {
     TextureWriteOptions write;
     bool measure = false;
     std::string compare_with;  // another pyramid file to measure against the same reference
+    bool normal_map = false;   // build_normal_mip with `normal` (its pyramid options come from `pyramid`)
+    NormalMipOptions normal;
 };
 
 Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o);

@@ -1,0 +1,85 @@
+// mknormal — tangent-space normal maps (or slope maps) from height maps.
+#include <parvo/mknormal.h>
+#include <parvo_cli/cli.h>
+
+#include <fmt/format.h>
+
+namespace {
+
+CLI::Validator wrap_check() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+            try {
+                parvo::parse_wrap(s);
+            } catch (const parvo::UsageError& e) {
+                return e.what();
+            }
+            return "";
+        },
+        "", "");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string input, output, wrap, type, max_memory;
+    parvo::MakeNormalOptions o;
+    parvo::NormalOptions& n = o.normal;
+    return parvo::cli::run(
+        "mknormal", "Convert a height map into a tangent-space normal map.", argc, argv,
+        [&](CLI::App& app, parvo::cli::Common& c) {
+            app.add_option("input", input, "Height map ('-' for standard input); read as data, never linearized")
+                ->required();
+            app.add_option("-o,--output", output, "Output image ('-' for standard output, with --format)")->required();
+            parvo::cli::add_enum(app, "-k,--kernel", n.kernel, "Derivative kernel, all with unit gain on a ramp");
+            app.add_option("--sigma", n.sigma, "Gaussian kernel's sigma in texels (default: 1)")
+                ->check(parvo::cli::finite_range(0.3, 64));
+            app.add_option("--height-range", n.height_range, "World height spanned by heights 0..1 (default: 1)")
+                ->check(parvo::cli::finite_range(-1e30, 1e30));
+            auto* ts = app.add_option("--texel-size", n.texel_size, "World size of one texel (default: 1)")
+                           ->check(parvo::cli::finite_range(1e-30, 1e30));
+            app.add_option("--tile-size", n.tile_size, "World width of the whole texture (texel = tile / width)")
+                ->check(parvo::cli::finite_range(1e-30, 1e30))
+                ->excludes(ts);
+            app.add_option("-s,--scale", n.scale, "Plain strength multiplier (default: 1)")
+                ->check(parvo::cli::finite_range(-1e30, 1e30));
+            app.add_option("--wrap", wrap,
+                           "Edges, one or 's,t': periodic, clamp, mirror, black (default: the input's wrapmodes, "
+                           "else clamp)")
+                ->check(wrap_check());
+            parvo::cli::add_enum(app, "--convention", n.convention, "Tangent frame: gl (+Y up, glTF) or dx (+Y down)");
+            parvo::cli::add_enum(app, "-e,--encoding", n.encoding, "Normal encoding");
+            parvo::cli::add_enum(app, "-c,--channel", n.channel, "Height channel (luma: Rec. 709 weights)");
+            parvo::cli::add_enum(app, "--output-kind", n.output,
+                                 "normal map, derivative map (dh/du, dh/dv) or maketx's 6-channel bumpslopes");
+            app.add_option("-d,--type", type, "Output data type: uint8, uint16, half, float (default: by encoding)")
+                ->check(CLI::IsMember({"uint8", "uint16", "half", "float"}));
+            app.add_option("--facet-warning", n.facet_warning_degrees,
+                           "Warn when one height quantization step tilts the normal more than this (degrees; "
+                           "default: 1)")
+                ->check(parvo::cli::finite_range(0, 90));
+            app.add_option("--compression", o.write.compression, "Compression (EXR: zip, piz, none, ...)");
+            app.add_option("--format", o.write.format, "File format (extension) when the output is '-'");
+            app.add_option("--max-memory", max_memory, "Refuse inputs needing more memory than this (e.g. 4G)");
+            app.add_option("--report", c.report,
+                           "Write a JSON report: times, throughput and the angle error against a double-precision "
+                           "evaluation");
+        },
+        [&](const parvo::cli::Common& c) {
+            if (!wrap.empty()) n.wrap = parvo::parse_wrap(wrap);
+            if (!type.empty()) o.write.type = n.type = parvo::parse_enum<parvo::DataType>(type);
+            if (!max_memory.empty()) o.read.max_memory = parvo::parse_memory_size(max_memory);
+            o.measure = !c.report.empty();
+            parvo::MakeNormalResult r = parvo::make_normal(input, output, o);
+            for (const auto& w : r.warnings) parvo::cli::warn(c, w);
+            if (!c.report.empty()) {
+                parvo::Report rep("mknormal");
+                for (auto& [k, v] : r.report.items()) rep.json()[k] = v;
+                rep.write(c.report);
+            }
+            if (c.verbose)
+                fmt::print(stderr, "mknormal: {:.1f} Mpixel/s, {:.3f} s total\n",
+                           r.report["throughput_mpixel_s"].get<double>(), r.report["seconds"]["total"].get<double>());
+            return 0;
+        });
+}
