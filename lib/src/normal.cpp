@@ -184,7 +184,8 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
     }
     // Slopes whose squares overflow float need the scaled normalization (heights near 1e38).
     const bool safe = double(hmax) * std::abs(strength(o, w)) > 1e18;
-    const DataType in_type = height.spec().original_type;
+    // Quantization: the storage if integer, else the file's type (read as float).
+    const DataType in_type = is_integer(height.storage()) ? height.storage() : height.spec().original_type;
     const double tilt = quantization_tilt_degrees(o, w, in_type);
     if (tilt > o.facet_warning_degrees)
         res.warnings.push_back(fmt::format(

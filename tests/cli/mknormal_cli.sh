@@ -8,12 +8,11 @@ oiiotool --pattern constant:color=0.5 16x8 1 -d uint8 -o "$T/flat.png"
 
 # Normal map: 16-bit unsigned RGB; flat 8-bit -> 128,128,255 everywhere.
 expect_status 0 mknormal "$T/h16.png" -o "$T/n.png"
-oiiotool --info "$T/n.png" | grep -q "96 x  64, 3 channel, uint16" && ok || fail "n.png: $(oiiotool --info "$T/n.png")"
+oiiotool --info "$T/n.png" | grep -Eq "96 x +64, 3 channel, uint16" && ok || fail "n.png: $(oiiotool --info "$T/n.png")"
 expect_status 0 mknormal "$T/flat.png" -o "$T/flat_n.png"
-[ "$(oiiotool --colorcount 0.50196,0.50196,1 "$T/flat_n.png" 2>/dev/null | awk '/0.50196/ {print $NF}')" = 128 ] && ok ||
-  { oiiotool --dumpdata "$T/flat_n.png" | sed -n 2p | grep -q "0.501961 0.501961 1" && ok || fail "flat is not 128,128,255"; }
+[ "$(oiiotool --dumpdata "$T/flat_n.png" | grep -c '): 128 128 255 ')" = 128 ] && ok || fail "flat is not 128,128,255"
 # Signs on the bump's flanks in both conventions (gl: G > 0.5 above the bump).
-g_at() { oiiotool "$1" --cut "1x1+$2+$3" --dumpdata 2>/dev/null | awk '/Pixel/ {print $(5 + '"$4"')}'; }
+g_at() { oiiotool --dumpdata "$1" 2>/dev/null | awk -v p="Pixel ($2, $3):" -v c="$4" 'index($0, p) {print $(4 + c)}'; }
 expect_status 0 mknormal "$T/h16.png" -o "$T/gl.exr" -e float
 expect_status 0 mknormal "$T/h16.png" -o "$T/dx.exr" -e float --convention dx
 [ "$(echo "$(g_at "$T/gl.exr" 48 18 1) > 0" | bc -l)" = 1 ] && ok || fail "gl G on upper flank: $(g_at "$T/gl.exr" 48 18 1)"
@@ -41,7 +40,9 @@ done
 # Chain: normal map -> normal-map pyramid with roughness.
 expect_status 0 mkmip --normal-map "$T/n.png" -o "$T/n.tx"
 [ "$(mip_sizes "$T/n.tx")" = "96x64 48x32 24x16 12x8 6x4 3x2 1x1" ] && ok || fail "n.tx levels: $(mip_sizes "$T/n.tx")"
-oiiotool --info -v "$T/n.tx" | grep -q "channel list: R, G, B, toksvig" && ok || fail "no toksvig channel"
+oiiotool --info "$T/n.tx" | grep -q "4 channel, uint16" && ok || fail "n.tx: no fourth channel"
+expect_status 0 mkmip --normal-map "$T/n.png" -o "$T/nt.exr"
+oiiotool --info -v "$T/nt.exr" | grep -q "channel list: R, G, B, toksvig" && ok || fail "no toksvig channel"
 expect_status 0 mkmip --normal-map --roughness vmf "$T/gl.exr" -o "$T/n.exr" --report "$T/m.json"
 oiiotool --info -v "$T/n.exr" | grep -q "kappa" && ok || fail "no kappa channel"
 grep -q '"roughness": "vmf"' "$T/m.json" && ok || fail "mkmip report lacks the roughness mapping"

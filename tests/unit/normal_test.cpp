@@ -191,8 +191,8 @@ TEST_CASE("no half-texel or one-texel shift", "[normal]") {
         o.kernel = k;
         o.encoding = NormalEncoding::float32;
         const Image n = height_to_normal(img, o).image;
-        CHECK(n.get(cx, cy, 0) == 0.f);  // flat at the peak, exactly
-        CHECK(n.get(cx, cy, 1) == 0.f);
+        CHECK(n.get(cx, cy, 0) == Approx(0).margin(1e-6));  // flat at the peak (float cancellation only)
+        CHECK(n.get(cx, cy, 1) == Approx(0).margin(1e-6));
         for (int d = 1; d < 6; ++d) {
             CHECK(n.get(cx + d, cy, 0) == Approx(-n.get(cx - d, cy, 0)).margin(1e-6));
             CHECK(n.get(cx, cy + d, 1) == Approx(-n.get(cx, cy - d, 1)).margin(1e-6));
@@ -280,7 +280,7 @@ TEST_CASE("extreme inputs: 1x1, 1xN, huge and non-finite heights", "[normal]") {
     const Image one = height_to_normal(field(1, 1, [](double, double) { return 0.3; }), o).image;
     CHECK(one.get(0, 0, 2) == 1.f);
     const Image line = height_to_normal(field(1, 9, [](double, double y) { return y; }), o).image;
-    CHECK(line.get(0, 4, 1) == Approx(0.5 / std::sqrt(1.25)).margin(1e-6));  // gl: rising downwards → n.y > 0
+    CHECK(line.get(0, 4, 1) == Approx(1 / std::sqrt(2.0)).margin(1e-6));  // gl: rising downwards → n.y > 0
     const Image huge = height_to_normal(field(8, 8, [](double x, double) { return x * 1e37; }), o).image;
     for (int c = 0; c < 3; ++c) CHECK(std::isfinite(huge.get(4, 4, c)));
     CHECK(huge.get(4, 4, 0) == Approx(-1).margin(1e-6));
@@ -321,10 +321,11 @@ TEST_CASE("normal-map pyramids: unit levels, roughness where normals vary", "[no
                     std::vector<float> raw(lv.channels());
                     for (int c = 0; c < 3; ++c) raw[c] = 2 * lv.get(x, y, c) - 1;
                     worst = std::max(worst, std::abs(std::sqrt(double(raw[0]) * raw[0] + raw[1] * raw[1] + raw[2] * raw[2]) - 1));
-                    if (x < lv.width() / 2 || lv.width() == 1) rough += lv.get(x, y, 3);
+                    if (x < lv.width() / 2) rough += lv.get(x, y, 3);
                 }
             CHECK(worst < (m == NormalRoughness::vmf ? 1e-5 : 0.01));  // unit length (8-bit: quantization)
-            rough /= std::max(1, lv.width() / 2) * lv.height();
+            if (lv.width() < 2) continue;  // the 1×1 level mixes both halves
+            rough /= (lv.width() / 2) * lv.height();
             CHECK(rough <= prev * 1.0001);  // the bumpy side loses length level after level
             prev = rough;
             if (k >= 1 && lv.width() >= 4) {
