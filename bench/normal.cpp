@@ -37,15 +37,23 @@ int main(int argc, char** argv) {
             t.push_back(sw.seconds());
         }
         std::sort(t.begin(), t.end());
+        // Warm: into the same output again (no allocation, no first-touch page faults).
+        std::vector<double> tw;
+        for (int i = 0; i < 5; ++i) {
+            parvo::Stopwatch sw;
+            parvo::height_to_normal(h.row<float>(0), n, n, o, r.wrap, r.image);
+            tw.push_back(sw.seconds());
+        }
+        std::sort(tw.begin(), tw.end());
         const parvo::Json err = parvo::normal_angle_error(r.image, h, o, r.wrap);
         // No library peer converts heights in memory: the "peer" is the 500 Mpixel/s target.
         const double target = double(n) * n / 500e6;
         fmt::print("{{\"case\": \"height_to_normal {} {} {}² float in memory\", \"ours_s\": {:.5f}, "
                    "\"peer\": \"target 500 Mpixel/s\", \"peer_s\": {:.5f}, \"ratio\": {:.3f}, \"ours_peak_mib\": {:.1f}, "
                    "\"peer_peak_mib\": 0, \"mpixel_per_s\": {:.1f}, \"max_angle_vs_double_deg\": {:.3g}, "
-                   "\"rms_angle_vs_double_deg\": {:.3g}}}\n",
+                   "\"rms_angle_vs_double_deg\": {:.3g}, \"warm_s\": {:.5f}, \"warm_mpixel_per_s\": {:.1f}}}\n",
                    parvo::to_string(c.k), parvo::to_string(r.image.storage()), n, t[2], target, target / t[2],
                    parvo::peak_memory_mib(),
-                   double(n) * n / 1e6 / t[2], err["max_deg"].get<double>(), err["rms_deg"].get<double>());
+                   double(n) * n / 1e6 / t[2], err["max_deg"].get<double>(), err["rms_deg"].get<double>(), tw[2], double(n) * n / 1e6 / tw[2]);
     }
 }

@@ -5,6 +5,8 @@ target_include_directories(parvo PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(parvo PRIVATE -O3)
+# sqrt without errno vectorizes (the argument is always >= 1 there); results are unchanged.
+set_source_files_properties(src/normal.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # OIIO and OpenEXR stay private: only src/io*.cpp include them.
 target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
   fmt::fmt nlohmann_json::nlohmann_json PUBLIC TBB::tbb)

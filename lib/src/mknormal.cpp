@@ -39,8 +39,10 @@ Json normal_angle_error(const Image& encoded, const Image& height, const NormalO
             }
             const double nx = -st * gx, ny = vsign * st * gy, len = std::sqrt(nx * nx + ny * ny + 1);
             const float* g = got.data() + (std::size_t(y) * w + x) * 3;
-            const double dot = (nx * g[0] + ny * g[1] + g[2]) / len;
-            const double a = std::acos(std::clamp(dot, -1.0, 1.0)) * 180 / M_PI;
+            // atan2(|a×b|, a·b): acos of a dot product near 1 would floor at ~0.01° in float.
+            const double ax = nx / len, ay = ny / len, az = 1 / len;
+            const double cx = ay * g[2] - az * g[1], cy = az * g[0] - ax * g[2], cz = ax * g[1] - ay * g[0];
+            const double a = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), ax * g[0] + ay * g[1] + az * g[2]) * 180 / M_PI;
             worst = std::max(worst, a);
             sum += a * a;
         }

@@ -94,8 +94,38 @@ namespace {
 
 // One output row of both slopes. `vs`/`vd` are scratch rows of w + 2r floats.
 void gradient_row(const float* h, int w, int hgt, int y, const DerivativeTaps& k, const std::vector<float>& d,
-                  const std::vector<float>& s, Wrap wrap, float* vs, float* vd, float* gx, float* gy) {
+                  const std::vector<float>& s, Wrap wrap, const float* zero, float* __restrict vs, float* __restrict vd,
+                  float* __restrict gx, float* __restrict gy) {
     const int r = k.radius, n = 2 * r + 1;
+    auto edges = [&] {
+        for (int p = 1; p <= r; ++p) {  // horizontal edges
+            const int lo = wrap_index(-p, w, wrap.s), hi = wrap_index(w - 1 + p, w, wrap.s);
+            vs[r - p] = lo < 0 ? 0.f : vs[r + lo];
+            vd[r - p] = lo < 0 ? 0.f : vd[r + lo];
+            vs[r + w - 1 + p] = hi < 0 ? 0.f : vs[r + hi];
+            vd[r + w - 1 + p] = hi < 0 ? 0.f : vd[r + hi];
+        }
+    };
+    if (r == 1) {  // the 3×3 kernels: one pass each way, same sums in the same order as below
+        auto row = [&](int i) {
+            const int yy = wrap_index(y + i - 1, hgt, wrap.t);
+            return yy < 0 ? zero : h + std::size_t(yy) * w;
+        };
+        const float* __restrict a = row(0);
+        const float* __restrict b = row(1);
+        const float* __restrict c = row(2);
+        const float s0 = s[0], s1 = s[1], s2 = s[2], d0 = d[0], d1 = d[1], d2 = d[2];
+        for (int x = 0; x < w; ++x) {
+            vs[x + 1] = s0 * a[x] + s1 * b[x] + s2 * c[x];
+            vd[x + 1] = d0 * a[x] + d1 * b[x] + d2 * c[x];
+        }
+        edges();
+        for (int x = 0; x < w; ++x) {
+            gx[x] = d0 * vs[x] + d1 * vs[x + 1] + d2 * vs[x + 2];
+            gy[x] = s0 * vd[x] + s1 * vd[x + 1] + s2 * vd[x + 2];
+        }
+        return;
+    }
     std::fill(vs, vs + w + 2 * r, 0.f);
     std::fill(vd, vd + w + 2 * r, 0.f);
     float* ps = vs + r;
@@ -110,13 +140,7 @@ void gradient_row(const float* h, int w, int hgt, int y, const DerivativeTaps& k
             pd[x] += b * src[x];
         }
     }
-    for (int p = 1; p <= r; ++p) {  // horizontal edges
-        const int lo = wrap_index(-p, w, wrap.s), hi = wrap_index(w - 1 + p, w, wrap.s);
-        ps[-p] = lo < 0 ? 0.f : ps[lo];
-        pd[-p] = lo < 0 ? 0.f : pd[lo];
-        ps[w - 1 + p] = hi < 0 ? 0.f : ps[hi];
-        pd[w - 1 + p] = hi < 0 ? 0.f : pd[hi];
-    }
+    edges();
     std::fill(gx, gx + w, 0.f);
     std::fill(gy, gy + w, 0.f);
     for (int i = 0; i < n; ++i) {  // horizontal pass
@@ -136,9 +160,9 @@ template <class Fn>
 void for_rows(const float* h, int w, int hgt, const DerivativeTaps& k, Wrap wrap, Fn&& fn) {
     const auto d = to_float(k.d), s = to_float(k.s);
     tbb::parallel_for(tbb::blocked_range<int>(0, hgt, 8), [&](const tbb::blocked_range<int>& rr) {
-        std::vector<float> vs(w + 2 * k.radius), vd(w + 2 * k.radius), gx(w), gy(w);
+        std::vector<float> vs(w + 2 * k.radius), vd(w + 2 * k.radius), gx(w), gy(w), zero(w);
         for (int y = rr.begin(); y < rr.end(); ++y) {
-            gradient_row(h, w, hgt, y, k, d, s, wrap, vs.data(), vd.data(), gx.data(), gy.data());
+            gradient_row(h, w, hgt, y, k, d, s, wrap, zero.data(), vs.data(), vd.data(), gx.data(), gy.data());
             fn(y, gx.data(), gy.data());
         }
     });
@@ -165,6 +189,86 @@ void height_gradient(const float* h, int w, int hgt, const DerivativeTaps& k, Wr
     });
 }
 
+namespace {
+
+int output_channels(const NormalOptions& o) {
+    if (o.output == NormalOutput::bumpslopes) return 6;
+    if (o.output == NormalOutput::derivative || o.encoding == NormalEncoding::xy) return 2;
+    return 3;
+}
+
+bool unsigned_encoding(const NormalOptions& o) {
+    return o.output == NormalOutput::normal && (o.encoding == NormalEncoding::unorm || o.encoding == NormalEncoding::xy);
+}
+
+}  // namespace
+
+void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wrap wrap, Image& out) {
+    const int nc = output_channels(o);
+    if (out.width() != w || out.height() != hgt || out.channels() != nc)
+        throw Error("height_to_normal: output image has the wrong shape");
+    const DerivativeTaps k = derivative_taps(o.kernel, o.sigma);
+    const float st = float(strength(o, w));
+    const float vsign = o.convention == NormalConvention::gl ? 1.f : -1.f;  // rows run down; gl's v runs up
+    const bool unsig = unsigned_encoding(o);
+    const bool direct = out.storage() == DataType::float32;  // write in place, no row copy
+    for_rows(h, w, hgt, k, wrap, [&, st, vsign](int y, const float* __restrict gx, const float* __restrict gy) {
+        // Captures by value: stores through float pointers can't alias them, so loops vectorize.
+        thread_local std::vector<float> buf;
+        if (!direct) buf.resize(std::size_t(w) * nc);
+        float* p = direct ? out.row<float>(y) : buf.data();
+        const float* hr = h + std::size_t(y) * w;
+        if (o.output == NormalOutput::bumpslopes) {
+            for (int x = 0; x < w; ++x) {
+                const float a = st * gx[x], b = st * gy[x];
+                p[6 * x] = hr[x], p[6 * x + 1] = a, p[6 * x + 2] = b;
+                p[6 * x + 3] = a * a, p[6 * x + 4] = b * b, p[6 * x + 5] = a * b;
+            }
+        } else if (o.output == NormalOutput::derivative) {
+            for (int x = 0; x < w; ++x) p[2 * x] = st * gx[x], p[2 * x + 1] = -vsign * st * gy[x];
+        } else {
+            float big = 0;  // slopes whose squares overflow float need the scaled normalization
+            for (int x = 0; x < w; ++x) big = std::max(big, std::max(std::abs(gx[x]), std::abs(gy[x])));
+            const bool safe = double(big) * std::abs(st) > 1e18;
+            const float off = unsig ? 0.5f : 0.f, mul = unsig ? 0.5f : 1.f;
+            thread_local std::vector<float> tmp;
+            tmp.resize(3 * std::size_t(w));
+            float* __restrict tx = tmp.data();
+            float* __restrict ty = tx + w;
+            float* __restrict tz = ty + w;
+            if (!safe) {
+                for (int x = 0; x < w; ++x) {  // n = (−∂h/∂u, −∂h/∂v, 1)/len with ∂h/∂v = −vsign·gy
+                    const float nx = -st * gx[x], ny = vsign * st * gy[x];
+                    const float inv = mul / std::sqrt(nx * nx + ny * ny + 1.f);
+                    tx[x] = nx * inv + off, ty[x] = ny * inv + off, tz[x] = inv + off;
+                }
+            } else {
+                for (int x = 0; x < w; ++x) {
+                    float nx = -st * gx[x], ny = vsign * st * gy[x];
+                    const float m = std::max({std::abs(nx), std::abs(ny), 1.f}), nz = 1.f / m;
+                    nx /= m, ny /= m;
+                    const float inv = mul / std::sqrt(nx * nx + ny * ny + nz * nz);
+                    tx[x] = nx * inv + off, ty[x] = ny * inv + off, tz[x] = nz * inv + off;
+                }
+            }
+            if (nc == 3)
+                for (int x = 0; x < w; ++x) p[3 * x] = tx[x], p[3 * x + 1] = ty[x], p[3 * x + 2] = tz[x];
+            else
+                for (int x = 0; x < w; ++x) p[2 * x] = tx[x], p[2 * x + 1] = ty[x];
+        }
+        const std::size_t m = std::size_t(w) * nc;
+        auto quantize = [&](auto* __restrict q, float scale) {  // as Image::set_row: clamp, round half up
+            for (std::size_t i = 0; i < m; ++i) q[i] = decltype(+q[0])(std::min(std::max(p[i], 0.f), 1.f) * scale + 0.5f);
+        };
+        if (out.storage() == DataType::uint8)
+            quantize(out.row<uint8_t>(y), 255.f);
+        else if (out.storage() == DataType::uint16)
+            quantize(out.row<uint16_t>(y), 65535.f);
+        else if (!direct)
+            out.set_row(y, p);
+    });
+}
+
 NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
     if (height.empty()) throw Error("empty height image");
     for (double v : {o.height_range, o.scale, o.texel_size, o.tile_size})
@@ -175,15 +279,16 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
     NormalResult res;
     res.wrap = wrap_of(height, o);
     res.strength = strength(o, w);
-    const DerivativeTaps k = derivative_taps(o.kernel, o.sigma);
-    const std::vector<float> h = height_plane(height, o.channel);
-    float hmax = 0;
-    for (float v : h) {
-        if (!std::isfinite(v)) throw Error("non-finite height values (repair them first, e.g. oiiotool --fixnan)");
-        hmax = std::max(hmax, std::abs(v));
-    }
-    // Slopes whose squares overflow float need the scaled normalization (heights near 1e38).
-    const bool safe = double(hmax) * std::abs(strength(o, w)) > 1e18;
+    derivative_taps(o.kernel, o.sigma);  // validates sigma before any work
+    // A one-channel float image is its own height plane (no copy).
+    std::vector<float> plane;
+    const bool in_place = height.storage() == DataType::float32 && height.channels() == 1 &&
+                          o.channel != HeightChannel::g && o.channel != HeightChannel::b && o.channel != HeightChannel::a;
+    if (!in_place) plane = height_plane(height, o.channel);
+    const float* h = in_place ? height.row<float>(0) : plane.data();
+    const std::size_t n = std::size_t(w) * hgt;
+    for (std::size_t i = 0; i < n; ++i)
+        if (!std::isfinite(h[i])) throw Error("non-finite height values (repair them first, e.g. oiiotool --fixnan)");
     // Quantization: the storage if integer, else the file's type (read as float).
     const DataType in_type = is_integer(height.storage()) ? height.storage() : height.spec().original_type;
     const double tilt = quantization_tilt_degrees(o, w, in_type);
@@ -195,17 +300,14 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
             o.facet_warning_degrees));
 
     const bool normal = o.output == NormalOutput::normal;
-    const int nc = o.output == NormalOutput::bumpslopes ? 6 : o.output == NormalOutput::derivative ? 2
-                   : o.encoding == NormalEncoding::xy                                            ? 2 : 3;
-    const bool unsigned_enc = o.encoding == NormalEncoding::unorm || o.encoding == NormalEncoding::xy;
     DataType type = DataType::float32;
-    if (normal && unsigned_enc) type = in_type == DataType::uint8 ? DataType::uint8 : DataType::uint16;
+    if (unsigned_encoding(o)) type = in_type == DataType::uint8 ? DataType::uint8 : DataType::uint16;
     if (normal && o.encoding == NormalEncoding::snorm) type = DataType::half;
     if (o.type) type = *o.type;
     ImageSpec spec;
     spec.width = w;
     spec.height = hgt;
-    spec.channels = nc;
+    spec.channels = output_channels(o);
     spec.colorspace = ColorSpace::raw;
     spec.original_type = type;
     spec.data_window = height.spec().data_window;
@@ -215,7 +317,8 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
     else if (o.output == NormalOutput::derivative)
         spec.channel_names = {"dhdu", "dhdv"};
     else
-        spec.channel_names = nc == 2 ? std::vector<std::string>{"R", "G"} : std::vector<std::string>{"R", "G", "B"};
+        spec.channel_names = default_channel_names(3);
+    if (spec.channels == 2) spec.channel_names.resize(2);
     spec.metadata["wrapmodes"] = to_string(res.wrap);
     if (normal) {
         spec.metadata["parvo:normal_encoding"] = std::string(to_string(o.encoding));
@@ -223,40 +326,7 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
     }
     res.image = Image(spec, type);
     res.image.spec().alpha_channel = -1;
-
-    const float st = float(res.strength);
-    const float vsign = o.convention == NormalConvention::gl ? 1.f : -1.f;  // rows run down; gl's v runs up
-    for_rows(h.data(), w, hgt, k, res.wrap, [&](int y, const float* gx, const float* gy) {
-        thread_local std::vector<float> out;
-        out.resize(std::size_t(w) * nc);
-        float* p = out.data();
-        const float* hr = h.data() + std::size_t(y) * w;
-        if (o.output == NormalOutput::bumpslopes) {
-            for (int x = 0; x < w; ++x) {
-                const float a = st * gx[x], b = st * gy[x];
-                p[6 * x] = hr[x], p[6 * x + 1] = a, p[6 * x + 2] = b;
-                p[6 * x + 3] = a * a, p[6 * x + 4] = b * b, p[6 * x + 5] = a * b;
-            }
-        } else if (o.output == NormalOutput::derivative) {
-            for (int x = 0; x < w; ++x) p[2 * x] = st * gx[x], p[2 * x + 1] = -vsign * st * gy[x];
-        } else {
-            const float off = unsigned_enc ? 0.5f : 0.f, mul = unsigned_enc ? 0.5f : 1.f;
-            for (int x = 0; x < w; ++x) {
-                // n = (−∂h/∂u, −∂h/∂v, 1)/len; ∂h/∂v = −vsign·gy.
-                float nx = -st * gx[x], ny = vsign * st * gy[x], nz = 1.f;
-                if (safe) {
-                    const float m = std::max({std::abs(nx), std::abs(ny), 1.f});
-                    nx /= m, ny /= m, nz /= m;
-                }
-                const float inv = 1.f / std::sqrt(nx * nx + ny * ny + nz * nz);
-                float* q = p + std::size_t(x) * nc;
-                q[0] = nx * inv * mul + off;
-                q[1] = ny * inv * mul + off;
-                if (nc == 3) q[2] = nz * inv * mul + off;
-            }
-        }
-        res.image.set_row(y, p);
-    });
+    height_to_normal(h, w, hgt, o, res.wrap, res.image);
     return res;
 }
 

@@ -23,9 +23,8 @@ Image field(int w, int h, const std::function<double(double, double)>& f, DataTy
 }
 
 double angle_deg(double ax, double ay, double az, double bx, double by, double bz) {
-    const double d = (ax * bx + ay * by + az * bz) /
-                     (std::sqrt(ax * ax + ay * ay + az * az) * std::sqrt(bx * bx + by * by + bz * bz));
-    return std::acos(std::clamp(d, -1.0, 1.0)) * 180 / M_PI;
+    const double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;  // atan2: exact near 0
+    return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz) * 180 / M_PI;
 }
 
 struct Accuracy {

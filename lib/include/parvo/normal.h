@@ -115,6 +115,9 @@ struct NormalResult {
     double strength = 1;
 };
 NormalResult height_to_normal(const Image& height, const NormalOptions& o = {});
+// The same into an existing image of the right shape and any storage (say, from a first call),
+// for callers that reuse buffers: no allocation, float32 outputs written in place.
+void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wrap wrap, Image& out);
 
 // Decodes an encoded normal map (any storage) to unit float vectors, 3 per texel.
 std::vector<float> decode_normals(const Image& img, NormalEncoding e);
