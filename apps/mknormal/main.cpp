@@ -61,6 +61,9 @@ int main(int argc, char** argv) {
             app.add_option("--compression", o.write.compression, "Compression (EXR: zip, piz, none, ...)");
             app.add_option("--format", o.write.format, "File format (extension) when the output is '-'");
             app.add_option("--max-memory", max_memory, "Refuse inputs needing more memory than this (e.g. 4G)");
+            app.add_flag("--check-analytic", o.check_analytic,
+                         "With --report: also measure the kernel on analytic plane waves and a Gaussian bump "
+                         "(max angle to the exact normals)");
             app.add_option("--report", c.report,
                            "Write a JSON report: times, throughput and the angle error against a double-precision "
                            "evaluation");
@@ -70,6 +73,7 @@ int main(int argc, char** argv) {
             if (!type.empty()) o.write.type = n.type = parvo::parse_enum<parvo::DataType>(type);
             if (!max_memory.empty()) o.read.max_memory = parvo::parse_memory_size(max_memory);
             o.measure = !c.report.empty();
+            if (o.check_analytic && c.report.empty()) throw parvo::UsageError("--check-analytic needs --report");
             parvo::MakeNormalResult r = parvo::make_normal(input, output, o);
             for (const auto& w : r.warnings) parvo::cli::warn(c, w);
             if (!c.report.empty()) {

@@ -50,6 +50,82 @@ Json normal_angle_error(const Image& encoded, const Image& height, const NormalO
     return {{"max_deg", worst}, {"rms_deg", std::sqrt(sum / (double(w) * h))}};
 }
 
+namespace {
+
+double angle_deg(double ax, double ay, double az, double bx, double by, double bz) {
+    const double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;  // atan2: exact near 0
+    return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz) * 180 / M_PI;
+}
+
+// h(x, y) and its exact gradient (∂h/∂x right, ∂h/∂y down the rows) at texel centres.
+template <class F, class G>
+AnalyticError analytic_error(NormalOptions o, int w, int h, F&& f, G&& grad, double min_grad) {
+    o.height_range = o.scale = 1, o.texel_size = o.tile_size = 0;
+    o.encoding = NormalEncoding::float32, o.output = NormalOutput::normal, o.type.reset();
+    Image img(w, h, 1, DataType::float32);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) img.row<float>(y)[x] = float(f(x, y));
+    const Wrap clamp;
+    o.wrap = clamp;
+    const Image n = height_to_normal(img, o).image;
+    const DerivativeTaps t = derivative_taps(o.kernel, o.sigma);
+    std::vector<float> gx(std::size_t(w) * h), gy(gx.size());
+    height_gradient(img.row<float>(0), w, h, t, clamp, gx.data(), gy.data());
+    const double vsign = o.convention == NormalConvention::gl ? 1 : -1;
+    AnalyticError a;
+    const int m = t.radius + 1;  // clamped edges are not the kernel's accuracy
+    for (int y = m; y < h - m; ++y)
+        for (int x = m; x < w - m; ++x) {
+            const auto [ex, ey] = grad(double(x), double(y));
+            const float* p = n.row<float>(y) + 3 * x;
+            a.normal_deg = std::max(a.normal_deg, angle_deg(p[0], p[1], p[2], -ex, vsign * ey, 1));
+            if (std::hypot(ex, ey) < min_grad) continue;
+            const std::size_t i = std::size_t(y) * w + x;
+            const double d = std::atan2(gy[i], gx[i]) - std::atan2(ey, ex);
+            a.direction_deg = std::max(a.direction_deg, std::abs(std::remainder(d, 2 * M_PI)) * 180 / M_PI);
+        }
+    return a;
+}
+
+}  // namespace
+
+AnalyticError analytic_wave_error(const NormalOptions& o, double w) {
+    AnalyticError worst;
+    for (double deg = 0; deg <= 90; deg += 7.5) {  // the other quadrants mirror these
+        const double th = deg * M_PI / 180, c = std::cos(th), s = std::sin(th), A = 0.5 / w;
+        const AnalyticError a = analytic_error(
+            o, 40, 40, [&](double x, double y) { return A * std::sin(w * (x * c + y * s)); },
+            [&](double x, double y) {
+                const double g = A * w * std::cos(w * (x * c + y * s));
+                return std::pair{g * c, g * s};
+            },
+            0.1);
+        worst.normal_deg = std::max(worst.normal_deg, a.normal_deg);
+        worst.direction_deg = std::max(worst.direction_deg, a.direction_deg);
+    }
+    return worst;
+}
+
+AnalyticError analytic_bump_error(const NormalOptions& o, double s) {
+    const double cx = 23.5, cy = 24.5, A = 2;
+    auto f = [&](double x, double y) { return A * std::exp(-((x - cx) * (x - cx) + (y - cy) * (y - cy)) / (2 * s * s)); };
+    return analytic_error(
+        o, 48, 48, f, [&](double x, double y) { return std::pair{-(x - cx) / (s * s) * f(x, y), -(y - cy) / (s * s) * f(x, y)}; },
+        0.02);
+}
+
+Json check_analytic(const NormalOptions& o) {
+    Json waves = Json::array();
+    for (double w : {0.2, 0.4, 0.8, 1.2}) {
+        const AnalyticError e = analytic_wave_error(o, w);
+        waves.push_back({{"omega_rad_per_texel", w}, {"max_normal_deg", e.normal_deg}, {"max_direction_deg", e.direction_deg}});
+    }
+    const AnalyticError b = analytic_bump_error(o);
+    return {{"kernel", to_string(o.kernel)},
+            {"waves", waves},
+            {"bump_sigma5", {{"max_normal_deg", b.normal_deg}, {"max_direction_deg", b.direction_deg}}}};
+}
+
 MakeNormalResult make_normal(const std::string& input, const std::string& output, const MakeNormalOptions& o) {
     refuse_overwriting_input({input}, output);
     MakeNormalResult res;
@@ -90,6 +166,12 @@ MakeNormalResult make_normal(const std::string& input, const std::string& output
     rep["warnings"] = res.warnings;
     if (o.measure && no.output == NormalOutput::normal)
         rep["error_vs_double"] = normal_angle_error(nr.image, src, no, nr.wrap);
+    if (o.check_analytic) {
+        if (no.output == NormalOutput::normal)
+            rep["analytic"] = check_analytic(no);
+        else
+            rep["analytic"] = "not applicable: the output is not a normal map";
+    }
     rep["peak_mib"] = peak_memory_mib();
     return res;
 }

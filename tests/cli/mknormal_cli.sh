@@ -33,6 +33,11 @@ expect_status 0 mknormal -q "$T/h8.png" -o "$T/steep.png" --height-range 0.5 --t
 # Pipes and the report.
 cat "$T/h8.png" | mknormal - -o - --format png >"$T/piped.png" 2>"$T/stderr" && ok || fail "pipe: $(cat "$T/stderr")"
 expect_status 0 mknormal "$T/h16.png" -o "$T/r.png" --report "$T/r.json"
+expect_status 0 mknormal "$T/h16.png" -o "$T/r2.png" --report "$T/r2.json" --check-analytic
+grep -q '"max_direction_deg"' "$T/r2.json" && ok || fail "report lacks the analytic check"
+expect_status 0 mknormal "$T/h16.png" -o "$T/r3.exr" --output-kind derivative --report "$T/r3.json" --check-analytic
+grep -q 'not applicable' "$T/r3.json" && grep -q '"throughput_mpixel_s"' "$T/r3.json" && ok || fail "r3 report"
+expect_status 2 mknormal "$T/h16.png" -o "$T/x.png" --check-analytic
 for key in '"throughput_mpixel_s"' '"convert"' '"error_vs_double"' '"max_deg"' '"strength"' '"peak_mib"'; do
   grep -q "$key" "$T/r.json" && ok || fail "report lacks $key"
 done

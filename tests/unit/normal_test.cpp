@@ -1,5 +1,6 @@
 // Height → normal: unit ramp gain, accuracy against analytic fields, signs, seams, alignment,
 // encodings, quantization warning, normal-map pyramids.
+#include <parvo/mknormal.h>
 #include <parvo/normal.h>
 
 #include <catch2/catch.hpp>
@@ -25,37 +26,6 @@ Image field(int w, int h, const std::function<double(double, double)>& f, DataTy
 double angle_deg(double ax, double ay, double az, double bx, double by, double bz) {
     const double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;  // atan2: exact near 0
     return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz) * 180 / M_PI;
-}
-
-struct Accuracy {
-    double normal = 0, direction = 0;  // max 3D normal angle, max gradient-direction angle
-};
-
-// h and its exact gradient (∂h/∂x right, ∂h/∂y down the rows), evaluated at texel centres.
-Accuracy accuracy(DerivKernel k, int w, int h, const std::function<double(double, double)>& f,
-                  const std::function<std::pair<double, double>(double, double)>& grad, double min_grad) {
-    NormalOptions o;
-    o.kernel = k;
-    o.encoding = NormalEncoding::float32;
-    const Image img = field(w, h, f);
-    const Image n = height_to_normal(img, o).image;
-    const DerivativeTaps t = derivative_taps(k, o.sigma);
-    std::vector<float> gx(std::size_t(w) * h), gy(gx.size());
-    const auto hp = height_plane(img, HeightChannel::luma);
-    height_gradient(hp.data(), w, h, t, {}, gx.data(), gy.data());
-    Accuracy a;
-    const int m = t.radius + 1;
-    for (int y = m; y < h - m; ++y)
-        for (int x = m; x < w - m; ++x) {
-            const auto [ex, ey] = grad(x, y);
-            const float* p = n.row<float>(y) + 3 * x;
-            a.normal = std::max(a.normal, angle_deg(p[0], p[1], p[2], -ex, ey, 1));  // gl: n.y = +∂h/∂rows
-            if (std::hypot(ex, ey) < min_grad) continue;
-            const std::size_t i = std::size_t(y) * w + x;
-            const double d = std::atan2(gy[i], gx[i]) - std::atan2(ey, ex);
-            a.direction = std::max(a.direction, std::abs(std::remainder(d, 2 * M_PI)) * 180 / M_PI);
-        }
-    return a;
 }
 
 const DerivKernel all_kernels[] = {DerivKernel::central, DerivKernel::sobel, DerivKernel::prewitt, DerivKernel::scharr,
@@ -84,46 +54,36 @@ TEST_CASE("accuracy against analytic plane waves and a Gaussian bump", "[normal]
     const double freqs[] = {0.2, 0.4, 0.8, 1.2};
     std::string table =
         "| kernel | field | max normal angle (deg) | max gradient-direction error (deg) |\n| --- | --- | ---: | ---: |\n";
-    std::map<std::pair<DerivKernel, double>, Accuracy> acc;
+    std::map<std::pair<DerivKernel, double>, AnalyticError> acc;
     for (DerivKernel k : all_kernels) {
+        NormalOptions o;
+        o.kernel = k;
         for (double w : freqs) {
-            Accuracy worst;
-            for (double deg = 0; deg <= 90; deg += 7.5) {  // the other quadrants mirror these
-                const double th = deg * M_PI / 180, c = std::cos(th), s = std::sin(th), A = 0.5 / w;  // peak slope 0.5
-                const Accuracy a = accuracy(
-                    k, 40, 40, [&](double x, double y) { return A * std::sin(w * (x * c + y * s)); },
-                    [&](double x, double y) {
-                        const double g = A * w * std::cos(w * (x * c + y * s));
-                        return std::pair{g * c, g * s};
-                    },
-                    0.1);
-                worst.normal = std::max(worst.normal, a.normal);
-                worst.direction = std::max(worst.direction, a.direction);
-            }
-            acc[{k, w}] = worst;
-            table += fmt::format("| {} | wave {:.1f} rad/texel | {:.3f} | {:.3f} |\n", to_string(k), w, worst.normal,
-                                 worst.direction);
+            const AnalyticError e = analytic_wave_error(o, w);
+            acc[{k, w}] = e;
+            table += fmt::format("| {} | wave {:.1f} rad/texel | {:.3f} | {:.3f} |\n", to_string(k), w, e.normal_deg,
+                                 e.direction_deg);
         }
-        const double s = 5, A = 2;  // bump: peak slope A/(s·sqrt(e)) ≈ 0.24
-        const Accuracy b = accuracy(
-            k, 48, 48, [&](double x, double y) { return A * std::exp(-((x - 23) * (x - 23) + (y - 24) * (y - 24)) / (2 * s * s)); },
-            [&](double x, double y) {
-                const double e = A * std::exp(-((x - 23) * (x - 23) + (y - 24) * (y - 24)) / (2 * s * s));
-                return std::pair{-(x - 23) / (s * s) * e, -(y - 24) / (s * s) * e};
-            },
-            0.02);
-        table += fmt::format("| {} | Gaussian bump σ=5 | {:.3f} | {:.3f} |\n", to_string(k), b.normal, b.direction);
+        const AnalyticError b = analytic_bump_error(o);
+        table += fmt::format("| {} | Gaussian bump σ=5 | {:.3f} | {:.3f} |\n", to_string(k), b.normal_deg, b.direction_deg);
+        CHECK(b.normal_deg < 1.0);
+        o.convention = NormalConvention::dx;  // the exact normals follow the convention too
+        CHECK(analytic_bump_error(o).normal_deg == Approx(b.normal_deg).epsilon(1e-6));
     }
     const auto path = test::temp_dir("normal") / "accuracy.md";
     std::ofstream(path) << table;
     WARN("normal accuracy table written to " << path.string() << "\n" << table);
-    // The reference point: Scharr ≈ 0.17°, central differences ≈ 1.6° at 0.8 rad/texel.
-    CHECK(acc[{DerivKernel::scharr, 0.8}].direction <= 0.18);
-    CHECK(acc[{DerivKernel::central, 0.8}].direction == Approx(1.6).margin(0.1));
-    CHECK(acc[{DerivKernel::scharr, 0.8}].direction < acc[{DerivKernel::sobel, 0.8}].direction);
+    // The reference point: Scharr ≈ 0.17°, central differences ≈ 1.6° at 0.8 rad/texel; the
+    // frequency responses predict 0.167° and 1.605° for the gradient direction.
+    CHECK(acc[{DerivKernel::scharr, 0.8}].direction_deg <= 0.18);
+    CHECK(acc[{DerivKernel::central, 0.8}].direction_deg == Approx(1.6).margin(0.1));
+    CHECK(acc[{DerivKernel::scharr, 0.8}].direction_deg < acc[{DerivKernel::sobel, 0.8}].direction_deg);
     for (DerivKernel k : {DerivKernel::central, DerivKernel::sobel, DerivKernel::prewitt, DerivKernel::scharr}) {
-        CHECK(acc[{k, 0.2}].normal < 0.3);  // all 3×3 kernels converge at low frequency
-        CHECK(acc[{k, 0.2}].direction < 0.1);
+        CHECK(acc[{k, 0.2}].normal_deg < 0.3);  // all 3×3 kernels converge at low frequency
+        CHECK(acc[{k, 0.2}].direction_deg < 0.1);
+        // The 3D error at 0.8 is the axis magnitude loss 1 − sin(ω)/ω all of them share, or more.
+        const double slope = 0.5, lost = slope * std::sin(0.8) / 0.8;
+        CHECK(acc[{k, 0.8}].normal_deg >= 0.9 * (std::atan(slope) - std::atan(lost)) * 180 / M_PI);
     }
 }
 

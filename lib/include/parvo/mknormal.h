@@ -4,7 +4,8 @@
 //   parvo::MakeNormalResult r = parvo::make_normal("height.png", "normal.png", o);
 //   for (auto& w : r.warnings) ...print...;   r.report["seconds"]["convert"]
 //
-// The report always has the times and the conversion throughput (Mpixel/s). With `measure`, a
+// With `check_analytic` (normal output only) the report also has the kernel's accuracy on
+// analytic fields with exact normals (check_analytic). The report always has the times and the conversion throughput (Mpixel/s). With `measure`, a
 // normal-map output is also decoded back and compared with normals evaluated in double
 // precision from the same heights, kernel and edges: the maximum and RMS angle (degrees) is
 // what float arithmetic plus the encoding's quantization cost.
@@ -23,6 +24,7 @@ struct MakeNormalOptions {
     NormalOptions normal;
     WriteOptions write;
     bool measure = false;
+    bool check_analytic = false;  // also run the kernel on analytic fields (check_analytic below)
 };
 
 struct MakeNormalResult {
@@ -35,5 +37,19 @@ MakeNormalResult make_normal(const std::string& input, const std::string& output
 // Angles (degrees) between the normals `encoded` holds and a double-precision evaluation from
 // `height` with the options (kernel, edges, strength, convention): {"max_deg", "rms_deg"}.
 Json normal_angle_error(const Image& encoded, const Image& height, const NormalOptions& o, Wrap wrap);
+
+// Accuracy of a kernel on analytic heights with exact normals, on 40×40 (waves) or 48×48 (bump)
+// float fields, interior texels only, strength 1: the maximum 3D angle between computed and exact
+// normals, and the maximum error of the gradient direction (the normal's azimuth; texels with a
+// slope under 0.1 resp. 0.02 are skipped there).
+struct AnalyticError {
+    double normal_deg = 0, direction_deg = 0;
+};
+// Plane waves A·sin(ω(x cos θ + y sin θ)), peak slope 0.5, θ = 0, 7.5, …, 90°.
+AnalyticError analytic_wave_error(const NormalOptions& o, double omega);
+// A Gaussian bump 2·exp(−r²/2σ²) centred between texels, peak slope ≈ 0.24 for σ = 5.
+AnalyticError analytic_bump_error(const NormalOptions& o, double sigma = 5);
+// Both at ω = 0.2, 0.4, 0.8, 1.2 rad/texel and σ = 5, as JSON.
+Json check_analytic(const NormalOptions& o);
 
 }  // namespace parvo
