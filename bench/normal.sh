@@ -19,8 +19,8 @@ obj=$(bench_pair "mknormal bumpslopes 4096² float -> tiled MIP exr" "maketx --b
   "maketx h4096.exr --bumpslopes --compression none -o peer_bs.exr")
 echo "bench: $obj" >&2
 cases+=("$obj")
-obj=$(bench_pair "mknormal normal 4096² float -> 16-bit png" "maketx --bumpslopes" \
-  "$B/mknormal -q h4096.exr -o n.png" "maketx h4096.exr --bumpslopes --compression none -o peer_bs.exr")
+obj=$(bench_pair "mknormal normal 4096² float -> half exr (no MIP)" "maketx --bumpslopes" \
+  "$B/mknormal -q h4096.exr -o n.exr -e signed --compression none" "maketx h4096.exr --bumpslopes --compression none -o peer_bs.exr")
 echo "bench: $obj" >&2
 cases+=("$obj")
 if [ -x "$PARVO_BENCH_BIN/normal" ]; then
