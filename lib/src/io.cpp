@@ -208,9 +208,9 @@ ImageSpec to_spec(const OIIO::ImageSpec& s, const std::string& format, const Rea
     return spec;
 }
 
-// Opens a file for reading with every guard; `path` is a real file, `shown` the name for messages.
-std::unique_ptr<OIIO::ImageInput> open_guarded(const std::string& path, const std::string& shown,
-                                               const ReadOptions& opt) {
+// Every guard that needs no decoder: a readable regular file whose contents and name agree on a
+// format, structurally sound if OpenEXR, complete if PNG. Returns the OIIO format name.
+std::string identify(const std::string& path, const std::string& shown, const ReadOptions& opt) {
     configure_oiio();
     check_readable(path, shown);
     const std::string format = sniff_format(path);
@@ -224,12 +224,31 @@ std::unique_ptr<OIIO::ImageInput> open_guarded(const std::string& path, const st
     if (named == "null" || named == "term") throw Error(shown, "." + ext + " is not an image file format");
     if (format == "openexr") detail::check_exr(path, shown, opt);
     if (format == "png") check_png_end(path, shown);
+    return format.empty() ? named : format;
+}
 
+// OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
+template <class F>
+auto exr_call(const std::string& path, const std::string& shown, F f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        const std::string reason = what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
+        throw Error(shown, detail::one_line(reason, path, shown));
+    } catch (const std::bad_alloc&) {
+        throw Error(shown, "out of memory while reading it");
+    }
+}
+
+// Opens a file identify() accepted with OIIO and checks what the header says.
+std::unique_ptr<OIIO::ImageInput> open_oiio(const std::string& path, const std::string& shown,
+                                            const std::string& format, const ReadOptions& opt) {
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // PNG/TIFF: give us alpha as stored
     std::unique_ptr<OIIO::ImageInput> in;
     try {
-        in = OIIO::ImageInput::create(format.empty() ? named : format, false, &config);
+        in = OIIO::ImageInput::create(format, false, &config);
         OIIO::ImageSpec spec;
         if (in && !in->open(path, spec, config)) {
             const std::string msg = in->geterror();
@@ -316,7 +335,10 @@ std::string file_extension(const std::string& path) {
 ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
     const detail::StdinFile source(path, opt.max_memory);
     const QuietStderr quiet;
-    auto in = open_guarded(source.path(), source.shown(), opt);
+    const std::string format = identify(source.path(), source.shown(), opt);
+    if (format == "openexr")
+        return exr_call(source.path(), source.shown(), [&] { return detail::probe_exr(source.path(), opt); });
+    auto in = open_oiio(source.path(), source.shown(), format, opt);
     ImageInfo info;
     info.format = in->format_name();
     info.spec = to_spec(in->spec(), info.format, opt);
@@ -333,8 +355,9 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     const detail::StdinFile source(path, opt.max_memory);
     const std::string& shown = source.shown();
     const QuietStderr quiet;
-    auto in = open_guarded(source.path(), shown, opt);
-    const std::string format = in->format_name();
+    const std::string format = identify(source.path(), shown, opt);
+    if (format == "openexr") return exr_call(source.path(), shown, [&] { return detail::read_exr(source.path(), opt); });
+    auto in = open_oiio(source.path(), shown, format, opt);
     const OIIO::ImageSpec& s = in->spec();
     ImageSpec spec = to_spec(s, format, opt);
     const DataType st = opt.keep_storage ? storage_for(s.format) : DataType::float32;
