@@ -12,27 +12,31 @@ cd "$tmp"
 fail() { echo "FAIL: $*"; exit 1; }
 temps() { find "$1" -maxdepth 1 -name '.*.parvo-tmp-*' | wc -l; }
 
-# A write that takes a noticeable time: a 768x768 RGBA float noise image, zip-compressed EXR.
-size=768x768x4
-"$H" --generate $size --type float -o ref.exr
-"$H" --generate 16x16x3 -o old.exr
-start=$(date +%s%N)
-"$H" --generate $size --type float -o timing.exr
-write_ms=$(( ($(date +%s%N) - start) / 1000000 ))
-rm timing.exr
-echo "one write takes ${write_ms} ms"
-ref_size=$(stat -c %s ref.exr)
-# Complete = the full size (OIIO stamps a DateTime, so bytes differ run to run) and every chunk
-# decodes.
-complete() { [ "$(stat -c %s "$1")" -eq "$ref_size" ] && "$H" "$1"; }
-
 # Sleeps a random time in [0, $1] ms.
 nap() { local ms=$(( RANDOM % ($1 + 1) )); sleep "$(( ms / 1000 )).$(printf '%03d' $(( ms % 1000 )))"; }
 # Waits until writer $1 has created its temporary in folder $2 (or has ended).
 await_temp() { while kill -0 "$1" 2>/dev/null && ! compgen -G "$2/.*.parvo-tmp-*" >/dev/null; do sleep 0.005; done; }
 
-# kill -9 at a random moment of the write (after the temporary appears, up to 0.7 x the whole
-# run later): the destination is the old file, absent, or the complete new file, never partial.
+# A write that takes a noticeable time: a 640x640 RGBA float noise image, zip-compressed EXR.
+size=640x640x4
+"$H" --generate $size --type float -o ref.exr
+"$H" --generate 16x16x3 -o old.exr
+ref_size=$(stat -c %s ref.exr)
+# Complete = the full size (OIIO stamps a DateTime, so bytes differ run to run) and every chunk
+# decodes.
+complete() { [ "$(stat -c %s "$1")" -eq "$ref_size" ] && "$H" "$1"; }
+# How long the temporary exists: from its creation to the rename.
+mkdir -p w
+"$H" --generate $size --type float -o w/out.exr &
+pid=$!
+await_temp $pid w
+start=$(date +%s%N)
+wait $pid
+write_ms=$(( ($(date +%s%N) - start) / 1000000 + 1 ))
+echo "the temporary lives ${write_ms} ms"
+
+# kill -9 at a random moment while the temporary exists (up to 1.2 x its life after it appears):
+# the destination is the old file, absent, or the complete new file, never partial.
 declare -A seen=()
 leftover=0
 trials=50
@@ -42,7 +46,7 @@ for trial in $(seq 1 $trials); do
   "$H" --generate $size --type float -o k/out.exr &
   pid=$!
   await_temp $pid k
-  nap $(( write_ms * 7 / 10 ))
+  nap $(( write_ms * 12 / 10 ))
   kill -9 $pid 2>/dev/null || true
   wait $pid 2>/dev/null || true
   if [ ! -e k/out.exr ]; then
@@ -54,7 +58,7 @@ for trial in $(seq 1 $trials); do
   elif complete k/out.exr; then
     outcome=complete
   else
-    fail "trial $trial (killed after ${delay_ms} ms): the destination is partial or corrupt"
+    fail "trial $trial: the destination is partial or corrupt"
   fi
   leftover=$(( leftover + $(temps k) ))
   seen[$outcome]=$(( ${seen[$outcome]:-0} + 1 ))
@@ -70,7 +74,7 @@ for trial in $(seq 1 10); do
   "$H" --generate $size --type float -o t/out.exr &
   pid=$!
   await_temp $pid t
-  nap $(( write_ms / 2 ))
+  nap $(( write_ms * 8 / 10 ))
   kill -TERM $pid 2>/dev/null || true
   rc=0; wait $pid || rc=$?
   cmp -s t/out.exr old.exr || complete t/out.exr || fail "SIGTERM trial $trial: destination damaged"

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Every file of the OpenEXR project's Damaged corpus (fuzzer-found broken EXR files), fed to every
-# image-reading tool that exists and to the test helper parvo-read-check: each run must end within
-# 10 s with exit status 1, exactly one stderr line "TOOL: error: FILE: reason", and no output file
-# (nor temporary) left behind. Prints how many files got which kind of reason.
+# image-reading tool that exists: each run must end within 10 s with exit status 1, exactly one
+# stderr line "TOOL: error: FILE: reason", and no output file (nor temporary) left behind.
+# The library itself is checked first, all files in one process of the test helper
+# parvo-read-check (so this test means something before any tool exists). Prints how many
+# files got which kind of reason.
 set -uo pipefail
 damaged=${PARVO_CORPUS:-}/openexr-images/Damaged
 if [ -z "${PARVO_CORPUS:-}" ] || [ ! -d "$damaged" ]; then
@@ -18,7 +20,6 @@ for t in mkmip mksat mknormal texrender; do
 done
 helper=${PARVO_TEST_BIN:-}/parvo-read-check
 [ -x "$helper" ] || { echo "FAIL: test helper $helper is missing"; exit 1; }
-tools+=("$helper")
 
 # check TOOL FILE: one run, one verdict line in $tmp/verdicts/TOOL.
 check() {
@@ -55,8 +56,23 @@ export -f check
 export tmp
 mkdir -p "$tmp/out" "$tmp/err" "$tmp/verdicts"
 
-jobs=$(nproc)
 status=0
+# Library level: read_image on every file, one process, one verdict line per file.
+mapfile -d '' files < <(find "$damaged" -maxdepth 1 -type f -print0 | sort -z)
+timeout -s KILL 300 "$helper" --each "${files[@]}" >"$tmp/library.txt" 2>"$tmp/library.err" || {
+  echo "FAIL: parvo-read-check --each crashed or hung (exit $?): $(head -5 "$tmp/library.err")"; exit 1; }
+[ "$(wc -l <"$tmp/library.txt")" -eq "${#files[@]}" ] || { echo "FAIL: library verdicts missing"; status=1; }
+[ ! -s "$tmp/library.err" ] || { echo "FAIL: the library printed to stderr: $(head -3 "$tmp/library.err")"; status=1; }
+for f in "${files[@]}"; do
+  grep -qxF -e "ok $f" "$tmp/library.txt" && { echo "  FAIL library: $f was read as an image"; status=1; }
+  grep -q -F -e "$f: " "$tmp/library.txt" || { echo "  FAIL library: no error naming $f"; status=1; }
+done
+echo "library (read_image): $(grep -vc '^ok ' "$tmp/library.txt") of ${#files[@]} files refused with an error naming them"
+sed -e "s|^$damaged/[^:]*: ||" -e 's/[0-9]\+/N/g' -e "s/'[^']*'/'X'/g" "$tmp/library.txt" | cut -c1-70 |
+  sort | uniq -c | sort -rn | sed 's/^/    /'
+[ ${#tools[@]} -gt 0 ] || echo "no image-reading tool in $PARVO_BIN yet: only the library was checked"
+
+jobs=$(nproc)
 for tool in "${tools[@]}"; do
   name=$(basename "$tool")
   find "$damaged" -maxdepth 1 -type f -print0 | xargs -0 -P "$jobs" -I{} bash -c 'check "$1" "$2"' _ "$tool" {}

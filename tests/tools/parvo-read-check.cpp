@@ -5,6 +5,8 @@
 //   parvo-read-check --probe FILE             probe_image only
 //   parvo-read-check --generate 4096x4096x4 -o OUT.exr   write a synthetic image (slow enough
 //                                             to be killed mid-write by the atomic-output test)
+//   parvo-read-check --each FILE...           read each in this one process; print one line per
+//                                             file on stdout: "ok FILE" or the error message
 // Exit status and messages are the tools' own (parvo::cli::run).
 #include <parvo/io.h>
 #include <parvo_cli/cli.h>
@@ -13,9 +15,11 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <vector>
 
 int main(int argc, char** argv) {
     std::string input, output, generate, max_memory, type = "half", compression;
+    std::vector<std::string> each;
     bool probe = false;
     return parvo::cli::run(
         "parvo-read-check", "read (and optionally rewrite) one image through parvo's I/O", argc, argv,
@@ -27,6 +31,7 @@ int main(int argc, char** argv) {
             app.add_option("--max-memory", max_memory, "Memory cap, e.g. 512M");
             app.add_option("--type", type, "Data type for --generate");
             app.add_option("--compression", compression, "Output compression");
+            app.add_option("--each", each, "Read every one of these files, reporting each");
         },
         [&](const parvo::cli::Common&) {
             parvo::WriteOptions wo;
@@ -48,6 +53,15 @@ int main(int argc, char** argv) {
                     img.set_row(y, row.data());
                 }
                 parvo::write_image(output, img, wo);
+                return 0;
+            }
+            if (!each.empty()) {
+                for (const auto& f : each) try {
+                        (void)parvo::read_image(f);
+                        fmt::print("ok {}\n", f);
+                    } catch (const parvo::Error& e) {
+                        fmt::print("{}\n", e.what());
+                    }
                 return 0;
             }
             if (input.empty()) throw parvo::UsageError("an input file is required");
