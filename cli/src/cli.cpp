@@ -87,11 +87,11 @@ CLI::Validator finite_range(double lo, double hi) {
             try {
                 v = std::stod(s, &pos);
             } catch (...) {
-                return "'" + s + "' is not a number";
+                return "'" + printable(s) + "' is not a number";
             }
-            if (pos != s.size()) return "'" + s + "' is not a number";
-            if (!std::isfinite(v)) return "'" + s + "' is not finite";
-            if (v < lo || v > hi) return fmt::format("{} is outside [{}, {}]", s, lo, hi);
+            if (pos != s.size()) return "'" + printable(s) + "' is not a number";
+            if (!std::isfinite(v)) return "'" + printable(s) + "' is not finite";
+            if (v < lo || v > hi) return fmt::format("{} is outside [{}, {}]", printable(s), lo, hi);
             return "";
         },
         fmt::format("in [{}, {}]", lo, hi), "finite_range");

@@ -298,7 +298,7 @@ std::size_t default_memory_cap() {
 }
 
 std::size_t parse_memory_size(const std::string& text) {
-    const std::string bad = "memory size '" + text + "' ";
+    const std::string bad = "memory size '" + printable(text) + "' ";
     // Digits, an optional fraction, an optional unit: no signs, exponents, hex or spaces.
     std::size_t i = 0;
     while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
@@ -316,7 +316,7 @@ std::size_t parse_memory_size(const std::string& text) {
     else if (unit == "M" || unit == "m" || unit == "MiB") mul = 1048576.0;
     else if (unit == "G" || unit == "g" || unit == "GiB") mul = 1073741824.0;
     else if (unit == "T" || unit == "t" || unit == "TiB") mul = 1099511627776.0;
-    else throw UsageError(bad + "has an unknown unit '" + unit + "' (K, M, G, T)");
+    else throw UsageError(bad + "has an unknown unit '" + printable(unit) + "' (K, M, G, T)");
     const double bytes = v * mul;
     if (!(bytes >= 1)) throw UsageError(bad + "must be at least 1 byte");
     if (bytes > 1e18) throw UsageError(bad + "is too large");

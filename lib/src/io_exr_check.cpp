@@ -103,17 +103,6 @@ private:
     std::vector<unsigned char> buf_;
 };
 
-// A name from the file, safe to print on one terminal line.
-std::string printable(const std::string& s) {
-    std::string out;
-    for (unsigned char c : s) {
-        if (out.size() >= 64) return out + "...";
-        if (c >= 0x20 && c < 0x7f) out += char(c);
-        else out += fmt::format("\\x{:02x}", c);
-    }
-    return out;
-}
-
 int32_t le32(const unsigned char* p) {
     return int32_t(uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24);
 }

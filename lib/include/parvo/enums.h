@@ -42,7 +42,7 @@ template <class E>
 E parse_enum(std::string_view name, std::string_view what = EnumNames<E>::what) {
     for (const auto& [v, n] : EnumNames<E>::names)
         if (n == name) return v;
-    throw UsageError(std::string(what) + " '" + std::string(name) + "' is not one of: " +
+    throw UsageError(std::string(what) + " '" + printable(name) + "' is not one of: " +
                      enum_choice_list<E>());
 }
 

@@ -9,6 +9,7 @@
 #pragma once
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace parvo {
 
@@ -27,5 +28,23 @@ class UsageError : public std::invalid_argument {
 public:
     explicit UsageError(const std::string& msg) : std::invalid_argument(msg) {}
 };
+
+// Text from outside (an option value, a name in a file) made safe to quote in a message: control
+// bytes and NULs as \xNN (a NUL would cut what() short), at most `max` characters.
+inline std::string printable(std::string_view s, std::size_t max = 64) {
+    static const char hex[] = "0123456789abcdef";
+    std::string out;
+    for (unsigned char c : s) {
+        if (out.size() >= max) return out + "...";
+        if (c >= 0x20 && c != 0x7f) {
+            out += char(c);
+        } else {
+            out += "\\x";
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        }
+    }
+    return out;
+}
 
 }  // namespace parvo

@@ -9,12 +9,23 @@
 //
 // Pitfalls:
 // - "-" means standard input/output. Output to "-" needs WriteOptions::format ("exr", "tif",
-//   "png", ...); input from "-" is recognised by content.
+//   "png", ...). Standard input and named pipes are copied to a temporary file first, refused
+//   beyond `max_memory` bytes.
+// - The contents decide the format (EXR, PNG, JPEG, TIFF, HDR, GIF, BMP, DDS, PSD, WebP, PNM are
+//   recognised by their first bytes); a known extension that names another format is an error
+//   ("the contents are png but the name ends in .exr"). Unrecognised contents need an extension.
 // - Pixels are kept in the file's type (uint8/uint16/uint32/half/float/double); signed integer
-//   files are widened to float. A file whose pixels would exceed `max_memory` is refused
-//   before anything is allocated.
-// - Malformed EXR files are checked before OpenImageIO sees them (it can crash on some).
-// - Only string-valued attributes are kept in ImageSpec::metadata.
+//   files are widened to float. A file whose pixels (plus decode buffers, for EXR) would exceed
+//   `max_memory` is refused before anything is allocated, saying how many MiB it needs.
+// - OpenEXR files are checked structurally by parvo's own code before OpenEXR sees them
+//   (header, data window vs channels, chunk table, chunk sizes vs what the codec can reach):
+//   fuzzed files made OpenEXR/OIIO abort, spin or allocate gigabytes. probe_image reads headers
+//   only, so damage confined to pixel data shows up in read_image alone.
+// - A reader that "succeeds" with a complaint (libjpeg padding a truncated file with grey) is an
+//   error; so is a PNG without its IEND chunk. Codec libraries never print to stderr.
+// - Errors are parvo::Error with what() = "FILE: reason", one line; nothing else escapes.
+// - Only string-valued attributes are kept in ImageSpec::metadata; write_image drops the input's
+//   "compression" (outputs get the format default unless WriteOptions says otherwise).
 #pragma once
 #include <parvo/image.h>
 
