@@ -188,6 +188,7 @@ int run(Tool tool, const cli::Common& c, Options& o) {
     }
     std::unique_ptr<Mesh> mesh;
     if (!o.mesh_path.empty()) {
+        refuse_overwriting_input({o.mesh_path}, o.output);
         mesh = std::make_unique<Mesh>(read_obj(o.mesh_path));
         o.surface.kind = SurfaceKind::mesh;
         o.surface.mesh = mesh.get();
@@ -224,7 +225,8 @@ int run(Tool tool, const cli::Common& c, Options& o) {
     progress(1.0);
     if (c.verbose)
         fmt::print(stderr, "{}: {} octaves of {} ({} below Nyquist), {:.3f} s, {:.1f} M samples/s\n", cli::tool_name(),
-                   rep.octaves_max, rep.bands.requested, rep.bands.below_nyquist, rep.seconds, rep.samples_per_s / 1e6);
+                   rep.octaves_max, rep.bands.requested ? std::to_string(rep.bands.requested) : "auto",
+                   rep.bands.below_nyquist, rep.seconds, rep.samples_per_s / 1e6);
     if (!c.report.empty()) {
         Report r(cli::tool_name());
         Json& j = r.json();

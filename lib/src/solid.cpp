@@ -87,7 +87,7 @@ SolidSampler::SolidSampler(const Solid& s) : s_(s) {
 
 Bands SolidSampler::bands(double footprint) const {
     Bands b;
-    b.requested = s_.pattern == Pattern::noise ? 1 : (s_.octaves == 0 ? kMaxOctaves : s_.octaves);
+    b.requested = s_.pattern == Pattern::noise ? 1 : s_.octaves;
     for (const auto& o : oct_) {
         const double w = octave_weight(std::max({o.f[0], o.f[1], o.f[2]}), footprint);
         if (w > 0) ++b.below_nyquist;
@@ -96,7 +96,7 @@ Bands SolidSampler::bands(double footprint) const {
             b.last_weight = s_.clamp ? w : 1.0;
         }
     }
-    if (s_.clamp && b.used < int(oct_.size()) && b.used == 0) b.last_weight = 0;
+    if (b.used == 0) b.last_weight = 0;
     b.stripe_weight = s_.clamp ? octave_weight(length(k_), footprint) : 1.0;
     return b;
 }

@@ -222,7 +222,8 @@ Volume bake_volume(const Solid& solid, const Box& box, const BakeOptions& o, Bak
 
 Json BakeReport::to_json() const {
     Json j;
-    j["octaves_requested"] = bands.requested;
+    if (bands.requested > 0) j["octaves_requested"] = bands.requested;
+    else j["octaves_requested"] = "auto";
     j["octaves_used"] = octaves_max;
     j["octaves_used_min"] = octaves_min;
     j["octaves_below_nyquist"] = bands.below_nyquist;

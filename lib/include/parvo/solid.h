@@ -74,7 +74,7 @@ struct Solid {
 
 // What band-limiting did at one footprint.
 struct Bands {
-    int requested = 0;      // octaves asked for (kMaxOctaves for auto)
+    int requested = 0;      // octaves asked for (0 = auto)
     int used = 0;           // octaves with a non-zero weight
     int below_nyquist = 0;  // octaves the footprint allows (whatever was asked)
     double last_weight = 1; // weight of the last used octave (1 = whole)
