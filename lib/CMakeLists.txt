@@ -18,6 +18,8 @@ find_path(PARVO_BOOST_INCLUDE boost/numeric/conversion/conversion_traits.hpp REQ
 find_library(PARVO_OPENVDB_LIBRARY openvdb REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 target_include_directories(parvo SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE})
+# sqrt without errno vectorizes (the argument is always >= 1 there); results are unchanged.
+set_source_files_properties(src/normal.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # OIIO and OpenEXR stay private: only src/io*.cpp include them.
 target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
   fmt::fmt nlohmann_json::nlohmann_json ${PARVO_OPENVDB_LIBRARY} tinyobjloader::tinyobjloader PUBLIC TBB::tbb)

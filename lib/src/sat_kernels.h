@@ -1,0 +1,173 @@
+// The inner loops of the table builder, one row at a time. Channel counts 1-4 are compile-time
+// so the running row sums stay in registers; wider images use the generic loop.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+namespace parvo::detail::kernels {
+
+template <class F> inline void by_channels(int c, F&& f) {
+    switch (c) {
+        case 1: f.template operator()<1>(); break;
+        case 2: f.template operator()<2>(); break;
+        case 3: f.template operator()<3>(); break;
+        case 4: f.template operator()<4>(); break;
+        default: f.template operator()<0>(); break;
+    }
+}
+
+// buf[x][ch] = sum over i <= x of buf[i][ch]. Doubles in a fixed order with short dependency
+// chains: one channel in blocks of 8 (as float_row_c1_tail), four channels in pixel pairs.
+template <class A> void row_prefix_inplace(A* buf, int w, int c) {
+    if constexpr (std::is_floating_point_v<A>) {
+        if (c == 1) {
+            A carry = 0;
+            for (int x = 0; x < w; x += 8) {
+                A d[8], f[8];
+                for (int k = 0; k < 8; ++k) d[k] = x + k < w ? buf[x + k] : A(0);
+                for (int b = 0; b < 8; b += 4) {
+                    const A e0 = d[b], e1 = d[b + 1] + d[b], e2 = d[b + 2] + d[b + 1], e3 = d[b + 3] + d[b + 2];
+                    f[b] = e0, f[b + 1] = e1, f[b + 2] = e2 + e0, f[b + 3] = e3 + e1;
+                }
+                for (int k = 4; k < 8; ++k) f[k] += f[3];
+                for (int k = 0; k < 8 && x + k < w; ++k) buf[x + k] = f[k] + carry;
+                carry = f[7] + carry;
+            }
+            return;
+        }
+        if (c == 4) {
+            A s[4] = {0, 0, 0, 0};
+            for (int x = 0; x < w; x += 2)
+                for (int ch = 0; ch < 4; ++ch) {
+                    const std::size_t i = std::size_t(x) * 4 + ch;
+                    const A p0 = buf[i], p1 = x + 1 < w ? buf[i + 4] : A(0);
+                    buf[i] = s[ch] + p0;
+                    s[ch] = s[ch] + (p0 + p1);
+                    if (x + 1 < w) buf[i + 4] = s[ch];
+                }
+            return;
+        }
+    }
+    for (int x = 1; x < w; ++x)
+        for (int ch = 0; ch < c; ++ch) buf[std::size_t(x) * c + ch] += buf[std::size_t(x - 1) * c + ch];
+}
+
+// tot[i] += in[i] over one row of w*c values (modular for integer A).
+template <class In, class A> void column_totals(const In* in, A* tot, int w, int c) {
+    const std::size_t n = std::size_t(w) * c;
+    for (std::size_t i = 0; i < n; ++i) tot[i] += A(in[i]);
+}
+
+// One table row: s = running row sum, acc = column accumulator (the previous table row),
+// out = acc after adding s. Integer words wrap modulo 2^bits, which keeps box sums exact.
+template <class In, class A, class Word> void sat_row_int(const In* in, A* acc, Word* out, int w, int c) {
+    by_channels(c, [&]<int C>() {
+        const int cc = C ? C : c;  // compile-time for 1-4 channels: the running sums stay in registers
+        A regs[C ? C : 1] = {};
+        std::vector<A> heap(C ? 0 : std::size_t(c), A(0));
+        A* s = C ? regs : heap.data();
+        for (int x = 0; x < w; ++x)
+            for (int ch = 0; ch < cc; ++ch) {
+                const std::size_t i = std::size_t(x) * cc + ch;
+                s[ch] += A(in[i]);
+                acc[i] += s[ch];
+                out[i] = Word(acc[i]);
+            }
+    });
+}
+
+// Float rows: values minus the offset, summed in double, stored as Word (float or double);
+// track max |entry| (a NaN never replaces it: overflow shows as inf first) and sum |v - offset|
+// in lanes. The 1- and 4-channel versions fix an order of additions that the AVX2 twins in
+// sat_kernels_avx2.cpp reproduce exactly, so tables have the same bits on every x86-64.
+inline void track_max(double* mx, double v) { *mx = v > *mx ? v : *mx; }
+
+// One channel, blocks of 8: two 4-prefixes [d0, d0+d1, (d1+d2)+d0, (d2+d3)+(d0+d1)], the
+// second plus the first's total, then the running carry. Padding with zeros changes nothing.
+template <class In, class Word>
+void float_row_c1_tail(const In* in, double* acc, Word* out, int w, double off, double carry, double* mx, double* abs4) {
+    for (int x = 0; x < w; x += 8) {
+        double d[8], f[8];
+        for (int k = 0; k < 8; ++k) {
+            d[k] = x + k < w ? double(in[x + k]) - off : 0.0;
+            if (x + k < w) abs4[k % 4] += std::abs(d[k]);
+        }
+        for (int b = 0; b < 8; b += 4) {
+            const double e0 = d[b], e1 = d[b + 1] + d[b], e2 = d[b + 2] + d[b + 1], e3 = d[b + 3] + d[b + 2];
+            f[b] = e0, f[b + 1] = e1, f[b + 2] = e2 + e0, f[b + 3] = e3 + e1;
+        }
+        for (int k = 4; k < 8; ++k) f[k] += f[3];
+        for (int k = 0; k < 8 && x + k < w; ++k) {
+            const double a = acc[x + k] += f[k] + carry;
+            track_max(mx, std::abs(a));
+            out[x + k] = Word(a);
+        }
+        carry = f[7] + carry;
+    }
+}
+
+// Four channels, pixels in pairs: s0 = s + p0, s = s + (p0 + p1).
+template <class In, class Word>
+void float_row_c4_tail(const In* in, double* acc, Word* out, const double* off, double* s, double* mx, double* abs) {
+    for (int c = 0; c < 4; ++c) {  // one last pixel
+        const double p = double(in[c]) - off[c];
+        abs[c] += std::abs(p);
+        const double a = acc[c] += s[c] + p;
+        track_max(mx + c, std::abs(a));
+        out[c] = Word(a);
+    }
+}
+template <class In, class Word>
+void float_row_c4(const In* in, double* acc, Word* out, int w, const double* off, double* mx, double* abs) {
+    double s[4] = {0, 0, 0, 0};
+    int x = 0;
+    for (; x + 2 <= w; x += 2)
+        for (int c = 0; c < 4; ++c) {
+            const std::size_t i = std::size_t(x) * 4 + c;
+            const double p0 = double(in[i]) - off[c], p1 = double(in[i + 4]) - off[c];
+            abs[c] += std::abs(p0);
+            abs[c] += std::abs(p1);
+            const double s0 = s[c] + p0;
+            s[c] = s[c] + (p0 + p1);
+            const double a0 = acc[i] += s0, a1 = acc[i + 4] += s[c];
+            track_max(mx + c, std::abs(a0));
+            track_max(mx + c, std::abs(a1));
+            out[i] = Word(a0);
+            out[i + 4] = Word(a1);
+        }
+    if (x < w) float_row_c4_tail(in + std::size_t(x) * 4, acc + std::size_t(x) * 4, out + std::size_t(x) * 4, off, s, mx, abs);
+}
+
+// Any other channel count: plain running sums.
+template <class In, class Word>
+void float_row_any(const In* in, double* acc, Word* out, int w, int c, const double* off, double* mx, double* abs) {
+    std::vector<double> s(std::size_t(c), 0.0);
+    for (int x = 0; x < w; ++x)
+        for (int ch = 0; ch < c; ++ch) {
+            const std::size_t i = std::size_t(x) * c + ch;
+            const double v = double(in[i]) - off[ch];
+            abs[ch] += std::abs(v);
+            s[ch] += v;
+            const double a = acc[i] += s[ch];
+            track_max(mx + ch, std::abs(a));
+            out[i] = Word(a);
+        }
+}
+
+namespace avx2 {
+bool available();  // the CPU has AVX2 (checked once)
+void totals_u8_u32(const std::uint8_t* in, std::size_t stride, int rows, std::uint32_t* tot, std::size_t n);
+void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c);
+void row_u8_u32_c1(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w);
+void row_u8_u32_c4(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w);
+template <class Word>
+void row_f32_c1(const float* in, double* acc, Word* out, int w, double off, double* mx, double* abs4);
+template <class Word>
+void row_f32_c4(const float* in, double* acc, Word* out, int w, const double* off, double* mx, double* abs);
+}  // namespace avx2
+
+}  // namespace parvo::detail::kernels

@@ -1,0 +1,205 @@
+// AVX2 versions of the hot row kernels (8-bit and float input, 1 or 4 channels). Each computes
+// exactly what its scalar twin in sat_kernels.h computes, in the same order of additions, so
+// float tables have the same bits with or without AVX2. Used when the CPU has AVX2.
+#pragma GCC target("avx2")
+#include "sat_kernels.h"
+
+#include <immintrin.h>
+
+namespace parvo::detail::kernels::avx2 {
+
+namespace {
+
+// Inclusive prefix of 8 uint32 lanes.
+inline __m256i prefix8(__m256i v) {
+    v = _mm256_add_epi32(v, _mm256_slli_si256(v, 4));
+    v = _mm256_add_epi32(v, _mm256_slli_si256(v, 8));
+    __m256i t = _mm256_shuffle_epi32(v, 0xFF);  // each 128-bit lane's total
+    t = _mm256_permute2x128_si256(t, t, 0x08);  // lower lane's total, into the upper lane
+    return _mm256_add_epi32(v, t);
+}
+
+// The float block prefix of sat_kernels.h: [d0, d0+d1, (d1+d2)+d0, (d2+d3)+(d0+d1)].
+inline __m256d prefix4(__m256d v) {
+    const __m256d s1 = _mm256_blend_pd(_mm256_permute4x64_pd(v, 0x90), _mm256_setzero_pd(), 0x1);
+    v = _mm256_add_pd(v, s1);
+    return _mm256_add_pd(v, _mm256_permute2f128_pd(v, v, 0x08));
+}
+
+inline __m256d load4(const float* p) { return _mm256_cvtps_pd(_mm_loadu_ps(p)); }
+
+template <class Word> inline void store4(Word* p, __m256d v) {
+    if constexpr (sizeof(Word) == 4) _mm_storeu_ps(reinterpret_cast<float*>(p), _mm256_cvtpd_ps(v));
+    else _mm256_storeu_pd(reinterpret_cast<double*>(p), v);
+}
+// Streaming: four-channel entries are 16 (float) or 32 (double) bytes, always aligned.
+template <class Word> inline void stream4(Word* p, __m256d v) {
+    if constexpr (sizeof(Word) == 4) _mm_stream_ps(reinterpret_cast<float*>(p), _mm256_cvtpd_ps(v));
+    else _mm256_stream_pd(reinterpret_cast<double*>(p), v);
+}
+
+}  // namespace
+
+// Column totals of rows [0, n) of 8-bit data (stride in bytes), 32 columns at a time in
+// registers: the input is read once and the totals written once.
+void totals_u8_u32(const std::uint8_t* in, std::size_t stride, int rows, std::uint32_t* tot, std::size_t n) {
+    std::size_t x = 0;
+    for (; x + 32 <= n; x += 32) {
+        __m256i t0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x));
+        __m256i t1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x + 8));
+        __m256i t2 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x + 16));
+        __m256i t3 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x + 24));
+        for (int y = 0; y < rows; ++y) {
+            const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + std::size_t(y) * stride + x));
+            const __m128i lo = _mm256_castsi256_si128(b), hi = _mm256_extracti128_si256(b, 1);
+            t0 = _mm256_add_epi32(t0, _mm256_cvtepu8_epi32(lo));
+            t1 = _mm256_add_epi32(t1, _mm256_cvtepu8_epi32(_mm_srli_si128(lo, 8)));
+            t2 = _mm256_add_epi32(t2, _mm256_cvtepu8_epi32(hi));
+            t3 = _mm256_add_epi32(t3, _mm256_cvtepu8_epi32(_mm_srli_si128(hi, 8)));
+        }
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x), t0);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x + 8), t1);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x + 16), t2);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x + 24), t3);
+    }
+    for (int y = 0; y < rows; ++y)
+        for (std::size_t i = x; i < n; ++i) tot[i] += in[std::size_t(y) * stride + i];
+}
+
+// Column totals of float rows minus the offset, in double, 16 values at a time in registers
+// (per value the same additions, in the same row order, as the scalar loop). c must divide 4.
+void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c) {
+    const __m256d o = c == 1 ? _mm256_set1_pd(off[0])
+                             : c == 2 ? _mm256_setr_pd(off[0], off[1], off[0], off[1]) : _mm256_loadu_pd(off);
+    std::size_t x = 0;
+    for (; x + 16 <= n; x += 16) {
+        __m256d t0 = _mm256_loadu_pd(tot + x), t1 = _mm256_loadu_pd(tot + x + 4);
+        __m256d t2 = _mm256_loadu_pd(tot + x + 8), t3 = _mm256_loadu_pd(tot + x + 12);
+        for (int y = 0; y < rows; ++y) {
+            const float* r = in + std::size_t(y) * stride + x;
+            t0 = _mm256_add_pd(t0, _mm256_sub_pd(load4(r), o));
+            t1 = _mm256_add_pd(t1, _mm256_sub_pd(load4(r + 4), o));
+            t2 = _mm256_add_pd(t2, _mm256_sub_pd(load4(r + 8), o));
+            t3 = _mm256_add_pd(t3, _mm256_sub_pd(load4(r + 12), o));
+        }
+        _mm256_storeu_pd(tot + x, t0);
+        _mm256_storeu_pd(tot + x + 4, t1);
+        _mm256_storeu_pd(tot + x + 8, t2);
+        _mm256_storeu_pd(tot + x + 12, t3);
+    }
+    for (int y = 0; y < rows; ++y)
+        for (std::size_t i = x; i < n; ++i) tot[i] += double(in[std::size_t(y) * stride + i]) - off[i % c];
+}
+
+// The table row goes out with streaming stores (it is not read again soon, and this saves
+// reading every output line before writing it); acc, the previous row, stays in cache.
+void row_u8_u32_c1(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w) {
+    std::uint32_t s = 0;
+    int x = 0;
+    for (; x < w && (reinterpret_cast<std::uintptr_t>(out + x) & 31) != 0; ++x) {
+        s += in[x];
+        out[x] = acc[x] += s;
+    }
+    __m256i carry = _mm256_set1_epi32(int(s));
+    const __m256i last = _mm256_set1_epi32(7);
+    for (; x + 16 <= w; x += 16) {
+        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + x));
+        __m256i p0 = prefix8(_mm256_cvtepu8_epi32(b));
+        __m256i p1 = prefix8(_mm256_cvtepu8_epi32(_mm_srli_si128(b, 8)));
+        p1 = _mm256_add_epi32(p1, _mm256_permutevar8x32_epi32(p0, last));
+        p0 = _mm256_add_epi32(p0, carry);
+        p1 = _mm256_add_epi32(p1, carry);
+        carry = _mm256_permutevar8x32_epi32(p1, last);
+        const __m256i a0 = _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(acc + x)), p0);
+        const __m256i a1 = _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(acc + x + 8)), p1);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + x), a0);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + x + 8), a1);
+        _mm256_stream_si256(reinterpret_cast<__m256i*>(out + x), a0);
+        _mm256_stream_si256(reinterpret_cast<__m256i*>(out + x + 8), a1);
+    }
+    s = std::uint32_t(_mm256_extract_epi32(carry, 0));
+    for (; x < w; ++x) {
+        s += in[x];
+        out[x] = acc[x] += s;
+    }
+    _mm_sfence();
+}
+
+void row_u8_u32_c4(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w) {
+    __m128i s = _mm_setzero_si128();
+    for (int x = 0; x < w; ++x) {
+        s = _mm_add_epi32(s, _mm_cvtepu8_epi32(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(in + 4 * x))));
+        const __m128i a = _mm_add_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(acc + 4 * x)), s);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(acc + 4 * x), a);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 4 * x), a);
+    }
+}
+
+// Float, one channel: blocks of 8 as in sat_kernels.h's float_row_c1.
+template <class Word>
+void row_f32_c1(const float* in, double* acc, Word* out, int w, double off, double* mx, double* abs4) {
+    const __m256d o = _mm256_set1_pd(off), sign = _mm256_set1_pd(-0.0);
+    __m256d carry = _mm256_setzero_pd(), m = _mm256_setzero_pd(), a = _mm256_loadu_pd(abs4);
+    int x = 0;
+    for (; x + 8 <= w; x += 8) {
+        const __m256d d0 = _mm256_sub_pd(load4(in + x), o), d1 = _mm256_sub_pd(load4(in + x + 4), o);
+        a = _mm256_add_pd(a, _mm256_andnot_pd(sign, d0));
+        a = _mm256_add_pd(a, _mm256_andnot_pd(sign, d1));
+        __m256d f0 = prefix4(d0), f1 = prefix4(d1);
+        f1 = _mm256_add_pd(f1, _mm256_permute4x64_pd(f0, 0xFF));
+        f0 = _mm256_add_pd(f0, carry);
+        f1 = _mm256_add_pd(f1, carry);
+        carry = _mm256_permute4x64_pd(f1, 0xFF);
+        const __m256d a0 = _mm256_add_pd(_mm256_loadu_pd(acc + x), f0);
+        const __m256d a1 = _mm256_add_pd(_mm256_loadu_pd(acc + x + 4), f1);
+        _mm256_storeu_pd(acc + x, a0);
+        _mm256_storeu_pd(acc + x + 4, a1);
+        m = _mm256_max_pd(_mm256_andnot_pd(sign, a0), m);  // max_pd(new, m): NaN never replaces m
+        m = _mm256_max_pd(_mm256_andnot_pd(sign, a1), m);
+        store4(out + x, a0);
+        store4(out + x + 4, a1);
+    }
+    _mm256_storeu_pd(abs4, a);
+    double mm[4];
+    _mm256_storeu_pd(mm, m);
+    for (double v : mm) *mx = v > *mx ? v : *mx;
+    if (x < w) float_row_c1_tail(in + x, acc + x, out + x, w - x, off, _mm256_cvtsd_f64(carry), mx, abs4);
+}
+
+// Float, four channels: pairs of pixels as in sat_kernels.h's float_row_c4.
+template <class Word>
+void row_f32_c4(const float* in, double* acc, Word* out, int w, const double* off, double* mx, double* abs) {
+    const __m256d o = _mm256_loadu_pd(off), sign = _mm256_set1_pd(-0.0);
+    __m256d s = _mm256_setzero_pd(), m = _mm256_loadu_pd(mx), a = _mm256_loadu_pd(abs);
+    int x = 0;
+    for (; x + 2 <= w; x += 2) {
+        const __m256d p0 = _mm256_sub_pd(load4(in + 4 * x), o), p1 = _mm256_sub_pd(load4(in + 4 * x + 4), o);
+        a = _mm256_add_pd(a, _mm256_andnot_pd(sign, p0));
+        a = _mm256_add_pd(a, _mm256_andnot_pd(sign, p1));
+        const __m256d s0 = _mm256_add_pd(s, p0);
+        s = _mm256_add_pd(s, _mm256_add_pd(p0, p1));
+        const __m256d a0 = _mm256_add_pd(_mm256_loadu_pd(acc + 4 * x), s0);
+        const __m256d a1 = _mm256_add_pd(_mm256_loadu_pd(acc + 4 * x + 4), s);
+        _mm256_storeu_pd(acc + 4 * x, a0);
+        _mm256_storeu_pd(acc + 4 * x + 4, a1);
+        m = _mm256_max_pd(_mm256_andnot_pd(sign, a0), m);
+        m = _mm256_max_pd(_mm256_andnot_pd(sign, a1), m);
+        stream4(out + 4 * x, a0);
+        stream4(out + 4 * x + 4, a1);
+    }
+    _mm_sfence();
+    _mm256_storeu_pd(mx, m);
+    _mm256_storeu_pd(abs, a);
+    if (x < w) {
+        double sv[4];
+        _mm256_storeu_pd(sv, s);
+        float_row_c4_tail(in + 4 * x, acc + 4 * x, out + 4 * x, off, sv, mx, abs);
+    }
+}
+
+template void row_f32_c1<float>(const float*, double*, float*, int, double, double*, double*);
+template void row_f32_c1<double>(const float*, double*, double*, int, double, double*, double*);
+template void row_f32_c4<float>(const float*, double*, float*, int, const double*, double*, double*);
+template void row_f32_c4<double>(const float*, double*, double*, int, const double*, double*, double*);
+
+}  // namespace parvo::detail::kernels::avx2
