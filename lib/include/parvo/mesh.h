@@ -7,7 +7,7 @@
 // texture coordinates are skipped and counted in `faces_without_uv`; a file where no face has
 // them is an Error. Materials are ignored.
 #pragma once
-#include <parvo/vec3.h>
+#include <parvo/vec.h>
 
 #include <array>
 #include <cstddef>

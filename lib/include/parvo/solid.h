@@ -33,7 +33,7 @@
 #pragma once
 #include <parvo/enums.h>
 #include <parvo/noise.h>
-#include <parvo/vec3.h>
+#include <parvo/vec.h>
 
 #include <cstddef>
 #include <cstdint>

@@ -17,7 +17,12 @@ struct Vec3 {
     Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
     Vec3 operator*(const Vec3& o) const { return {x * o.x, y * o.y, z * o.z}; }  // per component
     Vec3& operator+=(const Vec3& o) { return *this = *this + o; }
+    double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }  // axis loops
+    double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
+    bool operator==(const Vec3&) const = default;
 };
+
+inline Vec3 operator*(double s, const Vec3& a) { return a * s; }
 
 inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Vec3 cross(const Vec3& a, const Vec3& b) {

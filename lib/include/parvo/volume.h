@@ -14,7 +14,7 @@
 #pragma once
 #include <parvo/image.h>
 #include <parvo/io.h>
-#include <parvo/vec3.h>
+#include <parvo/vec.h>
 
 #include <cstddef>
 #include <string>
