@@ -134,48 +134,44 @@ template <int N, class T> PARVO_INLINE T tensor(const float* v, const T* wx, con
     return acc;
 }
 
-// --- triquadratic value noise: uniform quadratic B-spline, centred on lattice points --------
-struct QuadraticCell {
-    static constexpr NoiseType type = NoiseType::triquadratic;
-    static constexpr int N = 3, lo = -1;
+// Value noise with a separable spline over N×N×N lattice values: the cell holds the values,
+// Derived::weights(t, w) gives the spline's N weights at fraction t.
+template <class Derived, int Points, int Low>
+struct SplineCell {
+    static constexpr int N = Points, lo = Low;
     using Corner = float;
-    static constexpr double shift = 0.5;  // cells are [i - 1/2, i + 1/2): fraction in [-1/2, 1/2)
-    float v[27];
+    float v[N * N * N];
     void set(int c, std::uint64_t h) { v[c] = lattice_value(h); }
     void move(int to, int from) { v[to] = v[from]; }
+    template <class T> PARVO_INLINE T eval(T x, T y, T z) const {
+        T wx[N], wy[N], wz[N];
+        Derived::weights(x, wx), Derived::weights(y, wy), Derived::weights(z, wz);
+        return tensor<N, T>(v, wx, wy, wz);
+    }
+};
+
+// --- triquadratic value noise: uniform quadratic B-spline, centred on lattice points --------
+struct QuadraticCell : SplineCell<QuadraticCell, 3, -1> {
+    static constexpr NoiseType type = NoiseType::triquadratic;
+    static constexpr double shift = 0.5;  // cells are [i - 1/2, i + 1/2): fraction in [-1/2, 1/2)
     template <class T> PARVO_INLINE static void weights(T t, T w[3]) {
         const T a = T(0.5) - t, b = T(0.5) + t;
         w[0] = T(0.5) * a * a;
         w[1] = T(0.75) - t * t;
         w[2] = T(0.5) * b * b;
     }
-    template <class T> PARVO_INLINE T eval(T x, T y, T z) const {
-        T wx[N], wy[N], wz[N];
-        weights(x, wx), weights(y, wy), weights(z, wz);
-        return tensor<N, T>(v, wx, wy, wz);
-    }
 };
 
 // --- tricubic value noise: Catmull-Rom over 4×4×4 ------------------------------------------
-struct CubicCell {
+struct CubicCell : SplineCell<CubicCell, 4, -1> {
     static constexpr NoiseType type = NoiseType::tricubic;
-    static constexpr int N = 4, lo = -1;
-    using Corner = float;
     static constexpr double shift = 0.0;
-    float v[64];
-    void set(int c, std::uint64_t h) { v[c] = lattice_value(h); }
-    void move(int to, int from) { v[to] = v[from]; }
     template <class T> PARVO_INLINE static void weights(T t, T w[4]) {
         const T t2 = t * t, t3 = t2 * t;
         w[0] = T(0.5) * (T(2) * t2 - t3 - t);
         w[1] = T(0.5) * (T(3) * t3 - T(5) * t2 + T(2));
         w[2] = T(0.5) * (T(4) * t2 + t - T(3) * t3);
         w[3] = T(0.5) * (t3 - t2);
-    }
-    template <class T> PARVO_INLINE T eval(T x, T y, T z) const {
-        T wx[N], wy[N], wz[N];
-        weights(x, wx), weights(y, wy), weights(z, wz);
-        return tensor<N, T>(v, wx, wy, wz);
     }
 };
 
