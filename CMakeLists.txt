@@ -22,7 +22,7 @@ endif()
 if(PARVO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
-  add_compile_definitions(PARVO_SANITIZE=1)  # io keeps stderr visible for sanitizer reports
+  add_compile_definitions(PARVO_SANITIZE=1)  # code may ask; reports go to log files (scripts/test)
 endif()
 
 include(GNUInstallDirs)

@@ -1,9 +1,11 @@
 // Fuzzes the option parsing every tool's front shares: enum names (parse_enum), wrap modes
-// (parse_wrap), memory sizes (parse_memory_size) and the finite_range validator. Each either
+// (parse_wrap), memory sizes (parse_memory_size), the finite_range validator and colour ramps
+// (parse_ramp, bake-noise/bake-marble --ramp). Each either
 // accepts a value that round-trips and satisfies its contract, or throws UsageError.
 #include <parvo/filter.h>
 #include <parvo/image.h>
 #include <parvo/io.h>
+#include <parvo/ramp.h>
 #include <parvo_cli/cli.h>
 
 #include <cmath>
@@ -32,7 +34,7 @@ void enum_round_trip(const std::string& s) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (size == 0) return 0;
     const std::string s(reinterpret_cast<const char*>(data) + 1, size - 1);
-    switch (data[0] % 6) {
+    switch (data[0] % 7) {
         case 0: enum_round_trip<parvo::Filter>(s); break;
         case 1: enum_round_trip<parvo::DataType>(s); break;
         case 2: enum_round_trip<parvo::ColorSpace>(s); break;
@@ -67,6 +69,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             }
             break;
         }
+        case 6:
+            try {
+                const parvo::ColorRamp r = parvo::parse_ramp(s);
+                for (std::size_t i = 1; i < r.stops.size(); ++i)
+                    if (!(r.stops[i].t > r.stops[i - 1].t)) fail("parse_ramp accepted unordered stops: '" + s + "'");
+                float rgb[3];
+                for (float v : {-1.f, 0.f, 0.3f, 1.f, 2.f}) {
+                    r.eval(v, rgb);
+                    for (float c : rgb)
+                        if (!std::isfinite(c)) fail("ramp '" + s + "' gives a non-finite colour");
+                }
+            } catch (const parvo::UsageError&) {
+            }
+            break;
     }
     return 0;
 }

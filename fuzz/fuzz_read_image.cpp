@@ -1,5 +1,5 @@
 // Fuzzes the image-load path every tool shares: bytes -> a file -> probe_image and read_image
-// (format sniffing, the OpenEXR structural check, OpenEXR's core decoder or OIIO's readers, the
+// (format sniffing, OpenEXR's core decoder and parvo's size guards or OIIO's readers, the
 // memory cap), then what every tool does next with the pixels (float rows, non-finite census).
 // The only acceptable failure is parvo::Error naming the file.
 #include <parvo/image.h>

@@ -75,7 +75,7 @@ struct Options {
     Surface surface;
     BakeOptions bake;
     std::string output, resolution = "512", ramp, format, compression, mesh_path;
-    std::string origin, u_axis, v_axis, size, region, center, axis, axis_point, profile, octaves = "4";
+    std::string origin, u_axis, v_axis, size, region, center, axis, axis_point, profile, octaves = "4", max_memory;
     std::optional<DataType> type;
     RampInterp interp = RampInterp::catmull_rom;
     int threads = 0;
@@ -133,6 +133,7 @@ void setup(Tool tool, CLI::App& app, cli::Common& c, Options& o) {
         ->type_name("NAME");
     app.add_option("--compression", o.compression, "Image compression (EXR: zip, piz, ...; TIFF: zip, lzw)");
     app.add_option("--format", o.format, "Image format (extension) when the output is '-' (default: png)");
+    app.add_option("--max-memory", o.max_memory, "Refuse resolutions needing more memory than this (e.g. 4G; default: half the RAM)");
     app.add_option("-j,--threads", o.threads, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
     app.add_option("--report", c.report, "Write a JSON report: octaves used, time, samples/s, error against the "
                                          "double-precision reference");
@@ -199,10 +200,16 @@ int run(Tool tool, const cli::Common& c, Options& o) {
     if (volume && o.surface.kind != SurfaceKind::plane)
         throw UsageError("--surface applies to 2D textures; a volume bakes the box (--origin, --size)");
 
+    // The baked texels (volumes as float), refused before anything is allocated.
+    const std::size_t cap = o.max_memory.empty() ? default_memory_cap() : parse_memory_size(o.max_memory);
+    const int nc = o.bake.ramp ? 3 : 1;
+    const double texels = double(res[0]) * res[1] * (volume ? res[2] : 1);
+    o.bake.type = o.type ? *o.type : default_type(o.output == "-" ? "x." + ext : o.output);
+    require_memory(o.output == "-" ? "<stdout>" : o.output, texels * nc * (volume ? 4.0 : double(type_size(o.bake.type))), cap,
+                   fmt::format("{} {} of {} channel{}", volume ? "a volume" : "an image", o.resolution, nc, nc > 1 ? "s" : ""));
     std::unique_ptr<tbb::global_control> threads;
     if (o.threads > 0)
         threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
-    o.bake.type = o.type ? *o.type : default_type(o.output == "-" ? "x." + ext : o.output);
     cli::Progress progress(c, volume ? "baking voxels" : "baking texels");
     o.bake.progress = [&](double f) { progress(f); };
     Stopwatch total;

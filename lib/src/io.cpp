@@ -1,5 +1,5 @@
-// Image I/O through OpenImageIO, with the guards asset builds need: malformed EXR files are
-// checked before OIIO parses them, sizes are checked against the memory cap before allocation,
+// Image I/O through OpenImageIO (OpenEXR through OpenEXR's core, io_exr.cpp), with the guards
+// asset builds need: the contents decide the reader, sizes are checked against the memory cap before allocation,
 // and every output goes through AtomicOutput.
 #include <parvo/io.h>
 
@@ -123,11 +123,10 @@ void check_png_end(const std::string& path, const std::string& shown) {
 // Some codec libraries print straight to stderr (libpng's default handlers: "libpng error: ...",
 // "libpng warning: iCCP: known incorrect sRGB profile"). The library never prints, so while OIIO
 // works fd 2 points at a scratch file whose contents are dropped (errors reach OIIO's message
-// too). Sanitizer builds keep stderr: a report written into the scratch file would be lost.
+// too). Sanitizer runs therefore send reports to files (log_path, scripts/test --sanitize).
 class QuietStderr {
 public:
     QuietStderr() {
-#ifndef PARVO_SANITIZE
         std::lock_guard<std::mutex> lock(mutex());
         if (depth()++ > 0) return;
         saved() = ::dup(2);
@@ -137,16 +136,13 @@ public:
             saved() = -1;
         }
         if (scratch >= 0) ::close(scratch);
-#endif
     }
     ~QuietStderr() {
-#ifndef PARVO_SANITIZE
         std::lock_guard<std::mutex> lock(mutex());
         if (--depth() > 0 || saved() < 0) return;
         ::dup2(saved(), 2);
         ::close(saved());
         saved() = -1;
-#endif
     }
     QuietStderr(const QuietStderr&) = delete;
     QuietStderr& operator=(const QuietStderr&) = delete;
@@ -209,7 +205,7 @@ ImageSpec to_spec(const OIIO::ImageSpec& s, const std::string& format, const Rea
 }
 
 // Every guard that needs no decoder: a readable regular file whose contents and name agree on a
-// format, structurally sound if OpenEXR, complete if PNG. Returns the OIIO format name.
+// format, complete if PNG. Returns the OIIO format name.
 std::string identify(const std::string& path, const std::string& shown, const ReadOptions& opt) {
     configure_oiio();
     check_readable(path, shown);
@@ -222,7 +218,6 @@ std::string identify(const std::string& path, const std::string& shown, const Re
         throw Error(shown, ext.empty() ? "not an image format parvo recognises from its contents"
                                        : "." + ext + " is not an image format OpenImageIO reads");
     if (named == "null" || named == "term") throw Error(shown, "." + ext + " is not an image file format");
-    if (format == "openexr") detail::check_exr(path, shown, opt);
     if (format == "png") check_png_end(path, shown);
     return format.empty() ? named : format;
 }
@@ -277,11 +272,8 @@ std::unique_ptr<OIIO::ImageInput> open_oiio(const std::string& path, const std::
         throw Error(shown, "one-row TIFF with 64-bit float samples: OpenImageIO 2.4 reads it as zeros "
                            "(store it as 32-bit float or OpenEXR)");
     const DataType st = opt.keep_storage ? storage_for(s.format) : DataType::float32;
-    const double need = double(s.width) * s.height * s.nchannels * type_size(st);
-    if (need > double(opt.max_memory))
-        throw Error(shown, fmt::format("{}x{} with {} channels needs {:.0f} MiB, over the memory cap of {} MiB "
-                                       "(--max-memory)",
-                                       s.width, s.height, s.nchannels, need / 1048576.0, opt.max_memory >> 20));
+    require_memory(shown, double(s.width) * s.height * s.nchannels * type_size(st), opt.max_memory,
+                   fmt::format("{}x{} with {} channels", s.width, s.height, s.nchannels));
     return in;
 }
 
@@ -295,6 +287,12 @@ std::size_t default_memory_cap() {
     double limit = 0;
     if (cg >> limit && limit > 0) ram = std::min(ram, limit);
     return std::size_t(ram / 2);
+}
+
+void require_memory(const std::string& file, double bytes, std::size_t cap, const std::string& what) {
+    if (bytes > double(cap))
+        throw Error(file, fmt::format("{} needs {:.0f} MiB, over the memory cap of {} MiB (--max-memory)", what,
+                                      std::ceil(bytes / 1048576.0), cap >> 20));
 }
 
 std::size_t parse_memory_size(const std::string& text) {

@@ -51,6 +51,27 @@ int channel_rank(const std::string& n) {
     return 10;
 }
 
+// What a codec can expand stored bytes to at best, with a margin (half pixels, the densest
+// type): RLE 128 bytes from 2, deflate 1032:1 (PXR24's 24-bit floats: 1376:1), PIZ's Huffman run
+// codes ~410:1, B44A a flat 4x4 block in 3 bytes, DWA's RLE then deflate (a constant float tile
+// measured 46000:1). Unknown codecs get the DWA ceiling.
+double max_expansion(exr_compression_t c) {
+    switch (c) {
+        case EXR_COMPRESSION_NONE: return 1;
+        case EXR_COMPRESSION_RLE: return 70;
+        case EXR_COMPRESSION_ZIPS: case EXR_COMPRESSION_ZIP: return 1100;
+        case EXR_COMPRESSION_PIZ: return 600;
+        case EXR_COMPRESSION_PXR24: return 1450;
+        case EXR_COMPRESSION_B44: case EXR_COMPRESSION_B44A: return 11;
+        default: return 140000;
+    }
+}
+
+const char* compression_name(exr_compression_t c) {
+    static const char* names[] = {"none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"};
+    return int(c) >= 0 && int(c) < 10 ? names[int(c)] : "its compression";
+}
+
 struct Layout {
     int part = 0, levels = 1, lx = 0, ly = 0;
     exr_storage_t storage = EXR_STORAGE_SCANLINE;
@@ -168,13 +189,11 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
     const Layout L = describe(f, opt);
     ImageSpec spec = spec_of(f, L, opt);
     const DataType st = opt.keep_storage ? L.type : DataType::float32;
-    const double need = double(L.width) * L.height * spec.channels * type_size(st);
-    if (need > double(opt.max_memory))
-        throw Error(path, fmt::format("{}x{} with {} channels needs {:.0f} MiB, over the memory cap of {} MiB (--max-memory)",
-                                      L.width, L.height, spec.channels, need / 1048576.0, opt.max_memory >> 20));
+    require_memory(path, double(L.width) * L.height * spec.channels * type_size(st), opt.max_memory,
+                   fmt::format("{}x{} with {} channels", L.width, L.height, spec.channels));
     // A header can claim any size; the file has to hold it. Every chunk needs an 8-byte offset,
-    // and no OpenEXR codec expands data by more than ~1e5 (RLE 64:1, ZIP ~1000:1, DWA on flat
-    // colour a few 10^4), so a 355-byte file can't be 3 GiB of pixels.
+    // and no codec expands data beyond its ceiling, so a 355-byte file can't be 3 GiB of pixels
+    // (fuzzed files claiming that made OpenEXR allocate gigabytes and spin).
     struct stat st_file{};
     const double file_size = ::stat(path.c_str(), &st_file) == 0 ? double(st_file.st_size) : 0.0;
     int32_t nchunks = 0;
@@ -182,10 +201,13 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
     if (double(nchunks) * 8.0 > file_size)
         throw Error(path, fmt::format("truncated or malformed: {} chunks need a {:.0f}-byte offset table, the file has {:.0f} bytes",
                                       nchunks, double(nchunks) * 8.0, file_size));
+    exr_compression_t comp = EXR_COMPRESSION_NONE;
+    f.check(exr_get_compression(f.ctx, L.part, &comp), "bad compression");
     const double raw_level0 = double(L.level_sizes[0].first) * L.level_sizes[0].second * spec.channels * 2.0;
-    if (raw_level0 > file_size * 1e5)
-        throw Error(path, fmt::format("malformed: {:.0f} MiB of pixels can't come from a {:.0f}-byte file", raw_level0 / 1048576.0,
-                                      file_size));
+    const double ceiling = max_expansion(comp);
+    if (raw_level0 > file_size * ceiling)
+        throw Error(path, fmt::format("malformed: {:.0f} MiB of pixels can't come from a {:.0f}-byte file ({} expands at most {:.0f}:1)",
+                                      raw_level0 / 1048576.0, file_size, compression_name(comp), ceiling));
     Image img(spec, st);
     const int nc = spec.channels, esize = int(type_size(st));
     const uint16_t user_type = st == DataType::half ? EXR_PIXEL_HALF : st == DataType::uint32 ? EXR_PIXEL_UINT : EXR_PIXEL_FLOAT;

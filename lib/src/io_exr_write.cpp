@@ -56,7 +56,10 @@ void write_exr_tiled(const std::string& file, const std::string& shown, const st
                                                   rounding == Rounding::down ? Imf::ROUND_DOWN : Imf::ROUND_UP));
         h.compression() = exr_compression(o.compression);
         for (const auto& n : s.channel_names) h.channels().insert(n, Imf::Channel(pt));
-        for (const auto& [k, v] : attrs) h.insert(k, Imf::StringAttribute(v));
+        // Metadata from the input never overrides the header's own (typed) attributes: a
+        // bit-flipped TIFF brought a string "compression", which OpenEXR refused to write.
+        for (const auto& [k, v] : attrs)
+            if (!k.empty() && h.find(k) == h.end()) h.insert(k, Imf::StringAttribute(v));
         Imf::TiledOutputFile out(file.c_str(), h);
         const int fx = out.numXLevels(), fy = out.numYLevels();
         if (rip ? (fx != nx || fy != ny) : (out.numLevels() != nx))

@@ -30,12 +30,6 @@ private:
     int slot_ = -1;
 };
 
-// Checks an OpenEXR file's structure before OpenEXR parses it: header attributes, data window
-// against channels and sampling, the memory `opt.max_memory` allows, the chunk offset table and
-// every chunk header (position, size, what its compression could possibly expand to).
-// Throws Error(shown, reason); reads no pixel data.
-void check_exr(const std::string& path, const std::string& shown, const ReadOptions& opt);
-
 // Writes one image with OIIO to `file` (a temporary path); errors name `shown` (the destination).
 void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt);
 

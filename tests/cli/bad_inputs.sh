@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
-# The project's own bad inputs, fed to every image-reading tool that exists (and the test helper):
-# truncated PNG/TIFF/EXR/JPEG, zero-length, wrong extension, directory, missing, unreadable,
-# headers claiming 1,000,000 x 1,000,000 pixels, 0x0, deep. Each run must end within 10 s with
-# exit status 1, exactly one stderr line "TOOL: error: FILE: reason", and no output file.
-# Prints one table row per input and tool (docs/reliability.md quotes them).
+# The project's own bad inputs, generated here, fed to every tool that reads files: truncated and
+# bit-flipped PNG/TIFF/EXR/JPEG, zero-length, wrong extension, directory, missing, unreadable,
+# headers claiming 1,000,000 x 1,000,000 pixels, 0x0, deep; bake-noise/bake-marble get broken
+# OBJ meshes (--mesh). Each run must end within 10 s with exit status 1, exactly one stderr line
+# "TOOL: error: FILE: reason", and no output file or temporary. A bit flip the format cannot
+# detect (pixel data without a checksum) may instead give exit 0 and a whole output.
+# Writes one row per tool and input to ../reliability/bad_inputs.tsv (docs/reliability.md).
 set -uo pipefail
 H=${PARVO_TEST_BIN:?}/parvo-read-check
 tmp=${PARVO_TEST_TMP:?}
 rm -rf "$tmp" && mkdir -p "$tmp/in" "$tmp/out"
+table=$(dirname "$tmp")/reliability/bad_inputs.tsv
+mkdir -p "$(dirname "$table")" && : >"$table"
 cd "$tmp"
-chmod 755 . in
+chmod 755 . in out
 
-tools=("$H")
-for t in mkmip mksat mknormal texrender; do
-  [ -x "${PARVO_BIN:-}/$t" ] && tools+=("$PARVO_BIN/$t")
+readers=(mkmip mksat mknormal texrender)
+for t in "${readers[@]}" bake-noise bake-marble; do
+  [ -x "$PARVO_BIN/$t" ] || { echo "FAIL: $PARVO_BIN/$t missing"; exit 1; }
 done
 
 # Good files to damage, made by parvo itself.
@@ -35,7 +39,7 @@ printf 'not an image\n' >in/text.tif
 mkdir -p in/folder.exr
 cp in/good.png in/unreadable.png && chmod 000 in/unreadable.png
 python3 - <<'EOF'
-import struct, zlib
+import random, struct, zlib
 png = bytearray(open("in/good.png", "rb").read())
 def ihdr(w, h):
     b = bytearray(png)
@@ -48,49 +52,90 @@ exr = bytearray(open("in/good.exr", "rb").read())
 at = exr.find(b"dataWindow\0box2i\0") + len(b"dataWindow\0box2i\0") + 4
 exr[at:at + 16] = struct.pack("<iiii", 0, 0, 999999, 999999)
 open("in/huge.exr", "wb").write(exr)
+# Bit flips: 4 files per format, 1-4 flipped bits each, past the first 8 bytes (the magic).
+rng = random.Random(8)
+for ext in ("png", "jpg", "tif", "exr"):
+    good = open("in/good." + ext, "rb").read()
+    for k in range(4):
+        b = bytearray(good)
+        for _ in range(rng.randint(1, 4)):
+            b[rng.randrange(8, len(b))] ^= 1 << rng.randrange(8)
+        open("in/flip%d.%s" % (k, ext), "wb").write(b)
 EOF
+for ext in png jpg tif exr; do for k in 0 1 2 3; do cases+=(in/flip$k.$ext); done; done
 oiiotool --pattern constant:color=1,1 4x4 2 --chnames Z,A --deepen -o in/deep.exr 2>/dev/null ||
   echo "note: oiiotool cannot write a deep EXR here; deep input skipped"
 cases+=(in/empty.png in/png_named.exr in/text.tif in/folder.exr in/missing.exr in/unreadable.png
         in/huge.png in/huge.exr in/zero.png)
 [ -f in/deep.exr ] && cases+=(in/deep.exr)
 
-# Root reads anything: the unreadable case runs as nobody.
+# Broken meshes for bake-*: no faces, faces without UVs, indices out of range, binary noise,
+# a truncated line, an empty file, a directory, a missing file.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n' >in/nofaces.obj
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' >in/nouv.obj
+printf 'v 0 0 0\nvt 0 0\nf 1/1 7/9 99/2\n' >in/badindex.obj
+head -c 300 in/good.png >in/binary.obj
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/' >in/truncated.obj
+: >in/empty.obj
+mkdir -p in/folder.obj
+meshes=(in/nofaces.obj in/nouv.obj in/badindex.obj in/binary.obj in/truncated.obj in/empty.obj
+        in/folder.obj in/missing.obj in/unreadable.png)
+
+# Root reads anything: the unreadable case runs as nobody, or is skipped visibly.
 as_nobody=()
+skip_unreadable=0
 if [ "$(id -u)" -eq 0 ]; then
-  if command -v setpriv >/dev/null; then
+  if command -v setpriv >/dev/null && setpriv --reuid=65534 --regid=65534 --clear-groups -- test -x "$PARVO_BIN/mkmip"; then
     as_nobody=(setpriv --reuid=65534 --regid=65534 --clear-groups --)
   else
-    echo "note: running as root without setpriv: in/unreadable.png is readable and is skipped"
+    echo "SKIPPED (part): running as root and cannot run as nobody: in/unreadable.png would be readable"
+    skip_unreadable=1
   fi
 fi
 
 status=0
-printf '%-12s %-26s %s\n' tool input "result"
-for tool in "${tools[@]}"; do
-  name=$(basename "$tool")
-  for f in "${cases[@]}"; do
-    run=(timeout -s KILL 10)
-    if [ "$f" = in/unreadable.png ]; then
-      [ "$(id -u)" -eq 0 ] && [ ${#as_nobody[@]} -eq 0 ] && continue
-      run+=("${as_nobody[@]}")
-    fi
-    out=out/$name.$(basename "$f").exr
-    rc=0
-    "${run[@]}" "$tool" "$f" -o "$out" >/dev/null 2>err.txt || rc=$?
-    line=$(head -1 err.txt)
-    verdict=""
-    if [ $rc -eq 137 ]; then verdict="hang"
-    elif [ $rc -ne 1 ]; then verdict="exit status $rc"
-    elif [ "$(wc -l <err.txt)" -ne 1 ]; then verdict="$(wc -l <err.txt) stderr lines"
-    elif [[ "$line" != "$name: error: $f: "?* ]]; then verdict="bad message"
-    elif [ -e "$out" ] || compgen -G "out/.*parvo-tmp-*" >/dev/null; then verdict="output left behind"
-    fi
-    printf '%-12s %-26s %s\n' "$name" "$(basename "$f")" "${line#"$name: error: $f: "}"
-    if [ -n "$verdict" ]; then
-      echo "  FAIL $name $f: $verdict: $(head -3 err.txt)"
-      status=1
-    fi
-  done
+# run TOOL INPUT ARGS...: one run and its verdict; a row in the table.
+run() {
+  local name=$1 f=$2 rc=0 line verdict="" out
+  shift 2
+  local cmd=(timeout -s KILL 10)
+  if [ "$f" = in/unreadable.png ]; then
+    [ $skip_unreadable = 1 ] && return
+    cmd+=("${as_nobody[@]}")
+  fi
+  out=out/$name.$(basename "$f").exr
+  [ "$name" = mknormal ] || [ "${name#bake}" != "$name" ] && out=out/$name.$(basename "$f").png
+  "${cmd[@]}" "$PARVO_BIN/$name" "$@" -o "$out" >/dev/null 2>err.txt || rc=$?
+  line=$(head -1 err.txt)
+  local flip=0
+  [[ $f == in/flip* ]] && flip=1
+  if [ $rc -eq 137 ]; then verdict="hang"
+  elif [ $rc -eq 0 ] && [ $flip = 1 ] && [ -s "$out" ] && "$H" --probe "$out" >/dev/null 2>&1; then
+    line="read as an image (the flip hit unchecked pixel data): whole output"
+    rm -f "$out"
+  elif [ $rc -ne 1 ]; then verdict="exit status $rc"
+  elif [ "$(wc -l <err.txt)" -ne 1 ]; then verdict="$(wc -l <err.txt) stderr lines"
+  elif [[ "$line" != "$name: error: $f: "?* ]]; then verdict="bad message"
+  fi
+  if [ -e "$out" ] || compgen -G "out/.*parvo-tmp-*" >/dev/null; then verdict="output left behind"; fi
+  local reason=${line#"$name: error: $f: "}
+  printf '%s\t%s\t%s\t%s\n' "$name" "$(basename "$f")" "${verdict:-ok}" "$reason" >>"$table"
+  printf '%-12s %-22s %s\n' "$name" "$(basename "$f")" "$reason"
+  if [ -n "$verdict" ]; then
+    echo "  FAIL $name $f: $verdict: $(head -3 err.txt)"
+    status=1
+  fi
+  rm -f "$out"
+}
+
+printf '%-12s %-22s %s\n' tool input "result"
+for name in "${readers[@]}"; do
+  for f in "${cases[@]}"; do run "$name" "$f" "$f"; done
 done
+for name in bake-noise bake-marble; do
+  for f in "${meshes[@]}"; do run "$name" "$f" --mesh "$f" -r 16; done
+done
+rows=$(wc -l <"$table")
+bad=$(awk -F'\t' '$3 != "ok"' "$table" | wc -l)
+echo "bad_inputs: $rows runs, $bad failed"
 exit $status

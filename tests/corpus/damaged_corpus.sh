@@ -72,7 +72,9 @@ sed -e "s|^$damaged/[^:]*: ||" -e 's/[0-9]\+/N/g' -e "s/'[^']*'/'X'/g" "$tmp/lib
   sort | uniq -c | sort -rn | sed 's/^/    /'
 [ ${#tools[@]} -gt 0 ] || echo "no image-reading tool in $PARVO_BIN yet: only the library was checked"
 
-jobs=$(nproc)
+jobs=2  # the suite runs beside other tests on small machines
+table=$(dirname "$tmp")/reliability/damaged_corpus.tsv
+mkdir -p "$(dirname "$table")" && : >"$table"
 for tool in "${tools[@]}"; do
   name=$(basename "$tool")
   find "$damaged" -maxdepth 1 -type f -print0 | xargs -0 -P "$jobs" -I{} bash -c 'check "$1" "$2"' _ "$tool" {}
@@ -82,6 +84,9 @@ for tool in "${tools[@]}"; do
   slowest=$(sort -t$'\t' -k2 -n -r "$tmp/$name.tsv" | head -1 | cut -f2)
   echo "$name: $((total - bad)) of $total files refused cleanly (slowest ${slowest} ms)"
   cut -f4 "$tmp/$name.tsv" | sort | uniq -c | sort -rn | sed 's/^/    /'
+  cut -f4 "$tmp/$name.tsv" | sort | uniq -c | sort -rn |
+    awk -v t="$name" -v ok=$((total - bad)) -v n="$total" -v ms="$slowest" \
+      'BEGIN {OFS="\t"} {c=$1; $1=""; sub(/^ /, ""); print t, "Damaged/ (" ok " of " n " clean, slowest " ms " ms)", "ok", c " x " $0}' >>"$table"
   if [ "$bad" -gt 0 ]; then
     awk -F'\t' '$1 != "ok" {print "  FAIL " $3 ": " $1}' "$tmp/$name.tsv"
     status=1

@@ -102,15 +102,17 @@ TEST_CASE("bit flips anywhere end in an error naming the file or an ordinary ima
     }
 }
 
-TEST_CASE("lying OpenEXR headers are refused before OpenEXR sees them", "[io][corrupt]") {
+TEST_CASE("lying OpenEXR headers are refused with an error naming the file", "[io][corrupt]") {
     const auto dir = test::temp_dir("corrupt_exr");
     const std::string good = (dir / "good.exr").string();
-    WriteOptions none;
+    WriteOptions none, zip;
     none.compression = "none";
+    zip.compression = "zip";
     write_image(good, test::random_image(32, 8, 3, DataType::half, 3), none);
     const std::string bytes = test::slurp(good);
     const std::string f = (dir / "lie.exr").string();
-    auto expect = [&](const std::string& b, const std::string& reason) {
+    // `reason` empty: any one-line error naming the file (OpenEXR's core words it).
+    auto expect = [&](const std::string& b, const std::string& reason = "") {
         test::spit(f, b);
         const std::string msg = try_read(f);
         require_named_error(f, msg);
@@ -120,29 +122,33 @@ TEST_CASE("lying OpenEXR headers are refused before OpenEXR sees them", "[io][co
     // The offset table follows the header's final null byte; 8 scanlines uncompressed = 8 chunks.
     const std::size_t table = bytes.size() - 8 * (8 + 32 * 3 * 2) - 8 * 8;
     std::string b = bytes;
-    test::put_le32(b, table + 8, uint32_t(bytes.size() + 100));
-    expect(b, "outside the pixel data");
+    test::put_le32(b, table + 8, uint32_t(bytes.size() + 100));  // offset past the end
+    expect(b);
     b = bytes;
-    test::put_le32(b, table, 0);
-    expect(b, "missing from the offset table");
+    test::put_le32(b, table, 0);  // offset into the header
+    expect(b);
     b = bytes;
     test::put_le32(b, table + 8 * 8 + 4, 1 << 20);  // first chunk's byte count
-    expect(b, "past the end of the file");
+    expect(b);
     b = bytes;
     test::put_le32(b, table + 8 * 8 + 4, 100);  // uncompressed chunk of the wrong size
-    expect(b, "bytes of pixels");
-    expect(test::exr_claiming(bytes, 0, 0, 100663296, 0), "bytes of pixels");  // memory_DOS-like
-    expect(bytes.substr(0, 40), "runs past the end of the file");
+    expect(b);
+    // memory_DOS-like: 100663297 x 8 pixels from 2 KB; uncompressed needs every byte present,
+    // zip can't reach 1100:1 beyond that.
+    expect(test::exr_claiming(bytes, 0, 0, 100663296, 0), "can't come from");
+    write_image(good, test::random_image(32, 8, 3, DataType::half, 3), zip);
+    expect(test::exr_claiming(test::slurp(good), 0, 0, 1 << 24, 7), "zip expands at most");
+    expect(bytes.substr(0, 40));
     b = bytes;
     b[4] = 3;  // version 3
-    expect(b, "unsupported file version");
+    expect(b);
     b = bytes;
     const std::size_t ch = test::exr_attribute(bytes, "channels", "chlist");
     b[ch + 2] = 7;  // pixel type of the first channel ("B\0" then the type)
-    expect(b, "unknown pixel type");
+    expect(b);
     b = bytes;
     test::put_le32(b, test::exr_attribute(bytes, "compression", "compression") - 4, 0x7fffffff);
-    expect(b, "runs past the end of the file");
+    expect(b);
 }
 
 TEST_CASE("every file of the OpenEXR Damaged corpus is an error naming it", "[io][corrupt][corpus]") {
@@ -166,7 +172,7 @@ TEST_CASE("every file of the OpenEXR Damaged corpus is an error naming it", "[io
     REQUIRE(probe_errors >= n - 2);
 }
 
-TEST_CASE("the structural check passes every valid OpenEXR file of the corpus", "[io][corrupt][corpus]") {
+TEST_CASE("the size guards pass every valid OpenEXR file of the corpus", "[io][corrupt][corpus]") {
     const std::string corpus = test::corpus_dir();
     const fs::path root = fs::path(corpus) / "openexr-images";
     if (corpus.empty() || !fs::is_directory(root)) {
@@ -178,7 +184,7 @@ TEST_CASE("the structural check passes every valid OpenEXR file of the corpus", 
         if (!e.is_regular_file() || e.path().extension() != ".exr") continue;
         if (e.path().parent_path().filename() == "Damaged") continue;
         INFO(e.path());
-        REQUIRE(try_read(e.path().string(), true) == "");
+        REQUIRE(try_read(e.path().string()) == "");
         ++n;
     }
     REQUIRE(n > 20);

@@ -159,7 +159,7 @@ TEST_CASE("headers claiming a million by a million pixels are refused before all
     ReadOptions cap;
     cap.max_memory = std::size_t(1) << 30;  // 65500^2 JPEG (12 GiB) exceeds it on any machine
     for (const auto& f : {hpng, hjpg, htif, hexr}) require_read_error(f, "MiB, over the memory cap", cap);
-    require_read_error(hexr, "needs 57222");  // 1e12 pixels x 3 half channels = 5722045.9 MiB + buffers
+    require_read_error(hexr, "needs 5722046 MiB");  // 1e12 pixels x 3 half channels
 }
 
 TEST_CASE("0x0 images are refused", "[io]") {

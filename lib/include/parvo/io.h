@@ -15,11 +15,11 @@
 //   recognised by their first bytes); a known extension that names another format is an error
 //   ("the contents are png but the name ends in .exr"). Unrecognised contents need an extension.
 // - Pixels are kept in the file's type (uint8/uint16/uint32/half/float/double); signed integer
-//   files are widened to float. A file whose pixels (plus decode buffers, for EXR) would exceed
+//   files are widened to float. A file whose pixels would exceed
 //   `max_memory` is refused before anything is allocated, saying how many MiB it needs.
-// - OpenEXR files are checked structurally by parvo's own code before OpenEXR sees them
-//   (header, data window vs channels, chunk table, chunk sizes vs what the codec can reach):
-//   fuzzed files made OpenEXR/OIIO abort, spin or allocate gigabytes. probe_image reads headers
+// - OpenEXR goes through OpenEXR's C core, which validates headers and chunk tables against
+//   the file; parvo adds what it cannot know: the file must be large enough for its offset table
+//   and, at its codec's best ratio, for the pixels the header claims. probe_image reads headers
 //   only, so damage confined to pixel data shows up in read_image alone.
 // - A reader that "succeeds" with a complaint (libjpeg padding a truncated file with grey) is an
 //   error; so is a PNG without its IEND chunk. Codec libraries never print to stderr.
@@ -39,6 +39,9 @@ namespace parvo {
 
 std::size_t default_memory_cap();  // half the machine's physical memory
 std::size_t parse_memory_size(const std::string& text);  // "512M", "4G", "1000000" (bytes)
+// Throws Error(file, "WHAT needs N MiB, over the memory cap of M MiB (--max-memory)") when
+// `bytes` exceed `cap`: for sizes a header or an option claims, before allocating them.
+void require_memory(const std::string& file, double bytes, std::size_t cap, const std::string& what);
 
 struct ReadOptions {
     std::optional<ColorSpace> colorspace;  // override what the file says
