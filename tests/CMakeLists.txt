@@ -38,3 +38,6 @@ endforeach()
 add_executable(parvo-read-check tools/parvo-read-check.cpp)
 target_link_libraries(parvo-read-check PRIVATE parvo_cli)
 set_target_properties(parvo-read-check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
+# 186 files x 4 tools, each a process loading ~260 shared libraries: ~150 s on 2 idle cores,
+# much more on a shared machine.
+set_tests_properties(corpus.damaged_corpus PROPERTIES TIMEOUT 2400)

@@ -13,6 +13,7 @@
 #include <climits>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -107,17 +108,27 @@ void configure_oiio() {
     });
 }
 
-// libpng reads only up to the last IDAT, so a PNG cut inside its final chunk reads "fine":
-// require the IEND chunk among the last bytes.
-void check_png_end(const std::string& path, const std::string& shown) {
+// Walks the PNG chunk list: each length must fit in the file and the list must reach IEND.
+// libpng reads only up to the last IDAT, so a PNG cut inside its final chunk reads "fine"; and a
+// text chunk claiming more bytes than the file holds made libpng spin for seconds (found by
+// fuzz_read_image: 183 bytes, 2.6 s of CPU).
+void check_png_chunks(const std::string& path, const std::string& shown) {
     std::ifstream f(path, std::ios::binary | std::ios::ate);
-    const std::streamoff size = f.tellg();
-    const std::streamoff tail = std::min<std::streamoff>(size, 4096);
-    std::string buf(std::size_t(tail), '\0');
-    f.seekg(size - tail);
-    f.read(buf.data(), tail);
-    if (buf.find(std::string("\0\0\0\0IEND\xae\x42\x60\x82", 12)) == std::string::npos)
-        throw Error(shown, "truncated PNG file (no IEND chunk at the end)");
+    const uint64_t size = uint64_t(f.tellg());
+    uint64_t at = 8;
+    for (;;) {
+        unsigned char h[8];
+        f.seekg(std::streamoff(at));
+        if (at + 12 > size || !f.read(reinterpret_cast<char*>(h), 8))
+            throw Error(shown, "truncated PNG file (no IEND chunk at the end)");
+        const uint64_t len = uint64_t(h[0]) << 24 | uint64_t(h[1]) << 16 | uint64_t(h[2]) << 8 | h[3];
+        const std::string type(reinterpret_cast<const char*>(h + 4), 4);
+        if (len > size - at - 12)
+            throw Error(shown, fmt::format("malformed PNG: chunk '{}' at byte {} claims {} bytes, past the end of the "
+                                           "file ({} bytes)", printable(type), at, len, size));
+        if (type == "IEND") return;
+        at += 12 + len;
+    }
 }
 
 // Some codec libraries print straight to stderr (libpng's default handlers: "libpng error: ...",
@@ -218,7 +229,7 @@ std::string identify(const std::string& path, const std::string& shown, const Re
         throw Error(shown, ext.empty() ? "not an image format parvo recognises from its contents"
                                        : "." + ext + " is not an image format OpenImageIO reads");
     if (named == "null" || named == "term") throw Error(shown, "." + ext + " is not an image file format");
-    if (format == "png") check_png_end(path, shown);
+    if (format == "png") check_png_chunks(path, shown);
     return format.empty() ? named : format;
 }
 

@@ -131,6 +131,10 @@ Layout describe(const Context& f, const ReadOptions& opt) {
     if (opt.miplevel >= L.levels) throw Error(f.path, fmt::format("has no MIP level {}", opt.miplevel));
     L.lx = L.ly = opt.miplevel;
     std::tie(L.width, L.height) = L.level_sizes[opt.miplevel];
+    // The cap against what the header claims, for probe_image too, before anything is allocated.
+    const int nc = int(L.names.size());
+    require_memory(f.path, double(L.width) * L.height * nc * type_size(opt.keep_storage ? L.type : DataType::float32),
+                   opt.max_memory, fmt::format("{}x{} with {} channels", L.width, L.height, nc));
     return L;
 }
 
@@ -189,8 +193,6 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
     const Layout L = describe(f, opt);
     ImageSpec spec = spec_of(f, L, opt);
     const DataType st = opt.keep_storage ? L.type : DataType::float32;
-    require_memory(path, double(L.width) * L.height * spec.channels * type_size(st), opt.max_memory,
-                   fmt::format("{}x{} with {} channels", L.width, L.height, spec.channels));
     // A header can claim any size; the file has to hold it. Every chunk needs an 8-byte offset,
     // and no codec expands data beyond its ceiling, so a 355-byte file can't be 3 GiB of pixels
     // (fuzzed files claiming that made OpenEXR allocate gigabytes and spin).
@@ -241,6 +243,13 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
             exr_result_t rv = L.storage == EXR_STORAGE_TILED
                                   ? exr_read_tile_chunk_info(f.ctx, L.part, chunks[i].a, chunks[i].b, L.lx, L.ly, &ci)
                                   : exr_read_scanline_chunk_info(f.ctx, L.part, chunks[i].a, &ci);
+            // The core copies an uncompressed chunk's bytes as stored: a short one would leave
+            // pixels zero without a word (a lying byte count in the chunk header).
+            if (rv == EXR_ERR_SUCCESS && comp == EXR_COMPRESSION_NONE && ci.packed_size != ci.unpacked_size) {
+                rv = EXR_ERR_BAD_CHUNK_LEADER;
+                g_exr_message = fmt::format("uncompressed chunk holds {} bytes, its pixels need {}", ci.packed_size,
+                                            ci.unpacked_size);
+            }
             if (rv == EXR_ERR_SUCCESS) rv = init ? exr_decoding_update(f.ctx, L.part, &ci, &dec)
                                                  : exr_decoding_initialize(f.ctx, L.part, &ci, &dec);
             if (rv == EXR_ERR_SUCCESS) {

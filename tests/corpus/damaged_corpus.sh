@@ -64,10 +64,13 @@ timeout -s KILL 300 "$helper" --each "${files[@]}" >"$tmp/library.txt" 2>"$tmp/l
 [ "$(wc -l <"$tmp/library.txt")" -eq "${#files[@]}" ] || { echo "FAIL: library verdicts missing"; status=1; }
 [ ! -s "$tmp/library.err" ] || { echo "FAIL: the library printed to stderr: $(head -3 "$tmp/library.err")"; status=1; }
 for f in "${files[@]}"; do
-  grep -qxF -e "ok $f" "$tmp/library.txt" && { echo "  FAIL library: $f was read as an image"; status=1; }
-  grep -q -F -e "$f: " "$tmp/library.txt" || { echo "  FAIL library: no error naming $f"; status=1; }
+  # A file whose chunks all decode must hold NaNs (every tool refuses those by default).
+  if grep -qxF -e "ok $f nonfinite=0" "$tmp/library.txt"; then echo "  FAIL library: $f read as a clean image"; status=1
+  elif grep -q -F -e "ok $f nonfinite=" "$tmp/library.txt"; then echo "  note: $f decodes, into non-finite values"
+  else grep -q -F -e "$f: " "$tmp/library.txt" || { echo "  FAIL library: no error naming $f"; status=1; }; fi
 done
 echo "library (read_image): $(grep -vc '^ok ' "$tmp/library.txt") of ${#files[@]} files refused with an error naming them"
+[ "$(grep -c '^ok ' "$tmp/library.txt")" -le 1 ] || { echo "FAIL: more than one Damaged file decodes"; status=1; }
 sed -e "s|^$damaged/[^:]*: ||" -e 's/[0-9]\+/N/g' -e "s/'[^']*'/'X'/g" "$tmp/library.txt" | cut -c1-70 |
   sort | uniq -c | sort -rn | sed 's/^/    /'
 [ ${#tools[@]} -gt 0 ] || echo "no image-reading tool in $PARVO_BIN yet: only the library was checked"

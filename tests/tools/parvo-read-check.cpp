@@ -6,7 +6,7 @@
 //   parvo-read-check --generate 4096x4096x4 -o OUT.exr   write a synthetic image (slow enough
 //                                             to be killed mid-write by the atomic-output test)
 //   parvo-read-check --each FILE...           read each in this one process; print one line per
-//                                             file on stdout: "ok FILE" or the error message
+//                                             file on stdout: "ok FILE nonfinite=N" or the error
 // Exit status and messages are the tools' own (parvo::cli::run).
 #include <parvo/io.h>
 #include <parvo_cli/cli.h>
@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
             }
             if (!each.empty()) {
                 for (const auto& f : each) try {
-                        (void)parvo::read_image(f);
-                        fmt::print("ok {}\n", f);
+                        const parvo::Image img = parvo::read_image(f);
+                        fmt::print("ok {} nonfinite={}\n", f, parvo::find_nonfinite(img).count);
                     } catch (const parvo::Error& e) {
                         fmt::print("{}\n", e.what());
                     }

@@ -121,18 +121,33 @@ TEST_CASE("lying OpenEXR headers are refused with an error naming the file", "[i
     };
     // The offset table follows the header's final null byte; 8 scanlines uncompressed = 8 chunks.
     const std::size_t table = bytes.size() - 8 * (8 + 32 * 3 * 2) - 8 * 8;
+    // A bad offset OpenEXR's core recovers from (it rebuilds the table from the chunks'
+    // own headers): the file's real pixels, or an error — never other pixels.
+    const Image truth = read_image(good);
+    auto recovered = [&](const std::string& b) {
+        test::spit(f, b);
+        const std::string msg = try_read(f);
+        if (!msg.empty()) return require_named_error(f, msg);
+        const Image got = read_image(f);
+        std::vector<float> r1(32 * 3), r2(32 * 3);
+        for (int y = 0; y < 8; ++y) {
+            truth.get_row(y, r1.data());
+            got.get_row(y, r2.data());
+            REQUIRE(r1 == r2);
+        }
+    };
     std::string b = bytes;
     test::put_le32(b, table + 8, uint32_t(bytes.size() + 100));  // offset past the end
-    expect(b);
+    recovered(b);
     b = bytes;
     test::put_le32(b, table, 0);  // offset into the header
-    expect(b);
+    recovered(b);
     b = bytes;
     test::put_le32(b, table + 8 * 8 + 4, 1 << 20);  // first chunk's byte count
     expect(b);
     b = bytes;
-    test::put_le32(b, table + 8 * 8 + 4, 100);  // uncompressed chunk of the wrong size
-    expect(b);
+    test::put_le32(b, table + 8 * 8 + 4, 100);  // uncompressed chunk of the wrong size: the core
+    expect(b, "uncompressed chunk holds 100 bytes");  // alone would leave zeros without a word
     // memory_DOS-like: 100663297 x 8 pixels from 2 KB; uncompressed needs every byte present,
     // zip can't reach 1100:1 beyond that.
     expect(test::exr_claiming(bytes, 0, 0, 100663296, 0), "can't come from");
@@ -151,17 +166,27 @@ TEST_CASE("lying OpenEXR headers are refused with an error naming the file", "[i
     expect(b);
 }
 
-TEST_CASE("every file of the OpenEXR Damaged corpus is an error naming it", "[io][corrupt][corpus]") {
+TEST_CASE("every file of the OpenEXR Damaged corpus is an error naming it, or NaNs", "[io][corrupt][corpus]") {
     const std::string corpus = test::corpus_dir();
     const fs::path damaged = fs::path(corpus) / "openexr-images" / "Damaged";
     if (corpus.empty() || !fs::is_directory(damaged)) {
         WARN("skipped: the OpenEXR corpus (PARVO_CORPUS/openexr-images/Damaged) is absent");
         return;
     }
-    int n = 0, probe_errors = 0;
+    int n = 0, probe_errors = 0, decodable = 0;
     for (const auto& e : fs::directory_iterator(damaged)) {
         const std::string p = e.path().string();
-        require_named_error(p, try_read(p));
+        const std::string msg = try_read(p);
+        if (msg.empty()) {
+            // imf_test_tile_file_fuzz_broken_memleak_exr: its chunks decode (the "damage" leaked
+            // memory in old OpenEXR), into NaNs every tool refuses by default.
+            INFO(p << " reads as an image");
+            REQUIRE(find_nonfinite(read_image(p)).count > 0);
+            ++decodable;
+            ++n;
+            continue;
+        }
+        require_named_error(p, msg);
         // probe_image reads headers only: a file whose damage is all in its pixel data (two
         // PIZ files with broken Huffman tables) probes fine and fails in read_image.
         const std::string probe = try_read(p, true);
@@ -169,7 +194,8 @@ TEST_CASE("every file of the OpenEXR Damaged corpus is an error naming it", "[io
         ++n;
     }
     REQUIRE(n >= 186);
-    REQUIRE(probe_errors >= n - 2);
+    REQUIRE(decodable <= 1);
+    REQUIRE(probe_errors >= n - 3);
 }
 
 TEST_CASE("the size guards pass every valid OpenEXR file of the corpus", "[io][corrupt][corpus]") {

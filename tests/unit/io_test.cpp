@@ -172,7 +172,7 @@ TEST_CASE("0x0 images are refused", "[io]") {
     test::spit(zpng, test::png_claiming(test::slurp(png), 0, 0));
     test::spit(zexr, test::exr_claiming(test::slurp(exr), 0, 0, -1, -1));
     require_read_error(zpng);
-    require_read_error(zexr, "invalid data window");
+    require_read_error(zexr, "data window");
     REQUIRE_THROWS_AS(Image(0, 0, 3), Error);
 }
 
