@@ -1,4 +1,6 @@
 // The mksat job: read, build, write, report.
+#include "error_naming.h"
+
 #include <parvo/mksat.h>
 
 #include <parvo/error.h>
@@ -16,7 +18,7 @@ Json make_sat(const std::string& input, const std::string& output, const MakeSat
     const Image img = read_image(input, opt.read);
     const double t_read = sw.seconds();
     sw.reset();
-    const Sat sat = build_sat(img, opt.sat);
+    const Sat sat = detail::naming_file(input, [&] { return build_sat(img, opt.sat); });
     const double t_build = sw.seconds();
     sw.reset();
     write_sat(output, sat);

@@ -1,4 +1,6 @@
 // Texture: levels converted once to float linear premultiplied RGBA, for fast lookups.
+#include "error_naming.h"
+
 #include <parvo/color.h>
 #include <parvo/sample.h>
 #include <parvo/texfile.h>
@@ -112,8 +114,8 @@ Texture Texture::load(const std::string& path, const TextureOptions& opt) {
     po.wrap = p.wrap;
     if (p.levels.size() == 1 && (p.levels[0].width() > 1 || p.levels[0].height() > 1)) {
         Image img = std::move(p.levels[0]);  // a plain image: the pyramid is built here
-        if (opt.rip) return Texture(build_rip(std::move(img), po));
-        return Texture(build_mip(std::move(img), po));
+        if (opt.rip) return Texture(detail::naming_file(path, [&] { return build_rip(std::move(img), po); }));
+        return Texture(detail::naming_file(path, [&] { return build_mip(std::move(img), po); }));
     }
     std::vector<const Image*> levels;
     for (const Image& img : p.levels) levels.push_back(&img);

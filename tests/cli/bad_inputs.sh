@@ -7,12 +7,8 @@
 # detect (pixel data without a checksum) may instead give exit 0 and a whole output.
 # Writes one row per tool and input to ../reliability/bad_inputs.tsv (docs/reliability.md).
 set -uo pipefail
-H=${PARVO_TEST_BIN:?}/parvo-read-check
-tmp=${PARVO_TEST_TMP:?}
-rm -rf "$tmp" && mkdir -p "$tmp/in" "$tmp/out"
-table=$(dirname "$tmp")/reliability/bad_inputs.tsv
-mkdir -p "$(dirname "$table")" && : >"$table"
-cd "$tmp"
+. "$(dirname "$0")/../lib/reliability.sh"
+mkdir -p in out
 chmod 755 . in out
 
 readers=(mkmip mksat mknormal texrender)

@@ -4,12 +4,7 @@
 # naming the option (enums list the valid choices), nothing written. The input is a good image,
 # so any other outcome is the option's fault. Rows go to ../reliability/bad_options.tsv.
 set -uo pipefail
-H=${PARVO_TEST_BIN:?}/parvo-read-check
-tmp=${PARVO_TEST_TMP:?}
-rm -rf "$tmp" && mkdir -p "$tmp"
-table=$(dirname "$tmp")/reliability/bad_options.tsv
-mkdir -p "$(dirname "$table")" && : >"$table"
-cd "$tmp"
+. "$(dirname "$0")/../lib/reliability.sh"
 "$H" --generate 16x16x3 --type uint8 -o in.png
 
 # TOOL | options | what the message must contain

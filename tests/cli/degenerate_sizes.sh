@@ -5,12 +5,8 @@
 # channels must work or be refused with one clean line naming the file. 0x0 and deep inputs are
 # refused (tests/cli/bad_inputs.sh). Rows go to ../reliability/degenerate_sizes.tsv.
 set -uo pipefail
-H=${PARVO_TEST_BIN:?}/parvo-read-check
-tmp=${PARVO_TEST_TMP:?}
-rm -rf "$tmp" && mkdir -p "$tmp/in" "$tmp/out"
-table=$(dirname "$tmp")/reliability/degenerate_sizes.tsv
-mkdir -p "$(dirname "$table")" && : >"$table"
-cd "$tmp"
+. "$(dirname "$0")/../lib/reliability.sh"
+mkdir -p in out
 
 types=(uint8 uint16 uint32 half float double)
 inputs=()
