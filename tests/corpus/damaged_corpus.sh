@@ -89,7 +89,7 @@ for tool in "${tools[@]}"; do
   cut -f4 "$tmp/$name.tsv" | sort | uniq -c | sort -rn | sed 's/^/    /'
   cut -f4 "$tmp/$name.tsv" | sort | uniq -c | sort -rn |
     awk -v t="$name" -v ok=$((total - bad)) -v n="$total" -v ms="$slowest" \
-      'BEGIN {OFS="\t"} {c=$1; $1=""; sub(/^ /, ""); print t, "Damaged/ (" ok " of " n " clean, slowest " ms " ms)", "ok", c " x " $0}' >>"$table"
+      '{c = $1; sub(/^ *[0-9]+ /, ""); printf "%s\tDamaged/ (%s of %s clean, slowest %s ms)\tok\t%s x %s\n", t, ok, n, ms, c, $0}' >>"$table"
   if [ "$bad" -gt 0 ]; then
     awk -F'\t' '$1 != "ok" {print "  FAIL " $3 ": " $1}' "$tmp/$name.tsv"
     status=1
