@@ -17,12 +17,16 @@ find_path(PARVO_OPENVDB_INCLUDE openvdb/openvdb.h REQUIRED)
 find_path(PARVO_BOOST_INCLUDE boost/numeric/conversion/conversion_traits.hpp REQUIRED)
 find_library(PARVO_OPENVDB_LIBRARY openvdb REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
-target_include_directories(parvo SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE})
+# libdeflate (Debian 12 ships no CMake config for it) deflates EXR ZIP tiles (io_exr_encode.cpp).
+find_path(PARVO_DEFLATE_INCLUDE libdeflate.h REQUIRED)
+find_library(PARVO_DEFLATE_LIBRARY deflate REQUIRED)
+target_include_directories(parvo SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE}
+  ${PARVO_DEFLATE_INCLUDE})
 # sqrt without errno vectorizes (the argument is always >= 1 there); results are unchanged.
 set_source_files_properties(src/normal.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # OIIO and OpenEXR stay private: only src/io*.cpp include them.
 target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
-  fmt::fmt nlohmann_json::nlohmann_json ${PARVO_OPENVDB_LIBRARY} tinyobjloader::tinyobjloader PUBLIC TBB::tbb)
+  fmt::fmt nlohmann_json::nlohmann_json ${PARVO_OPENVDB_LIBRARY} ${PARVO_DEFLATE_LIBRARY} tinyobjloader::tinyobjloader PUBLIC TBB::tbb)
 set_target_properties(parvo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME parvo)
 

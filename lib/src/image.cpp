@@ -1,6 +1,10 @@
 #include <parvo/image.h>
 
 #include <Imath/half.h>
+#include <sys/mman.h>
+
+#include <cstdlib>
+#include <new>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -32,7 +36,29 @@ std::vector<std::string> default_channel_names(int n) {
     return names;
 }
 
-Image::Image(int width, int height, int channels, DataType storage) {
+namespace detail {
+
+constexpr std::size_t kHugePage = std::size_t(2) << 20, kBig = std::size_t(4) << 20;
+
+void* allocate_pixels(std::size_t bytes) {
+    if (bytes < kBig) return ::operator new(bytes);
+    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    void* p = std::aligned_alloc(kHugePage, rounded);
+    if (!p) throw std::bad_alloc();
+    madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without THP it is plain memory
+    return p;
+}
+
+void free_pixels(void* p, std::size_t bytes) {
+    if (bytes < kBig) ::operator delete(p);
+    else std::free(p);
+}
+
+}  // namespace detail
+
+Image::Image(int width, int height, int channels, DataType storage) { allocate(width, height, channels, storage, true); }
+
+void Image::allocate(int width, int height, int channels, DataType storage, bool zero) {
     if (width <= 0 || height <= 0 || channels <= 0)
         throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) + "x" +
                     std::to_string(channels) + " is empty");
@@ -44,7 +70,15 @@ Image::Image(int width, int height, int channels, DataType storage) {
     spec_.original_type = storage;
     spec_.data_window = spec_.display_window = Window{0, 0, width, height};
     storage_ = storage;
-    data_.assign(std::size_t(width) * height * channels * type_size(storage), 0);
+    const std::size_t n = std::size_t(width) * height * channels * type_size(storage);
+    if (zero) data_.assign(n, 0);
+    else data_.resize(n);
+}
+
+Image::Image(const ImageSpec& spec, DataType storage, Uninitialized) {
+    allocate(spec.width, spec.height, spec.channels, storage, false);
+    spec_ = spec;
+    if (int(spec_.channel_names.size()) != spec_.channels) spec_.channel_names = default_channel_names(spec_.channels);
 }
 
 Image::Image(const ImageSpec& spec, DataType storage) : Image(spec.width, spec.height, spec.channels, storage) {
@@ -160,7 +194,7 @@ void Image::set(int x, int y, int c, float v) {
 }
 
 Image Image::converted(DataType storage) const {
-    Image out(spec_, storage);
+    Image out(spec_, storage, Uninitialized{});
     if (storage == storage_) {
         std::memcpy(out.raw(), raw(), bytes());
         return out;

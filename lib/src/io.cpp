@@ -176,7 +176,7 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     const DataType st = opt.keep_storage ? storage_for(s.format) : DataType::float32;
     Image img;
     try {
-        img = Image(spec, st);
+        img = Image(spec, st, Uninitialized{});  // OIIO fills every pixel or fails
     } catch (const std::bad_alloc&) {
         throw Error(path, "out of memory");
     }

@@ -186,7 +186,7 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
     if (raw_level0 > file_size * 1e5)
         throw Error(path, fmt::format("malformed: {:.0f} MiB of pixels can't come from a {:.0f}-byte file", raw_level0 / 1048576.0,
                                       file_size));
-    Image img(spec, st);
+    Image img(spec, st, Uninitialized{});  // every chunk's block is checked below
     const int nc = spec.channels, esize = int(type_size(st));
     const uint16_t user_type = st == DataType::half ? EXR_PIXEL_HALF : st == DataType::uint32 ? EXR_PIXEL_UINT : EXR_PIXEL_FLOAT;
     std::vector<int> file_to_ours(L.names.size());
@@ -195,14 +195,13 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
     // The chunks of the level: scanline blocks or tiles.
     struct Chunk { int a, b; };
     std::vector<Chunk> chunks;
-    int32_t tw = 0, th = 0;
+    int32_t tw = 0, th = 0, lines = 0;
     if (L.storage == EXR_STORAGE_TILED) {
         f.check(exr_get_tile_sizes(f.ctx, L.part, L.lx, L.ly, &tw, &th), "bad tile size");
         if (tw <= 0 || th <= 0) throw Error(path, "bad tile size");
         for (int ty = 0; ty < (L.height + th - 1) / th; ++ty)
             for (int tx = 0; tx < (L.width + tw - 1) / tw; ++tx) chunks.push_back({tx, ty});
     } else {
-        int32_t lines = 0;
         f.check(exr_get_scanlines_per_chunk(f.ctx, L.part, &lines), "bad chunk size");
         if (lines <= 0) throw Error(path, "bad chunk size");
         for (long long y = L.dw.min.y; y <= L.dw.max.y; y += lines) chunks.push_back({int(y), 0});
@@ -226,7 +225,11 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
                 // Chunk origin within the level: tiles count from 0, scanlines from the data window.
                 const long long x0 = L.storage == EXR_STORAGE_TILED ? (long long)chunks[i].a * tw : ci.start_x - L.dw.min.x;
                 const long long y0 = L.storage == EXR_STORAGE_TILED ? (long long)chunks[i].b * th : ci.start_y - L.dw.min.y;
-                if (x0 < 0 || y0 < 0 || x0 + ci.width > L.width || y0 + ci.height > L.height) {
+                // Each chunk must fill exactly its own block: the image is not zero-filled.
+                const long long want_w = L.storage == EXR_STORAGE_TILED ? std::min<long long>(tw, L.width - x0) : L.width;
+                const long long want_h = std::min<long long>(L.storage == EXR_STORAGE_TILED ? th : lines, L.height - y0);
+                const bool placed = L.storage == EXR_STORAGE_TILED || ci.start_y == chunks[i].a;
+                if (x0 < 0 || y0 < 0 || !placed || ci.width != want_w || ci.height != want_h) {
                     rv = EXR_ERR_BAD_CHUNK_LEADER;
                     g_exr_message = "chunk outside the data window";
                 } else {

@@ -45,6 +45,10 @@ void write_exr_tiled(const std::string& file, const std::string& shown, const st
     DataType type = o.type ? *o.type : s.original_type;
     if (type == DataType::uint8 || type == DataType::uint16) type = DataType::half;  // EXR has no 8/16-bit ints
     if (type == DataType::float64) type = DataType::float32;
+    if (!rip && core_encodes(o.compression)) {  // OpenEXR 3.1's C core misplaces RIP-level chunks
+        write_exr_tiled_core(file, shown, levels, nx, ny, rip, rounding, attrs, o, type);
+        return;
+    }
     const Imf::PixelType pt = type == DataType::half ? Imf::HALF : type == DataType::uint32 ? Imf::UINT : Imf::FLOAT;
     try {
         Imf::setGlobalThreadCount(int(tbb::info::default_concurrency()));

@@ -1,4 +1,6 @@
 #include <parvo/pyramid.h>
+
+#include <Imath/half.h>
 #include <parvo/report.h>
 
 #include "resample_internal.h"
@@ -41,7 +43,7 @@ using detail::ResampleJob;
 // A level being built: linear premultiplied float, the cascade's input for the next level.
 struct Working {
     int w = 0, h = 0, nc = 0;
-    std::vector<float> px;
+    std::vector<float, NoFill<float>> px;  // every texel is written by the resampler
     float* row(int y) { return px.data() + std::size_t(y) * w * nc; }
     const float* row(int y) const { return px.data() + std::size_t(y) * w * nc; }
 };
@@ -59,6 +61,24 @@ Scan scan(const Image& img) {
     return tbb::parallel_reduce(
         tbb::blocked_range<int>(0, img.height()), Scan{},
         [&](const tbb::blocked_range<int>& r, Scan s) {
+            if (img.storage() == DataType::half) {  // on the bits: |h| orders like its magnitude bits
+                const std::size_t n = std::size_t(img.width()) * nc;
+                for (int y = r.begin(); y < r.end(); ++y) {
+                    const uint16_t* h = img.row<uint16_t>(y);
+                    uint16_t top = 0, all = 0;
+                    for (std::size_t i = 0; i < n; ++i) {
+                        const uint16_t m = h[i] & 0x7fff;
+                        all |= uint16_t((m >= 0x7c00) ? 1 : 0);
+                        top = std::max(top, uint16_t(m < 0x7c00 ? m : 0));
+                    }
+                    s.max_abs = std::max(s.max_abs, double(imath_half_to_float(top)));
+                    if (all)
+                        for (std::size_t i = 0; i < n; ++i)
+                            if ((h[i] & 0x7fff) >= 0x7c00 && (s.nf.count++ == 0 || y < s.nf.y))
+                                s.nf.x = int(i / nc), s.nf.y = y, s.nf.c = int(i % nc);
+                }
+                return s;
+            }
             std::vector<float> row(std::size_t(img.width()) * nc);
             for (int y = r.begin(); y < r.end(); ++y) {
                 img.get_row(y, row.data());
@@ -197,7 +217,7 @@ struct Builder {
     }
 
     Image encode(const Working& lv) const {
-        Image img(level_spec(lv.w, lv.h), storage);
+        Image img(level_spec(lv.w, lv.h), storage, Uninitialized{});
         float scale = 1.f;
         const int a = src.spec().alpha_channel;
         if (opt.coverage_alpha && a >= 0) scale = coverage_scale(lv, a, *opt.coverage_alpha, target_coverage);

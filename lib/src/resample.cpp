@@ -156,12 +156,16 @@ void load_linear_row_impl(const Image& src, int y, T* out) {
     if (src.storage() == DataType::uint8 && s.colorspace == ColorSpace::srgb) {
         const float* lut = srgb8_to_linear_table();
         const uint8_t* p = src.row<uint8_t>(y);
-        for (std::size_t i = 0; i < n; ++i)
-            out[i] = int(i % s.channels) == s.alpha_channel ? T(p[i] * (1.0 / 255.0)) : T(lut[p[i]]);
-        if (s.alpha_channel >= 0 && !s.alpha_premultiplied)
-            for (std::size_t i = 0; i < n; i += s.channels)
-                for (int c = 0; c < s.channels; ++c)
-                    if (c != s.alpha_channel) out[i + c] *= out[i + s.alpha_channel];
+        const int nc = s.channels, a = s.alpha_channel;
+        if (a < 0) {
+            for (std::size_t i = 0; i < n; ++i) out[i] = T(lut[p[i]]);
+            return;
+        }
+        const bool premultiply = !s.alpha_premultiplied;
+        for (std::size_t i = 0; i < n; i += nc) {
+            const T al = T(p[i + a] * (1.0 / 255.0));
+            for (int c = 0; c < nc; ++c) out[i + c] = c == a ? al : premultiply ? T(lut[p[i + c]]) * al : T(lut[p[i + c]]);
+        }
         return;
     }
     std::vector<float> tmp(n);
@@ -213,17 +217,20 @@ void store_encoded_row(Image& dst, int y, const float* row, float alpha_scale) {
         }
     }
     if (s.colorspace == ColorSpace::srgb && dst.storage() == DataType::uint8) {
-        const auto& th = srgb8_thresholds();
+        const float* th = srgb8_thresholds().data();
         uint8_t* o = dst.row<uint8_t>(y);
-        for (std::size_t i = 0; i < n; ++i) {
-            const float v = tmp[i];
-            if (int(i % nc) == a) {
-                o[i] = uint8_t(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f);
-                continue;
+        for (std::size_t i = 0; i < n; i += nc)
+            for (int c = 0; c < nc; ++c) {
+                const float v = tmp[i + c];
+                if (c == a) {
+                    o[i + c] = uint8_t(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f);
+                    continue;
+                }
+                // Branchless binary search: the count of thresholds <= v (NaN compares false: 0).
+                int k = 0;
+                for (int step = 128; step > 0; step >>= 1) k += v >= th[k + step - 1] ? step : 0;
+                o[i + c] = uint8_t(k);
             }
-            // upper_bound counts thresholds <= v; NaN compares false everywhere, so map it to 0.
-            o[i] = v == v ? uint8_t(std::upper_bound(th.begin(), th.end(), v) - th.begin()) : 0;
-        }
         return;
     }
     if (s.colorspace == ColorSpace::srgb)

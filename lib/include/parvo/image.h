@@ -19,6 +19,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -58,11 +60,34 @@ struct ImageSpec {
     std::map<std::string, std::string> metadata;  // string-valued attributes, kept on write
 };
 
+// Tag for images whose every pixel the caller writes at once: no zero fill (on a 4096² level the
+// fill and its page faults cost more than the filter).
+struct Uninitialized {};
+
+namespace detail {
+// Blocks of 4 MiB and more come 2 MiB-aligned with transparent huge pages requested: a 4096²
+// level then costs a few dozen page faults instead of tens of thousands.
+void* allocate_pixels(std::size_t bytes);
+void free_pixels(void* p, std::size_t bytes);
+}  // namespace detail
+
+// An allocator whose resize leaves new elements unwritten (vector<T, NoFill<T>>).
+template <class T> struct NoFill : std::allocator<T> {
+    template <class U> struct rebind { using other = NoFill<U>; };
+    NoFill() = default;
+    template <class U> NoFill(const NoFill<U>&) noexcept {}
+    T* allocate(std::size_t n) { return static_cast<T*>(detail::allocate_pixels(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t n) noexcept { detail::free_pixels(p, n * sizeof(T)); }
+    void construct(T* p) noexcept { ::new (static_cast<void*>(p)) T; }
+    template <class... A> void construct(T* p, A&&... a) { ::new (static_cast<void*>(p)) T(std::forward<A>(a)...); }
+};
+
 class Image {
 public:
     Image() = default;
     Image(int width, int height, int channels, DataType storage = DataType::float32);
     Image(const ImageSpec& spec, DataType storage);
+    Image(const ImageSpec& spec, DataType storage, Uninitialized);
 
     int width() const { return spec_.width; }
     int height() const { return spec_.height; }
@@ -94,7 +119,8 @@ public:
 private:
     ImageSpec spec_;
     DataType storage_ = DataType::float32;
-    std::vector<unsigned char> data_;
+    std::vector<unsigned char, NoFill<unsigned char>> data_;  // the zeroing constructors fill
+    void allocate(int width, int height, int channels, DataType storage, bool zero);
 };
 
 // Default channel names for n channels: Y, YA, RGB, RGBA, then RGBA + C4, C5...

@@ -1,0 +1,229 @@
+// Tiled MIP/RIP OpenEXR written through OpenEXR's C core with our own chunk encoding for the
+// lossless ZIP family: tiles are packed and deflated in parallel (libdeflate, 2–3× zlib's speed
+// at the same level) and written in chunk order. OpenEXR's C++ writer compresses with zlib and
+// is what maketx uses; 80% of a pyramid build's CPU time went into it.
+#include "io_internal.h"
+
+#include <OpenEXR/openexr.h>
+#include <Imath/half.h>
+#include <fmt/format.h>
+#include <libdeflate.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
+#include <tbb/parallel_pipeline.h>
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <numeric>
+#include <set>
+
+namespace parvo::detail {
+
+namespace {
+
+struct CoreWriter {
+    exr_context_t ctx = nullptr;
+    std::string shown, message;
+    ~CoreWriter() {
+        if (ctx) exr_finish(&ctx);
+    }
+    void check(exr_result_t r, const char* what) {
+        if (r == EXR_ERR_SUCCESS) return;
+        throw Error(shown, fmt::format("{}: {}", what, message.empty() ? exr_get_default_error_message(r) : message));
+    }
+};
+
+void on_error(exr_const_context_t ctx, exr_result_t code, const char* msg) {
+    void* self = nullptr;
+    if (exr_get_user_data(ctx, &self) == EXR_ERR_SUCCESS && self)
+        static_cast<CoreWriter*>(self)->message = msg ? msg : exr_get_default_error_message(code);
+}
+
+using Bytes = std::vector<unsigned char, NoFill<unsigned char>>;
+
+struct Deflater {
+    libdeflate_compressor* c = nullptr;
+    std::unique_ptr<unsigned char[]> raw, scratch, out;  // reused: fresh zeroed buffers cost page faults
+    std::size_t raw_size = 0, scratch_size = 0, out_size = 0;
+    explicit Deflater(int level) : c(libdeflate_alloc_compressor(level)) {}
+    ~Deflater() { libdeflate_free_compressor(c); }
+    Deflater(const Deflater&) = delete;
+    static unsigned char* grow(std::unique_ptr<unsigned char[]>& b, std::size_t& have, std::size_t n) {
+        if (have < n) b.reset(new unsigned char[have = n]);
+        return b.get();
+    }
+};
+
+// OpenEXR's ZIP filter: bytes split into even and odd halves, then delta-coded, then zlib. A chunk
+// that does not shrink is stored raw (readers take size == unpacked size as uncompressed).
+// Appends the chunk to `dst`.
+void zip_chunk(Deflater& d, const unsigned char* data, std::size_t n, Bytes& dst) {
+    unsigned char* s = Deflater::grow(d.scratch, d.scratch_size, n);
+    unsigned char* t1 = s;
+    unsigned char* t2 = s + (n + 1) / 2;
+    for (std::size_t i = 0; i < n; i += 2) {
+        *t1++ = data[i];
+        if (i + 1 < n) *t2++ = data[i + 1];
+    }
+    for (std::size_t i = n; i-- > 1;) s[i] = (unsigned char)(int(s[i]) - int(s[i - 1]) + 384);
+    const std::size_t at = dst.size(), bound = libdeflate_zlib_compress_bound(d.c, n);
+    dst.resize(at + std::max(bound, n));
+    const std::size_t m = libdeflate_zlib_compress(d.c, s, n, dst.data() + at, bound);
+    if (m == 0 || m >= n) {
+        std::copy(data, data + n, dst.data() + at);
+        dst.resize(at + n);
+    } else {
+        dst.resize(at + m);
+    }
+}
+
+// Little-endian pixels of one channel span, converted to the file's type.
+void put_span(unsigned char* dst, const Image& src, const std::vector<float>& row, int y, int x0, int w, int c,
+              exr_pixel_type_t pt) {
+    const int nc = src.channels();
+    if (pt == EXR_PIXEL_HALF && src.storage() == DataType::half) {
+        const uint16_t* s = src.row<uint16_t>(y) + std::size_t(x0) * nc + c;
+        for (int x = 0; x < w; ++x) std::memcpy(dst + 2 * x, s + std::size_t(x) * nc, 2);
+    } else if (pt == EXR_PIXEL_UINT) {
+        const uint32_t* s = src.row<uint32_t>(y) + std::size_t(x0) * nc + c;  // converted beforehand
+        for (int x = 0; x < w; ++x) std::memcpy(dst + 4 * x, s + std::size_t(x) * nc, 4);
+    } else if (pt == EXR_PIXEL_HALF) {
+        const float* s = row.data() + std::size_t(x0) * nc + c;
+        for (int x = 0; x < w; ++x) {
+            const uint16_t b = imath_float_to_half(s[std::size_t(x) * nc]);
+            std::memcpy(dst + 2 * x, &b, 2);
+        }
+    } else {
+        const float* s = row.data() + std::size_t(x0) * nc + c;
+        for (int x = 0; x < w; ++x) std::memcpy(dst + 4 * x, s + std::size_t(x) * nc, 4);
+    }
+}
+
+}  // namespace
+
+bool core_encodes(const std::string& compression) {
+    return compression.empty() || compression == "zip" || compression == "zips" || compression == "none";
+}
+
+void write_exr_tiled_core(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                          int nx, int ny, bool rip, Rounding rounding, const std::map<std::string, std::string>& attrs,
+                          const TextureWriteOptions& o, DataType type) {
+    const Image& l0 = *levels.at(0);
+    const ImageSpec& s = l0.spec();
+    const exr_pixel_type_t pt =
+        type == DataType::half ? EXR_PIXEL_HALF : type == DataType::uint32 ? EXR_PIXEL_UINT : EXR_PIXEL_FLOAT;
+    const bool zip = o.compression != "none";
+    CoreWriter w;
+    w.shown = shown;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = on_error;
+    init.user_data = &w;
+    w.check(exr_start_write(&w.ctx, file.c_str(), EXR_WRITE_FILE_DIRECTLY, &init), "cannot create the file");
+    int part = 0;
+    w.check(exr_add_part(w.ctx, nullptr, EXR_STORAGE_TILED, &part), "cannot add the image part");
+    const Window dw = s.data_window.width > 0 ? s.data_window : Window{0, 0, l0.width(), l0.height()};
+    const Window disp = s.display_window.width > 0 ? s.display_window : dw;
+    const exr_attr_box2i_t edw{{dw.x, dw.y}, {dw.x + l0.width() - 1, dw.y + l0.height() - 1}};
+    const exr_attr_box2i_t edisp{{disp.x, disp.y}, {disp.x + disp.width - 1, disp.y + disp.height - 1}};
+    const exr_attr_v2f_t centre{0.f, 0.f};
+    w.check(exr_initialize_required_attr(w.ctx, part, &edisp, &edw, 1.f, &centre, 1.f, EXR_LINEORDER_INCREASING_Y,
+                                         !zip                       ? EXR_COMPRESSION_NONE
+                                         : o.compression == "zips" ? EXR_COMPRESSION_ZIPS
+                                                                   : EXR_COMPRESSION_ZIP),
+            "cannot set the header");
+    w.check(exr_set_tile_descriptor(w.ctx, part, o.tile, o.tile, rip ? EXR_TILE_RIPMAP_LEVELS : EXR_TILE_MIPMAP_LEVELS,
+                                    rounding == Rounding::down ? EXR_TILE_ROUND_DOWN : EXR_TILE_ROUND_UP),
+            "cannot set the tiling");
+    const int nc = l0.channels();
+    for (const auto& n : s.channel_names)
+        w.check(exr_add_channel(w.ctx, part, n.c_str(), pt, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1), "cannot add a channel");
+    // The structural attributes are the core's own; a file's copies of them are not metadata.
+    static const std::set<std::string> structural = {"type", "name", "tiles", "chunkCount", "version", "channels",
+                                                     "compression", "dataWindow", "displayWindow", "lineOrder",
+                                                     "pixelAspectRatio", "screenWindowCenter", "screenWindowWidth"};
+    for (const auto& [k, v] : attrs)
+        if (!structural.count(k)) w.check(exr_attr_set_string(w.ctx, part, k.c_str(), v.c_str()), "bad attribute");
+    w.check(exr_write_header(w.ctx), "cannot write the header");
+    int fx = 0, fy = 0;
+    w.check(exr_get_tile_levels(w.ctx, part, &fx, &fy), "no tile levels");
+    if (rip ? (fx != nx || fy != ny) : (fx != nx))
+        throw Error(shown, fmt::format("{} levels do not match OpenEXR's count for this size", levels.size()));
+
+    // File channel order is alphabetical; ours is the image's.
+    std::vector<int> order(nc);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return s.channel_names[a] < s.channel_names[b]; });
+    const std::size_t es = pt == EXR_PIXEL_HALF ? 2 : 4;
+    const int T = o.tile;
+    tbb::enumerable_thread_specific<Deflater> deflaters(4);  // OpenEXR's default ZIP level
+    for (int ly = 0; ly < ny; ++ly)
+        for (int lx = 0; lx < nx; ++lx) {
+            if (!rip && lx != ly) continue;
+            const Image& lv0 = *levels[rip ? std::size_t(ly) * nx + lx : std::size_t(lx)];
+            Image conv;
+            if (pt == EXR_PIXEL_UINT && lv0.storage() != DataType::uint32) conv = lv0.converted(DataType::uint32);
+            const Image& lv = conv.empty() ? lv0 : conv;
+            const int lw = lv.width(), lh = lv.height(), ntx = (lw + T - 1) / T, nty = (lh + T - 1) / T;
+            // A band (a row of tiles) per pipeline item, so each image row is converted once;
+            // bands are packed in parallel and written in order from K reused buffers.
+            struct Band {
+                Bytes data;
+                std::vector<std::size_t> ends;  // chunk ends in data
+            };
+            const int K = 2 * int(tbb::info::default_concurrency()) + 1;
+            std::vector<Band> slots(K);
+            const bool direct = pt == EXR_PIXEL_UINT || (pt == EXR_PIXEL_HALF && lv.storage() == DataType::half);
+            int next = 0;
+            tbb::parallel_pipeline(
+                std::size_t(K),
+                tbb::make_filter<void, int>(tbb::filter_mode::serial_in_order,
+                                            [&](tbb::flow_control& fc) {
+                                                if (next == nty) fc.stop();
+                                                return next++;
+                                            }) &
+                    tbb::make_filter<int, int>(tbb::filter_mode::parallel,
+                                               [&](int ty) {
+                                                   Deflater& d = deflaters.local();
+                                                   Band& b = slots[ty % K];
+                                                   const int y0 = ty * T, th = std::min(T, lh - y0);
+                                                   // Tiles side by side: tile tx starts at x0 * th * nc * es.
+                                                   unsigned char* raw =
+                                                       Deflater::grow(d.raw, d.raw_size, std::size_t(lw) * th * nc * es);
+                                                   std::vector<float> row(direct ? 0 : std::size_t(lw) * nc);
+                                                   for (int y = 0; y < th; ++y) {
+                                                       if (!direct) lv.get_row(y0 + y, row.data());
+                                                       for (int tx = 0; tx < ntx; ++tx) {
+                                                           const int x0 = tx * T, tw = std::min(T, lw - x0);
+                                                           unsigned char* dst = raw + (std::size_t(x0) * th + std::size_t(y) * tw) * nc * es;
+                                                           for (int k = 0; k < nc; ++k)
+                                                               put_span(dst + std::size_t(k) * tw * es, lv, row, y0 + y, x0, tw, order[k], pt);
+                                                       }
+                                                   }
+                                                   b.data.clear();
+                                                   b.ends.clear();
+                                                   for (int tx = 0; tx < ntx; ++tx) {
+                                                       const int x0 = tx * T, tw = std::min(T, lw - x0);
+                                                       const unsigned char* t = raw + std::size_t(x0) * th * nc * es;
+                                                       const std::size_t n = std::size_t(tw) * th * nc * es;
+                                                       if (zip) zip_chunk(d, t, n, b.data);
+                                                       else b.data.insert(b.data.end(), t, t + n);
+                                                       b.ends.push_back(b.data.size());
+                                                   }
+                                                   return ty;
+                                               }) &
+                    tbb::make_filter<int, void>(tbb::filter_mode::serial_in_order, [&](int ty) {
+                        const Band& b = slots[ty % K];
+                        for (int tx = 0; tx < ntx; ++tx) {
+                            const std::size_t from = tx ? b.ends[tx - 1] : 0;
+                            w.check(exr_write_tile_chunk(w.ctx, part, tx, ty, lx, ly, b.data.data() + from, b.ends[tx] - from),
+                                    "cannot write a tile");
+                        }
+                    }));
+        }
+    const exr_result_t r = exr_finish(&w.ctx);
+    w.ctx = nullptr;
+    w.check(r, "cannot finish the file");
+}
+
+}  // namespace parvo::detail
