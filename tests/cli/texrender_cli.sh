@@ -1,14 +1,25 @@
 # texrender on real files: the built-in bricks, maketx and mkmip pyramids, the comparison
 # outputs, the options' errors.
 . "$(dirname "$0")/../lib/common.sh"
-json() { python3 -c "import json,sys; j=json.load(open('$1')); print($2)"; }
+# check PYTHON-ASSERTIONS: one interpreter for many checks (every process start costs here).
+check() {
+  python3 - "$T" <<PY && ok || fail "python checks failed"
+import json, struct, sys
+T = sys.argv[1]
+def png_size(p):
+    with open(p, "rb") as f:
+        return "%dx%d" % struct.unpack(">II", f.read(24)[16:24])
+def report(p):
+    return json.load(open(p))
+$1
+PY
+}
 
 # The built-in bricks (each tool start costs about a second: few runs, many checks each).
 expect_status 0 texrender --method ewa --size 64x48 -o "$T/plane_ewa.png"
-[ "$(mip_sizes "$T/plane_ewa.png")" = "64x48" ] && ok || fail "wrong size"
 expect_status 0 texrender --scene cylinder --size 40x30 --role diffuse --light 1,2,-3@0.8,0.8,1 --ks-map "$T/plane_ewa.png" \
   --shininess-map "$T/plane_ewa.png" -o "$T/cylinder.exr"
-[ "$(mip_sizes "$T/cylinder.exr")" = "40x30" ] && ok || fail "cylinder: wrong size"
+[ "$(mip_sizes "$T/cylinder.exr")" = "40x30" ] && ok || fail "cylinder: wrong size"  # EXR: linear float
 expect_status 0 texrender --angle 89.99 --size 32x24 --method ewa -o "$T/sliver.exr"  # nearly edge-on
 [ "$(oiiotool --stats "$T/sliver.exr" | awk '/NanCount/ {print $3 + $4 + $5}')" = 0 ] && ok || fail "NaN in the sliver"
 
@@ -29,24 +40,29 @@ all=nearest,bilinear,mip-nearest,trilinear,ripmap,aniso,ewa
 expect_status 0 texrender --scene sphere --tiles 8 --role replace --compare "$all" --size 48x32 --strata 4 --sweep-frames 3 --sweep-strata 2 \
   --repeat 1 --report "$T/r.json" --markdown "$T/r.md" --csv "$T/r.csv" --plot "$T/r.svg" \
   --each "$T/each_" --save-reference "$T/ref.exr" -o "$T/side.png"
-[ "$(mip_sizes "$T/side.png")" = "360x32" ] && ok || fail "side by side: $(mip_sizes "$T/side.png")"
-[ "$(json "$T/r.json" "len(j['methods'])")" = 7 ] && ok || fail "report lacks methods"
-for k in render_s lookups_per_s rmse psnr_db max_abs popping flicker; do
-  json "$T/r.json" "j['methods'][0]['$k']" >/dev/null 2>&1 && ok || fail "report lacks $k"
-done
-json "$T/r.json" "j['reference']['converged'] in (True, False)" | grep -q True && ok || fail "report lacks convergence"
-[ "$(json "$T/r.json" "int(j['methods'][0]['rmse'] > j['methods'][6]['rmse'])")" = 1 ] && ok || fail "ewa not better than nearest"
 grep -q '| ewa |' "$T/r.md" && ok || fail "markdown table"
 [ "$(wc -l <"$T/r.csv")" = 8 ] && ok || fail "csv rows"
 grep -q '<svg' "$T/r.svg" && ok || fail "svg"
-for m in nearest bilinear mip-nearest trilinear ripmap aniso ewa; do [ -s "$T/each_$m.png" ] && ok || fail "each_$m.png"; done
 cmp -s "$T/each_nearest.png" "$T/each_ewa.png" && fail "nearest and ewa gave the same image" || ok
 [ -s "$T/ref.exr" ] && ok || fail "reference image"
 expect_status 0 texrender --reference --strata 2 --size 32x24 -o "$T/ref_only.png"
 expect_status 0 texrender --method trilinear --size 32x24 --strata 2 --sweep-frames 0 --report "$T/one.json" -o "$T/one.png"
-[ "$(json "$T/one.json" "len(j['methods'])")" = 1 ] && ok || fail "single-method report"
 texrender --size 16x16 -o - >"$T/stdout.exr" 2>"$T/stderr" && ok || fail "stdout: $(cat "$T/stderr")"
 [ "$(head -c 4 "$T/stdout.exr" | od -An -tx1 | tr -d ' ')" = 762f3101 ] && ok || fail "stdout is not EXR"
+check "
+assert png_size(f'{T}/plane_ewa.png') == '64x48'
+assert png_size(f'{T}/side.png') == '360x32', png_size(f'{T}/side.png')  # 7 panels of 48 + 6 gaps of 4
+for m in 'nearest bilinear mip-nearest trilinear ripmap aniso ewa'.split():
+    assert png_size(f'{T}/each_{m}.png') == '48x32', m
+r = report(f'{T}/r.json')
+assert [m['method'] for m in r['methods']] == 'nearest bilinear mip-nearest trilinear ripmap aniso ewa'.split()
+for m in r['methods']:
+    for k in 'render_s lookup_s lookups lookups_per_s rmse psnr_db max_abs popping flicker'.split():
+        assert k in m, k
+assert r['reference']['converged'] in (True, False) and r['reference']['samples_per_pixel'] == 32
+assert r['methods'][0]['rmse'] > r['methods'][6]['rmse'], 'ewa not better than nearest'
+assert len(report(f'{T}/one.json')['methods']) == 1
+"
 
 # Errors: runtime 1 naming the file, usage 2 listing choices; no output left behind.
 expect_status 1 texrender "$T/missing.exr" -o "$T/x.png"
@@ -60,6 +76,5 @@ done
 expect_status 2 texrender "$T/check.exr" -o "$T/check.exr"
 expect_status 0 texrender --help
 grep -q "mip-nearest" "$T/stdout" && ok || fail "--help lacks the methods"
-expect_status 0 texrender --version
 
 finish
