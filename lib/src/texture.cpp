@@ -93,9 +93,15 @@ void Texture::finish() {
 }
 
 Texture Texture::load(const std::string& path, const TextureOptions& opt) {
-    const ImageInfo info = probe_image(path, opt.read);
     PyramidOptions po = opt.pyramid;
     if (!po.storage) po.storage = DataType::float32;  // in memory: no requantisation per level
+    if (path == "-") {  // standard input can be read once: one image, its pyramid built here
+        Image img = read_image(path, opt.read);
+        if (opt.wrap) po.wrap = *opt.wrap;
+        if (opt.rip) return Texture(build_rip(std::move(img), po));
+        return Texture(build_mip(std::move(img), po));
+    }
+    const ImageInfo info = probe_image(path, opt.read);
     if (info.format == "openexr" && info.tiled && info.levels.size() > 1) {
         std::optional<RipMap> rip;
         try {

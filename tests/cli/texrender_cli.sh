@@ -34,6 +34,7 @@ if command -v mkmip >/dev/null; then
   expect_status 0 texrender "$T/will.exr" --size 48x32 --method aniso -o "$T/will.png"
 fi
 expect_status 0 texrender "$T/check.exr" --size 48x32 --method ripmap --wrap mirror -o "$T/plain.png"  # pyramid built in memory
+texrender - --size 16x16 -o "$T/stdin.png" <"$T/check.exr" 2>"$T/stderr" && ok || fail "stdin: $(cat "$T/stderr")"
 
 # The comparison (every method, on the sphere): report, tables, plot, side by side.
 all=nearest,bilinear,mip-nearest,trilinear,ripmap,aniso,ewa
@@ -51,6 +52,7 @@ texrender --size 16x16 -o - >"$T/stdout.exr" 2>"$T/stderr" && ok || fail "stdout
 [ "$(head -c 4 "$T/stdout.exr" | od -An -tx1 | tr -d ' ')" = 762f3101 ] && ok || fail "stdout is not EXR"
 check "
 assert png_size(f'{T}/plane_ewa.png') == '64x48'
+assert png_size(f'{T}/stdin.png') == '16x16'
 assert png_size(f'{T}/side.png') == '360x32', png_size(f'{T}/side.png')  # 7 panels of 48 + 6 gaps of 4
 for m in 'nearest bilinear mip-nearest trilinear ripmap aniso ewa'.split():
     assert png_size(f'{T}/each_{m}.png') == '48x32', m
