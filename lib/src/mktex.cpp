@@ -44,9 +44,12 @@ Json level_json(const Image& lv, int level, double seconds) {
 
 Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
     refuse_overwriting_input({input}, output);
+    if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("--normal-map makes MIP pyramids, not RIP maps");
     Json rep;
     Stopwatch total, sw;
-    Image src = read_image(input, o.read);
+    ReadOptions ro = o.read;
+    if (o.normal_map) ro.colorspace = ColorSpace::raw;  // normals are data
+    Image src = read_image(input, ro);
     const double read_s = sw.seconds();
     rep["input"] = {{"path", input},
                     {"width", src.width()},
@@ -56,7 +59,7 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
                     {"colorspace", to_string(src.spec().colorspace)}};
     const PyramidOptions& po = o.pyramid;
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
-                       {"wrap", to_string(po.wrap)},      {"construction", po.cascade ? "cascade" : "direct"},
+                       {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
     Image reference_src = o.measure ? src : Image();
     sw.reset();
@@ -77,7 +80,16 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
     } else {
         Pyramid p;
         try {
-            p = build_mip(std::move(src), po);
+            if (o.normal_map) {
+                NormalMipOptions no = o.normal;
+                no.pyramid = po;
+                p = build_normal_mip(src, no);
+                rep["settings"]["normal_map"] = {{"roughness", to_string(no.roughness)},
+                                                 {"specular_power", no.specular_power},
+                                                 {"encoding", to_string(no.encoding ? *no.encoding : guess_encoding(src))}};
+            } else {
+                p = build_mip(std::move(src), po);
+            }
         } catch (const Error& e) {
             throw fail(e);
         }
@@ -88,10 +100,10 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
         Json levels = Json::array();
         for (std::size_t k = 0; k < p.levels.size(); ++k)
             levels.push_back(level_json(p.levels[k], p.first_level + int(k), p.seconds[k]));
-        if (o.measure) {
+        if (o.measure && !o.normal_map) {
             // The other construction, timed and measured against the same reference.
             PyramidOptions other = po;
-            other.cascade = !po.cascade;
+            other.construction = cascades(po) ? Construction::direct : Construction::cascade;
             other.progress = nullptr;
             Stopwatch so;
             Pyramid q = build_mip(reference_src, other);
@@ -102,7 +114,7 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
                 const Image& lv = p.levels[k];
                 const auto ref = resample_reference(reference_src, lv.width(), lv.height(), po);
                 levels[k]["error"] = to_json(level_error(lv, ref));
-                levels[k][po.cascade ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
+                levels[k][cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
                 const std::size_t ck = std::size_t(p.first_level) + k;
                 if (ck < cmp.levels.size() && cmp.levels[ck].width() == lv.width() &&
                     cmp.levels[ck].height() == lv.height() && cmp.levels[ck].channels() == lv.channels()) {
@@ -113,7 +125,7 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
                     levels[k]["compare_error"] = to_json(level_error(c, ref));
                 }
             }
-            rep[po.cascade ? "direct_build_seconds" : "cascade_build_seconds"] = other_s;
+            rep[cascades(po) ? "direct_build_seconds" : "cascade_build_seconds"] = other_s;
             if (!o.compare_with.empty()) rep["compare_with"] = o.compare_with;
         }
         rep["levels"] = levels;
