@@ -1,6 +1,7 @@
 // texrender — renders the seed scenes with a texture and compares the sampling methods.
 #include <parvo_cli/cli.h>
 
+#include <parvo/bake.h>
 #include <parvo/compare.h>
 #include <parvo/io.h>
 #include <parvo/plot.h>
@@ -30,6 +31,18 @@ struct Options {
     CompareOptions cmp;
     int threads = 0;
     std::string markdown, csv, plot, each, save_reference, max_memory;
+    std::string bump, normal_map, displace;  // height, normal and displacement maps
+    NormalConvention convention = NormalConvention::gl;
+    std::optional<Pattern> solid;  // set when --solid is given
+    Pattern solid_pattern = Pattern::marble;
+    Solid solid_opts = [] {
+        Solid s;
+        s.octaves = 6;
+        return s;
+    }();
+    std::string ramp = "marble";
+    bool bake = false, procedural = false;
+    int bake_size = 1024;
 };
 
 Vec3 parse_vec3(const std::string& text, const std::string& what) {
@@ -50,14 +63,19 @@ Vec3 parse_vec3(const std::string& text, const std::string& what) {
     return {v[0], v[1], v[2]};
 }
 
-std::vector<Method> parse_methods(const std::string& list) {
+// Methods, and "procedural" (the solid per pixel) which sets `procedural`.
+std::vector<Method> parse_methods(const std::string& list, bool& procedural) {
     std::vector<Method> out;
     std::stringstream ss(list);
     for (std::string name; std::getline(ss, name, ',');)
-        if (!name.empty()) out.push_back(parse_enum<Method>(name));
-    if (out.empty()) throw UsageError("--compare needs at least one method");
+        if (name == "procedural") procedural = true;
+        else if (!name.empty()) out.push_back(parse_enum<Method>(name));
+    if (out.empty() && !procedural) throw UsageError("--compare needs at least one method");
     return out;
 }
+
+// A solid is baked for --bake and for the sampling methods of --compare.
+bool needs_bake(const Options& o) { return o.solid && (o.bake || (!o.compare.empty() && !o.cmp.methods.empty())); }
 
 void finish_options(Options& o) {
     int w = 0, h = 0;
@@ -65,7 +83,17 @@ void finish_options(Options& o) {
     std::stringstream ss(o.size);
     if (!(ss >> w >> x >> h) || x != 'x' || w < 1 || h < 1 || w > 16384 || h > 16384 || !ss.eof())
         throw UsageError("--size '" + o.size + "' is not WIDTHxHEIGHT (1..16384)");
-    o.cmp.methods = o.compare.empty() ? std::vector<Method>{o.method} : parse_methods(o.compare);
+    o.cmp.methods = o.compare.empty() ? std::vector<Method>{o.method} : parse_methods(o.compare, o.procedural);
+    if (o.procedural && !o.solid) throw UsageError("'procedural' in --compare needs --solid");
+    if (o.solid) {
+        if (o.scene.shape == Shape::plane && needs_bake(o))
+            throw UsageError("a baked solid needs --scene sphere, cylinder or vase");
+        o.solid_opts.pattern = *o.solid;
+        o.scene.unit_v = true;  // the bake's UV layout
+        o.scene.tiles = 1;
+    }
+    if (!o.displace.empty() && o.scene.shape == Shape::plane)
+        throw UsageError("--displace needs --scene sphere, cylinder or vase (the plane is two triangles)");
     if (!o.eye.empty()) o.scene.camera.eye = parse_vec3(o.eye, "--eye");
     if (!o.look.empty()) o.scene.camera.target = parse_vec3(o.look, "--look");
     if (!o.up.empty()) o.scene.camera.up = parse_vec3(o.up, "--up");
@@ -117,11 +145,32 @@ Texture load_texture(const Options& o, const std::string& path, bool raw, bool r
     return tex;
 }
 
+// The solid baked to the scene shape's UV layout (bake.h), MIP-mapped: periodic around.
+Texture bake_solid(const Options& o, const SolidSampler& solid, const std::optional<ColorRamp>& ramp) {
+    Surface sf;
+    sf.center = {0, 0, 0};
+    sf.radius = 1;
+    sf.height = 3;
+    if (o.scene.shape == Shape::sphere) sf.kind = SurfaceKind::sphere;
+    else if (o.scene.shape == Shape::cylinder) sf.kind = SurfaceKind::cylinder;
+    else sf.kind = SurfaceKind::revolution, sf.profile = o.scene.profile;
+    BakeOptions bo;
+    bo.width = o.bake_size;
+    bo.height = std::max(1, o.bake_size / 2);
+    bo.ramp = ramp;
+    bo.type = DataType::float32;
+    bo.reference_samples = 0;
+    PyramidOptions p;
+    p.filter = o.filter;
+    p.wrap = {WrapMode::periodic, WrapMode::clamp};
+    return Texture(build_mip(bake_image(solid.solid(), sf, bo), p));
+}
+
 Table result_table(const Comparison& cmp, bool swept) {
     auto sweep = [&](double v) { return swept ? fmt::format("{:.5f}", v) : std::string("-"); };
     Table t = {{"method", "render ms", "Mlookups/s", "RMSE", "PSNR dB", "max error", "popping", "flicker"}};
     for (const MethodResult& m : cmp.methods)
-        t.push_back({std::string(to_string(m.method)), fmt::format("{:.2f}", m.render_s * 1e3),
+        t.push_back({m.name, fmt::format("{:.2f}", m.render_s * 1e3),
                      fmt::format("{:.2f}", m.lookups_per_s / 1e6), fmt::format("{:.5f}", m.error.rmse),
                      std::isfinite(m.error.psnr) ? fmt::format("{:.2f}", m.error.psnr) : "inf",
                      fmt::format("{:.4f}", m.error.max_abs), sweep(m.popping), sweep(m.flicker)});
@@ -133,17 +182,44 @@ int run(const Options& o, const cli::Common& c) {
     if (o.threads > 0)
         threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
     std::vector<std::string> inputs;
-    for (const std::string& p : {o.texture, o.ks_map, o.shininess_map})
+    for (const std::string& p : {o.texture, o.ks_map, o.shininess_map, o.bump, o.normal_map, o.displace})
         if (!p.empty()) inputs.push_back(p);
     refuse_overwriting_input(inputs, o.output);
     const auto [w, h] = size_of(o);
     const bool rip = std::find(o.cmp.methods.begin(), o.cmp.methods.end(), Method::ripmap) != o.cmp.methods.end();
-    const Texture color = load_texture(o, o.texture, false, rip, c);
-    std::optional<Texture> ks, shininess;
+    std::optional<Texture> color;
+    if (!o.solid || !o.texture.empty()) color = load_texture(o, o.texture, false, rip, c);
+    std::optional<Texture> ks, shininess, bump, displace;
     if (!o.ks_map.empty()) ks = load_texture(o, o.ks_map, true, rip, c);
     if (!o.shininess_map.empty()) shininess = load_texture(o, o.shininess_map, true, rip, c);
-    const Maps maps{&color, ks ? &*ks : nullptr, shininess ? &*shininess : nullptr};
-    const Scene scene = make_scene(o.scene);
+    auto heights = [&](const std::string& path) {
+        ReadOptions ro;
+        ro.colorspace = ColorSpace::raw;
+        if (!o.max_memory.empty()) ro.max_memory = parse_memory_size(o.max_memory);
+        BumpMapOptions bo;
+        if (!o.wrap.empty()) bo.wrap = parse_wrap(o.wrap);
+        return bump_texture(read_image(path, ro), bo);
+    };
+    if (!o.bump.empty()) bump = heights(o.bump);
+    if (!o.displace.empty()) displace = heights(o.displace);
+    std::optional<NormalMap> normals;
+    if (!o.normal_map.empty()) {
+        ReadOptions ro;
+        if (!o.max_memory.empty()) ro.max_memory = parse_memory_size(o.max_memory);
+        normals = load_normal_map(o.normal_map, o.convention, o.wrap.empty() ? std::nullopt : std::optional(parse_wrap(o.wrap)), ro);
+    }
+    std::optional<SolidSampler> solid;
+    std::optional<ColorRamp> ramp;
+    std::optional<Texture> baked;
+    if (o.solid) {
+        solid.emplace(o.solid_opts);
+        if (o.ramp != "none") ramp = parse_ramp(o.ramp);
+        if (needs_bake(o)) baked = bake_solid(o, *solid, ramp);
+    }
+    Maps maps{color ? &*color : nullptr, ks ? &*ks : nullptr, shininess ? &*shininess : nullptr, bump ? &*bump : nullptr,
+              normals ? &*normals : nullptr, solid ? &*solid : nullptr, ramp ? &*ramp : nullptr};
+    if (solid && o.bake && o.compare.empty()) maps.solid = nullptr, maps.color = &*baked;  // render the bake
+    const Scene scene = make_scene(o.scene, displace ? &*displace : nullptr);
     cli::Progress progress(c, "rendering");
 
     if (o.reference) {  // the reference alone
@@ -160,6 +236,9 @@ int run(const Options& o, const cli::Common& c) {
     }
     CompareOptions co = o.cmp;
     co.sample = o.sample;
+    co.displacement = displace ? &*displace : nullptr;
+    co.baked = baked ? &*baked : nullptr;
+    co.procedural = o.procedural || (solid && o.compare.empty());
     co.progress = [&](const std::string&, double f) { progress(f); };
     const Comparison cmp = compare_methods(o.scene, w, h, maps, co);
     progress(1.0);
@@ -168,14 +247,14 @@ int run(const Options& o, const cli::Common& c) {
     for (const MethodResult& m : cmp.methods) panels.push_back(&m.image);
     write_picture(o.output, panels.size() == 1 ? *panels[0] : side_by_side(panels));
     if (!o.each.empty())
-        for (const MethodResult& m : cmp.methods) write_picture(o.each + std::string(to_string(m.method)) + ".png", m.image);
+        for (const MethodResult& m : cmp.methods) write_picture(o.each + m.name + ".png", m.image);
     if (!o.save_reference.empty()) write_picture(o.save_reference, cmp.reference);
     const Table table = result_table(cmp, co.sweep_frames >= 2);
     if (!o.markdown.empty()) write_text(o.markdown, markdown_table(table));
     if (!o.csv.empty()) write_text(o.csv, csv_table(table));
     if (!o.plot.empty()) {
         std::vector<PlotPoint> pts;
-        for (const MethodResult& m : cmp.methods) pts.push_back({std::string(to_string(m.method)), m.render_s, m.error.rmse});
+        for (const MethodResult& m : cmp.methods) pts.push_back({m.name, m.render_s, m.error.rmse});
         write_text(o.plot, svg_scatter(pts, {fmt::format("texrender {} {}x{}: error against run time",
                                                          to_string(o.scene.shape), w, h),
                                              "render time, s", "RMSE vs reference"}));
@@ -183,7 +262,21 @@ int run(const Options& o, const cli::Common& c) {
     if (!c.report.empty()) {
         Report r("texrender");
         Json& j = r.json();
-        j["texture"] = o.texture.empty() ? fmt::format("built-in bricks {}²", o.brick_size) : o.texture;
+        j["texture"] = o.solid ? fmt::format("solid {}", to_string(*o.solid))
+                       : o.texture.empty() ? fmt::format("built-in bricks {}²", o.brick_size) : o.texture;
+        if (bump) j["bump"] = {{"map", o.bump}, {"scale", o.scene.material.bump.scale}};
+        if (normals)
+            j["normal_map"] = {{"map", o.normal_map}, {"convention", std::string(to_string(o.convention))},
+                               {"specular_filter", std::string(to_string(o.scene.material.bump.specular))}};
+        if (displace)
+            j["displace"] = {{"map", o.displace}, {"scale", o.scene.displace.scale},
+                             {"tessellation", o.scene.displace.tessellation}, {"triangles", scene.triangles.size()}};
+        if (solid) {
+            const Solid& so = o.solid_opts;
+            j["solid"] = {{"pattern", std::string(to_string(so.pattern))}, {"octaves", so.octaves},
+                          {"frequency", so.frequency}, {"seed", so.seed}, {"ramp", o.ramp},
+                          {"bake_size", baked ? Json(fmt::format("{}x{}", baked->width(), baked->height())) : Json(nullptr)}};
+        }
         j["scene"] = {{"shape", std::string(to_string(o.scene.shape))}, {"angle_deg", o.scene.angle},
                       {"distance", o.scene.distance}, {"tiles", o.scene.tiles},
                       {"role", std::string(to_string(o.scene.material.role))}};
@@ -218,7 +311,7 @@ int main(int argc, char** argv) {
                 ->check(cli::finite_range(-360, 360))->capture_default_str();
             app.add_option("--distance", o.scene.distance, "Camera to the shape's centre")
                 ->check(cli::finite_range(0.01, 1e4))->capture_default_str();
-            app.add_option("--tiles", o.scene.tiles, "Texture repeats per unit (plane) or around (sphere, cylinder)")
+            app.add_option("--tiles", o.scene.tiles, "Texture repeats per unit (plane) or around (sphere, cylinder, vase)")
                 ->check(cli::finite_range(1e-4, 1e4))->capture_default_str();
             app.add_option("--size", o.size, "Image size WIDTHxHEIGHT")->capture_default_str();
             app.add_option("--eye", o.eye, "Camera position x,y,z (default 0,0,0)");
@@ -264,7 +357,36 @@ int main(int argc, char** argv) {
             app.add_option("--each", o.each, "Also write PREFIX<method>.png per method");
             app.add_option("--save-reference", o.save_reference, "Also write the reference image");
             app.add_option("--max-memory", o.max_memory, "Refuse textures needing more (e.g. 4G)");
-            app.callback([&] { finish_options(o); });
+            app.add_option("--bump", o.bump, "Height map for bump mapping (raw values 0..1)");
+            app.add_option("--bump-scale", o.scene.material.bump.scale, "World height of the bump/height map's 0..1")
+                ->check(cli::finite_range(-100, 100))->capture_default_str();
+            app.add_option("--normal-map", o.normal_map, "Tangent-space normal map (mknormal, mkmip --normal-map)");
+            cli::add_enum(app, "--normal-convention", o.convention, "Normal map's green axis: gl (+y up) or dx");
+            cli::add_enum(app, "--specular-filter", o.scene.material.bump.specular,
+                          "Normal maps: shininess from the pyramid's roughness (none: renormalize only)");
+            app.add_option("--displace", o.displace, "Height map moving the surface (sphere, cylinder, vase)");
+            app.add_option("--displace-scale", o.scene.displace.scale, "World height of the displacement map's 0..1")
+                ->check(cli::finite_range(-100, 100))->capture_default_str();
+            app.add_option("--tessellation", o.scene.displace.tessellation, "Displacement: mesh segments around")
+                ->check(CLI::Range(3, 8192))->capture_default_str();
+            cli::add_enum(app, "--solid", o.solid_pattern, "Solid texture instead of the colour map (object space)");
+            app.add_option("--solid-octaves", o.solid_opts.octaves, "Solid: octaves (dropped above the pixel's Nyquist)")
+                ->check(CLI::Range(1, kMaxOctaves))->capture_default_str();
+            app.add_option("--solid-frequency", o.solid_opts.frequency, "Solid: lattice cells per unit, octave 0")
+                ->check(cli::finite_range(1e-6, 1e6))->capture_default_str();
+            app.add_option("--stripes", o.solid_opts.stripes, "Solid marble stripes / wood rings per unit")
+                ->check(cli::finite_range(0, 1e6))->capture_default_str();
+            app.add_option("--amplitude", o.solid_opts.amplitude, "Solid marble/wood noise displacement")
+                ->check(cli::finite_range(0, 1e6))->capture_default_str();
+            app.add_option("--seed", o.solid_opts.seed, "Solid noise seed")->capture_default_str();
+            app.add_option("--ramp", o.ramp, "Solid colour ramp (marble, wood, grey, fire, stops, none)")->capture_default_str();
+            app.add_flag("--bake", o.bake, "Solid: render through its bake (MIP-filtered) instead of per pixel");
+            app.add_option("--bake-size", o.bake_size, "Solid bake width (height half)")
+                ->check(CLI::Range(2, 16384))->capture_default_str();
+            app.callback([&] {
+                if (app.count("--solid")) o.solid = o.solid_pattern;
+                finish_options(o);
+            });
         },
         [&](const cli::Common& c) { return run(o, c); });
 }

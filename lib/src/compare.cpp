@@ -82,7 +82,7 @@ Comparison compare_methods(const SceneOptions& so, int width, int height, const 
     };
     Comparison c;
     c.threads = tbb::this_task_arena::max_concurrency();
-    const Scene scene = make_scene(so);
+    const Scene scene = make_scene(so, co.displacement);
     ReferenceOptions ra = co.reference, rb = co.reference;
     rb.seed = ra.seed + 1;
     const Reference a = render_reference(scene, width, height, maps, ra, [&](double f) { progress("reference", f / 2); });
@@ -100,21 +100,35 @@ Comparison compare_methods(const SceneOptions& so, int width, int height, const 
     c.judged_pixels = std::size_t(std::count(mask.begin(), mask.end(), 1));
     c.reference_change = masked_rms(mask, [&](std::size_t i) { return 0.5 * (double(pa[i]) - double(pb[i])); });
 
-    for (std::size_t k = 0; k < co.methods.size(); ++k) {
+    // What each entry renders with: the methods sample the bake when the solid is baked.
+    Maps sampled = maps;
+    if (maps.solid && co.baked) sampled.solid = nullptr, sampled.color = co.baked;
+    struct Entry {
+        Method method;
+        std::string name;
+        const Maps* maps;
+    };
+    std::vector<Entry> entries;
+    if (maps.solid && co.procedural) entries.push_back({co.sample.method, "procedural", &maps});
+    if (!maps.solid || co.baked)
+        for (Method mt : co.methods) entries.push_back({mt, std::string(to_string(mt)), &sampled});
+    for (std::size_t k = 0; k < entries.size(); ++k) {
         MethodResult m;
-        m.method = co.methods[k];
+        m.method = entries[k].method;
+        m.name = entries[k].name;
+        const Maps& mm = *entries[k].maps;
         SampleOptions opt = co.sample;
         opt.method = m.method;
-        progress(std::string(to_string(m.method)), double(k) / co.methods.size());
-        m.image = render(scene, width, height, maps, opt);  // warm-up: caches, pages, threads
+        progress(m.name, double(k) / entries.size());
+        m.image = render(scene, width, height, mm, opt);  // warm-up: caches, pages, threads
         std::vector<double> times;
         for (int r = 0; r < std::max(1, co.repeat); ++r) {
             RenderStats st;
-            m.image = render(scene, width, height, maps, opt, &st);
+            m.image = render(scene, width, height, mm, opt, &st);
             times.push_back(st.raster_s + st.shade_s);
         }
         m.render_s = median(times);
-        if (maps.color) m.lookup_s = time_lookups(g, *maps.color, opt, co.repeat, &m.lookups);
+        if (mm.color && !mm.solid) m.lookup_s = time_lookups(g, *mm.color, opt, co.repeat, &m.lookups);
         m.lookups_per_s = m.lookup_s > 0 ? double(m.lookups) / m.lookup_s : 0.0;
         const std::vector<float> pm = pixels(m.image);
         std::vector<float> got;
@@ -137,7 +151,7 @@ Comparison compare_methods(const SceneOptions& so, int width, int height, const 
             progress("sweep", double(f) / co.sweep_frames);
             SceneOptions sf = so;
             sf.angle = so.angle + f * co.sweep_step;
-            const Scene s = make_scene(sf);
+            const Scene s = make_scene(sf, co.displacement);
             ReferenceOptions rs = co.reference;
             rs.strata = co.sweep_strata;  // same seed every frame: the jitter does not flicker
             const Reference r = render_reference(s, width, height, maps, rs);
@@ -148,7 +162,7 @@ Comparison compare_methods(const SceneOptions& so, int width, int height, const 
             for (std::size_t k = 0; k < c.methods.size(); ++k) {
                 SampleOptions opt = co.sample;
                 opt.method = c.methods[k].method;
-                frames[k].push_back(pixels(shade(gf, s, maps, opt)));
+                frames[k].push_back(pixels(shade(gf, s, *entries[k].maps, opt)));
             }
         }
         const int pairs = co.sweep_frames - 1;
@@ -187,7 +201,7 @@ Json Comparison::to_json() const {
     j["methods"] = Json::array();
     for (const MethodResult& m : methods) {
         Json e = parvo::to_json(m.error);
-        j["methods"].push_back({{"method", std::string(to_string(m.method))},
+        j["methods"].push_back({{"method", m.name.empty() ? std::string(to_string(m.method)) : m.name},
                                 {"render_s", m.render_s},
                                 {"lookup_s", m.lookup_s},
                                 {"lookups", m.lookups},

@@ -44,8 +44,102 @@ void for_each_band(const Scene& s, int width, int height, double sx, double sy,
     });
 }
 
-SurfacePoint surface(const Scene& s, const RasterAttrs& a) {
-    return {{a[5], a[6], a[7]}, {a[2], a[3], a[4]}, s.camera.eye};
+// dP/du, dP/dv at a fragment: the vertices' tangents blended by the fragment's barycentrics
+// (from its perspective-correct position, which lies in the triangle's plane).
+void tangents(const Scene& s, const Fragment& f, Vec3& dpdu, Vec3& dpdv) {
+    const auto& t = s.triangles[std::size_t(f.primitive)];
+    const MeshVertex &A = s.vertices[std::size_t(t[0])], &B = s.vertices[std::size_t(t[1])],
+                     &C = s.vertices[std::size_t(t[2])];
+    const Vec3 e0 = B.p - A.p, e1 = C.p - A.p, q = Vec3{f.a[5], f.a[6], f.a[7]} - A.p;
+    const double d00 = dot(e0, e0), d01 = dot(e0, e1), d11 = dot(e1, e1), det = d00 * d11 - d01 * d01;
+    double lb = 0, lc = 0;
+    if (det > 0) lb = (d11 * dot(q, e0) - d01 * dot(q, e1)) / det, lc = (d00 * dot(q, e1) - d01 * dot(q, e0)) / det;
+    const double la = 1 - lb - lc;
+    dpdu = A.dpdu * la + B.dpdu * lb + C.dpdu * lc;
+    dpdv = A.dpdv * la + B.dpdv * lb + C.dpdv * lc;
+}
+
+// One shading sample: where, with which footprint (reference: none, exact lookups).
+struct Point {
+    double u = 0, v = 0;
+    Derivs d;
+    Vec3 p, n, dpdu, dpdv;
+    double footprint = 0;
+};
+
+Vec3 v3(const float* f) { return {f[0], f[1], f[2]}; }
+
+// The maps' lookups: filtered by Samplers at the footprint, or the exact references.
+class Lookups {
+public:
+    Lookups(const Maps& m, const SampleOptions* so) : m_(m), reference_(!so) {
+        if (!so) return;
+        auto make = [&](std::optional<Sampler>& s, const Texture* t) {
+            if (t) s.emplace(*t, *so);
+        };
+        make(color_, m.solid ? nullptr : m.color), make(ks_, m.ks), make(shininess_, m.shininess);
+        make(bump_, m.bump);
+        if (m.normal) make(normal_, &m.normal->normals), make(length_, &m.normal->length);
+    }
+    bool reference() const { return reference_; }
+    void get(const std::optional<Sampler>& s, const Texture& t, const Point& q, double out[4]) const {
+        if (reference_) return t.reference(q.u, q.v, out);
+        float f[4];
+        (*s)(float(q.u), float(q.v), q.d, f);
+        for (int c = 0; c < 4; ++c) out[c] = f[c];
+    }
+    // The colour (false: none), ks and shininess multipliers and the shading normal.
+    Vec3 shade(const Scene& s, const Point& q, std::size_t& lookups, Vec3* normal_out) const;
+
+private:
+    const Maps& m_;
+    bool reference_;
+    std::optional<Sampler> color_, ks_, shininess_, bump_, normal_, length_;
+};
+
+Vec3 Lookups::shade(const Scene& s, const Point& q, std::size_t& lookups, Vec3* normal_out) const {
+    const Material& mat = s.material;
+    double t[4];
+    Vec3 rgb, n = q.n;
+    bool has_rgb = false;
+    double ks_map = 1, n_map = 1;
+    if (m_.solid) {
+        const Vec3 o = object_point(s, q.p);
+        const double val = reference_ ? m_.solid->reference(o, 0.0) : m_.solid->value(o, q.footprint);
+        float c[3] = {float(val), float(val), float(val)};
+        if (m_.ramp) {
+            m_.ramp->eval(float(val), c);
+            for (float& x : c) x = srgb_to_linear(x);  // ramps hold display colours
+        }
+        rgb = v3(c), has_rgb = true, ++lookups;
+    } else if (m_.color) {
+        get(color_, *m_.color, q, t), rgb = {t[0], t[1], t[2]}, has_rgb = true, ++lookups;
+    }
+    if (m_.ks) get(ks_, *m_.ks, q, t), ks_map = t[0], ++lookups;
+    if (m_.shininess) get(shininess_, *m_.shininess, q, t), n_map = t[0], ++lookups;
+    if (m_.bump) {
+        get(bump_, *m_.bump, q, t), ++lookups;
+        n = bump_normal(n, q.dpdu, q.dpdv, mat.bump.scale * t[0], mat.bump.scale * t[1]);
+    }
+    if (m_.normal) {
+        get(normal_, m_.normal->normals, q, t);
+        const Vec3 tn{t[0], t[1], t[2]};
+        get(length_, m_.normal->length, q, t), lookups += 2;
+        n = tangent_normal(n, q.dpdu, q.dpdv, tn, m_.normal->convention);
+        const double base = mat.shininess * n_map, r = length(tn) * t[0];
+        const Lobe lobe = filtered_shininess(base, r, mat.bump.specular);
+        if (base > 0) n_map *= lobe.shininess / base, ks_map *= lobe.ks_scale;
+    }
+    if (normal_out) *normal_out = normalize(n);
+    return phong(mat, s.lights, s.ambient, {q.p, n, s.camera.eye}, has_rgb ? &rgb : nullptr, ks_map, n_map);
+}
+
+Point point_of(const GSample& g) {
+    Point q;
+    q.u = g.u, q.v = g.v, q.d = g.d;
+    q.p = v3(g.p), q.n = v3(g.n), q.dpdu = v3(g.dpdu), q.dpdv = v3(g.dpdv);
+    q.footprint = surface_footprint(g);
+    return q;
 }
 
 std::uint32_t mix(std::uint32_t x) {
@@ -74,18 +168,23 @@ GBuffer rasterize_scene(const Scene& s, int width, int height, double sample_x, 
             o.v = float(f.a[1]);
             o.d = {float(f.dudx), float(f.dvdx), float(f.dudy), float(f.dvdy)};
             for (int c = 0; c < 3; ++c) o.n[c] = float(f.a[2 + c]), o.p[c] = float(f.a[5 + c]);
+            Vec3 tu, tv;
+            tangents(s, f, tu, tv);
+            for (int c = 0; c < 3; ++c) o.dpdu[c] = float(tu[c]), o.dpdv[c] = float(tv[c]);
         }
         (void)y1;
     });
     return g;
 }
 
+double surface_footprint(const GSample& g) {
+    const Vec3 pu = v3(g.dpdu), pv = v3(g.dpdv);
+    return std::max(length(pu * g.d.dudx + pv * g.d.dvdx), length(pu * g.d.dudy + pv * g.d.dvdy));
+}
+
 Image shade(const GBuffer& g, const Scene& s, const Maps& m, const SampleOptions& so, RenderStats* stats) {
     Stopwatch sw;
-    std::optional<Sampler> color, ks, shininess;
-    if (m.color) color.emplace(*m.color, so);
-    if (m.ks) ks.emplace(*m.ks, so);
-    if (m.shininess) shininess.emplace(*m.shininess, so);
+    const Lookups look(m, &so);
     Image img(g.width, g.height, 3, DataType::float32);
     std::atomic<std::size_t> lookups{0};
     tbb::parallel_for(0, g.height, [&](int y) {
@@ -93,25 +192,24 @@ Image shade(const GBuffer& g, const Scene& s, const Maps& m, const SampleOptions
         std::size_t n = 0;
         for (int x = 0; x < g.width; ++x) {
             const GSample& p = g.at(x, y);
-            Vec3 I = s.background;
-            if (p.w > 0) {
-                float t[4];
-                Vec3 rgb;
-                double ks_map = 1, n_map = 1;
-                if (color) (*color)(p.u, p.v, p.d, t), rgb = {t[0], t[1], t[2]}, ++n;
-                if (ks) (*ks)(p.u, p.v, p.d, t), ks_map = t[0], ++n;
-                if (shininess) (*shininess)(p.u, p.v, p.d, t), n_map = t[0], ++n;
-                const SurfacePoint sp{{p.p[0], p.p[1], p.p[2]}, {p.n[0], p.n[1], p.n[2]}, s.camera.eye};
-                I = phong(s.material, s.lights, s.ambient, sp, color ? &rgb : nullptr, ks_map, n_map);
-            }
-            row[std::size_t(x) * 3] = float(I.x), row[std::size_t(x) * 3 + 1] = float(I.y);
-            row[std::size_t(x) * 3 + 2] = float(I.z);
+            const Vec3 I = p.w > 0 ? look.shade(s, point_of(p), n, nullptr) : s.background;
+            for (int c = 0; c < 3; ++c) row[std::size_t(x) * 3 + c] = float(I[c]);
         }
         img.set_row(y, row.data());
         lookups += n;
     });
     if (stats) stats->shade_s = sw.seconds(), stats->lookups = lookups;
     return img;
+}
+
+std::vector<Vec3> shading_normals(const GBuffer& g, const Scene& s, const Maps& m, const SampleOptions& so) {
+    const Lookups look(m, &so);
+    std::vector<Vec3> out(g.px.size());
+    tbb::parallel_for(std::size_t(0), g.px.size(), [&](std::size_t i) {
+        std::size_t n = 0;
+        if (g.px[i].w > 0) look.shade(s, point_of(g.px[i]), n, &out[i]);
+    });
+    return out;
 }
 
 Image render(const Scene& s, int width, int height, const Maps& m, const SampleOptions& so, RenderStats* stats) {
@@ -130,6 +228,7 @@ Reference render_reference(const Scene& s, int width, int height, const Maps& m,
     Reference ref;
     ref.hits.assign(std::size_t(width) * height, 0);
     ref.samples = passes;
+    const Lookups look(m, nullptr);
     for (int k = 0; k < passes; ++k) {
         // One jittered sample in stratum (k mod n, k / n) of every pixel.
         const std::uint32_t h1 = mix(o.seed * 0x9e3779b9U + std::uint32_t(k) * 2 + 1), h2 = mix(h1 ^ 0x85ebca6bU);
@@ -140,13 +239,12 @@ Reference render_reference(const Scene& s, int width, int height, const Maps& m,
                 const std::size_t px = std::size_t(y0) * width + i;
                 Vec3 I = s.background;
                 if (f.w > 0) {
-                    double t[4];
-                    Vec3 rgb;
-                    double ks_map = 1, n_map = 1;
-                    if (m.color) m.color->reference(f.a[0], f.a[1], t), rgb = {t[0], t[1], t[2]};
-                    if (m.ks) m.ks->reference(f.a[0], f.a[1], t), ks_map = t[0];
-                    if (m.shininess) m.shininess->reference(f.a[0], f.a[1], t), n_map = t[0];
-                    I = phong(s.material, s.lights, s.ambient, surface(s, f.a), m.color ? &rgb : nullptr, ks_map, n_map);
+                    Point q;
+                    q.u = f.a[0], q.v = f.a[1];
+                    q.p = {f.a[5], f.a[6], f.a[7]}, q.n = {f.a[2], f.a[3], f.a[4]};
+                    tangents(s, f, q.dpdu, q.dpdv);
+                    std::size_t unused = 0;
+                    I = look.shade(s, q, unused, nullptr);
                     ++ref.hits[px];
                 }
                 acc[px * 3] += I.x, acc[px * 3 + 1] += I.y, acc[px * 3 + 2] += I.z;

@@ -1,3 +1,5 @@
+#include <parvo/bake.h>
+#include <parvo/bumpmap.h>
 #include <parvo/scene.h>
 
 #include <tbb/parallel_for.h>
@@ -5,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <numeric>
 
 namespace parvo {
 
@@ -25,11 +28,18 @@ void plane(Scene& s, const SceneOptions& o, const Vec3& c) {
     const double half_width = 400, below = 2 * o.distance, above = 4000;
     const double s1[4] = {-half_width, half_width, half_width, -half_width}, s2[4] = {-below, -below, above, above};
     for (int i = 0; i < 4; ++i)
-        s.vertices.push_back({c + e1 * s1[i] + e2 * s2[i], n, s1[i] * o.tiles, -s2[i] * o.tiles});
+        s.vertices.push_back({c + e1 * s1[i] + e2 * s2[i], n, s1[i] * o.tiles, -s2[i] * o.tiles, e1 * (1 / o.tiles),
+                              e2 * (-1 / o.tiles)});
     add_quad(s, 0, 1, 2, 3);
 }
 
-// A surface of revolution about the vertical axis through c: radius(t), height(t) for t in [0,1].
+// The meridian of a surface of revolution at t in [0, 1] (top to bottom): radius, height and
+// their derivatives along t.
+struct Meridian {
+    double r, y, dr, dy;
+};
+
+// A surface of revolution about the vertical axis through c; v = v_scale·t.
 template <class Profile>
 void revolve(Scene& s, const SceneOptions& o, const Vec3& c, int rings, double v_scale, Profile profile) {
     const int n = std::max(3, o.segments);
@@ -37,12 +47,19 @@ void revolve(Scene& s, const SceneOptions& o, const Vec3& c, int rings, double v
     const int base = int(s.vertices.size());
     for (int j = 0; j <= rings; ++j) {
         const double t = double(j) / rings;
-        const auto [r, y, nr, ny] = profile(t);  // radius, height, normal (radial, vertical)
+        const Meridian m = profile(t);
+        const Vec3 up{0, 1, 0};
         for (int i = 0; i <= n; ++i) {
             const double phi = 2 * kPi * i / n + turn;
-            const Vec3 radial{std::sin(phi), 0, -std::cos(phi)};
-            s.vertices.push_back({c + radial * r + Vec3{0, y, 0}, radial * nr + Vec3{0, ny, 0},
-                                  o.tiles * double(i) / n, v_scale * t});
+            const Vec3 radial{std::sin(phi), 0, -std::cos(phi)}, around{std::cos(phi), 0, std::sin(phi)};
+            MeshVertex v;
+            v.p = c + radial * m.r + up * m.y;
+            v.n = normalize(radial * -m.dy + up * m.dr);  // outward: the meridian's tangent turned
+            v.u = o.tiles * double(i) / n;
+            v.v = v_scale * t;
+            v.dpdu = around * (m.r * 2 * kPi / o.tiles);
+            v.dpdv = (radial * m.dr + up * m.dy) * (1 / v_scale);
+            s.vertices.push_back(v);
         }
     }
     for (int j = 0; j < rings; ++j)
@@ -63,30 +80,61 @@ std::uint32_t hash(std::uint32_t x) {  // a 32-bit integer mix (Wang/Jenkins sty
 
 }  // namespace
 
-Scene make_scene(const SceneOptions& o) {
+Scene make_scene(const SceneOptions& o, const Texture* displacement) {
     Scene s;
     s.camera = o.camera;
     s.lights = o.lights;
     s.ambient = o.ambient;
     s.background = o.background;
     s.material = o.material;
-    const Vec3 c{0, 0, o.distance};
+    s.shape = o.shape;
+    s.center = {0, 0, o.distance};
+    s.turn = o.angle * kPi / 180;
+    SceneOptions g = o;
+    if (displacement && o.shape != Shape::plane) g.segments = std::max(3, o.displace.tessellation);
+    const double h = 3;  // cylinder and vase height
+    // Rings: square cells at the equator (sphere), along the height (cylinder, vase).
+    const int rings_h = std::max(1, int(std::lround(g.segments * h / (2 * kPi))));
     switch (o.shape) {
-        case Shape::plane: plane(s, o, c); break;
+        case Shape::plane: plane(s, g, s.center); break;
         case Shape::sphere:
-            revolve(s, o, c, std::max(2, o.segments / 2), o.tiles / 2, [](double t) {
+            revolve(s, g, s.center, std::max(2, g.segments / 2), o.unit_v ? o.tiles : o.tiles / 2, [](double t) {
                 const double th = kPi * t;
-                return std::array<double, 4>{std::sin(th), std::cos(th), std::sin(th), std::cos(th)};
+                return Meridian{std::sin(th), std::cos(th), kPi * std::cos(th), -kPi * std::sin(th)};
             });
             break;
-        case Shape::cylinder: {
-            const double h = 3;
-            revolve(s, o, c, 1, o.tiles * h / (2 * kPi),
-                    [h](double t) { return std::array<double, 4>{1.0, h / 2 - h * t, 1.0, 0.0}; });
+        case Shape::cylinder:
+            revolve(s, g, s.center, displacement ? rings_h : 1, o.unit_v ? o.tiles : o.tiles * h / (2 * kPi),
+                    [h](double t) { return Meridian{1.0, h / 2 - h * t, 0.0, -h}; });
+            break;
+        case Shape::vase: {
+            if (o.profile.size() < 2) throw UsageError("a vase needs a profile of at least two radii");
+            for (double r : o.profile)
+                if (!(r >= 0 && r < 1e6)) throw UsageError("vase profile radii must be finite and >= 0");
+            const double mean_r = std::accumulate(o.profile.begin(), o.profile.end(), 0.0) / double(o.profile.size());
+            revolve(s, g, s.center, rings_h, o.unit_v ? o.tiles : o.tiles * h / (2 * kPi * std::max(mean_r, 1e-3)),
+                    [&](double t) {
+                        Meridian m{0, h / 2 - h * t, 0, -h};
+                        revolution_profile(o.profile, t, m.r, m.dr);
+                        return m;
+                    });
             break;
         }
     }
+    if (displacement) {
+        if (o.shape == Shape::plane) throw UsageError("displacement needs a sphere, cylinder or vase (the plane is two triangles)");
+        displace(s, *displacement, o.displace);
+    }
     return s;
+}
+
+Vec3 object_point(const Scene& s, const Vec3& p) {
+    const Vec3 d = p - s.center;
+    if (s.shape == Shape::plane) return d;
+    // Un-turn, then swap so that longitude u·360° runs from +x towards +z (bake.h's sphere).
+    const double c = std::cos(s.turn), sn = std::sin(s.turn);
+    const Vec3 q{c * d.x + sn * d.z, d.y, -sn * d.x + c * d.z};  // rotated by −turn about y
+    return {-q.z, q.y, q.x};
 }
 
 ClipVertex to_clip(const Camera& c, double aspect, const MeshVertex& v) {

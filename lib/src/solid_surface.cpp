@@ -16,19 +16,6 @@ constexpr double kTwoPi = 6.283185307179586, kPi = 3.141592653589793;
 bool finite(double v) { return v - v == 0; }
 bool finite(Vec3 v) { return finite(v.x) && finite(v.y) && finite(v.z); }
 
-// Catmull-Rom through equally spaced radii (reflected ends): radius and d radius / dt.
-void profile_at(const std::vector<double>& r, double t, double& radius, double& slope) {
-    const int n = int(r.size()), segs = n - 1;
-    const double x = std::clamp(t, 0.0, 1.0) * segs;
-    const int i = std::min(int(x), segs - 1);
-    const double u = x - i;
-    auto at = [&](int k) { return k < 0 ? 2 * r[0] - r[1] : (k >= n ? 2 * r[n - 1] - r[n - 2] : r[k]); };
-    const double p0 = at(i - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
-    const double a = 3 * p1 - p0 - 3 * p2 + p3, b = 2 * p0 - 5 * p1 + 4 * p2 - p3, c = p2 - p0;
-    radius = std::max(0.0, 0.5 * (2 * p1 + c * u + b * u * u + a * u * u * u));
-    slope = 0.5 * (c + 2 * b * u + 3 * a * u * u) * segs;
-}
-
 struct Tri {
     double X[3], Y[3];  // texel-space UV corners (Y down)
     Vec3 P[3];
@@ -109,6 +96,18 @@ SurfaceMap::SurfaceMap(const Surface& s, int width, int height) : s_(s), w_(widt
     if (mesh_->tris.empty()) throw Error("mesh has no triangle with area in its UV layout");
 }
 
+void revolution_profile(const std::vector<double>& r, double t, double& radius, double& slope) {
+    const int n = int(r.size()), segs = n - 1;
+    const double x = std::clamp(t, 0.0, 1.0) * segs;
+    const int i = std::min(int(x), segs - 1);
+    const double u = x - i;
+    auto at = [&](int k) { return k < 0 ? 2 * r[0] - r[1] : (k >= n ? 2 * r[n - 1] - r[n - 2] : r[k]); };
+    const double p0 = at(i - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
+    const double a = 3 * p1 - p0 - 3 * p2 + p3, b = 2 * p0 - 5 * p1 + 4 * p2 - p3, c = p2 - p0;
+    radius = std::max(0.0, 0.5 * (2 * p1 + c * u + b * u * u + a * u * u * u));
+    slope = 0.5 * (c + 2 * b * u + 3 * a * u * u) * segs;
+}
+
 void SurfaceMap::row(int y, double* px, double* py, double* pz, double* fp, unsigned char* covered) const {
     const double t = (y + 0.5) / h_;
     const Surface& s = s_;
@@ -136,7 +135,7 @@ void SurfaceMap::row(int y, double* px, double* py, double* pz, double* fp, unsi
     }
     std::fill(covered, covered + w_, 1);
     double radius = s.radius, slope = 0;
-    if (s.kind == SurfaceKind::revolution) profile_at(s.profile, t, radius, slope);
+    if (s.kind == SurfaceKind::revolution) revolution_profile(s.profile, t, radius, slope);
     const double sin_theta = sin_turns(0.5 * t), cos_theta = cos_turns(0.5 * t);
     const double plane_fp = std::max(length(s.u_axis) / w_, length(s.v_axis) / h_);
     for (int x = 0; x < w_; ++x) {

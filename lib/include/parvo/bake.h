@@ -103,6 +103,10 @@ private:
 Image bake_image(const Solid& solid, const Surface& surface, const BakeOptions& opt, BakeReport* report = nullptr);
 Volume bake_volume(const Solid& solid, const Box& box, const BakeOptions& opt, BakeReport* report = nullptr);
 
+// A revolution profile at t in [0, 1]: Catmull-Rom through equally spaced radii (reflected
+// ends), radius (clamped ≥ 0) and d radius / dt. Shared with the scene's vase.
+void revolution_profile(const std::vector<double>& radii, double t, double& radius, double& slope);
+
 // The tile a tileable bake uses (throws UsageError when the plane is not axis-aligned).
 Tile bake_tile(const Surface& plane);
 Tile bake_tile(const Box& box);

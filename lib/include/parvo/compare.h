@@ -13,6 +13,10 @@
 // RMS of (frame-to-frame change of the method − that of the reference); `flicker` is the
 // method's raw RMS frame-to-frame change.
 //
+// Solid textures (maps.solid): the reference evaluates the solid at every sample; the methods
+// sample `baked` (the solid baked to the shape's UV layout) instead, and `procedural` adds a
+// result named "procedural" that evaluates the solid per pixel at the pixel's footprint.
+//
 // Pitfalls: render times are wall-clock with every TBB thread (see `threads`); run with one
 // thread for per-thread throughput. lookups_per_s times a pass of lookups alone.
 #pragma once
@@ -33,10 +37,14 @@ struct CompareOptions {
     double sweep_step = 0.2;     // degrees between frames
     int sweep_strata = 8;        // reference strata per sweep frame
     std::function<void(const std::string&, double)> progress;  // (stage, fraction), may be empty
+    const Texture* displacement = nullptr;  // given to make_scene (every frame)
+    const Texture* baked = nullptr;         // with maps.solid: what the methods sample
+    bool procedural = false;                // with maps.solid: also the per-pixel solid
 };
 
 struct MethodResult {
     Method method = Method::trilinear;
+    std::string name;              // the method's name, or "procedural"
     Image image;                   // linear RGB, the first frame
     double render_s = 0;           // rasterize + shade, median
     double lookup_s = 0;           // the colour lookups alone, median

@@ -10,12 +10,21 @@
 // the same texture would give. Pixels that the surface covers only partly are marked (hits <
 // samples) so comparisons can leave silhouettes, which no texture filter can fix, out.
 //
+// Bump maps (bumpmap.h's bump_texture) and normal maps move the shading normal through the
+// tangent frame dP/du, dP/dv the G-buffer carries; their lookups use the same method and
+// footprint as the colour. A solid texture replaces the colour map: evaluated per pixel at the
+// shape's object_point, band-limited to the pixel's footprint on the surface (the longer of
+// dP/dx, dP/dy); the reference evaluates it with every octave at every sample.
+//
 // Pitfalls: rendering is multithreaded (oneTBB) and deterministic; timings in RenderStats
 // are wall-clock over all threads. Maps must outlive the call.
 #pragma once
+#include <parvo/bumpmap.h>
+#include <parvo/ramp.h>
 #include <parvo/report.h>
 #include <parvo/sample.h>
 #include <parvo/scene.h>
+#include <parvo/solid.h>
 
 #include <cstddef>
 #include <functional>
@@ -28,6 +37,7 @@ struct GSample {
     float u = 0, v = 0;
     Derivs d;
     float n[3] = {0, 0, 0}, p[3] = {0, 0, 0};
+    float dpdu[3] = {0, 0, 0}, dpdv[3] = {0, 0, 0};  // tangent frame, interpolated
 };
 
 struct GBuffer {
@@ -43,7 +53,17 @@ struct Maps {
     const Texture* color = nullptr;      // kd or the label (Material::role)
     const Texture* ks = nullptr;         // first channel scales ks
     const Texture* shininess = nullptr;  // first channel scales the shininess
+    const Texture* bump = nullptr;       // bump_texture(): height slopes (Material::bump)
+    const NormalMap* normal = nullptr;   // tangent-space normals and their lengths
+    const SolidSampler* solid = nullptr; // replaces `color` with a procedural solid texture
+    const ColorRamp* ramp = nullptr;     // for `solid`; none: grey
 };
+
+// The pixel's footprint on the surface: max(|dP/dx|, |dP/dy|), world units.
+double surface_footprint(const GSample& g);
+
+// The shading normal of every pixel (zero for background), for tests of bump and normal maps.
+std::vector<Vec3> shading_normals(const GBuffer& g, const Scene& s, const Maps& m, const SampleOptions& so);
 
 struct RenderStats {
     double raster_s = 0, shade_s = 0;

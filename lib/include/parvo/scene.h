@@ -1,4 +1,4 @@
-// parvo/scene.h — the seed scenes: a tilted plane, a sphere, a cylinder; the brick texture.
+// parvo/scene.h — the seed scenes: a tilted plane, a sphere, a cylinder, a vase; the bricks.
 //
 //   parvo::SceneOptions so;  so.shape = parvo::Shape::plane;  so.angle = 80;
 //   parvo::Scene scene = parvo::make_scene(so);
@@ -10,7 +10,14 @@
 //             towards the horizon; 90° is edge-on. Long enough to reach the horizon.
 //   sphere    radius 1, rotated by `angle` about the vertical axis.
 //   cylinder  radius 1, height 3, open, rotated by `angle` about the vertical axis.
+//   vase      a surface of revolution, height 3, radius r(t) through `profile` (top to bottom,
+//             Catmull-Rom as bake.h's revolution), open, rotated like the cylinder.
 // `tiles`: texture repeats per world unit (plane) or around the circumference (sphere, cylinder).
+// v runs down the shape over tiles·(height / circumference) (sphere: tiles/2) so texels stay
+// square; `unit_v` makes it run over [0, tiles] instead: bake.h's UV layouts, with tiles = 1.
+// Vertices carry dP/du, dP/dv from the parameterization (the tangent frame for bump maps).
+// object_point() gives the point in the shape's own frame (bake.h's axes), for solid textures
+// that stick to the shape as it turns.
 //
 // Pitfalls: angle near 90 makes the plane a sliver with derivatives → ∞ (what the degenerate
 // tests want). The brick texture tiles seamlessly only with periodic wrap.
@@ -24,11 +31,11 @@
 
 namespace parvo {
 
-enum class Shape { plane, sphere, cylinder };
+enum class Shape { plane, sphere, cylinder, vase };
 template <> struct EnumNames<Shape> {
     static constexpr std::string_view what = "scene";
     static constexpr std::pair<Shape, std::string_view> names[] = {
-        {Shape::plane, "plane"}, {Shape::sphere, "sphere"}, {Shape::cylinder, "cylinder"}};
+        {Shape::plane, "plane"}, {Shape::sphere, "sphere"}, {Shape::cylinder, "cylinder"}, {Shape::vase, "vase"}};
 };
 
 struct Camera {
@@ -42,17 +49,21 @@ struct SceneOptions {
     double angle = 80;     // degrees
     double distance = 3;   // camera to the shape's centre
     double tiles = 1;      // texture repeats (see above)
-    int segments = 96;     // sphere/cylinder tessellation around
+    int segments = 96;     // sphere/cylinder/vase tessellation around (sphere, vase: half as many rings)
+    bool unit_v = false;   // v over [0, tiles] from top to bottom (see above)
+    std::vector<double> profile{0.45, 0.75, 0.95, 0.8, 0.5, 0.42, 0.6};  // vase radii, top to bottom
     Camera camera;
     std::vector<Light> lights = {Light{}};
     Vec3 ambient{1, 1, 1};  // Ia
     Vec3 background{0.02, 0.02, 0.03};
     Material material;
+    DisplaceOptions displace;  // used when make_scene gets a displacement map
 };
 
 struct MeshVertex {
     Vec3 p, n;
     double u = 0, v = 0;
+    Vec3 dpdu, dpdv;  // tangents of the parameterization (0 at a pole)
 };
 
 struct Scene {
@@ -62,12 +73,22 @@ struct Scene {
     std::vector<Light> lights;
     Vec3 ambient, background;
     Material material;
+    Shape shape = Shape::plane;
+    Vec3 center;       // of the shape
+    double turn = 0;   // radians about the vertical axis through center (revolved shapes)
 };
 
-Scene make_scene(const SceneOptions& o);
+class Texture;
+// With `displacement` (bumpmap.h's bump_texture), revolved shapes are tessellated with
+// o.displace.tessellation segments and their vertices moved (bumpmap.h, displace).
+Scene make_scene(const SceneOptions& o, const Texture* displacement = nullptr);
 
 // Clip-space vertex for the rasterizer: a[0..1] = uv, a[2..4] = normal, a[5..7] = position.
 ClipVertex to_clip(const Camera& c, double aspect, const MeshVertex& v);
+
+// A world point in the shape's frame: centred, un-turned; revolved shapes in bake.h's axes
+// (longitude u·360° from +x towards +z); the plane only centred.
+Vec3 object_point(const Scene& s, const Vec3& p);
 
 struct BrickOptions {
     int size = 512;           // square texture

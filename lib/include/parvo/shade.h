@@ -12,6 +12,7 @@
 // Typical values: ka 0.1–0.2, ks 0.2–0.5, shininess 8–64. Pitfalls: shading is two-sided (N is
 // flipped to face the viewer); colours are linear light, not sRGB.
 #pragma once
+#include <parvo/bump.h>
 #include <parvo/enums.h>
 #include <parvo/vec.h>
 
@@ -37,6 +38,7 @@ struct Material {
     Vec3 kd{0.8, 0.8, 0.8};     // used when there is no texture
     double ks = 0.25;
     double shininess = 24;      // n
+    BumpOptions bump;           // used when a bump, normal or displacement map is given
 };
 
 struct SurfacePoint {
