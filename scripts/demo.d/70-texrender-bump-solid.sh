@@ -11,25 +11,25 @@ mkdir -p "$out"
 "$bin/bake-noise" --pattern fbm --octaves 4 --frequency 6 --tileable -r 512 -d uint16 \
   -o "$out/height.png" -q
 "$bin/texrender" --scene sphere --angle 30 --tiles 2 --size 384x288 --ks 0.4 --shininess 32 \
-  --bump "$out/height.png" --bump-scale 0.02 -o "$out/sphere_bump.png"
+  --bump "$out/height.png" --bump-scale 0.25 -o "$out/sphere_bump.png"
 "$bin/texrender" --scene sphere --angle 30 --tiles 2 --size 384x288 --ks 0.4 --shininess 32 \
   -o "$out/sphere_plain.png"
 "$bin/texrender" --scene sphere --angle 30 --tiles 2 --size 384x288 --ks 0.4 --shininess 32 \
   --displace "$out/height.png" --displace-scale 0.25 --tessellation 512 -o "$out/sphere_displaced.png"
 
 # A normal map and its pyramid with roughness; a receding plane with a grazing highlight.
-"$bin/mknormal" "$out/height.png" --scale 12 -o "$out/normal.png" -q
-"$bin/mkmip" --normal-map "$out/normal.png" -o "$out/normal_mip.exr" -q
+"$bin/mknormal" "$out/height.png" --wrap periodic --scale 8 -o "$out/normal.png" -q
+"$bin/mkmip" --normal-map "$out/normal.png" --wrap periodic -o "$out/normal_mip.exr" -q
 for f in none toksvig; do
-  "$bin/texrender" --normal-map "$out/normal_mip.exr" --scene plane --angle 72 --tiles 2 \
-    --size 320x240 --light 0,3,40 --ka 0 --ks 1 --shininess 64 --specular-filter $f \
-    --compare trilinear --strata 8 --sweep-frames 4 --sweep-step 0.5 --repeat 1 \
-    --report "$out/normal_$f.json" -o "$out/normal_$f.png"
+  "$bin/texrender" --normal-map "$out/normal_mip.exr" --scene plane --angle 70 --tiles 4 \
+    --size 320x240 --light 0,30,60 --ka 0 --ks 1 --shininess 64 --specular-filter $f \
+    --compare trilinear,ewa --strata 8 --sweep-frames 4 --sweep-step 0.5 --repeat 1 \
+    --report "$out/normal_$f.json" --markdown "$out/normal_$f.md" -o "$out/normal_$f.png"
 done
 
 # The marble vase: per pixel (band-limited) against the bake with MIP filtering.
-"$bin/texrender" --scene vase --solid marble --distance 7 --angle 20 --size 384x384 \
-  --compare procedural,trilinear,ewa --strata 8 --sweep-frames 0 --repeat 3 \
+vase=(--scene vase --solid marble --distance 5 --angle 20)
+"$bin/texrender" "${vase[@]}" --size 320x320 --compare procedural,trilinear,ewa --strata 8 --sweep-frames 4 --repeat 3 \
   --report "$out/vase.json" --markdown "$out/vase.md" -o "$out/vase_compare.png"
-"$bin/texrender" --scene vase --solid marble --distance 7 --angle 20 --size 384x384 -o "$out/marble_vase.png"
-cat "$out/vase.md"
+"$bin/texrender" "${vase[@]}" --size 384x384 -o "$out/marble_vase.png"
+cat "$out/normal_none.md" "$out/normal_toksvig.md" "$out/vase.md"

@@ -66,6 +66,34 @@ assert r['methods'][0]['rmse'] > r['methods'][6]['rmse'], 'ewa not better than n
 assert len(report(f'{T}/one.json')['methods']) == 1
 "
 
+# Relief and solid textures: bump, normal and displacement maps, a solid vase per pixel and baked.
+oiiotool --pattern noise:type=uniform:min=0:max=1 32x32 1 -d float -o "$T/height.exr"
+expect_status 0 texrender --scene sphere --size 40x30 --bump "$T/height.exr" --bump-scale 0.1 -o "$T/bump.png"
+expect_status 0 texrender --scene sphere --size 40x30 -o "$T/smooth.png"
+cmp -s "$T/bump.png" "$T/smooth.png" && fail "bump changed nothing" || ok
+expect_status 0 texrender --scene cylinder --size 40x30 --displace "$T/height.exr" --displace-scale 0.2 --tessellation 64 \
+  --strata 2 --sweep-frames 0 --repeat 1 --report "$T/disp.json" -o "$T/disp.png"
+if command -v mknormal >/dev/null; then
+  expect_status 0 mknormal "$T/height.exr" --wrap periodic -o "$T/n.png"
+  expect_status 0 mkmip --normal-map "$T/n.png" -o "$T/n.exr"
+  expect_status 0 texrender --size 40x30 --normal-map "$T/n.exr" --specular-filter vmf -o "$T/nm.png"
+  expect_status 0 texrender --size 40x30 --normal-map "$T/n.png" --normal-convention dx -o "$T/nm_plain.png"
+fi
+expect_status 0 texrender --scene vase --solid marble --size 40x40 --distance 6 --compare procedural,trilinear --bake-size 128 \
+  --strata 2 --sweep-frames 2 --sweep-strata 1 --repeat 1 --report "$T/vase.json" -o "$T/vase.png"
+expect_status 0 texrender --scene sphere --solid wood --bake --bake-size 64 --size 24x24 -o "$T/wood.png"
+check "
+r = report(f'{T}/vase.json')
+assert [m['method'] for m in r['methods']] == ['procedural', 'trilinear'], r['methods']
+assert r['solid']['pattern'] == 'marble' and r['solid']['bake_size'] == '128x64'
+assert png_size(f'{T}/vase.png') == '84x40'
+d = report(f'{T}/disp.json')['displace']
+assert d['tessellation'] == 64 and d['triangles'] > 64 * 10, d
+"
+expect_status 2 texrender --displace "$T/height.exr" -o "$T/x.png"       # the plane: refused
+expect_status 2 texrender --compare procedural,ewa -o "$T/x.png"         # procedural needs --solid
+expect_status 2 texrender --solid marble --compare ewa -o "$T/x.png"     # a baked solid needs a shape
+
 # Errors: runtime 1 naming the file, usage 2 listing choices; no output left behind.
 expect_status 1 texrender "$T/missing.exr" -o "$T/x.png"
 expect_stderr "missing.exr"

@@ -152,7 +152,7 @@ TEST_CASE("normal-map roughness from the pyramid reduces specular sparkle on a r
     so.material.ka = 0;
     so.material.ks = 1;
     so.material.shininess = 64;
-    so.lights = {Light{{0, 3, 40}, {1, 1, 1}}};
+    so.lights = {Light{{0, 30, 60}, {1, 1, 1}}};  // its mirror image lies ~12° above the view axis
     Maps maps;
     maps.normal = &nm;
     CompareOptions co;
@@ -162,13 +162,17 @@ TEST_CASE("normal-map roughness from the pyramid reduces specular sparkle on a r
     co.sweep_frames = 4;
     co.sweep_step = 0.5;
     co.sweep_strata = 8;
-    double popping[2], rmse[2];
-    for (int k = 0; k < 2; ++k) {
-        so.material.bump.specular = k ? SpecularFilter::toksvig : SpecularFilter::none;
+    double popping[3], rmse[3];
+    const SpecularFilter filters[3] = {SpecularFilter::none, SpecularFilter::toksvig, SpecularFilter::vmf};
+    for (int k = 0; k < 3; ++k) {
+        so.material.bump.specular = filters[k];
         const Comparison c = compare_methods(so, 128, 96, maps, co);
         popping[k] = c.methods[0].popping, rmse[k] = c.methods[0].error.rmse;
     }
-    INFO("popping plain " << popping[0] << ", toksvig " << popping[1] << "; rmse plain " << rmse[0] << ", toksvig " << rmse[1]);
-    CHECK(popping[1] < popping[0]);
-    CHECK(rmse[1] < rmse[0]);
+    INFO("popping plain " << popping[0] << ", toksvig " << popping[1] << ", vmf " << popping[2] << "; rmse plain "
+                          << rmse[0] << ", toksvig " << rmse[1] << ", vmf " << rmse[2]);
+    CHECK(popping[1] < 0.5 * popping[0]);
+    CHECK(rmse[1] < 0.5 * rmse[0]);
+    CHECK(popping[2] < 0.5 * popping[0]);
+    CHECK(rmse[2] < 0.5 * rmse[0]);
 }
