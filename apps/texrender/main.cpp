@@ -1,7 +1,6 @@
 // texrender — renders the seed scenes with a texture and compares the sampling methods.
 #include <parvo_cli/cli.h>
 
-#include <parvo/bake.h>
 #include <parvo/compare.h>
 #include <parvo/io.h>
 #include <parvo/plot.h>
@@ -145,27 +144,6 @@ Texture load_texture(const Options& o, const std::string& path, bool raw, bool r
     return tex;
 }
 
-// The solid baked to the scene shape's UV layout (bake.h), MIP-mapped: periodic around.
-Texture bake_solid(const Options& o, const SolidSampler& solid, const std::optional<ColorRamp>& ramp) {
-    Surface sf;
-    sf.center = {0, 0, 0};
-    sf.radius = 1;
-    sf.height = 3;
-    if (o.scene.shape == Shape::sphere) sf.kind = SurfaceKind::sphere;
-    else if (o.scene.shape == Shape::cylinder) sf.kind = SurfaceKind::cylinder;
-    else sf.kind = SurfaceKind::revolution, sf.profile = o.scene.profile;
-    BakeOptions bo;
-    bo.width = o.bake_size;
-    bo.height = std::max(1, o.bake_size / 2);
-    bo.ramp = ramp;
-    bo.type = DataType::float32;
-    bo.reference_samples = 0;
-    PyramidOptions p;
-    p.filter = o.filter;
-    p.wrap = {WrapMode::periodic, WrapMode::clamp};
-    return Texture(build_mip(bake_image(solid.solid(), sf, bo), p));
-}
-
 Table result_table(const Comparison& cmp, bool swept) {
     auto sweep = [&](double v) { return swept ? fmt::format("{:.5f}", v) : std::string("-"); };
     Table t = {{"method", "render ms", "Mlookups/s", "RMSE", "PSNR dB", "max error", "popping", "flicker"}};
@@ -198,7 +176,12 @@ int run(const Options& o, const cli::Common& c) {
         if (!o.max_memory.empty()) ro.max_memory = parse_memory_size(o.max_memory);
         BumpMapOptions bo;
         if (!o.wrap.empty()) bo.wrap = parse_wrap(o.wrap);
-        return bump_texture(read_image(path, ro), bo);
+        const Image img = read_image(path, ro);
+        try {
+            return bump_texture(img, bo);
+        } catch (const Error& e) {
+            throw Error(path, e.what());
+        }
     };
     if (!o.bump.empty()) bump = heights(o.bump);
     if (!o.displace.empty()) displace = heights(o.displace);
@@ -206,7 +189,13 @@ int run(const Options& o, const cli::Common& c) {
     if (!o.normal_map.empty()) {
         ReadOptions ro;
         if (!o.max_memory.empty()) ro.max_memory = parse_memory_size(o.max_memory);
-        normals = load_normal_map(o.normal_map, o.convention, o.wrap.empty() ? std::nullopt : std::optional(parse_wrap(o.wrap)), ro);
+        try {
+            normals = load_normal_map(o.normal_map, o.convention,
+                                      o.wrap.empty() ? std::nullopt : std::optional(parse_wrap(o.wrap)), ro);
+        } catch (const Error& e) {
+            if (!e.file().empty()) throw;
+            throw Error(o.normal_map, e.what());  // the decoding's reason, with the file
+        }
     }
     std::optional<SolidSampler> solid;
     std::optional<ColorRamp> ramp;
@@ -214,7 +203,7 @@ int run(const Options& o, const cli::Common& c) {
     if (o.solid) {
         solid.emplace(o.solid_opts);
         if (o.ramp != "none") ramp = parse_ramp(o.ramp);
-        if (needs_bake(o)) baked = bake_solid(o, *solid, ramp);
+        if (needs_bake(o)) baked = bake_for_scene(o.scene, o.solid_opts, o.bake_size, ramp, o.filter);
     }
     Maps maps{color ? &*color : nullptr, ks ? &*ks : nullptr, shininess ? &*shininess : nullptr, bump ? &*bump : nullptr,
               normals ? &*normals : nullptr, solid ? &*solid : nullptr, ramp ? &*ramp : nullptr};

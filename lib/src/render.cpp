@@ -1,3 +1,4 @@
+#include <parvo/bake.h>
 #include <parvo/color.h>
 #include <parvo/render.h>
 
@@ -200,6 +201,29 @@ Image shade(const GBuffer& g, const Scene& s, const Maps& m, const SampleOptions
     });
     if (stats) stats->shade_s = sw.seconds(), stats->lookups = lookups;
     return img;
+}
+
+Texture bake_for_scene(const SceneOptions& so, const Solid& solid, int width, const std::optional<ColorRamp>& ramp,
+                       Filter filter) {
+    Surface sf;
+    sf.radius = 1;
+    sf.height = 3;  // make_scene's cylinder and vase
+    switch (so.shape) {
+        case Shape::sphere: sf.kind = SurfaceKind::sphere; break;
+        case Shape::cylinder: sf.kind = SurfaceKind::cylinder; break;
+        case Shape::vase: sf.kind = SurfaceKind::revolution, sf.profile = so.profile; break;
+        case Shape::plane: throw UsageError("a baked solid needs a sphere, cylinder or vase");
+    }
+    BakeOptions bo;
+    bo.width = width;
+    bo.height = std::max(1, width / 2);
+    bo.ramp = ramp;
+    bo.type = DataType::float32;
+    bo.reference_samples = 0;
+    PyramidOptions p;
+    p.filter = filter;
+    p.wrap = {WrapMode::periodic, WrapMode::clamp};
+    return Texture(build_mip(bake_image(solid, sf, bo), p));
 }
 
 std::vector<Vec3> shading_normals(const GBuffer& g, const Scene& s, const Maps& m, const SampleOptions& so) {

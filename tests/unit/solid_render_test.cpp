@@ -22,23 +22,6 @@ Solid marble(int octaves, bool clamp) {
     return s;
 }
 
-Texture bake_for(const SceneOptions& so, const Solid& s, int width, const ColorRamp& ramp) {
-    Surface sf;
-    sf.radius = 1;
-    sf.height = 3;
-    sf.kind = so.shape == Shape::sphere ? SurfaceKind::sphere : SurfaceKind::revolution;
-    sf.profile = so.profile;
-    BakeOptions bo;
-    bo.width = width;
-    bo.height = width / 2;
-    bo.type = DataType::float32;
-    bo.ramp = ramp;
-    bo.reference_samples = 0;
-    PyramidOptions p;
-    p.wrap = {WrapMode::periodic, WrapMode::clamp};
-    return Texture(build_mip(bake_image(s, sf, bo), p));
-}
-
 }  // namespace
 
 TEST_CASE("object_point follows the shape: the solid turns with it", "[solid-render]") {
@@ -68,7 +51,7 @@ TEST_CASE("a bake on the shape's UV layout holds the solid at the pixel's object
         so.distance = shape == Shape::sphere ? 3.5 : 6;
         const Solid s = marble(3, true);
         const SolidSampler solid(s);
-        const Texture baked = bake_for(so, s, 2048, ramp);
+        const Texture baked = bake_for_scene(so, s, 2048, ramp);
         const Scene scene = make_scene(so);
         const GBuffer g = rasterize_scene(scene, 96, 72);
         double sum = 0, turned = 0;
@@ -128,14 +111,14 @@ TEST_CASE("per-pixel solid: band-limiting to the footprint stops the popping", "
     CHECK(popping[1] < 0.5 * popping[0]);
 }
 
-TEST_CASE("--compare with a solid: procedural and baked methods side by side", "[solid-render]") {
+TEST_CASE("compare with a solid: procedural and baked methods side by side", "[solid-render]") {
     const ColorRamp ramp = parse_ramp("marble");
     SceneOptions so;
     so.shape = Shape::sphere;
     so.unit_v = true;
     const Solid s = marble(4, true);
     const SolidSampler solid(s);
-    const Texture baked = bake_for(so, s, 256, ramp);
+    const Texture baked = bake_for_scene(so, s, 256, ramp);
     Maps m;
     m.solid = &solid, m.ramp = &ramp;
     CompareOptions co;

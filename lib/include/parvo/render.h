@@ -62,6 +62,12 @@ struct Maps {
 // The pixel's footprint on the surface: max(|dP/dx|, |dP/dy|), world units.
 double surface_footprint(const GSample& g);
 
+// A solid baked to the UV layout of a scene's shape (built with unit_v and tiles 1: sphere,
+// cylinder or vase; bake.h's surfaces), width × width/2 texels, MIP-mapped with `filter`,
+// periodic around and clamped at the ends. The plane has no finite layout: UsageError.
+Texture bake_for_scene(const SceneOptions& so, const Solid& solid, int width, const std::optional<ColorRamp>& ramp,
+                       Filter filter = Filter::box);
+
 // The shading normal of every pixel (zero for background), for tests of bump and normal maps.
 std::vector<Vec3> shading_normals(const GBuffer& g, const Scene& s, const Maps& m, const SampleOptions& so);
 
