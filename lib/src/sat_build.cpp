@@ -24,6 +24,7 @@
 #include <limits>
 #include <mutex>
 #include <sys/mman.h>
+#include <unistd.h>
 
 namespace parvo {
 namespace detail {
@@ -202,10 +203,23 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
                 // buf holds the column sums above the strip; their row prefix starts the strip.
                 kernels::row_prefix_inplace(t->buf.data(), w, c);
                 const int y0 = t->strip * sh, y1 = std::min(h, y0 + sh);
+                A* buf = t->buf.data();
+                const A* prev = buf;
                 for (int y = y0; y < y1; ++y) {
-                    Word* out = d.row<Word>(y + 1);
-                    for (int ch = 0; ch < c; ++ch) out[ch] = Word(0);
-                    k.rows(k.row(y, t->scratch.data()), t->buf.data(), out + c, w, c, t->mx.data(), t->abs.data());
+                    Word* row = d.row<Word>(y + 1);
+                    for (int ch = 0; ch < c; ++ch) row[ch] = Word(0);
+                    Word* entries = row + c;
+                    const In* in = k.row(y, t->scratch.data());
+                    if constexpr (std::is_same_v<A, Word>) {
+                        if (k.stream) {  // column sums stay in buf, the table row is streamed
+                            k.rows(in, buf, buf, entries, w, c, t->mx.data(), t->abs.data());
+                        } else {  // the table row above is the column sums
+                            k.rows(in, prev, entries, static_cast<Word*>(nullptr), w, c, t->mx.data(), t->abs.data());
+                            prev = entries;
+                        }
+                    } else {  // float32 words: the column sums stay in double in buf
+                        k.rows(in, buf, buf, entries, w, c, t->mx.data(), t->abs.data());
+                    }
                 }
                 // Sums |v - offset| per strip, reduced in strip order below: the same bits
                 // whatever the threads did.
@@ -233,6 +247,7 @@ struct IntKernel {
     using Word = W;
     static constexpr bool needs_scratch = false;
     const Image& img;
+    bool stream = false;  // non-temporal table stores
     const In* row(int y, In*) const { return img.row<In>(y); }
     bool strip_totals(int y0, int y1, A* tot) const {  // whole strips in registers where possible
         if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
@@ -243,12 +258,12 @@ struct IntKernel {
         return false;
     }
     void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals(in, tot, w, c); }
-    void rows(const In* in, A* acc, Word* out, int w, int c, double*, double*) const {
+    void rows(const In* in, const A* prev, A* acc, Word* out, int w, int c, double*, double*) const {
         if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
-            if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c1(in, acc, out, w);
-            if (c == 4 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c4(in, acc, out, w);
+            if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c1(in, prev, acc, out, w);
+            if (c == 4 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c4(in, prev, acc, out, w);
         }
-        kernels::sat_row_int(in, acc, out, w, c);
+        kernels::sat_row_int(in, prev, acc, out, w, c);
     }
 };
 
@@ -261,6 +276,7 @@ struct FixedKernel {
     static constexpr bool needs_scratch = true;
     const Image& img;
     double inv_unit;
+    bool stream = false;
     const In* row(int y, In* scratch) const {
         thread_local std::vector<double> tmp;
         tmp.resize(std::size_t(img.width()) * img.channels());
@@ -270,8 +286,8 @@ struct FixedKernel {
     }
     bool strip_totals(int, int, A*) const { return false; }
     void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals(in, tot, w, c); }
-    void rows(const In* in, A* acc, Word* out, int w, int c, double*, double*) const {
-        kernels::sat_row_int(in, acc, out, w, c);
+    void rows(const In* in, const A* prev, A* acc, Word* out, int w, int c, double*, double*) const {
+        kernels::sat_row_int(in, prev, acc, out, w, c);
     }
 };
 
@@ -284,6 +300,7 @@ struct FloatKernel {
     static constexpr bool needs_scratch = std::is_same_v<InT, double>;
     const Image& img;
     const double* offset;
+    bool stream = false;
     const In* row(int y, In* scratch) const {
         if constexpr (std::is_same_v<InT, float>) {
             return img.row<float>(y);
@@ -309,18 +326,16 @@ struct FloatKernel {
         const std::size_t n = std::size_t(w) * c;
         for (std::size_t i = 0; i < n; ++i) tot[i] += double(in[i]) - offset_row[i];
     }
-    void rows(const In* in, A* acc, Word* out, int w, int c, double* mx, double* abs) const {
+    void rows(const In* in, const double* prev, double* acc, Word* out, int w, int c, double* mx, double* abs) const {
         if constexpr (std::is_same_v<In, float>) {
-            if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_f32_c1(in, acc, out, w, offset[0], mx, abs);
-            if (c == 4 && kernels::avx2::available()) return kernels::avx2::row_f32_c4(in, acc, out, w, offset, mx, abs);
+            if (c == 1 && kernels::avx2::available())
+                return kernels::avx2::row_f32_c1(in, prev, acc, out, w, offset[0], mx, abs);
+            if (c == 4 && kernels::avx2::available())
+                return kernels::avx2::row_f32_c4(in, prev, acc, out, w, offset, mx, abs, stream);
         }
-        if (c == 1) {
-            kernels::float_row_c1_tail(in, acc, out, w, offset[0], 0.0, mx, abs);
-        } else if (c == 4) {
-            kernels::float_row_c4(in, acc, out, w, offset, mx, abs);
-        } else {
-            kernels::float_row_any(in, acc, out, w, c, offset, mx, abs);
-        }
+        if (c == 1) kernels::float_row_c1_tail(in, prev, acc, out, w, offset[0], 0.0, mx, abs);
+        else if (c == 4) kernels::float_row_c4(in, prev, acc, out, w, offset, mx, abs);
+        else kernels::float_row_any(in, prev, acc, out, w, c, offset, mx, abs);
     }
 };
 
@@ -477,15 +492,19 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
     d.offset.assign(std::size_t(d.c), 0.0);
     const std::size_t bytes = std::size_t(d.w + 1) * (d.h + 1) * d.c * d.word();
     if (d.table.size() != bytes) d.table = SatBuffer(bytes);
+    // Stream the table past the cache only when it could not stay there anyway.
+    const long llc = ::sysconf(_SC_LEVEL3_CACHE_SIZE);
+    const char* force = std::getenv("PARVO_SAT_STREAM");  // 0/1 overrides, for tests
+    const bool stream = force ? *force == '1' : double(bytes) > 2.0 * double(llc > 0 ? llc : 32L << 20);
     if (is_integer(img.storage()) && is_exact(d.storage)) {
         d.unit = 1.0 / integer_max_code(img.storage());
         d.max_code = integer_max_code(img.storage());
         d.is_signed = false;
         with_word(d.storage, [&]<class W>() {
             switch (img.storage()) {
-                case DataType::uint8: run_strips(d, IntKernel<std::uint8_t, W>{img}, progress); break;
-                case DataType::uint16: run_strips(d, IntKernel<std::uint16_t, W>{img}, progress); break;
-                default: run_strips(d, IntKernel<std::uint32_t, W>{img}, progress); break;
+                case DataType::uint8: run_strips(d, IntKernel<std::uint8_t, W>{img, stream}, progress); break;
+                case DataType::uint16: run_strips(d, IntKernel<std::uint16_t, W>{img, stream}, progress); break;
+                default: run_strips(d, IntKernel<std::uint32_t, W>{img, stream}, progress); break;
             }
         });
         d.max_abs.assign(std::size_t(d.c), 0.0);
@@ -530,9 +549,9 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
     with_word(d.storage, [&]<class W>() {
         if constexpr (std::is_floating_point_v<W>) {
             if (img.storage() == DataType::float32)
-                run_strips(d, FloatKernel<float, W>{img, d.offset.data(), offset_row.data()}, progress);
+                run_strips(d, FloatKernel<float, W>{img, d.offset.data(), stream, offset_row.data()}, progress);
             else
-                run_strips(d, FloatKernel<double, W>{img, d.offset.data(), offset_row.data()}, progress);
+                run_strips(d, FloatKernel<double, W>{img, d.offset.data(), stream, offset_row.data()}, progress);
         }
     });
 }

@@ -62,9 +62,11 @@ template <class In, class A> void column_totals(const In* in, A* tot, int w, int
     for (std::size_t i = 0; i < n; ++i) tot[i] += A(in[i]);
 }
 
-// One table row: s = running row sum, acc = column accumulator (the previous table row),
-// out = acc after adding s. Integer words wrap modulo 2^bits, which keeps box sums exact.
-template <class In, class A, class Word> void sat_row_int(const In* in, A* acc, Word* out, int w, int c) {
+// One table row. s = running row sum; acc[i] = prev[i] + s (prev: the table row above); out,
+// when given, gets a copy (the streaming case: prev and acc are then the same cached buffer).
+// Integer words wrap modulo 2^bits, which keeps box sums exact.
+template <class In, class A, class Word>
+void sat_row_int(const In* in, const A* prev, A* acc, Word* out, int w, int c) {
     by_channels(c, [&]<int C>() {
         const int cc = C ? C : c;  // compile-time for 1-4 channels: the running sums stay in registers
         A regs[C ? C : 1] = {};
@@ -74,22 +76,24 @@ template <class In, class A, class Word> void sat_row_int(const In* in, A* acc, 
             for (int ch = 0; ch < cc; ++ch) {
                 const std::size_t i = std::size_t(x) * cc + ch;
                 s[ch] += A(in[i]);
-                acc[i] += s[ch];
-                out[i] = Word(acc[i]);
+                acc[i] = prev[i] + s[ch];
+                if (out) out[i] = Word(acc[i]);
             }
     });
 }
 
-// Float rows: values minus the offset, summed in double, stored as Word (float or double);
-// track max |entry| (a NaN never replaces it: overflow shows as inf first) and sum |v - offset|
-// in lanes. The 1- and 4-channel versions fix an order of additions that the AVX2 twins in
+// Float rows: values minus the offset, summed in double; acc[i] = prev[i] + s in double and
+// out[i] = Word(acc[i]) when out is given (float32 tables keep acc as a double row). They track
+// max |entry| (a NaN never replaces it: overflow shows as inf first) and sum |v - offset| in
+// lanes. The 1- and 4-channel versions fix an order of additions that the AVX2 twins in
 // sat_kernels_avx2.cpp reproduce exactly, so tables have the same bits on every x86-64.
 inline void track_max(double* mx, double v) { *mx = v > *mx ? v : *mx; }
 
 // One channel, blocks of 8: two 4-prefixes [d0, d0+d1, (d1+d2)+d0, (d2+d3)+(d0+d1)], the
 // second plus the first's total, then the running carry. Padding with zeros changes nothing.
 template <class In, class Word>
-void float_row_c1_tail(const In* in, double* acc, Word* out, int w, double off, double carry, double* mx, double* abs4) {
+void float_row_c1_tail(const In* in, const double* prev, double* acc, Word* out, int w, double off, double carry,
+                       double* mx, double* abs4) {
     for (int x = 0; x < w; x += 8) {
         double d[8], f[8];
         for (int k = 0; k < 8; ++k) {
@@ -102,9 +106,9 @@ void float_row_c1_tail(const In* in, double* acc, Word* out, int w, double off, 
         }
         for (int k = 4; k < 8; ++k) f[k] += f[3];
         for (int k = 0; k < 8 && x + k < w; ++k) {
-            const double a = acc[x + k] += f[k] + carry;
+            const double a = acc[x + k] = prev[x + k] + (f[k] + carry);
             track_max(mx, std::abs(a));
-            out[x + k] = Word(a);
+            if (out) out[x + k] = Word(a);
         }
         carry = f[7] + carry;
     }
@@ -112,17 +116,19 @@ void float_row_c1_tail(const In* in, double* acc, Word* out, int w, double off, 
 
 // Four channels, pixels in pairs: s0 = s + p0, s = s + (p0 + p1).
 template <class In, class Word>
-void float_row_c4_tail(const In* in, double* acc, Word* out, const double* off, double* s, double* mx, double* abs) {
+void float_row_c4_tail(const In* in, const double* prev, double* acc, Word* out, const double* off, double* s,
+                       double* mx, double* abs) {
     for (int c = 0; c < 4; ++c) {  // one last pixel
         const double p = double(in[c]) - off[c];
         abs[c] += std::abs(p);
-        const double a = acc[c] += s[c] + p;
+        const double a = acc[c] = prev[c] + (s[c] + p);
         track_max(mx + c, std::abs(a));
-        out[c] = Word(a);
+        if (out) out[c] = Word(a);
     }
 }
 template <class In, class Word>
-void float_row_c4(const In* in, double* acc, Word* out, int w, const double* off, double* mx, double* abs) {
+void float_row_c4(const In* in, const double* prev, double* acc, Word* out, int w, const double* off, double* mx,
+                  double* abs) {
     double s[4] = {0, 0, 0, 0};
     int x = 0;
     for (; x + 2 <= w; x += 2)
@@ -133,18 +139,22 @@ void float_row_c4(const In* in, double* acc, Word* out, int w, const double* off
             abs[c] += std::abs(p1);
             const double s0 = s[c] + p0;
             s[c] = s[c] + (p0 + p1);
-            const double a0 = acc[i] += s0, a1 = acc[i + 4] += s[c];
+            const double a0 = acc[i] = prev[i] + s0;
+            const double a1 = acc[i + 4] = prev[i + 4] + s[c];
             track_max(mx + c, std::abs(a0));
             track_max(mx + c, std::abs(a1));
-            out[i] = Word(a0);
-            out[i + 4] = Word(a1);
+            if (out) out[i] = Word(a0), out[i + 4] = Word(a1);
         }
-    if (x < w) float_row_c4_tail(in + std::size_t(x) * 4, acc + std::size_t(x) * 4, out + std::size_t(x) * 4, off, s, mx, abs);
+    if (x < w) {
+        const std::size_t i = std::size_t(x) * 4;
+        float_row_c4_tail(in + i, prev + i, acc + i, out ? out + i : nullptr, off, s, mx, abs);
+    }
 }
 
 // Any other channel count: plain running sums.
 template <class In, class Word>
-void float_row_any(const In* in, double* acc, Word* out, int w, int c, const double* off, double* mx, double* abs) {
+void float_row_any(const In* in, const double* prev, double* acc, Word* out, int w, int c, const double* off,
+                   double* mx, double* abs) {
     std::vector<double> s(std::size_t(c), 0.0);
     for (int x = 0; x < w; ++x)
         for (int ch = 0; ch < c; ++ch) {
@@ -152,22 +162,24 @@ void float_row_any(const In* in, double* acc, Word* out, int w, int c, const dou
             const double v = double(in[i]) - off[ch];
             abs[ch] += std::abs(v);
             s[ch] += v;
-            const double a = acc[i] += s[ch];
+            const double a = acc[i] = prev[i] + s[ch];
             track_max(mx + ch, std::abs(a));
-            out[i] = Word(a);
+            if (out) out[i] = Word(a);
         }
 }
 
 namespace avx2 {
-bool available();  // the CPU has AVX2 (checked once)
+bool available();  // the CPU has AVX2 (checked once), and PARVO_NO_SIMD is not set
 void totals_u8_u32(const std::uint8_t* in, std::size_t stride, int rows, std::uint32_t* tot, std::size_t n);
 void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c);
-void row_u8_u32_c1(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w);
-void row_u8_u32_c4(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w);
+// Same contracts as the scalar twins; a non-null `out` is written with streaming stores.
+void row_u8_u32_c1(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w);
+void row_u8_u32_c4(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w);
 template <class Word>
-void row_f32_c1(const float* in, double* acc, Word* out, int w, double off, double* mx, double* abs4);
+void row_f32_c1(const float* in, const double* prev, double* acc, Word* out, int w, double off, double* mx, double* abs4);
 template <class Word>
-void row_f32_c4(const float* in, double* acc, Word* out, int w, const double* off, double* mx, double* abs);
+void row_f32_c4(const float* in, const double* prev, double* acc, Word* out, int w, const double* off, double* mx,
+                double* abs, bool stream);
 }  // namespace avx2
 
 }  // namespace parvo::detail::kernels

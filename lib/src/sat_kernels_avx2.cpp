@@ -91,14 +91,17 @@ void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std:
         for (std::size_t i = x; i < n; ++i) tot[i] += double(in[std::size_t(y) * stride + i]) - off[i % c];
 }
 
-// The table row goes out with streaming stores (it is not read again soon, and this saves
-// reading every output line before writing it); acc, the previous row, stays in cache.
-void row_u8_u32_c1(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w) {
+// A non-null `out` means the table is much larger than the last-level cache: the row then goes
+// out with streaming stores (not read again soon, and no read of every output line before
+// writing it) while prev/acc, a cached buffer, carries the column sums. Otherwise acc is the
+// table row itself and prev the row above it, as in cv::integral.
+template <bool NT>
+void row_u8_u32_c1_impl(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w) {
     std::uint32_t s = 0;
     int x = 0;
-    for (; x < w && (reinterpret_cast<std::uintptr_t>(out + x) & 31) != 0; ++x) {
+    for (; NT && x < w && (reinterpret_cast<std::uintptr_t>(out + x) & 31) != 0; ++x) {
         s += in[x];
-        out[x] = acc[x] += s;
+        out[x] = acc[x] = prev[x] + s;
     }
     __m256i carry = _mm256_set1_epi32(int(s));
     const __m256i last = _mm256_set1_epi32(7);
@@ -110,34 +113,45 @@ void row_u8_u32_c1(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* ou
         p0 = _mm256_add_epi32(p0, carry);
         p1 = _mm256_add_epi32(p1, carry);
         carry = _mm256_permutevar8x32_epi32(p1, last);
-        const __m256i a0 = _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(acc + x)), p0);
-        const __m256i a1 = _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(acc + x + 8)), p1);
+        const __m256i a0 = _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(prev + x)), p0);
+        const __m256i a1 = _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(prev + x + 8)), p1);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + x), a0);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + x + 8), a1);
-        _mm256_stream_si256(reinterpret_cast<__m256i*>(out + x), a0);
-        _mm256_stream_si256(reinterpret_cast<__m256i*>(out + x + 8), a1);
+        if constexpr (NT) {
+            _mm256_stream_si256(reinterpret_cast<__m256i*>(out + x), a0);
+            _mm256_stream_si256(reinterpret_cast<__m256i*>(out + x + 8), a1);
+        }
     }
     s = std::uint32_t(_mm256_extract_epi32(carry, 0));
     for (; x < w; ++x) {
         s += in[x];
-        out[x] = acc[x] += s;
+        acc[x] = prev[x] + s;
+        if (NT) out[x] = acc[x];
     }
-    _mm_sfence();
+    if (NT) _mm_sfence();
+}
+void row_u8_u32_c1(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w) {
+    out ? row_u8_u32_c1_impl<true>(in, prev, acc, out, w) : row_u8_u32_c1_impl<false>(in, prev, acc, out, w);
 }
 
-void row_u8_u32_c4(const std::uint8_t* in, std::uint32_t* acc, std::uint32_t* out, int w) {
+template <bool NT>
+void row_u8_u32_c4_impl(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w) {
     __m128i s = _mm_setzero_si128();
     for (int x = 0; x < w; ++x) {
         s = _mm_add_epi32(s, _mm_cvtepu8_epi32(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(in + 4 * x))));
-        const __m128i a = _mm_add_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(acc + 4 * x)), s);
+        const __m128i a = _mm_add_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + 4 * x)), s);
         _mm_storeu_si128(reinterpret_cast<__m128i*>(acc + 4 * x), a);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 4 * x), a);
+        if constexpr (NT) _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4 * x), a);  // 16-byte entries: aligned
     }
+    if (NT) _mm_sfence();
+}
+void row_u8_u32_c4(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w) {
+    out ? row_u8_u32_c4_impl<true>(in, prev, acc, out, w) : row_u8_u32_c4_impl<false>(in, prev, acc, out, w);
 }
 
-// Float, one channel: blocks of 8 as in sat_kernels.h's float_row_c1.
+// Float, one channel: blocks of 8 as in sat_kernels.h's float_row_c1_tail.
 template <class Word>
-void row_f32_c1(const float* in, double* acc, Word* out, int w, double off, double* mx, double* abs4) {
+void row_f32_c1(const float* in, const double* prev, double* acc, Word* out, int w, double off, double* mx, double* abs4) {
     const __m256d o = _mm256_set1_pd(off), sign = _mm256_set1_pd(-0.0);
     __m256d carry = _mm256_setzero_pd(), m = _mm256_setzero_pd(), a = _mm256_loadu_pd(abs4);
     int x = 0;
@@ -150,25 +164,29 @@ void row_f32_c1(const float* in, double* acc, Word* out, int w, double off, doub
         f0 = _mm256_add_pd(f0, carry);
         f1 = _mm256_add_pd(f1, carry);
         carry = _mm256_permute4x64_pd(f1, 0xFF);
-        const __m256d a0 = _mm256_add_pd(_mm256_loadu_pd(acc + x), f0);
-        const __m256d a1 = _mm256_add_pd(_mm256_loadu_pd(acc + x + 4), f1);
+        const __m256d a0 = _mm256_add_pd(_mm256_loadu_pd(prev + x), f0);
+        const __m256d a1 = _mm256_add_pd(_mm256_loadu_pd(prev + x + 4), f1);
         _mm256_storeu_pd(acc + x, a0);
         _mm256_storeu_pd(acc + x + 4, a1);
         m = _mm256_max_pd(_mm256_andnot_pd(sign, a0), m);  // max_pd(new, m): NaN never replaces m
         m = _mm256_max_pd(_mm256_andnot_pd(sign, a1), m);
-        store4(out + x, a0);
-        store4(out + x + 4, a1);
+        if (out) {
+            store4(out + x, a0);
+            store4(out + x + 4, a1);
+        }
     }
     _mm256_storeu_pd(abs4, a);
     double mm[4];
     _mm256_storeu_pd(mm, m);
     for (double v : mm) *mx = v > *mx ? v : *mx;
-    if (x < w) float_row_c1_tail(in + x, acc + x, out + x, w - x, off, _mm256_cvtsd_f64(carry), mx, abs4);
+    if (x < w)
+        float_row_c1_tail(in + x, prev + x, acc + x, out ? out + x : nullptr, w - x, off, _mm256_cvtsd_f64(carry), mx, abs4);
 }
 
 // Float, four channels: pairs of pixels as in sat_kernels.h's float_row_c4.
-template <class Word>
-void row_f32_c4(const float* in, double* acc, Word* out, int w, const double* off, double* mx, double* abs) {
+template <int Mode, class Word>  // Mode 0: no out, 1: out, 2: out streamed
+void row_f32_c4_impl(const float* in, const double* prev, double* acc, Word* out, int w, const double* off, double* mx,
+                     double* abs) {
     const __m256d o = _mm256_loadu_pd(off), sign = _mm256_set1_pd(-0.0);
     __m256d s = _mm256_setzero_pd(), m = _mm256_loadu_pd(mx), a = _mm256_loadu_pd(abs);
     int x = 0;
@@ -178,28 +196,36 @@ void row_f32_c4(const float* in, double* acc, Word* out, int w, const double* of
         a = _mm256_add_pd(a, _mm256_andnot_pd(sign, p1));
         const __m256d s0 = _mm256_add_pd(s, p0);
         s = _mm256_add_pd(s, _mm256_add_pd(p0, p1));
-        const __m256d a0 = _mm256_add_pd(_mm256_loadu_pd(acc + 4 * x), s0);
-        const __m256d a1 = _mm256_add_pd(_mm256_loadu_pd(acc + 4 * x + 4), s);
+        const __m256d a0 = _mm256_add_pd(_mm256_loadu_pd(prev + 4 * x), s0);
+        const __m256d a1 = _mm256_add_pd(_mm256_loadu_pd(prev + 4 * x + 4), s);
         _mm256_storeu_pd(acc + 4 * x, a0);
         _mm256_storeu_pd(acc + 4 * x + 4, a1);
         m = _mm256_max_pd(_mm256_andnot_pd(sign, a0), m);
         m = _mm256_max_pd(_mm256_andnot_pd(sign, a1), m);
-        stream4(out + 4 * x, a0);
-        stream4(out + 4 * x + 4, a1);
+        if constexpr (Mode == 1) store4(out + 4 * x, a0), store4(out + 4 * x + 4, a1);
+        if constexpr (Mode == 2) stream4(out + 4 * x, a0), stream4(out + 4 * x + 4, a1);
     }
-    _mm_sfence();
+    if (Mode == 2) _mm_sfence();
     _mm256_storeu_pd(mx, m);
     _mm256_storeu_pd(abs, a);
     if (x < w) {
         double sv[4];
         _mm256_storeu_pd(sv, s);
-        float_row_c4_tail(in + 4 * x, acc + 4 * x, out + 4 * x, off, sv, mx, abs);
+        const std::size_t i = std::size_t(x) * 4;
+        float_row_c4_tail(in + i, prev + i, acc + i, out ? out + i : nullptr, off, sv, mx, abs);
     }
 }
+template <class Word>
+void row_f32_c4(const float* in, const double* prev, double* acc, Word* out, int w, const double* off, double* mx,
+                double* abs, bool stream) {
+    if (!out) row_f32_c4_impl<0>(in, prev, acc, out, w, off, mx, abs);
+    else if (!stream) row_f32_c4_impl<1>(in, prev, acc, out, w, off, mx, abs);
+    else row_f32_c4_impl<2>(in, prev, acc, out, w, off, mx, abs);
+}
 
-template void row_f32_c1<float>(const float*, double*, float*, int, double, double*, double*);
-template void row_f32_c1<double>(const float*, double*, double*, int, double, double*, double*);
-template void row_f32_c4<float>(const float*, double*, float*, int, const double*, double*, double*);
-template void row_f32_c4<double>(const float*, double*, double*, int, const double*, double*, double*);
+template void row_f32_c1<float>(const float*, const double*, double*, float*, int, double, double*, double*);
+template void row_f32_c1<double>(const float*, const double*, double*, double*, int, double, double*, double*);
+template void row_f32_c4<float>(const float*, const double*, double*, float*, int, const double*, double*, double*, bool);
+template void row_f32_c4<double>(const float*, const double*, double*, double*, int, const double*, double*, double*, bool);
 
 }  // namespace parvo::detail::kernels::avx2

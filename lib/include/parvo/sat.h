@@ -11,9 +11,10 @@
 // entries, so the storage decides the precision (the bounds are in value units, per channel):
 //   exact32/64/128  integer codes, modular arithmetic: every box sum is exact while it fits the
 //                   word (exact32: area * max code < 2^32, see max_exact_area()). Float input in
-//                   these modes is fixed point: codes = round(v / unit()), error <= unit()/2.
+//                   these modes is fixed point: codes = round(v / unit()), error <= unit()/2
+//                   per texel, and none for half input once unit() <= 2^-24 (auto does that).
 //   float64         doubles of v - offset(c): |box sum error| <= entry_error(c) * 4, with
-//                   entry_error = (W+H+strips+1) * 2^-53 * sum|v - offset| (a rigorous bound).
+//                   entry_error = (W+2H+strips+4) * 2^-53 * sum|v - offset| (a rigorous bound).
 //   float32         the same accumulated in double, stored as float: adds 2^-24 |T| per corner;
 //                   mean-offset values keep |T| small (cv::integral's plain float32 table is off
 //                   by up to 0.5 per texel on a 4096² image).
@@ -37,7 +38,8 @@
 // Pitfalls: tables sum the stored values — decode sRGB and premultiply first (parvo/color.h)
 // if you need linear light. A NaN poisons every entry below and right of it, so non-finite
 // input is an error unless fix_nan repairs it. Order 2/3 tables need exact storage (integer
-// input, or float input in fixed point), 8-16 bytes per entry and channel.
+// input, or float input in fixed point), 8-16 bytes per entry and channel. The builder uses
+// AVX2 where the CPU has it, with the same bits as without (PARVO_NO_SIMD=1 forces scalar).
 #pragma once
 #include <parvo/filter.h>
 #include <parvo/image.h>
@@ -62,10 +64,11 @@ template <> struct EnumNames<SatStorage> {
 };
 
 struct SatOptions {
-    SatStorage storage = SatStorage::automatic;  // auto: exact32 if every box fits, else exact64
-                                                 // (integers); float32 (half/float; float64 if
-                                                 // float32 would overflow); float64 (double);
-                                                 // order >= 2: exact64/exact128 as needed
+    SatStorage storage = SatStorage::automatic;  // auto: integers exact32 if every box fits,
+                                                 // else exact64; half exact64 fixed point when
+                                                 // lossless (else float64); float float32
+                                                 // (float64 if it would overflow); double
+                                                 // float64; order >= 2 exact64/exact128
     int order = 1;                  // 1 box (Crow), 2 tent, 3 quadratic B-spline
     FixNan fix_nan = FixNan::none;  // none: non-finite input is an Error naming count and place
     std::size_t max_memory = 0;     // bytes the table may take; 0 = no cap
