@@ -248,6 +248,7 @@ struct IntKernel {
     static constexpr bool needs_scratch = false;
     const Image& img;
     bool stream = false;  // non-temporal table stores
+    static constexpr std::uint32_t zero4[4] = {0, 0, 0, 0};
     const In* row(int y, In*) const { return img.row<In>(y); }
     bool strip_totals(int y0, int y1, A* tot) const {  // whole strips in registers where possible
         if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
@@ -260,8 +261,9 @@ struct IntKernel {
     void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals(in, tot, w, c); }
     void rows(const In* in, const A* prev, A* acc, Word* out, int w, int c, double*, double*) const {
         if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
-            if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c1(in, prev, acc, out, w);
-            if (c == 4 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c4(in, prev, acc, out, w);
+            if (c == 1 && kernels::avx512::available()) return kernels::avx512::row_u8_u32_c1(in, prev, acc, out, w, 0);
+            if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c1(in, prev, acc, out, w, 0);
+            if (c == 4 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c4(in, prev, acc, out, w, zero4);
         }
         kernels::sat_row_int(in, prev, acc, out, w, c);
     }
@@ -501,10 +503,12 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
         d.max_code = integer_max_code(img.storage());
         d.is_signed = false;
         with_word(d.storage, [&]<class W>() {
-            switch (img.storage()) {
-                case DataType::uint8: run_strips(d, IntKernel<std::uint8_t, W>{img, stream}, progress); break;
-                case DataType::uint16: run_strips(d, IntKernel<std::uint16_t, W>{img, stream}, progress); break;
-                default: run_strips(d, IntKernel<std::uint32_t, W>{img, stream}, progress); break;
+            if constexpr (!std::is_floating_point_v<W>) {
+                switch (img.storage()) {
+                    case DataType::uint8: run_strips(d, IntKernel<std::uint8_t, W>{img, stream}, progress); break;
+                    case DataType::uint16: run_strips(d, IntKernel<std::uint16_t, W>{img, stream}, progress); break;
+                    default: run_strips(d, IntKernel<std::uint32_t, W>{img, stream}, progress); break;
+                }
             }
         });
         d.max_abs.assign(std::size_t(d.c), 0.0);

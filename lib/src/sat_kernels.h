@@ -66,12 +66,13 @@ template <class In, class A> void column_totals(const In* in, A* tot, int w, int
 // when given, gets a copy (the streaming case: prev and acc are then the same cached buffer).
 // Integer words wrap modulo 2^bits, which keeps box sums exact.
 template <class In, class A, class Word>
-void sat_row_int(const In* in, const A* prev, A* acc, Word* out, int w, int c) {
+void sat_row_int(const In* in, const A* prev, A* acc, Word* out, int w, int c, const A* carry = nullptr) {
     by_channels(c, [&]<int C>() {
         const int cc = C ? C : c;  // compile-time for 1-4 channels: the running sums stay in registers
         A regs[C ? C : 1] = {};
         std::vector<A> heap(C ? 0 : std::size_t(c), A(0));
         A* s = C ? regs : heap.data();
+        if (carry) std::copy(carry, carry + cc, s);  // the row's sum left of this band
         for (int x = 0; x < w; ++x)
             for (int ch = 0; ch < cc; ++ch) {
                 const std::size_t i = std::size_t(x) * cc + ch;
@@ -173,13 +174,21 @@ bool available();  // the CPU has AVX2 (checked once), and PARVO_NO_SIMD is not 
 void totals_u8_u32(const std::uint8_t* in, std::size_t stride, int rows, std::uint32_t* tot, std::size_t n);
 void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c);
 // Same contracts as the scalar twins; a non-null `out` is written with streaming stores.
-void row_u8_u32_c1(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w);
-void row_u8_u32_c4(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w);
+void row_u8_u32_c1(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w,
+                   std::uint32_t carry);
+void row_u8_u32_c4(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w,
+                   const std::uint32_t* carry);
 template <class Word>
 void row_f32_c1(const float* in, const double* prev, double* acc, Word* out, int w, double off, double* mx, double* abs4);
 template <class Word>
 void row_f32_c4(const float* in, const double* prev, double* acc, Word* out, int w, const double* off, double* mx,
                 double* abs, bool stream);
 }  // namespace avx2
+
+namespace avx512 {
+bool available();  // AVX-512 F+BW, and neither PARVO_NO_SIMD nor PARVO_NO_AVX512 set
+void row_u8_u32_c1(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w,
+                   std::uint32_t carry);
+}  // namespace avx512
 
 }  // namespace parvo::detail::kernels

@@ -6,6 +6,9 @@
 
 #include <immintrin.h>
 
+#include <algorithm>
+#include <vector>
+
 namespace parvo::detail::kernels::avx2 {
 
 namespace {
@@ -40,55 +43,45 @@ template <class Word> inline void stream4(Word* p, __m256d v) {
 
 }  // namespace
 
-// Column totals of rows [0, n) of 8-bit data (stride in bytes), 32 columns at a time in
-// registers: the input is read once and the totals written once.
+// Column totals of `rows` rows of 8-bit data (stride in bytes): read row by row (sequential,
+// what the prefetcher wants), summed in 16-bit lanes of a cached row (257 * 255 < 2^16), and
+// widened into tot once per 256 rows.
 void totals_u8_u32(const std::uint8_t* in, std::size_t stride, int rows, std::uint32_t* tot, std::size_t n) {
-    std::size_t x = 0;
-    for (; x + 32 <= n; x += 32) {
-        __m256i t0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x));
-        __m256i t1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x + 8));
-        __m256i t2 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x + 16));
-        __m256i t3 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tot + x + 24));
-        for (int y = 0; y < rows; ++y) {
-            const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + std::size_t(y) * stride + x));
-            const __m128i lo = _mm256_castsi256_si128(b), hi = _mm256_extracti128_si256(b, 1);
-            t0 = _mm256_add_epi32(t0, _mm256_cvtepu8_epi32(lo));
-            t1 = _mm256_add_epi32(t1, _mm256_cvtepu8_epi32(_mm_srli_si128(lo, 8)));
-            t2 = _mm256_add_epi32(t2, _mm256_cvtepu8_epi32(hi));
-            t3 = _mm256_add_epi32(t3, _mm256_cvtepu8_epi32(_mm_srli_si128(hi, 8)));
+    thread_local std::vector<std::uint16_t> part;
+    part.assign(n + 16, 0);
+    for (int y0 = 0; y0 < rows; y0 += 256) {
+        const int y1 = std::min(rows, y0 + 256);
+        for (int y = y0; y < y1; ++y) {
+            const std::uint8_t* r = in + std::size_t(y) * stride;
+            std::size_t x = 0;
+            for (; x + 32 <= n; x += 32) {
+                const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + x));
+                __m256i* p = reinterpret_cast<__m256i*>(part.data() + x);
+                _mm256_storeu_si256(p, _mm256_add_epi16(_mm256_loadu_si256(p), _mm256_cvtepu8_epi16(_mm256_castsi256_si128(b))));
+                _mm256_storeu_si256(p + 1, _mm256_add_epi16(_mm256_loadu_si256(p + 1), _mm256_cvtepu8_epi16(_mm256_extracti128_si256(b, 1))));
+            }
+            for (; x < n; ++x) part[x] = std::uint16_t(part[x] + r[x]);
         }
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x), t0);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x + 8), t1);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x + 16), t2);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tot + x + 24), t3);
+        for (std::size_t x = 0; x < n; ++x) tot[x] += part[x];
+        std::fill(part.begin(), part.end(), std::uint16_t(0));
     }
-    for (int y = 0; y < rows; ++y)
-        for (std::size_t i = x; i < n; ++i) tot[i] += in[std::size_t(y) * stride + i];
 }
 
-// Column totals of float rows minus the offset, in double, 16 values at a time in registers
-// (per value the same additions, in the same row order, as the scalar loop). c must divide 4.
+// Column totals of float rows minus the offset, in double, row by row (sequential reads; tot
+// is a cached row). Per value the same additions, in the same row order, as the scalar loop.
+// c must divide 4.
 void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c) {
     const __m256d o = c == 1 ? _mm256_set1_pd(off[0])
                              : c == 2 ? _mm256_setr_pd(off[0], off[1], off[0], off[1]) : _mm256_loadu_pd(off);
-    std::size_t x = 0;
-    for (; x + 16 <= n; x += 16) {
-        __m256d t0 = _mm256_loadu_pd(tot + x), t1 = _mm256_loadu_pd(tot + x + 4);
-        __m256d t2 = _mm256_loadu_pd(tot + x + 8), t3 = _mm256_loadu_pd(tot + x + 12);
-        for (int y = 0; y < rows; ++y) {
-            const float* r = in + std::size_t(y) * stride + x;
-            t0 = _mm256_add_pd(t0, _mm256_sub_pd(load4(r), o));
-            t1 = _mm256_add_pd(t1, _mm256_sub_pd(load4(r + 4), o));
-            t2 = _mm256_add_pd(t2, _mm256_sub_pd(load4(r + 8), o));
-            t3 = _mm256_add_pd(t3, _mm256_sub_pd(load4(r + 12), o));
+    for (int y = 0; y < rows; ++y) {
+        const float* r = in + std::size_t(y) * stride;
+        std::size_t x = 0;
+        for (; x + 8 <= n; x += 8) {
+            _mm256_storeu_pd(tot + x, _mm256_add_pd(_mm256_loadu_pd(tot + x), _mm256_sub_pd(load4(r + x), o)));
+            _mm256_storeu_pd(tot + x + 4, _mm256_add_pd(_mm256_loadu_pd(tot + x + 4), _mm256_sub_pd(load4(r + x + 4), o)));
         }
-        _mm256_storeu_pd(tot + x, t0);
-        _mm256_storeu_pd(tot + x + 4, t1);
-        _mm256_storeu_pd(tot + x + 8, t2);
-        _mm256_storeu_pd(tot + x + 12, t3);
+        for (; x < n; ++x) tot[x] += double(r[x]) - off[x % c];
     }
-    for (int y = 0; y < rows; ++y)
-        for (std::size_t i = x; i < n; ++i) tot[i] += double(in[std::size_t(y) * stride + i]) - off[i % c];
 }
 
 // A non-null `out` means the table is much larger than the last-level cache: the row then goes
@@ -96,20 +89,30 @@ void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std:
 // writing it) while prev/acc, a cached buffer, carries the column sums. Otherwise acc is the
 // table row itself and prev the row above it, as in cv::integral.
 template <bool NT>
-void row_u8_u32_c1_impl(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w) {
-    std::uint32_t s = 0;
+void row_u8_u32_c1_impl(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w,
+                        std::uint32_t s) {
     int x = 0;
-    for (; NT && x < w && (reinterpret_cast<std::uintptr_t>(out + x) & 31) != 0; ++x) {
+    // Scalar up to a 32-byte boundary of the written row: no store straddles two cache lines.
+    const std::uint32_t* aligned_to = NT ? out : acc;
+    for (; x < w && (reinterpret_cast<std::uintptr_t>(aligned_to + x) & 31) != 0; ++x) {
         s += in[x];
-        out[x] = acc[x] = prev[x] + s;
+        acc[x] = prev[x] + s;
+        if (NT) out[x] = acc[x];
     }
     __m256i carry = _mm256_set1_epi32(int(s));
     const __m256i last = _mm256_set1_epi32(7);
+    // Element 7 of each 128-bit lane of 16-bit values, broadcast within the lane.
+    const __m256i seventh = _mm256_set1_epi16(0x0F0E);
     for (; x + 16 <= w; x += 16) {
-        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + x));
-        __m256i p0 = prefix8(_mm256_cvtepu8_epi32(b));
-        __m256i p1 = prefix8(_mm256_cvtepu8_epi32(_mm_srli_si128(b, 8)));
-        p1 = _mm256_add_epi32(p1, _mm256_permutevar8x32_epi32(p0, last));
+        // The prefix of 16 bytes fits 16 bits (16 * 255): sum in 16-bit lanes, widen once.
+        __m256i v = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in + x)));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 2));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 4));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 8));
+        const __m256i t = _mm256_shuffle_epi8(v, seventh);
+        v = _mm256_add_epi16(v, _mm256_permute2x128_si256(t, t, 0x08));
+        __m256i p0 = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(v));
+        __m256i p1 = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(v, 1));
         p0 = _mm256_add_epi32(p0, carry);
         p1 = _mm256_add_epi32(p1, carry);
         carry = _mm256_permutevar8x32_epi32(p1, last);
@@ -130,13 +133,15 @@ void row_u8_u32_c1_impl(const std::uint8_t* in, const std::uint32_t* prev, std::
     }
     if (NT) _mm_sfence();
 }
-void row_u8_u32_c1(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w) {
-    out ? row_u8_u32_c1_impl<true>(in, prev, acc, out, w) : row_u8_u32_c1_impl<false>(in, prev, acc, out, w);
+void row_u8_u32_c1(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w,
+                   std::uint32_t carry) {
+    out ? row_u8_u32_c1_impl<true>(in, prev, acc, out, w, carry) : row_u8_u32_c1_impl<false>(in, prev, acc, out, w, carry);
 }
 
 template <bool NT>
-void row_u8_u32_c4_impl(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w) {
-    __m128i s = _mm_setzero_si128();
+void row_u8_u32_c4_impl(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w,
+                        const std::uint32_t* carry) {
+    __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(carry));
     for (int x = 0; x < w; ++x) {
         s = _mm_add_epi32(s, _mm_cvtepu8_epi32(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(in + 4 * x))));
         const __m128i a = _mm_add_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + 4 * x)), s);
@@ -145,8 +150,9 @@ void row_u8_u32_c4_impl(const std::uint8_t* in, const std::uint32_t* prev, std::
     }
     if (NT) _mm_sfence();
 }
-void row_u8_u32_c4(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w) {
-    out ? row_u8_u32_c4_impl<true>(in, prev, acc, out, w) : row_u8_u32_c4_impl<false>(in, prev, acc, out, w);
+void row_u8_u32_c4(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w,
+                   const std::uint32_t* carry) {
+    out ? row_u8_u32_c4_impl<true>(in, prev, acc, out, w, carry) : row_u8_u32_c4_impl<false>(in, prev, acc, out, w, carry);
 }
 
 // Float, one channel: blocks of 8 as in sat_kernels.h's float_row_c1_tail.

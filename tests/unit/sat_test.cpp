@@ -471,7 +471,7 @@ TEST_CASE("the references themselves: constants, areas, weights", "[sat]") {
     CHECK(reference_quad_average(img, {{{2, 1}, {3, 1}, {2, 2}, {2, 2}}}, 0, {}) == Approx(1.25).epsilon(1e-13));
 }
 
-TEST_CASE("AVX2 and scalar builders, streamed or not, give the same bits", "[sat]") {
+TEST_CASE("AVX-512, AVX2 and scalar builders, streamed or not, give the same bits", "[sat]") {
     for (int c : {1, 4}) {
         for (DataType type : {DataType::uint8, DataType::float32}) {
             const Image img = noise(1027, 37, c, type, 73 + c, 3.0, -1.0);
@@ -479,6 +479,9 @@ TEST_CASE("AVX2 and scalar builders, streamed or not, give the same bits", "[sat
                 SatOptions o;
                 o.storage = st;
                 const Sat simd = build_sat(img, o);
+                ::setenv("PARVO_NO_AVX512", "1", 1);  // AVX2 where AVX-512 would be used
+                const Sat avx2 = build_sat(img, o);
+                ::unsetenv("PARVO_NO_AVX512");
                 ::setenv("PARVO_NO_SIMD", "1", 1);
                 const Sat scalar = build_sat(img, o);
                 ::unsetenv("PARVO_NO_SIMD");
@@ -492,6 +495,7 @@ TEST_CASE("AVX2 and scalar builders, streamed or not, give the same bits", "[sat
                 for (int y = 0; y <= img.height(); ++y) {
                     const std::size_t row = simd.word_bytes() * c * 1028;
                     REQUIRE(std::memcmp(simd.entry(0, y), scalar.entry(0, y), row) == 0);
+                    REQUIRE(std::memcmp(simd.entry(0, y), avx2.entry(0, y), row) == 0);
                     REQUIRE(std::memcmp(simd.entry(0, y), streamed.entry(0, y), row) == 0);
                     REQUIRE(std::memcmp(simd.entry(0, y), streamed_scalar.entry(0, y), row) == 0);
                 }
