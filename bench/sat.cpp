@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
         j["peer_table_mib"] = double(sum.total() * sum.elemSize()) / 1048576.0;
         j["input_mib"] = in_mib;
         j["ours_threads"] = threads;
-        j["peer_threads"] = cv::getNumThreads();
+        j["peer_threads"] = 1;  // cv::integral has no parallel loop (cv::getNumThreads() is the pool)
         j["runs"] = runs;
         j["ours_max_error"] = e.ours;
         j["ours_error_bound"] = e.bound;

@@ -13,15 +13,6 @@ namespace parvo::detail::kernels::avx2 {
 
 namespace {
 
-// Inclusive prefix of 8 uint32 lanes.
-inline __m256i prefix8(__m256i v) {
-    v = _mm256_add_epi32(v, _mm256_slli_si256(v, 4));
-    v = _mm256_add_epi32(v, _mm256_slli_si256(v, 8));
-    __m256i t = _mm256_shuffle_epi32(v, 0xFF);  // each 128-bit lane's total
-    t = _mm256_permute2x128_si256(t, t, 0x08);  // lower lane's total, into the upper lane
-    return _mm256_add_epi32(v, t);
-}
-
 // The float block prefix of sat_kernels.h: [d0, d0+d1, (d1+d2)+d0, (d2+d3)+(d0+d1)].
 inline __m256d prefix4(__m256d v) {
     const __m256d s1 = _mm256_blend_pd(_mm256_permute4x64_pd(v, 0x90), _mm256_setzero_pd(), 0x1);
