@@ -315,12 +315,13 @@ struct FloatKernel {
     const double* offset_row;  // offset[ch] repeated per pixel: pass 1 is one vector loop
     bool strip_totals(int y0, int y1, A* tot) const {
         const int c = img.channels();
-        if constexpr (std::is_same_v<In, float>) {
-            if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available()) {
-                kernels::avx2::totals_f32(img.row<float>(y0), std::size_t(img.width()) * c, y1 - y0, tot,
-                                          std::size_t(img.width()) * c, offset, c);
-                return true;
-            }
+        if constexpr (std::is_same_v<In, float>) {  // AVX2 or its scalar twin: the same bits
+            const std::size_t n = std::size_t(img.width()) * c;
+            if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available())
+                kernels::avx2::totals_f32(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
+            else
+                kernels::float_totals(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
+            return true;
         }
         return false;
     }

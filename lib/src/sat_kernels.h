@@ -62,6 +62,26 @@ template <class In, class A> void column_totals(const In* in, A* tot, int w, int
     for (std::size_t i = 0; i < n; ++i) tot[i] += A(in[i]);
 }
 
+// Column totals of float rows minus the offset, for a strip: rows in groups of g <= 4, each
+// group's values combined as (d0 + d1) + (d2 + d3) (or (d0 + d1) + d2, d0 + d1, d0) before
+// meeting the totals row, a quarter of the traffic. `x0` is the first value's index in the row
+// (for its channel).
+inline void float_totals_group(const float* r, std::size_t stride, int g, double* tot, std::size_t n, const double* off,
+                               int c, std::size_t x0) {
+    for (std::size_t x = 0; x < n; ++x) {
+        const double o = off[(x0 + x) % std::size_t(c)];
+        double t = double(r[x]) - o;
+        if (g >= 2) t = t + (double(r[stride + x]) - o);
+        if (g == 3) t = t + (double(r[2 * stride + x]) - o);
+        if (g == 4) t = t + ((double(r[2 * stride + x]) - o) + (double(r[3 * stride + x]) - o));
+        tot[x] += t;
+    }
+}
+inline void float_totals(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c) {
+    for (int y = 0; y < rows; y += 4)
+        float_totals_group(in + std::size_t(y) * stride, stride, std::min(4, rows - y), tot, n, off, c, 0);
+}
+
 // One table row. s = running row sum; acc[i] = prev[i] + s (prev: the table row above); out,
 // when given, gets a copy (the streaming case: prev and acc are then the same cached buffer).
 // Integer words wrap modulo 2^bits, which keeps box sums exact.

@@ -58,20 +58,25 @@ void totals_u8_u32(const std::uint8_t* in, std::size_t stride, int rows, std::ui
     }
 }
 
-// Column totals of float rows minus the offset, in double, row by row (sequential reads; tot
-// is a cached row). Per value the same additions, in the same row order, as the scalar loop.
-// c must divide 4.
+// Column totals of float rows minus the offset, in double, as float_totals in sat_kernels.h:
+// rows in groups of four, ((d0 + d1) + (d2 + d3)) added to the cached totals row. c must divide 4.
 void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c) {
     const __m256d o = c == 1 ? _mm256_set1_pd(off[0])
                              : c == 2 ? _mm256_setr_pd(off[0], off[1], off[0], off[1]) : _mm256_loadu_pd(off);
-    for (int y = 0; y < rows; ++y) {
+    for (int y = 0; y < rows; y += 4) {
+        const int g = std::min(4, rows - y);
         const float* r = in + std::size_t(y) * stride;
         std::size_t x = 0;
-        for (; x + 8 <= n; x += 8) {
-            _mm256_storeu_pd(tot + x, _mm256_add_pd(_mm256_loadu_pd(tot + x), _mm256_sub_pd(load4(r + x), o)));
-            _mm256_storeu_pd(tot + x + 4, _mm256_add_pd(_mm256_loadu_pd(tot + x + 4), _mm256_sub_pd(load4(r + x + 4), o)));
+        for (; x + 4 <= n; x += 4) {
+            __m256d t = _mm256_sub_pd(load4(r + x), o);
+            if (g >= 2) t = _mm256_add_pd(t, _mm256_sub_pd(load4(r + stride + x), o));
+            if (g == 3) t = _mm256_add_pd(t, _mm256_sub_pd(load4(r + 2 * stride + x), o));
+            if (g == 4)
+                t = _mm256_add_pd(t, _mm256_add_pd(_mm256_sub_pd(load4(r + 2 * stride + x), o),
+                                                   _mm256_sub_pd(load4(r + 3 * stride + x), o)));
+            _mm256_storeu_pd(tot + x, _mm256_add_pd(_mm256_loadu_pd(tot + x), t));
         }
-        for (; x < n; ++x) tot[x] += double(r[x]) - off[x % c];
+        if (x < n) float_totals_group(r + x, stride, g, tot + x, n - x, off, c, x);
     }
 }
 

@@ -472,9 +472,9 @@ TEST_CASE("the references themselves: constants, areas, weights", "[sat]") {
 }
 
 TEST_CASE("AVX-512, AVX2 and scalar builders, streamed or not, give the same bits", "[sat]") {
-    for (int c : {1, 4}) {
+    for (auto [c, h] : {std::pair{1, 37}, std::pair{4, 37}, std::pair{1, 45}, std::pair{2, 45}}) {  // strips of 5 and 6 rows
         for (DataType type : {DataType::uint8, DataType::float32}) {
-            const Image img = noise(1027, 37, c, type, 73 + c, 3.0, -1.0);
+            const Image img = noise(1027, h, c, type, 73 + c, 3.0, -1.0);
             for (SatStorage st : {SatStorage::automatic, SatStorage::float64}) {
                 SatOptions o;
                 o.storage = st;
