@@ -7,7 +7,6 @@
 namespace {
 
 enum class ColorOpt { auto_, linear, srgb, raw };
-enum class Construction { cascade, direct };
 
 }  // namespace
 
@@ -16,17 +15,11 @@ template <> struct parvo::EnumNames<ColorOpt> {
     static constexpr std::pair<ColorOpt, std::string_view> names[] = {
         {ColorOpt::auto_, "auto"}, {ColorOpt::linear, "linear"}, {ColorOpt::srgb, "srgb"}, {ColorOpt::raw, "raw"}};
 };
-template <> struct parvo::EnumNames<Construction> {
-    static constexpr std::string_view what = "construction";
-    static constexpr std::pair<Construction, std::string_view> names[] = {{Construction::cascade, "cascade"},
-                                                                          {Construction::direct, "direct"}};
-};
 
 int main(int argc, char** argv) {
     std::string input, output, wrap = "clamp", type, max_memory, compare;
     std::optional<float> coverage;
     ColorOpt color = ColorOpt::auto_;
-    Construction construction = Construction::cascade;
     parvo::MakeTextureOptions o;
     std::optional<parvo::Layout> layout;
     return parvo::cli::run(
@@ -54,7 +47,9 @@ int main(int argc, char** argv) {
                     "} (default: mip, or levels when the name has %d)");
             lay->type_name("NAME");
             parvo::cli::add_enum(app, "--colorspace", color, "Input colour space (raw: data, never linearized)");
-            parvo::cli::add_enum(app, "--construction", construction, "Build each level from the previous one or from level 0");
+            parvo::cli::add_enum(app, "--construction", o.pyramid.construction,
+                                 "Build each level from the previous one (cascade) or from level 0 (direct); auto "
+                                 "cascades box only");
             parvo::cli::add_enum(app, "--fixnan", o.pyramid.fix_nan, "Repair non-finite pixels (none: refuse them)");
             app.add_flag("--allow-negative", o.pyramid.allow_negative,
                          "Keep negative-lobe overshoot (lanczos3, kaiser, mitchell) instead of clamping to the local range");
@@ -71,11 +66,16 @@ int main(int argc, char** argv) {
             app.add_option("--max-memory", max_memory, "Refuse inputs needing more memory than this (e.g. 4G; default: half the RAM)");
             app.add_option("--report", c.report, "Write a JSON report: per-level sizes, times and error against a "
                                                  "double-precision direct reference");
+            app.add_flag("--normal-map", o.normal_map,
+                         "Input is a normal map: average, renormalize each level, add a roughness channel");
+            parvo::cli::add_enum(app, "--roughness", o.normal.roughness, "With --normal-map: the lost length r as");
+            app.add_option("--specular-power", o.normal.specular_power,
+                           "With --normal-map --roughness toksvig: the specular exponent (default: 32)")
+                ->check(parvo::cli::finite_range(1e-6, 1e9));
             app.add_option("--compare", compare, "With --report: also measure this pyramid file (e.g. maketx's) against the reference");
         },
         [&](const parvo::cli::Common& c) {
             o.pyramid.wrap = parvo::parse_wrap(wrap);
-            o.pyramid.cascade = construction == Construction::cascade;
             o.pyramid.coverage_alpha = coverage;
             if (!type.empty()) o.write.type = parvo::parse_enum<parvo::DataType>(type);
             if (color != ColorOpt::auto_)

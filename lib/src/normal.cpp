@@ -1,0 +1,333 @@
+// Height → normal: separable derivative kernels with unit ramp gain, edges per axis, encodings.
+#include <parvo/normal.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace parvo {
+
+DerivativeTaps derivative_taps(DerivKernel k, double sigma) {
+    DerivativeTaps t;
+    auto three = [&](double a, double b) {  // smoothing [a b a]/(2a+b), derivative [-1 0 1]/2
+        t.radius = 1;
+        t.d = {-0.5, 0.0, 0.5};
+        t.s = {a / (2 * a + b), b / (2 * a + b), a / (2 * a + b)};
+    };
+    switch (k) {
+        case DerivKernel::central: three(0, 1); break;
+        case DerivKernel::sobel: three(1, 2); break;
+        case DerivKernel::prewitt: three(1, 1); break;
+        case DerivKernel::scharr: three(3, 10); break;  // Scharr's 3×3: best rotational accuracy
+        case DerivKernel::gaussian: {
+            if (!(sigma >= 0.3 && sigma <= 64)) throw UsageError("gaussian sigma must be in [0.3, 64] texels");
+            t.radius = int(std::ceil(3 * sigma));
+            const int n = 2 * t.radius + 1;
+            t.d.assign(n, 0);
+            t.s.assign(n, 0);
+            double ssum = 0, dgain = 0;
+            for (int i = 0; i < n; ++i) {
+                const double x = i - t.radius, g = std::exp(-x * x / (2 * sigma * sigma));
+                t.s[i] = g;
+                t.d[i] = x * g;  // −g'(x) up to a constant: correlation taps of the derivative
+                ssum += g;
+                dgain += x * t.d[i];
+            }
+            for (int i = 0; i < n; ++i) {
+                t.s[i] /= ssum;
+                t.d[i] /= dgain;  // Σ k·d_k = 1: a ramp of slope 1 gives exactly 1
+            }
+            break;
+        }
+    }
+    return t;
+}
+
+double strength(const NormalOptions& o, int width) {
+    double texel = o.texel_size > 0 ? o.texel_size : o.tile_size > 0 ? o.tile_size / std::max(1, width) : 1.0;
+    return o.scale * o.height_range / texel;
+}
+
+double quantization_tilt_degrees(const NormalOptions& o, int width, DataType t) {
+    if (!is_integer(t)) return 0;
+    const double q = t == DataType::uint8 ? 1 / 255.0 : t == DataType::uint16 ? 1 / 65535.0 : 1 / 4294967295.0;
+    const DerivativeTaps k = derivative_taps(o.kernel, o.sigma);
+    double peak = 0;  // response to a one-step edge between texels 0 and 1
+    for (int i = k.radius + 1; i < int(k.d.size()); ++i) peak += k.d[i];
+    return std::atan(std::abs(strength(o, width)) * q * peak) * 180 / M_PI;
+}
+
+std::vector<float> height_plane(const Image& img, HeightChannel c) {
+    const int w = img.width(), h = img.height(), nc = img.channels();
+    int ch = 0;
+    switch (c) {
+        case HeightChannel::luma: ch = -1; break;
+        case HeightChannel::r: ch = 0; break;
+        case HeightChannel::g: ch = 1; break;
+        case HeightChannel::b: ch = 2; break;
+        case HeightChannel::a: ch = img.spec().alpha_channel >= 0 ? img.spec().alpha_channel : (nc == 4 ? 3 : 99); break;
+    }
+    if (ch >= nc) throw Error("no channel '" + std::string(to_string(c)) + "' (the image has " + std::to_string(nc) + ")");
+    const bool rgb = ch < 0 && nc >= 3;
+    if (ch < 0 && !rgb) ch = 0;  // grey or grey+alpha: luma is channel 0
+    std::vector<float> out(std::size_t(w) * h);
+    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& r) {
+        std::vector<float> row(std::size_t(w) * nc);
+        for (int y = r.begin(); y < r.end(); ++y) {
+            img.get_row(y, row.data());
+            float* o = out.data() + std::size_t(y) * w;
+            if (rgb)
+                for (int x = 0; x < w; ++x)
+                    o[x] = 0.2126f * row[x * nc] + 0.7152f * row[x * nc + 1] + 0.0722f * row[x * nc + 2];
+            else
+                for (int x = 0; x < w; ++x) o[x] = row[x * nc + ch];
+        }
+    });
+    return out;
+}
+
+namespace {
+
+// One output row of both slopes. `vs`/`vd` are scratch rows of w + 2r floats.
+void gradient_row(const float* h, int w, int hgt, int y, const DerivativeTaps& k, const std::vector<float>& d,
+                  const std::vector<float>& s, Wrap wrap, const float* zero, float* __restrict vs, float* __restrict vd,
+                  float* __restrict gx, float* __restrict gy) {
+    const int r = k.radius, n = 2 * r + 1;
+    auto edges = [&] {
+        for (int p = 1; p <= r; ++p) {  // horizontal edges
+            const int lo = wrap_index(-p, w, wrap.s), hi = wrap_index(w - 1 + p, w, wrap.s);
+            vs[r - p] = lo < 0 ? 0.f : vs[r + lo];
+            vd[r - p] = lo < 0 ? 0.f : vd[r + lo];
+            vs[r + w - 1 + p] = hi < 0 ? 0.f : vs[r + hi];
+            vd[r + w - 1 + p] = hi < 0 ? 0.f : vd[r + hi];
+        }
+    };
+    if (r == 1) {  // the 3×3 kernels: one pass each way, same sums in the same order as below
+        auto row = [&](int i) {
+            const int yy = wrap_index(y + i - 1, hgt, wrap.t);
+            return yy < 0 ? zero : h + std::size_t(yy) * w;
+        };
+        const float* __restrict a = row(0);
+        const float* __restrict b = row(1);
+        const float* __restrict c = row(2);
+        const float s0 = s[0], s1 = s[1], s2 = s[2], d0 = d[0], d1 = d[1], d2 = d[2];
+        for (int x = 0; x < w; ++x) {
+            vs[x + 1] = s0 * a[x] + s1 * b[x] + s2 * c[x];
+            vd[x + 1] = d0 * a[x] + d1 * b[x] + d2 * c[x];
+        }
+        edges();
+        for (int x = 0; x < w; ++x) {
+            gx[x] = d0 * vs[x] + d1 * vs[x + 1] + d2 * vs[x + 2];
+            gy[x] = s0 * vd[x] + s1 * vd[x + 1] + s2 * vd[x + 2];
+        }
+        return;
+    }
+    std::fill(vs, vs + w + 2 * r, 0.f);
+    std::fill(vd, vd + w + 2 * r, 0.f);
+    float* ps = vs + r;
+    float* pd = vd + r;
+    for (int i = 0; i < n; ++i) {  // vertical pass: smoothing for ∂x, derivative for ∂y
+        const int yy = wrap_index(y + i - r, hgt, wrap.t);
+        if (yy < 0) continue;  // black: zero height beyond the edge
+        const float* src = h + std::size_t(yy) * w;
+        const float a = s[i], b = d[i];
+        for (int x = 0; x < w; ++x) {
+            ps[x] += a * src[x];
+            pd[x] += b * src[x];
+        }
+    }
+    edges();
+    std::fill(gx, gx + w, 0.f);
+    std::fill(gy, gy + w, 0.f);
+    for (int i = 0; i < n; ++i) {  // horizontal pass
+        const float a = d[i], b = s[i];
+        const float* qs = vs + i;
+        const float* qd = vd + i;
+        for (int x = 0; x < w; ++x) {
+            gx[x] += a * qs[x];
+            gy[x] += b * qd[x];
+        }
+    }
+}
+
+std::vector<float> to_float(const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); }
+
+template <class Fn>
+void for_rows(const float* h, int w, int hgt, const DerivativeTaps& k, Wrap wrap, Fn&& fn) {
+    const auto d = to_float(k.d), s = to_float(k.s);
+    tbb::parallel_for(tbb::blocked_range<int>(0, hgt, 8), [&](const tbb::blocked_range<int>& rr) {
+        std::vector<float> vs(w + 2 * k.radius), vd(w + 2 * k.radius), gx(w), gy(w), zero(w);
+        for (int y = rr.begin(); y < rr.end(); ++y) {
+            gradient_row(h, w, hgt, y, k, d, s, wrap, zero.data(), vs.data(), vd.data(), gx.data(), gy.data());
+            fn(y, gx.data(), gy.data());
+        }
+    });
+}
+
+Wrap wrap_of(const Image& img, const NormalOptions& o) {
+    if (o.wrap) return *o.wrap;
+    auto it = img.spec().metadata.find("wrapmodes");
+    if (it != img.spec().metadata.end()) {
+        try {
+            return parse_wrap(it->second);
+        } catch (const UsageError&) {  // unknown names in a file: fall back, don't fail
+        }
+    }
+    return Wrap{};
+}
+
+}  // namespace
+
+void height_gradient(const float* h, int w, int hgt, const DerivativeTaps& k, Wrap wrap, float* gx, float* gy) {
+    for_rows(h, w, hgt, k, wrap, [&](int y, const float* rx, const float* ry) {
+        std::copy(rx, rx + w, gx + std::size_t(y) * w);
+        std::copy(ry, ry + w, gy + std::size_t(y) * w);
+    });
+}
+
+namespace {
+
+int output_channels(const NormalOptions& o) {
+    if (o.output == NormalOutput::bumpslopes) return 6;
+    if (o.output == NormalOutput::derivative || o.encoding == NormalEncoding::xy) return 2;
+    return 3;
+}
+
+bool unsigned_encoding(const NormalOptions& o) {
+    return o.output == NormalOutput::normal && (o.encoding == NormalEncoding::unorm || o.encoding == NormalEncoding::xy);
+}
+
+}  // namespace
+
+void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wrap wrap, Image& out) {
+    const int nc = output_channels(o);
+    if (out.width() != w || out.height() != hgt || out.channels() != nc)
+        throw Error("height_to_normal: output image has the wrong shape");
+    const DerivativeTaps k = derivative_taps(o.kernel, o.sigma);
+    const float st = float(strength(o, w));
+    const float vsign = o.convention == NormalConvention::gl ? 1.f : -1.f;  // rows run down; gl's v runs up
+    const bool unsig = unsigned_encoding(o);
+    const bool direct = out.storage() == DataType::float32;  // write in place, no row copy
+    for_rows(h, w, hgt, k, wrap, [&, st, vsign](int y, const float* __restrict gx, const float* __restrict gy) {
+        // Captures by value: stores through float pointers can't alias them, so loops vectorize.
+        thread_local std::vector<float> buf;
+        if (!direct) buf.resize(std::size_t(w) * nc);
+        float* p = direct ? out.row<float>(y) : buf.data();
+        const float* hr = h + std::size_t(y) * w;
+        if (o.output == NormalOutput::bumpslopes) {
+            for (int x = 0; x < w; ++x) {
+                const float a = st * gx[x], b = st * gy[x];
+                p[6 * x] = hr[x], p[6 * x + 1] = a, p[6 * x + 2] = b;
+                p[6 * x + 3] = a * a, p[6 * x + 4] = b * b, p[6 * x + 5] = a * b;
+            }
+        } else if (o.output == NormalOutput::derivative) {
+            for (int x = 0; x < w; ++x) p[2 * x] = st * gx[x], p[2 * x + 1] = -vsign * st * gy[x];
+        } else {
+            float big = 0;  // slopes whose squares overflow float need the scaled normalization
+            for (int x = 0; x < w; ++x) big = std::max(big, std::max(std::abs(gx[x]), std::abs(gy[x])));
+            const bool safe = double(big) * std::abs(st) > 1e18;
+            const float off = unsig ? 0.5f : 0.f, mul = unsig ? 0.5f : 1.f;
+            thread_local std::vector<float> tmp;
+            tmp.resize(3 * std::size_t(w));
+            float* __restrict tx = tmp.data();
+            float* __restrict ty = tx + w;
+            float* __restrict tz = ty + w;
+            if (!safe) {
+                for (int x = 0; x < w; ++x) {  // n = (−∂h/∂u, −∂h/∂v, 1)/len with ∂h/∂v = −vsign·gy
+                    const float nx = -st * gx[x], ny = vsign * st * gy[x];
+                    const float inv = mul / std::sqrt(nx * nx + ny * ny + 1.f);
+                    tx[x] = nx * inv + off, ty[x] = ny * inv + off, tz[x] = inv + off;
+                }
+            } else {
+                for (int x = 0; x < w; ++x) {
+                    float nx = -st * gx[x], ny = vsign * st * gy[x];
+                    const float m = std::max({std::abs(nx), std::abs(ny), 1.f}), nz = 1.f / m;
+                    nx /= m, ny /= m;
+                    const float inv = mul / std::sqrt(nx * nx + ny * ny + nz * nz);
+                    tx[x] = nx * inv + off, ty[x] = ny * inv + off, tz[x] = nz * inv + off;
+                }
+            }
+            if (nc == 3)
+                for (int x = 0; x < w; ++x) p[3 * x] = tx[x], p[3 * x + 1] = ty[x], p[3 * x + 2] = tz[x];
+            else
+                for (int x = 0; x < w; ++x) p[2 * x] = tx[x], p[2 * x + 1] = ty[x];
+        }
+        const std::size_t m = std::size_t(w) * nc;
+        auto quantize = [&](auto* __restrict q, float scale) {  // as Image::set_row: clamp, round half up
+            for (std::size_t i = 0; i < m; ++i) q[i] = decltype(+q[0])(std::min(std::max(p[i], 0.f), 1.f) * scale + 0.5f);
+        };
+        if (out.storage() == DataType::uint8)
+            quantize(out.row<uint8_t>(y), 255.f);
+        else if (out.storage() == DataType::uint16)
+            quantize(out.row<uint16_t>(y), 65535.f);
+        else if (!direct)
+            out.set_row(y, p);
+    });
+}
+
+NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
+    if (height.empty()) throw Error("empty height image");
+    for (double v : {o.height_range, o.scale, o.texel_size, o.tile_size})
+        if (!std::isfinite(v)) throw UsageError("height range, scale, texel and tile size must be finite");
+    if (o.texel_size < 0 || o.tile_size < 0) throw UsageError("texel and tile size must be positive");
+    if (o.texel_size > 0 && o.tile_size > 0) throw UsageError("give --texel-size or --tile-size, not both");
+    const int w = height.width(), hgt = height.height();
+    NormalResult res;
+    res.wrap = wrap_of(height, o);
+    res.strength = strength(o, w);
+    derivative_taps(o.kernel, o.sigma);  // validates sigma before any work
+    // A one-channel float image is its own height plane (no copy).
+    std::vector<float> plane;
+    const bool in_place = height.storage() == DataType::float32 && height.channels() == 1 &&
+                          o.channel != HeightChannel::g && o.channel != HeightChannel::b && o.channel != HeightChannel::a;
+    if (!in_place) plane = height_plane(height, o.channel);
+    const float* h = in_place ? height.row<float>(0) : plane.data();
+    const std::size_t n = std::size_t(w) * hgt;
+    for (std::size_t i = 0; i < n; ++i)
+        if (!std::isfinite(h[i])) throw Error("non-finite height values (repair them first, e.g. oiiotool --fixnan)");
+    // Quantization: the storage if integer, else the file's type (read as float).
+    const DataType in_type = is_integer(height.storage()) ? height.storage() : height.spec().original_type;
+    const double tilt = quantization_tilt_degrees(o, w, in_type);
+    if (tilt > o.facet_warning_degrees)
+        res.warnings.push_back(fmt::format(
+            "{}-bit heights at strength {:g}: one quantization step tilts the normal by {:.2f} deg (> {:g}), "
+            "expect visible facets; use 16-bit or float heights, a gaussian kernel, or a lower strength",
+            in_type == DataType::uint8 ? 8 : in_type == DataType::uint16 ? 16 : 32, res.strength, tilt,
+            o.facet_warning_degrees));
+
+    const bool normal = o.output == NormalOutput::normal;
+    DataType type = DataType::float32;
+    if (unsigned_encoding(o)) type = in_type == DataType::uint8 ? DataType::uint8 : DataType::uint16;
+    if (normal && o.encoding == NormalEncoding::snorm) type = DataType::half;
+    if (o.type) type = *o.type;
+    ImageSpec spec;
+    spec.width = w;
+    spec.height = hgt;
+    spec.channels = output_channels(o);
+    spec.colorspace = ColorSpace::raw;
+    spec.original_type = type;
+    spec.data_window = height.spec().data_window;
+    spec.display_window = height.spec().display_window;
+    if (o.output == NormalOutput::bumpslopes)
+        spec.channel_names = {"b0_h", "b1_dhds", "b2_dhdt", "b3_dhds2", "b4_dhdt2", "b5_dh2dsdt"};
+    else if (o.output == NormalOutput::derivative)
+        spec.channel_names = {"dhdu", "dhdv"};
+    else
+        spec.channel_names = default_channel_names(3);
+    if (spec.channels == 2) spec.channel_names.resize(2);
+    spec.metadata["wrapmodes"] = to_string(res.wrap);
+    if (normal) {
+        spec.metadata["parvo:normal_encoding"] = std::string(to_string(o.encoding));
+        spec.metadata["parvo:normal_convention"] = std::string(to_string(o.convention));
+    }
+    res.image = Image(spec, type);
+    res.image.spec().alpha_channel = -1;
+    height_to_normal(h, w, hgt, o, res.wrap, res.image);
+    return res;
+}
+
+}  // namespace parvo
