@@ -178,43 +178,56 @@ AxisStencil<W> make_axis(const SatData& d, int m, double centre, double width, l
     return a;
 }
 
-template <class W>
+// W: the table's word; A: the arithmetic, W itself or uint64_t when every localised value of
+// this query fits 63 bits (the low words of a 128-bit table are then enough: the sums are exact
+// modulo 2^64, and small).
+template <class W, class A>
 void bspline_query(const SatData& d, int m, Vec2 c, Vec2 h, Wrap wrap, double* out, double* err) {
-    const AxisStencil<W> ax = make_axis<W>(d, m, c.x, h.x, d.w, wrap.s);
-    const AxisStencil<W> ay = make_axis<W>(d, m, c.y, h.y, d.h, wrap.t);
+    const AxisStencil<A> ax = make_axis<A>(d, m, c.x, h.x, d.w, wrap.s);
+    const AxisStencil<A> ay = make_axis<A>(d, m, c.y, h.y, d.h, wrap.t);
     std::vector<long> ys;
-    for (const auto& l : ay.local)
-        for (const auto& t : l.terms)
-            if (std::find(ys.begin(), ys.end(), t.first) == ys.end()) ys.push_back(t.first);
-    auto yslot = [&](long y) { return std::size_t(std::find(ys.begin(), ys.end(), y) - ys.begin()); };
-    using Signed = std::conditional_t<sizeof(W) == 16, i128, std::make_signed_t<W>>;
-    std::vector<W> v(ys.size());
-    for (int ch = 0; ch < d.c; ++ch) {
-        long double total = 0, mag = 0;
-        for (std::size_t kx = 0; kx < ax.index.size(); ++kx) {
-            // v[y] = localised x-combination at every needed row
-            for (std::size_t yi = 0; yi < ys.size(); ++yi) {
-                W s = 0;
-                const W* row = d.row<W>(int(ys[yi]));
-                for (const auto& t : ax.local[kx].terms) s += t.second * row[std::size_t(t.first) * d.c + ch];
-                v[yi] = s;
-            }
-            for (std::size_t ky = 0; ky < ay.index.size(); ++ky) {
-                W s = 0;
-                for (const auto& t : ay.local[ky].terms) s += t.second * v[yslot(t.first)];
-                const long double v = (long double)static_cast<Signed>(s);
-                total += ax.weight[kx] * ay.weight[ky] * v;
-                mag += ax.weight_abs[kx] * ay.weight_abs[ky] * std::abs(v);
+    std::vector<std::vector<std::pair<std::size_t, A>>> yterms(ay.local.size());  // (slot in ys, coef)
+    for (std::size_t ky = 0; ky < ay.local.size(); ++ky)
+        for (const auto& t : ay.local[ky].terms) {
+            auto it = std::find(ys.begin(), ys.end(), t.first);
+            if (it == ys.end()) it = ys.insert(ys.end(), t.first);
+            yterms[ky].emplace_back(std::size_t(it - ys.begin()), t.second);
+        }
+    using Signed = std::conditional_t<sizeof(A) == 16, i128, std::make_signed_t<A>>;
+    const int nc = d.c;
+    std::vector<A> v(ys.size() * std::size_t(nc));
+    std::vector<long double> total(std::size_t(nc), 0.0L), mag(std::size_t(nc), 0.0L);
+    for (std::size_t kx = 0; kx < ax.index.size(); ++kx) {
+        // v[y][ch] = the localised x-combination at every needed row, all channels at once
+        std::fill(v.begin(), v.end(), A(0));
+        for (std::size_t yi = 0; yi < ys.size(); ++yi) {
+            const W* row = d.row<W>(int(ys[yi]));
+            A* vy = v.data() + yi * nc;
+            for (const auto& t : ax.local[kx].terms) {
+                const W* e = row + std::size_t(t.first) * nc;
+                for (int ch = 0; ch < nc; ++ch) vy[ch] += t.second * A(e[ch]);
             }
         }
-        out[ch] = double(total) * d.unit;
-        // Weights carry ~8 roundings of 2^-64 plus the evaluation points' own (|p| 2^-64, and
-        // the B-spline slope is <= 1); the sum adds one per term; the result and the scaling
-        // to value units a few of 2^-53 (the reference is rounded too).
-        if (err) {
-            const long double eps = 0x1p-61L * (2 + ax.reach + ay.reach) + 0x1p-64L * (ax.index.size() * ay.index.size());
-            err[ch] = double(mag * eps + std::abs(total) * 0x1p-51L) * d.unit + (d.is_signed && !d.lossless ? 0.5 * d.unit : 0.0);
+        for (std::size_t ky = 0; ky < ay.index.size(); ++ky) {
+            const long double w = ax.weight[kx] * ay.weight[ky], wa = ax.weight_abs[kx] * ay.weight_abs[ky];
+            for (int ch = 0; ch < nc; ++ch) {
+                A s = 0;
+                for (const auto& [slot, coef] : yterms[ky]) s += coef * v[slot * nc + ch];
+                const long double x = (long double)static_cast<Signed>(s);
+                total[std::size_t(ch)] += w * x;
+                mag[std::size_t(ch)] += wa * std::abs(x);
+            }
         }
+    }
+    // Weights carry ~8 roundings of 2^-64 plus the evaluation points' own (|p| 2^-64, and the
+    // B-spline slope is <= 1); the sum adds one per term; the result and the scaling to value
+    // units a few of 2^-53 (the reference is rounded too).
+    const long double eps = 0x1p-61L * (2 + ax.reach + ay.reach) + 0x1p-64L * (ax.index.size() * ay.index.size());
+    for (int ch = 0; ch < nc; ++ch) {
+        out[ch] = double(total[std::size_t(ch)]) * d.unit;
+        if (err)
+            err[ch] = double(mag[std::size_t(ch)] * eps + std::abs(total[std::size_t(ch)]) * 0x1p-51L) * d.unit +
+                      (d.is_signed && !d.lossless ? 0.5 * d.unit : 0.0);
     }
 }
 
@@ -243,8 +256,14 @@ void Sat::bspline_average(int m, Vec2 centre, Vec2 width, Wrap wrap, double* out
         return;
     }
     const Vec2 c{std::clamp(centre.x, -1e12, 1e12), std::clamp(centre.y, -1e12, 1e12)};
+    // Bits the localised values of this query need (sat_build.cpp's bound, for these widths).
+    auto span = [&](double hw) { return std::log2(std::max(1.0, double(binom(std::int64_t(m * hw + 2 * m + 1), m)))); };
+    const bool narrow = std::log2(std::max(1.0, d.max_code)) + span(hx) + span(hy) + 1 < 63;
     with_word(d.storage, [&]<class W>() {
-        if constexpr (!std::is_floating_point_v<W>) bspline_query<W>(d, m, c, {hx, hy}, wrap, out, err);
+        if constexpr (std::is_same_v<W, u128>) {
+            if (narrow) return bspline_query<W, std::uint64_t>(d, m, c, {hx, hy}, wrap, out, err);
+        }
+        if constexpr (!std::is_floating_point_v<W>) bspline_query<W, W>(d, m, c, {hx, hy}, wrap, out, err);
     });
 }
 

@@ -180,7 +180,38 @@ void eval_any(const SatData& d, const Axis& ax, const Axis& ay, double* out, dou
 
 }  // namespace
 
+// The common case of the quad integrator's strips: a box inside an order-1 table, four
+// entries per channel, the same result and bound as eval.
+template <class W> void rect_inside(const SatData& d, long x0, long y0, long x1, long y1, double* out, double* err) {
+    using S = Sum<W>;
+    const W* r0 = d.row<W>(int(y0));
+    const W* r1 = d.row<W>(int(y1));
+    const std::size_t a = std::size_t(x0) * d.c, b = std::size_t(x1) * d.c;
+    const double cells = double(x1 - x0) * double(y1 - y0);
+    for (int ch = 0; ch < d.c; ++ch) {
+        const S t00 = S(r0[a + ch]), t01 = S(r0[b + ch]), t10 = S(r1[a + ch]), t11 = S(r1[b + ch]);
+        const S s = t11 - t01 - t10 + t00;
+        const double v = to_real(s, d.is_signed) * (std::is_floating_point_v<S> ? 1.0 : d.unit);
+        out[ch] = v + d.offset[ch] * cells;
+        if (!err) continue;
+        double e = 0;
+        if (is_exact(d.storage)) {
+            if (cells > double(d.max_exact_area())) e = std::numeric_limits<double>::infinity();
+            if (d.is_signed && !d.lossless) e += cells * d.unit * 0.5;
+        } else {
+            e = 4 * d.accumulation_error(ch);
+            if (d.storage == SatStorage::float32)
+                e += 0x1p-24 * (std::abs(double(t00)) + std::abs(double(t01)) + std::abs(double(t10)) + std::abs(double(t11)));
+        }
+        err[ch] = e + 0x1p-50 * (std::abs(v) + std::abs(d.offset[ch] * cells));
+    }
+}
+
 void rect_sum(const SatData& d, long x0, long y0, long x1, long y1, Wrap wrap, double* out, double* err) {
+    if (d.order == 1 && x0 >= 0 && y0 >= 0 && x0 <= x1 && y0 <= y1 && x1 <= d.w && y1 <= d.h) {
+        with_word(d.storage, [&]<class W>() { rect_inside<W>(d, x0, y0, x1, y1, out, err); });
+        return;
+    }
     Axis ax, ay;
     int_axis(ax, x0, x1, d.w, wrap.s);
     int_axis(ay, y0, y1, d.h, wrap.t);
