@@ -10,6 +10,14 @@ target_compile_definitions(parvo_tests PRIVATE
   PARVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PARVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 catch_discover_tests(parvo_tests PROPERTIES ENVIRONMENT "PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 
+# The summed-area table builder picks AVX-512, AVX2 or scalar kernels at run time: its tests
+# run again on the kernels of a machine without AVX-512 and of one without AVX2.
+foreach(path NO_AVX512 NO_SIMD)
+  add_test(NAME sat_kernels.${path} COMMAND parvo_tests "[sat]")
+  set_tests_properties(sat_kernels.${path} PROPERTIES
+    ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/sat_kernels.${path}")
+endforeach()
+
 # CLI and corpus tests run the installed layout, staged into the build tree first.
 set(PARVO_STAGE ${PROJECT_BINARY_DIR}/stage)
 add_test(NAME stage_install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${PARVO_STAGE})

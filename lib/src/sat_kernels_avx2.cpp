@@ -1,13 +1,18 @@
 // AVX2 versions of the hot row kernels (8-bit and float input, 1 or 4 channels). Each computes
 // exactly what its scalar twin in sat_kernels.h computes, in the same order of additions, so
 // float tables have the same bits with or without AVX2. Used when the CPU has AVX2.
-#pragma GCC target("avx2")
+//
+// The target pragma comes after every include: inline functions and templates of the headers
+// (the scalar twins, std::vector) must not be compiled for AVX2 here, or the linker may keep
+// this copy of such a shared symbol for every caller, which then faults on CPUs without AVX2.
 #include "sat_kernels.h"
 
 #include <immintrin.h>
 
 #include <algorithm>
 #include <vector>
+
+#pragma GCC target("avx2")
 
 namespace parvo::detail::kernels::avx2 {
 

@@ -1,7 +1,6 @@
 // AVX-512 version of the 8-bit, one-channel row kernel (the case where the table build is
 // closest to memory bandwidth): 32 texels per step, their prefix in 16-bit lanes (32 * 255
 // fits), widened once. Exact integers: any order of additions gives the same table.
-#pragma GCC target("avx512f,avx512bw")
 #include "sat_kernels.h"
 
 #include <immintrin.h>
@@ -10,10 +9,20 @@
 
 namespace parvo::detail::kernels::avx512 {
 
+// Compiled for any x86-64: it runs before anyone knows the CPU has AVX-512.
 bool available() {
     static const bool cpu = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
     return cpu && !std::getenv("PARVO_NO_SIMD") && !std::getenv("PARVO_NO_AVX512");
 }
+
+}  // namespace parvo::detail::kernels::avx512
+
+// After the includes and available() (see sat_kernels_avx2.cpp).
+#pragma GCC target("avx512f,avx512bw")
+// GCC 12 flags the intrinsics' own _mm512_undefined_epi32() pass-through operands.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+namespace parvo::detail::kernels::avx512 {
 
 namespace {
 

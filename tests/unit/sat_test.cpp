@@ -12,10 +12,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <random>
+#include <string>
 #include <tuple>
+#include <vector>
 
 using namespace parvo;
 
@@ -471,6 +475,26 @@ TEST_CASE("the references themselves: constants, areas, weights", "[sat]") {
     CHECK(reference_quad_average(img, {{{2, 1}, {3, 1}, {2, 2}, {2, 2}}}, 0, {}) == Approx(1.25).epsilon(1e-13));
 }
 
+namespace {
+
+// Sets an environment variable for a scope and restores what was there: the whole [sat] suite
+// also runs with PARVO_NO_SIMD or PARVO_NO_AVX512 set from outside (tests/CMakeLists.txt).
+class ScopedEnv {
+public:
+    ScopedEnv(const char* name, const char* value) : name_(name) {
+        if (const char* old = std::getenv(name)) old_ = old, had_ = true;
+        value ? ::setenv(name, value, 1) : ::unsetenv(name);
+    }
+    ~ScopedEnv() { had_ ? ::setenv(name_, old_.c_str(), 1) : ::unsetenv(name_); }
+
+private:
+    const char* name_;
+    std::string old_;
+    bool had_ = false;
+};
+
+}  // namespace
+
 TEST_CASE("AVX-512, AVX2 and scalar builders, streamed or not, give the same bits", "[sat]") {
     for (auto [c, h] : {std::pair{1, 37}, std::pair{4, 37}, std::pair{1, 45}, std::pair{2, 45}}) {  // strips of 5 and 6 rows
         for (DataType type : {DataType::uint8, DataType::float32}) {
@@ -479,18 +503,16 @@ TEST_CASE("AVX-512, AVX2 and scalar builders, streamed or not, give the same bit
                 SatOptions o;
                 o.storage = st;
                 const Sat simd = build_sat(img, o);
-                ::setenv("PARVO_NO_AVX512", "1", 1);  // AVX2 where AVX-512 would be used
-                const Sat avx2 = build_sat(img, o);
-                ::unsetenv("PARVO_NO_AVX512");
-                ::setenv("PARVO_NO_SIMD", "1", 1);
-                const Sat scalar = build_sat(img, o);
-                ::unsetenv("PARVO_NO_SIMD");
-                ::setenv("PARVO_SAT_STREAM", "1", 1);  // streaming stores, column sums in a buffer
-                const Sat streamed = build_sat(img, o);
-                ::setenv("PARVO_NO_SIMD", "1", 1);
-                const Sat streamed_scalar = build_sat(img, o);
-                ::unsetenv("PARVO_NO_SIMD");
-                ::unsetenv("PARVO_SAT_STREAM");
+                auto with = [&](std::initializer_list<std::pair<const char*, const char*>> env) {
+                    std::vector<std::unique_ptr<ScopedEnv>> set;
+                    for (const auto& [name, value] : env) set.push_back(std::make_unique<ScopedEnv>(name, value));
+                    return build_sat(img, o);
+                };
+                const Sat avx2 = with({{"PARVO_NO_AVX512", "1"}});  // AVX2 where AVX-512 would be used
+                const Sat scalar = with({{"PARVO_NO_SIMD", "1"}});
+                // Streaming stores, column sums in a buffer.
+                const Sat streamed = with({{"PARVO_SAT_STREAM", "1"}});
+                const Sat streamed_scalar = with({{"PARVO_SAT_STREAM", "1"}, {"PARVO_NO_SIMD", "1"}});
                 INFO(c << " channels " << to_string(type) << " " << to_string(simd.storage()));
                 for (int y = 0; y <= img.height(); ++y) {
                     const std::size_t row = simd.word_bytes() * c * 1028;
