@@ -114,6 +114,10 @@ Comparison compare_methods(const SceneOptions& so, int width, int height, const 
             times.push_back(st.raster_s + st.shade_s);
         }
         m.render_s = median(times);
+        if (maps.color && sat_order(m.method)) {
+            m.table_s = maps.color->sat_seconds(sat_order(m.method));
+            m.table_bytes = maps.color->sat_bytes(sat_order(m.method));
+        }
         if (maps.color) m.lookup_s = time_lookups(g, *maps.color, opt, co.repeat, &m.lookups);
         m.lookups_per_s = m.lookup_s > 0 ? double(m.lookups) / m.lookup_s : 0.0;
         const std::vector<float> pm = pixels(m.image);
@@ -198,6 +202,8 @@ Json Comparison::to_json() const {
                                 {"mean_abs", e["mean_abs"]},
                                 {"popping", m.popping},
                                 {"flicker", m.flicker}});
+        if (sat_order(m.method))
+            j["methods"].back().update({{"table_build_s", m.table_s}, {"table_mib", double(m.table_bytes) / 1048576.0}});
     }
     return j;
 }

@@ -206,6 +206,39 @@ void ewa(const Texture& t, const SampleOptions& o, const std::vector<float>& g, 
     }
 }
 
+// One axis of the footprint's bounding box in texels: the pixel square maps to the
+// parallelogram centre ± d1/2 ± d2/2, so the half-width is (|d1| + |d2|)/2, at least half a
+// texel (a one-texel box over box-reconstructed texels is bilinear interpolation). A
+// non-finite width covers the texture once.
+inline void box_span(float u, float d1, float d2, int n, double& lo, double& hi) {
+    const double c = double(u) * n, half = 0.5 * (std::abs(double(d1)) + std::abs(double(d2))) * n;
+    if (!std::isfinite(half)) lo = 0, hi = n;
+    else lo = c - std::clamp(half, 0.5, 0x1p30), hi = c + std::clamp(half, 0.5, 0x1p30);
+}
+
+// Crow: the exact mean of the box-reconstructed level 0 over the bounding box, from the table.
+void sat_box(const detail::SatTable& t, const Texture& tex, float u, float v, const Derivs& d, float out[4]) {
+    double x0, x1, y0, y1;
+    box_span(u, d.dudx, d.dudy, tex.width(), x0, x1);
+    box_span(v, d.dvdx, d.dvdy, tex.height(), y0, y1);
+    t.lookup([&](const Sat& s, double* avg) { s.box_average(x0, y0, x1, y1, tex.wrap(), avg); }, out);
+}
+
+// Heckbert's repeated integration: a separable tent, the box of width h convolved with itself.
+// Its variance 2h²/12 matches the pixel footprint's along each axis, (d1² + d2²)/12 in texels²,
+// and is at least a one-texel box's (h >= 1/√2); non-finite widths take the widest tent.
+inline double tent_width(float d1, float d2, int n, int widest) {
+    const double h = std::sqrt(0.5 * (double(d1) * d1 + double(d2) * d2)) * n;
+    return std::isfinite(h) ? std::clamp(h, std::sqrt(0.5), double(widest)) : double(widest);
+}
+
+void sat_tent(const detail::SatTable& t, const Texture& tex, float u, float v, const Derivs& d, float out[4]) {
+    const int widest = std::max(tex.width(), tex.height());
+    const Vec2 c{double(u) * tex.width(), double(v) * tex.height()};
+    const Vec2 h{tent_width(d.dudx, d.dudy, tex.width(), widest), tent_width(d.dvdx, d.dvdy, tex.height(), widest)};
+    t.lookup([&](const Sat& s, double* avg) { s.bspline_average(2, c, h, tex.wrap(), avg); }, out);
+}
+
 // Periodic and mirror coordinates folded into [0, 1] once, so lookups take the no-wrap path.
 // A mirrored copy also mirrors the footprint.
 inline void fold(float& u, WrapMode m, float& d1, float& d2) {
@@ -227,6 +260,9 @@ Sampler::Sampler(const Texture& tex, const SampleOptions& opt) : tex_(&tex), opt
     if (!(opt.ewa_alpha > 0) || !std::isfinite(opt.ewa_alpha)) throw UsageError("ewa_alpha must be positive");
     if (!std::isfinite(opt.lod.bias) || std::isnan(opt.lod.min_lod) || std::isnan(opt.lod.max_lod))
         throw UsageError("LOD bias and clamps must be numbers");
+    if (opt.method == Method::sat_tent && (tex.wrap().s == WrapMode::mirror || tex.wrap().t == WrapMode::mirror))
+        throw UsageError("sat-tent lookups need black, clamp or periodic wrap, not mirror (sat has all four)");
+    if (sat_order(opt.method)) sat_ = &tex.sat_table(sat_order(opt.method));  // built here on first use
     const int n = 256;
     gauss_.resize(n);
     for (int i = 0; i < n; ++i) {
@@ -255,6 +291,8 @@ void Sampler::operator()(float u, float v, const Derivs& d0, float out[4]) const
         case Method::ripmap: return ripmap(t, opt_, u, v, d, out);
         case Method::aniso: return aniso(t, opt_, u, v, d, out);
         case Method::ewa: return ewa(t, opt_, gauss_, u, v, d, out);
+        case Method::sat: return sat_box(*sat_, t, u, v, d, out);
+        case Method::sat_tent: return sat_tent(*sat_, t, u, v, d, out);
     }
 }
 

@@ -1,9 +1,13 @@
-// Shared by texture.cpp and sample.cpp: texel indices from unbounded coordinates.
+// Shared by texture.cpp and sample.cpp: texel indices from unbounded coordinates, and the
+// summed-area tables of the sat methods.
 #pragma once
 #include <parvo/filter.h>
+#include <parvo/sat.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 
 namespace parvo::detail {
 
@@ -20,5 +24,27 @@ inline int wrap_coord(T i, int n, WrapMode m) {
     }
     return wrap_index(int(i), n, m);
 }
+
+// Tables of level 0 over the channels that vary: lookup channel k is summed channel src[k]
+// (an index into the concatenated outputs of `sats`), or the constant value[k] where src[k] < 0
+// (an opaque alpha, grey's copies of R). Order-2 tables are fixed point, one unit per table, so
+// channels of very different magnitudes get tables of their own.
+struct SatTable {
+    std::vector<Sat> sats;
+    int src[4] = {-1, -1, -1, -1};
+    float value[4] = {0, 0, 0, 0};
+    double seconds = 0;
+    template <class Query> void lookup(Query&& q, float out[4]) const {
+        double avg[4];
+        int at = 0;
+        for (const Sat& s : sats) q(s, avg + at), at += s.channels();
+        for (int k = 0; k < 4; ++k) out[k] = src[k] >= 0 ? float(avg[src[k]]) : value[k];
+    }
+};
+
+struct SatCache {
+    std::mutex m;
+    std::unique_ptr<SatTable> order[2];  // box, tent
+};
 
 }  // namespace parvo::detail

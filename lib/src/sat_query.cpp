@@ -207,6 +207,47 @@ template <class W> void rect_inside(const SatData& d, long x0, long y0, long x1,
     }
 }
 
+// The sampler's common case: a fractional box inside an order-1 table, no bound asked. The same
+// measures as real_axis (partial first texel, whole texels, partial last) from the 4x4 entries
+// at i0, i0+1, i1, i1+1 of each axis, each measure's difference taken before its weight.
+template <class W> void box_inside(const SatData& d, double x0, double y0, double x1, double y1, double* out) {
+    using S = Sum<W>;
+    struct Measures {
+        long lo[3], hi[3];
+        double coef[3];
+        int n;
+    };
+    auto axis = [](double a, double b) {
+        Measures m{};
+        const long i0 = long(a), i1 = long(b);  // a, b >= 0: truncation is the floor
+        const double len = b - a;
+        if (i0 == i1 || len <= 0) {
+            m.lo[0] = i0, m.hi[0] = i0 + 1, m.coef[0] = 1, m.n = 1;
+            return m;
+        }
+        m.lo[0] = i0, m.hi[0] = i0 + 1, m.coef[0] = (double(i0 + 1) - a) / len;
+        m.lo[1] = i0 + 1, m.hi[1] = i1, m.coef[1] = 1 / len;
+        m.lo[2] = i1, m.hi[2] = i1 + 1, m.coef[2] = (b - double(i1)) / len;
+        m.n = b > double(i1) ? 3 : 2;
+        return m;
+    };
+    const Measures mx = axis(x0, x1), my = axis(y0, y1);
+    const double scale = std::is_floating_point_v<S> ? 1.0 : d.unit;
+    for (int ch = 0; ch < d.c; ++ch) {
+        double total = 0;
+        for (int b = 0; b < my.n; ++b) {
+            const W* r0 = d.row<W>(int(my.lo[b]));
+            const W* r1 = d.row<W>(int(my.hi[b]));
+            for (int a = 0; a < mx.n; ++a) {
+                const std::size_t p = std::size_t(mx.lo[a]) * d.c + ch, q = std::size_t(mx.hi[a]) * d.c + ch;
+                const S v = S(r1[q]) - S(r1[p]) - S(r0[q]) + S(r0[p]);
+                total += mx.coef[a] * my.coef[b] * (to_real(v, d.is_signed) * scale);
+            }
+        }
+        out[ch] = total + d.offset[ch];  // the measures' weights sum to one: an average
+    }
+}
+
 void rect_sum(const SatData& d, long x0, long y0, long x1, long y1, Wrap wrap, double* out, double* err) {
     if (d.order == 1 && x0 >= 0 && y0 >= 0 && x0 <= x1 && y0 <= y1 && x1 <= d.w && y1 <= d.h) {
         with_word(d.storage, [&]<class W>() { rect_inside<W>(d, x0, y0, x1, y1, out, err); });
@@ -254,6 +295,12 @@ void Sat::box_sum_codes(long x0, long y0, long x1, long y1, Wrap wrap, __int128*
 
 void Sat::box_average(double x0, double y0, double x1, double y1, Wrap wrap, double* out, double* err) const {
     using namespace detail;
+    if (x1 < x0) std::swap(x0, x1);
+    if (y1 < y0) std::swap(y0, y1);
+    if (!err && d_->order == 1 && x0 >= 0 && y0 >= 0 && x1 < d_->w && y1 < d_->h) {  // also false for NaN
+        with_word(d_->storage, [&]<class W>() { box_inside<W>(*d_, x0, y0, x1, y1, out); });
+        return;
+    }
     if (!(std::isfinite(x0) && std::isfinite(y0) && std::isfinite(x1) && std::isfinite(y1))) {
         for (int ch = 0; ch < d_->c; ++ch) {
             out[ch] = std::numeric_limits<double>::quiet_NaN();

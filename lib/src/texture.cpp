@@ -1,5 +1,7 @@
 // Texture: levels converted once to float linear premultiplied RGBA, for fast lookups.
 #include <parvo/color.h>
+#include <parvo/error.h>
+#include <parvo/report.h>
 #include <parvo/sample.h>
 #include <parvo/texfile.h>
 
@@ -50,6 +52,66 @@ TexLevel to_level(const Image& img, std::size_t& nonfinite) {
     return L;
 }
 
+// Level 0's summed-area tables over the channels that vary. A channel equal to an earlier one
+// everywhere (grey in RGB) reads that one's sums; a constant is not summed unless black edges
+// make it vary (0 excepted).
+detail::SatTable make_sat_table(const TexLevel& L, const Wrap& wrap, int order) {
+    Stopwatch sw;
+    const std::size_t n = std::size_t(L.width) * L.height;
+    const float* t = L.texels.data();
+    const bool black = wrap.s == WrapMode::black || wrap.t == WrapMode::black;
+    bool varies[4] = {}, differs[4][4] = {};
+    float peak[4] = {};
+    for (std::size_t i = 0; i < n; ++i) {
+        const float* p = t + i * 4;
+        for (int k = 0; k < 4; ++k) {
+            varies[k] = varies[k] || p[k] != t[k];
+            peak[k] = std::max(peak[k], std::abs(p[k]));
+            for (int j = 0; j < k; ++j) differs[k][j] = differs[k][j] || p[k] != p[j];
+        }
+    }
+    detail::SatTable st;
+    std::vector<int> summed;  // texel channel of each summed channel
+    int which[4] = {-1, -1, -1, -1};  // summed channel of each texel channel
+    for (int k = 0; k < 4; ++k) {
+        st.value[k] = t[k];
+        if (!varies[k] && !(black && t[k] != 0)) continue;
+        for (int j = 0; j < k && which[k] < 0; ++j)
+            if (which[j] >= 0 && !differs[k][j]) which[k] = which[j];
+        if (which[k] < 0) which[k] = int(summed.size()), summed.push_back(k);
+    }
+    // One table for all summed channels at order 1 (float storage is relative); at order 2 one
+    // per group of channels within 2^16 of each other's magnitude.
+    std::vector<std::vector<int>> groups;  // summed channel indices
+    for (int i = 0; i < int(summed.size()); ++i) {
+        auto near = [&](const std::vector<int>& g) {
+            const float a = peak[summed[std::size_t(g[0])]], b = peak[summed[std::size_t(i)]];
+            return order == 1 || std::abs(std::ilogb(a + 1e-30f) - std::ilogb(b + 1e-30f)) <= 16;
+        };
+        auto g = std::find_if(groups.begin(), groups.end(), near);
+        if (g == groups.end()) groups.push_back({i});
+        else g->push_back(i);
+    }
+    std::vector<int> position(summed.size());  // in the concatenated table outputs
+    int at = 0;
+    for (const std::vector<int>& g : groups) {
+        const int nc = int(g.size());
+        Image img(L.width, L.height, nc, DataType::float32);
+        tbb::parallel_for(0, L.height, [&](int y) {
+            float* row = img.row<float>(y);
+            for (int x = 0; x < L.width; ++x)
+                for (int c = 0; c < nc; ++c) row[std::size_t(x) * nc + c] = L.texel(x, y)[summed[std::size_t(g[c])]];
+        });
+        SatOptions o;
+        o.order = order;  // auto storage: float32 mean-offset (order 1), exact128 fixed point (2)
+        st.sats.push_back(build_sat(img, o));
+        for (int c = 0; c < nc; ++c) position[std::size_t(g[c])] = at++;
+    }
+    for (int k = 0; k < 4; ++k) st.src[k] = which[k] >= 0 ? position[std::size_t(which[k])] : -1;
+    st.seconds = sw.seconds();
+    return st;
+}
+
 }  // namespace
 
 struct TextureBuilder {
@@ -90,6 +152,32 @@ void Texture::finish() {
     for (std::size_t i = 0; i < c.texels.size(); ++i) sum[i % 4] += c.texels[i];
     const double n = double(c.width) * c.height;
     for (int k = 0; k < 4; ++k) mean_[std::size_t(k)] = float(sum[k] / n);
+    sat_ = std::make_shared<detail::SatCache>();  // tables of these levels, none built yet
+}
+
+const detail::SatTable& Texture::sat_table(int order) const {
+    if (!sat_ || mip_.empty()) throw Error("empty texture");
+    if (order < 1 || order > 2) throw UsageError("summed-area table lookups are of order 1 (box) or 2 (tent)");
+    std::lock_guard<std::mutex> lock(sat_->m);
+    auto& slot = sat_->order[order - 1];
+    if (!slot) slot = std::make_unique<detail::SatTable>(make_sat_table(mip_[0], wrap_, order));
+    return *slot;
+}
+
+double Texture::sat_seconds(int order) const {
+    if (!sat_ || order < 1 || order > 2) return 0;
+    std::lock_guard<std::mutex> lock(sat_->m);
+    return sat_->order[order - 1] ? sat_->order[order - 1]->seconds : 0.0;
+}
+
+std::size_t Texture::sat_bytes(int order) const {
+    if (!sat_ || order < 1 || order > 2) return 0;
+    std::lock_guard<std::mutex> lock(sat_->m);
+    const auto& t = sat_->order[order - 1];
+    std::size_t bytes = 0;
+    if (t)
+        for (const Sat& s : t->sats) bytes += s.table_bytes();
+    return bytes;
 }
 
 Texture Texture::load(const std::string& path, const TextureOptions& opt) {

@@ -145,6 +145,33 @@ TEST_CASE("fractional-corner box average is the exact integral of the box-recons
     }
 }
 
+TEST_CASE("box averages inside the table without a bound take the four-corner path, same values", "[sat]") {
+    std::mt19937 rng(9);
+    for (DataType type : {DataType::uint8, DataType::float32}) {
+        const Image img = noise(61, 40, 2, type, 6, 2.0, -0.5);
+        for (SatStorage st : {SatStorage::automatic, SatStorage::float64, SatStorage::exact64}) {
+            SatOptions o;
+            o.storage = st;
+            const Sat t = build_sat(img, o);
+            std::uniform_real_distribution<double> x(0, 61), y(0, 40);
+            for (int k = 0; k < 300; ++k) {
+                double x0 = x(rng), x1 = x(rng), y0 = y(rng), y1 = y(rng);
+                if (k % 5 == 0) x1 = std::floor(x0) + 0.75, x0 = std::floor(x0) + 0.25;  // inside one texel
+                if (k % 7 == 0) y1 = y0;                                                // zero height
+                if (k % 11 == 0) x0 = 0, x1 = std::ceil(x1);                           // integer corners
+                double fast[2], general[2], err[2];
+                t.box_average(x0, y0, x1, y1, {}, fast);
+                t.box_average(x0, y0, x1, y1, {}, general, err);
+                for (int c = 0; c < 2; ++c) {
+                    INFO(to_string(type) << " " << to_string(t.storage()) << " " << x0 << "," << y0 << " " << x1 << "," << y1);
+                    REQUIRE(std::abs(fast[c] - general[c]) <= err[c]);
+                    REQUIRE(std::abs(fast[c] - reference_box_average(img, x0, y0, x1, y1, c, {})) <= err[c] + 1e-15);
+                }
+            }
+        }
+    }
+}
+
 TEST_CASE("integer boxes across periodic edges and larger than the image are exact", "[sat]") {
     const Image img = noise(19, 11, 2, DataType::uint16, 9);
     const Sat t = build_sat(img);

@@ -44,6 +44,8 @@ struct MethodResult {
     double lookups_per_s = 0;
     ErrorStats error;
     double popping = 0, flicker = 0;
+    double table_s = 0;            // sat methods: building the summed-area table, once per
+    std::size_t table_bytes = 0;   // texture (not in render_s, as the MIP levels are not)
 };
 
 struct Comparison {

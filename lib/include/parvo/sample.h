@@ -1,4 +1,5 @@
-// parvo/sample.h — texture lookups: nearest, bilinear, MIP, trilinear, RIP, anisotropic, EWA.
+// parvo/sample.h — texture lookups: nearest, bilinear, MIP, trilinear, RIP, anisotropic, EWA,
+// summed-area tables.
 //
 //   parvo::Texture tex = parvo::Texture::load("bricks.exr");   // mkmip output or a plain image
 //   parvo::SampleOptions so;  so.method = parvo::Method::ewa;
@@ -20,7 +21,16 @@
 //   aniso        up to max_aniso trilinear probes along the footprint's major axis
 //   ewa          Heckbert's elliptical weighted average: a Gaussian over the footprint ellipse
 //                at the two levels around log2(minor axis / 2), eccentricity capped at max_aniso
-//
+//   sat          Crow's summed-area table: the exact average of the box-reconstructed level 0
+//                over the bounding box of the pixel footprint, centre ± (|du/dx|+|du/dy|)/2,
+//                at least one texel wide (so bilinear when magnified); any wrap mode
+//   sat-tent     Heckbert's repeated integration: a separable tent (order-2 B-spline) whose
+//                variance along u and v matches the pixel footprint's, at least a texel's;
+//                wrap black, clamp or periodic
+// The sat methods read summed-area tables of level 0 that the texture builds on first use and
+// keeps (none exists until a sat Sampler asks): sat a float32 mean-offset table (4 bytes per
+// texel and channel, error ~1e-7 of the values), sat-tent an exact128 fixed-point table (16
+// bytes), of the channels that vary only (a constant alpha or grey's copies are not summed).
 // Pitfalls: wrap modes come from the file's "wrapmodes" (as OIIO writes them) unless
 // TextureOptions::wrap overrides them. Non-finite (u, v) return the texture's mean; NaN texels
 // are replaced by 0 at load (nonfinite_texels() counts them) and values are clamped to ±1e38 so
@@ -31,20 +41,24 @@
 #include <parvo/pyramid.h>
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace parvo {
 
-enum class Method { nearest, bilinear, mip_nearest, trilinear, ripmap, aniso, ewa };
+enum class Method { nearest, bilinear, mip_nearest, trilinear, ripmap, aniso, ewa, sat, sat_tent };
 template <> struct EnumNames<Method> {
     static constexpr std::string_view what = "sampling method";
     static constexpr std::pair<Method, std::string_view> names[] = {
         {Method::nearest, "nearest"},     {Method::bilinear, "bilinear"}, {Method::mip_nearest, "mip-nearest"},
         {Method::trilinear, "trilinear"}, {Method::ripmap, "ripmap"},     {Method::aniso, "aniso"},
-        {Method::ewa, "ewa"}};
+        {Method::ewa, "ewa"},             {Method::sat, "sat"},           {Method::sat_tent, "sat-tent"}};
 };
+
+// The summed-area table order a method reads: 1 sat, 2 sat-tent, 0 for the others.
+constexpr int sat_order(Method m) { return m == Method::sat ? 1 : m == Method::sat_tent ? 2 : 0; }
 
 struct SampleOptions {
     Method method = Method::trilinear;
@@ -60,6 +74,8 @@ struct TextureOptions {
     PyramidOptions pyramid;    // plain image: how the levels are built
     ReadOptions read;
 };
+
+namespace detail { struct SatCache; struct SatTable; }
 
 // One level: width × height texels of 4 floats.
 struct TexLevel {
@@ -94,6 +110,12 @@ public:
     // The base texture as a continuous function: bilinear on level 0, in double (references).
     void reference(double u, double v, double out[4]) const;
 
+    // The summed-area table for Method::sat (order 1) or sat_tent (order 2), built on first use
+    // (thread-safe) and shared by copies of this texture; its build time and size once built.
+    const detail::SatTable& sat_table(int order) const;
+    double sat_seconds(int order) const;  // 0 until built
+    std::size_t sat_bytes(int order) const;
+
 private:
     void finish();
     std::vector<TexLevel> mip_, rip_;
@@ -101,6 +123,7 @@ private:
     Wrap wrap_;
     std::array<float, 4> mean_{};
     std::size_t nonfinite_ = 0;
+    std::shared_ptr<detail::SatCache> sat_;
     friend struct TextureBuilder;
 };
 
@@ -116,6 +139,7 @@ private:
     const Texture* tex_;
     SampleOptions opt_;
     std::vector<float> gauss_;  // EWA weights by r² in [0,1)
+    const detail::SatTable* sat_ = nullptr;  // sat methods
 };
 
 }  // namespace parvo
