@@ -103,7 +103,15 @@ detail::SatTable make_sat_table(const TexLevel& L, const Wrap& wrap, int order) 
                 for (int c = 0; c < nc; ++c) row[std::size_t(x) * nc + c] = L.texel(x, y)[summed[std::size_t(g[c])]];
         });
         SatOptions o;
-        o.order = order;  // auto storage: float32 mean-offset (order 1), exact128 fixed point (2)
+        o.order = order;  // auto: float32 mean-offset at order 1
+        // Order 2 is fixed point: exact64 (half the memory and arithmetic of exact128) while its
+        // unit stays below 2^-20 of the group's largest value (up to about 1024² texels).
+        float top = 0;
+        for (int k : g) top = std::max(top, peak[summed[std::size_t(k)]]);
+        if (order == 2)
+            o.storage = exact_bits_needed(L.width, L.height, std::ldexp(double(top), 20) + 1, 2, true) <= 64
+                            ? SatStorage::exact64
+                            : SatStorage::exact128;
         st.sats.push_back(build_sat(img, o));
         for (int c = 0; c < nc; ++c) position[std::size_t(g[c])] = at++;
     }

@@ -200,10 +200,10 @@ TEST_CASE("sat methods: constants exact, degenerate footprints finite, tables on
                     if (m != WrapMode::black && std::isfinite(u)) REQUIRE(out[0] == 0.25f);  // 1×1: the texel
                 }
             // Summed: R alone (G repeats it, B and alpha are constant), and with black edges
-            // B and alpha too; float32 words at order 1, exact128 at order 2.
+            // B and alpha too; float32 words at order 1, exact64 at order 2 (small texture).
             const std::size_t channels = m == WrapMode::black ? 3 : 1;
-            CHECK(g.sat_bytes(order) == std::size_t(65 * 65) * channels * (order == 1 ? 4 : 16));
+            CHECK(g.sat_bytes(order) == std::size_t(65 * 65) * channels * (order == 1 ? 4 : 8));
             CHECK(g.sat_seconds(order) > 0);
-            CHECK(f.sat_bytes(order) == (m == WrapMode::black ? std::size_t(46 * 18 * 4 * (order == 1 ? 4 : 16)) : 0));
+            CHECK(f.sat_bytes(order) == (m == WrapMode::black ? std::size_t(46 * 18 * 4 * (order == 1 ? 4 : 8)) : 0));
         }
 }

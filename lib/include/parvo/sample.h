@@ -29,8 +29,9 @@
 //                wrap black, clamp or periodic
 // The sat methods read summed-area tables of level 0 that the texture builds on first use and
 // keeps (none exists until a sat Sampler asks): sat a float32 mean-offset table (4 bytes per
-// texel and channel, error ~1e-7 of the values), sat-tent an exact128 fixed-point table (16
-// bytes), of the channels that vary only (a constant alpha or grey's copies are not summed).
+// texel and channel, error ~1e-7 of the values), sat-tent a fixed-point one, exact64 (8 bytes,
+// unit <= 2^-20 of the largest value) up to about 1024² texels, else exact128 (16 bytes). Only
+// channels that vary are summed (not a constant alpha, nor grey's copies of R).
 // Pitfalls: wrap modes come from the file's "wrapmodes" (as OIIO writes them) unless
 // TextureOptions::wrap overrides them. Non-finite (u, v) return the texture's mean; NaN texels
 // are replaced by 0 at load (nonfinite_texels() counts them) and values are clamped to ±1e38 so
