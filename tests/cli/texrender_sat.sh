@@ -1,23 +1,11 @@
 # texrender --compare with the summed-area table methods beside the MIP ones: the report has
 # their error, time and table, the table is built only when asked for, the errors are sane.
-set -u
-: "${PARVO_BIN:?PARVO_BIN must point at the staged bin/}"
-T=${PARVO_TEST_TMP:-$(mktemp -d)}
-rm -rf "$T" && mkdir -p "$T"
-export PATH="$PARVO_BIN:$PATH"
-fails=0 checks=0
-ok() { checks=$((checks + 1)); }
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); checks=$((checks + 1)); }
-run() {  # run STATUS CMD...: the exit status must be STATUS; stderr kept in $T/stderr
-  local want=$1; shift
-  "$@" >"$T/stdout" 2>"$T/stderr"
-  local got=$?
-  [ "$got" = "$want" ] && ok || fail "exit $got (want $want): $* :: $(head -c 300 "$T/stderr")"
-}
+. "$(dirname "$0")/../lib/common.sh"
+
 json() { python3 -c "import json,sys; j=json.load(open('$1')); m={e['method']: e for e in j['methods']}; print($2)"; }
 
 # The tilted brick plane, five methods (one tool start: many checks).
-run 0 texrender --compare nearest,trilinear,ewa,sat,sat-tent --angle 70 --size 96x64 --strata 6 --sweep-frames 2 \
+expect_status 0 texrender --compare nearest,trilinear,ewa,sat,sat-tent --angle 70 --size 96x64 --strata 6 --sweep-frames 2 \
   --sweep-strata 2 --repeat 1 --report "$T/r.json" --markdown "$T/r.md" -o "$T/side.png"
 for m in sat sat-tent; do
   for k in render_s lookups_per_s rmse psnr_db max_abs popping table_build_s table_mib; do
@@ -33,14 +21,13 @@ done
 
 # One sat method alone, from a plain image file (periodic wrap read from the option).
 oiiotool --pattern checker:width=4:height=4 64x48 3 -d half -o "$T/check.exr"
-run 0 texrender "$T/check.exr" --wrap periodic --method sat --size 48x32 -o "$T/sat.exr"
-[ "$(oiiotool --stats "$T/sat.exr" | awk '/NanCount/ {print $3 + $4 + $5}')" = 0 ] && ok || fail "NaN in the sat render"
-run 0 texrender --angle 89.99 --size 32x24 --method sat-tent -o "$T/sliver.exr"  # nearly edge-on
-[ "$(oiiotool --stats "$T/sliver.exr" | awk '/NanCount/ {print $3 + $4 + $5}')" = 0 ] && ok || fail "NaN in the sliver"
-run 2 texrender "$T/check.exr" --wrap mirror --method sat-tent --size 8x8 -o "$T/x.png"
-grep -q "mirror" "$T/stderr" && ok || fail "sat-tent on mirror: no reason given"
-run 0 texrender --help
+expect_status 0 texrender "$T/check.exr" --wrap periodic --method sat --size 48x32 -o "$T/sat.exr"
+[ "$(nonfinite_count "$T/sat.exr")" = 0 ] && ok || fail "NaN in the sat render"
+expect_status 0 texrender --angle 89.99 --size 32x24 --method sat-tent -o "$T/sliver.exr"  # nearly edge-on
+[ "$(nonfinite_count "$T/sliver.exr")" = 0 ] && ok || fail "NaN in the sliver"
+expect_status 2 texrender "$T/check.exr" --wrap mirror --method sat-tent --size 8x8 -o "$T/x.png"
+expect_stderr "mirror"
+expect_status 0 texrender --help
 grep -q "sat-tent" "$T/stdout" && ok || fail "--help lacks the sat methods"
 
-echo "texrender_sat: $checks checks, $fails failed"
-[ "$fails" = 0 ]
+finish

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -67,11 +68,7 @@ std::array<double, 4> random_texel(std::mt19937& rng) {
     return {v(rng), v(rng), v(rng), v(rng)};
 }
 
-bool all_finite(const float* p) {
-    for (int c = 0; c < 4; ++c)
-        if (!std::isfinite(p[c])) return false;
-    return true;
-}
+bool all_finite(const float* p) { return std::all_of(p, p + 4, [](float v) { return std::isfinite(v); }); }
 
 }  // namespace
 
