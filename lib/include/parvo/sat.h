@@ -39,7 +39,8 @@
 // if you need linear light. A NaN poisons every entry below and right of it, so non-finite
 // input is an error unless fix_nan repairs it. Order 2/3 tables need exact storage (integer
 // input, or float input in fixed point), 8-16 bytes per entry and channel. The builder uses
-// AVX2 where the CPU has it, with the same bits as without (PARVO_NO_SIMD=1 forces scalar).
+// AVX2 and AVX-512 where the CPU has them (checked at run time), with the same bits as without
+// (PARVO_NO_AVX512=1 stops at AVX2, PARVO_NO_SIMD=1 forces scalar).
 #pragma once
 #include <parvo/filter.h>
 #include <parvo/image.h>
