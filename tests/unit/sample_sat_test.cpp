@@ -105,7 +105,7 @@ TEST_CASE("sat is the double box average over the footprint's bounding box", "[s
     }
 }
 
-TEST_CASE("sat magnified is bilinear; sat-tent is the double tent convolution", "[sample][sat]") {
+TEST_CASE("sat magnified is bilinear and sat-tent is the double tent convolution", "[sample][sat]") {
     std::mt19937 rng(5);
     for (WrapMode m : {WrapMode::black, WrapMode::clamp, WrapMode::periodic}) {
         const Texture t = texture_of(29, 40, Wrap{m, m}, [&](int, int) { return random_texel(rng); });

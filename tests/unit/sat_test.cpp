@@ -297,7 +297,7 @@ TEST_CASE("float tables stay within their stated bounds at 4096² and 16384x1024
     }
 }
 
-TEST_CASE("order 2 of an 8-bit 4096² image needs more than a double; exact64 keeps it exact", "[sat]") {
+TEST_CASE("order 2 of an 8-bit 4096² image needs more than a double, and exact64 keeps it exact", "[sat]") {
     const int n = 4096;
     Image img = noise(n, n, 1, DataType::uint8, 41);
     for (int y = 0; y < n; ++y)  // codes 128..255, so the far entries pass 2^53
