@@ -128,6 +128,10 @@ Comparison compare_methods(const SceneOptions& so, int width, int height, const 
             times.push_back(st.raster_s + st.shade_s);
         }
         m.render_s = median(times);
+        if (mm.color && !mm.solid && sat_order(m.method)) {
+            m.table_s = mm.color->sat_seconds(sat_order(m.method));
+            m.table_bytes = mm.color->sat_bytes(sat_order(m.method));
+        }
         if (mm.color && !mm.solid) m.lookup_s = time_lookups(g, *mm.color, opt, co.repeat, &m.lookups);
         m.lookups_per_s = m.lookup_s > 0 ? double(m.lookups) / m.lookup_s : 0.0;
         const std::vector<float> pm = pixels(m.image);
@@ -212,6 +216,8 @@ Json Comparison::to_json() const {
                                 {"mean_abs", e["mean_abs"]},
                                 {"popping", m.popping},
                                 {"flicker", m.flicker}});
+        if (sat_order(m.method))
+            j["methods"].back().update({{"table_build_s", m.table_s}, {"table_mib", double(m.table_bytes) / 1048576.0}});
     }
     return j;
 }
