@@ -5,12 +5,12 @@ set -euo pipefail
 out=$PARVO_OUT/texrender
 mkdir -p "$out"
 "$PARVO_BIN/texrender" --role replace \
-  --compare nearest,bilinear,mip-nearest,trilinear,ripmap,aniso,ewa \
+  --compare nearest,bilinear,mip-nearest,trilinear,ripmap,aniso,ewa,sat \
   --each "$out/plane_" --save-reference "$out/plane_reference.png" \
   --report "$out/report.json" --markdown "$out/report.md" --csv "$out/report.csv" --plot "$out/error_vs_time.svg" \
   -o "$out/plane_all_methods.png"
-# The lecture's figure: no filtering / MIP mapping / (summed-area table joins with its issue) / EWA.
-"$PARVO_BIN/texrender" --role replace --compare nearest,trilinear,ewa --size 320x240 --sweep-frames 0 \
+# The lecture's figure: no filtering / MIP mapping / summed-area table / EWA.
+"$PARVO_BIN/texrender" --role replace --compare nearest,trilinear,sat,ewa --size 320x240 --sweep-frames 0 \
   --strata 8 --repeat 1 -o "$out/figure.png"
 # A lit sphere: the texture as Phong kd.
 "$PARVO_BIN/texrender" --scene sphere --angle 30 --tiles 6 --method ewa -o "$out/sphere_ewa.png"
