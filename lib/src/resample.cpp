@@ -53,17 +53,28 @@ void filter_row(const T* in, int nc_dyn, const Weights& wx, int nw, int mw, T* o
                 for (int c = 0; c < cn; ++c) o[c0 + c] = T(acc[c]);
             }
         }
-        if (lo) {
-            for (int c = 0; c < nc; ++c) {
-                lo[std::size_t(x) * nc + c] = std::numeric_limits<T>::max();
-                hi[std::size_t(x) * nc + c] = std::numeric_limits<T>::lowest();
-            }
-            for (int t = 0; t < taps; ++t) {
-                if (w[t] == 0) continue;
-                const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * nc;
+        if (lo) {  // the range of the taps that count, kept in registers (lo/hi may alias nothing)
+            if (NC > 0) {
+                std::array<T, NC> l, h;
+                l.fill(std::numeric_limits<T>::max());
+                h.fill(std::numeric_limits<T>::lowest());
+                for (int t = 0; t < taps; ++t) {
+                    if (w[t] == 0) continue;
+                    const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * NC;
+                    for (int c = 0; c < NC; ++c) l[c] = std::min(l[c], p[c]), h[c] = std::max(h[c], p[c]);
+                }
+                std::copy(l.begin(), l.end(), lo + std::size_t(x) * NC);
+                std::copy(h.begin(), h.end(), hi + std::size_t(x) * NC);
+            } else {
                 for (int c = 0; c < nc; ++c) {
-                    lo[std::size_t(x) * nc + c] = std::min(lo[std::size_t(x) * nc + c], p[c]);
-                    hi[std::size_t(x) * nc + c] = std::max(hi[std::size_t(x) * nc + c], p[c]);
+                    T l = std::numeric_limits<T>::max(), h = std::numeric_limits<T>::lowest();
+                    for (int t = 0; t < taps; ++t) {
+                        if (w[t] == 0) continue;
+                        const T v = in[std::size_t(ix[t] < 0 ? nw : ix[t]) * nc + c];
+                        l = std::min(l, v), h = std::max(h, v);
+                    }
+                    lo[std::size_t(x) * nc + c] = l;
+                    hi[std::size_t(x) * nc + c] = h;
                 }
             }
         }
@@ -88,11 +99,14 @@ void run(const ResampleJob<T>& job) {
         std::sort(need.begin(), need.end());
         need.erase(std::unique(need.begin(), need.end()), need.end());
         std::vector<T> in((std::size_t(job.nw) + 1) * nc, T(0));
-        std::vector<T> rows((need.size() + 1) * out_row, T(0));  // last row: zeros (black)
-        std::vector<T> lo, hi;
+        // Rows are written by filter_row; only the last (black) row needs its zeros.
+        std::vector<T, NoFill<T>> rows((need.size() + 1) * out_row), lo, hi;
+        std::fill(rows.end() - std::ptrdiff_t(out_row), rows.end(), T(0));
         if (clamp) {
-            lo.assign((need.size() + 1) * out_row, T(0));
-            hi.assign((need.size() + 1) * out_row, T(0));
+            lo.resize((need.size() + 1) * out_row);
+            hi.resize((need.size() + 1) * out_row);
+            std::fill(lo.end() - std::ptrdiff_t(out_row), lo.end(), T(0));
+            std::fill(hi.end() - std::ptrdiff_t(out_row), hi.end(), T(0));
         }
         for (std::size_t r = 0; r < need.size(); ++r) {
             job.load(need[r], in.data());
