@@ -371,7 +371,7 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     ImageSpec spec = to_spec(s, format, opt);
     const DataType st = opt.keep_storage ? storage_for(s.format) : DataType::float32;
     try {
-        Image img(spec, st);
+        Image img(spec, st, Uninitialized{});  // OIIO fills every pixel or fails
         const bool ok = in->read_image(opt.subimage, opt.miplevel, 0, s.nchannels, detail::oiio_type(st), img.raw());
         // A reader may succeed yet record a complaint (libjpeg: "Premature end of JPEG file", then
         // grey padding): the pixels are not the file's, so that is an error too.

@@ -53,17 +53,28 @@ void filter_row(const T* in, int nc_dyn, const Weights& wx, int nw, int mw, T* o
                 for (int c = 0; c < cn; ++c) o[c0 + c] = T(acc[c]);
             }
         }
-        if (lo) {
-            for (int c = 0; c < nc; ++c) {
-                lo[std::size_t(x) * nc + c] = std::numeric_limits<T>::max();
-                hi[std::size_t(x) * nc + c] = std::numeric_limits<T>::lowest();
-            }
-            for (int t = 0; t < taps; ++t) {
-                if (w[t] == 0) continue;
-                const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * nc;
+        if (lo) {  // the range of the taps that count, kept in registers (lo/hi may alias nothing)
+            if (NC > 0) {
+                std::array<T, NC> l, h;
+                l.fill(std::numeric_limits<T>::max());
+                h.fill(std::numeric_limits<T>::lowest());
+                for (int t = 0; t < taps; ++t) {
+                    if (w[t] == 0) continue;
+                    const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * NC;
+                    for (int c = 0; c < NC; ++c) l[c] = std::min(l[c], p[c]), h[c] = std::max(h[c], p[c]);
+                }
+                std::copy(l.begin(), l.end(), lo + std::size_t(x) * NC);
+                std::copy(h.begin(), h.end(), hi + std::size_t(x) * NC);
+            } else {
                 for (int c = 0; c < nc; ++c) {
-                    lo[std::size_t(x) * nc + c] = std::min(lo[std::size_t(x) * nc + c], p[c]);
-                    hi[std::size_t(x) * nc + c] = std::max(hi[std::size_t(x) * nc + c], p[c]);
+                    T l = std::numeric_limits<T>::max(), h = std::numeric_limits<T>::lowest();
+                    for (int t = 0; t < taps; ++t) {
+                        if (w[t] == 0) continue;
+                        const T v = in[std::size_t(ix[t] < 0 ? nw : ix[t]) * nc + c];
+                        l = std::min(l, v), h = std::max(h, v);
+                    }
+                    lo[std::size_t(x) * nc + c] = l;
+                    hi[std::size_t(x) * nc + c] = h;
                 }
             }
         }
@@ -88,11 +99,14 @@ void run(const ResampleJob<T>& job) {
         std::sort(need.begin(), need.end());
         need.erase(std::unique(need.begin(), need.end()), need.end());
         std::vector<T> in((std::size_t(job.nw) + 1) * nc, T(0));
-        std::vector<T> rows((need.size() + 1) * out_row, T(0));  // last row: zeros (black)
-        std::vector<T> lo, hi;
+        // Rows are written by filter_row; only the last (black) row needs its zeros.
+        std::vector<T, NoFill<T>> rows((need.size() + 1) * out_row), lo, hi;
+        std::fill(rows.end() - std::ptrdiff_t(out_row), rows.end(), T(0));
         if (clamp) {
-            lo.assign((need.size() + 1) * out_row, T(0));
-            hi.assign((need.size() + 1) * out_row, T(0));
+            lo.resize((need.size() + 1) * out_row);
+            hi.resize((need.size() + 1) * out_row);
+            std::fill(lo.end() - std::ptrdiff_t(out_row), lo.end(), T(0));
+            std::fill(hi.end() - std::ptrdiff_t(out_row), hi.end(), T(0));
         }
         for (std::size_t r = 0; r < need.size(); ++r) {
             job.load(need[r], in.data());
@@ -156,12 +170,16 @@ void load_linear_row_impl(const Image& src, int y, T* out) {
     if (src.storage() == DataType::uint8 && s.colorspace == ColorSpace::srgb) {
         const float* lut = srgb8_to_linear_table();
         const uint8_t* p = src.row<uint8_t>(y);
-        for (std::size_t i = 0; i < n; ++i)
-            out[i] = int(i % s.channels) == s.alpha_channel ? T(p[i] * (1.0 / 255.0)) : T(lut[p[i]]);
-        if (s.alpha_channel >= 0 && !s.alpha_premultiplied)
-            for (std::size_t i = 0; i < n; i += s.channels)
-                for (int c = 0; c < s.channels; ++c)
-                    if (c != s.alpha_channel) out[i + c] *= out[i + s.alpha_channel];
+        const int nc = s.channels, a = s.alpha_channel;
+        if (a < 0) {
+            for (std::size_t i = 0; i < n; ++i) out[i] = T(lut[p[i]]);
+            return;
+        }
+        const bool premultiply = !s.alpha_premultiplied;
+        for (std::size_t i = 0; i < n; i += nc) {
+            const T al = T(p[i + a] * (1.0 / 255.0));
+            for (int c = 0; c < nc; ++c) out[i + c] = c == a ? al : premultiply ? T(lut[p[i + c]]) * al : T(lut[p[i + c]]);
+        }
         return;
     }
     std::vector<float> tmp(n);
@@ -213,17 +231,20 @@ void store_encoded_row(Image& dst, int y, const float* row, float alpha_scale) {
         }
     }
     if (s.colorspace == ColorSpace::srgb && dst.storage() == DataType::uint8) {
-        const auto& th = srgb8_thresholds();
+        const float* th = srgb8_thresholds().data();
         uint8_t* o = dst.row<uint8_t>(y);
-        for (std::size_t i = 0; i < n; ++i) {
-            const float v = tmp[i];
-            if (int(i % nc) == a) {
-                o[i] = uint8_t(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f);
-                continue;
+        for (std::size_t i = 0; i < n; i += nc)
+            for (int c = 0; c < nc; ++c) {
+                const float v = tmp[i + c];
+                if (c == a) {
+                    o[i + c] = uint8_t(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f);
+                    continue;
+                }
+                // Branchless binary search: the count of thresholds <= v (NaN compares false: 0).
+                int k = 0;
+                for (int step = 128; step > 0; step >>= 1) k += v >= th[k + step - 1] ? step : 0;
+                o[i + c] = uint8_t(k);
             }
-            // upper_bound counts thresholds <= v; NaN compares false everywhere, so map it to 0.
-            o[i] = v == v ? uint8_t(std::upper_bound(th.begin(), th.end(), v) - th.begin()) : 0;
-        }
         return;
     }
     if (s.colorspace == ColorSpace::srgb)
