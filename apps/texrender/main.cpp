@@ -4,6 +4,7 @@
 #include <parvo/compare.h>
 #include <parvo/io.h>
 #include <parvo/plot.h>
+#include <parvo/scene_file.h>
 
 #include <fmt/format.h>
 #include <tbb/global_control.h>
@@ -30,6 +31,8 @@ struct Options {
     CompareOptions cmp;
     int threads = 0;
     std::string markdown, csv, plot, each, save_reference, max_memory;
+    std::string scene_file;  // --scene FILE.json
+    bool write_bricks = false;
 };
 
 Vec3 parse_vec3(const std::string& text, const std::string& what) {
@@ -128,10 +131,54 @@ Table result_table(const Comparison& cmp, bool swept) {
     return t;
 }
 
+// --scene FILE.json: everything but the output and the threads comes from the file.
+int run_scene_file(const Options& o, const cli::Common& c) {
+    const SceneFile f = load_scene_file(o.scene_file);
+    std::vector<std::string> inputs{o.scene_file};
+    for (const TextureSource& t : f.textures)
+        if (!t.file.empty()) inputs.push_back(t.file);
+    refuse_overwriting_input(inputs, o.output);
+    const std::vector<Texture> textures = load_scene_textures(f);
+    if (!o.reference) {
+        RenderStats st;
+        write_picture(o.output, render_scene_file(f, textures, &st));
+        if (!c.report.empty()) {
+            Report r("texrender");
+            r.json()["scene_file"] = o.scene_file;
+            r.json()["width"] = f.width;
+            r.json()["height"] = f.height;
+            r.json()["method"] = std::string(to_string(f.sample.method));
+            r.json()["raster_s"] = st.raster_s;
+            r.json()["shade_s"] = st.shade_s;
+            r.json()["lookups"] = st.lookups;
+            r.json()["peak_mib"] = peak_memory_mib();
+            r.write(c.report);
+        }
+        return 0;
+    }
+    if (f.objects.size() != 1) throw UsageError("--reference with a scene file needs a one-object scene");
+    const SceneObject& ob = f.objects[0];
+    auto map = [&](MapSlot k) { return ob.maps[int(k)] < 0 ? nullptr : &textures[std::size_t(ob.maps[int(k)])]; };
+    cli::Progress progress(c, "rendering");
+    ReferenceOptions r = o.cmp.reference;
+    write_picture(o.output, render_reference(f.scene(), f.width, f.height,
+                                             Maps{map(MapSlot::color), map(MapSlot::ks), map(MapSlot::shininess)}, r,
+                                             [&](double x) { progress(x); })
+                                .image);
+    return 0;
+}
+
 int run(const Options& o, const cli::Common& c) {
     std::unique_ptr<tbb::global_control> threads;
     if (o.threads > 0)
         threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
+    if (!o.scene_file.empty()) return run_scene_file(o, c);
+    if (o.write_bricks) {  // the built-in texture as a file, for scene files and asset builds
+        BrickOptions b;
+        b.size = o.brick_size;
+        write_picture(o.output, brick_texture(b));
+        return 0;
+    }
     std::vector<std::string> inputs;
     for (const std::string& p : {o.texture, o.ks_map, o.shininess_map})
         if (!p.empty()) inputs.push_back(p);
@@ -213,7 +260,16 @@ int main(int argc, char** argv) {
             cli::add_enum(app, "--method", o.method, "Sampling method");
             app.add_option("--compare", o.compare, "Comma-separated methods to compare; OUTPUT shows them side by side");
             app.add_flag("--reference", o.reference, "Render the supersampled reference instead");
-            cli::add_enum(app, "--scene", o.scene.shape, "Seed scene");
+            app.add_option_function<std::string>(
+                   "--scene",
+                   [&o](const std::string& v) {
+                       if (file_extension(v) == "json") o.scene_file = v;
+                       else o.scene.shape = parse_enum<Shape>(v);
+                   },
+                   "Seed scene {" + enum_choice_list<Shape>() +
+                       "} (default: plane), or a scene file NAME.json (camera, objects, materials, textures, "
+                       "sampling and lights from the file; the scene options below are then refused)")
+                ->type_name("NAME|FILE.json");
             app.add_option("--angle", o.scene.angle, "Plane tilt towards the horizon / rotation, degrees")
                 ->check(cli::finite_range(-360, 360))->capture_default_str();
             app.add_option("--distance", o.scene.distance, "Camera to the shape's centre")
@@ -237,6 +293,7 @@ int main(int argc, char** argv) {
             app.add_option("--shininess-map", o.shininess_map, "Map scaling the shininess (first channel, raw)");
             app.add_option("--wrap", o.wrap, "Wrap modes s[,t] {black, clamp, periodic, mirror} (default: the file's)");
             cli::add_enum(app, "--filter", o.filter, "Pyramid filter when the texture is a plain image");
+            app.add_flag("--write-bricks", o.write_bricks, "Write the built-in brick texture (--brick-size) to OUTPUT and stop");
             app.add_option("--brick-size", o.brick_size, "Built-in brick texture size")
                 ->check(CLI::Range(8, 8192))->capture_default_str();
             cli::add_enum(app, "--lod-formula", o.sample.lod.formula, "Level selection formula");
@@ -264,7 +321,19 @@ int main(int argc, char** argv) {
             app.add_option("--each", o.each, "Also write PREFIX<method>.png per method");
             app.add_option("--save-reference", o.save_reference, "Also write the reference image");
             app.add_option("--max-memory", o.max_memory, "Refuse textures needing more (e.g. 4G)");
-            app.callback([&] { finish_options(o); });
+            app.callback([&] {
+                finish_options(o);
+                if (o.scene_file.empty()) return;
+                // The file is the whole scene: options that would silently be ignored are refused.
+                for (const char* name : {"texture", "--compare", "--angle", "--distance", "--tiles", "--size", "--eye",
+                                         "--look", "--up", "--fov", "--light", "--ambient", "--role", "--ka", "--ks",
+                                         "--shininess", "--ks-map", "--shininess-map", "--wrap", "--filter",
+                                         "--brick-size", "--lod-formula", "--lod-bias", "--min-lod", "--max-lod",
+                                         "--max-aniso", "--ewa-alpha", "--method", "--markdown", "--csv", "--plot",
+                                         "--each", "--save-reference", "--sweep-frames", "--sweep-step",
+                                         "--sweep-strata", "--repeat"})
+                    if (app.count(name)) throw UsageError(std::string(name) + " does not apply with --scene FILE.json (the file sets it)");
+            });
         },
         [&](const cli::Common& c) { return run(o, c); });
 }

@@ -1,0 +1,1 @@
+parvo_add_tool(texbuild main.cpp)

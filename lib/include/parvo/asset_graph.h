@@ -1,0 +1,59 @@
+// parvo/asset_graph.h — texbuild's plan: the tool runs that make exactly what a scene reads.
+//
+//   parvo::SceneFile f = parvo::load_scene_file("scene.json");
+//   parvo::AssetGraph g = parvo::plan_assets(f, parvo::scene_needs(f), {.assets = "out/assets"});
+//   parvo::write_text("build.ninja", g.ninja("build.ninja", regenerate_command));
+//   parvo::write_text(g.scene_path, g.scene.dump(2));      // the scene with the built files
+//
+// One job per tool run, chained through files: a texture file → mkmip (levels F..C, or RIP
+// levels when the method reads them); a bake → bake-noise at the resolution that carries level
+// F → mkmip. Every job depends on its input files, on the scene file and on the tool's binary
+// (implicit), so editing the scene or rebuilding a tool reruns exactly the jobs it affects.
+// `full` plans the unreduced assets (every level, the bake at its full resolution) for
+// comparisons. Paths are absolute, so the same graph runs from any directory or host that
+// mounts them at the same place.
+//
+// Pitfalls: Ninja and make both split on spaces; paths containing whitespace, '$', ':' or '#'
+// are refused. The rewritten scene refers to the built files, which exist only after the
+// build has run.
+#pragma once
+#include <parvo/needs.h>
+
+#include <string>
+#include <vector>
+
+namespace parvo {
+
+struct AssetOptions {
+    std::string assets = "assets";  // directory for the built files (made absolute)
+    std::string bin;                // directory of the tools ("" = texbuild's own directory)
+    bool full = false;              // every level, full-size bakes (the comparison build)
+};
+
+struct AssetJob {
+    std::string tool;               // "mkmip", "bake-noise"
+    std::vector<std::string> args;  // after the tool
+    std::vector<std::string> inputs, outputs;
+    std::string texture;            // the scene key it serves
+};
+
+struct AssetGraph {
+    std::string scene_file;         // absolute path of the source scene
+    std::string bin;                // absolute tool directory
+    std::vector<AssetJob> jobs;
+    Json scene;                     // the scene with texture entries pointing at the outputs
+    std::string scene_path;         // where texbuild writes it (inside the assets directory)
+
+    std::string tool_path(const std::string& tool) const { return bin + "/" + tool; }
+    // Build files; `self` and `regenerate` let Ninja/make rerun texbuild when the scene changes.
+    std::string ninja(const std::string& self, const std::string& regenerate) const;
+    std::string makefile(const std::string& self, const std::string& regenerate) const;
+    Json to_json() const;           // jobs with argv, inputs, outputs and the jobs they wait for
+};
+
+AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptions& o);
+
+// One word for a POSIX shell.
+std::string shell_quote(const std::string& s);
+
+}  // namespace parvo

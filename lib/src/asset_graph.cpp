@@ -1,0 +1,177 @@
+// texbuild's plan and its Ninja / make / JSON forms.
+#include <parvo/asset_graph.h>
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <map>
+
+namespace parvo {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string absolute(const std::string& p) { return fs::absolute(fs::path(p)).lexically_normal().string(); }
+
+void check_path(const std::string& p) {
+    if (p.find_first_of(" \t\n$:#\"'\\") != std::string::npos)
+        throw Error(p, "texbuild refuses paths with whitespace, quotes or any of $ : # \\ (Ninja and make split on them)");
+}
+
+std::string vec(const Vec3& v) { return fmt::format("{},{},{}", v.x, v.y, v.z); }
+
+// "objects[0].material.texture" → "objects0_material_texture"
+std::string file_stem(const std::string& key) {
+    std::string s;
+    for (char c : key)
+        if (std::isalnum(static_cast<unsigned char>(c))) s += c;
+        else if (c == '.' && !s.empty() && s.back() != '_') s += '_';
+    return s;
+}
+
+std::vector<std::string> bake_args(const BakeSource& b, int resolution, const std::string& out) {
+    const Solid& s = b.solid;
+    std::vector<std::string> a = {"--pattern", std::string(to_string(b.pattern)), "--noise", std::string(to_string(s.noise)),
+                                  "--seed", std::to_string(s.seed), "--frequency", fmt::format("{}", s.frequency),
+                                  "--octaves", s.octaves == 0 ? "auto" : std::to_string(s.octaves),
+                                  "--lacunarity", fmt::format("{}", s.lacunarity), "--gain", fmt::format("{}", s.gain),
+                                  "--stripes", fmt::format("{}", s.stripes), "--amplitude", fmt::format("{}", s.amplitude),
+                                  "--axis", vec(s.axis), "--ramp", b.ramp.empty() ? "none" : b.ramp,
+                                  "--surface", std::string(to_string(b.surface.kind))};
+    if (b.surface.kind == SurfaceKind::plane)
+        a.insert(a.end(), {"--origin", vec(b.surface.origin), "--u", vec(b.surface.u_axis), "--v", vec(b.surface.v_axis)});
+    else
+        a.insert(a.end(), {"--center", vec(b.surface.center), "--radius", fmt::format("{}", b.surface.radius), "--height",
+                           fmt::format("{}", b.surface.height)});
+    if (b.tileable) a.push_back("--tileable");
+    a.insert(a.end(), {"--resolution", std::to_string(resolution), "-o", out});
+    return a;
+}
+
+std::string ninja_path(const std::string& p) {
+    std::string s;
+    for (char c : p) s += c == '$' ? std::string("$$") : std::string(1, c);
+    return s;
+}
+
+std::string command(const AssetGraph& g, const AssetJob& j) {
+    std::string c = shell_quote(g.tool_path(j.tool)) + " -q";
+    for (const std::string& a : j.args) c += " " + shell_quote(a);
+    return c;
+}
+
+}  // namespace
+
+std::string shell_quote(const std::string& s) {
+    if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./,:@%") ==
+                          std::string::npos)
+        return s;
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptions& o) {
+    AssetGraph g;
+    g.scene_file = absolute(f.path);
+    g.bin = absolute(o.bin);
+    const std::string dir = absolute(o.assets);
+    for (const std::string& p : {g.scene_file, g.bin, dir}) check_path(p);
+    g.scene = f.json;
+    g.scene_path = dir + "/" + fs::path(f.path).stem().string() + (o.full ? ".full" : "") + ".built.json";
+    for (std::size_t i = 0; i < f.textures.size(); ++i) {
+        const TextureSource& t = f.textures[i];
+        const TextureNeeds& need = n.textures[i];
+        const std::string stem = dir + "/" + file_stem(t.key), out = stem + ".exr";
+        std::string input = t.file;
+        int finest = o.full ? 0 : need.drop_finest;
+        int coarsest = o.full ? -1 : std::max(need.coarsest, finest);
+        if (!o.full && need.finest < 0 && !need.rip) finest = coarsest = need.chain - 1;  // never read: 1×1
+        if (t.bake) {
+            const int res = o.full ? t.bake->resolution : need.bake_resolution;
+            input = stem + ".bake.exr";
+            g.jobs.push_back({"bake-noise", bake_args(*t.bake, res, input), {}, {input}, t.key});
+            if (coarsest >= 0) coarsest -= finest;  // the bake is level `finest` already
+            finest = 0;
+        }
+        check_path(input);
+        std::vector<std::string> a = {input, "-o", out, "--wrap", to_string(t.wrap), "--filter",
+                                      std::string(to_string(t.filter))};
+        if (t.raw) a.insert(a.end(), {"--colorspace", "raw"});
+        if (need.rip) a.insert(a.end(), {"--layout", "rip"});
+        else {
+            if (finest > 0) a.insert(a.end(), {"--finest", std::to_string(finest)});
+            if (coarsest >= 0) a.insert(a.end(), {"--coarsest", std::to_string(coarsest)});
+        }
+        g.jobs.push_back({"mkmip", a, {input}, {out}, t.key});
+        // The scene's entry now names the built file (same wrap and filter).
+        const std::size_t dot = t.key.rfind('.');
+        const std::size_t lb = t.key.find('['), rb = t.key.find(']');
+        Json& entry = g.scene["objects"][std::stoul(t.key.substr(lb + 1, rb - lb - 1))]["material"][t.key.substr(dot + 1)];
+        entry = {{"file", out}, {"wrap", to_string(t.wrap)}, {"filter", std::string(to_string(t.filter))}};
+    }
+    return g;
+}
+
+std::string AssetGraph::ninja(const std::string& self, const std::string& regenerate) const {
+    std::string s = "# Written by texbuild from " + scene_file + "; `ninja -f " + self + "` builds what the scene reads.\n";
+    s += "ninja_required_version = 1.5\n\n";
+    s += "rule run\n  command = $cmd\n  description = $desc\n\n";
+    s += "rule texbuild\n  command = " + ninja_path(regenerate) + "\n  description = texbuild " + ninja_path(scene_file) +
+         "\n  generator = 1\n\n";
+    s += "build " + ninja_path(self) + ": texbuild " + ninja_path(scene_file) + " | " + ninja_path(tool_path("texbuild")) +
+         "\n\n";
+    std::string all;
+    for (const AssetJob& j : jobs) {
+        s += "build " + ninja_path(j.outputs[0]) + ": run";
+        for (const std::string& in : j.inputs) s += " " + ninja_path(in);
+        s += " | " + ninja_path(scene_file) + " " + ninja_path(tool_path(j.tool)) + "\n";
+        s += "  cmd = " + ninja_path(command(*this, j)) + "\n";
+        s += "  desc = " + j.tool + " " + fs::path(j.outputs[0]).filename().string() + "\n";
+        all += " " + ninja_path(j.outputs[0]);
+    }
+    s += "\nbuild all: phony" + all + "\ndefault all\n";
+    return s;
+}
+
+std::string AssetGraph::makefile(const std::string& self, const std::string& regenerate) const {
+    auto esc = [](const std::string& c) {
+        std::string r;
+        for (char ch : c) r += ch == '$' ? std::string("$$") : std::string(1, ch);
+        return r;
+    };
+    std::string s = "# Written by texbuild from " + scene_file + "; `make -f " + self + " -j` builds what the scene reads.\n";
+    s += ".DELETE_ON_ERROR:\n.PHONY: all\nall:";
+    for (const AssetJob& j : jobs) s += " " + j.outputs[0];
+    s += "\n\n" + self + ": " + scene_file + " " + tool_path("texbuild") + "\n\t" + esc(regenerate) + "\n\n";
+    for (const AssetJob& j : jobs) {
+        s += j.outputs[0] + ":";
+        for (const std::string& in : j.inputs) s += " " + in;
+        s += " " + scene_file + " " + tool_path(j.tool) + "\n\t" + esc(command(*this, j)) + "\n";
+    }
+    return s;
+}
+
+Json AssetGraph::to_json() const {
+    Json j;
+    j["scene"] = scene_file;
+    j["scene_built"] = scene_path;
+    std::map<std::string, std::size_t> producer;
+    for (std::size_t i = 0; i < jobs.size(); ++i) producer[jobs[i].outputs[0]] = i;
+    Json list = Json::array();
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+        const AssetJob& job = jobs[i];
+        Json argv = Json::array({tool_path(job.tool), "-q"});
+        for (const std::string& a : job.args) argv.push_back(a);
+        Json after = Json::array();
+        for (const std::string& in : job.inputs)
+            if (producer.count(in)) after.push_back(producer[in]);
+        list.push_back({{"id", i}, {"texture", job.texture}, {"argv", argv}, {"inputs", job.inputs},
+                        {"implicit", {scene_file, tool_path(job.tool)}}, {"outputs", job.outputs}, {"after", after}});
+    }
+    j["jobs"] = list;
+    return j;
+}
+
+}  // namespace parvo

@@ -1,0 +1,64 @@
+# texneeds and texbuild on a small scene: the graph builds, is up to date afterwards, rebuilds
+# when the scene changes, and the economized assets render the same image as the full ones.
+. "$(dirname "$0")/../lib/common.sh"
+command -v ninja >/dev/null || { echo "SKIPPED: ninja not installed (scripts/bootstrap installs ninja-build)"; exit 77; }
+json() { python3 -c "import json,sys; j=json.load(open('$1')); print($2)"; }
+
+expect_status 0 texrender --write-bricks --brick-size 64 -o "$T/bricks.png"
+# A 64² wall 1/8 texel per pixel away (λ ≈ 3.1), and a small marble-baked sphere.
+cat >"$T/scene.json" <<J
+{"camera": {"resolution": [64, 48], "fov": 60},
+ "sampling": {"method": "trilinear"},
+ "objects": [
+   {"shape": "plane", "angle": 0, "distance": 5.7, "tiles": 1,
+    "material": {"texture": {"file": "bricks.png", "wrap": "periodic"}}},
+   {"shape": "sphere", "distance": 0, "tiles": 2, "segments": 24, "transform": {"translate": [0.6, 0, 4], "scale": 0.3},
+    "material": {"texture": {"wrap": "periodic,clamp", "bake": {"pattern": "marble", "radius": 1, "resolution": 256}}}}]}
+J
+
+expect_status 0 texneeds "$T/scene.json" --report "$T/needs.json"
+grep -q "MIP levels 3..4" "$T/stdout" && ok || fail "texneeds summary: $(cat "$T/stdout")"
+[ "$(json "$T/needs.json" "j['textures'][0]['finest'], j['textures'][0]['coarsest']")" = "(3, 4)" ] && ok ||
+  fail "needs levels: $(json "$T/needs.json" "j['textures'][0]")"
+r=$(json "$T/needs.json" "j['textures'][1]['bake']['resolution'] < 256 and j['textures'][1]['bake']['octaves'] < j['textures'][1]['bake']['full_octaves']")
+[ "$r" = True ] && ok || fail "bake not reduced: $(json "$T/needs.json" "j['textures'][1]['bake']")"
+
+# The economized graph: builds, then nothing to do.
+mkdir -p "$T/econ" "$T/full"
+expect_status 0 texbuild "$T/scene.json" -o "$T/econ/build.ninja"
+(cd "$T/econ" && ninja >"$T/ninja1.log" 2>&1) && ok || fail "ninja failed: $(tail -5 "$T/ninja1.log")"
+grep -q "bake-noise" "$T/ninja1.log" && grep -q "mkmip" "$T/ninja1.log" && ok || fail "ninja did not run the tools"
+(cd "$T/econ" && ninja -n) >"$T/ninja2.log" 2>&1
+grep -q "no work to do" "$T/ninja2.log" && ok || fail "second ninja -n has work: $(cat "$T/ninja2.log")"
+[ "$(mip_sizes "$T/econ/assets/objects0_material_texture.exr")" = "8x8 4x4" ] && ok ||
+  fail "economized levels: $(mip_sizes "$T/econ/assets/objects0_material_texture.exr")"
+
+# Touching the scene regenerates the graph and reruns the jobs.
+touch -d "+2 seconds" "$T/scene.json"
+(cd "$T/econ" && ninja) >"$T/ninja3.log" 2>&1 && ok || fail "ninja after touch failed: $(tail -5 "$T/ninja3.log")"
+grep -q "texbuild" "$T/ninja3.log" && grep -q "mkmip" "$T/ninja3.log" && ok || fail "touch did not rebuild: $(cat "$T/ninja3.log")"
+(cd "$T/econ" && ninja -n) 2>&1 | grep -q "no work to do" && ok || fail "not up to date after the rebuild"
+
+# The full graph, and the same image from both (the wall exactly; the bake within a tolerance).
+expect_status 0 texbuild "$T/scene.json" --full -o "$T/full/build.ninja"
+(cd "$T/full" && ninja >/dev/null 2>&1) && ok || fail "full ninja failed"
+[ "$(mip_sizes "$T/full/assets/objects0_material_texture.exr" | wc -w)" = 7 ] && ok || fail "full pyramid is not 7 levels"
+expect_status 0 texrender --scene "$T/econ/assets/scene.built.json" -o "$T/econ.exr"
+expect_status 0 texrender --scene "$T/full/assets/scene.full.built.json" -o "$T/full.exr"
+idiff -fail 0.02 -failpercent 2 "$T/econ.exr" "$T/full.exr" >"$T/idiff.log" 2>&1 && ok || fail "images differ: $(tail -3 "$T/idiff.log")"
+
+# make and JSON forms.
+expect_status 0 texbuild "$T/scene.json" --format make -o "$T/econ/Makefile" --assets "$T/make-assets"
+(cd "$T/econ" && make -s -j2 >/dev/null 2>&1 && make -q) && ok || fail "make build or make -q failed"
+expect_status 0 texbuild "$T/scene.json" --format json -o "$T/graph.json"
+[ "$(json "$T/graph.json" "len(j['jobs']), j['jobs'][2]['after']")" = "(3, [1])" ] && ok ||
+  fail "JSON graph: $(head -c 300 "$T/graph.json")"
+
+# Bad scenes: errors name the key path.
+sed 's/"distance": 5.7/"distance": "far"/' "$T/scene.json" >"$T/bad.json"
+expect_status 1 texneeds "$T/bad.json"
+expect_stderr 'bad.json: objects\[0\].distance: expected a number'
+expect_status 1 texrender --scene "$T/bad.json" -o "$T/x.png"
+expect_stderr 'objects\[0\].distance'
+expect_status 2 texrender --scene "$T/scene.json" --method ewa -o "$T/x.png"
+finish
