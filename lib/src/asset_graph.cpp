@@ -83,7 +83,8 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
     for (std::size_t i = 0; i < f.textures.size(); ++i) {
         const TextureSource& t = f.textures[i];
         const TextureNeeds& need = n.textures[i];
-        const std::string stem = dir + "/" + file_stem(t.key), out = stem + ".exr";
+        // TIFF: an OpenEXR MIP file must hold every level down to 1×1, a partial chain cannot be one.
+        const std::string stem = dir + "/" + file_stem(t.key), out = stem + ".tif";
         std::string input = t.file;
         int finest = o.full ? 0 : need.drop_finest;
         int coarsest = o.full ? -1 : std::max(need.coarsest, finest);

@@ -91,7 +91,8 @@ int chain_length(int w, int h) {
 
 int bake_octaves(const BakeSource& b, int width, int height) {
     const SurfaceMap map(b.surface, width, height);
-    std::vector<double> px(std::size_t(width)), py(px.size()), pz(px.size()), fp(px.size());
+    const std::size_t n = std::size_t(width);
+    std::vector<double> px(n), py(n), pz(n), fp(n);
     std::vector<unsigned char> cov(px.size());
     double fmin = std::numeric_limits<double>::infinity();
     for (int y = 0; y < height; ++y) {

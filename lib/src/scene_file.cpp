@@ -250,7 +250,7 @@ void read_transform(const Node& n, SceneObject& o) {
     }
     for (MeshVertex& v : o.vertices) {
         v.p = rotate({v.p.x * s.x, v.p.y * s.y, v.p.z * s.z}, r) + t;
-        v.n = rotate({v.n.x / s.x, v.n.y / s.y, v.n.z / s.z}, r);  // inverse transpose
+        v.n = normalize(rotate({v.n.x / s.x, v.n.y / s.y, v.n.z / s.z}, r));  // inverse transpose
     }
 }
 

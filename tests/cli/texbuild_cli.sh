@@ -30,8 +30,8 @@ expect_status 0 texbuild "$T/scene.json" -o "$T/econ/build.ninja"
 grep -q "bake-noise" "$T/ninja1.log" && grep -q "mkmip" "$T/ninja1.log" && ok || fail "ninja did not run the tools"
 (cd "$T/econ" && ninja -n) >"$T/ninja2.log" 2>&1
 grep -q "no work to do" "$T/ninja2.log" && ok || fail "second ninja -n has work: $(cat "$T/ninja2.log")"
-[ "$(mip_sizes "$T/econ/assets/objects0_material_texture.exr")" = "8x8 4x4" ] && ok ||
-  fail "economized levels: $(mip_sizes "$T/econ/assets/objects0_material_texture.exr")"
+[ "$(mip_sizes "$T/econ/assets/objects0_material_texture.tif")" = "8x8 4x4" ] && ok ||
+  fail "economized levels: $(mip_sizes "$T/econ/assets/objects0_material_texture.tif")"
 
 # Touching the scene regenerates the graph and reruns the jobs.
 touch -d "+2 seconds" "$T/scene.json"
@@ -42,7 +42,7 @@ grep -q "texbuild" "$T/ninja3.log" && grep -q "mkmip" "$T/ninja3.log" && ok || f
 # The full graph, and the same image from both (the wall exactly; the bake within a tolerance).
 expect_status 0 texbuild "$T/scene.json" --full -o "$T/full/build.ninja"
 (cd "$T/full" && ninja >/dev/null 2>&1) && ok || fail "full ninja failed"
-[ "$(mip_sizes "$T/full/assets/objects0_material_texture.exr" | wc -w)" = 7 ] && ok || fail "full pyramid is not 7 levels"
+[ "$(mip_sizes "$T/full/assets/objects0_material_texture.tif" | wc -w)" = 7 ] && ok || fail "full pyramid is not 7 levels"
 expect_status 0 texrender --scene "$T/econ/assets/scene.built.json" -o "$T/econ.exr"
 expect_status 0 texrender --scene "$T/full/assets/scene.full.built.json" -o "$T/full.exr"
 idiff -fail 0.02 -failpercent 2 "$T/econ.exr" "$T/full.exr" >"$T/idiff.log" 2>&1 && ok || fail "images differ: $(tail -3 "$T/idiff.log")"

@@ -65,7 +65,7 @@ TEST_CASE("scene file errors name the key path", "[scene_file]") {
     CHECK_THAT(with("/camera/fov", 1e300), Catch::Contains("camera.fov: expected a number in [1, 170], got 1e+300"));
     CHECK_THAT(with("/camera/resolution", Json::array({512, 2.5})), Catch::Contains("camera.resolution[1]: expected an integer"));
     CHECK_THAT(with("/camera/position", Json::array({0, 0})), Catch::Contains("camera.position: expected [x, y, z]"));
-    CHECK_THAT(with("/objects/0/distance", 1e7), Catch::Contains("objects[0].distance: expected a number in [0, 1e+06]"));
+    CHECK_THAT(with("/objects/0/distance", 1e7), Catch::Contains("objects[0].distance: expected a number in [0, 1000000], got 10000000"));
     CHECK_THAT(with("/objects/0/shape", "cube"), Catch::Contains("objects[0].shape: \"cube\" is not a scene"));
     CHECK_THAT(with("/objects/0/material/texture/file", "nope.png"), Catch::Contains("objects[0].material.texture.file: no such file"));
     CHECK_THAT(with("/objects/0/material/texture/wrap", "sideways"), Catch::Contains("objects[0].material.texture.wrap:"));
@@ -163,7 +163,7 @@ TEST_CASE("texbuild plan: jobs, levels and the rewritten scene", "[scene_file][t
     CHECK(std::find(a.begin(), a.end(), "--finest") + 1 < a.end());
     CHECK(*(std::find(a.begin(), a.end(), "--finest") + 1) == "3");
     CHECK(*(std::find(a.begin(), a.end(), "--coarsest") + 1) == "4");
-    CHECK(g.scene["objects"][0]["material"]["texture"]["file"] == "/tmp/a/objects0_material_texture.exr");
+    CHECK(g.scene["objects"][0]["material"]["texture"]["file"] == "/tmp/a/objects0_material_texture.tif");
     const std::string ninja = g.ninja("/tmp/build.ninja", "texbuild");
     CHECK_THAT(ninja, Catch::Contains("| " + g.scene_file + " /opt/bin/mkmip"));
     const AssetGraph full = plan_assets(f, scene_needs(f), {.assets = "/tmp/a", .bin = "/opt/bin", .full = true});
