@@ -116,12 +116,13 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
 }
 
 std::string AssetGraph::ninja(const std::string& self, const std::string& regenerate) const {
-    std::string s = "# Written by texbuild from " + scene_file + "; `ninja -f " + self + "` builds what the scene reads.\n";
+    std::string s = "# Written by texbuild from " + scene_file + "; `ninja -C " + fs::path(self).parent_path().string() + "` builds what the scene reads.\n";
     s += "ninja_required_version = 1.5\n\n";
     s += "rule run\n  command = $cmd\n  description = $desc\n\n";
     s += "rule texbuild\n  command = " + ninja_path(regenerate) + "\n  description = texbuild " + ninja_path(scene_file) +
          "\n  generator = 1\n\n";
-    s += "build " + ninja_path(self) + ": texbuild " + ninja_path(scene_file) + " | " + ninja_path(tool_path("texbuild")) +
+    // Ninja matches its manifest by the name it was given: run it in this directory (ninja -C).
+    s += "build " + ninja_path(fs::path(self).filename().string()) + ": texbuild " + ninja_path(scene_file) + " | " + ninja_path(tool_path("texbuild")) +
          "\n\n";
     std::string all;
     for (const AssetJob& j : jobs) {
@@ -142,10 +143,10 @@ std::string AssetGraph::makefile(const std::string& self, const std::string& reg
         for (char ch : c) r += ch == '$' ? std::string("$$") : std::string(1, ch);
         return r;
     };
-    std::string s = "# Written by texbuild from " + scene_file + "; `make -f " + self + " -j` builds what the scene reads.\n";
+    std::string s = "# Written by texbuild from " + scene_file + "; `make -C " + fs::path(self).parent_path().string() + " -f " + fs::path(self).filename().string() + " -j` builds what the scene reads.\n";
     s += ".DELETE_ON_ERROR:\n.PHONY: all\nall:";
     for (const AssetJob& j : jobs) s += " " + j.outputs[0];
-    s += "\n\n" + self + ": " + scene_file + " " + tool_path("texbuild") + "\n\t" + esc(regenerate) + "\n\n";
+    s += "\n\n" + fs::path(self).filename().string() + ": " + scene_file + " " + tool_path("texbuild") + "\n\t" + esc(regenerate) + "\n\n";
     for (const AssetJob& j : jobs) {
         s += j.outputs[0] + ":";
         for (const std::string& in : j.inputs) s += " " + in;

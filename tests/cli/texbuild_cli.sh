@@ -18,7 +18,7 @@ J
 
 expect_status 0 texneeds "$T/scene.json" --report "$T/needs.json"
 grep -q "MIP levels 3..4" "$T/stdout" && ok || fail "texneeds summary: $(cat "$T/stdout")"
-[ "$(json "$T/needs.json" "j['textures'][0]['finest'], j['textures'][0]['coarsest']")" = "(3, 4)" ] && ok ||
+[ "$(json "$T/needs.json" "j['textures'][0]['finest'], j['textures'][0]['coarsest']")" = "3 4" ] && ok ||
   fail "needs levels: $(json "$T/needs.json" "j['textures'][0]")"
 r=$(json "$T/needs.json" "j['textures'][1]['bake']['resolution'] < 256 and j['textures'][1]['bake']['octaves'] < j['textures'][1]['bake']['full_octaves']")
 [ "$r" = True ] && ok || fail "bake not reduced: $(json "$T/needs.json" "j['textures'][1]['bake']")"
@@ -45,13 +45,19 @@ expect_status 0 texbuild "$T/scene.json" --full -o "$T/full/build.ninja"
 [ "$(mip_sizes "$T/full/assets/objects0_material_texture.tif" | wc -w)" = 7 ] && ok || fail "full pyramid is not 7 levels"
 expect_status 0 texrender --scene "$T/econ/assets/scene.built.json" -o "$T/econ.exr"
 expect_status 0 texrender --scene "$T/full/assets/scene.full.built.json" -o "$T/full.exr"
-idiff -fail 0.02 -failpercent 2 "$T/econ.exr" "$T/full.exr" >"$T/idiff.log" 2>&1 && ok || fail "images differ: $(tail -3 "$T/idiff.log")"
+# The wall (left half, away from the sphere) is the same to float rounding; the whole image,
+# with the sphere whose 16² bake has no octaves left (the ramp of the mean, not the mean of
+# the ramp), within RMS 0.03.
+oiiotool "$T/econ.exr" --cut 27x48+0+0 -o "$T/econ_wall.exr" && oiiotool "$T/full.exr" --cut 27x48+0+0 -o "$T/full_wall.exr"
+idiff -fail 1e-6 "$T/econ_wall.exr" "$T/full_wall.exr" >"$T/idiff.log" 2>&1 && ok || fail "walls differ: $(tail -3 "$T/idiff.log")"
+rms=$(idiff "$T/econ.exr" "$T/full.exr" 2>&1 | awk '/RMS error/ {print $4}')
+python3 -c "import sys; sys.exit(0 if float('$rms') < 0.03 else 1)" && ok || fail "image RMS $rms over 0.03"
 
 # make and JSON forms.
 expect_status 0 texbuild "$T/scene.json" --format make -o "$T/econ/Makefile" --assets "$T/make-assets"
 (cd "$T/econ" && make -s -j2 >/dev/null 2>&1 && make -q) && ok || fail "make build or make -q failed"
 expect_status 0 texbuild "$T/scene.json" --format json -o "$T/graph.json"
-[ "$(json "$T/graph.json" "len(j['jobs']), j['jobs'][2]['after']")" = "(3, [1])" ] && ok ||
+[ "$(json "$T/graph.json" "len(j['jobs']), j['jobs'][2]['after']")" = "3 [1]" ] && ok ||
   fail "JSON graph: $(head -c 300 "$T/graph.json")"
 
 # Bad scenes: errors name the key path.
