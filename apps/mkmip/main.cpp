@@ -2,6 +2,11 @@
 #include <parvo/mktex.h>
 #include <parvo_cli/cli.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+
 #include <fmt/format.h>
 
 namespace {
@@ -17,7 +22,7 @@ template <> struct parvo::EnumNames<ColorOpt> {
 };
 
 int main(int argc, char** argv) {
-    std::string input, output, wrap = "clamp", type, max_memory, compare;
+    std::string input, output, wrap = "clamp", type, max_memory, compare, region;
     std::optional<float> coverage;
     ColorOpt color = ColorOpt::auto_;
     parvo::MakeTextureOptions o;
@@ -62,6 +67,9 @@ int main(int argc, char** argv) {
             app.add_option("--finest", o.pyramid.finest, "Finest level to keep (default: 0)")->check(CLI::Range(0, 30));
             app.add_option("--coarsest", o.pyramid.coarsest, "Coarsest level to keep (default: down to 1x1)")
                 ->check(CLI::Range(0, 30));
+            app.add_option("--region", region,
+                           "Zero the texels of every level outside this uv rectangle U0,V0,U1,V1 (what texneeds "
+                           "reports as read; periodic axes wrap)");
             app.add_option("--format", o.write.format, "File format (extension) when the output is '-' (default: exr)");
             app.add_option("--max-memory", max_memory, "Refuse inputs needing more memory than this (e.g. 4G; default: half the RAM)");
             app.add_option("--report", c.report, "Write a JSON report: per-level sizes, times and error against a "
@@ -85,6 +93,19 @@ int main(int argc, char** argv) {
             if (o.write.layout == parvo::Layout::levels && output.find("%d") == std::string::npos)
                 throw parvo::UsageError("--layout levels needs '%d' in the output name");
             if (!compare.empty() && c.report.empty()) throw parvo::UsageError("--compare needs --report");
+            if (!region.empty()) {
+                std::array<double, 4> r{};
+                char sep[3] = {0, 0, 0};
+                int used = 0;
+                if (std::sscanf(region.c_str(), "%lf%c%lf%c%lf%c%lf%n", &r[0], &sep[0], &r[1], &sep[1], &r[2], &sep[2], &r[3],
+                                &used) != 7 ||
+                    used != int(region.size()) || sep[0] != ',' || sep[1] != ',' || sep[2] != ',' ||
+                    !std::all_of(r.begin(), r.end(), [](double v) { return std::isfinite(v) && std::abs(v) < 1e6; }) ||
+                    !(r[2] > r[0]) || !(r[3] > r[1]))
+                    throw parvo::UsageError("--region '" + region + "' is not U0,V0,U1,V1 with U1 > U0 and V1 > V0");
+                if (o.write.layout == parvo::Layout::rip) throw parvo::UsageError("--region applies to MIP layouts");
+                o.region = r;
+            }
             o.measure = !c.report.empty();
             o.compare_with = compare;
             parvo::cli::Progress progress(c, "building levels");

@@ -56,8 +56,9 @@ std::string ninja_path(const std::string& p) {
 }
 
 std::string command(const AssetGraph& g, const AssetJob& j) {
-    std::string c = shell_quote(g.tool_path(j.tool)) + " -q";
-    for (const std::string& a : j.args) c += " " + shell_quote(a);
+    std::string c = shell_quote(g.tool_path(j.tool));
+    c += " -q";
+    for (const std::string& a : j.args) c.append(" ").append(shell_quote(a));
     return c;
 }
 
@@ -97,13 +98,16 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
             finest = 0;
         }
         check_path(input);
-        std::vector<std::string> a = {input, "-o", out, "--wrap", to_string(t.wrap), "--filter",
+        std::vector<std::string> a = {input, "-o", out, "--compression", "zip", "--wrap", to_string(t.wrap), "--filter",
                                       std::string(to_string(t.filter))};
         if (t.raw) a.insert(a.end(), {"--colorspace", "raw"});
         if (need.rip) a.insert(a.end(), {"--layout", "rip"});
         else {
             if (finest > 0) a.insert(a.end(), {"--finest", std::to_string(finest)});
             if (coarsest >= 0) a.insert(a.end(), {"--coarsest", std::to_string(coarsest)});
+            if (!o.full && !need.region_full && need.finest >= 0)
+                a.insert(a.end(), {"--region", fmt::format("{},{},{},{}", need.region[0], need.region[1],
+                                                           need.region[2], need.region[3])});
         }
         g.jobs.push_back({"mkmip", a, {input}, {out}, t.key});
         // The scene's entry now names the built file (same wrap and filter).
@@ -126,12 +130,12 @@ std::string AssetGraph::ninja(const std::string& self, const std::string& regene
          "\n\n";
     std::string all;
     for (const AssetJob& j : jobs) {
-        s += "build " + ninja_path(j.outputs[0]) + ": run";
-        for (const std::string& in : j.inputs) s += " " + ninja_path(in);
-        s += " | " + ninja_path(scene_file) + " " + ninja_path(tool_path(j.tool)) + "\n";
-        s += "  cmd = " + ninja_path(command(*this, j)) + "\n";
-        s += "  desc = " + j.tool + " " + fs::path(j.outputs[0]).filename().string() + "\n";
-        all += " " + ninja_path(j.outputs[0]);
+        std::string ins;
+        for (const std::string& in : j.inputs) ins += fmt::format(" {}", ninja_path(in));
+        s += fmt::format("build {}: run{} | {} {}\n  cmd = {}\n  desc = {} {}\n", ninja_path(j.outputs[0]), ins,
+                         ninja_path(scene_file), ninja_path(tool_path(j.tool)), ninja_path(command(*this, j)), j.tool,
+                         fs::path(j.outputs[0]).filename().string());
+        all += fmt::format(" {}", ninja_path(j.outputs[0]));
     }
     s += "\nbuild all: phony" + all + "\ndefault all\n";
     return s;

@@ -4,6 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace parvo {
 
 ErrorStats level_error(const Image& level, const std::vector<double>& ref) {
@@ -93,6 +96,8 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
         } catch (const Error& e) {
             throw fail(e);
         }
+        if (o.region)
+            for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
         build_s = sw.seconds();
         sw.reset();
         write_pyramid(output, p, o.write);
@@ -134,6 +139,37 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
     rep["seconds"] = {{"read", read_s}, {"build", build_s}, {"write", write_s}, {"total", total.seconds()}};
     rep["peak_mib"] = peak_memory_mib();
     return rep;
+}
+
+void zero_outside(Image& img, const std::array<double, 4>& region, const Wrap& wrap) {
+    // keep[i]: texel i's extent [i/n, (i+1)/n] meets [lo, hi] (closed: conservative).
+    auto keep = [](int n, double lo, double hi, WrapMode m) {
+        std::vector<char> k(std::size_t(n), 0);
+        if (m == WrapMode::periodic && hi - lo >= 1) k.assign(std::size_t(n), 1);
+        for (int i = 0; i < n; ++i) {
+            const double a = double(i) / n, b = double(i + 1) / n;
+            if (m == WrapMode::periodic) {
+                const double s = lo - std::floor(lo), e = s + (hi - lo);
+                k[std::size_t(i)] |= (a <= e && b >= s) || (a <= e - 1 && b >= s - 1);
+            } else if (m == WrapMode::mirror) {
+                k[std::size_t(i)] = 1;  // folded coordinates: not worth the bookkeeping
+            } else {
+                k[std::size_t(i)] = a <= std::clamp(hi, 0.0, 1.0) && b >= std::clamp(lo, 0.0, 1.0);
+            }
+        }
+        return k;
+    };
+    const auto kx = keep(img.width(), region[0], region[2], wrap.s), ky = keep(img.height(), region[1], region[3], wrap.t);
+    const int nc = img.channels();
+    std::vector<float> row(std::size_t(img.width()) * nc);
+    for (int y = 0; y < img.height(); ++y) {
+        if (ky[std::size_t(y)] && std::all_of(kx.begin(), kx.end(), [](char c) { return c != 0; })) continue;
+        img.get_row(y, row.data());
+        for (int x = 0; x < img.width(); ++x)
+            if (!ky[std::size_t(y)] || !kx[std::size_t(x)])
+                for (int c = 0; c < nc; ++c) row[std::size_t(x) * nc + c] = 0;
+        img.set_row(y, row.data());
+    }
 }
 
 }  // namespace parvo

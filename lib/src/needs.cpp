@@ -81,6 +81,31 @@ void ewa(Marks& m, int chain, const SampleOptions& o, float u, float v, const De
     }
 }
 
+// The shortest interval (an arc when periodic) of [0, 1) holding every marked texel of every
+// level, each level's columns spread onto the finest level's grid. {lo, hi} in uv units.
+std::pair<double, double> covering(const std::vector<std::vector<char>>& marks, int finest, bool periodic) {
+    const std::size_t n = marks[std::size_t(finest)].size();
+    std::vector<char> all(n, 0);
+    for (const auto& m : marks)
+        for (std::size_t j = 0; j < m.size(); ++j)
+            if (m[j])
+                for (std::size_t i = j * n / m.size(); i < ((j + 1) * n + m.size() - 1) / m.size(); ++i) all[i] = 1;
+    if (!periodic) {
+        const std::size_t a = std::size_t(std::find(all.begin(), all.end(), 1) - all.begin());
+        const std::size_t b = std::size_t(all.rend() - std::find(all.rbegin(), all.rend(), 1));
+        return {double(a) / n, double(b) / n};
+    }
+    // The longest circular run of unread texels; the region is the rest.
+    std::size_t best = 0, best_end = 0, run = 0;
+    for (std::size_t k = 0; k < 2 * n; ++k) {
+        run = all[k % n] ? 0 : run + 1;
+        if (run > best && run <= n) best = run, best_end = k + 1;
+    }
+    if (best == 0) return {0.0, 1.0};
+    const double lo = double(best_end % n) / n;
+    return {lo, lo + double(n - best) / n};
+}
+
 int chain_length(int w, int h) {
     int n = 1;
     while (level_size(w, n - 1, Rounding::down) > 1 || level_size(h, n - 1, Rounding::down) > 1) ++n;
@@ -185,7 +210,13 @@ SceneNeeds scene_needs(const SceneFile& f) {
             if (rip_u[std::size_t(k)]) n.rip_u[0] = n.rip_u[0] < 0 ? k : n.rip_u[0], n.rip_u[1] = k;
             if (rip_v[std::size_t(k)]) n.rip_v[0] = n.rip_v[0] < 0 ? k : n.rip_v[0], n.rip_v[1] = k;
         }
-        if (!n.levels.empty()) n.finest = n.levels.front().level, n.coarsest = n.levels.back().level;
+        if (!n.levels.empty()) {
+            n.finest = n.levels.front().level, n.coarsest = n.levels.back().level;
+            const auto [u0, u1] = covering(marks.cols, n.finest, src.wrap.s == WrapMode::periodic);
+            const auto [v0, v1] = covering(marks.rows, n.finest, src.wrap.t == WrapMode::periodic);
+            n.region[0] = u0, n.region[1] = v0, n.region[2] = u1, n.region[3] = v1;
+            n.region_full = u1 - u0 >= 1 && v1 - v0 >= 1;
+        }
         n.mip = n.coarsest > 0;
         n.clamped = so.lod.min_lod > 0 || so.lod.max_lod < float(last);
         n.drop_finest = n.clamped || n.finest < 0 ? 0 : n.finest;
@@ -227,6 +258,8 @@ Json SceneNeeds::to_json() const {
             lv.push_back({{"level", L.level}, {"size", {L.width, L.height}}, {"region", {L.x0, L.y0, L.x1, L.y1}},
                           {"columns", L.columns}, {"rows", L.rows}});
         t["levels"] = lv;
+        t["region_uv"] = {n.region[0], n.region[1], n.region[2], n.region[3]};
+        t["region_full"] = n.region_full;
         if (n.source == "bake")
             t["bake"] = {{"resolution", n.bake_resolution}, {"octaves", n.bake_octaves},
                          {"full_resolution", n.width}, {"full_octaves", n.bake_octaves_full}};
@@ -247,6 +280,9 @@ std::string SceneNeeds::summary() const {
         else
             s += fmt::format("    MIP levels {}..{} of 0..{}{}\n", n.finest, n.coarsest, n.chain - 1,
                              n.clamped ? " (LOD clamps: finest levels kept)" : "");
+        if (!n.region_full)
+            s += fmt::format("    uv region [{:.4f}, {:.4f}] x [{:.4f}, {:.4f}]\n", n.region[0], n.region[2], n.region[1],
+                             n.region[3]);
         for (const LevelRegion& L : n.levels)
             s += fmt::format("      level {} ({}x{}): texels [{},{})x[{},{})\n", L.level, L.width, L.height, L.x0, L.x1,
                              L.y0, L.y1);

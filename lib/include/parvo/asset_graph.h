@@ -5,8 +5,8 @@
 //   parvo::write_text("build.ninja", g.ninja("build.ninja", regenerate_command));
 //   parvo::write_text(g.scene_path, g.scene.dump(2));      // the scene with the built files
 //
-// One job per tool run, chained through files: a texture file → mkmip (levels F..C, or RIP
-// levels when the method reads them); a bake → bake-noise at the resolution that carries level
+// One job per tool run, chained through files: a texture file → mkmip (levels F..C and the uv
+// region read, or RIP levels when the method reads them); a bake → bake-noise at the resolution that carries level
 // F → mkmip. Every job depends on its input files, on the scene file and on the tool's binary
 // (implicit), so editing the scene or rebuilding a tool reruns exactly the jobs it affects.
 // `full` plans the unreduced assets (every level, the bake at its full resolution) for

@@ -19,6 +19,8 @@
 #include <parvo/report.h>
 #include <parvo/texfile.h>
 
+#include <array>
+#include <optional>
 #include <string>
 
 namespace parvo {
@@ -31,7 +33,14 @@ struct MakeTextureOptions {
     std::string compare_with;  // another pyramid file to measure against the same reference
     bool normal_map = false;   // build_normal_mip with `normal` (its pyramid options come from `pyramid`)
     NormalMipOptions normal;
+    // u0, v0, u1, v1: texels of every level not touching this uv rectangle are written as 0
+    // (texneeds' region: no lookup reads them, and zero tiles compress to almost nothing).
+    // Periodic axes take it modulo 1 (u0 may be negative); others clamp it to [0, 1].
+    std::optional<std::array<double, 4>> region;
 };
+
+// Zeroes the texels of `img` (one level) outside `region` (see MakeTextureOptions::region).
+void zero_outside(Image& img, const std::array<double, 4>& region, const Wrap& wrap);
 
 Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o);
 

@@ -18,6 +18,8 @@
 //     below the chain) are relative to the stored finest level: then F is 0 (`clamped`).
 //   bakes: resolution = the base resolution >> F (level F's size), so the bake itself is the
 //     finest level; octaves = what the bake's grid carries at that size (solid.h Bands).
+//   mkmip --region u0,v0,u1,v1    texels of every level outside the uv rectangle read are
+//     zeroed (they compress to nearly nothing; no lookup reads them).
 //   RIP maps and SATs are made only when the method reads them.
 //
 // Pitfalls: the analysis needs only the textures' sizes (probe_image), not their texels.
@@ -49,6 +51,10 @@ struct TextureNeeds {
     bool clamped = false;          // LOD clamps forbid dropping fine levels
     int drop_finest = 0;           // what mkmip --finest gets (F, or 0 when clamped)
     double footprint_min = 0;      // smallest footprint over its pixels, in level-0 texels
+    // The uv rectangle holding every texel read at any level (u0, v0, u1, v1; on a periodic
+    // axis the shortest arc, so u0 may be negative); `region_full`: it is the whole texture.
+    double region[4] = {0, 0, 1, 1};
+    bool region_full = true;
     // Bakes: the resolution that carries level `drop_finest`, and its octaves.
     int bake_resolution = 0, bake_octaves = 0, bake_octaves_full = 0;
 };

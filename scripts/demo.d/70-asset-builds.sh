@@ -1,0 +1,43 @@
+# Asset builds for every scene in data/scenes/: the full assets and the economized ones
+# (texbuild, then ninja), each rendered; bytes written, build time and image difference in
+# out/assets/summary.md (the README's "Asset builds" table).
+set -euo pipefail
+out=$PARVO_OUT/assets
+rm -rf "$out" && mkdir -p "$out"
+{
+  echo "| scene | assets | files | bytes | ninja s | levels kept (first texture) | max abs diff | RMSE |"
+  echo "|---|---|---|---|---|---|---|---|"
+} >"$out/summary.md"
+for scene in "$PARVO_DATA"/scenes/*.json; do
+  name=$(basename "$scene" .json)
+  for kind in full econ; do
+    d=$out/$name/$kind
+    mkdir -p "$d"
+    flag=""; [ $kind = full ] && flag=--full
+    "$PARVO_BIN/texbuild" -q "$scene" $flag -o "$d/build.ninja"
+    start=$(date +%s.%N)
+    ninja -C "$d" >/dev/null
+    end=$(date +%s.%N)
+    echo "$end - $start" | bc >"$d/seconds"
+    built=$(ls "$d"/assets/*.built.json)
+    "$PARVO_BIN/texrender" -q --scene "$built" -o "$out/$name.$kind.exr"
+  done
+  python3 - "$out" "$name" >>"$out/summary.md" <<'PY'
+import glob, os, subprocess, sys
+out, name = sys.argv[1], sys.argv[2]
+diff = subprocess.run(["idiff", f"{out}/{name}.econ.exr", f"{out}/{name}.full.exr"], capture_output=True, text=True).stdout
+mx = rms = "0"
+for line in diff.splitlines():
+    if "Max error" in line: mx = line.split("=")[1].split()[0]
+    if "RMS error" in line: rms = line.split("=")[1].split()[0]
+for kind in ("full", "econ"):
+    files = [f for f in glob.glob(f"{out}/{name}/{kind}/assets/*") if not f.endswith(".json")]
+    size = sum(os.path.getsize(f) for f in files)
+    secs = float(open(f"{out}/{name}/{kind}/seconds").read())
+    tif = sorted(f for f in files if f.endswith(".tif"))
+    info = subprocess.run(["oiiotool", "--info", "-v", tif[0]], capture_output=True, text=True).stdout if tif else ""
+    levels = next((l.split(":", 1)[1].strip() for l in info.splitlines() if "MIP-map levels" in l), "1 level")
+    print(f"| {name} | {kind} | {len(files)} | {size} | {secs:.2f} | {levels} | {mx if kind == 'econ' else ''} | {rms if kind == 'econ' else ''} |")
+PY
+done
+cat "$out/summary.md"
