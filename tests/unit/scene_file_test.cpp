@@ -3,6 +3,7 @@
 
 #include <parvo/asset_graph.h>
 #include <parvo/io.h>
+#include <parvo/mktex.h>
 #include <parvo/needs.h>
 
 #include "test_util.h"
@@ -169,4 +170,29 @@ TEST_CASE("texbuild plan: jobs, levels and the rewritten scene", "[scene_file][t
     const AssetGraph full = plan_assets(f, scene_needs(f), {.assets = "/tmp/a", .bin = "/opt/bin", .full = true});
     CHECK(std::find(full.jobs[0].args.begin(), full.jobs[0].args.end(), "--finest") == full.jobs[0].args.end());
     CHECK(shell_quote("a b'c") == "'a b'\\''c'");
+}
+
+TEST_CASE("mkmip region: texels outside the uv rectangle become 0, across a periodic edge", "[scene_file][mkmip]") {
+    Image img(16, 4, 1, DataType::float32);
+    std::vector<float> ones(16, 1.f);
+    for (int y = 0; y < 4; ++y) img.set_row(y, ones.data());
+    // u in [-0.1, 0.1] wraps: columns 0..1 and 14..15 touch it; v [0.3, 0.6] touches rows 1..2.
+    zero_outside(img, {-0.1, 0.3, 0.1, 0.6}, Wrap{WrapMode::periodic, WrapMode::clamp});
+    std::vector<float> row(16);
+    for (int y = 0; y < 4; ++y) {
+        img.get_row(y, row.data());
+        for (int x = 0; x < 16; ++x) {
+            const bool keep = (y == 1 || y == 2) && (x <= 1 || x >= 14);
+            CHECK(row[std::size_t(x)] == (keep ? 1.f : 0.f));
+        }
+    }
+}
+
+TEST_CASE("texneeds: the uv region of a near wall is the arc it shows", "[scene_file][texneeds]") {
+    const TextureNeeds n = scene_needs(parse_scene_file(plane_scene(0.5 * kOne), "s.json")).textures.at(0);
+    CHECK_FALSE(n.region_full);
+    // Half the one-texel distance: 256 of 512 columns across, centred on u = 0 (so it wraps).
+    CHECK(n.region[2] - n.region[0] == Approx(0.5).margin(3.0 / 512));
+    const double start = std::fmod(n.region[0] + 0.25 + 1, 1.0);  // circular distance to u = -0.25
+    CHECK(std::min(start, 1 - start) == Approx(0).margin(3.0 / 512));
 }
