@@ -157,13 +157,9 @@ int run_scene_file(const Options& o, const cli::Common& c) {
         return 0;
     }
     if (f.objects.size() != 1) throw UsageError("--reference with a scene file needs a one-object scene");
-    const SceneObject& ob = f.objects[0];
-    auto map = [&](MapSlot k) { return ob.maps[int(k)] < 0 ? nullptr : &textures[std::size_t(ob.maps[int(k)])]; };
     cli::Progress progress(c, "rendering");
-    ReferenceOptions r = o.cmp.reference;
-    write_picture(o.output, render_reference(f.scene(), f.width, f.height,
-                                             Maps{map(MapSlot::color), map(MapSlot::ks), map(MapSlot::shininess)}, r,
-                                             [&](double x) { progress(x); })
+    write_picture(o.output, render_reference(f.scene(), f.width, f.height, object_maps(f.objects[0], textures),
+                                             o.cmp.reference, [&](double x) { progress(x); })
                                 .image);
     return 0;
 }

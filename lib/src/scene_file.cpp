@@ -331,7 +331,7 @@ SceneFile load_scene_file(const std::string& path) {
     Json doc;
     try {
         doc = Json::parse(in);
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) {  // syntax, or a number beyond double range (1e400)
         throw Error(path, std::string("not valid JSON: ") + e.what());
     }
     return parse_scene_file(doc, path);
@@ -376,6 +376,11 @@ std::vector<Texture> load_scene_textures(const SceneFile& f) {
     return out;
 }
 
+Maps object_maps(const SceneObject& o, const std::vector<Texture>& textures) {
+    auto map = [&](MapSlot k) { return o.maps[int(k)] < 0 ? nullptr : &textures.at(std::size_t(o.maps[int(k)])); };
+    return Maps{map(MapSlot::color), map(MapSlot::ks), map(MapSlot::shininess)};
+}
+
 GBuffer rasterize_scene_file(const SceneFile& f, std::vector<int>* object) {
     // One G-buffer per object, nearest surface wins: objects stay separate for shading.
     GBuffer g;
@@ -408,9 +413,7 @@ Image render_scene_file(const SceneFile& f, const std::vector<Texture>& textures
     const double raster_s = sw.seconds();
     Scene s = f.scene();
     if (f.objects.size() == 1) {
-        const SceneObject& o = f.objects[0];
-        auto map = [&](MapSlot k) { return o.maps[int(k)] < 0 ? nullptr : &textures[std::size_t(o.maps[int(k)])]; };
-        Image img = shade(g, s, Maps{map(MapSlot::color), map(MapSlot::ks), map(MapSlot::shininess)}, f.sample, stats);
+        Image img = shade(g, s, object_maps(f.objects[0], textures), f.sample, stats);
         if (stats) stats->raster_s = raster_s;
         return img;
     }
@@ -429,9 +432,8 @@ Image render_scene_file(const SceneFile& f, const std::vector<Texture>& textures
         for (std::size_t k = 0; k < gi.px.size(); ++k)
             if (object[k] != int(i)) gi.px[k].w = 0;
         s.material = o.material;
-        auto map = [&](MapSlot k) { return o.maps[int(k)] < 0 ? nullptr : &textures[std::size_t(o.maps[int(k)])]; };
         RenderStats st;
-        const Image img = shade(gi, s, Maps{map(MapSlot::color), map(MapSlot::ks), map(MapSlot::shininess)}, f.sample, &st);
+        const Image img = shade(gi, s, object_maps(o, textures), f.sample, &st);
         total.shade_s += st.shade_s, total.lookups += st.lookups;
         for (int y = 0; y < f.height; ++y) {
             out.get_row(y, row.data());

@@ -67,4 +67,12 @@ expect_stderr 'bad.json: objects\[0\].distance: expected a number'
 expect_status 1 texrender --scene "$T/bad.json" -o "$T/x.png"
 expect_stderr 'objects\[0\].distance'
 expect_status 2 texrender --scene "$T/scene.json" --method ewa -o "$T/x.png"
+expect_stderr 'does not apply with --scene'
+# The supersampled reference of a one-object scene; several objects have no single material.
+python3 -c "import json; j=json.load(open('$T/scene.json')); j['objects']=j['objects'][:1]; json.dump(j, open('$T/one.json','w'))"
+expect_status 0 texrender --scene "$T/one.json" --reference --strata 2 -o "$T/ref.exr"
+expect_file "$T/ref.exr"
+expect_status 2 texrender --scene "$T/scene.json" --reference -o "$T/ref2.exr"
+expect_stderr 'one-object scene'
+expect_no_file "$T/ref2.exr"
 finish

@@ -92,6 +92,12 @@ TEST_CASE("scene file errors name the key path", "[scene_file]") {
     std::ofstream(bad) << "{\"camera\": ";
     CHECK_THROWS_WITH(load_scene_file(bad), Catch::Contains("bad.json: not valid JSON"));
     CHECK_THROWS_WITH(load_scene_file((dir / "absent.json").string()), Catch::Contains("absent.json: cannot open"));
+    // Numbers beyond double range in the text itself, and huge integers.
+    const std::string huge = (dir / "huge.json").string();
+    std::ofstream(huge) << R"({"camera": {"fov": 1e400}, "objects": [{"shape": "sphere"}]})";
+    CHECK_THROWS_WITH(load_scene_file(huge), Catch::Contains("huge.json: not valid JSON") && Catch::Contains("1e400"));
+    std::ofstream(huge) << R"({"camera": {"resolution": [99999999999999999999, 4]}, "objects": [{"shape": "sphere"}]})";
+    CHECK_THROWS_WITH(load_scene_file(huge), Catch::Contains("camera.resolution[0]: expected an integer in [1, 16384]"));
 }
 
 TEST_CASE("scene file objects, transforms and relative paths", "[scene_file]") {

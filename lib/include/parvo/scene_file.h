@@ -92,6 +92,9 @@ SceneFile parse_scene_file(const Json& doc, const std::string& path);  // path: 
 // One Texture per SceneFile::textures entry.
 std::vector<Texture> load_scene_textures(const SceneFile& f);
 
+// The object's maps as shade() and render_reference() take them (textures as loaded above).
+Maps object_maps(const SceneObject& o, const std::vector<Texture>& textures);
+
 // G-buffer of every object; `object` gets each pixel's object index (-1: background).
 GBuffer rasterize_scene_file(const SceneFile& f, std::vector<int>* object = nullptr);
 Image render_scene_file(const SceneFile& f, const std::vector<Texture>& textures, RenderStats* stats = nullptr);
