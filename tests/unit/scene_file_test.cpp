@@ -202,3 +202,28 @@ TEST_CASE("texneeds: the uv region of a near wall is the arc it shows", "[scene_
     const double start = std::fmod(n.region[0] + 0.25 + 1, 1.0);  // circular distance to u = -0.25
     CHECK(std::min(start, 1 - start) == Approx(0).margin(3.0 / 512));
 }
+
+TEST_CASE("scene file OBJ meshes: flat triangles, v flipped, errors named", "[scene_file]") {
+    const auto dir = test::temp_dir("scene_file_obj");
+    const std::string obj = (dir / "quad.obj").string();
+    std::ofstream(obj) << "v -1 -1 3\nv 1 -1 3\nv 1 1 3\nv -1 1 3\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                          "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n";
+    Json j = plane_scene(3);
+    j["objects"][0].erase("shape");
+    for (const char* k : {"angle", "distance", "tiles"}) j["objects"][0].erase(k);
+    j["objects"][0]["mesh"] = obj;
+    const SceneFile f = parse_scene_file(j, "s.json");
+    REQUIRE(f.objects[0].triangles.size() == 2);
+    REQUIRE(f.objects[0].vertices.size() == 6);
+    CHECK(f.objects[0].vertices[0].v == Approx(1));  // OBJ v = 0 is the bottom row
+    CHECK(std::abs(f.objects[0].vertices[0].n.z) == Approx(1));
+    // The quad fills the view's centre: texneeds sees its pixels.
+    CHECK(scene_needs(f).textures.at(0).pixels > 1000);
+    j["objects"][0]["tiles"] = 2;
+    CHECK_THAT(error_of(j), Catch::Contains("objects[0].tiles: applies to built-in shapes only"));
+    j["objects"][0].erase("tiles");
+    const std::string nouv = (dir / "nouv.obj").string();
+    std::ofstream(nouv) << "v 0 0 3\nv 1 0 3\nv 0 1 3\nf 1 2 3\n";
+    j["objects"][0]["mesh"] = nouv;
+    CHECK_THAT(error_of(j), Catch::Contains("objects[0].mesh: ") && Catch::Contains("texture coordinates"));
+}
