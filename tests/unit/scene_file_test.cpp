@@ -227,3 +227,20 @@ TEST_CASE("scene file OBJ meshes: flat triangles, v flipped, errors named", "[sc
     j["objects"][0]["mesh"] = nouv;
     CHECK_THAT(error_of(j), Catch::Contains("objects[0].mesh: ") && Catch::Contains("texture coordinates"));
 }
+
+TEST_CASE("texbuild plan: a texture no pixel reads keeps its 1x1 level only", "[scene_file][texbuild]") {
+    Json j = plane_scene(8 * 1.1 * kOne);
+    Json hidden = j["objects"][0];
+    hidden["transform"] = {{"translate", {0, 0, -50}}};  // behind the camera
+    j["objects"].push_back(hidden);
+    const SceneFile f = parse_scene_file(j, "s.json");
+    const SceneNeeds n = scene_needs(f);
+    REQUIRE(n.textures.size() == 2);
+    CHECK(n.textures[1].pixels == 0);
+    CHECK(n.textures[1].finest == -1);
+    const AssetGraph g = plan_assets(f, n, {.assets = "/tmp/a", .bin = "/opt/bin"});
+    REQUIRE(g.jobs.size() == 2);
+    const auto& a = g.jobs[1].args;
+    CHECK(*(std::find(a.begin(), a.end(), "--finest") + 1) == "9");
+    CHECK(*(std::find(a.begin(), a.end(), "--coarsest") + 1) == "9");
+}
