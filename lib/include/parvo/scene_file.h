@@ -22,7 +22,8 @@
 //
 // Strict: an unknown key, a wrong type, a missing file, a non-finite or out-of-range number is
 // a parvo::Error naming the file and the key path ("objects[1].material.ks: expected a number
-// in [0, 10], got \"x\""). Relative paths are relative to the scene file.
+// in [0, 10], got \"x\""). Relative paths are relative to the scene file; a top-level
+// "comment" string is ignored.
 //
 // Pitfalls: all objects share the sampling options and the lights; the supersampled reference
 // (render_reference) takes one material, so it is offered for one-object scenes only.
