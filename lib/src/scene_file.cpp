@@ -251,15 +251,17 @@ void read_transform(const Node& n, SceneObject& o) {
     for (MeshVertex& v : o.vertices) {
         v.p = rotate({v.p.x * s.x, v.p.y * s.y, v.p.z * s.z}, r) + t;
         v.n = normalize(rotate({v.n.x / s.x, v.n.y / s.y, v.n.z / s.z}, r));  // inverse transpose
+        v.dpdu = rotate({v.dpdu.x * s.x, v.dpdu.y * s.y, v.dpdu.z * s.z}, r);
+        v.dpdv = rotate({v.dpdv.x * s.x, v.dpdv.y * s.y, v.dpdv.z * s.z}, r);
     }
 }
 
 SceneObject read_object(const Node& n, SceneFile& f) {
-    n.object({"shape", "mesh", "angle", "distance", "tiles", "segments", "transform", "material"});
+    n.object({"shape", "mesh", "angle", "distance", "tiles", "segments", "profile", "unit_v", "transform", "material"});
     if (n.has("shape") == n.has("mesh")) n.fail("expected exactly one of \"shape\" and \"mesh\"");
     SceneObject o;
     if (n.has("mesh")) {
-        for (const char* k : {"angle", "distance", "tiles", "segments"})
+        for (const char* k : {"angle", "distance", "tiles", "segments", "profile", "unit_v"})
             if (n.has(k)) n.at(k).fail("applies to built-in shapes only");
         const Node m = n.at("mesh");
         const std::string path = m.existing_file(f.dir);
@@ -280,6 +282,14 @@ SceneObject read_object(const Node& n, SceneFile& f) {
         if (n.has("distance")) so.distance = n.at("distance").number(0, kBig);
         if (n.has("tiles")) so.tiles = n.at("tiles").number(1e-4, 1e4);
         if (n.has("segments")) so.segments = n.at("segments").integer(3, 4096);
+        if (n.has("unit_v")) so.unit_v = n.at("unit_v").boolean();
+        if (n.has("profile")) {
+            const Node pr = n.at("profile");
+            if (so.shape != Shape::vase) pr.fail("applies to the vase only");
+            if (!pr.j.is_array() || pr.j.size() < 2 || pr.j.size() > 1024) pr.fail("expected 2 to 1024 radii, got " + pr.got());
+            so.profile.clear();
+            for (std::size_t i = 0; i < pr.j.size(); ++i) so.profile.push_back(pr.at(i).number(1e-6, kBig));
+        }
         Scene s = make_scene(so);
         o.vertices = std::move(s.vertices);
         o.triangles = std::move(s.triangles);
