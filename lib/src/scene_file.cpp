@@ -221,7 +221,9 @@ void mesh_object(const Mesh& m, SceneObject& o) {
         const int base = int(o.vertices.size());
         for (int k = 0; k < 3; ++k) {
             const auto& uv = m.uvs.empty() ? std::array<double, 2>{0, 0} : m.uvs[std::size_t(t.uv[k])];
-            o.vertices.push_back({m.positions[std::size_t(t.p[k])], nrm, uv[0], 1 - uv[1]});
+            MeshVertex v;  // tangents stay 0: OBJ meshes carry no tangent frame
+            v.p = m.positions[std::size_t(t.p[k])], v.n = nrm, v.u = uv[0], v.v = 1 - uv[1];
+            o.vertices.push_back(v);
         }
         o.triangles.push_back({base, base + 1, base + 2});
     }

@@ -244,3 +244,15 @@ TEST_CASE("texbuild plan: a texture no pixel reads keeps its 1x1 level only", "[
     CHECK(*(std::find(a.begin(), a.end(), "--finest") + 1) == "9");
     CHECK(*(std::find(a.begin(), a.end(), "--coarsest") + 1) == "9");
 }
+
+TEST_CASE("scene file: the vase takes its profile", "[scene_file]") {
+    Json j = plane_scene(3);
+    j["objects"][0]["shape"] = "vase";
+    j["objects"][0]["profile"] = {0.5, 1.0, 0.5};
+    const SceneFile f = parse_scene_file(j, "s.json");
+    double rmax = 0;
+    for (const MeshVertex& v : f.objects[0].vertices) rmax = std::max(rmax, std::hypot(v.p.x, v.p.z - 3));
+    CHECK(rmax == Approx(1.0).epsilon(0.02));
+    j["objects"][0]["shape"] = "sphere";
+    CHECK_THAT(error_of(j), Catch::Contains("objects[0].profile: applies to the vase only"));
+}

@@ -13,9 +13,9 @@
 //                 "material": {"role": "diffuse", "ka": 0.15, "ks": 0.25, "shininess": 24,
 //                              "texture": {"file": "../bricks.png", "wrap": "periodic"}}}]}
 //
-// Objects: "shape" (plane, sphere, cylinder with angle/distance/tiles/segments as in
-// SceneOptions) or "mesh" (an OBJ with UVs; v flipped as bake does). The transform applies
-// scale, then rotations about x, y, z (degrees), then translation. Textures ("texture",
+// Objects: "shape" (plane, sphere, cylinder, vase; angle, distance, tiles, segments, unit_v
+// and profile as in SceneOptions) or "mesh" (an OBJ with UVs; v flipped as bake does). The
+// transform applies scale, then rotations about x, y, z (degrees), then translation. Textures ("texture",
 // "ks_map", "shininess_map") are a path, or {"file": path, "wrap", "filter"}, or
 // {"bake": {pattern, seed, frequency, octaves, stripes, amplitude, ramp, surface, ...,
 // "resolution"}} — a solid texture carved into the object's UV layout (bake.h).
