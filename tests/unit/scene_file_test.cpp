@@ -9,6 +9,7 @@
 #include "test_util.h"
 
 #include <cmath>
+#include <unistd.h>
 #include <fstream>
 
 using namespace parvo;
@@ -18,7 +19,8 @@ namespace {
 // A 512² texture file and a one-plane scene facing the camera at `distance`.
 std::string texture_file() {
     static const std::string path = [] {
-        const auto dir = test::temp_dir("scene_file");
+        // One folder per process: ctest runs the test cases as parallel processes.
+        const auto dir = test::temp_dir("scene_file_" + std::to_string(::getpid()));
         const std::string p = (dir / "t512.png").string();
         write_image(p, test::random_image(512, 512, 3, DataType::uint8, 7));
         return p;
