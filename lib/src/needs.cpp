@@ -188,6 +188,11 @@ SceneNeeds scene_needs(const SceneFile& f) {
                     break;
                 }
                 case Method::ewa: ewa(marks, n.chain, so, u, v, p.d); break;
+                case Method::sat:
+                case Method::sat_tent:  // the table of level 0 sums every texel above-left of a corner
+                    marks.touch(0, 0, W - 1, 0, H - 1);
+                    n.sat = true;
+                    break;
             }
         }
         n.footprint_min = std::isfinite(rho_min) ? rho_min : 0;
@@ -215,7 +220,7 @@ SceneNeeds scene_needs(const SceneFile& f) {
             const auto [u0, u1] = covering(marks.cols, n.finest, src.wrap.s == WrapMode::periodic);
             const auto [v0, v1] = covering(marks.rows, n.finest, src.wrap.t == WrapMode::periodic);
             n.region[0] = u0, n.region[1] = v0, n.region[2] = u1, n.region[3] = v1;
-            n.region_full = u1 - u0 >= 1 && v1 - v0 >= 1;
+            n.region_full = n.sat || (u1 - u0 >= 1 && v1 - v0 >= 1);
         }
         n.mip = n.coarsest > 0;
         n.clamped = so.lod.min_lod > 0 || so.lod.max_lod < float(last);

@@ -12,10 +12,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <random>
+#include <string>
 #include <tuple>
+#include <vector>
 
 using namespace parvo;
 
@@ -135,6 +139,33 @@ TEST_CASE("fractional-corner box average is the exact integral of the box-recons
                         REQUIRE(std::abs(avg[c] - ref) <= err[c] + 1e-15);
                         REQUIRE(std::abs(avg[c] - ref) <= (t.storage() == SatStorage::float32 ? 1e-5 : 1e-9));
                     }
+                }
+            }
+        }
+    }
+}
+
+TEST_CASE("box averages inside the table without a bound take the four-corner path, same values", "[sat]") {
+    std::mt19937 rng(9);
+    for (DataType type : {DataType::uint8, DataType::float32}) {
+        const Image img = noise(61, 40, 2, type, 6, 2.0, -0.5);
+        for (SatStorage st : {SatStorage::automatic, SatStorage::float64, SatStorage::exact64}) {
+            SatOptions o;
+            o.storage = st;
+            const Sat t = build_sat(img, o);
+            std::uniform_real_distribution<double> x(0, 61), y(0, 40);
+            for (int k = 0; k < 300; ++k) {
+                double x0 = x(rng), x1 = x(rng), y0 = y(rng), y1 = y(rng);
+                if (k % 5 == 0) x1 = std::floor(x0) + 0.75, x0 = std::floor(x0) + 0.25;  // inside one texel
+                if (k % 7 == 0) y1 = y0;                                                // zero height
+                if (k % 11 == 0) x0 = 0, x1 = std::ceil(x1);                           // integer corners
+                double fast[2], general[2], err[2];
+                t.box_average(x0, y0, x1, y1, {}, fast);
+                t.box_average(x0, y0, x1, y1, {}, general, err);
+                for (int c = 0; c < 2; ++c) {
+                    INFO(to_string(type) << " " << to_string(t.storage()) << " " << x0 << "," << y0 << " " << x1 << "," << y1);
+                    REQUIRE(std::abs(fast[c] - general[c]) <= err[c]);
+                    REQUIRE(std::abs(fast[c] - reference_box_average(img, x0, y0, x1, y1, c, {})) <= err[c] + 1e-15);
                 }
             }
         }
@@ -266,7 +297,7 @@ TEST_CASE("float tables stay within their stated bounds at 4096² and 16384x1024
     }
 }
 
-TEST_CASE("order 2 of an 8-bit 4096² image needs more than a double; exact64 keeps it exact", "[sat]") {
+TEST_CASE("order 2 of an 8-bit 4096² image needs more than a double, and exact64 keeps it exact", "[sat]") {
     const int n = 4096;
     Image img = noise(n, n, 1, DataType::uint8, 41);
     for (int y = 0; y < n; ++y)  // codes 128..255, so the far entries pass 2^53
@@ -471,20 +502,52 @@ TEST_CASE("the references themselves: constants, areas, weights", "[sat]") {
     CHECK(reference_quad_average(img, {{{2, 1}, {3, 1}, {2, 2}, {2, 2}}}, 0, {}) == Approx(1.25).epsilon(1e-13));
 }
 
-TEST_CASE("AVX2 and scalar builders give the same bits", "[sat]") {
-    for (int c : {1, 4}) {
+namespace {
+
+// Sets an environment variable for a scope and restores what was there: the whole [sat] suite
+// also runs with PARVO_NO_SIMD or PARVO_NO_AVX512 set from outside (tests/CMakeLists.txt).
+class ScopedEnv {
+public:
+    ScopedEnv(const char* name, const char* value) : name_(name) {
+        if (const char* old = std::getenv(name)) old_ = old, had_ = true;
+        value ? ::setenv(name, value, 1) : ::unsetenv(name);
+    }
+    ~ScopedEnv() { had_ ? ::setenv(name_, old_.c_str(), 1) : ::unsetenv(name_); }
+
+private:
+    const char* name_;
+    std::string old_;
+    bool had_ = false;
+};
+
+}  // namespace
+
+TEST_CASE("AVX-512, AVX2 and scalar builders, streamed or not, give the same bits", "[sat]") {
+    for (auto [c, h] : {std::pair{1, 37}, std::pair{4, 37}, std::pair{1, 45}, std::pair{2, 45}}) {  // strips of 5 and 6 rows
         for (DataType type : {DataType::uint8, DataType::float32}) {
-            const Image img = noise(1027, 37, c, type, 73 + c, 3.0, -1.0);
+            const Image img = noise(1027, h, c, type, 73 + c, 3.0, -1.0);
             for (SatStorage st : {SatStorage::automatic, SatStorage::float64}) {
                 SatOptions o;
                 o.storage = st;
                 const Sat simd = build_sat(img, o);
-                ::setenv("PARVO_NO_SIMD", "1", 1);
-                const Sat scalar = build_sat(img, o);
-                ::unsetenv("PARVO_NO_SIMD");
+                auto with = [&](std::initializer_list<std::pair<const char*, const char*>> env) {
+                    std::vector<std::unique_ptr<ScopedEnv>> set;
+                    for (const auto& [name, value] : env) set.push_back(std::make_unique<ScopedEnv>(name, value));
+                    return build_sat(img, o);
+                };
+                const Sat avx2 = with({{"PARVO_NO_AVX512", "1"}});  // AVX2 where AVX-512 would be used
+                const Sat scalar = with({{"PARVO_NO_SIMD", "1"}});
+                // Streaming stores, column sums in a buffer.
+                const Sat streamed = with({{"PARVO_SAT_STREAM", "1"}});
+                const Sat streamed_scalar = with({{"PARVO_SAT_STREAM", "1"}, {"PARVO_NO_SIMD", "1"}});
                 INFO(c << " channels " << to_string(type) << " " << to_string(simd.storage()));
-                for (int y = 0; y <= img.height(); ++y)
-                    REQUIRE(std::memcmp(simd.entry(0, y), scalar.entry(0, y), simd.word_bytes() * c * 1028) == 0);
+                for (int y = 0; y <= img.height(); ++y) {
+                    const std::size_t row = simd.word_bytes() * c * 1028;
+                    REQUIRE(std::memcmp(simd.entry(0, y), scalar.entry(0, y), row) == 0);
+                    REQUIRE(std::memcmp(simd.entry(0, y), avx2.entry(0, y), row) == 0);
+                    REQUIRE(std::memcmp(simd.entry(0, y), streamed.entry(0, y), row) == 0);
+                    REQUIRE(std::memcmp(simd.entry(0, y), streamed_scalar.entry(0, y), row) == 0);
+                }
                 CHECK(simd.entry_error(0) == scalar.entry_error(0));
             }
         }
