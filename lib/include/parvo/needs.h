@@ -20,7 +20,8 @@
 //     finest level; octaves = what the bake's grid carries at that size (solid.h Bands).
 //   mkmip --region u0,v0,u1,v1    texels of every level outside the uv rectangle read are
 //     zeroed (they compress to nearly nothing; no lookup reads them).
-//   RIP maps and SATs are made only when the method reads them.
+//   RIP maps are made only when the method reads them; sat methods read a table texrender
+//   builds in memory from level 0 (every texel counts), so level 0 stays whole.
 //
 // Pitfalls: the analysis needs only the textures' sizes (probe_image), not their texels.
 #pragma once
