@@ -48,7 +48,9 @@ for tool in mkmip mksat mknormal texrender; do
       fi
     elif [ $rc -eq 1 ] && [ "$(wc -l <err.txt)" -eq 1 ] && grep -q "^$tool: error: $f: " err.txt; then
       result="refused: $(sed "s|^$tool: error: $f: ||" err.txt)"
-      [ "$channels" -le 4 ] && verdict="refused a 1-4 channel image"
+      # A 1-4 channel image must work, except the one case OIIO 2.4 reads as zeros (io.cpp).
+      [ "$channels" -le 4 ] && ! grep -q "one-row TIFF with 64-bit float samples" err.txt &&
+        verdict="refused a 1-4 channel image"
       [ -e "$out" ] && verdict="output left behind"
     else
       verdict="exit status $rc, $(wc -l <err.txt) stderr lines"; result=$(head -2 err.txt | tr '\n' ' ')
