@@ -2,6 +2,8 @@
 #include <parvo/color.h>
 #include <parvo/render.h>
 
+#include "hash_internal.h"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -143,14 +145,6 @@ Point point_of(const GSample& g) {
     return q;
 }
 
-std::uint32_t mix(std::uint32_t x) {
-    x ^= x >> 16;
-    x *= 0x7feb352dU;
-    x ^= x >> 15;
-    x *= 0x846ca68bU;
-    x ^= x >> 16;
-    return x;
-}
 
 }  // namespace
 
@@ -255,7 +249,7 @@ Reference render_reference(const Scene& s, int width, int height, const Maps& m,
     const Lookups look(m, nullptr);
     for (int k = 0; k < passes; ++k) {
         // One jittered sample in stratum (k mod n, k / n) of every pixel.
-        const std::uint32_t h1 = mix(o.seed * 0x9e3779b9U + std::uint32_t(k) * 2 + 1), h2 = mix(h1 ^ 0x85ebca6bU);
+        const std::uint32_t h1 = detail::hash32(o.seed * 0x9e3779b9U + std::uint32_t(k) * 2 + 1), h2 = detail::hash32(h1 ^ 0x85ebca6bU);
         const double sx = (k % n + h1 / 4294967296.0) / n, sy = (k / n + h2 / 4294967296.0) / n;
         for_each_band(s, width, height, sx, sy, [&](int y0, int, const std::vector<Fragment>& frags) {
             for (std::size_t i = 0; i < frags.size(); ++i) {

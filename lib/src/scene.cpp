@@ -2,6 +2,8 @@
 #include <parvo/bumpmap.h>
 #include <parvo/scene.h>
 
+#include "hash_internal.h"
+
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -69,14 +71,6 @@ void revolve(Scene& s, const SceneOptions& o, const Vec3& c, int rings, double v
         }
 }
 
-std::uint32_t hash(std::uint32_t x) {  // a 32-bit integer mix (Wang/Jenkins style)
-    x ^= x >> 16;
-    x *= 0x7feb352dU;
-    x ^= x >> 15;
-    x *= 0x846ca68bU;
-    x ^= x >> 16;
-    return x;
-}
 
 }  // namespace
 
@@ -166,7 +160,7 @@ Image brick_texture(const BrickOptions& o) {
                     const int brick_col = int(tx);
                     const double fy = ty - brick_row, fx = (tx - brick_col) * aspect, half = o.mortar / 2;
                     const bool mortar = fy < half || fy > 1 - half || fx < half || fx > aspect - half;
-                    const std::uint32_t id = hash(o.seed * 7919u + brick_row * 131u + brick_col % o.columns);
+                    const std::uint32_t id = detail::hash32(o.seed * 7919u + brick_row * 131u + brick_col % o.columns);
                     const double shade = 1 + o.variation * (2 * (id / 4294967295.0) - 1);
                     sum += mortar ? o.mortar_colour : o.brick * shade;
                 }
