@@ -102,6 +102,17 @@ void put_span(unsigned char* dst, const Image& src, const std::vector<float>& ro
 
 }  // namespace
 
+std::map<std::string, std::string> metadata_attributes(const std::map<std::string, std::string>& attrs) {
+    // The header's structural attributes are the writer's own; a source file's copies are not metadata.
+    static const std::set<std::string> structural = {"type", "name", "tiles", "chunkCount", "version", "channels",
+                                                     "compression", "dataWindow", "displayWindow", "lineOrder",
+                                                     "pixelAspectRatio", "screenWindowCenter", "screenWindowWidth"};
+    std::map<std::string, std::string> out;
+    for (const auto& [k, v] : attrs)
+        if (!k.empty() && !structural.count(k)) out.emplace(k, v);
+    return out;
+}
+
 bool core_encodes(const std::string& compression) {
     return compression.empty() || compression == "zip" || compression == "zips" || compression == "none";
 }
@@ -138,12 +149,7 @@ void write_exr_tiled_core(const std::string& file, const std::string& shown, con
     const int nc = l0.channels();
     for (const auto& n : s.channel_names)
         w.check(exr_add_channel(w.ctx, part, n.c_str(), pt, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1), "cannot add a channel");
-    // The structural attributes are the core's own; a file's copies of them are not metadata.
-    static const std::set<std::string> structural = {"type", "name", "tiles", "chunkCount", "version", "channels",
-                                                     "compression", "dataWindow", "displayWindow", "lineOrder",
-                                                     "pixelAspectRatio", "screenWindowCenter", "screenWindowWidth"};
-    for (const auto& [k, v] : attrs)
-        if (!structural.count(k)) w.check(exr_attr_set_string(w.ctx, part, k.c_str(), v.c_str()), "bad attribute");
+    for (const auto& [k, v] : attrs) w.check(exr_attr_set_string(w.ctx, part, k.c_str(), v.c_str()), "bad attribute");
     w.check(exr_write_header(w.ctx), "cannot write the header");
     int fx = 0, fy = 0;
     w.check(exr_get_tile_levels(w.ctx, part, &fx, &fy), "no tile levels");

@@ -45,8 +45,9 @@ void write_exr_tiled(const std::string& file, const std::string& shown, const st
     DataType type = o.type ? *o.type : s.original_type;
     if (type == DataType::uint8 || type == DataType::uint16) type = DataType::half;  // EXR has no 8/16-bit ints
     if (type == DataType::float64) type = DataType::float32;
+    const std::map<std::string, std::string> meta = metadata_attributes(attrs);
     if (!rip && core_encodes(o.compression)) {  // OpenEXR 3.1's C core misplaces RIP-level chunks
-        write_exr_tiled_core(file, shown, levels, nx, ny, rip, rounding, attrs, o, type);
+        write_exr_tiled_core(file, shown, levels, nx, ny, rip, rounding, meta, o, type);
         return;
     }
     const Imf::PixelType pt = type == DataType::half ? Imf::HALF : type == DataType::uint32 ? Imf::UINT : Imf::FLOAT;
@@ -60,10 +61,9 @@ void write_exr_tiled(const std::string& file, const std::string& shown, const st
                                                   rounding == Rounding::down ? Imf::ROUND_DOWN : Imf::ROUND_UP));
         h.compression() = exr_compression(o.compression);
         for (const auto& n : s.channel_names) h.channels().insert(n, Imf::Channel(pt));
-        // Metadata from the input never overrides the header's own (typed) attributes: a
-        // bit-flipped TIFF brought a string "compression", which OpenEXR refused to write.
-        for (const auto& [k, v] : attrs)
-            if (!k.empty() && h.find(k) == h.end()) h.insert(k, Imf::StringAttribute(v));
+        // metadata_attributes keeps input metadata from overriding the header's typed attributes
+        // (a bit-flipped TIFF brought a string "compression", which OpenEXR refused to write).
+        for (const auto& [k, v] : meta) h.insert(k, Imf::StringAttribute(v));
         Imf::TiledOutputFile out(file.c_str(), h);
         const int fx = out.numXLevels(), fy = out.numYLevels();
         if (rip ? (fx != nx || fy != ny) : (out.numLevels() != nx))

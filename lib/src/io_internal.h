@@ -58,6 +58,9 @@ void write_exr_tiled(const std::string& file, const std::string& shown, const st
                      int nx, int ny, bool rip, Rounding rounding, const std::map<std::string, std::string>& attrs,
                      const TextureWriteOptions& o);
 
+// String metadata to write into an EXR header: without the attributes the writer sets itself.
+std::map<std::string, std::string> metadata_attributes(const std::map<std::string, std::string>& attrs);
+
 // The lossless ZIP family and uncompressed, encoded by us in parallel (io_exr_encode.cpp).
 bool core_encodes(const std::string& compression);
 void write_exr_tiled_core(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
