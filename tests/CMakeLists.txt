@@ -18,6 +18,10 @@ foreach(path NO_AVX512 NO_SIMD)
   set_tests_properties(sat_kernels.${path} PROPERTIES
     ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/sat_kernels.${path}")
 endforeach()
+# So does the resampler (AVX2 horizontal taps and half conversion, or scalar loops).
+add_test(NAME pyramid_kernels.NO_SIMD COMMAND parvo_tests "[pyramid]")
+set_tests_properties(pyramid_kernels.NO_SIMD PROPERTIES
+  ENVIRONMENT "PARVO_NO_SIMD=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/pyramid_kernels.NO_SIMD")
 
 # CLI and corpus tests run the installed layout, staged into the build tree first.
 set(PARVO_STAGE ${PROJECT_BINARY_DIR}/stage)

@@ -1,5 +1,7 @@
 #include <parvo/image.h>
 
+#include "simd_internal.h"
+
 #include <Imath/half.h>
 #include <sys/mman.h>
 
@@ -10,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace parvo {
 
@@ -116,6 +119,13 @@ template <class F> void get_row_impl(const unsigned char* src, DataType t, std::
         }
         case DataType::half: {
             auto* p = reinterpret_cast<const uint16_t*>(src);
+            if constexpr (std::is_same_v<F, float>) {
+                static const bool fast = detail::simd::available();
+                if (fast) {
+                    detail::simd::half_to_float(p, out, n);
+                    break;
+                }
+            }
             for (std::size_t i = 0; i < n; ++i) {
                 Imath::half h;
                 h.setBits(p[i]);

@@ -5,17 +5,33 @@
 
 #include <parvo/color.h>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <type_traits>
 
 namespace parvo::detail {
 
 bool has_negative_lobes(Filter f) {
     return f == Filter::lanczos3 || f == Filter::kaiser || f == Filter::mitchell;
+}
+
+simd::HorizontalTaps::HorizontalTaps(const Weights& w, int nw)
+    : taps(w.taps), index(w.index), range_index(w.index), weight(w.weight_d.data()) {
+    for (std::size_t x = 0; x * taps < index.size(); ++x) {
+        const std::size_t b = x * taps;
+        int counts = -1;  // a tap of this output with a nonzero weight
+        for (int t = 0; t < taps && counts < 0; ++t)
+            if (w.weight_d[b + t] != 0) counts = t;
+        for (int t = 0; t < taps; ++t)
+            if (index[b + t] < 0) index[b + t] = nw;
+        for (int t = 0; t < taps; ++t) range_index[b + t] = w.weight_d[b + t] == 0 && counts >= 0 ? index[b + counts] : index[b + t];
+    }
 }
 
 namespace {
@@ -28,9 +44,12 @@ inline const double* weights_of(const Weights& w) { return w.weight_d.data(); }
 
 // One horizontal pass: in has nw+1 pixels (the last is zero, for black taps).
 template <class T, int NC>
-void filter_row(const T* in, int nc_dyn, const Weights& wx, int nw, int mw, T* out, T* lo, T* hi) {
+void filter_row(const T* in, int nc_dyn, const Weights& wx, const simd::HorizontalTaps* fast, int nw, int mw, T* out,
+                T* lo, T* hi) {
     const int nc = NC > 0 ? NC : nc_dyn, taps = wx.taps;
     const Acc* wt = weights_of(wx);
+    if constexpr (std::is_same_v<T, float>)
+        if (fast) return simd::filter_row_f32(in, nc, *fast, mw, out, lo, hi);
     for (int x = 0; x < mw; ++x) {
         std::array<Acc, 8> acc{};
         T* o = out + std::size_t(x) * nc;
@@ -85,22 +104,39 @@ template <class T, int NC>
 void run(const ResampleJob<T>& job) {
     const Weights wx = resample_weights(job.nw, job.mw, job.kernel, job.wrap.s);
     const Weights wy = resample_weights(job.nh, job.mh, job.kernel, job.wrap.t);
+    std::optional<simd::HorizontalTaps> fast;
+    if (std::is_same_v<T, float> && (NC == 3 || NC == 4) && wx.taps > 1 && simd::available()) fast.emplace(wx, job.nw);
     const int nc = job.nc, mw = job.mw;
     const std::size_t out_row = std::size_t(mw) * nc;
     const bool clamp = job.clamp_to_range;
     // Blocks of output rows sized so one block's input rows are a few MiB.
     const int block = std::max(1, std::min(64, int((8u << 20) / (sizeof(T) * (out_row + 1) * std::max(1, wy.taps)))));
-    tbb::parallel_for(0, (job.mh + block - 1) / block, [&](int b) {
-        const int y0 = b * block, y1 = std::min(job.mh, y0 + block);
+    // Buffers live per thread for the whole job: fresh multi-MiB blocks per block of rows cost
+    // a page fault per 4 KiB (a third of the run time of wide kernels).
+    struct Scratch {
         std::vector<int> need;
+        std::vector<T> in;
+        std::vector<T, NoFill<T>> rows, lo, hi, res, olo, ohi;
+        std::vector<Acc, NoFill<Acc>> out;
+    };
+    tbb::enumerable_thread_specific<Scratch> scratch;
+    tbb::parallel_for(0, (job.mh + block - 1) / block, [&](int b) {
+        Scratch& sc = scratch.local();
+        const int y0 = b * block, y1 = std::min(job.mh, y0 + block);
+        std::vector<int>& need = sc.need;
+        need.clear();
         for (int y = y0; y < y1; ++y)
             for (int t = 0; t < wy.taps; ++t)
                 if (wy.index[std::size_t(y) * wy.taps + t] >= 0) need.push_back(wy.index[std::size_t(y) * wy.taps + t]);
         std::sort(need.begin(), need.end());
         need.erase(std::unique(need.begin(), need.end()), need.end());
-        std::vector<T> in((std::size_t(job.nw) + 1) * nc, T(0));
+        std::vector<T>& in = sc.in;  // load() writes nw pixels; the black pixel and padding stay 0
+        if (in.empty()) in.assign((std::size_t(job.nw) + 1) * nc + 1, T(0));
         // Rows are written by filter_row; only the last (black) row needs its zeros.
-        std::vector<T, NoFill<T>> rows((need.size() + 1) * out_row), lo, hi;
+        auto& rows = sc.rows;
+        auto& lo = sc.lo;
+        auto& hi = sc.hi;
+        rows.resize((need.size() + 1) * out_row);
         std::fill(rows.end() - std::ptrdiff_t(out_row), rows.end(), T(0));
         if (clamp) {
             lo.resize((need.size() + 1) * out_row);
@@ -110,11 +146,17 @@ void run(const ResampleJob<T>& job) {
         }
         for (std::size_t r = 0; r < need.size(); ++r) {
             job.load(need[r], in.data());
-            filter_row<T, NC>(in.data(), nc, wx, job.nw, mw, rows.data() + r * out_row,
+            filter_row<T, NC>(in.data(), nc, wx, fast ? &*fast : nullptr, job.nw, mw, rows.data() + r * out_row,
                               clamp ? lo.data() + r * out_row : nullptr, clamp ? hi.data() + r * out_row : nullptr);
         }
-        std::vector<Acc> out(out_row);
-        std::vector<T> res(out_row), olo(clamp ? out_row : 0), ohi(clamp ? out_row : 0);
+        auto& out = sc.out;
+        auto& res = sc.res;
+        auto& olo = sc.olo;
+        auto& ohi = sc.ohi;
+        out.resize(out_row);
+        res.resize(out_row);
+        olo.resize(clamp ? out_row : 0);
+        ohi.resize(clamp ? out_row : 0);
         const Acc* wt = weights_of(wy);
         for (int y = y0; y < y1; ++y) {
             std::fill(out.begin(), out.end(), Acc(0));

@@ -3,6 +3,8 @@
 #include <parvo/filter.h>
 #include <parvo/image.h>
 
+#include "simd_internal.h"
+
 #include <functional>
 #include <vector>
 
@@ -35,5 +37,22 @@ void load_linear_row(const Image& src, int y, double* out);
 // Encodes a linear premultiplied row into row y of `dst` (un-premultiply, sRGB, quantize);
 // alpha is multiplied by alpha_scale (coverage preservation) and clamped to [0, 1].
 void store_encoded_row(Image& dst, int y, const float* row, float alpha_scale = 1.f);
+
+namespace simd {
+
+// Weights of a horizontal pass without branches: black taps (-1) point at pixel nw (zero), and
+// for the footprint's range a zero-weight tap points at a tap that counts (duplicates leave a
+// min/max unchanged), so both loops run over every tap.
+struct HorizontalTaps {
+    int taps = 0;
+    std::vector<int> index, range_index;
+    const double* weight = nullptr;
+    HorizontalTaps(const Weights& w, int nw);
+};
+
+// filter_row for 3 or 4 float channels (resample_avx2.cpp): same bits as the scalar loop. `in`
+// holds nw + 1 pixels (the last black) and one more float of padding.
+void filter_row_f32(const float* in, int nc, const HorizontalTaps& h, int mw, float* out, float* lo, float* hi);
+}  // namespace simd
 
 }  // namespace parvo::detail

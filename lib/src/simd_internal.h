@@ -1,0 +1,14 @@
+// AVX2 kernels chosen at run time (resample_avx2.cpp, convert_avx2.cpp). Each gives the same
+// bits as the scalar code it replaces, so outputs do not depend on the machine.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+namespace parvo::detail::simd {
+
+bool available();  // the CPU has AVX2 and F16C, and PARVO_NO_SIMD is not set (tests set it)
+
+// out[i] = the value of half bits in[i] (exact, as Imath::half's table).
+void half_to_float(const std::uint16_t* in, float* out, std::size_t n);
+
+}  // namespace parvo::detail::simd
