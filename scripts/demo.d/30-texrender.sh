@@ -5,7 +5,7 @@ set -euo pipefail
 out=$PARVO_OUT/texrender
 mkdir -p "$out"
 "$PARVO_BIN/texrender" --role replace \
-  --compare nearest,bilinear,mip-nearest,trilinear,ripmap,aniso,ewa,sat \
+  --compare nearest,bilinear,mip-nearest,trilinear,ripmap,aniso,ewa,sat,sat-tent \
   --each "$out/plane_" --save-reference "$out/plane_reference.png" \
   --report "$out/report.json" --markdown "$out/report.md" --csv "$out/report.csv" --plot "$out/error_vs_time.svg" \
   -o "$out/plane_all_methods.png"

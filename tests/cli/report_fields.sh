@@ -1,0 +1,67 @@
+# Every field a tool writes with --report is documented in docs/reports.md (the fields are a
+# stable interface): each tool runs in the variants that add optional fields, and every JSON
+# path it writes must be listed in its section of the page.
+. "$(dirname "$0")/../lib/common.sh"
+cd "$T"
+oiiotool --pattern noise 37x29 3 -d uint8 -o in.png
+oiiotool --pattern noise 37x29 1 -d float -o h.exr
+scene=$PARVO_SOURCE_DIR/data/scenes/brick_far.json
+run() {  # run NAME TOOL ARGS...: TOOL ARGS --report NAME.json must succeed
+  local name=$1; shift
+  if "$@" -q --report "$name.json" >/dev/null 2>"$name.err"; then ok; else fail "$*: $(head -c 300 "$name.err")"; fi
+}
+run mkmip.1 mkmip in.png -o o.tx
+run mkmip.2 mkmip in.png -o o2.tx --compare o.tx
+run mkmip.3 mkmip in.png -o r.exr --layout rip
+mknormal -q h.exr -o n.png
+run mknormal.1 mknormal h.exr -o n2.png
+run mkmip.4 mkmip n.png -o nn.exr --normal-map
+run mksat.1 mksat in.png -o o.sat.exr
+run mksat.2 mksat in.png -o o2.sat.exr --order 2
+run bake-noise.1 bake-noise -r 32 -o b.png
+run bake-marble.1 bake-marble -r 32 -o m.png
+run texrender.1 texrender --size 64x48 --strata 2 --sweep-frames 2 --compare nearest,trilinear -o t.png
+run texrender.2 texrender --size 64x48 --strata 2 --sweep-frames 2 --bump h.exr -o t2.png
+run texrender.3 texrender --size 64x48 --strata 2 --sweep-frames 2 --scene sphere --displace h.exr --normal-map n.png -o t3.png
+run texrender.4 texrender --size 64x48 --strata 2 --sweep-frames 2 --scene vase --solid marble --compare procedural,trilinear -o t4.png
+run texrender.5 texrender --scene "$scene" -o t5.png
+run texneeds.1 texneeds "$scene"
+run texbuild.1 texbuild "$scene" -o build.ninja
+python3 - "$PARVO_SOURCE_DIR/docs/reports.md" *.json <<'PY' || fail "undocumented report fields (above)"
+import json, re, sys
+doc = open(sys.argv[1]).read()
+sections = {}  # tool -> documented paths
+for part in re.split(r"^## ", doc, flags=re.M)[1:]:
+    head, body = part.split("\n", 1)
+    for tool in re.split(r",\s*", head.strip()):
+        sections[tool] = set(re.findall(r"`([^`]+)`", body))
+ERROR = {"rmse", "max_abs", "mean_abs", "psnr_db", "samples", "nonfinite"}
+def paths(v, p=""):
+    if isinstance(v, dict):
+        for k, x in v.items():
+            yield from paths(x, f"{p}.{k}" if p else k)
+    elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+        for x in v:
+            yield from paths(x, p + "[]")
+    elif isinstance(v, list):
+        yield p + "[]"
+    else:
+        yield p
+bad = 0
+for f in sys.argv[2:]:
+    tool = f.split(".")[0]
+    known = sections.get(tool)
+    if known is None:
+        print(f"FAIL: docs/reports.md has no section for {tool}", file=sys.stderr)
+        bad += 1
+        continue
+    for p in dict.fromkeys(paths(json.load(open(f)))):
+        parent, _, leaf = p.rpartition(".")
+        if p in ("tool", "version") or p in known or (leaf in ERROR and parent in known):
+            continue
+        print(f"FAIL: {tool} writes {p}, not in docs/reports.md", file=sys.stderr)
+        bad += 1
+sys.exit(1 if bad else 0)
+PY
+ok
+finish
