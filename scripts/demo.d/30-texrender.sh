@@ -12,6 +12,11 @@ mkdir -p "$out"
 # The lecture's figure: no filtering / MIP mapping / summed-area table / EWA.
 "$PARVO_BIN/texrender" --role replace --compare nearest,trilinear,sat,ewa --size 320x240 --sweep-frames 0 \
   --strata 8 --repeat 1 -o "$out/figure.png"
+# The level-selection formulas compared: trilinear with each, error and popping in the reports.
+for f in euclidean max footprint; do
+  "$PARVO_BIN/texrender" --role replace --compare trilinear --lod-formula "$f" --report "$out/lod_$f.json" \
+    -o "$out/lod_$f.png"
+done
 # A lit sphere: the texture as Phong kd.
 "$PARVO_BIN/texrender" --scene sphere --angle 30 --tiles 6 --method ewa -o "$out/sphere_ewa.png"
 cat "$out/report.md"
