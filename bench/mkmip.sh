@@ -40,4 +40,17 @@ for input in in4096.exr in8192.png; do
     done
   done
 done
+# maketx builds Lanczos levels as a cascade without range clamping; mkmip's default builds them
+# directly (30x lower error). The same construction as maketx's, for the algorithm's speed alone:
+for out in exr tx; do
+  comp=zip
+  [ $out = tx ] && comp=none
+  opts="-f lanczos3 --construction cascade --allow-negative --compression $comp"
+  obj=$(bench_pair "mkmip in4096 lanczos3 cascade, as maketx -> $out ($comp)" maketx "$M -q in4096.exr -o ours.$out $opts" \
+    "maketx in4096.exr -o peer.$out --filter lanczos3 --compression $comp -d half")
+  $M -q in4096.exr -o ours.$out $opts --report rep.json --compare peer.$out
+  obj="${obj%\}}, \"ours_max_level_rmse\": $(max_rmse rep.json error), \"peer_max_level_rmse\": $(max_rmse rep.json compare_error)}"
+  echo "bench: $obj" >&2
+  cases+=("$obj")
+done
 json_list "${cases[@]}"
