@@ -1,5 +1,7 @@
 #include <parvo/mktex.h>
 
+#include <cctype>
+
 #include "resample_internal.h"
 
 #include <fmt/format.h>
@@ -43,6 +45,16 @@ Json level_json(const Image& lv, int level, double seconds) {
     return j;
 }
 
+// Levels are filtered into the type the file will hold, so nothing is rounded twice: -d's type,
+// or float where the source is half but the format is not EXR (TIFF writes half as float, and
+// half-rounded levels in a float file would lose 13 bits for nothing).
+DataType level_storage(DataType source, const std::string& output, const TextureWriteOptions& w) {
+    if (w.type) return *w.type == DataType::float64 ? DataType::float32 : *w.type;
+    std::string ext = output.substr(std::min(output.size(), output.rfind('.') + 1));
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return source == DataType::half && ext != "exr" ? DataType::float32 : source;
+}
+
 }  // namespace
 
 Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
@@ -60,7 +72,8 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
                     {"channels", src.channels()},
                     {"type", to_string(src.spec().original_type)},
                     {"colorspace", to_string(src.spec().colorspace)}};
-    const PyramidOptions& po = o.pyramid;
+    PyramidOptions po = o.pyramid;
+    if (!po.storage) po.storage = level_storage(src.storage(), output, o.write);
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
