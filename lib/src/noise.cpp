@@ -6,7 +6,9 @@
 #include "noise_internal.h"
 
 #include <atomic>
+#include <bit>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 
@@ -20,6 +22,8 @@ namespace {
 
 // Points per chunk: the split arrays stay in L1.
 constexpr std::size_t kChunk = 128;
+// Widest vector in floats (AVX-512): corner fills store whole blocks of this many lanes.
+constexpr std::size_t kLanes = 16;
 
 // Beyond 2^62 the int64 cast is undefined; clamp (every double there is an integer anyway).
 constexpr double kMaxCoord = 4611686018427387904.0;
@@ -105,7 +109,8 @@ struct LinearCell {
     static constexpr double shift = 0.0;  // cells are [i, i+1)
     using Corner = float;                 // what a lattice point contributes
     Corner k[8];
-    void set(int c, std::uint64_t h) { k[c] = lattice_value(h); }
+    PARVO_INLINE static Corner of(std::uint64_t h) { return lattice_value(h); }
+    void set(int c, std::uint64_t h) { k[c] = of(h); }
     void move(int to, int from) { k[to] = k[from]; }
     // `v(c)` gives corner c's value: the cell's own, or per point when points are gathered.
     template <class T, class V> PARVO_INLINE static T interp(V v, T x, T y, T z) {
@@ -185,7 +190,8 @@ struct GradientCell {
     static constexpr double shift = 0.0;
     using Corner = std::int32_t;  // gradient index 0..11
     Corner k[8];
-    void set(int c, std::uint64_t h) { k[c] = gradient_index(h); }
+    PARVO_INLINE static Corner of(std::uint64_t h) { return gradient_index(h); }
+    void set(int c, std::uint64_t h) { k[c] = of(h); }
     void move(int to, int from) { k[to] = k[from]; }
     template <class T> PARVO_INLINE static T fade(T t) { return t * t * t * (t * (t * T(6) - T(15)) + T(10)); }
     template <class T> PARVO_INLINE static T grad(std::int32_t g, T x, T y, T z) {
@@ -230,6 +236,32 @@ inline bool split_fast(const double* x, std::size_t m, double shift, double* cel
     return true;
 }
 
+// Integer value of a cell from split_fast (|t| <= 2^51) as uint64, in SIMD: t + 1.5·2^52 has
+// t in its low mantissa bits.
+PARVO_INLINE std::uint64_t cell_bits(double t) {
+    constexpr double kRound = 6755399441055744.0;
+    return std::bit_cast<std::uint64_t>(t + kRound) - std::bit_cast<std::uint64_t>(kRound);
+}
+
+// The 8 corners of every point's cell, hashed per point in one vector loop (as Block::set
+// without periods: (i+1)·K = i·K + K and the sum's order does not matter modulo 2^64). For
+// points in different cells this is cheaper than walking the block point by point.
+template <class Cell>
+PARVO_INLINE void hash_corners(std::uint64_t seed, const double* __restrict ci, const double* __restrict cj,
+                               const double* __restrict ck, std::size_t m,
+                               typename Cell::Corner (*__restrict corner)[kChunk + kLanes]) {
+    for (std::size_t q = 0; q < m; ++q) {
+        const std::uint64_t x0 = cell_bits(ci[q]) * kHashX, y0 = cell_bits(cj[q]) * kHashY + seed;
+        const std::uint64_t z0 = cell_bits(ck[q]) * kHashZ;
+        const std::uint64_t x1 = x0 + kHashX, y1 = y0 + kHashY, z1 = z0 + kHashZ;
+        const std::uint64_t b00 = y0 + z0, b10 = y1 + z0, b01 = y0 + z1, b11 = y1 + z1;
+        corner[0][q] = Cell::of(fmix64(x0 + b00)), corner[1][q] = Cell::of(fmix64(x1 + b00));
+        corner[2][q] = Cell::of(fmix64(x0 + b10)), corner[3][q] = Cell::of(fmix64(x1 + b10));
+        corner[4][q] = Cell::of(fmix64(x0 + b01)), corner[5][q] = Cell::of(fmix64(x1 + b01));
+        corner[6][q] = Cell::of(fmix64(x0 + b11)), corner[7][q] = Cell::of(fmix64(x1 + b11));
+    }
+}
+
 inline void mark_nonfinite(const double* x, const double* y, const double* z, std::size_t m, float* o) {
     for (std::size_t q = 0; q < m; ++q)
         if (!(x[q] - x[q] == 0 && y[q] - y[q] == 0 && z[q] - z[q] == 0)) o[q] = std::numeric_limits<float>::quiet_NaN();
@@ -249,10 +281,14 @@ template <class Cell>
 PARVO_INLINE void batch(const Lattice& L, const double* xs, const double* ys, const double* zs, std::size_t n,
                         float* out) {
     const float scale = float(1.0 / kRawBound[int(Cell::type)]);
-    alignas(64) double ci[kChunk], cj[kChunk], ck[kChunk];
+    // Cells with one lane block in front: index -1 holds NaN, so change[0] = 1 comes out of the
+    // same full-width compare as the rest.
+    alignas(64) double cells[3][kLanes + kChunk];
+    double *ci = cells[0] + kLanes, *cj = cells[1] + kLanes, *ck = cells[2] + kLanes;
+    ci[-1] = cj[-1] = ck[-1] = std::numeric_limits<double>::quiet_NaN();
     alignas(64) float fx[kChunk], fy[kChunk], fz[kChunk];
     alignas(64) unsigned char change[kChunk];
-    alignas(64) typename Cell::Corner corner[8][kChunk];  // gathered corners (kGathers cells)
+    alignas(64) typename Cell::Corner corner[8][kChunk + kLanes];  // gathered corners (kGathers cells)
     Block<Cell> block;
     for (std::size_t s = 0; s < n; s += kChunk) {
         const std::size_t m = std::min(kChunk, n - s);
@@ -264,38 +300,50 @@ PARVO_INLINE void batch(const Lattice& L, const double* xs, const double* ys, co
             split_slow(z, m, Cell::shift, ck, fz);
         }
         // Where the cell changes: a vectorised compare, then memchr finds each run's end.
-        change[0] = 1;
-        for (std::size_t q = 1; q < m; ++q)
+        for (std::size_t q = 0; q < m; ++q)
             change[q] = (ci[q] != ci[q - 1]) | (cj[q] != cj[q - 1]) | (ck[q] != ck[q - 1]);
         float* o = out + s;
-        if constexpr (kGathers<Cell>) {
-            std::size_t runs = 0;
-            for (std::size_t q = 0; q < m; ++q) runs += change[q];
-            if (runs * 4 > m) {  // runs shorter than 4 points on average
-                for (std::size_t q = 0; q < m; ++q) {
-                    if (change[q]) {
-                        const auto i = std::int64_t(ci[q]), j = std::int64_t(cj[q]), k = std::int64_t(ck[q]);
-                        if (!block.valid || i != block.i || j != block.j || k != block.k) block.go(L, i, j, k);
-                    }
-                    for (int c = 0; c < 8; ++c) corner[c][q] = block.cell.k[c];
-                }
-                for (std::size_t q = 0; q < m; ++q)
-                    o[q] = Cell::template interp<float>([&](int c) PARVO_LAMBDA_INLINE { return corner[c][q]; }, fx[q], fy[q], fz[q]) * scale;
-                if (!fast) mark_nonfinite(x, y, z, m, o);
-                continue;
-            }
-        }
-        for (std::size_t q = 0; q < m;) {
+        auto run_end = [&](std::size_t q) {
             std::size_t e = q + 1;
             if (e < m && !change[e]) {  // a run: find its end (scattered points skip this)
                 const void* next = std::memchr(change + e, 1, m - e);
                 e = next ? std::size_t(static_cast<const unsigned char*>(next) - change) : m;
             }
+            return e;
+        };
+        auto to_cell = [&](std::size_t q) PARVO_LAMBDA_INLINE {
             const auto i = std::int64_t(ci[q]), j = std::int64_t(cj[q]), k = std::int64_t(ck[q]);
             if (!block.valid || i != block.i || j != block.j || k != block.k) block.go(L, i, j, k);
-            const Cell& c = block.cell;
-            for (std::size_t r = q; r < e; ++r) o[r] = c.template eval<float>(fx[r], fy[r], fz[r]) * scale;
-            q = e;
+        };
+        if constexpr (kGathers<Cell>) {
+            // Every point gets its cell's 8 corners, then one vector loop interpolates the chunk
+            // (runs of a few points would otherwise end in scalar remainder loops).
+            std::size_t runs = 0;
+            for (std::size_t q = 0; q < m; ++q) runs += change[q];
+            const bool plain = L.period[0] <= 0 && L.period[1] <= 0 && L.period[2] <= 0;
+            if (runs * 4 > m && fast && plain) {  // mostly distinct cells: hash per point
+                hash_corners<Cell>(L.seed, ci, cj, ck, m, corner);
+            } else {
+                for (std::size_t q = 0; q < m;) {
+                    const std::size_t e = run_end(q);
+                    to_cell(q);
+                    // Whole lane blocks: the overrun past e is overwritten by the next run.
+                    for (std::size_t r = q; r < e; r += kLanes)
+                        for (int c = 0; c < 8; ++c)
+                            for (std::size_t l = 0; l < kLanes; ++l) corner[c][r + l] = block.cell.k[c];
+                    q = e;
+                }
+            }
+            for (std::size_t q = 0; q < m; ++q)
+                o[q] = Cell::template interp<float>([&](int c) PARVO_LAMBDA_INLINE { return corner[c][q]; }, fx[q], fy[q], fz[q]) * scale;
+        } else {
+            for (std::size_t q = 0; q < m;) {
+                const std::size_t e = run_end(q);
+                to_cell(q);
+                const Cell& c = block.cell;
+                for (std::size_t r = q; r < e; ++r) o[r] = c.template eval<float>(fx[r], fy[r], fz[r]) * scale;
+                q = e;
+            }
         }
         if (!fast) mark_nonfinite(x, y, z, m, o);
     }
@@ -312,9 +360,9 @@ template <class Cell> double reference(const Lattice& L, double x, double y, dou
            kRawBound[int(Cell::type)];
 }
 
-// The same kernels compiled twice: for AVX2 (8 floats a step) and for baseline x86-64. Both
-// run the same IEEE operations in the same order (no FMA: -ffp-contract=off), so they give the
-// same bits; tests compare them.
+// The same kernels compiled three times: for AVX-512 (16 floats a step, native 64-bit
+// multiplies for the hashes), AVX2 (8) and baseline x86-64. All run the same IEEE operations in
+// the same order (no FMA: -ffp-contract=off), so they give the same bits; tests compare them.
 #define PARVO_NOISE_DISPATCH(name, attr)                                                             \
     attr void name(NoiseType t, const Lattice& L, const double* x, const double* y, const double* z, \
                    std::size_t n, float* out) {                                                      \
@@ -325,18 +373,32 @@ template <class Cell> double reference(const Lattice& L, double x, double y, dou
             case NoiseType::gradient: return batch<GradientCell>(L, x, y, z, n, out);                \
         }                                                                                            \
     }
+PARVO_NOISE_DISPATCH(batch_avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))))
 PARVO_NOISE_DISPATCH(batch_avx2, __attribute__((target("avx2"))))
 PARVO_NOISE_DISPATCH(batch_base, )
 #undef PARVO_NOISE_DISPATCH
 
+// PARVO_NO_SIMD and PARVO_NO_AVX512 force the narrower paths (tests).
 bool avx2_available() {
-    static const bool yes = __builtin_cpu_supports("avx2");
+    static const bool yes = __builtin_cpu_supports("avx2") && !std::getenv("PARVO_NO_SIMD");
+    return yes;
+}
+
+bool avx512_available() {
+    static const bool yes = avx2_available() && __builtin_cpu_supports("avx512f") &&
+                            __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+                            __builtin_cpu_supports("avx512bw") && !std::getenv("PARVO_NO_AVX512");
     return yes;
 }
 
 }  // namespace
 
 std::atomic<bool> g_simd{true};
+
+int simd_level() {
+    if (!g_simd.load(std::memory_order_relaxed)) return 0;
+    return avx512_available() ? 2 : avx2_available() ? 1 : 0;
+}
 
 }  // namespace detail
 
@@ -347,8 +409,11 @@ bool noise_simd(bool allow) {
 
 void noise(NoiseType type, const Lattice& l, const double* x, const double* y, const double* z, std::size_t n,
            float* out) {
-    if (detail::g_simd.load(std::memory_order_relaxed) && detail::avx2_available()) return detail::batch_avx2(type, l, x, y, z, n, out);
-    detail::batch_base(type, l, x, y, z, n, out);
+    switch (detail::simd_level()) {
+        case 2: return detail::batch_avx512(type, l, x, y, z, n, out);
+        case 1: return detail::batch_avx2(type, l, x, y, z, n, out);
+        default: return detail::batch_base(type, l, x, y, z, n, out);
+    }
 }
 
 float noise(NoiseType type, const Lattice& l, double x, double y, double z) {

@@ -1,4 +1,4 @@
-// Shared by the noise sources only: the lattice hash and the normalisation constants.
+// Shared by the noise sources only: the lattice hash, the normalisation constants, the SIMD level.
 #pragma once
 #include <parvo/noise.h>
 
@@ -30,6 +30,10 @@ inline float lattice_value(std::uint64_t h) {
 
 // One of 12 gradients from the top 32 bits, without modulo bias beyond 2^-32.
 inline int gradient_index(std::uint64_t h) { return int(((h >> 32) * 12u) >> 32); }
+
+// Which kernels run: 2 AVX-512, 1 AVX2, 0 baseline (after noise_simd(), PARVO_NO_SIMD and
+// PARVO_NO_AVX512). Solid sums follow the noise's choice, so noise_simd(false) tests both.
+int simd_level();
 
 // Raw interpolant bound per NoiseType (order of the enum); see noise_range() in noise_octaves.cpp.
 inline constexpr double kRawBound[4] = {1.0, 0.909, 1.405, 1.0363539};
