@@ -23,7 +23,7 @@ bool finite(Vec3 v) { return finite(v.x) && finite(v.y) && finite(v.z); }
 bool uses_abs(Pattern p) { return p == Pattern::turbulence || p == Pattern::marble; }
 
 // Lattice coordinates of one axis: (p - origin)·f + offset.
-void to_lattice(const double* __restrict p, double origin, double f, double offset, std::size_t m,
+inline __attribute__((always_inline)) void to_lattice(const double* __restrict p, double origin, double f, double offset, std::size_t m,
                 double* __restrict out) {
     for (std::size_t q = 0; q < m; ++q) out[q] = (p[q] - origin) * f + offset;
 }
@@ -101,13 +101,26 @@ Bands SolidSampler::bands(double footprint) const {
     return b;
 }
 
-void SolidSampler::values(const double* x, const double* y, const double* z, std::size_t n, double footprint,
-                          float* out, const double* footprints) const {
+namespace {
+
+#define PARVO_SOLID_INLINE inline __attribute__((always_inline))
+
+// What values() reads of a sampler, so that its loops can be compiled per instruction set.
+struct Sums {
+    const Solid* solid;
+    const std::vector<SolidSampler::Octave>* oct;
+    double norm, mean;
+    Vec3 k, axis;
+};
+
+PARVO_SOLID_INLINE void values_body(const Sums& c, const double* x, const double* y, const double* z, std::size_t n,
+                                    double footprint, float* out, const double* footprints) {
+    const Solid& sol = *c.solid;
     alignas(64) double xs[kChunk], ys[kChunk], zs[kChunk], sum[kChunk], w[kChunk];
     alignas(64) float nv[kChunk];
-    const bool abs_sum = uses_abs(s_.pattern);
-    const Vec3 o = s_.tile.origin;
-    const double mean = mean_abs_;
+    const bool abs_sum = uses_abs(sol.pattern);
+    const Vec3 o = sol.tile.origin;
+    const double mean = c.mean;
     for (std::size_t s0 = 0; s0 < n; s0 += kChunk) {
         const std::size_t m = std::min(kChunk, n - s0);
         const double *px = x + s0, *py = y + s0, *pz = z + s0, *fp = footprints ? footprints + s0 : nullptr;
@@ -116,11 +129,11 @@ void SolidSampler::values(const double* x, const double* y, const double* z, std
         bool uniform = true;
         if (fp)
             for (std::size_t q = 0; q < m; ++q) uniform &= fp[q] == f0;
-        const bool per_point = s_.clamp && !uniform;
+        const bool per_point = sol.clamp && !uniform;
         std::fill(sum, sum + m, 0.0);
-        for (const Octave& oc : oct_) {
+        for (const SolidSampler::Octave& oc : *c.oct) {
             const double fmax = std::max({oc.f[0], oc.f[1], oc.f[2]});
-            double wmax = !s_.clamp ? 1.0 : detail::octave_weight_inline(fmax, f0);
+            double wmax = !sol.clamp ? 1.0 : detail::octave_weight_inline(fmax, f0);
             if (per_point) {
                 wmax = 0;
                 for (std::size_t q = 0; q < m; ++q) wmax = std::max(wmax, w[q] = detail::octave_weight_inline(fmax, fp[q]));
@@ -134,7 +147,7 @@ void SolidSampler::values(const double* x, const double* y, const double* z, std
             to_lattice(px, o.x, oc.f[0], oc.offset[0], m, xs);
             to_lattice(py, o.y, oc.f[1], oc.offset[1], m, ys);
             to_lattice(pz, o.z, oc.f[2], oc.offset[2], m, zs);
-            noise(s_.noise, oc.lattice, xs, ys, zs, m, nv);
+            noise(sol.noise, oc.lattice, xs, ys, zs, m, nv);
             if (per_point && abs_sum)
                 for (std::size_t q = 0; q < m; ++q) sum[q] += amp * (w[q] * std::fabs(double(nv[q])) + (1.0 - w[q]) * mean);
             else if (per_point)
@@ -145,40 +158,65 @@ void SolidSampler::values(const double* x, const double* y, const double* z, std
                 for (std::size_t q = 0; q < m; ++q) sum[q] += amp * (wmax * double(nv[q]));
         }
         float* dst = out + s0;
-        const double stripe_f = s_.pattern == Pattern::marble ? length(k_) : s_.stripes;
-        const double stripe0 = s_.clamp ? detail::octave_weight_inline(stripe_f, f0) : 1.0;
+        const double stripe_f = sol.pattern == Pattern::marble ? length(c.k) : sol.stripes;
+        const double stripe0 = sol.clamp ? detail::octave_weight_inline(stripe_f, f0) : 1.0;
         if (per_point)
             for (std::size_t q = 0; q < m; ++q) w[q] = detail::octave_weight_inline(stripe_f, fp[q]);
         else
             std::fill(w, w + m, stripe0);
-        switch (s_.pattern) {
+        switch (sol.pattern) {
             case Pattern::noise:
             case Pattern::fbm:
-                for (std::size_t q = 0; q < m; ++q) dst[q] = float(0.5 + 0.5 * norm_ * sum[q]);
+                for (std::size_t q = 0; q < m; ++q) dst[q] = float(0.5 + 0.5 * c.norm * sum[q]);
                 break;
             case Pattern::turbulence:
-                for (std::size_t q = 0; q < m; ++q) dst[q] = float(norm_ * sum[q]);
+                for (std::size_t q = 0; q < m; ++q) dst[q] = float(c.norm * sum[q]);
                 break;
             case Pattern::marble: {
-                const double disp = s_.stripes * s_.amplitude;
+                const double disp = sol.stripes * sol.amplitude;
                 for (std::size_t q = 0; q < m; ++q) {
-                    const double along = k_.x * (px[q] - o.x) + k_.y * (py[q] - o.y) + k_.z * (pz[q] - o.z);
+                    const double along = c.k.x * (px[q] - o.x) + c.k.y * (py[q] - o.y) + c.k.z * (pz[q] - o.z);
                     dst[q] = float(0.5 + 0.5 * w[q] * detail::sin_turns_inline(along + disp * sum[q]));
                 }
                 break;
             }
             case Pattern::wood: {
-                const double disp = s_.amplitude * norm_;
+                const double disp = sol.amplitude * c.norm;
                 for (std::size_t q = 0; q < m; ++q) {
-                    const Vec3 d{px[q] - s_.center.x, py[q] - s_.center.y, pz[q] - s_.center.z};
-                    const double r = length(d - dot(d, axis_) * axis_);
-                    dst[q] = float(0.5 + 0.5 * w[q] * detail::sin_turns_inline(s_.stripes * (r + disp * sum[q])));
+                    const Vec3 d{px[q] - sol.center.x, py[q] - sol.center.y, pz[q] - sol.center.z};
+                    const double r = length(d - dot(d, c.axis) * c.axis);
+                    dst[q] = float(0.5 + 0.5 * w[q] * detail::sin_turns_inline(sol.stripes * (r + disp * sum[q])));
                 }
                 break;
             }
         }
         for (std::size_t q = 0; q < m; ++q)
             dst[q] = finite(px[q]) && finite(py[q]) && finite(pz[q]) ? dst[q] : std::numeric_limits<float>::quiet_NaN();
+    }
+}
+
+
+// The double loops compiled for AVX-512, AVX2 and baseline, as the noise kernels (the same IEEE
+// operations in the same order, so the same bits).
+#define PARVO_SOLID_DISPATCH(name, attr)                                                                   \
+    attr void name(const Sums& c, const double* x, const double* y, const double* z, std::size_t n, double f, \
+                   float* out, const double* fp) {                                                         \
+        values_body(c, x, y, z, n, f, out, fp);                                                           \
+    }
+PARVO_SOLID_DISPATCH(values_avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))))
+PARVO_SOLID_DISPATCH(values_avx2, __attribute__((target("avx2"))))
+PARVO_SOLID_DISPATCH(values_base, )
+#undef PARVO_SOLID_DISPATCH
+
+}  // namespace
+
+void SolidSampler::values(const double* x, const double* y, const double* z, std::size_t n, double footprint,
+                          float* out, const double* footprints) const {
+    const Sums c{&s_, &oct_, norm_, mean_abs_, k_, axis_};
+    switch (detail::simd_level()) {
+        case 2: return values_avx512(c, x, y, z, n, footprint, out, footprints);
+        case 1: return values_avx2(c, x, y, z, n, footprint, out, footprints);
+        default: return values_base(c, x, y, z, n, footprint, out, footprints);
     }
 }
 

@@ -1,10 +1,13 @@
 // Colour ramps: stop parsing, presets and the three interpolations.
 #include <parvo/ramp.h>
 
+#include "noise_internal.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 
 namespace parvo {
@@ -93,7 +96,7 @@ struct Prepared {
 };
 
 // Weights of control points i-1..i+2 at local parameter u.
-void basis(RampInterp in, double u, double w[4]) {
+inline __attribute__((always_inline)) void basis(RampInterp in, double u, double w[4]) {
     const double u2 = u * u, u3 = u2 * u;
     switch (in) {
         case RampInterp::linear: w[0] = 0, w[1] = 1 - u, w[2] = u, w[3] = 0; return;
@@ -124,6 +127,56 @@ void eval_ramp(const Prepared& p, RampInterp in, float v, float rgb[3]) {
     }
 }
 
+// eval_ramp over many values, in a form that vectorizes (hoisted interpolation, the segment
+// found by counting the stops at or below x, which is the while loop's answer for increasing
+// stops, lookups by index): the same operations, so the same bits. Needs two or more stops.
+template <RampInterp In>
+inline __attribute__((always_inline)) void apply_body(const Prepared& p, const float* __restrict v, std::size_t n,
+                                                      float* __restrict rgb) {
+    constexpr std::size_t kBlock = 256;
+    const int ns = int(p.t.size());
+    const double* __restrict t = p.t.data();
+    const double* __restrict c = p.c.data();
+    const double lo0 = p.lo[0], lo1 = p.lo[1], lo2 = p.lo[2], hi0 = p.hi[0], hi1 = p.hi[1], hi2 = p.hi[2];
+    alignas(64) double xs[kBlock];
+    alignas(64) std::int64_t seg[kBlock];  // 64-bit like the doubles: one vector width
+    alignas(64) double ch[3][kBlock];
+    for (std::size_t b = 0; b < n; b += kBlock) {
+        const std::size_t m = std::min(kBlock, n - b);
+        for (std::size_t q = 0; q < m; ++q) xs[q] = v[b + q] != v[b + q] ? 0.0 : double(v[b + q]), seg[q] = 0;
+        for (int k = 1; k + 1 < ns; ++k)
+            for (std::size_t q = 0; q < m; ++q) seg[q] += xs[q] >= t[k] ? 1 : 0;
+        float* __restrict o = rgb + 3 * b;
+        for (std::size_t q = 0; q < m; ++q) {
+            const std::int64_t i = seg[q];
+            const double x = xs[q], t0 = t[i], t1 = t[i + 1];  // i <= ns - 2
+            const double u = std::clamp((x - t0) / (t1 - t0), 0.0, 1.0);
+            double w[4];
+            basis(In, u, w);
+            const double* ci = c + 3 * i;
+            const double r = w[0] * ci[0] + w[1] * ci[3] + w[2] * ci[6] + w[3] * ci[9];
+            const double g = w[0] * ci[1] + w[1] * ci[4] + w[2] * ci[7] + w[3] * ci[10];
+            const double bl = w[0] * ci[2] + w[1] * ci[5] + w[2] * ci[8] + w[3] * ci[11];
+            ch[0][q] = std::clamp(r, lo0, hi0), ch[1][q] = std::clamp(g, lo1, hi1), ch[2][q] = std::clamp(bl, lo2, hi2);
+        }
+        for (std::size_t q = 0; q < m; ++q)  // interleaving apart: the loop above stays vectorized
+            o[3 * q] = float(ch[0][q]), o[3 * q + 1] = float(ch[1][q]), o[3 * q + 2] = float(ch[2][q]);
+    }
+}
+
+#define PARVO_RAMP_DISPATCH(name, attr)                                                              \
+    attr void name(const Prepared& p, RampInterp in, const float* v, std::size_t n, float* rgb) {      \
+        switch (in) {                                                                                 \
+            case RampInterp::linear: return apply_body<RampInterp::linear>(p, v, n, rgb);             \
+            case RampInterp::catmull_rom: return apply_body<RampInterp::catmull_rom>(p, v, n, rgb);   \
+            case RampInterp::bspline: return apply_body<RampInterp::bspline>(p, v, n, rgb);           \
+        }                                                                                             \
+    }
+PARVO_RAMP_DISPATCH(apply_avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))))
+PARVO_RAMP_DISPATCH(apply_avx2, __attribute__((target("avx2"))))
+PARVO_RAMP_DISPATCH(apply_base, )
+#undef PARVO_RAMP_DISPATCH
+
 }  // namespace
 
 void ColorRamp::eval(float v, float rgb[3]) const { apply(&v, 1, rgb); }
@@ -134,7 +187,15 @@ void ColorRamp::apply(const float* v, std::size_t n, float* rgb) const {
         return;
     }
     const Prepared p(*this);
-    for (std::size_t q = 0; q < n; ++q) eval_ramp(p, interp, v[q], rgb + 3 * q);
+    if (stops.size() < 2) {
+        for (std::size_t q = 0; q < n; ++q) eval_ramp(p, interp, v[q], rgb + 3 * q);
+        return;
+    }
+    switch (detail::simd_level()) {
+        case 2: return apply_avx512(p, interp, v, n, rgb);
+        case 1: return apply_avx2(p, interp, v, n, rgb);
+        default: return apply_base(p, interp, v, n, rgb);
+    }
 }
 
 }  // namespace parvo
