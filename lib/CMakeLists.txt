@@ -23,7 +23,7 @@ find_library(PARVO_DEFLATE_LIBRARY deflate REQUIRED)
 target_include_directories(parvo SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE}
   ${PARVO_DEFLATE_INCLUDE})
 # sqrt without errno vectorizes (the argument is always >= 1 there); results are unchanged.
-set_source_files_properties(src/normal.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/normal.cpp src/normal_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # OIIO and OpenEXR stay private: only src/io*.cpp include them.
 target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
   fmt::fmt nlohmann_json::nlohmann_json ${PARVO_OPENVDB_LIBRARY} ${PARVO_DEFLATE_LIBRARY} tinyobjloader::tinyobjloader PUBLIC TBB::tbb)

@@ -22,6 +22,13 @@ endforeach()
 add_test(NAME pyramid_kernels.NO_SIMD COMMAND parvo_tests "[pyramid]")
 set_tests_properties(pyramid_kernels.NO_SIMD PROPERTIES
   ENVIRONMENT "PARVO_NO_SIMD=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/pyramid_kernels.NO_SIMD")
+# So do the noise kernels, solid sums and colour ramps (AVX-512, AVX2 or baseline; the known-
+# answer fingerprints pin each) and the fused 3×3 normal rows (checked against the generic loop).
+foreach(path NO_AVX512 NO_SIMD)
+  add_test(NAME solid_kernels.${path} COMMAND parvo_tests "[noise],[solid],[normal_kernels]")
+  set_tests_properties(solid_kernels.${path} PROPERTIES
+    ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/solid_kernels.${path}")
+endforeach()
 
 # CLI and corpus tests run the installed layout, staged into the build tree first.
 set(PARVO_STAGE ${PROJECT_BINARY_DIR}/stage)

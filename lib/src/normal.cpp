@@ -1,6 +1,8 @@
 // Height → normal: separable derivative kernels with unit ramp gain, edges per axis, encodings.
 #include <parvo/normal.h>
 
+#include "normal_internal.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -211,12 +213,12 @@ void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wr
     const float st = float(strength(o, w));
     const float vsign = o.convention == NormalConvention::gl ? 1.f : -1.f;  // rows run down; gl's v runs up
     const bool unsig = unsigned_encoding(o);
+    const float off = unsig ? 0.5f : 0.f, mul = unsig ? 0.5f : 1.f;
     const bool direct = out.storage() == DataType::float32;  // write in place, no row copy
-    for_rows(h, w, hgt, k, wrap, [&, st, vsign](int y, const float* __restrict gx, const float* __restrict gy) {
-        // Captures by value: stores through float pointers can't alias them, so loops vectorize.
-        thread_local std::vector<float> buf;
-        if (!direct) buf.resize(std::size_t(w) * nc);
-        float* p = direct ? out.row<float>(y) : buf.data();
+    // Slopes of row y into p (w·nc floats). Captures by value: stores through float pointers
+    // can't alias them, so loops vectorize.
+    auto encode = [&, st, vsign, off, mul](int y, const float* __restrict gx, const float* __restrict gy,
+                                           float* __restrict p) {
         const float* hr = h + std::size_t(y) * w;
         if (o.output == NormalOutput::bumpslopes) {
             for (int x = 0; x < w; ++x) {
@@ -230,13 +232,12 @@ void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wr
             float big = 0;  // slopes whose squares overflow float need the scaled normalization
             for (int x = 0; x < w; ++x) big = std::max(big, std::max(std::abs(gx[x]), std::abs(gy[x])));
             const bool safe = double(big) * std::abs(st) > 1e18;
-            const float off = unsig ? 0.5f : 0.f, mul = unsig ? 0.5f : 1.f;
             thread_local std::vector<float> tmp;
             tmp.resize(3 * std::size_t(w));
             float* __restrict tx = tmp.data();
             float* __restrict ty = tx + w;
             float* __restrict tz = ty + w;
-            if (!safe) {
+            if (!safe) {  // the same operations as normal_row3 (normal_kernels.cpp)
                 for (int x = 0; x < w; ++x) {  // n = (−∂h/∂u, −∂h/∂v, 1)/len with ∂h/∂v = −vsign·gy
                     const float nx = -st * gx[x], ny = vsign * st * gy[x];
                     const float inv = mul / std::sqrt(nx * nx + ny * ny + 1.f);
@@ -256,7 +257,9 @@ void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wr
             else
                 for (int x = 0; x < w; ++x) p[2 * x] = tx[x], p[2 * x + 1] = ty[x];
         }
-        const std::size_t m = std::size_t(w) * nc;
+    };
+    const std::size_t m = std::size_t(w) * nc;
+    auto store = [&](int y, const float* __restrict p) {
         auto quantize = [&](auto* __restrict q, float scale) {  // as Image::set_row: clamp, round half up
             for (std::size_t i = 0; i < m; ++i) q[i] = decltype(+q[0])(std::min(std::max(p[i], 0.f), 1.f) * scale + 0.5f);
         };
@@ -266,6 +269,39 @@ void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wr
             quantize(out.row<uint16_t>(y), 65535.f);
         else if (!direct)
             out.set_row(y, p);
+    };
+    auto row_out = [&](int y) {
+        thread_local std::vector<float> buf;
+        if (!direct) buf.resize(m);
+        return direct ? out.row<float>(y) : buf.data();
+    };
+    if (k.radius != 1 || o.output != NormalOutput::normal) {
+        for_rows(h, w, hgt, k, wrap, [&](int y, const float* gx, const float* gy) {
+            float* p = row_out(y);
+            encode(y, gx, gy, p);
+            store(y, p);
+        });
+        return;
+    }
+    // 3×3 normals: the fused row kernel, or the generic path for rows with huge slopes.
+    const auto d = to_float(k.d), s = to_float(k.s);
+    const detail::NormalRow3 kr{s[0], s[1], s[2], d[0], d[1], d[2], st, vsign, off, mul,
+                                wrap_index(-1, w, wrap.s), wrap_index(w, w, wrap.s), nc};
+    tbb::parallel_for(tbb::blocked_range<int>(0, hgt, 8), [&](const tbb::blocked_range<int>& rr) {
+        std::vector<float> vs(w + 2), vd(w + 2), gx, gy, zero(w);
+        for (int y = rr.begin(); y < rr.end(); ++y) {
+            auto row = [&](int i) {
+                const int yy = wrap_index(y + i, hgt, wrap.t);
+                return yy < 0 ? zero.data() : h + std::size_t(yy) * w;
+            };
+            float* p = row_out(y);
+            if (!detail::normal_row3(kr, row(-1), row(0), row(1), w, vs.data(), vd.data(), p)) {
+                gx.resize(w), gy.resize(w);
+                gradient_row(h, w, hgt, y, k, d, s, wrap, zero.data(), vs.data(), vd.data(), gx.data(), gy.data());
+                encode(y, gx.data(), gy.data(), p);
+            }
+            store(y, p);
+        }
     });
 }
 
