@@ -38,6 +38,12 @@ private:
 void compose(const BakeOptions& o, bool linear_out, bool alpha, const float* v, const unsigned char* covered,
              int n, float* out, std::vector<float>& rgb) {
     const int nc = (o.ramp ? 3 : 1) + (alpha ? 1 : 0);
+    if (o.ramp && !alpha && !linear_out) {  // display RGB: the ramp writes the row itself
+        o.ramp->apply(v, std::size_t(n), out);
+        for (int x = 0; x < n; ++x)
+            if (!covered[x]) out[3 * x] = out[3 * x + 1] = out[3 * x + 2] = 0;
+        return;
+    }
     if (o.ramp) {
         rgb.resize(3 * std::size_t(n));
         o.ramp->apply(v, std::size_t(n), rgb.data());
