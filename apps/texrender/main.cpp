@@ -165,7 +165,7 @@ int run_scene_file(const Options& o, const cli::Common& c) {
     for (const TextureSource& t : f.textures)
         if (!t.file.empty()) inputs.push_back(t.file);
     refuse_overwriting_input(inputs, o.output);
-    const std::vector<Texture> textures = load_scene_textures(f);
+    const SceneTextures textures = load_scene_textures(f);
     if (!o.reference) {
         RenderStats st;
         write_picture(o.output, render_scene_file(f, textures, &st));
@@ -185,7 +185,7 @@ int run_scene_file(const Options& o, const cli::Common& c) {
     }
     if (f.objects.size() != 1) throw UsageError("--reference with a scene file needs a one-object scene");
     cli::Progress progress(c, "rendering");
-    write_picture(o.output, render_reference(f.scene(), f.width, f.height, object_maps(f.objects[0], textures),
+    write_picture(o.output, render_reference(f.scene(), f.width, f.height, object_maps(f, 0, textures),
                                              o.cmp.reference, [&](double x) { progress(x); })
                                 .image);
     return 0;

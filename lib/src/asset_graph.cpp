@@ -84,6 +84,21 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
     for (std::size_t i = 0; i < f.textures.size(); ++i) {
         const TextureSource& t = f.textures[i];
         const TextureNeeds& need = n.textures[i];
+        // The scene's entry for this texture, rewritten to name what the build makes.
+        const std::size_t dot = t.key.rfind('.');
+        const std::size_t lb = t.key.find('['), rb = t.key.find(']');
+        Json& material = g.scene["objects"][std::stoul(t.key.substr(lb + 1, rb - lb - 1))]["material"];
+        const std::string slot = t.key.substr(dot + 1);
+        if (!o.full && !need.matters) {  // an unlit bump or normal map changes no pixel
+            material.erase(slot);
+            continue;
+        }
+        if (t.slot == MapSlot::bump || t.slot == MapSlot::displace) {
+            // Read whole and differentiated in memory (bumpmap.h): used as it is.
+            check_path(t.file);
+            material[slot]["file"] = absolute(t.file);
+            continue;
+        }
         // TIFF: an OpenEXR MIP file must hold every level down to 1×1, a partial chain cannot be one.
         const std::string stem = dir + "/" + file_stem(t.key), out = stem + ".tif";
         std::string input = t.file;
@@ -98,9 +113,20 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
             finest = 0;
         }
         check_path(input);
+        if (t.slot == MapSlot::normal && t.heights) {
+            input = stem + ".normal.png";
+            g.jobs.push_back({"mknormal",
+                              {t.file, "-o", input, "--wrap", to_string(t.wrap), "--scale", fmt::format("{}", t.strength),
+                               "--convention", std::string(to_string(t.convention))},
+                              {t.file},
+                              {input},
+                              t.key});
+        }
         std::vector<std::string> a = {input, "-o", out, "--compression", "zip", "--wrap", to_string(t.wrap), "--filter",
                                       std::string(to_string(t.filter))};
-        if (t.raw) a.insert(a.end(), {"--colorspace", "raw"});
+        // TIFF keeps no parvo: metadata, so the built entry says what channel 3 holds.
+        if (t.slot == MapSlot::normal) a.insert(a.end(), {"--normal-map", "--roughness", "length"});
+        else if (t.raw) a.insert(a.end(), {"--colorspace", "raw"});
         if (need.rip) a.insert(a.end(), {"--layout", "rip"});
         else {
             if (finest > 0) a.insert(a.end(), {"--finest", std::to_string(finest)});
@@ -111,10 +137,13 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
         }
         g.jobs.push_back({"mkmip", a, {input}, {out}, t.key});
         // The scene's entry now names the built file (same wrap and filter).
-        const std::size_t dot = t.key.rfind('.');
-        const std::size_t lb = t.key.find('['), rb = t.key.find(']');
-        Json& entry = g.scene["objects"][std::stoul(t.key.substr(lb + 1, rb - lb - 1))]["material"][t.key.substr(dot + 1)];
-        entry = {{"file", out}, {"wrap", to_string(t.wrap)}, {"filter", std::string(to_string(t.filter))}};
+        Json& entry = material[slot];
+        if (t.slot == MapSlot::normal) {
+            entry.erase("heights"), entry.erase("strength");
+            entry["file"] = out, entry["roughness"] = "length", entry["wrap"] = to_string(t.wrap);
+        } else {
+            entry = {{"file", out}, {"wrap", to_string(t.wrap)}, {"filter", std::string(to_string(t.filter))}};
+        }
     }
     return g;
 }

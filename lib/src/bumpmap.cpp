@@ -85,21 +85,22 @@ NormalMap normal_map(const Image& encoded, NormalConvention c, std::optional<Wra
     return split_levels(p, *mo.encoding, p.wrap, c, [](double r) { return r; });
 }
 
-NormalMap load_normal_map(const std::string& path, NormalConvention c, std::optional<Wrap> wrap, const ReadOptions& ro) {
+NormalMap load_normal_map(const std::string& path, NormalConvention c, std::optional<Wrap> wrap, const ReadOptions& ro,
+                          std::optional<NormalRoughness> stored) {
     ReadOptions raw = ro;
     raw.colorspace = ColorSpace::raw;
     Pyramid p = read_pyramid(path, raw);
     if (p.levels.empty()) throw Error(path, "no levels");
     const auto& md = p.levels[0].spec().metadata;
     const auto kind = md.find("parvo:normal_roughness");
-    NormalRoughness m = NormalRoughness::none;
+    NormalRoughness m = stored ? *stored : NormalRoughness::none;
     if (kind != md.end()) {
         try {
             m = parse_enum<NormalRoughness>(kind->second);
         } catch (const UsageError&) {
         }
     }
-    if (p.levels.size() == 1 || m == NormalRoughness::none) {  // a plain map: build the pyramid here
+    if ((p.levels.size() == 1 && !stored) || m == NormalRoughness::none) {  // a plain map: pyramid built here
         return normal_map(p.levels[0], c, wrap);
     }
     double power = 32;

@@ -128,6 +128,52 @@ int bake_octaves(const BakeSource& b, int width, int height) {
     return SolidSampler(b.solid).bands(std::isfinite(fmin) ? fmin : 0).used;
 }
 
+bool normals_matter(const SceneFile& f, const SceneObject& o) {
+    const bool light = std::any_of(f.lights.begin(), f.lights.end(), [](const Light& l) {
+        return std::max({l.intensity.x, l.intensity.y, l.intensity.z}) > 0;
+    });
+    const bool colour = o.index_of(MapSlot::color) >= 0 || o.solid;
+    if (!light || (o.material.role == TextureRole::replace && colour)) return false;  // the label ignores N
+    const Vec3& kd = o.material.kd;
+    return colour || std::max({kd.x, kd.y, kd.z}) > 0 || o.material.ks > 0;
+}
+
+namespace {
+
+// Per-pixel solids: the finest footprint in the shape's frame and what it keeps.
+SolidNeeds solid_needs(const SceneFile& f, std::size_t oi, const GBuffer& g, const std::vector<int>& object) {
+    const SceneObject& o = f.objects[oi];
+    SolidNeeds n;
+    n.key = fmt::format("objects[{}].material.solid", oi);
+    n.pattern = std::string(to_string(o.solid->pattern));
+    double fmin = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < g.px.size(); ++i) {
+        if (object[i] != int(oi)) continue;
+        ++n.pixels;
+        const double fp = surface_footprint(g.px[i], o.untransform);
+        if (std::isfinite(fp)) fmin = std::min(fmin, fp);
+    }
+    const SolidSampler sampler(*o.solid);
+    n.octaves_planned = sampler.octaves();
+    if (n.pixels == 0) return n;
+    n.footprint_min = std::isfinite(fmin) ? fmin : 0;
+    n.octaves = sampler.bands(n.footprint_min).used;
+    if (n.octaves > 0) n.max_frequency = sampler.plan()[std::size_t(n.octaves - 1)].f[0];
+    if (o.layout) {
+        BakeSource b;
+        b.solid = *o.solid;
+        b.surface = *o.layout;
+        for (int w = 8; w <= 16384; w *= 2)
+            if (bake_octaves(b, w, w / 2) >= n.octaves || w == 16384) {
+                n.bake_width = w;
+                break;
+            }
+    }
+    return n;
+}
+
+}  // namespace
+
 SceneNeeds scene_needs(const SceneFile& f) {
     SceneNeeds out;
     out.scene = f.path;
@@ -141,6 +187,7 @@ SceneNeeds scene_needs(const SceneFile& f) {
         TextureNeeds n;
         n.key = src.key;
         n.source = src.bake ? "bake" : src.file;
+        n.slot = src.slot;
         if (src.bake) n.width = n.height = src.bake->resolution;
         else {
             const ImageInfo info = probe_image(src.file);
@@ -152,7 +199,11 @@ SceneNeeds scene_needs(const SceneFile& f) {
         std::vector<char> rip_u(std::size_t(n.chain)), rip_v(std::size_t(n.chain));
         const float W = float(n.width), H = float(n.height);
         float rho_min = std::numeric_limits<float>::infinity();
-        for (std::size_t i = 0; i < g.px.size(); ++i) {
+        for (std::size_t oi = 0; oi < f.objects.size(); ++oi)
+            if (f.objects[oi].index_of(src.slot) == int(ti) && (src.slot == MapSlot::bump || src.slot == MapSlot::normal))
+                n.matters = normals_matter(f, f.objects[oi]);
+        // Displacement: read whole when the scene loads (bumpmap.h displace), by no pixel.
+        for (std::size_t i = 0; i < g.px.size() && src.slot != MapSlot::displace; ++i) {
             if (object[i] < 0) continue;
             const SceneObject& o = f.objects[std::size_t(object[i])];
             if (std::none_of(std::begin(o.maps), std::end(o.maps), [&](int k) { return k == int(ti); })) continue;
@@ -232,6 +283,8 @@ SceneNeeds scene_needs(const SceneFile& f) {
         }
         out.textures.push_back(n);
     }
+    for (std::size_t oi = 0; oi < f.objects.size(); ++oi)
+        if (f.objects[oi].solid) out.solids.push_back(solid_needs(f, oi, g, object));
     return out;
 }
 
@@ -245,6 +298,9 @@ Json SceneNeeds::to_json() const {
         Json t;
         t["key"] = n.key;
         t["source"] = n.source;
+        t["slot"] = std::string(to_string(n.slot));
+        if (n.slot == MapSlot::bump || n.slot == MapSlot::normal) t["matters"] = n.matters;
+        if (n.slot == MapSlot::displace) t["geometry"] = "read whole at load";
         t["size"] = {n.width, n.height};
         t["chain_levels"] = n.chain;
         t["pixels"] = n.pixels;
@@ -270,6 +326,12 @@ Json SceneNeeds::to_json() const {
                          {"full_resolution", n.width}, {"full_octaves", n.bake_octaves_full}};
         j["textures"].push_back(t);
     }
+    j["solids"] = Json::array();
+    for (const SolidNeeds& n : solids)
+        j["solids"].push_back({{"key", n.key}, {"pattern", n.pattern}, {"pixels", n.pixels},
+                               {"footprint_min", n.footprint_min}, {"octaves", n.octaves},
+                               {"octaves_planned", n.octaves_planned}, {"max_frequency", n.max_frequency},
+                               {"bake_width", n.bake_width}});
     return j;
 }
 
@@ -278,6 +340,11 @@ std::string SceneNeeds::summary() const {
     for (const TextureNeeds& n : textures) {
         s += fmt::format("  {} ({} {}x{}): {} pixels, {} magnified\n", n.key, n.source, n.width, n.height, n.pixels,
                          n.magnified);
+        if (n.slot == MapSlot::displace) {
+            s += "    displacement: read whole at load (moves the vertices)\n";
+            continue;
+        }
+        if (!n.matters) s += "    does not matter: the object is not lit (no light, or no diffuse/specular term)\n";
         if (n.rip)
             s += fmt::format("    RIP levels u {}..{}, v {}..{}\n", n.rip_u[0], n.rip_u[1], n.rip_v[0], n.rip_v[1]);
         else if (n.finest < 0)
@@ -294,6 +361,13 @@ std::string SceneNeeds::summary() const {
         if (n.source == "bake")
             s += fmt::format("    bake {}² with {} octaves (full {}² has {})\n", n.bake_resolution, n.bake_octaves,
                              n.width, n.bake_octaves_full);
+    }
+    for (const SolidNeeds& n : solids) {
+        s += fmt::format("  {} ({} per pixel): {} pixels, finest footprint {:.3g}\n", n.key, n.pattern, n.pixels,
+                         n.footprint_min);
+        s += fmt::format("    {} of {} octaves show (up to {:.4g} cells per unit)", n.octaves, n.octaves_planned,
+                         n.max_frequency);
+        s += n.bake_width > 0 ? fmt::format("; a bake carrying them: {}x{}\n", n.bake_width, n.bake_width / 2) : "\n";
     }
     return s;
 }

@@ -67,7 +67,6 @@ struct Point {
     double u = 0, v = 0;
     Derivs d;
     Vec3 p, n, dpdu, dpdv;
-    double footprint = 0;
 };
 
 Vec3 v3(const float* f) { return {f[0], f[1], f[2]}; }
@@ -108,7 +107,11 @@ Vec3 Lookups::shade(const Scene& s, const Point& q, std::size_t& lookups, Vec3* 
     double ks_map = 1, n_map = 1;
     if (m_.solid) {
         const Vec3 o = object_point(s, q.p);
-        const double val = reference_ ? m_.solid->reference(o, 0.0) : m_.solid->value(o, q.footprint);
+        // The footprint in the shape's own frame (a scene file's scale changes it).
+        const Vec3 px = s.untransform.linear(q.dpdu * q.d.dudx + q.dpdv * q.d.dvdx),
+                   py = s.untransform.linear(q.dpdu * q.d.dudy + q.dpdv * q.d.dvdy);
+        const double fp = std::max(length(px), length(py));
+        const double val = reference_ ? m_.solid->reference(o, 0.0) : m_.solid->value(o, fp);
         float c[3] = {float(val), float(val), float(val)};
         if (m_.ramp) {
             m_.ramp->eval(float(val), c);
@@ -141,7 +144,6 @@ Point point_of(const GSample& g) {
     Point q;
     q.u = g.u, q.v = g.v, q.d = g.d;
     q.p = v3(g.p), q.n = v3(g.n), q.dpdu = v3(g.dpdu), q.dpdv = v3(g.dpdv);
-    q.footprint = surface_footprint(g);
     return q;
 }
 
@@ -172,9 +174,9 @@ GBuffer rasterize_scene(const Scene& s, int width, int height, double sample_x, 
     return g;
 }
 
-double surface_footprint(const GSample& g) {
+double surface_footprint(const GSample& g, const Affine& frame) {
     const Vec3 pu = v3(g.dpdu), pv = v3(g.dpdv);
-    return std::max(length(pu * g.d.dudx + pv * g.d.dvdx), length(pu * g.d.dudy + pv * g.d.dvdy));
+    return std::max(length(frame.linear(pu * g.d.dudx + pv * g.d.dvdx)), length(frame.linear(pu * g.d.dudy + pv * g.d.dvdy)));
 }
 
 Image shade(const GBuffer& g, const Scene& s, const Maps& m, const SampleOptions& so, RenderStats* stats) {

@@ -123,7 +123,7 @@ Scene make_scene(const SceneOptions& o, const Texture* displacement) {
 }
 
 Vec3 object_point(const Scene& s, const Vec3& p) {
-    const Vec3 d = p - s.center;
+    const Vec3 d = s.untransform(p) - s.center;
     if (s.shape == Shape::plane) return d;
     // Un-turn, then swap so that longitude u·360° runs from +x towards +z (bake.h's sphere).
     const double c = std::cos(s.turn), sn = std::sin(s.turn);

@@ -1,6 +1,8 @@
 // Scene files: strict JSON reading (every key checked, every error names its key path).
 #include <parvo/scene_file.h>
 
+#include "scene_file_internal.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -13,84 +15,8 @@ namespace parvo {
 
 namespace {
 
-namespace fs = std::filesystem;
+using namespace detail;
 
-// A JSON node with its key path, for messages like "objects[1].material.ks: expected ...".
-struct Node {
-    const Json& j;
-    std::string path;
-    const std::string& file;
-
-    [[noreturn]] void fail(const std::string& what) const {
-        throw Error(file, (path.empty() ? std::string("top level") : path) + ": " + what);
-    }
-    std::string got() const {
-        std::string s = j.dump();
-        return s.size() > 40 ? s.substr(0, 37) + "..." : s;
-    }
-    Node at(const std::string& key) const { return {j.at(key), path.empty() ? key : path + "." + key, file}; }
-    Node at(std::size_t i) const { return {j.at(i), fmt::format("{}[{}]", path, i), file}; }
-    bool has(const std::string& key) const { return j.contains(key); }
-
-    // An object whose keys are all in `allowed`.
-    void object(std::initializer_list<std::string_view> allowed) const {
-        if (!j.is_object()) fail("expected an object, got " + got());
-        for (const auto& [k, v] : j.items()) {
-            bool ok = false;
-            for (std::string_view a : allowed) ok = ok || a == k;
-            if (!ok) {
-                std::string list;
-                for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-                fail(fmt::format("unknown key \"{}\" (expected one of: {})", k, list));
-            }
-        }
-    }
-    double number(double lo, double hi) const {
-        const std::string range = fmt::format("a number in [{}, {}]", lo, hi);
-        if (!j.is_number()) fail("expected " + range + ", got " + got());
-        const double v = j.get<double>();
-        if (!std::isfinite(v) || v < lo || v > hi) fail("expected " + range + ", got " + got());
-        return v;
-    }
-    int integer(int lo, int hi) const {
-        const std::string range = fmt::format("an integer in [{}, {}]", lo, hi);
-        if (!j.is_number_integer() && !(j.is_number_float() && std::floor(j.get<double>()) == j.get<double>()))
-            fail("expected " + range + ", got " + got());
-        const double v = j.get<double>();
-        if (!(v >= lo && v <= hi)) fail("expected " + range + ", got " + got());
-        return int(v);
-    }
-    bool boolean() const {
-        if (!j.is_boolean()) fail("expected true or false, got " + got());
-        return j.get<bool>();
-    }
-    std::string string() const {
-        if (!j.is_string()) fail("expected a string, got " + got());
-        return j.get<std::string>();
-    }
-    template <class E>
-    E name() const {
-        const std::string s = string();
-        for (const auto& [e, n] : EnumNames<E>::names)
-            if (n == s) return e;
-        fail(fmt::format("\"{}\" is not a {} (expected one of: {})", s, EnumNames<E>::what, enum_choice_list<E>()));
-    }
-    Vec3 vec3(double lo, double hi) const {
-        if (!j.is_array() || j.size() != 3) fail("expected [x, y, z], got " + got());
-        return {at(std::size_t(0)).number(lo, hi), at(std::size_t(1)).number(lo, hi), at(std::size_t(2)).number(lo, hi)};
-    }
-    // A file relative to the scene file's directory, which must exist.
-    std::string existing_file(const std::string& dir) const {
-        const std::string s = string();
-        if (s.empty()) fail("expected a file name, got an empty string");
-        const fs::path p = fs::path(s).is_absolute() ? fs::path(s) : fs::path(dir) / s;
-        std::error_code ec;
-        if (!fs::is_regular_file(p, ec)) fail(fmt::format("no such file: {}", p.string()));
-        return p.lexically_normal().string();
-    }
-};
-
-constexpr double kBig = 1e6;  // coordinates and sizes beyond this are typos, not scenes
 constexpr double kPi = std::numbers::pi;
 
 void read_camera(const Node& n, SceneFile& f) {
@@ -122,21 +48,10 @@ void read_sampling(const Node& n, SampleOptions& s) {
     if (n.has("ewa_alpha")) s.ewa_alpha = float(n.at("ewa_alpha").number(0.01, 100));
 }
 
-Wrap read_wrap(const Node& n) {
-    try {
-        return parse_wrap(n.string());
-    } catch (const std::exception& e) {
-        n.fail(e.what());
-    }
-}
+}  // namespace
 
-BakeSource read_bake(const Node& n, const std::string& shape) {
-    n.object({"pattern", "noise", "seed", "frequency", "octaves", "lacunarity", "gain", "stripes", "amplitude", "axis",
-              "ramp", "surface", "center", "radius", "height", "origin", "u", "v", "tileable", "resolution"});
-    BakeSource b;
-    Solid& s = b.solid;
-    if (n.has("pattern")) b.pattern = n.at("pattern").name<Pattern>();
-    s.pattern = b.pattern;
+void detail::read_solid_keys(const Node& n, Solid& s, std::string& ramp) {
+    if (n.has("pattern")) s.pattern = n.at("pattern").name<Pattern>();
     if (n.has("noise")) s.noise = n.at("noise").name<NoiseType>();
     if (n.has("seed")) s.seed = std::uint64_t(n.at("seed").integer(0, 1 << 30));
     if (n.has("frequency")) s.frequency = n.at("frequency").number(1e-6, 1e6);
@@ -150,21 +65,41 @@ BakeSource read_bake(const Node& n, const std::string& shape) {
     if (n.has("stripes")) s.stripes = n.at("stripes").number(0, 1e4);
     if (n.has("amplitude")) s.amplitude = n.at("amplitude").number(0, 1e4);
     if (n.has("axis")) s.axis = n.at("axis").vec3(-kBig, kBig);
-    b.ramp = b.pattern == Pattern::marble ? "marble" : "";
+    ramp = s.pattern == Pattern::marble ? "marble" : "";
     if (n.has("ramp")) {
-        b.ramp = n.at("ramp").string();
+        ramp = n.at("ramp").string();
         try {
-            if (b.ramp != "none") parse_ramp(b.ramp);
+            if (ramp != "none") parse_ramp(ramp);
         } catch (const std::exception& e) {
             n.at("ramp").fail(e.what());
         }
-        if (b.ramp == "none") b.ramp.clear();
+        if (ramp == "none") ramp.clear();
     }
+}
+
+namespace {
+
+// `profile`: the vase's radii when the object is one (a "revolution" bake follows them).
+BakeSource read_bake(const Node& n, const std::string& shape, const std::vector<double>* profile) {
+    std::vector<std::string_view> keys = solid_keys();
+    keys.insert(keys.end(), {"surface", "center", "radius", "height", "origin", "u", "v", "tileable", "resolution"});
+    n.object(keys);
+    BakeSource b;
+    Solid& s = b.solid;
+    read_solid_keys(n, s, b.ramp);
+    b.pattern = s.pattern;
     Surface& g = b.surface;
-    g.kind = shape == "sphere" ? SurfaceKind::sphere : shape == "cylinder" ? SurfaceKind::cylinder : SurfaceKind::plane;
+    g.kind = shape == "sphere"     ? SurfaceKind::sphere
+             : shape == "cylinder" ? SurfaceKind::cylinder
+             : shape == "vase"     ? SurfaceKind::revolution
+                                   : SurfaceKind::plane;
     if (n.has("surface")) g.kind = n.at("surface").name<SurfaceKind>();
-    if (g.kind == SurfaceKind::mesh || g.kind == SurfaceKind::revolution)
-        n.at("surface").fail("bakes in scene files carve a sphere, cylinder or plane");
+    if (g.kind == SurfaceKind::mesh) n.at("surface").fail("bakes in scene files carve a sphere, cylinder, vase or plane");
+    if (g.kind == SurfaceKind::revolution) {
+        if (!profile) (n.has("surface") ? n.at("surface") : n).fail("a revolution bake needs the object to be a vase");
+        g.profile = *profile;
+        g.radius = 1, g.height = 3;  // make_scene's vase
+    }
     if (n.has("center")) g.center = n.at("center").vec3(-kBig, kBig);
     if (n.has("radius")) g.radius = n.at("radius").number(1e-6, kBig);
     if (n.has("height")) g.height = n.at("height").number(1e-6, kBig);
@@ -182,17 +117,18 @@ BakeSource read_bake(const Node& n, const std::string& shape) {
     return b;
 }
 
-int read_texture(const Node& n, SceneFile& f, MapSlot slot, const std::string& shape) {
+int read_texture(const Node& n, SceneFile& f, MapSlot slot, const std::string& shape, const std::vector<double>* profile) {
     TextureSource t;
     t.key = n.path;
     t.raw = slot != MapSlot::color;
+    t.slot = slot;
     if (n.j.is_string()) {
         t.file = n.existing_file(f.dir);
     } else {
         n.object({"file", "bake", "wrap", "filter"});
         if (n.has("file") == n.has("bake")) n.fail("expected exactly one of \"file\" and \"bake\"");
         if (n.has("file")) t.file = n.at("file").existing_file(f.dir);
-        if (n.has("bake")) t.bake = read_bake(n.at("bake"), shape);
+        if (n.has("bake")) t.bake = read_bake(n.at("bake"), shape, profile);
         if (n.has("wrap")) t.wrap = read_wrap(n.at("wrap"));
         if (n.has("filter")) t.filter = n.at("filter").name<Filter>();
     }
@@ -200,16 +136,21 @@ int read_texture(const Node& n, SceneFile& f, MapSlot slot, const std::string& s
     return int(f.textures.size()) - 1;
 }
 
-void read_material(const Node& n, SceneFile& f, SceneObject& o) {
-    n.object({"role", "ka", "kd", "ks", "shininess", "texture", "ks_map", "shininess_map"});
+void read_material(const Node& n, SceneFile& f, SceneObject& o, const SceneOptions* so) {
+    n.object({"role", "ka", "kd", "ks", "shininess", "texture", "ks_map", "shininess_map", "bump", "normal_map",
+              "displace", "solid"});
     Material& m = o.material;
     if (n.has("role")) m.role = n.at("role").name<TextureRole>();
     if (n.has("ka")) m.ka = n.at("ka").number(0, 10);
     if (n.has("kd")) m.kd = n.at("kd").vec3(0, 10);
     if (n.has("ks")) m.ks = n.at("ks").number(0, 10);
     if (n.has("shininess")) m.shininess = n.at("shininess").number(0, 1e4);
-    for (const auto& [slot, key] : EnumNames<MapSlot>::names)
-        if (n.has(std::string(key))) o.maps[int(slot)] = read_texture(n.at(std::string(key)), f, slot, o.shape);
+    const std::vector<double>* profile = so && so->shape == Shape::vase ? &so->profile : nullptr;
+    for (MapSlot slot : {MapSlot::color, MapSlot::ks, MapSlot::shininess}) {
+        const std::string key(to_string(slot));
+        if (n.has(key)) o.maps[int(slot)] = read_texture(n.at(key), f, slot, o.shape, profile);
+    }
+    read_relief(n, f, o, so != nullptr);
 }
 
 // OBJ triangles as a flat-shaded mesh (one vertex per corner), v flipped to rows as bake does.
@@ -249,6 +190,13 @@ void read_transform(const Node& n, SceneObject& o) {
         } else {
             s = sc.vec3(1e-6, kBig);
         }
+    }
+    // The inverse, for solids in the shape's frame: p = S⁻¹·Rᵀ·(p' − t), Rᵀ's rows = R's columns.
+    for (int i = 0; i < 3; ++i) {
+        Vec3 e;
+        e[i] = 1;
+        o.untransform.row[i] = rotate(e, r) * (1 / s[i]);
+        o.untransform.offset[i] = -dot(o.untransform.row[i], t);
     }
     for (MeshVertex& v : o.vertices) {
         v.p = rotate({v.p.x * s.x, v.p.y * s.y, v.p.z * s.z}, r) + t;
@@ -292,14 +240,37 @@ SceneObject read_object(const Node& n, SceneFile& f) {
             so.profile.clear();
             for (std::size_t i = 0; i < pr.j.size(); ++i) so.profile.push_back(pr.at(i).number(1e-6, kBig));
         }
-        Scene s = make_scene(so);
+        o.shape = std::string(to_string(so.shape));
+        if (n.has("material")) read_material(n.at("material"), f, o, &so);
+        const int d = o.index_of(MapSlot::displace);
+        if (d >= 0 && so.shape == Shape::plane)
+            n.at("material").at("displace").fail("needs a sphere, cylinder or vase (the plane is two triangles)");
+        std::optional<Texture> slopes;
+        if (d >= 0) slopes = height_slopes(f.textures[std::size_t(d)]);
+        so.displace = o.displace;
+        Scene s = make_scene(so, slopes ? &*slopes : nullptr);
         o.vertices = std::move(s.vertices);
         o.triangles = std::move(s.triangles);
-        o.shape = std::string(to_string(so.shape));
+        o.frame_shape = s.shape, o.center = s.center, o.turn = s.turn;
+        if (so.shape != Shape::plane) {
+            Surface g;  // render.h's bake_for_scene
+            g.kind = so.shape == Shape::sphere ? SurfaceKind::sphere : so.shape == Shape::cylinder ? SurfaceKind::cylinder : SurfaceKind::revolution;
+            g.radius = 1, g.height = 3;
+            if (so.shape == Shape::vase) g.profile = so.profile;
+            o.layout = g;
+        }
     }
-    if (n.has("material")) read_material(n.at("material"), f, o);
+    if (o.shape == "mesh" && n.has("material")) read_material(n.at("material"), f, o, nullptr);
     if (n.has("transform")) read_transform(n.at("transform"), o);
     return o;
+}
+
+}  // namespace
+
+namespace {
+
+void frame_of(const SceneObject& o, Scene& s) {
+    s.shape = o.frame_shape, s.center = o.center, s.turn = o.turn, s.untransform = o.untransform;
 }
 
 }  // namespace
@@ -356,6 +327,7 @@ Scene SceneFile::scene() const {
     s.ambient = ambient;
     s.background = background;
     s.material = objects.empty() ? Material{} : objects[0].material;
+    if (!objects.empty()) frame_of(objects[0], s);
     for (const SceneObject& o : objects) {
         const int base = int(s.vertices.size());
         s.vertices.insert(s.vertices.end(), o.vertices.begin(), o.vertices.end());
@@ -364,16 +336,28 @@ Scene SceneFile::scene() const {
     return s;
 }
 
-std::vector<Texture> load_scene_textures(const SceneFile& f) {
-    std::vector<Texture> out;
-    for (const TextureSource& t : f.textures) {
+SceneTextures load_scene_textures(const SceneFile& f) {
+    SceneTextures out;
+    out.maps.resize(f.textures.size());
+    out.normals.resize(f.textures.size());
+    for (std::size_t i = 0; i < f.textures.size(); ++i) {
+        const TextureSource& t = f.textures[i];
+        if (t.slot == MapSlot::displace) continue;  // already in the geometry
+        if (t.slot == MapSlot::bump) {
+            out.maps[i] = height_slopes(t);
+            continue;
+        }
+        if (t.slot == MapSlot::normal) {
+            out.normals[i] = load_scene_normals(t);
+            continue;
+        }
         TextureOptions o;
         o.wrap = t.wrap;
         o.pyramid.filter = t.filter;
         o.pyramid.wrap = t.wrap;
         if (t.raw) o.read.colorspace = ColorSpace::raw;
         if (!t.bake) {
-            out.push_back(Texture::load(t.file, o));
+            out.maps[i] = Texture::load(t.file, o);
             continue;
         }
         const BakeSource& b = *t.bake;
@@ -383,14 +367,25 @@ std::vector<Texture> load_scene_textures(const SceneFile& f) {
         bo.tileable = b.tileable;
         bo.reference_samples = 0;
         if (!b.ramp.empty()) bo.ramp = parse_ramp(b.ramp, RampInterp::catmull_rom);
-        out.push_back(Texture(build_mip(bake_image(b.solid, b.surface, bo), o.pyramid)));
+        out.maps[i] = Texture(build_mip(bake_image(b.solid, b.surface, bo), o.pyramid));
+    }
+    for (const SceneObject& o : f.objects) {
+        out.solids.emplace_back();
+        out.ramps.emplace_back();
+        if (o.solid) out.solids.back().emplace(*o.solid);
+        if (o.solid && !o.ramp.empty()) out.ramps.back() = parse_ramp(o.ramp, RampInterp::catmull_rom);
     }
     return out;
 }
 
-Maps object_maps(const SceneObject& o, const std::vector<Texture>& textures) {
-    auto map = [&](MapSlot k) { return o.maps[int(k)] < 0 ? nullptr : &textures.at(std::size_t(o.maps[int(k)])); };
-    return Maps{map(MapSlot::color), map(MapSlot::ks), map(MapSlot::shininess)};
+Maps object_maps(const SceneFile& f, std::size_t i, const SceneTextures& t) {
+    const SceneObject& o = f.objects.at(i);
+    auto map = [&](MapSlot k) { return o.maps[int(k)] < 0 ? nullptr : &t.maps.at(std::size_t(o.maps[int(k)])); };
+    Maps m{map(MapSlot::color), map(MapSlot::ks), map(MapSlot::shininess), map(MapSlot::bump)};
+    if (const int k = o.index_of(MapSlot::normal); k >= 0) m.normal = &*t.normals.at(std::size_t(k));
+    if (t.solids.at(i)) m.solid = &*t.solids[i];
+    if (t.ramps.at(i)) m.ramp = &*t.ramps[i];
+    return m;
 }
 
 GBuffer rasterize_scene_file(const SceneFile& f, std::vector<int>* object) {
@@ -418,14 +413,14 @@ GBuffer rasterize_scene_file(const SceneFile& f, std::vector<int>* object) {
     return g;
 }
 
-Image render_scene_file(const SceneFile& f, const std::vector<Texture>& textures, RenderStats* stats) {
+Image render_scene_file(const SceneFile& f, const SceneTextures& textures, RenderStats* stats) {
     Stopwatch sw;
     std::vector<int> object;
     const GBuffer g = rasterize_scene_file(f, &object);
     const double raster_s = sw.seconds();
     Scene s = f.scene();
     if (f.objects.size() == 1) {
-        Image img = shade(g, s, object_maps(f.objects[0], textures), f.sample, stats);
+        Image img = shade(g, s, object_maps(f, 0, textures), f.sample, stats);
         if (stats) stats->raster_s = raster_s;
         return img;
     }
@@ -444,8 +439,9 @@ Image render_scene_file(const SceneFile& f, const std::vector<Texture>& textures
         for (std::size_t k = 0; k < gi.px.size(); ++k)
             if (object[k] != int(i)) gi.px[k].w = 0;
         s.material = o.material;
+        frame_of(o, s);
         RenderStats st;
-        const Image img = shade(gi, s, object_maps(o, textures), f.sample, &st);
+        const Image img = shade(gi, s, object_maps(f, i, textures), f.sample, &st);
         total.shade_s += st.shade_s, total.lookups += st.lookups;
         for (int y = 0; y < f.height; ++y) {
             out.get_row(y, row.data());

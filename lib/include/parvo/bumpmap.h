@@ -42,9 +42,11 @@ struct NormalMap {
     NormalConvention convention = NormalConvention::gl;
 };
 NormalMap normal_map(const Image& encoded, NormalConvention c = NormalConvention::gl, std::optional<Wrap> wrap = {});
-// A plain image or an mkmip --normal-map pyramid (its parvo:normal_roughness metadata says how).
+// A plain image or an mkmip --normal-map pyramid (its parvo:normal_roughness metadata says how;
+// `stored` says it for files that keep no such metadata, e.g. TIFF).
 NormalMap load_normal_map(const std::string& path, NormalConvention c = NormalConvention::gl,
-                          std::optional<Wrap> wrap = {}, const ReadOptions& ro = {});
+                          std::optional<Wrap> wrap = {}, const ReadOptions& ro = {},
+                          std::optional<NormalRoughness> stored = {});
 
 // A tangent-space normal (need not be unit) to world space (unit, or zero); see bump.h.
 Vec3 tangent_normal(const Vec3& n, const Vec3& dpdu, const Vec3& dpdv, const Vec3& t, NormalConvention c);

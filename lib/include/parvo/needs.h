@@ -23,6 +23,15 @@
 //   RIP maps are made only when the method reads them; sat methods read a table texrender
 //   builds in memory from level 0 (every texel counts), so level 0 stays whole.
 //
+// Relief: bump and normal maps are replayed like colour maps (the same sampler reads them);
+// `matters` says whether they change any pixel at all: the object is lit (a light with
+// intensity > 0) and its material has a diffuse or specular term (a texture as the label,
+// role replace, ignores normals). Displacement moves vertices at load: read whole, no pixels.
+// Solids per pixel: the smallest footprint any of the object's pixels has in the shape's frame
+// gives, through SolidSampler::bands (octaves above that footprint's Nyquist are left out),
+// the octaves any pixel shows, the highest lattice frequency, and the smallest power-of-two
+// bake of the shape's UV layout (width × width/2) whose texels still carry those octaves.
+//
 // Pitfalls: the analysis needs only the textures' sizes (probe_image), not their texels.
 #pragma once
 #include <parvo/report.h>
@@ -58,6 +67,19 @@ struct TextureNeeds {
     bool region_full = true;
     // Bakes: the resolution that carries level `drop_finest`, and its octaves.
     int bake_resolution = 0, bake_octaves = 0, bake_octaves_full = 0;
+    MapSlot slot = MapSlot::color;
+    bool matters = true;           // relief: the object is lit (see above); displacement: always
+};
+
+struct SolidNeeds {
+    std::string key;               // "objects[i].material.solid"
+    std::string pattern;
+    std::size_t pixels = 0;
+    double footprint_min = 0;      // world units in the shape's frame
+    int octaves = 0;               // what the finest footprint keeps (solid.h Bands::used)
+    int octaves_planned = 0;       // what the solid asks for (auto: everything up to the lattice limit)
+    double max_frequency = 0;      // lattice cells per unit of the finest octave kept
+    int bake_width = 0;            // UV-layout bake (width × width/2) carrying `octaves`; 0: no layout
 };
 
 struct SceneNeeds {
@@ -65,6 +87,7 @@ struct SceneNeeds {
     int width = 0, height = 0;
     std::string method;
     std::vector<TextureNeeds> textures;  // as SceneFile::textures
+    std::vector<SolidNeeds> solids;      // one per object with a per-pixel solid
     Json to_json() const;
     std::string summary() const;         // a few human-readable lines per texture
 };
@@ -73,5 +96,8 @@ SceneNeeds scene_needs(const SceneFile& f);
 
 // Octaves a bake of `b` at width×height uses (the finest texel footprint's bands).
 int bake_octaves(const BakeSource& b, int width, int height);
+
+// Whether shading normals change the object's pixels (lights, a diffuse or specular term).
+bool normals_matter(const SceneFile& f, const SceneObject& o);
 
 }  // namespace parvo

@@ -59,8 +59,9 @@ struct Maps {
     const ColorRamp* ramp = nullptr;     // for `solid`; none: grey
 };
 
-// The pixel's footprint on the surface: max(|dP/dx|, |dP/dy|), world units.
-double surface_footprint(const GSample& g);
+// The pixel's footprint on the surface: max(|dP/dx|, |dP/dy|), world units, or in the units of
+// the frame `frame` maps into (Scene::untransform: what a solid texture is evaluated with).
+double surface_footprint(const GSample& g, const Affine& frame = {});
 
 // A solid baked to the UV layout of a scene's shape (built with unit_v and tiles 1: sphere,
 // cylinder or vase; bake.h's surfaces), width × width/2 texels, MIP-mapped with `filter`,

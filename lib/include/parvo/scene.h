@@ -66,6 +66,14 @@ struct MeshVertex {
     Vec3 dpdu, dpdv;  // tangents of the parameterization (0 at a pole)
 };
 
+// An affine map p ↦ (row[0]·p, row[1]·p, row[2]·p) + offset (identity by default).
+struct Affine {
+    Vec3 row[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    Vec3 offset;
+    Vec3 linear(const Vec3& v) const { return {dot(row[0], v), dot(row[1], v), dot(row[2], v)}; }
+    Vec3 operator()(const Vec3& p) const { return linear(p) + offset; }
+};
+
 struct Scene {
     std::vector<MeshVertex> vertices;
     std::vector<std::array<int, 3>> triangles;
@@ -76,6 +84,7 @@ struct Scene {
     Shape shape = Shape::plane;
     Vec3 center;       // of the shape
     double turn = 0;   // radians about the vertical axis through center (revolved shapes)
+    Affine untransform;  // world → the shape as make_scene placed it (a scene file's transform undone)
 };
 
 class Texture;
@@ -86,8 +95,8 @@ Scene make_scene(const SceneOptions& o, const Texture* displacement = nullptr);
 // Clip-space vertex for the rasterizer: a[0..1] = uv, a[2..4] = normal, a[5..7] = position.
 ClipVertex to_clip(const Camera& c, double aspect, const MeshVertex& v);
 
-// A world point in the shape's frame: centred, un-turned; revolved shapes in bake.h's axes
-// (longitude u·360° from +x towards +z); the plane only centred.
+// A world point in the shape's frame: untransformed, centred, un-turned; revolved shapes in
+// bake.h's axes (longitude u·360° from +x towards +z); the plane only centred.
 Vec3 object_point(const Scene& s, const Vec3& p);
 
 struct BrickOptions {

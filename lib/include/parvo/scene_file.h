@@ -18,7 +18,20 @@
 // transform applies scale, then rotations about x, y, z (degrees), then translation. Textures ("texture",
 // "ks_map", "shininess_map") are a path, or {"file": path, "wrap", "filter"}, or
 // {"bake": {pattern, seed, frequency, octaves, stripes, amplitude, ramp, surface, ...,
-// "resolution"}} — a solid texture carved into the object's UV layout (bake.h).
+// "resolution"}} — a solid texture carved into the object's UV layout (bake.h; "surface":
+// "revolution" on a vase takes its profile).
+// Relief and solids (built-in shapes; meshes have no tangent frame):
+//   "bump": {"file": heights, "scale": 0.05, "wrap"}       Blinn bump (bump.h), heights raw 0..1
+//   "normal_map": {"file": map | "heights": file, "strength": 1, "convention": "gl"|"dx",
+//                  "specular_filter": "toksvig", "roughness", "wrap"}
+//       "heights": the normal map is made from heights (mknormal --scale strength; texbuild
+//       runs mknormal → mkmip --normal-map). "roughness" says what a pyramid file's channel 3
+//       holds when its metadata does not (TIFF keeps no parvo: keys): toksvig, vmf, length.
+//   "displace": {"file": heights, "scale": 0.1, "tessellation": 512, "wrap"}  moves vertices
+//       at load (sphere, cylinder, vase), so the file is read by load_scene_file itself.
+//   "solid": {pattern, noise, seed, frequency, octaves (n or "auto"), lacunarity, gain,
+//             stripes, amplitude, axis, ramp}  evaluated per pixel at the shape's own-frame
+//       point (the transform undone), band-limited by the footprint there; replaces "texture".
 //
 // Strict: an unknown key, a wrong type, a missing file, a non-finite or out-of-range number is
 // a parvo::Error naming the file and the key path ("objects[1].material.ks: expected a number
@@ -29,6 +42,7 @@
 // (render_reference) takes one material, so it is offered for one-object scenes only.
 #pragma once
 #include <parvo/bake.h>
+#include <parvo/bumpmap.h>
 #include <parvo/filter.h>
 #include <parvo/render.h>
 #include <parvo/report.h>
@@ -39,12 +53,14 @@
 
 namespace parvo {
 
-enum class MapSlot { color, ks, shininess };
+enum class MapSlot { color, ks, shininess, bump, normal, displace };
 template <> struct EnumNames<MapSlot> {
     static constexpr std::string_view what = "map";
     static constexpr std::pair<MapSlot, std::string_view> names[] = {
-        {MapSlot::color, "texture"}, {MapSlot::ks, "ks_map"}, {MapSlot::shininess, "shininess_map"}};
+        {MapSlot::color, "texture"}, {MapSlot::ks, "ks_map"},         {MapSlot::shininess, "shininess_map"},
+        {MapSlot::bump, "bump"},     {MapSlot::normal, "normal_map"}, {MapSlot::displace, "displace"}};
 };
+inline constexpr int kMapSlots = 6;
 
 struct BakeSource {
     Pattern pattern = Pattern::marble;
@@ -61,15 +77,31 @@ struct TextureSource {
     std::optional<BakeSource> bake;
     Wrap wrap{WrapMode::periodic, WrapMode::periodic};
     Filter filter = Filter::box;
-    bool raw = false;        // data maps (ks, shininess): never linearized
+    bool raw = false;        // data maps (ks, shininess, heights, normals): never linearized
+    MapSlot slot = MapSlot::color;
+    // Normal maps: `file` holds heights that mknormal turns into normals (× strength).
+    bool heights = false;
+    double strength = 1;
+    NormalConvention convention = NormalConvention::gl;
+    std::optional<NormalRoughness> roughness;  // channel 3 of a pyramid file without metadata
 };
 
 struct SceneObject {
     std::vector<MeshVertex> vertices;
     std::vector<std::array<int, 3>> triangles;
     Material material;
-    int maps[3] = {-1, -1, -1};  // index into SceneFile::textures by MapSlot, -1 = none
-    std::string shape;           // "plane", "sphere", "cylinder" or "mesh"
+    int maps[kMapSlots] = {-1, -1, -1, -1, -1, -1};  // into SceneFile::textures by MapSlot, -1 = none
+    std::string shape;           // "plane", "sphere", "cylinder", "vase" or "mesh"
+    std::optional<Solid> solid;  // per-pixel solid texture
+    std::string ramp;            // its colour ramp (text); empty: grey
+    DisplaceOptions displace;    // with a "displace" map
+    // The shape's own frame (Scene::shape, center, turn, untransform) for object_point().
+    Shape frame_shape = Shape::plane;
+    Vec3 center;
+    double turn = 0;
+    Affine untransform;
+    std::optional<Surface> layout;  // the shape's UV layout as bake_for_scene carves it (not planes, meshes)
+    int index_of(MapSlot s) const { return maps[int(s)]; }
 };
 
 struct SceneFile {
@@ -90,14 +122,22 @@ struct SceneFile {
 SceneFile load_scene_file(const std::string& path);
 SceneFile parse_scene_file(const Json& doc, const std::string& path);  // path: for messages and dir
 
-// One Texture per SceneFile::textures entry.
-std::vector<Texture> load_scene_textures(const SceneFile& f);
+// What the textures and solids become in memory, indexed like SceneFile::textures (`maps`:
+// pyramids, bakes, bump slopes; `normals`: normal maps) and SceneFile::objects (`solids`).
+// Displacement maps were applied by load_scene_file: their entries stay empty.
+struct SceneTextures {
+    std::vector<Texture> maps;
+    std::vector<std::optional<NormalMap>> normals;
+    std::vector<std::optional<SolidSampler>> solids;
+    std::vector<std::optional<ColorRamp>> ramps;
+};
+SceneTextures load_scene_textures(const SceneFile& f);
 
-// The object's maps as shade() and render_reference() take them (textures as loaded above).
-Maps object_maps(const SceneObject& o, const std::vector<Texture>& textures);
+// The object (index `i`) maps as shade() and render_reference() take them.
+Maps object_maps(const SceneFile& f, std::size_t i, const SceneTextures& t);
 
 // G-buffer of every object; `object` gets each pixel's object index (-1: background).
 GBuffer rasterize_scene_file(const SceneFile& f, std::vector<int>* object = nullptr);
-Image render_scene_file(const SceneFile& f, const std::vector<Texture>& textures, RenderStats* stats = nullptr);
+Image render_scene_file(const SceneFile& f, const SceneTextures& t, RenderStats* stats = nullptr);
 
 }  // namespace parvo
