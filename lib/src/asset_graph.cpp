@@ -44,6 +44,11 @@ std::vector<std::string> bake_args(const BakeSource& b, int resolution, const st
     else
         a.insert(a.end(), {"--center", vec(b.surface.center), "--radius", fmt::format("{}", b.surface.radius), "--height",
                            fmt::format("{}", b.surface.height)});
+    if (b.surface.kind == SurfaceKind::revolution) {
+        std::string radii;
+        for (double r : b.surface.profile) radii += (radii.empty() ? "" : ",") + fmt::format("{}", r);
+        a.insert(a.end(), {"--profile", radii});
+    }
     if (b.tileable) a.push_back("--tileable");
     a.insert(a.end(), {"--resolution", std::to_string(resolution), "-o", out});
     return a;

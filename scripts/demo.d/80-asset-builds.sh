@@ -5,8 +5,8 @@ set -euo pipefail
 out=$PARVO_OUT/assets
 rm -rf "$out" && mkdir -p "$out"
 {
-  echo "| scene | assets | files | bytes | ninja wall s | CPU s | levels kept (first texture) | max abs diff | RMSE |"
-  echo "|---|---|---|---|---|---|---|---|---|"
+  echo "| scene | assets | jobs | files | bytes | ninja wall s | CPU s | levels kept (first texture) | max abs diff | RMSE |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
 } >"$out/summary.md"
 for scene in "$PARVO_DATA"/scenes/*.json; do
   name=$(basename "$scene" .json)
@@ -15,6 +15,7 @@ for scene in "$PARVO_DATA"/scenes/*.json; do
     mkdir -p "$d"
     flag=""; [ $kind = full ] && flag=--full
     "$PARVO_BIN/texbuild" -q "$scene" $flag -o "$d/build.ninja"
+    ninja -C "$d" -t commands all | wc -l >"$d/jobs"
     /usr/bin/time -f "%e %U %S" -o "$d/seconds" ninja -C "$d" >/dev/null
     built=$(ls "$d"/assets/*.built.json)
     "$PARVO_BIN/texrender" -q --scene "$built" -o "$out/$name.$kind.exr"
@@ -31,10 +32,11 @@ for kind in ("full", "econ"):
     files = [f for f in glob.glob(f"{out}/{name}/{kind}/assets/*") if not f.endswith(".json")]
     size = sum(os.path.getsize(f) for f in files)
     wall, user, system = (float(x) for x in open(f"{out}/{name}/{kind}/seconds").read().split()[-3:])
+    jobs = open(f"{out}/{name}/{kind}/jobs").read().strip()
     tif = sorted(f for f in files if f.endswith(".tif"))
     info = subprocess.run(["oiiotool", "--info", "-v", tif[0]], capture_output=True, text=True).stdout if tif else ""
     levels = next((l.split(":", 1)[1].strip() for l in info.splitlines() if "MIP-map levels" in l), "1 level")
-    print(f"| {name} | {kind} | {len(files)} | {size} | {wall:.2f} | {user + system:.2f} | {levels} | {mx if kind == 'econ' else ''} | {rms if kind == 'econ' else ''} |")
+    print(f"| {name} | {kind} | {jobs} | {len(files)} | {size} | {wall:.2f} | {user + system:.2f} | {levels} | {mx if kind == 'econ' else ''} | {rms if kind == 'econ' else ''} |")
 PY
 done
 cat "$out/summary.md"
