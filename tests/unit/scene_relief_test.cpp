@@ -202,3 +202,25 @@ TEST_CASE("texbuild plan: heights go through mknormal, unlit normal maps are lef
     const AssetGraph full = plan_assets(df, scene_needs(df), {.assets = "/tmp/a", .bin = "/opt/bin", .full = true});
     CHECK(full.jobs.size() == 2);
 }
+
+TEST_CASE("scene file vase bakes carve the vase's own profile", "[scene_file][texbuild][relief]") {
+    Json j = sphere_scene();
+    j["objects"][0]["shape"] = "vase";
+    j["objects"][0]["profile"] = {0.5, 0.9, 0.4};
+    j["objects"][0]["unit_v"] = true;
+    j["objects"][0]["material"]["texture"] = {{"bake", {{"pattern", "marble"}, {"resolution", 256}}}};
+    const SceneFile f = parse_scene_file(j, "s.json");
+    const TextureSource& t = f.textures.at(0);
+    REQUIRE(t.bake);
+    CHECK(t.bake->surface.kind == SurfaceKind::revolution);
+    CHECK(t.bake->surface.profile == std::vector<double>{0.5, 0.9, 0.4});
+    const AssetGraph g = plan_assets(f, scene_needs(f), {.assets = "/tmp/a", .bin = "/opt/bin"});
+    const auto& a = g.jobs.at(0).args;
+    REQUIRE(std::find(a.begin(), a.end(), "--profile") != a.end());
+    CHECK(*(std::find(a.begin(), a.end(), "--profile") + 1) == "0.5,0.9,0.4");
+    Json sphere = j;
+    sphere["objects"][0]["shape"] = "sphere";
+    sphere["objects"][0].erase("profile");
+    sphere["objects"][0]["material"]["texture"]["bake"]["surface"] = "revolution";
+    CHECK_THAT(error_of(sphere), Catch::Contains("objects[0].material.texture.bake.surface: a revolution bake needs the object to be a vase"));
+}
