@@ -344,7 +344,7 @@ std::string SceneNeeds::summary() const {
             s += "    displacement: read whole at load (moves the vertices)\n";
             continue;
         }
-        if (!n.matters) s += "    does not matter: the object is not lit (no light, or no diffuse/specular term)\n";
+        if (!n.matters) s += "    does not matter: no pixel's shading uses the normal (no light, a label texture, or no diffuse/specular term)\n";
         if (n.rip)
             s += fmt::format("    RIP levels u {}..{}, v {}..{}\n", n.rip_u[0], n.rip_u[1], n.rip_v[0], n.rip_v[1]);
         else if (n.finest < 0)
