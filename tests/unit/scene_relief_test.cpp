@@ -144,7 +144,7 @@ TEST_CASE("scene file solids per pixel follow the shape through its transform", 
     CHECK(mean_abs_diff(a, render(moved)) > 10 * mean_abs_diff(a, b));
 }
 
-TEST_CASE("texneeds: relief matters only when lit; solids show fewer octaves far away", "[scene_file][texneeds][relief]") {
+TEST_CASE("texneeds: relief matters only when lit, and solids show fewer octaves far away", "[scene_file][texneeds][relief]") {
     Json j = sphere_scene();
     j["objects"][0]["material"]["normal_map"] = {{"heights", heights_file()}};
     CHECK(scene_needs(parse_scene_file(j, "s.json")).textures.at(0).matters);
