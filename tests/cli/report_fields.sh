@@ -27,6 +27,10 @@ run texrender.4 texrender --size 64x48 --strata 2 --sweep-frames 2 --scene vase 
 run texrender.5 texrender --scene "$scene" -o t5.png
 run texneeds.1 texneeds "$scene"
 run texbuild.1 texbuild "$scene" -o build.ninja
+for s in sphere_relief vase_marble; do  # relief maps, bakes and per-pixel solids
+  run "texneeds.$s" texneeds "$PARVO_SOURCE_DIR/data/scenes/$s.json"
+  run "texbuild.$s" texbuild "$PARVO_SOURCE_DIR/data/scenes/$s.json" -o "build_$s.ninja"
+done
 python3 - "$PARVO_SOURCE_DIR/docs/reports.md" *.json <<'PY' || fail "undocumented report fields (above)"
 import json, re, sys
 doc = open(sys.argv[1]).read()
