@@ -43,7 +43,3 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parvoConfig.cmake ${CMAKE_CURRENT_BINA
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/parvo)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/parvo.pc.in ${CMAKE_CURRENT_BINARY_DIR}/parvo.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parvo.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
-# clang ignores sat_kernels_avx2.cpp's "#pragma GCC target": give it the flag (scripts/fuzz).
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  set_source_files_properties(src/sat_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS -mavx2)
-endif()

@@ -12,7 +12,12 @@
 #include <algorithm>
 #include <vector>
 
+// clang ignores the GCC pragma; its attribute pragma does the same for the functions below.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC target("avx2")
+#endif
 
 namespace parvo::detail::kernels::avx2 {
 
@@ -236,3 +241,7 @@ template void row_f32_c4<float>(const float*, const double*, double*, float*, in
 template void row_f32_c4<double>(const float*, const double*, double*, double*, int, const double*, double*, double*, bool);
 
 }  // namespace parvo::detail::kernels::avx2
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#endif

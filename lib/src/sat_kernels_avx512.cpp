@@ -18,9 +18,14 @@ bool available() {
 }  // namespace parvo::detail::kernels::avx512
 
 // After the includes and available() (see sat_kernels_avx2.cpp).
+// clang ignores the GCC pragma; its attribute pragma does the same for the functions below.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f,avx512bw"))), apply_to = function)
+#else
 #pragma GCC target("avx512f,avx512bw")
 // GCC 12 flags the intrinsics' own _mm512_undefined_epi32() pass-through operands.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 namespace parvo::detail::kernels::avx512 {
 
@@ -79,3 +84,7 @@ void row_u8_u32_c1(const std::uint8_t* in, const std::uint32_t* prev, std::uint3
 }
 
 }  // namespace parvo::detail::kernels::avx512
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#endif
