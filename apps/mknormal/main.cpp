@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
                 ->check(parvo::cli::finite_range(0, 90));
             app.add_option("--compression", o.write.compression, "Compression (EXR: zip, piz, none, ...)");
             app.add_option("--format", o.write.format, "File format (extension) when the output is '-'");
+            parvo::cli::add_enum(app, "--fixnan", o.fix_nan, "Repair non-finite heights (none: refuse them)");
             app.add_option("--max-memory", max_memory, "Refuse inputs needing more memory than this (e.g. 4G)");
             app.add_flag("--check-analytic", o.check_analytic,
                          "With --report: also measure the kernel on analytic plane waves and a Gaussian bump "

@@ -4,6 +4,7 @@
 #include <parvo/compare.h>
 #include <parvo/io.h>
 #include <parvo/plot.h>
+#include <parvo/sat.h>
 #include <parvo/scene_file.h>
 
 #include <fmt/format.h>
@@ -26,6 +27,7 @@ struct Options {
     std::vector<std::string> lights;
     std::string wrap;
     Filter filter = Filter::box;
+    FixNan fix_nan = FixNan::none;  // plain images and height maps; none: non-finite texels are an error
     int brick_size = 512;
     SampleOptions sample;
     CompareOptions cmp;
@@ -130,6 +132,7 @@ Texture load_texture(const Options& o, const std::string& path, bool raw, bool r
     if (!o.wrap.empty()) t.wrap = parse_wrap(o.wrap);
     t.rip = rip;
     t.pyramid.filter = o.filter;
+    t.pyramid.fix_nan = o.fix_nan;
     if (!o.max_memory.empty()) t.read.max_memory = parse_memory_size(o.max_memory);
     if (raw) t.read.colorspace = ColorSpace::raw;
     Texture tex;
@@ -165,7 +168,10 @@ int run_scene_file(const Options& o, const cli::Common& c) {
     for (const TextureSource& t : f.textures)
         if (!t.file.empty()) inputs.push_back(t.file);
     refuse_overwriting_input(inputs, o.output);
-    const std::vector<Texture> textures = load_scene_textures(f);
+    TextureOptions base;
+    base.pyramid.fix_nan = o.fix_nan;
+    if (!o.max_memory.empty()) base.read.max_memory = parse_memory_size(o.max_memory);
+    const std::vector<Texture> textures = load_scene_textures(f, base);
     if (!o.reference) {
         RenderStats st;
         write_picture(o.output, render_scene_file(f, textures, &st));
@@ -219,7 +225,9 @@ int run(const Options& o, const cli::Common& c) {
         if (!o.max_memory.empty()) ro.max_memory = parse_memory_size(o.max_memory);
         BumpMapOptions bo;
         if (!o.wrap.empty()) bo.wrap = parse_wrap(o.wrap);
-        const Image img = read_image(path, ro);
+        Image img = read_image(path, ro);
+        std::size_t repaired = 0;
+        if (o.fix_nan != FixNan::none) img = repair_nonfinite(img, o.fix_nan, repaired);
         try {
             return bump_texture(img, bo);
         } catch (const Error& e) {
@@ -371,6 +379,9 @@ int main(int argc, char** argv) {
             app.add_option("--shininess-map", o.shininess_map, "Map scaling the shininess (first channel, raw)");
             app.add_option("--wrap", o.wrap, "Wrap modes s[,t] {black, clamp, periodic, mirror} (default: the file's)");
             cli::add_enum(app, "--filter", o.filter, "Pyramid filter when the texture is a plain image");
+            cli::add_enum(app, "--fixnan", o.fix_nan,
+                          "Repair non-finite texels of plain images and height maps (none: refuse them; "
+                          "MIP files read NaN as 0 with a warning)");
             app.add_flag("--write-bricks", o.write_bricks, "Write the built-in brick texture (--brick-size) to OUTPUT and stop");
             app.add_option("--brick-size", o.brick_size, "Built-in brick texture size")
                 ->check(CLI::Range(8, 8192))->capture_default_str();
@@ -430,9 +441,9 @@ int main(int argc, char** argv) {
                 finish_options(o);
                 if (o.scene_file.empty()) return;
                 // The file is the whole scene: options that would silently be ignored are refused.
-                const std::vector<std::string> allowed = {"--scene",   "--output", "--reference", "--strata",
-                                                          "--threads", "--report", "--max-memory", "--quiet",
-                                                          "--verbose", "--help",   "--version"};
+                const std::vector<std::string> allowed = {"--scene",   "--output",     "--reference", "--strata",
+                                                          "--threads", "--report",     "--max-memory", "--fixnan",
+                                                          "--quiet",   "--verbose",    "--help",       "--version"};
                 for (const CLI::Option* opt : app.get_options())
                     if (opt->count() && std::find(allowed.begin(), allowed.end(), opt->get_name()) == allowed.end())
                         throw UsageError(opt->get_name() + " does not apply with --scene FILE.json (the file sets it)");

@@ -58,6 +58,7 @@ Texture bump_texture(const Image& height, const BumpMapOptions& o) {
     const int w = height.width(), h = height.height();
     const Wrap wrap = wrap_of(height, o.wrap);
     const std::vector<float> hp = height_plane(height, o.channel);
+    check_finite_heights(hp.data(), w, h);  // before the slopes spread it to the neighbours
     std::vector<float> gx(hp.size()), gy(hp.size());
     height_gradient(hp.data(), w, h, derivative_taps(o.kernel), wrap, gx.data(), gy.data());
     Image s = raw_float(w, h, 3);

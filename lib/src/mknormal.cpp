@@ -1,6 +1,8 @@
 // mknormal's job: read → height_to_normal → write, with times, throughput and the float error.
 #include <parvo/mknormal.h>
 
+#include <parvo/sat.h>  // repair_nonfinite
+
 #include <algorithm>
 #include <cmath>
 
@@ -134,12 +136,15 @@ MakeNormalResult make_normal(const std::string& input, const std::string& output
     ReadOptions ro = o.read;
     ro.colorspace = ColorSpace::raw;
     Image src = read_image(input, ro);
+    std::size_t repaired = 0;
+    if (o.fix_nan != FixNan::none) src = repair_nonfinite(src, o.fix_nan, repaired);
     const double read_s = sw.seconds();
     rep["input"] = {{"path", input},
                     {"width", src.width()},
                     {"height", src.height()},
                     {"channels", src.channels()},
                     {"type", to_string(src.spec().original_type)}};
+    rep["repaired_nonfinite"] = repaired;
     sw.reset();
     NormalResult nr;
     try {

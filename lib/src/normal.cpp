@@ -269,6 +269,16 @@ void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wr
     });
 }
 
+void check_finite_heights(const float* h, int w, int hgt) {
+    const std::size_t n = std::size_t(w) * hgt;
+    std::size_t bad = 0, first = n;
+    for (std::size_t i = 0; i < n; ++i)
+        if (!std::isfinite(h[i])) bad++, first = std::min(first, i);
+    if (bad)
+        throw Error(fmt::format("{} non-finite height value{} (first at x={}, y={}); use --fixnan black|box3 to repair",
+                                bad, bad == 1 ? "" : "s", first % std::size_t(w), first / std::size_t(w)));
+}
+
 NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
     if (height.empty()) throw Error("empty height image");
     for (double v : {o.height_range, o.scale, o.texel_size, o.tile_size})
@@ -286,9 +296,7 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
                           o.channel != HeightChannel::g && o.channel != HeightChannel::b && o.channel != HeightChannel::a;
     if (!in_place) plane = height_plane(height, o.channel);
     const float* h = in_place ? height.row<float>(0) : plane.data();
-    const std::size_t n = std::size_t(w) * hgt;
-    for (std::size_t i = 0; i < n; ++i)
-        if (!std::isfinite(h[i])) throw Error("non-finite height values (repair them first, e.g. oiiotool --fixnan)");
+    check_finite_heights(h, w, hgt);
     // Quantization: the storage if integer, else the file's type (read as float).
     const DataType in_type = is_integer(height.storage()) ? height.storage() : height.spec().original_type;
     const double tilt = quantization_tilt_degrees(o, w, in_type);

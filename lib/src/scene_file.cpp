@@ -364,10 +364,10 @@ Scene SceneFile::scene() const {
     return s;
 }
 
-std::vector<Texture> load_scene_textures(const SceneFile& f) {
+std::vector<Texture> load_scene_textures(const SceneFile& f, const TextureOptions& base) {
     std::vector<Texture> out;
     for (const TextureSource& t : f.textures) {
-        TextureOptions o;
+        TextureOptions o = base;
         o.wrap = t.wrap;
         o.pyramid.filter = t.filter;
         o.pyramid.wrap = t.wrap;

@@ -12,6 +12,7 @@
 #pragma once
 #include <parvo/io.h>
 #include <parvo/normal.h>
+#include <parvo/pyramid.h>  // FixNan
 #include <parvo/report.h>
 
 #include <string>
@@ -23,6 +24,7 @@ struct MakeNormalOptions {
     ReadOptions read;  // colorspace is forced to raw: heights are never linearized
     NormalOptions normal;
     WriteOptions write;
+    FixNan fix_nan = FixNan::none;  // none: non-finite heights are an error (height_to_normal)
     bool measure = false;
     bool check_analytic = false;  // also run the kernel on analytic fields (check_analytic below)
 };

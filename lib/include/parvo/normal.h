@@ -103,6 +103,8 @@ double quantization_tilt_degrees(const NormalOptions& o, int width, DataType hei
 
 // The height plane (w·h floats, row-major) from the chosen channel, raw values.
 std::vector<float> height_plane(const Image& img, HeightChannel c);
+// Throws an Error with the count and first position of non-finite heights (the --fixnan hint).
+void check_finite_heights(const float* h, int w, int hgt);
 
 // Per-texel slopes of a height plane (unit ramp gain): gx = ∂h/∂x (columns), gy = ∂h/∂y (rows,
 // downwards). Threaded over rows; the inner loops vectorize.

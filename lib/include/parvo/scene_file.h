@@ -90,8 +90,9 @@ struct SceneFile {
 SceneFile load_scene_file(const std::string& path);
 SceneFile parse_scene_file(const Json& doc, const std::string& path);  // path: for messages and dir
 
-// One Texture per SceneFile::textures entry.
-std::vector<Texture> load_scene_textures(const SceneFile& f);
+// One Texture per SceneFile::textures entry. `base` gives every texture its read options (the
+// memory cap) and non-finite policy (pyramid.fix_nan); the file sets wrap, filter and raw.
+std::vector<Texture> load_scene_textures(const SceneFile& f, const TextureOptions& base = {});
 
 // The object's maps as shade() and render_reference() take them (textures as loaded above).
 Maps object_maps(const SceneObject& o, const std::vector<Texture>& textures);
