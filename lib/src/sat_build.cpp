@@ -76,10 +76,10 @@ bool kernels::avx2::available() {
     return cpu && !std::getenv("PARVO_NO_SIMD");  // the variable forces the scalar twins (tests)
 }
 
-std::int64_t binom(std::int64_t x, int k) {
+i128 binom(std::int64_t x, int k) {
     // x (x-1) ... (x-k+1) / k!, exact: each partial product of j consecutive integers is
     // divisible by j!.
-    std::int64_t r = 1;
+    i128 r = 1;
     for (int j = 0; j < k; ++j) r = r * (x - j) / (j + 1);
     return r;
 }

@@ -92,8 +92,10 @@ template <class S> double to_real(S v, bool is_signed) {
     }
 }
 
-// Binomial coefficient C(x, k) for any integer x (as a polynomial in x), k <= 4.
-std::int64_t binom(std::int64_t x, int k);
+// Binomial coefficient C(x, k) for any integer x (as a polynomial in x), k <= 3. In 128 bits:
+// queries clamp centres to ±1e12, so the partial products reach 1e36 (they overflowed 64 bits
+// for lookups far outside a clamped table: undefined behaviour, found by UBSan).
+i128 binom(std::int64_t x, int k);
 
 // Sums of the box-reconstructed texture in value units, for the quad integrator.
 // rect: integer box [x0,x1)x[y0,y1) with wrap; `err` gets the bound (may be null).
