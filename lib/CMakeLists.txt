@@ -43,3 +43,8 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parvoConfig.cmake ${CMAKE_CURRENT_BINA
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/parvo)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/parvo.pc.in ${CMAKE_CURRENT_BINARY_DIR}/parvo.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parvo.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# A report inside Debian's oneTBB headers that OpenVDB instantiates (see the file).
+if(PARVO_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set_source_files_properties(src/io_vdb.cpp PROPERTIES
+    COMPILE_OPTIONS -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/sanitize-ignore.txt)
+endif()
