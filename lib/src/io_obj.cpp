@@ -27,6 +27,7 @@ Mesh read_obj(const std::string& path) {
     }
     const auto& at = reader.GetAttrib();
     Mesh m;
+    m.path = path;
     m.positions.reserve(at.vertices.size() / 3);
     for (std::size_t i = 0; i + 2 < at.vertices.size(); i += 3)
         m.positions.push_back({at.vertices[i], at.vertices[i + 1], at.vertices[i + 2]});

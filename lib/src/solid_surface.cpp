@@ -22,6 +22,12 @@ struct Tri {
     double footprint;   // world units per texel: the longer of dP/dX, dP/dY
 };
 
+// Texels [first, last] of n whose centres a span [lo, hi] (finite) may reach: clamped before
+// the conversion, since UVs far outside the layout overflow int.
+std::pair<int, int> texel_span(double lo, double hi, int n) {
+    return {int(std::ceil(std::clamp(lo, 0.0, double(n)))), int(std::floor(std::clamp(hi, -1.0, n - 1.0)))};
+}
+
 // Closest point of triangle t to (x, y) in texel space: squared distance and barycentrics.
 double closest(const Tri& t, double x, double y, double l[3]) {
     const double d = (t.Y[1] - t.Y[2]) * (t.X[0] - t.X[2]) + (t.X[2] - t.X[1]) * (t.Y[0] - t.Y[2]);
@@ -88,12 +94,12 @@ SurfaceMap::SurfaceMap(const Surface& s, int width, int height) : s_(s), w_(widt
         t.footprint = std::max(length(dX), length(dY));
         const double lo = std::min({t.Y[0], t.Y[1], t.Y[2]}) - s.padding - 0.5;
         const double hi = std::max({t.Y[0], t.Y[1], t.Y[2]}) + s.padding - 0.5;
-        const int y0 = std::max(0, int(std::ceil(lo))), y1 = std::min(height - 1, int(std::floor(hi)));
+        const auto [y0, y1] = texel_span(lo, hi, height);
         const int id = int(mesh_->tris.size());
         mesh_->tris.push_back(t);
         for (int y = y0; y <= y1; ++y) mesh_->rows[std::size_t(y)].push_back(id);
     }
-    if (mesh_->tris.empty()) throw Error("mesh has no triangle with area in its UV layout");
+    if (mesh_->tris.empty()) throw Error(m.path, "mesh has no triangle with area in its UV layout");
 }
 
 void revolution_profile(const std::vector<double>& r, double t, double& radius, double& slope) {
@@ -119,7 +125,7 @@ void SurfaceMap::row(int y, double* px, double* py, double* pz, double* fp, unsi
             const Tri& tr = mesh_->tris[std::size_t(id)];
             const double lo = std::min({tr.X[0], tr.X[1], tr.X[2]}) - s.padding - 0.5;
             const double hi = std::max({tr.X[0], tr.X[1], tr.X[2]}) + s.padding - 0.5;
-            const int x0 = std::max(0, int(std::ceil(lo))), x1 = std::min(w_ - 1, int(std::floor(hi)));
+            const auto [x0, x1] = texel_span(lo, hi, w_);
             for (int x = x0; x <= x1; ++x) {
                 double l[3];
                 const double d = closest(tr, x + 0.5, y + 0.5, l);

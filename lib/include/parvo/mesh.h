@@ -25,6 +25,7 @@ struct Mesh {
     std::vector<std::array<double, 2>> uvs;
     std::vector<Triangle> triangles;
     std::size_t faces_without_uv = 0;
+    std::string path;  // the file read, for messages about the mesh
 };
 
 Mesh read_obj(const std::string& path);  // implemented in io_obj.cpp (tinyobjloader)
