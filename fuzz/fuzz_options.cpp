@@ -1,11 +1,13 @@
 // Fuzzes the option parsing every tool's front shares: enum names (parse_enum), wrap modes
 // (parse_wrap), memory sizes (parse_memory_size), the finite_range validator and colour ramps
-// (parse_ramp, bake-noise/bake-marble --ramp). Each either
+// (parse_ramp, bake-noise/bake-marble --ramp), --fixnan and --method. Each either
 // accepts a value that round-trips and satisfies its contract, or throws UsageError.
 #include <parvo/filter.h>
 #include <parvo/image.h>
 #include <parvo/io.h>
+#include <parvo/pyramid.h>
 #include <parvo/ramp.h>
+#include <parvo/sample.h>
 #include <parvo_cli/cli.h>
 
 #include <cmath>
@@ -34,7 +36,7 @@ void enum_round_trip(const std::string& s) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (size == 0) return 0;
     const std::string s(reinterpret_cast<const char*>(data) + 1, size - 1);
-    switch (data[0] % 7) {
+    switch (data[0] % 9) {
         case 0: enum_round_trip<parvo::Filter>(s); break;
         case 1: enum_round_trip<parvo::DataType>(s); break;
         case 2: enum_round_trip<parvo::ColorSpace>(s); break;
@@ -83,6 +85,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             } catch (const parvo::UsageError&) {
             }
             break;
+        case 7: enum_round_trip<parvo::FixNan>(s); break;
+        case 8: enum_round_trip<parvo::Method>(s); break;
     }
     return 0;
 }

@@ -49,3 +49,15 @@ set_target_properties(parvo-read-check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMA
 # 186 files x 4 tools, each a process loading ~260 shared libraries: ~150 s on 2 idle cores,
 # much more on a shared machine.
 set_tests_properties(corpus.damaged_corpus PROPERTIES TIMEOUT 2400)
+
+# Inputs the fuzzers found (tests/fuzz/HARNESS/*) replay through the same harness in every build,
+# without libFuzzer (fuzz/replay_main.cpp).
+file(GLOB parvo_fuzz_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*)
+foreach(dir ${parvo_fuzz_dirs})
+  get_filename_component(harness ${dir} NAME)
+  file(GLOB inputs CONFIGURE_DEPENDS ${dir}/*)
+  add_executable(replay_${harness} ${PROJECT_SOURCE_DIR}/fuzz/${harness}.cpp ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_link_libraries(replay_${harness} PRIVATE parvo_cli)
+  set_target_properties(replay_${harness} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
+  add_test(NAME fuzz_regressions.${harness} COMMAND replay_${harness} ${inputs})
+endforeach()
