@@ -172,6 +172,10 @@ void write_unguarded(const std::string& file, const std::string& shown, const Im
     auto fail = [&](const std::string& msg) {
         return Error(shown, msg.empty() ? "could not write it" : one_line(msg, file, shown));
     };
+    // The proxy outlives the writer: on an error path the writer's destructor still closes the
+    // file through it (ASan: stack-use-after-scope on a full disk when it was declared after).
+    CheckedFile proxy(file);
+    if (!proxy.opened()) throw Error(shown, std::strerror(proxy.error_number()));
     auto out = OIIO::ImageOutput::create(file);
     if (!out) throw Error(shown, "no image format for this file name");
     const ImageSpec& s = img.spec();
@@ -196,8 +200,6 @@ void write_unguarded(const std::string& file, const std::string& shown, const Im
         spec.tile_width = opt.tile_width;
         spec.tile_height = opt.tile_height > 0 ? opt.tile_height : opt.tile_width;
     }
-    CheckedFile proxy(file);
-    if (!proxy.opened()) throw Error(shown, std::strerror(proxy.error_number()));
     const bool proxied = out->supports("ioproxy") && out->set_ioproxy(&proxy);
     if (!proxied) proxy.close();  // this writer opens the path itself
     auto written = [&] {

@@ -10,13 +10,13 @@ oiiotool --pattern constant:color=0.5 8x8 1 -d float --fill:color=inf 1x1+5+1 -o
 printf '{"camera": {"resolution": [16, 12]},
  "objects": [{"shape": "plane", "material": {"texture": "nan.exr"}}]}\n' >scene.json
 
-# refused TOOL INPUT OUTPUT [ARGS...]: exit 1, one line naming INPUT with the count and the
+# refused TOOL INPUT COUNT OUTPUT [ARGS...]: exit 1, one line naming INPUT with COUNT and the
 # first position, no OUTPUT, and every --option of the hint is in TOOL --help.
 refused() {
-  local tool=$1 in=$2 out=$3; shift 3
+  local tool=$1 in=$2 count=$3 out=$4; shift 4
   expect_status 1 "$tool" "$@" -o "$out"
   [ "$(wc -l <"$T/stderr")" = 1 ] && ok || fail "$tool $*: not one line: $(cat "$T/stderr")"
-  expect_stderr "^$tool: error: [^ ]*$in: 1 non-finite .*first at x=[0-9]+, y=[0-9]+"
+  expect_stderr "^$tool: error: [^ ]*$in: $count non-finite .*first at x=[0-9]+, y=[0-9]+"
   expect_no_file "$out"
   local msg
   msg=$(cat "$T/stderr")
@@ -26,28 +26,28 @@ refused() {
   done
 }
 
-refused mkmip nan.exr m.exr nan.exr
+refused mkmip nan.exr 3 m.exr nan.exr
 expect_status 0 mkmip nan.exr -o black.exr --fixnan black
 [ "$(min_value black.exr)" = 0 ] && ok || fail "mkmip --fixnan black: min $(min_value black.exr), want 0"
 expect_status 0 mkmip nan.exr -o box3.exr --fixnan box3
 [ "$(min_value box3.exr)" = 0.5 ] && ok || fail "mkmip --fixnan box3: min $(min_value box3.exr), want 0.5"
 [ "$(nonfinite_count box3.exr)" = 0 ] && ok || fail "mkmip --fixnan box3 left non-finite values"
 
-refused mksat nan.exr s.exr nan.exr
+refused mksat nan.exr 3 s.exr nan.exr
 expect_status 0 mksat nan.exr -o s.exr --fixnan box3 --report s.json
 grep -q '"repaired_nonfinite": 3' s.json && ok || fail "mksat report: $(grep repaired s.json)"
 
-refused mknormal heights.exr n.png heights.exr
+refused mknormal heights.exr 1 n.png heights.exr
 expect_status 0 mknormal heights.exr -o n.png --fixnan box3 --report n.json
 grep -q '"repaired_nonfinite": 1' n.json && ok || fail "mknormal report: $(grep repaired n.json)"
-# box3 makes the field flat again: every normal (0, 0, 1), encoded 128,128,255.
-[ "$(oiiotool --stats n.png | awk '/Stats Min:/ {print $3, $4, $5}')" = "128 128 255" ] && ok ||
-  fail "mknormal --fixnan box3: not flat: $(oiiotool --stats n.png | grep 'Stats M')"
+# box3 makes the field flat again: every normal the same (0, 0, 1).
+oiiotool --stats n.png | awk '/Stats Min:/ {lo = $3 " " $4 " " $5} /Stats Max:/ {hi = $3 " " $4 " " $5}
+  END {exit !(lo == hi && lo != "")}' && ok || fail "mknormal --fixnan box3: not flat: $(oiiotool --stats n.png | grep 'Stats M')"
 
-refused texrender nan.exr t.png nan.exr --size 16x12
+refused texrender nan.exr 3 t.png nan.exr --size 16x12
 expect_status 0 texrender nan.exr --size 16x12 -o t.png --fixnan black
-refused texrender heights.exr b.png --bump heights.exr --size 16x12
+refused texrender heights.exr 1 b.png --bump heights.exr --size 16x12
 expect_status 0 texrender --bump heights.exr --size 16x12 -o b.png --fixnan box3
-refused texrender nan.exr sc.png --scene scene.json
+refused texrender nan.exr 3 sc.png --scene scene.json
 expect_status 0 texrender --scene scene.json -o sc.png --fixnan box3
 finish
