@@ -30,6 +30,15 @@ else()
   get_filename_component(PARVO_CORPUS_DIR ${PROJECT_SOURCE_DIR}/../shared/corpus ABSOLUTE)
 endif()
 
+# Sanitized builds run 2-3x slower: the scripts' per-run limits (PARVO_TIME_SCALE) and ctest's
+# scale with them.
+set(parvo_time_scale 1)
+if(PARVO_SANITIZE)
+  set(parvo_time_scale 3)
+endif()
+math(EXPR parvo_script_timeout "900 * ${parvo_time_scale}")
+math(EXPR parvo_corpus_timeout "2400 * ${parvo_time_scale}")
+
 # Each script is one test; exit 77 means skipped (e.g. the corpus is absent), and says why.
 file(GLOB parvo_script_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*.sh)
 foreach(script ${parvo_script_tests})
@@ -38,8 +47,8 @@ foreach(script ${parvo_script_tests})
   get_filename_component(kind ${kind} NAME)
   add_test(NAME ${kind}.${name} COMMAND bash ${script})
   set_tests_properties(${kind}.${name} PROPERTIES
-    FIXTURES_REQUIRED staged SKIP_RETURN_CODE 77 TIMEOUT 900
-    ENVIRONMENT "PARVO_BIN=${PARVO_STAGE}/bin;PARVO_TEST_BIN=${CMAKE_CURRENT_BINARY_DIR}/tools;PARVO_CORPUS=${PARVO_CORPUS_DIR};PARVO_SOURCE_DIR=${PROJECT_SOURCE_DIR};PARVO_STAGE=${PARVO_STAGE};PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/${kind}.${name}")
+    FIXTURES_REQUIRED staged SKIP_RETURN_CODE 77 TIMEOUT ${parvo_script_timeout}
+    ENVIRONMENT "PARVO_TIME_SCALE=${parvo_time_scale};PARVO_BIN=${PARVO_STAGE}/bin;PARVO_TEST_BIN=${CMAKE_CURRENT_BINARY_DIR}/tools;PARVO_CORPUS=${PARVO_CORPUS_DIR};PARVO_SOURCE_DIR=${PROJECT_SOURCE_DIR};PARVO_STAGE=${PARVO_STAGE};PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/${kind}.${name}")
 endforeach()
 
 # Test helpers: built for the script tests, never installed.
@@ -48,7 +57,7 @@ target_link_libraries(parvo-read-check PRIVATE parvo_cli)
 set_target_properties(parvo-read-check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
 # 186 files x 4 tools, each a process loading ~260 shared libraries: ~150 s on 2 idle cores,
 # much more on a shared machine.
-set_tests_properties(corpus.damaged_corpus PROPERTIES TIMEOUT 2400)
+set_tests_properties(corpus.damaged_corpus PROPERTIES TIMEOUT ${parvo_corpus_timeout})
 
 # Inputs the fuzzers found (tests/fuzz/HARNESS/*) replay through the same harness in every build,
 # without libFuzzer (fuzz/replay_main.cpp).

@@ -94,7 +94,7 @@ status=0
 run() {
   local name=$1 f=$2 rc=0 line verdict="" out
   shift 2
-  local cmd=(timeout -s KILL 10)
+  local cmd=(timeout -s KILL $((10 * ${PARVO_TIME_SCALE:-1})))
   if [ "$f" = in/unreadable.png ]; then
     [ $skip_unreadable = 1 ] && return
     cmd+=("${as_nobody[@]}")

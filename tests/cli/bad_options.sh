@@ -67,7 +67,7 @@ while IFS='|' read -r tool opts want; do
   input=(in.png)
   [ "${tool#bake}" != "$tool" ] && input=()
   rc=0
-  timeout -s KILL 10 "$PARVO_BIN/$tool" "${input[@]}" "${args[@]}" -o "$out" >/dev/null 2>err.txt || rc=$?
+  timeout -s KILL $((10 * ${PARVO_TIME_SCALE:-1})) "$PARVO_BIN/$tool" "${input[@]}" "${args[@]}" -o "$out" >/dev/null 2>err.txt || rc=$?
   line=$(head -1 err.txt)
   verdict=ok
   if [ $rc -ne 2 ]; then verdict="exit status $rc"

@@ -36,7 +36,7 @@ for tool in mkmip mksat mknormal texrender; do
     extra=()
     [ $tool = texrender ] && extra=(--size 24x16)
     rc=0
-    timeout -s KILL 20 "$PARVO_BIN/$tool" "$f" -o "$out" "${extra[@]}" >/dev/null 2>err.txt || rc=$?
+    timeout -s KILL $((20 * ${PARVO_TIME_SCALE:-1})) "$PARVO_BIN/$tool" "$f" -o "$out" "${extra[@]}" >/dev/null 2>err.txt || rc=$?
     channels=${base#*x*x}; channels=${channels%%_*}
     verdict=ok result=""
     if [ $rc -eq 0 ]; then

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every file of the OpenEXR project's Damaged corpus (fuzzer-found broken EXR files), fed to every
-# image-reading tool that exists: each run must end within 10 s with exit status 1, exactly one
-# stderr line "TOOL: error: FILE: reason", and no output file (nor temporary) left behind.
+# image-reading tool that exists: each run must end within 10 s (×PARVO_TIME_SCALE under the
+# sanitizers) with exit status 1, exactly one stderr line "TOOL: error: FILE: reason", and no
+# output file (nor temporary) left behind.
 # The library itself is checked first, all files in one process of the test helper
 # parvo-read-check (so this test means something before any tool exists). Prints how many
 # files got which kind of reason.
@@ -28,12 +29,12 @@ check() {
   out=$tmp/out/$name.$$.$(basename "$file").exr
   err=$tmp/err/$name.$$.$(basename "$file")
   start=$(date +%s%N)
-  timeout -s KILL 10 "$tool" "$file" -o "$out" >/dev/null 2>"$err"
+  timeout -s KILL $((10 * ${PARVO_TIME_SCALE:-1})) "$tool" "$file" -o "$out" >/dev/null 2>"$err"
   rc=$?
   end=$(date +%s%N)
   local ms=$(( (end - start) / 1000000 ))
   local verdict=ok
-  if [ $rc -eq 137 ]; then verdict="hang (killed after 10 s)"
+  if [ $rc -eq 137 ]; then verdict="hang (killed after $((10 * ${PARVO_TIME_SCALE:-1})) s)"
   elif [ $rc -ne 1 ]; then verdict="exit status $rc"
   elif [ "$(wc -l <"$err")" -ne 1 ]; then verdict="$(wc -l <"$err") stderr lines"
   else
@@ -59,7 +60,7 @@ mkdir -p "$tmp/out" "$tmp/err" "$tmp/verdicts"
 status=0
 # Library level: read_image on every file, one process, one verdict line per file.
 mapfile -d '' files < <(find "$damaged" -maxdepth 1 -type f -print0 | sort -z)
-timeout -s KILL 300 "$helper" --each "${files[@]}" >"$tmp/library.txt" 2>"$tmp/library.err" || {
+timeout -s KILL $((300 * ${PARVO_TIME_SCALE:-1})) "$helper" --each "${files[@]}" >"$tmp/library.txt" 2>"$tmp/library.err" || {
   echo "FAIL: parvo-read-check --each crashed or hung (exit $?): $(head -5 "$tmp/library.err")"; exit 1; }
 [ "$(wc -l <"$tmp/library.txt")" -eq "${#files[@]}" ] || { echo "FAIL: library verdicts missing"; status=1; }
 [ ! -s "$tmp/library.err" ] || { echo "FAIL: the library printed to stderr: $(head -3 "$tmp/library.err")"; status=1; }
