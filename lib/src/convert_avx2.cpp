@@ -1,10 +1,15 @@
 // Half to float with F16C: 8 values per instruction instead of a 256 KiB table lookup each.
-// After the includes, as in sat_kernels_avx2.cpp.
+// The target pragma comes after the includes, as in sat_kernels_avx2.cpp.
 #include "simd_internal.h"
 
 #include <immintrin.h>
 
+// clang ignores the GCC pragma; its attribute pragma does the same for the functions below.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,f16c"))), apply_to = function)
+#else
 #pragma GCC target("avx2,f16c")
+#endif
 
 namespace parvo::detail::simd {
 
@@ -16,3 +21,7 @@ void half_to_float(const std::uint16_t* in, float* out, std::size_t n) {
 }
 
 }  // namespace parvo::detail::simd
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#endif

@@ -21,7 +21,12 @@ bool available() {
 
 }  // namespace parvo::detail::simd
 
+// clang ignores the GCC pragma; its attribute pragma does the same for the functions below.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC target("avx2")
+#endif
 
 namespace parvo::detail::simd {
 
@@ -81,3 +86,7 @@ void filter_row_f32(const float* in, int nc, const HorizontalTaps& h, int mw, fl
 }
 
 }  // namespace parvo::detail::simd
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#endif

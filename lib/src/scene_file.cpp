@@ -336,7 +336,7 @@ Scene SceneFile::scene() const {
     return s;
 }
 
-SceneTextures load_scene_textures(const SceneFile& f) {
+SceneTextures load_scene_textures(const SceneFile& f, const TextureOptions& base) {
     SceneTextures out;
     out.maps.resize(f.textures.size());
     out.normals.resize(f.textures.size());
@@ -344,14 +344,14 @@ SceneTextures load_scene_textures(const SceneFile& f) {
         const TextureSource& t = f.textures[i];
         if (t.slot == MapSlot::displace) continue;  // already in the geometry
         if (t.slot == MapSlot::bump) {
-            out.maps[i] = height_slopes(t);
+            out.maps[i] = height_slopes(t, base.read);
             continue;
         }
         if (t.slot == MapSlot::normal) {
-            out.normals[i] = load_scene_normals(t);
+            out.normals[i] = load_scene_normals(t, base.read);
             continue;
         }
-        TextureOptions o;
+        TextureOptions o = base;
         o.wrap = t.wrap;
         o.pyramid.filter = t.filter;
         o.pyramid.wrap = t.wrap;

@@ -50,8 +50,7 @@ int read_normal_map(const Node& n, SceneFile& f, SceneObject& o) {
     return int(f.textures.size()) - 1;
 }
 
-Image read_heights_image(const std::string& file) {
-    ReadOptions ro;
+Image read_heights_image(const std::string& file, ReadOptions ro) {
     ro.colorspace = ColorSpace::raw;
     return read_image(file, ro);
 }
@@ -78,10 +77,10 @@ void detail::read_relief(const Node& n, SceneFile& f, SceneObject& o, bool built
     o.solid = solid;
 }
 
-Texture detail::height_slopes(const TextureSource& t) {
+Texture detail::height_slopes(const TextureSource& t, const ReadOptions& read) {
     BumpMapOptions bo;
     bo.wrap = t.wrap;
-    const Image img = read_heights_image(t.file);
+    const Image img = read_heights_image(t.file, read);
     try {
         return bump_texture(img, bo);
     } catch (const Error& e) {
@@ -89,17 +88,16 @@ Texture detail::height_slopes(const TextureSource& t) {
     }
 }
 
-NormalMap detail::load_scene_normals(const TextureSource& t) {
+NormalMap detail::load_scene_normals(const TextureSource& t, const ReadOptions& read) {
     try {
         if (!t.heights) {
-            ReadOptions ro;
-            return load_normal_map(t.file, t.convention, t.wrap, ro, t.roughness);
+            return load_normal_map(t.file, t.convention, t.wrap, read, t.roughness);
         }
         NormalOptions no;  // what texbuild's mknormal run gets: --scale, --wrap, --convention
         no.scale = t.strength;
         no.wrap = t.wrap;
         no.convention = t.convention;
-        return normal_map(height_to_normal(read_heights_image(t.file), no).image, t.convention, t.wrap);
+        return normal_map(height_to_normal(read_heights_image(t.file, read), no).image, t.convention, t.wrap);
     } catch (const Error& e) {
         if (!e.file().empty()) throw;
         throw Error(t.file, e.what());

@@ -131,7 +131,9 @@ struct SceneTextures {
     std::vector<std::optional<SolidSampler>> solids;
     std::vector<std::optional<ColorRamp>> ramps;
 };
-SceneTextures load_scene_textures(const SceneFile& f);
+// `base` gives every texture its read options (the memory cap) and non-finite policy
+// (pyramid.fix_nan); the file sets wrap, filter and raw.
+SceneTextures load_scene_textures(const SceneFile& f, const TextureOptions& base = {});
 
 // The object (index `i`) maps as shade() and render_reference() take them.
 Maps object_maps(const SceneFile& f, std::size_t i, const SceneTextures& t);
