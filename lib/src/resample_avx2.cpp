@@ -15,7 +15,8 @@
 namespace parvo::detail::simd {
 
 bool available() {
-    static const bool cpu = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("f16c");
+    // Every AVX2 CPU has F16C (Haswell, Excavator and later); clang 14 cannot test "f16c".
+    static const bool cpu = __builtin_cpu_supports("avx2");
     return cpu && !std::getenv("PARVO_NO_SIMD");  // the variable forces the scalar loop (tests)
 }
 
