@@ -6,7 +6,7 @@
 
 namespace parvo::detail::simd {
 
-bool available();  // the CPU has AVX2 and F16C, and PARVO_NO_SIMD is not set (tests set it)
+bool available();  // the CPU has AVX2 (so F16C), and PARVO_NO_SIMD is not set (tests set it)
 
 // out[i] = the value of half bits in[i] (exact, as Imath::half's table).
 void half_to_float(const std::uint16_t* in, float* out, std::size_t n);
