@@ -9,22 +9,10 @@
 
 #include <fmt/format.h>
 
-namespace {
-
-enum class ColorOpt { auto_, linear, srgb, raw };
-
-}  // namespace
-
-template <> struct parvo::EnumNames<ColorOpt> {
-    static constexpr std::string_view what = "colour space";
-    static constexpr std::pair<ColorOpt, std::string_view> names[] = {
-        {ColorOpt::auto_, "auto"}, {ColorOpt::linear, "linear"}, {ColorOpt::srgb, "srgb"}, {ColorOpt::raw, "raw"}};
-};
-
 int main(int argc, char** argv) {
     std::string input, output, wrap = "clamp", type, max_memory, compare, region;
     std::optional<float> coverage;
-    ColorOpt color = ColorOpt::auto_;
+    parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
     parvo::MakeTextureOptions o;
     std::optional<parvo::Layout> layout;
     return parvo::cli::run(
@@ -86,8 +74,7 @@ int main(int argc, char** argv) {
             o.pyramid.wrap = parvo::parse_wrap(wrap);
             o.pyramid.coverage_alpha = coverage;
             if (!type.empty()) o.write.type = parvo::parse_enum<parvo::DataType>(type);
-            if (color != ColorOpt::auto_)
-                o.read.colorspace = parvo::parse_enum<parvo::ColorSpace>(parvo::to_string(color));
+            if (auto cs = parvo::cli::colorspace(color)) o.read.colorspace = cs;
             if (!max_memory.empty()) o.read.max_memory = parvo::parse_memory_size(max_memory);
             o.write.layout = layout ? *layout : parvo::layout_for_path(output);
             if (o.write.layout == parvo::Layout::levels && output.find("%d") == std::string::npos)

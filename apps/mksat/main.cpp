@@ -9,6 +9,7 @@
 int main(int argc, char** argv) {
     std::string input, output, max_memory;
     parvo::MakeSatOptions o;
+    parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
     return parvo::cli::run(
         "mksat", "Build a summed-area table that stays exact (or within a stated bound) from an image.", argc, argv,
         [&](CLI::App& app, parvo::cli::Common& c) {
@@ -20,6 +21,14 @@ int main(int argc, char** argv) {
                            "1: box (Crow), 2: tent, 3: quadratic B-spline by repeated integration (default: 1)")
                 ->check(CLI::IsMember({1, 2, 3}));
             parvo::cli::add_enum(app, "--fixnan", o.sat.fix_nan, "Repair non-finite pixels (none: refuse them)");
+            auto* tex = app.add_flag("--texture", o.sat.texture_values,
+                                     "Sum what texrender's sat lookups read (colour decoded to linear light, alpha "
+                                     "premultiplied; float32 or exact fixed point) so texrender --sat and scene "
+                                     "files can use the table; without it the stored values are summed");
+            parvo::cli::add_enum(app, "--colorspace", color,
+                                 "With --texture: the input's colour space (auto: the file's, 8-bit PNG/JPEG are "
+                                 "srgb; raw: data maps, never linearized)")
+                ->needs(tex);
             app.add_option("--max-memory", max_memory,
                            "Refuse inputs or tables needing more memory than this (e.g. 4G; default: half the RAM)");
             app.add_option("--report", c.report,
@@ -30,6 +39,7 @@ int main(int argc, char** argv) {
             app.add_option("--seed", o.check.seed, "Seed of the report's random boxes (default: 1)");
         },
         [&](const parvo::cli::Common& c) {
+            if (o.sat.texture_values) o.read.colorspace = parvo::cli::colorspace(color);  // decoded as texrender does
             if (!max_memory.empty()) o.read.max_memory = o.sat.max_memory = parvo::parse_memory_size(max_memory);
             else o.sat.max_memory = o.read.max_memory;
             o.measure = !c.report.empty();

@@ -34,6 +34,7 @@ struct Options {
     int threads = 0;
     std::string markdown, csv, plot, each, save_reference, max_memory;
     std::string scene_file;  // --scene FILE.json
+    std::string sat_file;    // --sat: the colour texture's table
     bool write_bricks = false;
     std::string bump, normal_map, displace;  // height, normal and displacement maps
     NormalConvention convention = NormalConvention::gl;
@@ -166,7 +167,8 @@ int run_scene_file(const Options& o, const cli::Common& c) {
     const SceneFile f = load_scene_file(o.scene_file);
     std::vector<std::string> inputs{o.scene_file};
     for (const TextureSource& t : f.textures)
-        if (!t.file.empty()) inputs.push_back(t.file);
+        for (const std::string& p : {t.file, t.sat})
+            if (!p.empty()) inputs.push_back(p);
     refuse_overwriting_input(inputs, o.output);
     TextureOptions base;
     base.pyramid.fix_nan = o.fix_nan;
@@ -209,13 +211,17 @@ int run(const Options& o, const cli::Common& c) {
         return 0;
     }
     std::vector<std::string> inputs;
-    for (const std::string& p : {o.texture, o.ks_map, o.shininess_map, o.bump, o.normal_map, o.displace})
+    for (const std::string& p : {o.texture, o.ks_map, o.shininess_map, o.bump, o.normal_map, o.displace, o.sat_file})
         if (!p.empty()) inputs.push_back(p);
     refuse_overwriting_input(inputs, o.output);
     const auto [w, h] = size_of(o);
     const bool rip = std::find(o.cmp.methods.begin(), o.cmp.methods.end(), Method::ripmap) != o.cmp.methods.end();
     std::optional<Texture> color;
     if (!o.solid || !o.texture.empty()) color = load_texture(o, o.texture, false, rip, c);
+    if (!o.sat_file.empty()) {
+        if (!color) throw UsageError("--sat needs a colour texture");
+        color->use_sat(read_sat(o.sat_file, o.max_memory.empty() ? 0 : parse_memory_size(o.max_memory)), o.sat_file);
+    }
     std::optional<Texture> ks, shininess, bump, displace;
     if (!o.ks_map.empty()) ks = load_texture(o, o.ks_map, true, rip, c);
     if (!o.shininess_map.empty()) shininess = load_texture(o, o.shininess_map, true, rip, c);
@@ -410,6 +416,9 @@ int main(int argc, char** argv) {
             app.add_option("--each", o.each, "Also write PREFIX<method>.png per method");
             app.add_option("--save-reference", o.save_reference, "Also write the reference image");
             app.add_option("--max-memory", o.max_memory, "Refuse textures needing more (e.g. 4G)");
+            app.add_option("--sat", o.sat_file,
+                           "Summed-area table of the texture (mksat --texture) that sat and sat-tent read instead "
+                           "of building one");
             app.add_option("--bump", o.bump, "Height map for bump mapping (raw values 0..1)");
             app.add_option("--bump-scale", o.scene.material.bump.scale, "World height of the bump/height map's 0..1")
                 ->check(cli::finite_range(-100, 100))->capture_default_str();

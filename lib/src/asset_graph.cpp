@@ -1,6 +1,8 @@
 // texbuild's plan and its Ninja / make / JSON forms.
 #include <parvo/asset_graph.h>
 
+#include <parvo/sample.h>
+
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -141,6 +143,16 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
                                                            need.region[2], need.region[3])});
         }
         g.jobs.push_back({"mkmip", a, {input}, {out}, t.key});
+        // sat methods read level 0's summed-area table: mksat makes it (the same values the
+        // texture's lookups read), so texrender does not sum the texture at every load.
+        std::string table;
+        if (need.sat && t.slot != MapSlot::normal) {
+            table = stem + ".sat.exr";
+            std::vector<std::string> s = {input, "-o", table, "--texture", "--order",
+                                          std::to_string(sat_order(f.sample.method))};
+            if (t.raw) s.insert(s.end(), {"--colorspace", "raw"});
+            g.jobs.push_back({"mksat", s, {input}, {table}, t.key});
+        }
         // The scene's entry now names the built file (same wrap and filter).
         Json& entry = material[slot];
         if (t.slot == MapSlot::normal) {
@@ -148,6 +160,7 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
             entry["file"] = out, entry["roughness"] = "length", entry["wrap"] = to_string(t.wrap);
         } else {
             entry = {{"file", out}, {"wrap", to_string(t.wrap)}, {"filter", std::string(to_string(t.filter))}};
+            if (!table.empty()) entry["sat"] = table;
         }
     }
     return g;

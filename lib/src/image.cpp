@@ -209,6 +209,12 @@ Image Image::converted(DataType storage) const {
         std::memcpy(out.raw(), raw(), bytes());
         return out;
     }
+    if (storage == DataType::float32 && storage_ != DataType::uint32 && storage_ != DataType::float64) {
+        // Exactly what get_row(float*) gives, so a converted level and one read row by row hold
+        // the same texels (a summed-area table file then matches the texture's own).
+        tbb::parallel_for(0, height(), [&](int y) { get_row(y, out.row<float>(y)); });
+        return out;
+    }
     tbb::parallel_for(0, height(), [&](int y) {
         std::vector<double> tmp(std::size_t(width()) * channels());  // double keeps uint32 exact
         get_row(y, tmp.data());

@@ -45,6 +45,8 @@ struct SatTable {
 struct SatCache {
     std::mutex m;
     std::unique_ptr<SatTable> order[2];  // box, tent
+    Sat file;                            // Texture::use_sat's table (empty: build them)
+    std::string name;
 };
 
 }  // namespace parvo::detail

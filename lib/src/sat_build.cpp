@@ -393,6 +393,15 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
     using namespace detail;
     if (src.empty()) throw Error("cannot build a summed-area table of an empty image");
     if (opt.order < 1 || opt.order > 3) throw UsageError(fmt::format("order {} is not 1, 2 or 3", opt.order));
+    if (opt.texture_values) {  // the values Texture's lookups read, summed as any float image
+        SatOptions o = opt;
+        o.texture_values = false;
+        Sat s = build_sat(texture_values(src), o, std::move(recycle));
+        auto& made = const_cast<SatData&>(*s.data());  // just made: no other handle
+        made.texture = true;
+        made.source = src.spec().colorspace;
+        return s;
+    }
     auto d = std::make_shared<SatData>();
     if (auto old = recycle.data(); old && old.use_count() == 2) {  // recycle's handle and ours
         recycle = Sat();

@@ -48,6 +48,8 @@ struct SatData {
     std::vector<double> offset, abs_sum, max_abs;  // per channel: offset, sum |v-offset|, max |T|
     std::size_t repaired = 0;
     std::string note;
+    bool texture = false;    // texture values (linear, premultiplied), not the stored ones
+    ColorSpace source = ColorSpace::raw;
     SatBuffer table;  // (h+1) rows of (w+1)*c words, row 0 and column 0 zero
 
     std::size_t word() const;
@@ -105,5 +107,9 @@ void box_integral(const SatData& d, double x0, double y0, double x1, double y1, 
 
 // Repeated integration: turns an order-1 table into order d.order in place.
 void integrate_repeatedly(SatData& d);
+
+// What Texture's sat lookups sum (SatOptions::texture_values): float32, colour decoded to linear
+// light, alpha premultiplied, finite values clamped to 1e38.
+Image texture_values(const Image& src);
 
 }  // namespace parvo::detail

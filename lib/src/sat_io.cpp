@@ -25,6 +25,8 @@ double Sat::unit() const { return d_->unit; }
 std::uint64_t Sat::max_exact_area() const { return d_->max_exact_area(); }
 std::size_t Sat::repaired() const { return d_->repaired; }
 const std::string& Sat::note() const { return d_->note; }
+bool Sat::texture_values() const { return d_->texture; }
+ColorSpace Sat::source_colorspace() const { return d_->source; }
 std::size_t Sat::table_bytes() const { return d_->table.size(); }
 std::size_t Sat::word_bytes() const { return d_->word(); }
 std::size_t Sat::nonfinite_entries() const {
@@ -103,6 +105,8 @@ void write_sat(const std::string& path, const Sat& sat) {
     j["strips"] = d.strips;
     j["repaired"] = d.repaired;
     j["note"] = d.note;
+    j["values"] = d.texture ? "texture" : "stored";
+    j["source_colorspace"] = to_string(d.source);
     j["layout"] = "pixel (x,y) = T(x+1,y+1), the order-fold sum over i<=x, j<=y; no zero border row/column";
     j["words"] = words == 1 ? "one 32-bit word per entry"
                             : "w0 = least significant 32 bits; float64 entries are their IEEE-754 bits";
@@ -142,6 +146,10 @@ Sat read_sat(const std::string& path, std::size_t max_memory) {
         d->strips = j.at("strips").get<int>();
         d->repaired = j.at("repaired").get<std::size_t>();
         d->note = j.at("note").get<std::string>();
+        const std::string values = j.value("values", "stored");
+        if (values != "stored" && values != "texture") throw std::runtime_error("values is \"" + values + "\"");
+        d->texture = values == "texture";
+        d->source = parse_enum<ColorSpace>(j.value("source_colorspace", "raw"));
     } catch (const std::exception& e) {
         throw Error(path, std::string("bad parvo:sat attribute: ") + e.what());
     }

@@ -1,5 +1,6 @@
 // The mksat job: read, build, write, report.
 #include "error_naming.h"
+#include "sat_internal.h"
 
 #include <parvo/mksat.h>
 
@@ -31,6 +32,8 @@ Json make_sat(const std::string& input, const std::string& output, const MakeSat
     r["storage"] = to_string(sat.storage());
     r["storage_note"] = sat.note();
     r["order"] = sat.order();
+    r["values"] = sat.texture_values() ? "texture" : "stored";
+    if (sat.texture_values()) r["source_colorspace"] = to_string(sat.source_colorspace());
     r["repaired_nonfinite"] = sat.repaired();
     r["table_mib"] = double(sat.table_bytes()) / 1048576.0;
     r["table_nonfinite_entries"] = sat.nonfinite_entries();
@@ -50,9 +53,12 @@ Json make_sat(const std::string& input, const std::string& output, const MakeSat
     r["build_gpix_per_s"] = double(img.width()) * img.height() / std::max(t_build, 1e-9) / 1e9;
     if (opt.measure) {
         sw.reset();
-        std::size_t n = 0;  // the reference sums what the table summed: the repaired pixels
-        r["error"] = sat.repaired() > 0 ? measure_sat(sat, repair_nonfinite(img, opt.sat.fix_nan, n), opt.check)
-                                        : measure_sat(sat, img, opt.check);
+        // The reference sums what the table summed: texture values, the repaired pixels.
+        const Image values = opt.sat.texture_values ? detail::texture_values(img) : Image();
+        const Image& summed = opt.sat.texture_values ? values : img;
+        std::size_t n = 0;
+        r["error"] = sat.repaired() > 0 ? measure_sat(sat, repair_nonfinite(summed, opt.sat.fix_nan, n), opt.check)
+                                        : measure_sat(sat, summed, opt.check);
         sec["measure"] = sw.seconds();
     }
     sec["total"] = total.seconds();

@@ -3,6 +3,8 @@
 
 #include "scene_file_internal.h"
 
+#include <parvo/sat.h>
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -125,12 +127,13 @@ int read_texture(const Node& n, SceneFile& f, MapSlot slot, const std::string& s
     if (n.j.is_string()) {
         t.file = n.existing_file(f.dir);
     } else {
-        n.object({"file", "bake", "wrap", "filter"});
+        n.object({"file", "bake", "wrap", "filter", "sat"});
         if (n.has("file") == n.has("bake")) n.fail("expected exactly one of \"file\" and \"bake\"");
         if (n.has("file")) t.file = n.at("file").existing_file(f.dir);
         if (n.has("bake")) t.bake = read_bake(n.at("bake"), shape, profile);
         if (n.has("wrap")) t.wrap = read_wrap(n.at("wrap"));
         if (n.has("filter")) t.filter = n.at("filter").name<Filter>();
+        if (n.has("sat")) t.sat = n.at("sat").existing_file(f.dir);
     }
     f.textures.push_back(t);
     return int(f.textures.size()) - 1;
@@ -356,8 +359,12 @@ SceneTextures load_scene_textures(const SceneFile& f, const TextureOptions& base
         o.pyramid.filter = t.filter;
         o.pyramid.wrap = t.wrap;
         if (t.raw) o.read.colorspace = ColorSpace::raw;
+        auto with_table = [&](Texture tex) {
+            if (!t.sat.empty()) tex.use_sat(read_sat(t.sat, o.read.max_memory), t.sat);
+            return tex;
+        };
         if (!t.bake) {
-            out.maps[i] = Texture::load(t.file, o);
+            out.maps[i] = with_table(Texture::load(t.file, o));
             continue;
         }
         const BakeSource& b = *t.bake;
@@ -367,7 +374,7 @@ SceneTextures load_scene_textures(const SceneFile& f, const TextureOptions& base
         bo.tileable = b.tileable;
         bo.reference_samples = 0;
         if (!b.ramp.empty()) bo.ramp = parse_ramp(b.ramp, RampInterp::catmull_rom);
-        out.maps[i] = Texture(build_mip(bake_image(b.solid, b.surface, bo), o.pyramid));
+        out.maps[i] = with_table(Texture(build_mip(bake_image(b.solid, b.surface, bo), o.pyramid)));
     }
     for (const SceneObject& o : f.objects) {
         out.solids.emplace_back();

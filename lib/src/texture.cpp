@@ -9,6 +9,8 @@
 
 #include "sample_internal.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -122,6 +124,23 @@ detail::SatTable make_sat_table(const TexLevel& L, const Wrap& wrap, int order) 
     return st;
 }
 
+// A table file's channels (the source's) read the way to_level fills RGBA.
+detail::SatTable file_table(const Sat& file, const std::string& name, int alpha, int order) {
+    if (file.order() < order)
+        throw UsageError(fmt::format("{}: an order-{} summed-area table; sat-tent lookups need order 2 (mksat "
+                                     "--texture --order 2)", name, file.order()));
+    detail::SatTable st;
+    st.sats = {file};
+    int col[3] = {0, 0, 0}, ncol = 0;
+    for (int c = 0; c < file.channels() && ncol < 3; ++c)
+        if (c != alpha) col[ncol++] = c;
+    if (ncol == 1) col[1] = col[2] = col[0];
+    for (int k = 0; k < 3; ++k) st.src[k] = (k < ncol || ncol == 1) ? col[k] : -1;
+    st.src[3] = alpha;
+    st.value[3] = 1.f;
+    return st;
+}
+
 }  // namespace
 
 struct TextureBuilder {
@@ -137,7 +156,11 @@ struct TextureBuilder {
             if (mip.empty())
                 for (int k = 0; k < std::min(rip->nx, rip->ny); ++k) t.mip_.push_back(t.rip(k, k));
         }
-        t.channels_ = mip.empty() ? rip->levels[0].channels() : mip[0]->channels();
+        const ImageSpec& s = mip.empty() ? rip->levels[0].spec() : mip[0]->spec();
+        t.channels_ = s.channels;
+        t.colorspace_ = s.colorspace;
+        t.names_ = s.channel_names;
+        t.alpha_ = s.alpha_channel;
         t.finish();
         return t;
     }
@@ -170,9 +193,31 @@ const detail::SatTable& Texture::sat_table(int order) const {
     if (order < 1 || order > 2) throw UsageError("summed-area table lookups are of order 1 (box) or 2 (tent)");
     std::lock_guard<std::mutex> lock(sat_->m);
     auto& slot = sat_->order[order - 1];
-    if (!slot) slot = std::make_unique<detail::SatTable>(make_sat_table(mip_[0], wrap_, order));
+    if (!slot)
+        slot = std::make_unique<detail::SatTable>(sat_->file.empty() ? make_sat_table(mip_[0], wrap_, order)
+                                                                     : file_table(sat_->file, sat_->name, alpha_, order));
     return *slot;
 }
+
+void Texture::use_sat(const Sat& table, const std::string& name) {
+    if (mip_.empty()) throw Error("empty texture");
+    if (table.width() != width() || table.height() != height())
+        throw Error(name, fmt::format("a summed-area table of {}x{} texels, the texture has {}x{}", table.width(),
+                                      table.height(), width(), height()));
+    if (table.channel_names() != names_)
+        throw Error(name, fmt::format("the table's channels ({}) are not the texture's ({})",
+                                      fmt::join(table.channel_names(), ","), fmt::join(names_, ",")));
+    if (!table.texture_values())
+        throw Error(name, "the table sums stored values, not texture values (make it with mksat --texture)");
+    if (table.source_colorspace() != colorspace_)
+        throw Error(name, fmt::format("the table was made from {} values, the texture is {} (mksat --colorspace)",
+                                      to_string(table.source_colorspace()), to_string(colorspace_)));
+    sat_ = std::make_shared<detail::SatCache>();
+    sat_->file = table;
+    sat_->name = name;
+}
+
+bool Texture::sat_from_file() const { return sat_ && !sat_->file.empty(); }
 
 double Texture::sat_seconds(int order) const {
     if (!sat_ || order < 1 || order > 2) return 0;

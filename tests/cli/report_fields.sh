@@ -18,6 +18,7 @@ run mknormal.1 mknormal h.exr -o n2.png
 run mkmip.4 mkmip n.png -o nn.exr --normal-map
 run mksat.1 mksat in.png -o o.sat.exr
 run mksat.2 mksat in.png -o o2.sat.exr --order 2
+run mksat.3 mksat in.png -o o3.sat.exr --texture
 run bake-noise.1 bake-noise -r 32 -o b.png
 run bake-marble.1 bake-marble -r 32 -o m.png
 run texrender.1 texrender --size 64x48 --strata 2 --sweep-frames 2 --compare nearest,trilinear -o t.png

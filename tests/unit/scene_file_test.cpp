@@ -72,6 +72,9 @@ TEST_CASE("scene file errors name the key path", "[scene_file]") {
     CHECK_THAT(with("/objects/0/shape", "cube"), Catch::Contains("objects[0].shape: \"cube\" is not a scene"));
     CHECK_THAT(with("/objects/0/material/texture/file", "nope.png"), Catch::Contains("objects[0].material.texture.file: no such file"));
     CHECK_THAT(with("/objects/0/material/texture/wrap", "sideways"), Catch::Contains("objects[0].material.texture.wrap:"));
+    CHECK_THAT(with("/objects/0/material/texture/sat", "nope.sat.exr"),
+               Catch::Contains("objects[0].material.texture.sat: no such file"));
+    CHECK_THAT(with("/objects/0/material/texture/sat", 1), Catch::Contains("objects[0].material.texture.sat: expected"));
     CHECK_THAT(with("/sampling/method", 3), Catch::Contains("sampling.method: expected a string, got 3"));
     CHECK_THAT(with("/lights", Json::array({Json{{"position", {0, 0, "a"}}}})),
                Catch::Contains("lights[0].position[2]: expected a number"));
@@ -228,6 +231,32 @@ TEST_CASE("scene file OBJ meshes: flat triangles, v flipped, errors named", "[sc
     std::ofstream(nouv) << "v 0 0 3\nv 1 0 3\nv 0 1 3\nf 1 2 3\n";
     j["objects"][0]["mesh"] = nouv;
     CHECK_THAT(error_of(j), Catch::Contains("objects[0].mesh: ") && Catch::Contains("texture coordinates"));
+}
+
+TEST_CASE("texbuild plan: mksat only where a summed-area table is read", "[scene_file][texbuild]") {
+    for (const std::string method : {"trilinear", "ewa", "sat", "sat-tent"}) {
+        const SceneFile f = parse_scene_file(plane_scene(8 * 1.1 * kOne, method), "s.json");
+        const SceneNeeds n = scene_needs(f);
+        const AssetGraph g = plan_assets(f, n, {.assets = "/tmp/a", .bin = "/opt/bin"});
+        const Json& entry = g.scene["objects"][0]["material"]["texture"];
+        if (method.rfind("sat", 0) != 0) {
+            CHECK_FALSE(n.textures[0].sat);
+            CHECK(g.jobs.size() == 1);
+            CHECK_FALSE(entry.contains("sat"));
+            continue;
+        }
+        CHECK(n.textures[0].sat);
+        REQUIRE(g.jobs.size() == 2);
+        const AssetJob& j = g.jobs[1];
+        CHECK(j.tool == "mksat");
+        CHECK(j.inputs == std::vector<std::string>{texture_file()});
+        CHECK(std::find(j.args.begin(), j.args.end(), "--texture") != j.args.end());
+        CHECK(*(std::find(j.args.begin(), j.args.end(), "--order") + 1) == (method == "sat" ? "1" : "2"));
+        CHECK(entry["sat"] == j.outputs[0]);
+        // The table sums level 0 whole, so level 0 is kept: no --finest, no region.
+        CHECK(std::find(g.jobs[0].args.begin(), g.jobs[0].args.end(), "--finest") == g.jobs[0].args.end());
+        CHECK(std::find(g.jobs[0].args.begin(), g.jobs[0].args.end(), "--region") == g.jobs[0].args.end());
+    }
 }
 
 TEST_CASE("texbuild plan: a texture no pixel reads keeps its 1x1 level only", "[scene_file][texbuild]") {

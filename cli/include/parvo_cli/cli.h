@@ -10,13 +10,22 @@
 // Exit status: 0 success, 1 runtime error ("tool: error: FILE: reason"), 2 usage error.
 #pragma once
 #include <parvo/enums.h>
+#include <parvo/image.h>
 
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace parvo::cli {
+
+// --colorspace: the file's own (auto) or an override.
+enum class ColorChoice { auto_, linear, srgb, raw };
+inline std::optional<ColorSpace> colorspace(ColorChoice c) {
+    if (c == ColorChoice::auto_) return std::nullopt;
+    return c == ColorChoice::linear ? ColorSpace::linear : c == ColorChoice::srgb ? ColorSpace::srgb : ColorSpace::raw;
+}
 
 struct Common {
     bool quiet = false;
@@ -68,3 +77,12 @@ CLI::Option* add_enum(CLI::App& app, const std::string& name, E& value, const st
 const char* tool_name();  // set by run()
 
 }  // namespace parvo::cli
+
+template <> struct parvo::EnumNames<parvo::cli::ColorChoice> {
+    static constexpr std::string_view what = "colour space";
+    static constexpr std::pair<parvo::cli::ColorChoice, std::string_view> names[] = {
+        {parvo::cli::ColorChoice::auto_, "auto"},
+        {parvo::cli::ColorChoice::linear, "linear"},
+        {parvo::cli::ColorChoice::srgb, "srgb"},
+        {parvo::cli::ColorChoice::raw, "raw"}};
+};

@@ -7,7 +7,8 @@
 //
 // One job per tool run, chained through files: a texture file → mkmip (levels F..C and the uv
 // region read, or RIP levels when the method reads them); a bake → bake-noise at the resolution that carries level
-// F → mkmip. Every job depends on its input files, on the scene file and on the tool's binary
+// F → mkmip; where the method reads a summed-area table, mksat --texture from the same input
+// (the built scene's entry gets "sat", so texrender reads it instead of summing at load). Every job depends on its input files, on the scene file and on the tool's binary
 // (implicit), so editing the scene or rebuilding a tool reruns exactly the jobs it affects.
 // `full` plans the unreduced assets (every level, the bake at its full resolution) for
 // comparisons. Paths are absolute, so the same graph runs from any directory or host that

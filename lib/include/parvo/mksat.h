@@ -5,7 +5,8 @@
 //
 // The report holds the storage chosen (and why), sizes, times (read/build/write), throughput,
 // peak memory, the stated bounds and, with `measure`, the error measured against brute-force
-// sums (parvo/sat_check.h). Pitfalls: the output must be OpenEXR; it may not be the input.
+// sums (parvo/sat_check.h). With sat.texture_values, set read.colorspace to the texture's (the
+// default, raw, sums data as stored). Pitfalls: the output must be OpenEXR; it may not be the input.
 #pragma once
 #include <parvo/io.h>
 #include <parvo/report.h>

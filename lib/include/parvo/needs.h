@@ -20,8 +20,8 @@
 //     finest level; octaves = what the bake's grid carries at that size (solid.h Bands).
 //   mkmip --region u0,v0,u1,v1    texels of every level outside the uv rectangle read are
 //     zeroed (they compress to nearly nothing; no lookup reads them).
-//   RIP maps are made only when the method reads them; sat methods read a table texrender
-//   builds in memory from level 0 (every texel counts), so level 0 stays whole.
+//   RIP maps are made only when the method reads them; sat methods read level 0's table
+//   (every texel counts), so level 0 stays whole and `sat` says texbuild adds mksat --texture.
 //
 // Relief: bump and normal maps are replayed like colour maps (the same sampler reads them);
 // `matters` says whether they change any pixel at all: the object is lit (a light with

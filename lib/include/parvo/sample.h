@@ -76,6 +76,7 @@ struct TextureOptions {
     ReadOptions read;
 };
 
+class Sat;
 namespace detail { struct SatCache; struct SatTable; }
 
 // One level: width × height texels of 4 floats.
@@ -116,6 +117,11 @@ public:
     const detail::SatTable& sat_table(int order) const;
     double sat_seconds(int order) const;  // 0 until built
     std::size_t sat_bytes(int order) const;
+    // Those lookups read `table` instead (mksat --texture: SatOptions::texture_values of this
+    // texture's level 0, same size, channels and colour space; order >= the method's). Throws
+    // Error naming `name` when it does not match.
+    void use_sat(const Sat& table, const std::string& name);
+    bool sat_from_file() const;
 
 private:
     void finish();
@@ -124,6 +130,9 @@ private:
     Wrap wrap_;
     std::array<float, 4> mean_{};
     std::size_t nonfinite_ = 0;
+    ColorSpace colorspace_ = ColorSpace::raw;  // of the source's level 0, and its channels
+    std::vector<std::string> names_;
+    int alpha_ = -1;
     std::shared_ptr<detail::SatCache> sat_;
     friend struct TextureBuilder;
 };

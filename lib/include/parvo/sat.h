@@ -36,7 +36,9 @@
 //   black, clamp, periodic.
 //
 // Pitfalls: tables sum the stored values — decode sRGB and premultiply first (parvo/color.h)
-// if you need linear light. A NaN poisons every entry below and right of it, so non-finite
+// if you need linear light, or set texture_values: then the table sums what Texture's sat
+// lookups read (colour decoded to linear light by the image's colour space, alpha
+// premultiplied, |v| <= 1e38), the file records it, and Texture::use_sat accepts the table. A NaN poisons every entry below and right of it, so non-finite
 // input is an error unless fix_nan repairs it. Order 2/3 tables need exact storage (integer
 // input, or float input in fixed point), 8-16 bytes per entry and channel. The builder uses
 // AVX2 and AVX-512 where the CPU has them (checked at run time), with the same bits as without
@@ -73,6 +75,7 @@ struct SatOptions {
     int order = 1;                  // 1 box (Crow), 2 tent, 3 quadratic B-spline
     FixNan fix_nan = FixNan::none;  // none: non-finite input is an Error naming count and place
     std::size_t max_memory = 0;     // bytes the table may take; 0 = no cap
+    bool texture_values = false;    // sum texture values (see Pitfalls), stored as float32
     std::function<void(double)> progress;  // fraction done, called from one thread at a time
 };
 
@@ -99,6 +102,8 @@ public:
     std::uint64_t max_exact_area() const;  // texels a box may cover and stay exact (0: float)
     std::size_t repaired() const;   // non-finite texels fix_nan replaced
     const std::string& note() const;  // why this storage was chosen
+    bool texture_values() const;    // sums texture values (SatOptions::texture_values)
+    ColorSpace source_colorspace() const;  // the input's colour space as it was read
     std::size_t table_bytes() const;
     std::size_t nonfinite_entries() const;  // NaN/Inf entries: 0 for every table build_sat makes
 

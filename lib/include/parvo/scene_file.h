@@ -78,6 +78,7 @@ struct TextureSource {
     Wrap wrap{WrapMode::periodic, WrapMode::periodic};
     Filter filter = Filter::box;
     bool raw = false;        // data maps (ks, shininess, heights, normals): never linearized
+    std::string sat;         // a table sat lookups read (mksat --texture); empty: built at load
     MapSlot slot = MapSlot::color;
     // Normal maps: `file` holds heights that mknormal turns into normals (× strength).
     bool heights = false;
