@@ -300,7 +300,8 @@ PARVO_INLINE void batch(const Lattice& L, const double* xs, const double* ys, co
             split_slow(z, m, Cell::shift, ck, fz);
         }
         // Where the cell changes: a vectorised compare, then memchr finds each run's end.
-        for (std::size_t q = 0; q < m; ++q)
+        // A signed index: q - 1 at q = 0 must be -1, not an unsigned offset that wraps (UBSan).
+        for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(m); ++q)
             change[q] = (ci[q] != ci[q - 1]) | (cj[q] != cj[q - 1]) | (ck[q] != ck[q - 1]);
         float* o = out + s;
         auto run_end = [&](std::size_t q) {
