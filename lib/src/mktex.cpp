@@ -55,6 +55,35 @@ DataType level_storage(DataType source, const std::string& output, const Texture
     return source == DataType::half && ext != "exr" ? DataType::float32 : source;
 }
 
+// Every RIP level (lx, ly): size, time and, measured, its error against the direct double
+// reference of that size, beside the other construction's (a RIP level is a MIP step along
+// each axis, so a cascade drifts the same way).
+Json rip_levels_json(const RipMap& r, const Image& source, const PyramidOptions& po, bool measure, Json& rep) {
+    RipMap other;
+    if (measure) {
+        PyramidOptions q = po;
+        q.construction = cascades(po) ? Construction::direct : Construction::cascade;
+        q.progress = nullptr;
+        Stopwatch so;
+        other = build_rip(source, q);
+        rep[cascades(po) ? "direct_build_seconds" : "cascade_build_seconds"] = so.seconds();
+    }
+    Json out = Json::array();
+    for (int ly = 0; ly < r.ny; ++ly)
+        for (int lx = 0; lx < r.nx; ++lx) {
+            const Image& lv = r.at(lx, ly);
+            Json j = {{"lx", lx}, {"ly", ly}, {"width", lv.width()}, {"height", lv.height()},
+                      {"seconds", r.seconds[std::size_t(ly) * r.nx + lx]}};
+            if (measure) {
+                const auto ref = resample_reference(source, lv.width(), lv.height(), po);
+                j["error"] = to_json(level_error(lv, ref));
+                j[cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(other.at(lx, ly), ref));
+            }
+            out.push_back(j);
+        }
+    return out;
+}
+
 }  // namespace
 
 Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
@@ -92,7 +121,7 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
         sw.reset();
         write_rip(output, r, o.write);
         write_s = sw.seconds();
-        rep["levels"] = {{"x", r.nx}, {"y", r.ny}};
+        rep["levels"] = {{"x", r.nx}, {"y", r.ny}, {"rip", rip_levels_json(r, reference_src, po, o.measure, rep)}};
     } else {
         Pyramid p;
         try {

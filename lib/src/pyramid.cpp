@@ -294,6 +294,7 @@ RipMap build_rip(Image source, const PyramidOptions& opt) {
     r.rounding = opt.rounding;
     r.wrap = opt.wrap;
     r.levels.resize(std::size_t(r.nx) * r.ny);
+    r.seconds.assign(r.levels.size(), 0.0);
     Builder b(src, opt, max_abs);
     b.measure_coverage();
     for (auto [w, _] : xs)
@@ -301,11 +302,15 @@ RipMap build_rip(Image source, const PyramidOptions& opt) {
     Working column;  // level (0, ly), the start of row ly
     for (int ly = 0; ly < r.ny; ++ly) {
         const int h = ys[ly].second;
+        Stopwatch sw;
         if (ly > 0) column = b.step(cascades(opt) && ly > 1 ? &column : nullptr, src.width(), h, &r.at(0, ly));
+        r.seconds[std::size_t(ly) * r.nx] = ly > 0 ? sw.seconds() : 0.0;
         Working prev;
         for (int lx = 1; lx < r.nx; ++lx) {
             const Working* from = ly == 0 ? (lx > 1 && cascades(opt) ? &prev : nullptr) : (cascades(opt) ? (lx > 1 ? &prev : &column) : nullptr);
+            sw.reset();
             prev = b.step(from, xs[lx].first, h, &r.at(lx, ly));
+            r.seconds[std::size_t(ly) * r.nx + lx] = sw.seconds();
             b.tick(xs[lx].first, h);
         }
     }

@@ -15,6 +15,19 @@ oiiotool --info -v "$T/mip.exr" | grep -q 'wrapmodes: "periodic,mirror"' && ok |
 oiiotool --info -v "$T/mip.exr" | grep -q 'openexr:roundingmode: 1' && ok || fail "exr rounding mode not recorded"
 idiff "$T/rgba.exr" "$T/mip.exr" >/dev/null && ok || fail "level 0 changed"
 expect_status 0 mkmip "$T/rgba.exr" -o "$T/rip.exr" --layout rip
+# The RIP report: every (lx, ly) level with its size, time and error against the direct reference.
+expect_status 0 mkmip "$T/rgba.exr" -o "$T/rip2.exr" --layout rip --filter lanczos3 --report "$T/rip.json"
+python3 - "$T/rip.json" <<'PY' && ok || fail "RIP report lacks per-level errors"
+import json, math, sys
+r = json.load(open(sys.argv[1])); L = r["levels"]
+assert len(L["rip"]) == L["x"] * L["y"], L
+for e in L["rip"]:
+    assert e["width"] >= 1 and e["height"] >= 1 and e["seconds"] >= 0
+    for k in ("error", "direct_error" if r["settings"]["construction"] == "cascade" else "cascade_error"):
+        assert math.isfinite(e[k]["rmse"]) and e[k]["rmse"] < 0.05, (e, k)
+top = [e for e in L["rip"] if e["lx"] == 0 and e["ly"] == 0][0]
+assert (top["width"], top["height"]) == (L["rip"][0]["width"], L["rip"][0]["height"])
+PY
 exrheader "$T/rip.exr" 2>/dev/null | grep -qi "ripmap" && ok || { oiiotool --info -v "$T/rip.exr" | grep -qi rip && ok || fail "no RIP map header"; }
 expect_status 0 mkmip "$T/in.png" -o "$T/w.png" --layout williams
 [ "$(oiiotool --info "$T/w.png" | sed -E 's/^[^:]*: *([0-9]+) x +([0-9]+).*/\1x\2/')" = "1034x600" ] && ok || fail "williams size"

@@ -78,6 +78,7 @@ struct Pyramid {
 struct RipMap {
     int nx = 0, ny = 0;         // level counts along x and y
     std::vector<Image> levels;  // row-major: levels[ly * nx + lx]
+    std::vector<double> seconds;  // filtering time of each level (0 for level (0, 0))
     Rounding rounding = Rounding::down;
     Wrap wrap;
     Image& at(int lx, int ly) { return levels[std::size_t(ly) * nx + lx]; }
