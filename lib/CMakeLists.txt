@@ -27,6 +27,10 @@ set_source_files_properties(src/normal.cpp src/normal_kernels.cpp PROPERTIES COM
 # OIIO and OpenEXR stay private: only src/io*.cpp include them.
 target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
   fmt::fmt nlohmann_json::nlohmann_json ${PARVO_OPENVDB_LIBRARY} ${PARVO_DEFLATE_LIBRARY} tinyobjloader::tinyobjloader PUBLIC TBB::tbb)
+# A sanitized library needs the sanitizer runtimes wherever it is linked, find_package included.
+if(PARVO_SANITIZE)
+  target_link_options(parvo INTERFACE -fsanitize=address,undefined)
+endif()
 set_target_properties(parvo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME parvo)
 
