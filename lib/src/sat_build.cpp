@@ -156,11 +156,11 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
         t.buf.resize(n);
         t.scratch.resize(K::needs_scratch ? n : 0);
         t.mx.assign(std::size_t(c), 0.0);
-        t.abs.assign(std::size_t(std::max(c, 4)), 0.0);
+        t.abs.assign(std::size_t(std::max(c, 16)), 0.0);
         free_list.push_back(&t);
     }
     std::mutex pool_mutex;
-    const int lanes = std::max(c, 4);
+    const int lanes = std::max(c, 16);  // the kernels' lanes of sum |v - offset| (see sat_kernels.h)
     std::vector<double> strip_abs(std::size_t(strips) * lanes, 0.0);
     std::vector<A> above(n, A(0));  // column totals of every strip so far
     int next = 0;
@@ -315,9 +315,11 @@ struct FloatKernel {
     const double* offset_row;  // offset[ch] repeated per pixel: pass 1 is one vector loop
     bool strip_totals(int y0, int y1, A* tot) const {
         const int c = img.channels();
-        if constexpr (std::is_same_v<In, float>) {  // AVX2 or its scalar twin: the same bits
+        if constexpr (std::is_same_v<In, float>) {  // AVX-512, AVX2 or the scalar twin: the same bits
             const std::size_t n = std::size_t(img.width()) * c;
-            if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available())
+            if ((c == 1 || c == 2 || c == 4) && kernels::avx512::available())
+                kernels::avx512::totals_f32(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
+            else if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available())
                 kernels::avx2::totals_f32(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
             else
                 kernels::float_totals(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
@@ -333,6 +335,8 @@ struct FloatKernel {
         if constexpr (std::is_same_v<In, float>) {
             if (c == 1 && kernels::avx2::available())
                 return kernels::avx2::row_f32_c1(in, prev, acc, out, w, offset[0], mx, abs);
+            if (c == 4 && kernels::avx512::available())
+                return kernels::avx512::row_f32_c4(in, prev, acc, out, w, offset, mx, abs, stream);
             if (c == 4 && kernels::avx2::available())
                 return kernels::avx2::row_f32_c4(in, prev, acc, out, w, offset, mx, abs, stream);
         }

@@ -135,29 +135,17 @@ void float_row_c1_tail(const In* in, const double* prev, double* acc, Word* out,
     }
 }
 
-// Four channels, pixels in pairs: s0 = s + p0, s = s + (p0 + p1).
+// Four channels, pixels in pairs from an even x: s0 = s + p0, s = s + (p0 + p1). |v - offset|
+// goes to lane (x % 4) * 4 + channel of 16, so the SIMD twins have no chain of additions there.
 template <class In, class Word>
-void float_row_c4_tail(const In* in, const double* prev, double* acc, Word* out, const double* off, double* s,
-                       double* mx, double* abs) {
-    for (int c = 0; c < 4; ++c) {  // one last pixel
-        const double p = double(in[c]) - off[c];
-        abs[c] += std::abs(p);
-        const double a = acc[c] = prev[c] + (s[c] + p);
-        track_max(mx + c, std::abs(a));
-        if (out) out[c] = Word(a);
-    }
-}
-template <class In, class Word>
-void float_row_c4(const In* in, const double* prev, double* acc, Word* out, int w, const double* off, double* mx,
-                  double* abs) {
-    double s[4] = {0, 0, 0, 0};
-    int x = 0;
+void float_row_c4_from(const In* in, const double* prev, double* acc, Word* out, int x, int w, const double* off,
+                       double* s, double* mx, double* abs) {
     for (; x + 2 <= w; x += 2)
         for (int c = 0; c < 4; ++c) {
             const std::size_t i = std::size_t(x) * 4 + c;
             const double p0 = double(in[i]) - off[c], p1 = double(in[i + 4]) - off[c];
-            abs[c] += std::abs(p0);
-            abs[c] += std::abs(p1);
+            abs[(x % 4) * 4 + c] += std::abs(p0);
+            abs[(x % 4) * 4 + 4 + c] += std::abs(p1);
             const double s0 = s[c] + p0;
             s[c] = s[c] + (p0 + p1);
             const double a0 = acc[i] = prev[i] + s0;
@@ -166,10 +154,21 @@ void float_row_c4(const In* in, const double* prev, double* acc, Word* out, int 
             track_max(mx + c, std::abs(a1));
             if (out) out[i] = Word(a0), out[i + 4] = Word(a1);
         }
-    if (x < w) {
-        const std::size_t i = std::size_t(x) * 4;
-        float_row_c4_tail(in + i, prev + i, acc + i, out ? out + i : nullptr, off, s, mx, abs);
-    }
+    if (x < w)
+        for (int c = 0; c < 4; ++c) {  // one last pixel
+            const std::size_t i = std::size_t(x) * 4 + c;
+            const double p = double(in[i]) - off[c];
+            abs[(x % 4) * 4 + c] += std::abs(p);
+            const double a = acc[i] = prev[i] + (s[c] + p);
+            track_max(mx + c, std::abs(a));
+            if (out) out[i] = Word(a);
+        }
+}
+template <class In, class Word>
+void float_row_c4(const In* in, const double* prev, double* acc, Word* out, int w, const double* off, double* mx,
+                  double* abs) {
+    double s[4] = {0, 0, 0, 0};
+    float_row_c4_from(in, prev, acc, out, 0, w, off, s, mx, abs);
 }
 
 // Any other channel count: plain running sums.
@@ -209,6 +208,10 @@ namespace avx512 {
 bool available();  // AVX-512 F+BW, and neither PARVO_NO_SIMD nor PARVO_NO_AVX512 set
 void row_u8_u32_c1(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w,
                    std::uint32_t carry);
+void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std::size_t n, const double* off, int c);
+template <class Word>
+void row_f32_c4(const float* in, const double* prev, double* acc, Word* out, int w, const double* off, double* mx,
+                double* abs, bool stream);
 }  // namespace avx512
 
 }  // namespace parvo::detail::kernels

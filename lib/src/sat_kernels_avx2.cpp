@@ -195,36 +195,41 @@ void row_f32_c1(const float* in, const double* prev, double* acc, Word* out, int
         float_row_c1_tail(in + x, prev + x, acc + x, out ? out + x : nullptr, w - x, off, _mm256_cvtsd_f64(carry), mx, abs4);
 }
 
-// Float, four channels: pairs of pixels as in sat_kernels.h's float_row_c4.
+// Float, four channels: pairs of pixels as in sat_kernels.h's float_row_c4, two pairs a step
+// (one accumulator per lane group of |v - offset|).
 template <int Mode, class Word>  // Mode 0: no out, 1: out, 2: out streamed
 void row_f32_c4_impl(const float* in, const double* prev, double* acc, Word* out, int w, const double* off, double* mx,
                      double* abs) {
     const __m256d o = _mm256_loadu_pd(off), sign = _mm256_set1_pd(-0.0);
-    __m256d s = _mm256_setzero_pd(), m = _mm256_loadu_pd(mx), a = _mm256_loadu_pd(abs);
+    __m256d s = _mm256_setzero_pd(), m = _mm256_loadu_pd(mx), a[4];
+    for (int k = 0; k < 4; ++k) a[k] = _mm256_loadu_pd(abs + 4 * k);
     int x = 0;
-    for (; x + 2 <= w; x += 2) {
-        const __m256d p0 = _mm256_sub_pd(load4(in + 4 * x), o), p1 = _mm256_sub_pd(load4(in + 4 * x + 4), o);
-        a = _mm256_add_pd(a, _mm256_andnot_pd(sign, p0));
-        a = _mm256_add_pd(a, _mm256_andnot_pd(sign, p1));
+    auto pair = [&](std::size_t i, __m256d& a0, __m256d& a1) {
+        const __m256d p0 = _mm256_sub_pd(load4(in + i), o), p1 = _mm256_sub_pd(load4(in + i + 4), o);
+        a0 = _mm256_add_pd(a0, _mm256_andnot_pd(sign, p0));
+        a1 = _mm256_add_pd(a1, _mm256_andnot_pd(sign, p1));
         const __m256d s0 = _mm256_add_pd(s, p0);
         s = _mm256_add_pd(s, _mm256_add_pd(p0, p1));
-        const __m256d a0 = _mm256_add_pd(_mm256_loadu_pd(prev + 4 * x), s0);
-        const __m256d a1 = _mm256_add_pd(_mm256_loadu_pd(prev + 4 * x + 4), s);
-        _mm256_storeu_pd(acc + 4 * x, a0);
-        _mm256_storeu_pd(acc + 4 * x + 4, a1);
-        m = _mm256_max_pd(_mm256_andnot_pd(sign, a0), m);
-        m = _mm256_max_pd(_mm256_andnot_pd(sign, a1), m);
-        if constexpr (Mode == 1) store4(out + 4 * x, a0), store4(out + 4 * x + 4, a1);
-        if constexpr (Mode == 2) stream4(out + 4 * x, a0), stream4(out + 4 * x + 4, a1);
+        const __m256d e0 = _mm256_add_pd(_mm256_loadu_pd(prev + i), s0);
+        const __m256d e1 = _mm256_add_pd(_mm256_loadu_pd(prev + i + 4), s);
+        _mm256_storeu_pd(acc + i, e0);
+        _mm256_storeu_pd(acc + i + 4, e1);
+        m = _mm256_max_pd(_mm256_andnot_pd(sign, e0), m);  // max_pd(new, m): NaN never replaces m
+        m = _mm256_max_pd(_mm256_andnot_pd(sign, e1), m);
+        if constexpr (Mode == 1) store4(out + i, e0), store4(out + i + 4, e1);
+        if constexpr (Mode == 2) stream4(out + i, e0), stream4(out + i + 4, e1);
+    };
+    for (; x + 4 <= w; x += 4) {
+        pair(std::size_t(x) * 4, a[0], a[1]);
+        pair(std::size_t(x) * 4 + 8, a[2], a[3]);
     }
     if (Mode == 2) _mm_sfence();
     _mm256_storeu_pd(mx, m);
-    _mm256_storeu_pd(abs, a);
+    for (int k = 0; k < 4; ++k) _mm256_storeu_pd(abs + 4 * k, a[k]);
     if (x < w) {
         double sv[4];
         _mm256_storeu_pd(sv, s);
-        const std::size_t i = std::size_t(x) * 4;
-        float_row_c4_tail(in + i, prev + i, acc + i, out ? out + i : nullptr, off, sv, mx, abs);
+        float_row_c4_from(in, prev, acc, out, x, w, off, sv, mx, abs);
     }
 }
 template <class Word>

@@ -523,9 +523,11 @@ private:
 }  // namespace
 
 TEST_CASE("AVX-512, AVX2 and scalar builders, streamed or not, give the same bits", "[sat]") {
-    for (auto [c, h] : {std::pair{1, 37}, std::pair{4, 37}, std::pair{1, 45}, std::pair{2, 45}}) {  // strips of 5 and 6 rows
+    // Strips of 5 and 6 rows; width 1030 starts the rows on every 16-byte phase of a cache line.
+    for (auto [c, h, w] : {std::tuple{1, 37, 1027}, std::tuple{4, 37, 1027}, std::tuple{1, 45, 1027}, std::tuple{2, 45, 1027},
+                           std::tuple{4, 45, 1030}}) {
         for (DataType type : {DataType::uint8, DataType::float32}) {
-            const Image img = noise(1027, h, c, type, 73 + c, 3.0, -1.0);
+            const Image img = noise(w, h, c, type, 73 + c, 3.0, -1.0);
             for (SatStorage st : {SatStorage::automatic, SatStorage::float64}) {
                 SatOptions o;
                 o.storage = st;
@@ -542,7 +544,7 @@ TEST_CASE("AVX-512, AVX2 and scalar builders, streamed or not, give the same bit
                 const Sat streamed_scalar = with({{"PARVO_SAT_STREAM", "1"}, {"PARVO_NO_SIMD", "1"}});
                 INFO(c << " channels " << to_string(type) << " " << to_string(simd.storage()));
                 for (int y = 0; y <= img.height(); ++y) {
-                    const std::size_t row = simd.word_bytes() * c * 1028;
+                    const std::size_t row = simd.word_bytes() * c * std::size_t(w + 1);
                     REQUIRE(std::memcmp(simd.entry(0, y), scalar.entry(0, y), row) == 0);
                     REQUIRE(std::memcmp(simd.entry(0, y), avx2.entry(0, y), row) == 0);
                     REQUIRE(std::memcmp(simd.entry(0, y), streamed.entry(0, y), row) == 0);
