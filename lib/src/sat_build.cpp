@@ -25,7 +25,6 @@
 #include <limits>
 #include <mutex>
 #include <sys/mman.h>
-#include <unistd.h>
 
 namespace parvo {
 namespace detail {
@@ -507,10 +506,10 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
     d.offset.assign(std::size_t(d.c), 0.0);
     const std::size_t bytes = std::size_t(d.w + 1) * (d.h + 1) * d.c * d.word();
     if (d.table.size() != bytes) d.table = SatBuffer(bytes);
-    // Stream the table past the cache only when it could not stay there anyway.
-    const long llc = ::sysconf(_SC_LEVEL3_CACHE_SIZE);
-    const char* force = std::getenv("PARVO_SAT_STREAM");  // 0/1 overrides, for tests
-    const bool stream = force ? *force == '1' : double(bytes) > 2.0 * double(llc > 0 ? llc : 32L << 20);
+    // Plain stores unless PARVO_SAT_STREAM=1 (tests): streaming stores measured 10-20% slower at
+    // every size tried (8-bit and float tables of 256 MiB to 2 GiB, AMD EPYC, oneTBB on 2 cores).
+    const char* force = std::getenv("PARVO_SAT_STREAM");
+    const bool stream = force && *force == '1';
     if (is_integer(img.storage()) && is_exact(d.storage)) {
         d.unit = 1.0 / integer_max_code(img.storage());
         d.max_code = integer_max_code(img.storage());

@@ -90,10 +90,9 @@ void totals_f32(const float* in, std::size_t stride, int rows, double* tot, std:
     }
 }
 
-// A non-null `out` means the table is much larger than the last-level cache: the row then goes
-// out with streaming stores (not read again soon, and no read of every output line before
-// writing it) while prev/acc, a cached buffer, carries the column sums. Otherwise acc is the
-// table row itself and prev the row above it, as in cv::integral.
+// A non-null `out` means streaming (PARVO_SAT_STREAM=1): the row goes out with streaming
+// stores while prev/acc, a cached buffer, carries the column sums. Otherwise acc is the table
+// row itself and prev the row above it, as in cv::integral.
 template <bool NT>
 void row_u8_u32_c1_impl(const std::uint8_t* in, const std::uint32_t* prev, std::uint32_t* acc, std::uint32_t* out, int w,
                         std::uint32_t s) {
