@@ -4,7 +4,7 @@
 // tables are bit-identical on any machine). A oneTBB pipeline runs, per strip: column totals
 // (parallel), the running sum of totals above the strip (serial, in order), then the strip's
 // rows (parallel): row prefix sums in registers, added to the column accumulator row. The
-// strip's input is still in cache for the second read, and every output entry is written once.
+// strip's input is still in cache (L3) for the second read, and every output entry is written once.
 #include "sat_internal.h"
 #include "sat_kernels.h"
 
@@ -12,6 +12,7 @@
 
 #include <Imath/half.h>
 #include <fmt/format.h>
+#include <tbb/cache_aligned_allocator.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
@@ -24,7 +25,6 @@
 #include <limits>
 #include <mutex>
 #include <sys/mman.h>
-#include <unistd.h>
 
 namespace parvo {
 namespace detail {
@@ -127,6 +127,10 @@ private:
     std::mutex m_;
 };
 
+// Row buffers from oneTBB's allocator, which keeps freed blocks for the next build: malloc would
+// map and unmap them each time (page faults, and TLB shootdowns on the other threads).
+template <class T> using Row = std::vector<T, tbb::cache_aligned_allocator<T>>;
+
 // Runs the strip pipeline for one kernel. K provides: In (input element), A (accumulator),
 // Word (stored), row(y, scratch) -> const In*, and the static kernels in sat_kernels.h.
 template <class K>
@@ -137,7 +141,10 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
     const int w = d.w, h = d.h, c = d.c;
     const std::size_t n = std::size_t(w) * c;
     const std::size_t in_row_bytes = std::max<std::size_t>(1, n * sizeof(In));
-    int sh = int(std::clamp<std::size_t>((std::size_t(768) << 10) / in_row_bytes, 1, 1024));
+    // Strips of about 4 MiB of input: each strip costs a few passes over n-wide rows, and the
+    // second read comes from L3 anyway (measured: 4096² 4-channel float builds ~15% faster than
+    // with 768 KiB strips that would fit L2).
+    int sh = int(std::clamp<std::size_t>((std::size_t(4) << 20) / in_row_bytes, 1, 1024));
     sh = std::max(1, std::min(sh, (h + 7) / 8));
     const int strips = (h + sh - 1) / sh;
     d.strips = strips;
@@ -145,8 +152,8 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
 
     struct Token {
         int strip = 0;
-        std::vector<A> buf;
-        std::vector<In> scratch;
+        Row<A> buf;
+        Row<In> scratch;
         std::vector<double> mx, abs;
     };
     const int ntokens = std::max(2, 2 * tbb::this_task_arena::max_concurrency() + 1);
@@ -156,13 +163,13 @@ void run_strips(SatData& d, const K& k, const std::function<void(double)>& progr
         t.buf.resize(n);
         t.scratch.resize(K::needs_scratch ? n : 0);
         t.mx.assign(std::size_t(c), 0.0);
-        t.abs.assign(std::size_t(std::max(c, 4)), 0.0);
+        t.abs.assign(std::size_t(std::max(c, 16)), 0.0);
         free_list.push_back(&t);
     }
     std::mutex pool_mutex;
-    const int lanes = std::max(c, 4);
+    const int lanes = std::max(c, 16);  // the kernels' lanes of sum |v - offset| (see sat_kernels.h)
     std::vector<double> strip_abs(std::size_t(strips) * lanes, 0.0);
-    std::vector<A> above(n, A(0));  // column totals of every strip so far
+    Row<A> above(n, A(0));  // column totals of every strip so far
     int next = 0;
 
     tbb::parallel_pipeline(
@@ -315,9 +322,11 @@ struct FloatKernel {
     const double* offset_row;  // offset[ch] repeated per pixel: pass 1 is one vector loop
     bool strip_totals(int y0, int y1, A* tot) const {
         const int c = img.channels();
-        if constexpr (std::is_same_v<In, float>) {  // AVX2 or its scalar twin: the same bits
+        if constexpr (std::is_same_v<In, float>) {  // AVX-512, AVX2 or the scalar twin: the same bits
             const std::size_t n = std::size_t(img.width()) * c;
-            if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available())
+            if ((c == 1 || c == 2 || c == 4) && kernels::avx512::available())
+                kernels::avx512::totals_f32(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
+            else if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available())
                 kernels::avx2::totals_f32(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
             else
                 kernels::float_totals(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
@@ -333,6 +342,8 @@ struct FloatKernel {
         if constexpr (std::is_same_v<In, float>) {
             if (c == 1 && kernels::avx2::available())
                 return kernels::avx2::row_f32_c1(in, prev, acc, out, w, offset[0], mx, abs);
+            if (c == 4 && kernels::avx512::available())
+                return kernels::avx512::row_f32_c4(in, prev, acc, out, w, offset, mx, abs, stream);
             if (c == 4 && kernels::avx2::available())
                 return kernels::avx2::row_f32_c4(in, prev, acc, out, w, offset, mx, abs, stream);
         }
@@ -504,10 +515,10 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
     d.offset.assign(std::size_t(d.c), 0.0);
     const std::size_t bytes = std::size_t(d.w + 1) * (d.h + 1) * d.c * d.word();
     if (d.table.size() != bytes) d.table = SatBuffer(bytes);
-    // Stream the table past the cache only when it could not stay there anyway.
-    const long llc = ::sysconf(_SC_LEVEL3_CACHE_SIZE);
-    const char* force = std::getenv("PARVO_SAT_STREAM");  // 0/1 overrides, for tests
-    const bool stream = force ? *force == '1' : double(bytes) > 2.0 * double(llc > 0 ? llc : 32L << 20);
+    // Plain stores unless PARVO_SAT_STREAM=1 (tests): streaming stores measured 10-20% slower at
+    // every size tried (8-bit and float tables of 256 MiB to 2 GiB, AMD EPYC, oneTBB on 2 cores).
+    const char* force = std::getenv("PARVO_SAT_STREAM");
+    const bool stream = force && *force == '1';
     if (is_integer(img.storage()) && is_exact(d.storage)) {
         d.unit = 1.0 / integer_max_code(img.storage());
         d.max_code = integer_max_code(img.storage());
@@ -550,15 +561,28 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
         const int samples = std::min(d.h, 64);
         std::vector<double> row(std::size_t(d.w) * d.c), sum(std::size_t(d.c), 0.0);
         for (int i = 0; i < samples; ++i) {
-            img.get_row(int((long(i) * d.h) / samples), row.data());
-            for (std::size_t j = 0; j < row.size(); ++j) sum[j % d.c] += row[j];
+            const int y = int((long(i) * d.h) / samples);
+            const bool f32 = img.storage() == DataType::float32;  // read in place: the same doubles
+            if (!f32) img.get_row(y, row.data());
+            kernels::by_channels(d.c, [&]<int C>() {  // per channel in pixel order, in registers for 1-4
+                const int c = C ? C : d.c;
+                double regs[C ? C : 1];
+                double* s = C ? regs : sum.data();
+                if (C) std::copy(sum.begin(), sum.end(), regs);
+                auto add = [&](const auto* r) {
+                    for (std::size_t j = 0; j < row.size(); j += std::size_t(c))
+                        for (int ch = 0; ch < c; ++ch) s[ch] += double(r[j + std::size_t(ch)]);
+                };
+                f32 ? add(img.row<float>(y)) : add(row.data());
+                if (C) std::copy(regs, regs + c, sum.begin());
+            });
         }
         for (int ch = 0; ch < d.c; ++ch) {
             const double m = sum[ch] / (double(samples) * d.w);
             d.offset[ch] = std::isfinite(m) ? double(float(m)) : 0.0;  // float: exact in either word
         }
     }
-    std::vector<double> offset_row(std::size_t(d.w) * d.c);
+    Row<double> offset_row(std::size_t(d.w) * d.c);
     for (std::size_t i = 0; i < offset_row.size(); ++i) offset_row[i] = d.offset[i % d.c];
     with_word(d.storage, [&]<class W>() {
         if constexpr (std::is_floating_point_v<W>) {
