@@ -65,7 +65,9 @@ struct Block {
     }
     PARVO_INLINE void go(const Lattice& L, std::int64_t ni, std::int64_t nj, std::int64_t nk) {
         static constexpr std::uint64_t mul[3] = {kHashX, kHashY, kHashZ};
-        const std::int64_t d[3] = {ni - i, nj - j, nk - k};
+        // Wrapping differences (cells reach ±2^62): only 0 and ±1 matter, and those are exact.
+        auto step = [](std::int64_t a, std::int64_t b) { return std::int64_t(std::uint64_t(a) - std::uint64_t(b)); };
+        const std::int64_t d[3] = {step(ni, i), step(nj, j), step(nk, k)};
         const int moved = int(d[0] != 0) + int(d[1] != 0) + int(d[2] != 0);
         i = ni, j = nj, k = nk;
         const std::int64_t at[3] = {ni, nj, nk};
