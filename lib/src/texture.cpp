@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 
@@ -23,13 +24,22 @@ namespace {
 
 constexpr float kLimit = 1e38f;  // |texel| bound: differences of two texels stay finite
 
-TexLevel to_level(const Image& img, std::size_t& nonfinite) {
-    const ImageSpec& s = img.spec();
-    const int w = img.width(), h = img.height(), nc = img.channels(), a = s.alpha_channel;
+// The source channel of each RGBA texel channel, -1 for none (colour 0, alpha 1): the first
+// three non-alpha channels, grey replicated. Texture levels and table files share it.
+std::array<int, 4> rgba_sources(int nc, int alpha) {
     int col[3] = {0, 0, 0}, ncol = 0;
     for (int c = 0; c < nc && ncol < 3; ++c)
-        if (c != a) col[ncol++] = c;
+        if (c != alpha) col[ncol++] = c;
     if (ncol == 1) col[1] = col[2] = col[0];  // grey: replicate
+    std::array<int, 4> src{-1, -1, -1, alpha};
+    for (int k = 0; k < 3; ++k) src[std::size_t(k)] = (k < ncol || ncol == 1) ? col[k] : -1;
+    return src;
+}
+
+TexLevel to_level(const Image& img, std::size_t& nonfinite) {
+    const ImageSpec& s = img.spec();
+    const int w = img.width(), h = img.height(), nc = img.channels();
+    const std::array<int, 4> src = rgba_sources(nc, s.alpha_channel);
     TexLevel L;
     L.width = w;
     L.height = h;
@@ -43,8 +53,7 @@ TexLevel to_level(const Image& img, std::size_t& nonfinite) {
         for (int x = 0; x < w; ++x) {
             const float* p = row.data() + std::size_t(x) * nc;
             float* q = L.texels.data() + (std::size_t(y) * w + x) * 4;
-            for (int c = 0; c < 3; ++c) q[c] = (c < ncol || ncol == 1) ? p[col[c]] : 0.f;
-            q[3] = a >= 0 ? p[a] : 1.f;
+            for (int c = 0; c < 4; ++c) q[c] = src[std::size_t(c)] >= 0 ? p[src[std::size_t(c)]] : (c == 3 ? 1.f : 0.f);
             for (int c = 0; c < 4; ++c) {
                 if (std::isnan(q[c])) q[c] = 0.f, ++n_bad;
                 q[c] = std::clamp(q[c], -kLimit, kLimit);
@@ -131,12 +140,8 @@ detail::SatTable file_table(const Sat& file, const std::string& name, int alpha,
                                      "--texture --order 2)", name, file.order()));
     detail::SatTable st;
     st.sats = {file};
-    int col[3] = {0, 0, 0}, ncol = 0;
-    for (int c = 0; c < file.channels() && ncol < 3; ++c)
-        if (c != alpha) col[ncol++] = c;
-    if (ncol == 1) col[1] = col[2] = col[0];
-    for (int k = 0; k < 3; ++k) st.src[k] = (k < ncol || ncol == 1) ? col[k] : -1;
-    st.src[3] = alpha;
+    const std::array<int, 4> src = rgba_sources(file.channels(), alpha);
+    std::copy(src.begin(), src.end(), st.src);
     st.value[3] = 1.f;
     return st;
 }
