@@ -11,22 +11,38 @@ target_compile_options(parvo PRIVATE -O3)
 file(GLOB parvo_noise_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/noise*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/solid*.cpp)
 set_source_files_properties(${parvo_noise_sources} PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
-# OpenVDB (io_vdb.cpp) ships no CMake config Debian can use without Boost.Iostreams; its
-# headers need Boost's. tinyobjloader reads OBJ meshes (io_obj.cpp).
-find_path(PARVO_OPENVDB_INCLUDE openvdb/openvdb.h REQUIRED)
-find_path(PARVO_BOOST_INCLUDE boost/numeric/conversion/conversion_traits.hpp REQUIRED)
-find_library(PARVO_OPENVDB_LIBRARY openvdb REQUIRED)
+# tinyobjloader reads OBJ meshes (io_obj.cpp).
 find_package(tinyobjloader CONFIG REQUIRED)
 # libdeflate (Debian 12 ships no CMake config for it) deflates EXR ZIP tiles (io_exr_encode.cpp).
 find_path(PARVO_DEFLATE_INCLUDE libdeflate.h REQUIRED)
 find_library(PARVO_DEFLATE_LIBRARY deflate REQUIRED)
-target_include_directories(parvo SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE}
-  ${PARVO_DEFLATE_INCLUDE})
+target_include_directories(parvo SYSTEM PRIVATE ${PARVO_DEFLATE_INCLUDE})
 # sqrt without errno vectorizes (the argument is always >= 1 there); results are unchanged.
 set_source_files_properties(src/normal.cpp src/normal_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-# OIIO and OpenEXR stay private: only src/io*.cpp include them.
-target_link_libraries(parvo PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
-  fmt::fmt nlohmann_json::nlohmann_json ${PARVO_OPENVDB_LIBRARY} ${PARVO_DEFLATE_LIBRARY} tinyobjloader::tinyobjloader PUBLIC TBB::tbb)
+# OpenEXR stays private: only src/io*.cpp include it. OIIO and OpenVDB are in the plugin below.
+target_link_libraries(parvo PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
+  fmt::fmt nlohmann_json::nlohmann_json ${PARVO_DEFLATE_LIBRARY} tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS}
+  PUBLIC TBB::tbb)
+
+# libparvo_oiio.so: everything that needs OpenImageIO or OpenVDB, dlopened on first use so that
+# OpenEXR-only runs skip loading OIIO's 260 libraries (src/oiio_plugin.h). It carries its own
+# copy of the core objects it uses; --exclude-libs keeps those from being exported (not
+# -fvisibility=hidden: OpenVDB's templates keep static members that must stay shared).
+find_path(PARVO_OPENVDB_INCLUDE openvdb/openvdb.h REQUIRED)
+find_path(PARVO_BOOST_INCLUDE boost/numeric/conversion/conversion_traits.hpp REQUIRED)
+find_library(PARVO_OPENVDB_LIBRARY openvdb REQUIRED)
+file(GLOB parvo_oiio_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oiio/*.cpp)
+add_library(parvo_oiio MODULE ${parvo_oiio_sources})
+target_compile_options(parvo_oiio PRIVATE -O2)
+target_include_directories(parvo_oiio SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE})
+target_link_libraries(parvo_oiio PRIVATE parvo OpenImageIO::OpenImageIO ${PARVO_OPENVDB_LIBRARY} fmt::fmt)
+target_link_options(parvo_oiio PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+set_target_properties(parvo_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/parvo)
+install(TARGETS parvo_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/parvo)
+# Where oiio_load.cpp looks for it: beside installed tools, in this build tree, in the prefix.
+file(RELATIVE_PATH parvo_plugin_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/parvo)
+set_source_files_properties(src/oiio_load.cpp PROPERTIES COMPILE_DEFINITIONS
+  "PARVO_PLUGIN_FROM_BINDIR=\"${parvo_plugin_from_bindir}\";PARVO_PLUGIN_BUILD_DIR=\"${PROJECT_BINARY_DIR}/lib/parvo\";PARVO_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/parvo\"")
 # A sanitized library needs the sanitizer runtimes wherever it is linked, find_package included.
 if(PARVO_SANITIZE)
   target_link_options(parvo INTERFACE -fsanitize=address,undefined)
@@ -49,6 +65,6 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/parvo.pc.in ${CMAKE_CURRENT_BINARY_DI
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parvo.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 # A report inside Debian's oneTBB headers that OpenVDB instantiates (see the file).
 if(PARVO_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  set_source_files_properties(src/io_vdb.cpp PROPERTIES
+  set_source_files_properties(oiio/oiio_vdb.cpp PROPERTIES
     COMPILE_OPTIONS -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/sanitize-ignore.txt)
 endif()

@@ -6,8 +6,6 @@
 #include <map>
 #include <vector>
 
-#include <OpenImageIO/typedesc.h>
-
 #include <string>
 
 
@@ -30,14 +28,12 @@ private:
     int slot_ = -1;
 };
 
-// Writes one image with OIIO to `file` (a temporary path); errors name `shown` (the destination).
+// Writes one image with OIIO (the plugin) to `file` (a temporary path), checking for a full
+// disk; errors name `shown` (the destination).
 void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt);
 
 // An OIIO/codec message as one printable line, naming `shown` instead of the `real` temporary.
 std::string one_line(std::string msg, const std::string& real, const std::string& shown);
-
-// The OIIO type of a storage type.
-OIIO::TypeDesc oiio_type(DataType t);
 
 // A new empty file "<dir>/.<base>.parvo-tmp-<random>.<ext>" (mode 0666 less the umask; O_EXCL, so
 // parallel runs never share a name), registered so SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE

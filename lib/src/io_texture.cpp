@@ -1,10 +1,10 @@
-// Pyramid files: MIP EXR/TIFF through OIIO (AppendMIPLevel), Williams and per-level images.
+// Pyramid files: MIP EXR (io_exr_write.cpp) and TIFF (the OIIO plugin), Williams and per-level images.
 // RIP maps are in io_rip.cpp.
 #include <parvo/texfile.h>
 
 #include "io_internal.h"
+#include "oiio_plugin.h"
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -17,9 +17,6 @@ Layout layout_for_path(const std::string& path) {
 
 namespace {
 
-const OIIO::TypeDesc oiio_types[] = {OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT32,
-                                     OIIO::TypeDesc::HALF,  OIIO::TypeDesc::FLOAT,  OIIO::TypeDesc::DOUBLE};
-
 std::string average_color(const Image& coarsest) {
     std::string s;
     std::vector<double> sum(coarsest.channels(), 0.0), row(std::size_t(coarsest.width()) * coarsest.channels());
@@ -31,73 +28,33 @@ std::string average_color(const Image& coarsest) {
     return s;
 }
 
-OIIO::ImageSpec level_spec(const Image& lv, const Pyramid& p, DataType type, const TextureWriteOptions& o) {
-    const ImageSpec& s = lv.spec();
-    OIIO::ImageSpec spec(lv.width(), lv.height(), lv.channels(), oiio_types[int(type)]);
-    spec.channelnames = s.channel_names;
-    spec.alpha_channel = s.alpha_channel;
-    if (&lv == &p.levels.front() && p.first_level == 0) {  // level 0 keeps its windows
-        spec.x = s.data_window.x;
-        spec.y = s.data_window.y;
-        spec.full_x = s.display_window.x;
-        spec.full_y = s.display_window.y;
-        spec.full_width = s.display_window.width > 0 ? s.display_window.width : lv.width();
-        spec.full_height = s.display_window.height > 0 ? s.display_window.height : lv.height();
-    }
-    for (const auto& [k, v] : s.metadata) spec.attribute(k, v);
-    spec.tile_width = spec.tile_height = o.tile;
-    spec.attribute("textureformat", "Plain Texture");
-    spec.attribute("wrapmodes", to_string(p.wrap));
-    spec.attribute("openexr:roundingmode", p.rounding == Rounding::down ? 0 : 1);
-    spec.attribute("parvo:filter", std::string(to_string(p.filter)));
-    spec.attribute("parvo:rounding", std::string(to_string(p.rounding)));
-    const std::string avg = average_color(p.levels.back());
-    spec.attribute("oiio:AverageColor", avg);
-    spec.attribute("ImageDescription", "oiio:AverageColor=" + avg);  // where maketx puts it in TIFF
-    spec.attribute("oiio:ColorSpace", s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear");
-    if (s.alpha_channel >= 0 && !s.alpha_premultiplied) spec.attribute("oiio:UnassociatedAlpha", 1);
-    spec.attribute("planarconfig", "contig");
-    return spec;
+// The string attributes of every level: the source's metadata, then what maketx records.
+std::map<std::string, std::string> mip_attributes(const Pyramid& p, const std::string& avg) {
+    std::map<std::string, std::string> a = p.levels[0].spec().metadata;
+    a["textureformat"] = "Plain Texture";
+    a["wrapmodes"] = to_string(p.wrap);
+    a["parvo:filter"] = std::string(to_string(p.filter));
+    a["parvo:rounding"] = std::string(to_string(p.rounding));
+    a["ImageDescription"] = "oiio:AverageColor=" + avg;  // where maketx puts it in TIFF
+    return a;
 }
 
 void write_mip_file(const std::string& file, const std::string& shown, const Pyramid& p, const TextureWriteOptions& o) {
-    if (file_extension(file) == "exr") {
-        std::vector<const Image*> levels;
-        for (const Image& lv : p.levels) levels.push_back(&lv);
-        const OIIO::ImageSpec spec = level_spec(p.levels[0], p, DataType::half, o);
-        std::map<std::string, std::string> attrs;
-        for (const auto& a : spec.extra_attribs)
-            if (a.type() == OIIO::TypeString && a.name().string().rfind("oiio:", 0) != 0 && a.name() != "planarconfig")
-                attrs[a.name().string()] = a.get_string();
-        attrs["parvo:first_level"] = std::to_string(p.first_level);
-        const int n = int(p.levels.size());
-        const auto chain = mip_sizes(p.levels[0].width(), p.levels[0].height(), p.rounding);
-        if (n != int(chain.size()))
-            throw UsageError(shown + ": an OpenEXR MIP file holds every level down to 1x1; for a partial chain "
-                                     "(--coarsest) write .tx/.tif or one file per level");
-        detail::write_exr_tiled(file, shown, levels, n, n, false, p.rounding, attrs, o);
-        return;
-    }
-    auto out = OIIO::ImageOutput::create(file);
-    if (!out) throw Error(shown, "no image format for this file name");
-    // TIFF stores MIP levels as reduced-resolution subimages (as maketx writes them).
-    const bool mip = out->supports("mipmap");
-    if (!out->supports("tiles") || (!mip && !out->supports("multiimage")))
-        throw UsageError(shown + ": format " + out->format_name() + " holds no tiled MIP maps (use .exr, .tx or .tif)");
-    const auto append = mip ? OIIO::ImageOutput::AppendMIPLevel : OIIO::ImageOutput::AppendSubimage;
-    const bool exr = std::string(out->format_name()) == "openexr";
-    for (std::size_t k = 0; k < p.levels.size(); ++k) {
-        const Image& lv = p.levels[k];
-        DataType type = o.type ? *o.type : lv.spec().original_type;
-        if (exr && (type == DataType::uint8 || type == DataType::uint16)) type = DataType::half;
-        if (exr && type == DataType::float64) type = DataType::float32;
-        OIIO::ImageSpec spec = level_spec(lv, p, type, o);
-        spec.attribute("compression", !o.compression.empty() ? o.compression : exr ? "zip" : "none");
-        if (!out->open(file, spec, k == 0 ? OIIO::ImageOutput::Create : append))
-            throw Error(shown, out->geterror());
-        if (!out->write_image(oiio_types[int(lv.storage())], lv.raw())) throw Error(shown, out->geterror());
-    }
-    if (!out->close()) throw Error(shown, out->geterror());
+    const std::string avg = average_color(p.levels.back());
+    const auto attrs = mip_attributes(p, avg);
+    if (file_extension(file) != "exr") return detail::oiio().write_mip(file, shown, p, o, attrs, avg);
+    std::vector<const Image*> levels;
+    for (const Image& lv : p.levels) levels.push_back(&lv);
+    std::map<std::string, std::string> exr_attrs;  // OIIO's own "oiio:" bookkeeping stays out
+    for (const auto& [k, v] : attrs)
+        if (k.rfind("oiio:", 0) != 0 && k != "planarconfig") exr_attrs[k] = v;
+    exr_attrs["parvo:first_level"] = std::to_string(p.first_level);
+    const int n = int(p.levels.size());
+    const auto chain = mip_sizes(p.levels[0].width(), p.levels[0].height(), p.rounding);
+    if (n != int(chain.size()))
+        throw UsageError(shown + ": an OpenEXR MIP file holds every level down to 1x1; for a partial chain "
+                                 "(--coarsest) write .tx/.tif or one file per level");
+    detail::write_exr_tiled(file, shown, levels, n, n, false, p.rounding, exr_attrs, o);
 }
 
 std::string level_path(const std::string& pattern, int level) {

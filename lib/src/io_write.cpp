@@ -2,9 +2,8 @@
 #include <parvo/io.h>
 
 #include "io_internal.h"
+#include "oiio_plugin.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -80,138 +79,7 @@ StdinFile::~StdinFile() {
     if (temp_) remove_temp(path_, slot_);
 }
 
-// The file is named once, in front; drop the copies OIIO's messages repeat.
-std::string one_line(std::string msg, const std::string& real, const std::string& shown) {
-    auto replace_all = [&msg](const std::string& from, const std::string& to) {
-        for (std::size_t p = 0; !from.empty() && (p = msg.find(from, p)) != std::string::npos; p += to.size())
-            msg.replace(p, from.size(), to);
-    };
-    replace_all(" (\"" + real + "\")", "");
-    replace_all(" for \"" + real + "\"", "");
-    replace_all(" from image file \"" + real + "\"", "");
-    replace_all("\"" + real + "\"", "the file");
-    replace_all(real, shown);
-    std::string out;
-    for (char c : msg) {
-        if (c == '\n' || c == '\r') {
-            if (!out.empty() && out.back() != ' ') out += "; ";
-        } else {
-            out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
-        }
-    }
-    while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
-    if (out.size() > 400) out = out.substr(0, 400) + "...";
-    return out;
-}
-
-OIIO::TypeDesc oiio_type(DataType t) {
-    static const OIIO::TypeDesc types[] = {OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT32,
-                                           OIIO::TypeDesc::HALF,  OIIO::TypeDesc::FLOAT,  OIIO::TypeDesc::DOUBLE};
-    return types[int(t)];
-}
-
 namespace {
-
-// A write-only file on a plain descriptor that remembers the first failure and its errno. Some
-// OIIO writers ignore short writes (PNG on a full disk "succeeded" with a truncated file);
-// through this proxy none can.
-class CheckedFile final : public OIIO::Filesystem::IOProxy {
-public:
-    explicit CheckedFile(const std::string& path) : IOProxy(path, Write) {
-        fd_ = ::open(path.c_str(), O_RDWR | O_TRUNC | O_CLOEXEC);
-        if (fd_ < 0) {
-            error_ = errno;
-            m_mode = Closed;
-        }
-    }
-    ~CheckedFile() override { close(); }
-    const char* proxytype() const override { return "parvo-checked"; }
-    void close() override {
-        if (fd_ >= 0 && ::close(fd_) != 0 && error_ == 0) error_ = errno;
-        fd_ = -1;
-        m_mode = Closed;
-    }
-    size_t write(const void* buf, size_t size) override {
-        const size_t n = pwrite(buf, size, m_pos);
-        m_pos += int64_t(n);
-        return n;
-    }
-    size_t pwrite(const void* buf, size_t size, int64_t offset) override {
-        const char* p = static_cast<const char*>(buf);
-        size_t done = 0;
-        while (done < size && fd_ >= 0) {
-            const ssize_t w = ::pwrite(fd_, p + done, size - done, off_t(offset) + off_t(done));
-            if (w < 0 && errno == EINTR) continue;
-            if (w <= 0) {
-                if (error_ == 0) error_ = w < 0 ? errno : EIO;
-                break;
-            }
-            done += size_t(w);
-        }
-        end_ = std::max(end_, offset + int64_t(done));
-        return done;
-    }
-    size_t read(void* buf, size_t size) override {
-        const size_t n = pread(buf, size, m_pos);
-        m_pos += int64_t(n);
-        return n;
-    }
-    size_t pread(void* buf, size_t size, int64_t offset) override {
-        const ssize_t r = fd_ >= 0 ? ::pread(fd_, buf, size, off_t(offset)) : -1;
-        return r > 0 ? size_t(r) : 0;
-    }
-    size_t size() const override { return size_t(end_); }
-    int error_number() const { return error_; }
-
-private:
-    int fd_ = -1, error_ = 0;
-    int64_t end_ = 0;
-};
-
-void write_unguarded(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
-    auto fail = [&](const std::string& msg) {
-        return Error(shown, msg.empty() ? "could not write it" : one_line(msg, file, shown));
-    };
-    // The proxy outlives the writer: on an error path the writer's destructor still closes the
-    // file through it (ASan: stack-use-after-scope on a full disk when it was declared after).
-    CheckedFile proxy(file);
-    if (!proxy.opened()) throw Error(shown, std::strerror(proxy.error_number()));
-    auto out = OIIO::ImageOutput::create(file);
-    if (!out) throw Error(shown, "no image format for this file name");
-    const ImageSpec& s = img.spec();
-    const DataType type = opt.type ? *opt.type : s.original_type;
-    OIIO::ImageSpec spec(img.width(), img.height(), img.channels(), oiio_type(type));
-    spec.channelnames = s.channel_names;
-    spec.alpha_channel = s.alpha_channel;
-    spec.x = s.data_window.x;
-    spec.y = s.data_window.y;
-    spec.full_x = s.display_window.x;
-    spec.full_y = s.display_window.y;
-    spec.full_width = s.display_window.width > 0 ? s.display_window.width : img.width();
-    spec.full_height = s.display_window.height > 0 ? s.display_window.height : img.height();
-    // Metadata travels, but not the input's compression (outputs get the format default unless
-    // asked) nor OIIO's own bookkeeping.
-    for (const auto& [k, v] : s.metadata)
-        if (k != "compression" && k.rfind("oiio:", 0) != 0) spec.attribute(k, v);
-    spec.attribute("oiio:ColorSpace", s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear");
-    if (s.alpha_channel >= 0 && !s.alpha_premultiplied) spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (!opt.compression.empty()) spec.attribute("compression", opt.compression);
-    if (opt.tile_width > 0) {
-        spec.tile_width = opt.tile_width;
-        spec.tile_height = opt.tile_height > 0 ? opt.tile_height : opt.tile_width;
-    }
-    const bool proxied = out->supports("ioproxy") && out->set_ioproxy(&proxy);
-    if (!proxied) proxy.close();  // this writer opens the path itself
-    auto written = [&] {
-        if (proxied && proxy.error_number()) throw Error(shown, std::strerror(proxy.error_number()));
-    };
-    if (!out->open(file, spec)) written(), throw fail(out->geterror());
-    if (!out->write_image(oiio_type(img.storage()), img.raw())) written(), throw fail(out->geterror());
-    if (!out->close()) written(), throw fail(out->geterror());
-    proxy.close();
-    written();
-}
-
 bool nearly_full(const std::string& file) {
     struct statvfs fs{};
     return ::statvfs(file.c_str(), &fs) == 0 && double(fs.f_bavail) * double(fs.f_frsize) < 1048576.0;
@@ -221,7 +89,7 @@ bool nearly_full(const std::string& file) {
 void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
     const std::string no_space = std::strerror(ENOSPC);
     try {
-        write_unguarded(file, shown, img, opt);
+        oiio().write(file, shown, img, opt);
         // Writers without the checked proxy may have lost a short write silently: on a nearly
         // full file system, read the result back before trusting it.
         if (nearly_full(file)) {
