@@ -4,12 +4,14 @@
 #include "io_internal.h"
 
 #include <openexr.h>
+#include <libdeflate.h>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <sys/stat.h>
 #include <tuple>
@@ -22,6 +24,39 @@ thread_local std::string g_exr_message;
 
 void on_error(exr_const_context_t, exr_result_t code, const char* msg) {
     g_exr_message = msg ? msg : exr_get_default_error_message(code);
+}
+
+// ZIP chunks inflated with libdeflate (about 3x zlib's speed; zlib's inflate was a third of
+// reading a zip EXR), then OpenEXR's delta predictor and byte split undone as the core does.
+// Other cases keep the core's routine.
+exr_result_t inflate_zip(exr_decode_pipeline_t* d) {
+    thread_local std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> inflater(
+        libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
+    thread_local std::vector<unsigned char> scratch;
+    const std::size_t packed = d->chunk.packed_size, n = d->chunk.unpacked_size;
+    if (packed == 0) return EXR_ERR_SUCCESS;
+    auto* out = static_cast<unsigned char*>(d->unpacked_buffer);
+    if (packed == n) {  // stored raw: the core points unpacked at packed
+        if (out != d->packed_buffer) std::memcpy(out, d->packed_buffer, n);
+        return EXR_ERR_SUCCESS;
+    }
+    if (!inflater || !out || !d->packed_buffer) return EXR_ERR_OUT_OF_MEMORY;
+    if (scratch.size() < n) scratch.resize(n);
+    std::size_t got = 0;
+    if (libdeflate_zlib_decompress(inflater.get(), d->packed_buffer, packed, scratch.data(), n, &got) !=
+            LIBDEFLATE_SUCCESS || got != n) {
+        g_exr_message = "zip data is corrupt";
+        return EXR_ERR_CORRUPT_CHUNK;
+    }
+    unsigned char* s = scratch.data();
+    for (std::size_t i = 1; i < n; ++i) s[i] = (unsigned char)(int(s[i - 1]) + int(s[i]) - 128);
+    const unsigned char* t1 = s;
+    const unsigned char* t2 = s + (n + 1) / 2;
+    for (std::size_t i = 0; i < n; i += 2) {
+        out[i] = *t1++;
+        if (i + 1 < n) out[i + 1] = *t2++;
+    }
+    return EXR_ERR_SUCCESS;
 }
 
 struct Context {
@@ -280,6 +315,8 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
                         oc.user_data_type = user_type;
                     }
                     rv = exr_decoding_choose_default_routines(f.ctx, L.part, &dec);
+                    if (dec.decompress_fn && (comp == EXR_COMPRESSION_ZIP || comp == EXR_COMPRESSION_ZIPS))
+                        dec.decompress_fn = inflate_zip;
                     if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(f.ctx, L.part, &dec);
                 }
             }
