@@ -103,6 +103,10 @@ Json make_texture(const std::string& input, const std::string& output, const Mak
                     {"colorspace", to_string(src.spec().colorspace)}};
     PyramidOptions po = o.pyramid;
     if (!po.storage) po.storage = level_storage(src.storage(), output, o.write);
+    // A half source in a float TIFF: the TIFF writer widens level 0 tile by tile, to the same
+    // values, without a full-size float copy (201 MiB for 4096² RGB).
+    po.keep_level0 = o.write.layout == Layout::mip && src.storage() == DataType::half &&
+                     po.storage == DataType::float32 && file_extension(output) != "exr" && output != "-";
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};

@@ -276,7 +276,7 @@ Pyramid build_mip(Image source, const PyramidOptions& opt) {
         b.tick(sizes[k].first, sizes[k].second);
     }
     if (opt.finest == 0) {
-        if (b.storage != src.storage()) src = src.converted(b.storage);
+        if (b.storage != src.storage() && !opt.keep_level0) src = src.converted(b.storage);
         p.levels.insert(p.levels.begin(), std::move(src));
         p.seconds.insert(p.seconds.begin(), 0.0);
     }

@@ -57,6 +57,7 @@ struct PyramidOptions {
     std::optional<float> coverage_alpha;  // keep alpha-test coverage at this threshold per level
     int finest = 0, coarsest = -1;  // keep levels [finest, coarsest]; -1 = to 1×1
     std::optional<DataType> storage;  // level storage type; default: the source's
+    bool keep_level0 = false;  // level 0 stays the source as stored (for a writer that converts per tile)
     std::function<void(double)> progress;  // fraction done, may be empty
 };
 
