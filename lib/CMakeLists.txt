@@ -16,12 +16,14 @@ find_package(tinyobjloader CONFIG REQUIRED)
 # libdeflate (Debian 12 ships no CMake config for it) deflates EXR ZIP tiles (io_exr_encode.cpp).
 find_path(PARVO_DEFLATE_INCLUDE libdeflate.h REQUIRED)
 find_library(PARVO_DEFLATE_LIBRARY deflate REQUIRED)
+# libtiff writes tiled MIP TIFFs directly (io_tiff_write.cpp).
+find_package(TIFF REQUIRED)
 target_include_directories(parvo SYSTEM PRIVATE ${PARVO_DEFLATE_INCLUDE})
 # sqrt without errno vectorizes (the argument is always >= 1 there); results are unchanged.
 set_source_files_properties(src/normal.cpp src/normal_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # OpenEXR stays private: only src/io*.cpp include it. OIIO and OpenVDB are in the plugin below.
 target_link_libraries(parvo PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
-  fmt::fmt nlohmann_json::nlohmann_json ${PARVO_DEFLATE_LIBRARY} tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS}
+  fmt::fmt nlohmann_json::nlohmann_json ${PARVO_DEFLATE_LIBRARY} TIFF::TIFF tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS}
   PUBLIC TBB::tbb)
 
 # libparvo_oiio.so: everything that needs OpenImageIO or OpenVDB, dlopened on first use so that

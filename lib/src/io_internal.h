@@ -63,4 +63,10 @@ void write_exr_tiled_core(const std::string& file, const std::string& shown, con
                           int nx, int ny, bool rip, Rounding rounding, const std::map<std::string, std::string>& attrs,
                           const TextureWriteOptions& o, DataType type);
 
+// Tiled MIP TIFF (.tx/.tif) through libtiff (io_tiff_write.cpp): what OIIO's TIFF writer writes for
+// maketx-style textures, encoded in parallel. `attrs` are string tags/attributes to record
+// (TIFF keeps those it has tags for, as OIIO does); level 0 keeps its windows if `first_is_level0`.
+void write_tiff_mip(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                    const std::map<std::string, std::string>& attrs, const TextureWriteOptions& o, bool first_is_level0);
+
 }  // namespace parvo::detail

@@ -42,9 +42,17 @@ std::map<std::string, std::string> mip_attributes(const Pyramid& p, const std::s
 void write_mip_file(const std::string& file, const std::string& shown, const Pyramid& p, const TextureWriteOptions& o) {
     const std::string avg = average_color(p.levels.back());
     const auto attrs = mip_attributes(p, avg);
-    if (file_extension(file) != "exr") return detail::oiio().write_mip(file, shown, p, o, attrs, avg);
     std::vector<const Image*> levels;
     for (const Image& lv : p.levels) levels.push_back(&lv);
+    const std::string ext = file_extension(file);
+    if (ext == "tx" || ext == "tif" || ext == "tiff") {  // libtiff directly: no OIIO to load
+        auto tiff_attrs = attrs;
+        tiff_attrs.erase("parvo:filter");  // as OIIO's TIFF writer: no tag for them
+        tiff_attrs.erase("parvo:rounding");
+        tiff_attrs["oiio:ColorSpace"] = p.levels[0].spec().colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
+        return detail::write_tiff_mip(file, shown, levels, tiff_attrs, o, p.first_level == 0);
+    }
+    if (ext != "exr") return detail::oiio().write_mip(file, shown, p, o, attrs, avg);
     std::map<std::string, std::string> exr_attrs;  // OIIO's own "oiio:" bookkeeping stays out
     for (const auto& [k, v] : attrs)
         if (k.rfind("oiio:", 0) != 0 && k != "planarconfig") exr_attrs[k] = v;
