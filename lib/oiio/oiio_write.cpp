@@ -22,6 +22,22 @@ OIIO::TypeDesc oiio_type(DataType t) {
 
 namespace {
 
+// Size, type, channels and alpha of `img`; with `windows`, its data and display windows too.
+OIIO::ImageSpec base_spec(const Image& img, DataType type, bool windows) {
+    const ImageSpec& s = img.spec();
+    OIIO::ImageSpec spec(img.width(), img.height(), img.channels(), oiio_type(type));
+    spec.channelnames = s.channel_names;
+    spec.alpha_channel = s.alpha_channel;
+    if (!windows) return spec;
+    spec.x = s.data_window.x;
+    spec.y = s.data_window.y;
+    spec.full_x = s.display_window.x;
+    spec.full_y = s.display_window.y;
+    spec.full_width = s.display_window.width > 0 ? s.display_window.width : img.width();
+    spec.full_height = s.display_window.height > 0 ? s.display_window.height : img.height();
+    return spec;
+}
+
 // A write-only file on a plain descriptor that remembers the first failure and its errno. Some
 // OIIO writers ignore short writes (PNG on a full disk "succeeded" with a truncated file);
 // through this proxy none can.
@@ -92,15 +108,7 @@ void write_oiio_unguarded(const std::string& file, const std::string& shown, con
     if (!out) throw Error(shown, "no image format for this file name");
     const ImageSpec& s = img.spec();
     const DataType type = opt.type ? *opt.type : s.original_type;
-    OIIO::ImageSpec spec(img.width(), img.height(), img.channels(), oiio_type(type));
-    spec.channelnames = s.channel_names;
-    spec.alpha_channel = s.alpha_channel;
-    spec.x = s.data_window.x;
-    spec.y = s.data_window.y;
-    spec.full_x = s.display_window.x;
-    spec.full_y = s.display_window.y;
-    spec.full_width = s.display_window.width > 0 ? s.display_window.width : img.width();
-    spec.full_height = s.display_window.height > 0 ? s.display_window.height : img.height();
+    OIIO::ImageSpec spec = base_spec(img, type, true);
     // Metadata travels, but not the input's compression (outputs get the format default unless
     // asked) nor OIIO's own bookkeeping.
     for (const auto& [k, v] : s.metadata)
@@ -130,17 +138,7 @@ namespace {
 OIIO::ImageSpec level_spec(const Image& lv, const Pyramid& p, DataType type, const TextureWriteOptions& o,
                            const std::map<std::string, std::string>& attrs, const std::string& avg) {
     const ImageSpec& s = lv.spec();
-    OIIO::ImageSpec spec(lv.width(), lv.height(), lv.channels(), oiio_type(type));
-    spec.channelnames = s.channel_names;
-    spec.alpha_channel = s.alpha_channel;
-    if (&lv == &p.levels.front() && p.first_level == 0) {  // level 0 keeps its windows
-        spec.x = s.data_window.x;
-        spec.y = s.data_window.y;
-        spec.full_x = s.display_window.x;
-        spec.full_y = s.display_window.y;
-        spec.full_width = s.display_window.width > 0 ? s.display_window.width : lv.width();
-        spec.full_height = s.display_window.height > 0 ? s.display_window.height : lv.height();
-    }
+    OIIO::ImageSpec spec = base_spec(lv, type, &lv == &p.levels.front() && p.first_level == 0);  // level 0 keeps its windows
     for (const auto& [k, v] : attrs) spec.attribute(k, v);
     spec.tile_width = spec.tile_height = o.tile;
     spec.attribute("openexr:roundingmode", p.rounding == Rounding::down ? 0 : 1);
