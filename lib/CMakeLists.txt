@@ -38,7 +38,12 @@ add_library(parvo_oiio MODULE ${parvo_oiio_sources})
 target_compile_options(parvo_oiio PRIVATE -O2)
 target_include_directories(parvo_oiio SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE})
 target_link_libraries(parvo_oiio PRIVATE parvo OpenImageIO::OpenImageIO ${PARVO_OPENVDB_LIBRARY} fmt::fmt)
-target_link_options(parvo_oiio PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+target_link_options(parvo_oiio PRIVATE -Wl,--exclude-libs,ALL)
+# Every symbol resolved at link time, except in sanitized builds: clang's sanitizer runtimes
+# live in the executable, and the plugin finds them there when it is loaded.
+if(NOT PARVO_SANITIZE)
+  target_link_options(parvo_oiio PRIVATE -Wl,--no-undefined)
+endif()
 set_target_properties(parvo_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/parvo)
 install(TARGETS parvo_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/parvo)
 # Where oiio_load.cpp looks for it: beside installed tools, in this build tree, in the prefix.
