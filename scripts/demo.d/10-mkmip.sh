@@ -18,7 +18,9 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 lv = d["levels"]
 err = max(l["error"]["rmse"] for l in lv)
-drift = max(abs(l["error"]["rmse"] - l["direct_error"]["rmse"]) for l in lv)
+# The report holds the other construction's error: cascade_error beside a direct build.
+other = [l.get("cascade_error") or l["direct_error"] for l in lv]
+drift = max(abs(l["error"]["rmse"] - o["rmse"]) for l, o in zip(lv, other))
 print(f"| {sys.argv[2]} | {len(lv)} | {d['seconds']['build']:.3f} | {err:.2e} | {drift:.2e} |")
 PY
 done
