@@ -215,13 +215,27 @@ struct TileCoder {
     std::size_t es;  // bytes per sample
     DataType type;
     Codec codec;
+    bool widen;  // half level in a float file: each band of rows is widened as it is packed
     bool predict() const { return codec.compression == COMPRESSION_ADOBE_DEFLATE; }  // libtiff's own for LZW
 };
 
-// Tile (tx, ty) of `src` (stored in the file type), padded with zeros to T×T, predicted and
+// Rows y0 .. y0 + th - 1 of `src` in the file type, `stride` bytes apart: the level's own
+// rows, or (widen) those rows as float in `band`.
+const unsigned char* band_rows(const TileCoder& k, const Image& src, int y0, int th, Bytes& band, std::size_t& stride) {
+    if (!k.widen) {
+        stride = src.row_bytes();
+        return src.row<unsigned char>(y0);
+    }
+    stride = std::size_t(src.width()) * k.nc * sizeof(float);
+    band.resize(stride * th);
+    for (int y = 0; y < th; ++y) src.get_row(y0 + y, reinterpret_cast<float*>(band.data() + y * stride));
+    return band.data();
+}
+
+// Tile (tx, ty) of the band `rows` (from band_rows), padded with zeros to T×T, predicted and
 // deflated when zipping, appended to `out`.
-void encode_tile(const TileCoder& k, const Image& src, int tx, int ty, Deflater* d, Bytes& tile, Bytes& tmp,
-                 Bytes& out) {
+void encode_tile(const TileCoder& k, const Image& src, const unsigned char* rows, std::size_t stride, int tx, int ty,
+                 Deflater* d, Bytes& tile, Bytes& tmp, Bytes& out) {
     const std::size_t px = k.es * k.nc, row = px * k.T, n = std::size_t(k.T) * k.nc;
     const int x0 = tx * k.T, y0 = ty * k.T, tw = std::min(k.T, src.width() - x0), th = std::min(k.T, src.height() - y0);
     const std::size_t at = out.size();
@@ -232,7 +246,7 @@ void encode_tile(const TileCoder& k, const Image& src, int tx, int ty, Deflater*
     for (int y = 0; y < k.T; ++y) {
         unsigned char* dst = base + y * row;
         const std::size_t have = y < th ? px * tw : 0;
-        if (have) std::memcpy(dst, src.row<unsigned char>(y0 + y) + px * x0, have);
+        if (have) std::memcpy(dst, rows + y * stride + px * x0, have);
         std::memset(dst + have, 0, row - have);
         if (!k.predict()) continue;
         if (k.type == DataType::uint8) horizontal_diff<uint8_t>(dst, n, k.nc);
@@ -252,7 +266,7 @@ struct Buffers {
         std::vector<std::size_t> ends;  // tile ends in data
     };
     struct Scratch {
-        Bytes tile, tmp;
+        Bytes tile, tmp, band;
     };
     std::vector<Band> slots;  // K bands in flight
     tbb::enumerable_thread_specific<Scratch> scratch;
@@ -279,8 +293,10 @@ void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& buf
         b.data.clear();
         b.data.reserve(std::size_t(ntx) * (tile_bytes + tile_bytes / 64 + 64));  // room for a deflate bound
         b.ends.clear();
+        std::size_t stride = 0;
+        const unsigned char* rows = band_rows(k, src, ty * k.T, std::min(k.T, src.height() - ty * k.T), s.band, stride);
         for (int tx = 0; tx < ntx; ++tx) {
-            encode_tile(k, src, tx, ty, zip ? &bufs.deflaters.local() : nullptr, s.tile, s.tmp, b.data);
+            encode_tile(k, src, rows, stride, tx, ty, zip ? &bufs.deflaters.local() : nullptr, s.tile, s.tmp, b.data);
             b.ends.push_back(b.data.size());
         }
         return ty;
@@ -302,12 +318,15 @@ void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& buf
     if (!zip) {  // packing is a copy: tile by tile in cache beats a pipeline's spinning threads
         Buffers::Scratch& s = bufs.scratch.local();
         Bytes& out = bufs.slots[0].data;
-        for (int ty = 0; ty < nty; ++ty)
+        for (int ty = 0; ty < nty; ++ty) {
+            std::size_t stride = 0;
+            const unsigned char* rows = band_rows(k, src, ty * k.T, std::min(k.T, src.height() - ty * k.T), s.band, stride);
             for (int tx = 0; tx < ntx; ++tx) {
                 out.clear();
-                encode_tile(k, src, tx, ty, nullptr, s.tile, s.tmp, out);
+                encode_tile(k, src, rows, stride, tx, ty, nullptr, s.tile, s.tmp, out);
                 put(uint32_t(ty) * ntx + tx, out.data(), out.size());
             }
+        }
         return;
     }
     tbb::parallel_pipeline(std::size_t(K), tbb::make_filter<void, int>(tbb::filter_mode::serial_in_order, source) &
@@ -345,9 +364,12 @@ void write_tiff_mip(const std::string& file, const std::string& shown, const std
         const Image& lv = *levels[i];
         const DataType type = file_type(lv, o);
         set_tags(f, lv, type, codec, o, attrs, i == 0 && first_is_level0);
+        // Half widens band by band (mkmip keeps level 0 half for this); other types convert whole.
+        const bool widen = lv.storage() == DataType::half && type == DataType::float32;
         Image conv;
-        if (lv.storage() != type) conv = lv.converted(type);
-        write_tiles(f, TileCoder{o.tile, lv.channels(), type_size(type), type, codec}, conv.empty() ? lv : conv, bufs);
+        if (lv.storage() != type && !widen) conv = lv.converted(type);
+        write_tiles(f, TileCoder{o.tile, lv.channels(), type_size(type), type, codec, widen}, conv.empty() ? lv : conv,
+                    bufs);
         f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(f.tif); });
     }
     write_exif(f, attrs);
