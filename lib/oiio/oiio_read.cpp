@@ -37,17 +37,6 @@ void configure_oiio() {
 }
 
 
-ColorSpace guess_colorspace(const OIIO::ImageSpec& s, const std::string& format) {
-    std::string cs = s.get_string_attribute("oiio:ColorSpace");
-    std::transform(cs.begin(), cs.end(), cs.begin(), ::tolower);
-    if (cs == "srgb" || cs == "srgb_texture" || cs == "srgb_rec709_scene") return ColorSpace::srgb;
-    if (cs == "linear" || cs == "lin_srgb" || cs == "lin_rec709" || cs == "scene_linear") return ColorSpace::linear;
-    if (s.format.basetype == OIIO::TypeDesc::UINT8 &&
-        (format == "png" || format == "jpeg" || format == "bmp" || format == "targa" || format == "gif"))
-        return ColorSpace::srgb;
-    return ColorSpace::linear;
-}
-
 ImageSpec to_spec(const OIIO::ImageSpec& s, const std::string& format, const ReadOptions& opt) {
     ImageSpec spec;
     spec.width = s.width;
@@ -60,7 +49,7 @@ ImageSpec to_spec(const OIIO::ImageSpec& s, const std::string& format, const Rea
     const bool unassociated = s.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0 || format == "png" ||
                               format == "jpeg" || format == "targa" || format == "bmp" || format == "gif";
     spec.alpha_premultiplied = !unassociated;
-    spec.colorspace = opt.colorspace ? *opt.colorspace : guess_colorspace(s, format);
+    spec.colorspace = opt.colorspace ? *opt.colorspace : colorspace_from_name(s.get_string_attribute("oiio:ColorSpace"), storage_for(s.format), format);
     spec.original_type = storage_for(s.format);
     spec.data_window = Window{s.x, s.y, s.width, s.height};
     spec.display_window = Window{s.full_x, s.full_y, s.full_width, s.full_height};

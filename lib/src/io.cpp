@@ -15,6 +15,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -135,6 +136,7 @@ void check_readable(const std::string& path, const std::string& shown) {
 std::string format_named(const std::string& ext) {
     if (ext.empty()) return "";
     if (ext == "exr" || ext == "sxr" || ext == "mxr") return "openexr";
+    if (ext == "png") return "png";
     return detail::oiio().format_for_extension(ext);
 }
 
@@ -177,6 +179,8 @@ ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
     const std::string format = identify(source.path(), source.shown());
     if (format == "openexr")
         return exr_call(source.path(), source.shown(), [&] { return detail::probe_exr(source.path(), opt); });
+    if (format == "png" && !std::getenv("PARVO_PNG_OIIO"))
+        if (auto info = detail::probe_png(source.path(), source.shown(), opt)) return *info;
     return detail::oiio().probe(source.path(), source.shown(), format, opt);
 }
 
@@ -186,6 +190,8 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     const QuietStderr quiet;
     const std::string format = identify(source.path(), shown);
     if (format == "openexr") return exr_call(source.path(), shown, [&] { return detail::read_exr(source.path(), opt); });
+    if (format == "png" && !std::getenv("PARVO_PNG_OIIO"))  // the variable forces OIIO's reader (tests)
+        if (auto img = detail::read_png(source.path(), shown, opt)) return std::move(*img);
     return detail::oiio().read(source.path(), shown, format, opt);
 }
 

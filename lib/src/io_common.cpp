@@ -56,6 +56,16 @@ std::size_t parse_memory_size(const std::string& text) {
     return std::size_t(bytes);
 }
 
+ColorSpace detail::colorspace_from_name(std::string cs, DataType original, const std::string& format) {
+    std::transform(cs.begin(), cs.end(), cs.begin(), ::tolower);
+    if (cs == "srgb" || cs == "srgb_texture" || cs == "srgb_rec709_scene") return ColorSpace::srgb;
+    if (cs == "linear" || cs == "lin_srgb" || cs == "lin_rec709" || cs == "scene_linear") return ColorSpace::linear;
+    if (original == DataType::uint8 &&
+        (format == "png" || format == "jpeg" || format == "bmp" || format == "targa" || format == "gif"))
+        return ColorSpace::srgb;
+    return ColorSpace::linear;
+}
+
 std::string file_extension(const std::string& path) {
     const auto slash = path.find_last_of('/');
     const auto dot = path.find_last_of('.');

@@ -5,6 +5,7 @@
 
 #include <openexr.h>
 #include <libdeflate.h>
+#include <emmintrin.h>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -24,6 +25,42 @@ thread_local std::string g_exr_message;
 
 void on_error(exr_const_context_t, exr_result_t code, const char* msg) {
     g_exr_message = msg ? msg : exr_get_default_error_message(code);
+}
+
+// OpenEXR's ZIP predictor undone (s[i] += s[i-1] - 128, a running sum of bytes) and the two
+// byte halves interleaved back, 16 bytes at a time with SSE2 (the byte loop was as slow as the
+// inflate): the sum inside a register by shifted adds, carried from the previous register.
+void undo_zip_predictor(unsigned char* s, std::size_t n, unsigned char* out) {
+    std::size_t i = 1;
+    if (n >= 17) {
+        const __m128i bias = _mm_set1_epi8(char(-128));
+        __m128i carry = _mm_set1_epi8(char(s[0]));
+        for (; i + 16 <= n; i += 16) {
+            __m128i x = _mm_add_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i)), bias);
+            x = _mm_add_epi8(x, _mm_slli_si128(x, 1));
+            x = _mm_add_epi8(x, _mm_slli_si128(x, 2));
+            x = _mm_add_epi8(x, _mm_slli_si128(x, 4));
+            x = _mm_add_epi8(x, _mm_slli_si128(x, 8));
+            x = _mm_add_epi8(x, carry);
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(s + i), x);
+            const __m128i last = _mm_srli_si128(x, 15);  // byte 15 to every lane
+            const __m128i l2 = _mm_unpacklo_epi8(last, last);
+            carry = _mm_shuffle_epi32(_mm_unpacklo_epi16(l2, l2), 0);
+        }
+    }
+    for (; i < n; ++i) s[i] = (unsigned char)(int(s[i - 1]) + int(s[i]) - 128);
+    const std::size_t half = (n + 1) / 2;
+    std::size_t k = 0;
+    for (; k + 16 <= n / 2; k += 16) {
+        const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + k));
+        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + half + k));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 2 * k), _mm_unpacklo_epi8(a, b));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 2 * k + 16), _mm_unpackhi_epi8(a, b));
+    }
+    for (std::size_t j = 2 * k; j < n; j += 2) {
+        out[j] = s[j / 2];
+        if (j + 1 < n) out[j + 1] = s[half + j / 2];
+    }
 }
 
 // ZIP chunks inflated with libdeflate (about 3x zlib's speed; zlib's inflate was a third of
@@ -48,14 +85,7 @@ exr_result_t inflate_zip(exr_decode_pipeline_t* d) {
         g_exr_message = "zip data is corrupt";
         return EXR_ERR_CORRUPT_CHUNK;
     }
-    unsigned char* s = scratch.data();
-    for (std::size_t i = 1; i < n; ++i) s[i] = (unsigned char)(int(s[i - 1]) + int(s[i]) - 128);
-    const unsigned char* t1 = s;
-    const unsigned char* t2 = s + (n + 1) / 2;
-    for (std::size_t i = 0; i < n; i += 2) {
-        out[i] = *t1++;
-        if (i + 1 < n) out[i + 1] = *t2++;
-    }
+    undo_zip_predictor(scratch.data(), n, out);
     return EXR_ERR_SUCCESS;
 }
 

@@ -8,6 +8,7 @@
 #include <Imath/half.h>
 #include <fmt/format.h>
 #include <libdeflate.h>
+#include <emmintrin.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
 #include <tbb/parallel_pipeline.h>
@@ -55,18 +56,39 @@ struct Deflater {
     }
 };
 
+// Even bytes to the first half of s, odd to the second, then each byte minus the one before
+// plus 128 (mod 256), 32 bytes at a time with SSE2 (the byte loops took as long as packing).
+void split_and_delta(const unsigned char* data, std::size_t n, unsigned char* s) {
+    const std::size_t half = (n + 1) / 2;
+    std::size_t k = 0;
+    const __m128i low = _mm_set1_epi16(0x00ff);
+    for (; k + 16 <= n / 2; k += 16) {
+        const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + 2 * k));
+        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + 2 * k + 16));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(s + k), _mm_packus_epi16(_mm_and_si128(a, low), _mm_and_si128(b, low)));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(s + half + k), _mm_packus_epi16(_mm_srli_epi16(a, 8), _mm_srli_epi16(b, 8)));
+    }
+    for (std::size_t j = 2 * k; j < n; j += 2) {
+        s[j / 2] = data[j];
+        if (j + 1 < n) s[half + j / 2] = data[j + 1];
+    }
+    // Backwards, so each byte still sees its unchanged predecessor.
+    std::size_t i = n;
+    const __m128i bias = _mm_set1_epi8(char(-128));
+    for (; i >= 17; i -= 16) {  // bytes i-16 .. i-1, predecessors i-17 .. i-2
+        const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i - 16));
+        const __m128i p = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i - 17));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(s + i - 16), _mm_add_epi8(_mm_sub_epi8(x, p), bias));
+    }
+    for (; i-- > 1;) s[i] = (unsigned char)(int(s[i]) - int(s[i - 1]) + 384);
+}
+
 // OpenEXR's ZIP filter: bytes split into even and odd halves, then delta-coded, then zlib. A chunk
 // that does not shrink is stored raw (readers take size == unpacked size as uncompressed).
 // Appends the chunk to `dst`.
 void zip_chunk(Deflater& d, const unsigned char* data, std::size_t n, Bytes& dst) {
     unsigned char* s = Deflater::grow(d.scratch, d.scratch_size, n);
-    unsigned char* t1 = s;
-    unsigned char* t2 = s + (n + 1) / 2;
-    for (std::size_t i = 0; i < n; i += 2) {
-        *t1++ = data[i];
-        if (i + 1 < n) *t2++ = data[i + 1];
-    }
-    for (std::size_t i = n; i-- > 1;) s[i] = (unsigned char)(int(s[i]) - int(s[i - 1]) + 384);
+    split_and_delta(data, n, s);
     const std::size_t at = dst.size(), bound = libdeflate_zlib_compress_bound(d.c, n);
     dst.resize(at + std::max(bound, n));
     const std::size_t m = libdeflate_zlib_compress(d.c, s, n, dst.data() + at, bound);

@@ -1,5 +1,6 @@
 // Shared by the io sources only: not a public header.
 #pragma once
+#include <optional>
 #include <parvo/io.h>
 #include <parvo/texfile.h>
 
@@ -48,6 +49,14 @@ std::vector<int> standard_channel_order(const std::vector<std::string>& names);
 // OpenEXR through OpenEXR's C core (io_exr.cpp): validated headers, parallel chunk decoding.
 ImageInfo probe_exr(const std::string& path, const ReadOptions& opt);
 Image read_exr(const std::string& path, const ReadOptions& opt);
+
+// What a file's "oiio:ColorSpace" name means; without a known name, 8-bit PNG, JPEG, BMP, Targa
+// and GIF are sRGB and everything else linear.
+ColorSpace colorspace_from_name(std::string cs, DataType original, const std::string& format);
+
+// Plain 8/16-bit PNGs without OIIO (io_png.cpp); nullopt: not one, or damaged (OIIO decides).
+std::optional<ImageInfo> probe_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
+std::optional<Image> read_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
 
 // Tiled MIP/RIP OpenEXR writer (io_exr_write.cpp).
 void write_exr_tiled(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,

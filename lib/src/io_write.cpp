@@ -139,6 +139,15 @@ AtomicOutput::~AtomicOutput() {
 }
 
 namespace {
+// Outputs are fsynced only on request (PARVO_FSYNC=1): the rename already guarantees that a
+// failed or killed run leaves no partial file; fsync adds durability across an OS crash or power
+// loss, which maketx, oiiotool and compilers do not give either, and it cost 0.17-0.4 s per
+// 268 MB output (a third of a 4096² box build).
+bool wants_fsync() {
+    const char* v = std::getenv("PARVO_FSYNC");
+    return v && *v && std::string(v) != "0";
+}
+
 void flush_file(const std::string& path, const std::string& shown) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw Error(shown, std::strerror(errno));
@@ -179,7 +188,8 @@ void AtomicOutput::commit() {
         done_ = true;
         return;
     }
-    flush_file(temp_, shown);
+    const bool durable = wants_fsync();
+    if (durable) flush_file(temp_, shown);
     // An existing destination keeps its permission bits; a new one has the umask's (set at creation).
     struct stat st{};
     if (::stat(dest_.c_str(), &st) == 0 && ::chmod(temp_.c_str(), st.st_mode & 07777) != 0)
@@ -187,7 +197,7 @@ void AtomicOutput::commit() {
     if (::rename(temp_.c_str(), dest_.c_str()) != 0) throw Error(shown, std::strerror(errno));
     detail::forget_temp(slot_);
     done_ = true;
-    flush_directory(dest_);
+    if (durable) flush_directory(dest_);
 }
 
 void refuse_overwriting_input(const std::vector<std::string>& inputs, const std::string& out) {

@@ -70,8 +70,9 @@ struct WriteOptions {
 };
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt = {});
 
-// A temporary file beside `dest` that becomes `dest` on commit(): fsynced, given the old file's
-// permissions (a new file gets 0666 less the umask), renamed over `dest`, directory fsynced.
+// A temporary file beside `dest` that becomes `dest` on commit(): given the old file's
+// permissions (a new file gets 0666 less the umask) and renamed over `dest`; with PARVO_FSYNC=1
+// in the environment the file is fsynced before and its directory after the rename.
 // Destroyed without commit() (an exception), it removes the temporary and leaves `dest` as it
 // was. SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE remove live temporaries before the process
 // dies (handlers are installed only where the signal still has its default action); after
