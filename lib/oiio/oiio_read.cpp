@@ -49,7 +49,8 @@ ImageSpec to_spec(const OIIO::ImageSpec& s, const std::string& format, const Rea
     const bool unassociated = s.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0 || format == "png" ||
                               format == "jpeg" || format == "targa" || format == "bmp" || format == "gif";
     spec.alpha_premultiplied = !unassociated;
-    spec.colorspace = opt.colorspace ? *opt.colorspace : colorspace_from_name(s.get_string_attribute("oiio:ColorSpace"), storage_for(s.format), format);
+    spec.colorspace = opt.colorspace ? *opt.colorspace
+                                     : colorspace_from_name(s.get_string_attribute("oiio:ColorSpace"), storage_for(s.format), format);
     spec.original_type = storage_for(s.format);
     spec.data_window = Window{s.x, s.y, s.width, s.height};
     spec.display_window = Window{s.full_x, s.full_y, s.full_width, s.full_height};

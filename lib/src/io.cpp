@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -62,22 +63,28 @@ std::string sniff_format(const std::string& path) {
 // text chunk claiming more bytes than the file holds made libpng spin for seconds (found by
 // fuzz_read_image: 183 bytes, 2.6 s of CPU).
 void check_png_chunks(const std::string& path, const std::string& shown) {
-    std::ifstream f(path, std::ios::binary | std::ios::ate);
-    const uint64_t size = uint64_t(f.tellg());
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw Error(shown, std::strerror(errno));
+    struct stat st{};
+    const uint64_t size = ::fstat(fd, &st) == 0 ? uint64_t(st.st_size) : 0;
     uint64_t at = 8;
-    for (;;) {
+    for (;;) {  // one 8-byte read per chunk header (a buffered stream re-read the whole file)
         unsigned char h[8];
-        f.seekg(std::streamoff(at));
-        if (at + 12 > size || !f.read(reinterpret_cast<char*>(h), 8))
+        if (at + 12 > size || ::pread(fd, h, 8, off_t(at)) != 8) {
+            ::close(fd);
             throw Error(shown, "truncated PNG file (no IEND chunk at the end)");
+        }
         const uint64_t len = uint64_t(h[0]) << 24 | uint64_t(h[1]) << 16 | uint64_t(h[2]) << 8 | h[3];
         const std::string type(reinterpret_cast<const char*>(h + 4), 4);
-        if (len > size - at - 12)
+        if (len > size - at - 12) {
+            ::close(fd);
             throw Error(shown, fmt::format("malformed PNG: chunk '{}' at byte {} claims {} bytes, past the end of the "
                                            "file ({} bytes)", printable(type), at, len, size));
-        if (type == "IEND") return;
+        }
+        if (type == "IEND") break;
         at += 12 + len;
     }
+    ::close(fd);
 }
 
 // Some codec libraries print straight to stderr (libpng's default handlers: "libpng error: ...",
@@ -141,7 +148,8 @@ std::string format_named(const std::string& ext) {
 }
 
 // Every guard that needs no decoder: a readable regular file whose contents and name agree on a
-// format, complete if PNG. Returns the OIIO format name.
+// format. Returns the OIIO format name. (PNG's chunk list is checked before OIIO sees the file;
+// parvo's own PNG reader checks it itself.)
 std::string identify(const std::string& path, const std::string& shown) {
     check_readable(path, shown);
     const std::string format = sniff_format(path);
@@ -153,9 +161,11 @@ std::string identify(const std::string& path, const std::string& shown) {
         throw Error(shown, ext.empty() ? "not an image format parvo recognises from its contents"
                                        : "." + ext + " is not an image format OpenImageIO reads");
     if (named == "null" || named == "term") throw Error(shown, "." + ext + " is not an image file format");
-    if (format == "png") check_png_chunks(path, shown);
     return format.empty() ? named : format;
 }
+
+// Plain PNGs are read by io_png.cpp; PARVO_PNG_OIIO forces OIIO's reader (tests compare the two).
+bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
 
 // OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
 template <class F>
@@ -179,8 +189,11 @@ ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
     const std::string format = identify(source.path(), source.shown());
     if (format == "openexr")
         return exr_call(source.path(), source.shown(), [&] { return detail::probe_exr(source.path(), opt); });
-    if (format == "png" && !std::getenv("PARVO_PNG_OIIO"))
-        if (auto info = detail::probe_png(source.path(), source.shown(), opt)) return *info;
+    if (format == "png") {
+        check_png_chunks(source.path(), source.shown());  // a probe reads only the header
+        if (own_png())
+            if (auto info = detail::probe_png(source.path(), source.shown(), opt)) return *info;
+    }
     return detail::oiio().probe(source.path(), source.shown(), format, opt);
 }
 
@@ -190,8 +203,11 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     const QuietStderr quiet;
     const std::string format = identify(source.path(), shown);
     if (format == "openexr") return exr_call(source.path(), shown, [&] { return detail::read_exr(source.path(), opt); });
-    if (format == "png" && !std::getenv("PARVO_PNG_OIIO"))  // the variable forces OIIO's reader (tests)
-        if (auto img = detail::read_png(source.path(), shown, opt)) return std::move(*img);
+    if (format == "png") {
+        if (own_png())
+            if (auto img = detail::read_png(source.path(), shown, opt)) return std::move(*img);
+        check_png_chunks(source.path(), shown);
+    }
     return detail::oiio().read(source.path(), shown, format, opt);
 }
 

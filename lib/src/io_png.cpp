@@ -1,6 +1,7 @@
 // Plain PNGs read without OpenImageIO: 8- and 16-bit grey, grey+alpha, RGB and RGBA, not
-// interlaced, with no chunks beyond IHDR, IDAT, IEND, sRGB, oFFs and plain tEXt. That is what
-// OIIO, parvo's tools and most texture pipelines write. The whole IDAT stream is inflated by
+// interlaced, with no chunks beyond IHDR, IDAT, IEND, sRGB, cHRM, gAMA (with a tEXt colour-space
+// name), pHYs, oFFs and plain tEXt. That is what OIIO, parvo's tools and most texture pipelines
+// write. The whole IDAT stream is inflated by
 // libdeflate in one call (3x zlib, which libpng uses; a 8192² RGBA read took 3.9 s through OIIO,
 // a quarter of a pyramid build) and rows are unfiltered here. Anything else, and any file that
 // fails a check (CRC, zlib stream, length), goes to OIIO as before, so OIIO's errors and
@@ -26,11 +27,6 @@ using Bytes = std::vector<unsigned char, NoFill<unsigned char>>;
 
 uint32_t be32(const unsigned char* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
 
-struct Header {
-    int width = 0, height = 0, channels = 0, depth = 0;
-    ImageSpec spec;
-};
-
 // The file's bytes (or, for a probe, up to the first IDAT).
 bool slurp(const std::string& path, Bytes& out, bool header_only) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -50,12 +46,11 @@ bool slurp(const std::string& path, Bytes& out, bool header_only) {
 // Walks the chunks. Returns false for anything only OIIO handles. Without `idat` (a probe) it
 // stops at the first IDAT; with it, the IDAT payloads are moved together to the front of `file`
 // (the zlib stream) and their total size stored.
-bool parse(Bytes& file, Header& h, std::size_t* idat) {
+bool parse(Bytes& file, ImageSpec& s, std::size_t* idat) {
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
     if (file.size() < 8 + 25 || std::memcmp(file.data(), sig, 8) != 0) return false;
     std::size_t at = 8, stream = 0;
     bool seen_idat = false, after_idat = false, gamma = false, named = false;
-    ImageSpec& s = h.spec;
     for (int index = 0;; ++index) {
         if (at + 12 > file.size()) return false;
         const uint32_t len = be32(&file[at]);
@@ -76,8 +71,7 @@ bool parse(Bytes& file, Header& h, std::size_t* idat) {
             if ((depth != 8 && depth != 16) || d[10] != 0 || d[11] != 0 || d[12] != 0) return false;
             const int nc = colour == 0 ? 1 : colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 0;
             if (nc == 0) return false;  // palette (3) and reserved types
-            h.width = int(w), h.height = int(ht), h.channels = nc, h.depth = depth;
-            s.width = h.width, s.height = h.height, s.channels = nc;
+            s.width = int(w), s.height = int(ht), s.channels = nc;
             s.channel_names = nc == 1   ? std::vector<std::string>{"Y"}
                               : nc == 2 ? std::vector<std::string>{"Y", "A"}
                               : nc == 3 ? std::vector<std::string>{"R", "G", "B"}
@@ -85,7 +79,7 @@ bool parse(Bytes& file, Header& h, std::size_t* idat) {
             s.alpha_channel = nc == 2 ? 1 : nc == 4 ? 3 : -1;
             s.alpha_premultiplied = false;    // PNG's alpha is always unassociated
             s.original_type = depth == 16 ? DataType::uint16 : DataType::uint8;
-            s.data_window = Window{0, 0, h.width, h.height};
+            s.data_window = Window{0, 0, s.width, s.height};
             s.display_window = s.data_window;
             s.metadata["oiio:ColorSpace"] = "sRGB";
         } else if (is("IDAT")) {
@@ -125,7 +119,7 @@ bool parse(Bytes& file, Header& h, std::size_t* idat) {
             s.metadata[key] = text;
             named = named || key == "oiio:ColorSpace";
         } else {
-            return false;  // gAMA, iCCP, pHYs, tRNS, zTXt, ...: OIIO's reader knows them
+            return false;  // iCCP, tRNS, bKGD, zTXt, tIME, ...: OIIO's reader knows them
         }
         at += 12 + std::size_t(len);
     }
@@ -178,37 +172,37 @@ Unfilter unfilter_for(int bpp) {
 std::optional<ImageInfo> probe_png(const std::string& path, const std::string& shown, const ReadOptions& opt) {
     if (opt.subimage > 0 || opt.miplevel > 0) return std::nullopt;
     Bytes file;
-    Header h;
-    if (!slurp(path, file, true) || !parse(file, h, nullptr)) return std::nullopt;
+    ImageSpec s;
+    if (!slurp(path, file, true) || !parse(file, s, nullptr)) return std::nullopt;
     // As a probe through OIIO: a file too big to read is refused already.
-    const DataType st = opt.keep_storage ? h.spec.original_type : DataType::float32;
-    require_memory(shown, double(h.width) * h.height * h.channels * type_size(st), opt.max_memory,
-                   fmt::format("{}x{} with {} channels", h.width, h.height, h.channels));
+    const DataType st = opt.keep_storage ? s.original_type : DataType::float32;
+    require_memory(shown, double(s.width) * s.height * s.channels * type_size(st), opt.max_memory,
+                   fmt::format("{}x{} with {} channels", s.width, s.height, s.channels));
     ImageInfo info;
-    info.spec = h.spec;
+    info.spec = s;
     if (opt.colorspace) info.spec.colorspace = *opt.colorspace;
     info.format = "png";
-    info.levels.emplace_back(h.width, h.height);
+    info.levels.emplace_back(s.width, s.height);
     return info;
 }
 
 std::optional<Image> read_png(const std::string& path, const std::string& shown, const ReadOptions& opt) {
     if (opt.subimage > 0 || opt.miplevel > 0) return std::nullopt;
     Bytes file;
-    Header h;
+    ImageSpec spec;
     std::size_t packed = 0;
-    if (!slurp(path, file, false) || !parse(file, h, &packed)) return std::nullopt;
-    ImageSpec spec = h.spec;
+    if (!slurp(path, file, false) || !parse(file, spec, &packed)) return std::nullopt;
     if (opt.colorspace) spec.colorspace = *opt.colorspace;
-    const int bps = h.depth / 8, bpp = h.channels * bps;
-    const std::size_t rowbytes = std::size_t(h.width) * bpp;
+    const int width = spec.width, height = spec.height, nc = spec.channels;
+    const int bps = int(type_size(spec.original_type)), bpp = nc * bps;
+    const std::size_t rowbytes = std::size_t(width) * bpp;
     const DataType st = opt.keep_storage ? spec.original_type : DataType::float32;
     // Counted in double before any size_t product can wrap: the rows as stored, the image, and
     // its float copy when one is asked for.
-    const double pixels = double(h.width) * h.height * h.channels;
-    require_memory(shown, (double(rowbytes) + 1) * h.height + pixels * bps + (st != spec.original_type ? pixels * 4 : 0),
-                   opt.max_memory, fmt::format("{}x{} with {} channels", h.width, h.height, h.channels));
-    const std::size_t filtered = (rowbytes + 1) * std::size_t(h.height);
+    const double pixels = double(width) * height * nc;
+    require_memory(shown, (double(rowbytes) + 1) * height + pixels * bps + (st != spec.original_type ? pixels * 4 : 0),
+                   opt.max_memory, fmt::format("{}x{} with {} channels", width, height, nc));
+    const std::size_t filtered = (rowbytes + 1) * std::size_t(height);
     Bytes raw(filtered);
     {
         std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> z(libdeflate_alloc_decompressor(),
@@ -223,7 +217,7 @@ std::optional<Image> read_png(const std::string& path, const std::string& shown,
     auto* px = static_cast<unsigned char*>(img.raw());
     const Unfilter f = unfilter_for(bpp);
     const std::vector<unsigned char> zeros(rowbytes, 0);
-    for (int y = 0; y < h.height; ++y) {
+    for (int y = 0; y < height; ++y) {
         const unsigned char* in = raw.data() + std::size_t(y) * (rowbytes + 1);
         if (in[0] > 4) return std::nullopt;  // libpng: "bad adaptive filter value"
         unsigned char* row = px + std::size_t(y) * rowbytes;
@@ -233,7 +227,7 @@ std::optional<Image> read_png(const std::string& path, const std::string& shown,
     Bytes().swap(raw);
     if (bps == 2) {  // big-endian samples
         auto* p = static_cast<uint16_t*>(img.raw());
-        const std::size_t n = std::size_t(h.width) * h.height * h.channels;
+        const std::size_t n = std::size_t(width) * height * nc;
         for (std::size_t i = 0; i < n; ++i) p[i] = uint16_t(p[i] >> 8 | p[i] << 8);
     }
     if (st != spec.original_type) return img.converted(st);
