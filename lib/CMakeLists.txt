@@ -1,30 +1,67 @@
-file(GLOB parvo_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(parvo ${parvo_sources})
-add_library(parvo::parvo ALIAS parvo)
-target_include_directories(parvo PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_options(parvo PRIVATE -O3)
+# The library in layers (docs/architecture.md). Each folder lib/<layer>/ is an object library
+# that sees only its own headers and those of the layers it links, so a lower layer that
+# includes a higher layer's header fails to compile (tests/layers checks that it does).
+# Public headers are lib/<layer>/include/parvo/*.h; lib/core/detail/ holds the few internals
+# shared upward inside the build (never installed).
+set(PARVO_LAYERS core io pyramid sat normal solid texfile sample render scene jobs)
+set(PARVO_LAYERS ${PARVO_LAYERS} PARENT_SCOPE)
+function(parvo_layer name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/src/*.cpp)
+  add_library(parvo_${name} OBJECT ${sources})
+  target_include_directories(parvo_${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${name}/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${name}/src)
+  target_compile_options(parvo_${name} PRIVATE -O3)
+  target_link_libraries(parvo_${name} PUBLIC ${ARGN})
+endfunction()
+
+# libdeflate (Debian 12 ships no CMake config for it): EXR ZIP, TIFF and PNG streams.
+find_path(PARVO_DEFLATE_INCLUDE libdeflate.h REQUIRED)
+find_library(PARVO_DEFLATE_LIBRARY deflate REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(tinyobjloader CONFIG REQUIRED)
+
+parvo_layer(core TBB::tbb Imath::Imath fmt::fmt)
+target_include_directories(parvo_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/detail>)
+parvo_layer(io parvo_core)
+target_include_directories(parvo_io SYSTEM PRIVATE ${PARVO_DEFLATE_INCLUDE})
+target_link_libraries(parvo_io PRIVATE OpenEXR::OpenEXR TIFF::TIFF tinyobjloader::tinyobjloader)
+parvo_layer(pyramid parvo_core)
+parvo_layer(sat parvo_io)
+parvo_layer(normal parvo_pyramid)
+parvo_layer(solid parvo_io)
+parvo_layer(texfile parvo_pyramid parvo_io)
+target_link_libraries(parvo_texfile PRIVATE OpenEXR::OpenEXR)
+parvo_layer(sample parvo_texfile parvo_sat)
+parvo_layer(render parvo_sample parvo_normal parvo_solid)
+parvo_layer(scene parvo_render nlohmann_json::nlohmann_json)
+parvo_layer(jobs parvo_scene)
+# sat_io.cpp keeps the table's description as JSON text in the file; nothing public sees it.
+target_link_libraries(parvo_sat PRIVATE nlohmann_json::nlohmann_json OpenEXR::OpenEXR)
+
 # Noise and solid kernels: comparisons and square roots in vectorised loops need
 # -fno-trapping-math and -fno-math-errno. Neither changes a value (they drop FP exception
 # flags and errno as side effects), so results stay bit-identical.
-file(GLOB parvo_noise_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/noise*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/solid*.cpp)
+file(GLOB parvo_noise_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/solid/src/*.cpp)
 set_source_files_properties(${parvo_noise_sources} PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
-# tinyobjloader reads OBJ meshes (io_obj.cpp).
-find_package(tinyobjloader CONFIG REQUIRED)
-# libdeflate (Debian 12 ships no CMake config for it) deflates EXR ZIP tiles (io_exr_encode.cpp).
-find_path(PARVO_DEFLATE_INCLUDE libdeflate.h REQUIRED)
-find_library(PARVO_DEFLATE_LIBRARY deflate REQUIRED)
-# libtiff writes tiled MIP TIFFs directly (io_tiff_write.cpp).
-find_package(TIFF REQUIRED)
-target_include_directories(parvo SYSTEM PRIVATE ${PARVO_DEFLATE_INCLUDE})
 # sqrt without errno vectorizes (the argument is always >= 1 there); results are unchanged.
-set_source_files_properties(src/normal.cpp src/normal_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-# OpenEXR stays private: only src/io*.cpp include it. OIIO and OpenVDB are in the plugin below.
-target_link_libraries(parvo PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRUtil Imath::Imath
-  fmt::fmt nlohmann_json::nlohmann_json ${PARVO_DEFLATE_LIBRARY} TIFF::TIFF tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS}
-  PUBLIC TBB::tbb)
+set_source_files_properties(normal/src/normal.cpp normal/src/normal_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+
+# libparvo: every layer's objects; the one target users link (parvo::parvo).
+set(parvo_objects)
+set(parvo_build_includes)
+foreach(layer ${PARVO_LAYERS})
+  list(APPEND parvo_objects $<TARGET_OBJECTS:parvo_${layer}>)
+  list(APPEND parvo_build_includes $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${layer}/include>)
+endforeach()
+add_library(parvo ${parvo_objects})
+add_library(parvo::parvo ALIAS parvo)
+target_include_directories(parvo PUBLIC ${parvo_build_includes}
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/detail>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Public headers include nlohmann JSON (json.h); TBB is public as tools share its thread pool.
+target_link_libraries(parvo PUBLIC TBB::tbb nlohmann_json::nlohmann_json
+  PRIVATE Imath::Imath fmt::fmt OpenEXR::OpenEXR OpenEXR::OpenEXRUtil OpenEXR::OpenEXRCore ${PARVO_DEFLATE_LIBRARY} TIFF::TIFF tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
 
 # libparvo_oiio.so: everything that needs OpenImageIO or OpenVDB, dlopened on first use so that
 # OpenEXR-only runs skip loading OIIO's 260 libraries (src/oiio_plugin.h). It carries its own
@@ -48,8 +85,8 @@ set_target_properties(parvo_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_B
 install(TARGETS parvo_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/parvo)
 # Where oiio_load.cpp looks for it: beside installed tools, in this build tree, in the prefix.
 file(RELATIVE_PATH parvo_plugin_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/parvo)
-set_source_files_properties(src/oiio_load.cpp PROPERTIES COMPILE_DEFINITIONS
-  "PARVO_PLUGIN_FROM_BINDIR=\"${parvo_plugin_from_bindir}\";PARVO_PLUGIN_BUILD_DIR=\"${PROJECT_BINARY_DIR}/lib/parvo\";PARVO_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/parvo\"")
+set_source_files_properties(io/src/oiio_load.cpp PROPERTIES COMPILE_DEFINITIONS
+  "PARVO_PLUGIN_FROM_BINDIR=\"${parvo_plugin_from_bindir}\";PARVO_PLUGIN_BUILD_DIR=\"${PROJECT_BINARY_DIR}/lib/parvo\";PARVO_BUILD_ROOT=\"${PROJECT_BINARY_DIR}\";PARVO_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/parvo\"")
 # A sanitized library needs the sanitizer runtimes wherever it is linked, find_package included.
 if(PARVO_SANITIZE)
   target_link_options(parvo INTERFACE -fsanitize=address,undefined)
@@ -59,8 +96,11 @@ set_target_properties(parvo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PR
 
 install(TARGETS parvo EXPORT parvoTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/parvo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(layer ${PARVO_LAYERS})
+  install(DIRECTORY ${layer}/include/parvo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
 install(EXPORT parvoTargets NAMESPACE parvo:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/parvo)
+get_target_property(PARVO_LIBRARY_TYPE parvo TYPE)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/parvoConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/parvoConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/parvo)

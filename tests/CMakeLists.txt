@@ -4,8 +4,8 @@ include(Catch)
 # Unit tests: one Catch2 executable from every tests/unit/*_test.cpp.
 file(GLOB parvo_unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(parvo_tests unit/main.cpp ${parvo_unit_sources})
-# lib/src: unit tests of internal pieces (the PNG reader against OIIO's).
-target_include_directories(parvo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${PROJECT_SOURCE_DIR}/lib/src)
+# lib/io/src: unit tests of internal pieces (the PNG reader against OIIO's).
+target_include_directories(parvo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${PROJECT_SOURCE_DIR}/lib/io/src)
 # OIIO only to fabricate inputs parvo cannot write itself (signed TIFFs, deep EXRs).
 target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt OpenImageIO::OpenImageIO)
 target_compile_definitions(parvo_tests PRIVATE
@@ -82,3 +82,4 @@ foreach(dir ${parvo_fuzz_dirs})
   set_target_properties(replay_${harness} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
   add_test(NAME fuzz_regressions.${harness} COMMAND replay_${harness} ${inputs})
 endforeach()
+include(${CMAKE_CURRENT_SOURCE_DIR}/layers/layers.cmake)

@@ -2,6 +2,7 @@
 
 #include <parvo/bake.h>
 #include <parvo/io.h>
+#include <parvo/report.h>
 #include <parvo_cli/cli.h>
 
 #include <fmt/format.h>
@@ -244,7 +245,7 @@ int run(Tool tool, const cli::Common& c, Options& o) {
         j["kind"] = volume ? (stack ? "slices" : "vdb") : std::string(to_string(o.surface.kind));
         j["clamp"] = s.clamp;
         j["threads"] = o.threads > 0 ? o.threads : int(tbb::info::default_concurrency());
-        const Json bake = rep.to_json();
+        const Json bake = to_json(rep);
         for (const auto& [k, v] : bake.items()) j[k] = v;
         j["seconds_total"] = total.seconds();
         j["outputs"] = files;

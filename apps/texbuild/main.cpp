@@ -1,5 +1,6 @@
 // texbuild — a Ninja (or make, or JSON) graph of the tool runs that make exactly what a scene reads.
 #include <parvo_cli/cli.h>
+#include <parvo/report.h>
 
 #include <parvo/asset_graph.h>
 #include <parvo/io.h>

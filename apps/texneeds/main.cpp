@@ -1,5 +1,6 @@
 // texneeds — what a scene reads of each texture: MIP levels, texel regions, RIP/SAT, bake size.
 #include <parvo_cli/cli.h>
+#include <parvo/report.h>
 
 #include <parvo/needs.h>
 

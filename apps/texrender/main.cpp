@@ -1,5 +1,6 @@
 // texrender — renders the seed scenes with a texture and compares the sampling methods.
 #include <parvo_cli/cli.h>
+#include <parvo/report.h>
 
 #include <parvo/compare.h>
 #include <parvo/io.h>
@@ -331,7 +332,7 @@ int run(const Options& o, const cli::Common& c) {
         j["lod_formula"] = std::string(to_string(o.sample.lod.formula));
         j["max_aniso"] = o.sample.max_aniso;
         j["sweep"] = {{"frames", co.sweep_frames}, {"step_deg", co.sweep_step}, {"strata", co.sweep_strata}};
-        const Json results = cmp.to_json();
+        const Json results = to_json(cmp);
         for (const auto& [k, v] : results.items()) j[k] = v;
         j["peak_mib"] = peak_memory_mib();
         r.write(c.report);

@@ -1,7 +1,7 @@
 // What the plugin's sources share (lib/oiio/; see lib/src/oiio_plugin.h).
 #pragma once
-#include "../src/io_internal.h"
-#include "../src/oiio_plugin.h"
+#include "../io/src/io_internal.h"
+#include "../io/src/oiio_plugin.h"
 
 #include <OpenImageIO/typedesc.h>
 
@@ -14,8 +14,9 @@ ImageInfo probe_oiio(const std::string& path, const std::string& shown, const st
                      const ReadOptions& opt);
 Image read_oiio(const std::string& path, const std::string& shown, const std::string& format, const ReadOptions& opt);
 void write_oiio_unguarded(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt);
-void write_mip_oiio(const std::string& file, const std::string& shown, const Pyramid& p, const TextureWriteOptions& o,
-                    const std::map<std::string, std::string>& attrs, const std::string& avg);
+void write_mip_oiio(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                    bool first_is_level0, Rounding rounding, const Attributes& attrs, const std::string& avg,
+                    const TiledOptions& o);
 void write_vdb_file(const std::string& file, const std::string& shown, const Volume& v, const std::string& grid_name);
 Volume read_vdb_oiio(const std::string& path);
 

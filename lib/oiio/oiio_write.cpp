@@ -135,13 +135,13 @@ void write_oiio_unguarded(const std::string& file, const std::string& shown, con
 
 namespace {
 
-OIIO::ImageSpec level_spec(const Image& lv, const Pyramid& p, DataType type, const TextureWriteOptions& o,
-                           const std::map<std::string, std::string>& attrs, const std::string& avg) {
+OIIO::ImageSpec level_spec(const Image& lv, bool level0, Rounding rounding, DataType type, const TiledOptions& o,
+                           const Attributes& attrs, const std::string& avg) {
     const ImageSpec& s = lv.spec();
-    OIIO::ImageSpec spec = base_spec(lv, type, &lv == &p.levels.front() && p.first_level == 0);  // level 0 keeps its windows
+    OIIO::ImageSpec spec = base_spec(lv, type, level0);  // level 0 keeps its windows
     for (const auto& [k, v] : attrs) spec.attribute(k, v);
     spec.tile_width = spec.tile_height = o.tile;
-    spec.attribute("openexr:roundingmode", p.rounding == Rounding::down ? 0 : 1);
+    spec.attribute("openexr:roundingmode", rounding == Rounding::down ? 0 : 1);
     spec.attribute("oiio:AverageColor", avg);
     spec.attribute("oiio:ColorSpace", s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear");
     if (s.alpha_channel >= 0 && !s.alpha_premultiplied) spec.attribute("oiio:UnassociatedAlpha", 1);
@@ -151,8 +151,9 @@ OIIO::ImageSpec level_spec(const Image& lv, const Pyramid& p, DataType type, con
 
 }  // namespace
 
-void write_mip_oiio(const std::string& file, const std::string& shown, const Pyramid& p, const TextureWriteOptions& o,
-                    const std::map<std::string, std::string>& attrs, const std::string& avg) {
+void write_mip_oiio(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                    bool first_is_level0, Rounding rounding, const Attributes& attrs, const std::string& avg,
+                    const TiledOptions& o) {
     auto out = OIIO::ImageOutput::create(file);
     if (!out) throw Error(shown, "no image format for this file name");
     // TIFF stores MIP levels as reduced-resolution subimages (as maketx writes them).
@@ -161,12 +162,12 @@ void write_mip_oiio(const std::string& file, const std::string& shown, const Pyr
         throw UsageError(shown + ": format " + out->format_name() + " holds no tiled MIP maps (use .exr, .tx or .tif)");
     const auto append = mip ? OIIO::ImageOutput::AppendMIPLevel : OIIO::ImageOutput::AppendSubimage;
     const bool exr = std::string(out->format_name()) == "openexr";
-    for (std::size_t k = 0; k < p.levels.size(); ++k) {
-        const Image& lv = p.levels[k];
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+        const Image& lv = *levels[k];
         DataType type = o.type ? *o.type : lv.spec().original_type;
         if (exr && (type == DataType::uint8 || type == DataType::uint16)) type = DataType::half;
         if (exr && type == DataType::float64) type = DataType::float32;
-        OIIO::ImageSpec spec = level_spec(lv, p, type, o, attrs, avg);
+        OIIO::ImageSpec spec = level_spec(lv, k == 0 && first_is_level0, rounding, type, o, attrs, avg);
         spec.attribute("compression", !o.compression.empty() ? o.compression : exr ? "zip" : "none");
         if (!out->open(file, spec, k == 0 ? OIIO::ImageOutput::Create : append))
             throw Error(shown, out->geterror());

@@ -8,6 +8,7 @@
 //   parvo-read-check --each FILE...           read each in this one process; print one line per
 //                                             file on stdout: "ok FILE nonfinite=N" or the error
 // Exit status and messages are the tools' own (parvo::cli::run).
+#include <parvo/repair.h>
 #include <parvo/io.h>
 #include <parvo_cli/cli.h>
 

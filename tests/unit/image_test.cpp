@@ -1,3 +1,4 @@
+#include <parvo/repair.h>
 #include <parvo/color.h>
 #include <parvo/image.h>
 

@@ -5,6 +5,7 @@
 #include "craft.h"
 #include "test_util.h"
 
+#include <parvo/repair.h>
 #include <parvo/io.h>
 
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+#include <parvo/json.h>
 #include <parvo/compare.h>
 #include <parvo/plot.h>
 
@@ -90,7 +91,7 @@ TEST_CASE("a constant texture: reference and every method agree exactly", "[rend
         CHECK(m.popping == 0.0);
         CHECK(m.lookups > 0);
     }
-    const Json j = c.to_json();
+    const Json j = to_json(c);
     CHECK(j["methods"].size() == co.methods.size());
     CHECK(j["reference"]["samples_per_pixel"] == 8);
 }

@@ -1,0 +1,82 @@
+// The one deflate band pipeline of parvo's tiled writers (io_exr_encode.cpp, io_tiff_write.cpp):
+// a band (one row of tiles) per item, packed and deflated in parallel on oneTBB, written in
+// file order. Shared by the io sources only: not a public header.
+//
+//   std::vector<Band> slots(band_slots());
+//   run_bands(rows_of_tiles, slots, [&](int ty, Band& b) { ...append chunks, b.ends... },
+//                                   [&](int ty, const Band& b) { ...write b's chunks... });
+//
+// At most slots.size() bands are in flight, so memory is bounded by that many bands whatever
+// the image size; band i uses slot i % K and is written before band i + K starts.
+#pragma once
+#include <parvo/image.h>  // NoFill
+
+#include <libdeflate.h>
+#include <tbb/info.h>
+#include <tbb/parallel_pipeline.h>
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace parvo::detail {
+
+using Bytes = std::vector<unsigned char, NoFill<unsigned char>>;
+
+// A libdeflate compressor per thread, with scratch buffers reused across chunks (fresh zeroed
+// buffers cost page faults that outweighed the copying).
+struct Deflater {
+    libdeflate_compressor* c = nullptr;
+    std::unique_ptr<unsigned char[]> scratch;
+    std::size_t scratch_size = 0;
+    explicit Deflater(int level) : c(libdeflate_alloc_compressor(level)) {}
+    ~Deflater() { libdeflate_free_compressor(c); }
+    Deflater(const Deflater&) = delete;
+    unsigned char* grow(std::size_t n) {
+        if (scratch_size < n) scratch.reset(new unsigned char[scratch_size = n]);
+        return scratch.get();
+    }
+    // Appends the zlib stream of src[0, n) to dst and returns its size.
+    std::size_t zlib_append(const unsigned char* src, std::size_t n, Bytes& dst) {
+        const std::size_t at = dst.size(), bound = libdeflate_zlib_compress_bound(c, n);
+        dst.resize(at + bound);
+        const std::size_t m = libdeflate_zlib_compress(c, src, n, dst.data() + at, bound);
+        dst.resize(at + m);
+        return m;
+    }
+};
+
+// One band's encoded chunks, back to back; ends[i] is where chunk i ends.
+struct Band {
+    Bytes data;
+    std::vector<std::size_t> ends;
+};
+
+inline std::size_t band_slots() { return std::size_t(2 * tbb::info::default_concurrency() + 1); }
+
+// encode(i, band) for bands 0 .. count-1 in parallel (band cleared first), write(i, band) in order
+// (write gets the band mutable: a codec library may transform a chunk in place).
+template <class Encode, class Write>
+void run_bands(int count, std::vector<Band>& slots, Encode&& encode, Write&& write) {
+    const int K = int(slots.size());
+    int next = 0;
+    tbb::parallel_pipeline(
+        std::size_t(K),
+        tbb::make_filter<void, int>(tbb::filter_mode::serial_in_order,
+                                    [&](tbb::flow_control& fc) {
+                                        if (next == count) fc.stop();
+                                        return next++;
+                                    }) &
+            tbb::make_filter<int, int>(tbb::filter_mode::parallel,
+                                       [&](int i) {
+                                           Band& b = slots[std::size_t(i % K)];
+                                           b.data.clear();
+                                           b.ends.clear();
+                                           encode(i, b);
+                                           return i;
+                                       }) &
+            tbb::make_filter<int, void>(tbb::filter_mode::serial_in_order,
+                                        [&](int i) { write(i, slots[std::size_t(i % K)]); }));
+}
+
+}  // namespace parvo::detail

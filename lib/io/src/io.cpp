@@ -1,0 +1,232 @@
+// Image I/O through OpenImageIO (the plugin, oiio_plugin.h; OpenEXR through OpenEXR's core,
+// io_exr.cpp), with the guards
+// asset builds need: the contents decide the reader, sizes are checked against the memory cap before allocation,
+// and every output goes through AtomicOutput.
+#include <parvo/io.h>
+
+#include "io_internal.h"
+#include "oiio_plugin.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <climits>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace parvo {
+
+namespace {
+
+// Formats recognised from their first bytes, by OIIO plugin name. Content decides the reader;
+// the extension only has to agree (a PNG named .exr is refused rather than guessed at).
+std::string sniff_format(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    unsigned char m[16] = {};
+    f.read(reinterpret_cast<char*>(m), sizeof m);
+    const auto n = std::size_t(f.gcount());
+    auto is = [&](std::initializer_list<int> bytes, std::size_t at = 0) {
+        if (at + bytes.size() > n) return false;
+        std::size_t i = at;
+        for (int b : bytes)
+            if (b >= 0 && m[i++] != b) return false;
+            else if (b < 0) ++i;
+        return true;
+    };
+    if (is({0x76, 0x2f, 0x31, 0x01})) return "openexr";
+    if (is({0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a})) return "png";
+    if (is({0xff, 0xd8, 0xff})) return "jpeg";
+    if (is({'I', 'I', 42, 0}) || is({'M', 'M', 0, 42}) || is({'I', 'I', 43, 0}) || is({'M', 'M', 0, 43})) return "tiff";
+    if (is({'#', '?', 'R', 'A', 'D', 'I', 'A', 'N', 'C', 'E'}) || is({'#', '?', 'R', 'G', 'B', 'E'})) return "hdr";
+    if (is({'G', 'I', 'F', '8'})) return "gif";
+    if (is({'B', 'M'}) && n >= 14) return "bmp";
+    if (is({'D', 'D', 'S', ' '})) return "dds";
+    if (is({'8', 'B', 'P', 'S'})) return "psd";
+    if (is({'R', 'I', 'F', 'F', -1, -1, -1, -1, 'W', 'E', 'B', 'P'})) return "webp";
+    if (n >= 3 && m[0] == 'P' && m[1] >= '1' && m[1] <= '7' && std::isspace(m[2])) return "pnm";
+    return "";
+}
+
+// Walks the PNG chunk list: each length must fit in the file and the list must reach IEND.
+// libpng reads only up to the last IDAT, so a PNG cut inside its final chunk reads "fine"; and a
+// text chunk claiming more bytes than the file holds made libpng spin for seconds (found by
+// fuzz_read_image: 183 bytes, 2.6 s of CPU).
+void check_png_chunks(const std::string& path, const std::string& shown) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw Error(shown, std::strerror(errno));
+    struct stat st{};
+    const uint64_t size = ::fstat(fd, &st) == 0 ? uint64_t(st.st_size) : 0;
+    uint64_t at = 8;
+    for (;;) {  // one 8-byte read per chunk header (a buffered stream re-read the whole file)
+        unsigned char h[8];
+        if (at + 12 > size || ::pread(fd, h, 8, off_t(at)) != 8) {
+            ::close(fd);
+            throw Error(shown, "truncated PNG file (no IEND chunk at the end)");
+        }
+        const uint64_t len = uint64_t(h[0]) << 24 | uint64_t(h[1]) << 16 | uint64_t(h[2]) << 8 | h[3];
+        const std::string type(reinterpret_cast<const char*>(h + 4), 4);
+        if (len > size - at - 12) {
+            ::close(fd);
+            throw Error(shown, fmt::format("malformed PNG: chunk '{}' at byte {} claims {} bytes, past the end of the "
+                                           "file ({} bytes)", printable(type), at, len, size));
+        }
+        if (type == "IEND") break;
+        at += 12 + len;
+    }
+    ::close(fd);
+}
+
+// Some codec libraries print straight to stderr (libpng's default handlers: "libpng error: ...",
+// "libpng warning: iCCP: known incorrect sRGB profile"). The library never prints, so while OIIO
+// works fd 2 points at a scratch file whose contents are dropped (errors reach OIIO's message
+// too). Sanitizer runs therefore send reports to files (log_path, scripts/test --sanitize).
+class QuietStderr {
+public:
+    QuietStderr() {
+        std::lock_guard<std::mutex> lock(mutex());
+        if (depth()++ > 0) return;
+        saved() = ::dup(2);
+        const int scratch = ::memfd_create("parvo-stderr", MFD_CLOEXEC);
+        if (saved() < 0 || scratch < 0 || ::dup2(scratch, 2) < 0) {
+            if (saved() >= 0) ::close(saved());
+            saved() = -1;
+        }
+        if (scratch >= 0) ::close(scratch);
+    }
+    ~QuietStderr() {
+        std::lock_guard<std::mutex> lock(mutex());
+        if (--depth() > 0 || saved() < 0) return;
+        ::dup2(saved(), 2);
+        ::close(saved());
+        saved() = -1;
+    }
+    QuietStderr(const QuietStderr&) = delete;
+    QuietStderr& operator=(const QuietStderr&) = delete;
+
+private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+    static int& depth() {
+        static int d = 0;
+        return d;
+    }
+    static int& saved() {
+        static int fd = -1;
+        return fd;
+    }
+};
+
+// Check the file exists and is a readable regular file, with a reason worth printing.
+void check_readable(const std::string& path, const std::string& shown) {
+    struct stat st{};
+    if (::stat(path.c_str(), &st) != 0) throw Error(shown, std::strerror(errno));
+    if (S_ISDIR(st.st_mode)) throw Error(shown, "is a directory");
+    if (!S_ISREG(st.st_mode)) throw Error(shown, "not a regular file");
+    if (::access(path.c_str(), R_OK) != 0) throw Error(shown, std::strerror(errno));
+    if (st.st_size == 0) throw Error(shown, "empty file");
+}
+
+// The format an extension names. OpenEXR's own needs no OIIO (no plugin load for EXR-only runs).
+std::string format_named(const std::string& ext) {
+    if (ext.empty()) return "";
+    if (ext == "exr" || ext == "sxr" || ext == "mxr") return "openexr";
+    if (ext == "png") return "png";
+    return detail::oiio().format_for_extension(ext);
+}
+
+// Every guard that needs no decoder: a readable regular file whose contents and name agree on a
+// format. Returns the OIIO format name. (PNG's chunk list is checked before OIIO sees the file;
+// parvo's own PNG reader checks it itself.)
+std::string identify(const std::string& path, const std::string& shown) {
+    check_readable(path, shown);
+    const std::string format = sniff_format(path);
+    const std::string ext = path == shown ? file_extension(path) : "";
+    const std::string named = format_named(ext);
+    if (!format.empty() && !named.empty() && named != format)
+        throw Error(shown, fmt::format("the contents are {} but the name ends in .{} ({})", format, ext, named));
+    if (format.empty() && named.empty())
+        throw Error(shown, ext.empty() ? "not an image format parvo recognises from its contents"
+                                       : "." + ext + " is not an image format OpenImageIO reads");
+    if (named == "null" || named == "term") throw Error(shown, "." + ext + " is not an image file format");
+    return format.empty() ? named : format;
+}
+
+// Plain PNGs are read by io_png.cpp; PARVO_PNG_OIIO forces OIIO's reader (tests compare the two).
+bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
+
+// OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
+template <class F>
+auto exr_call(const std::string& path, const std::string& shown, F f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        const std::string reason = what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
+        throw Error(shown, detail::one_line(reason, path, shown));
+    } catch (const std::bad_alloc&) {
+        throw Error(shown, "out of memory while reading it");
+    }
+}
+
+}  // namespace
+
+ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
+    const detail::StdinFile source(path, opt.max_memory);
+    const QuietStderr quiet;
+    const std::string format = identify(source.path(), source.shown());
+    if (format == "openexr")
+        return exr_call(source.path(), source.shown(), [&] { return detail::probe_exr(source.path(), opt); });
+    if (format == "png") {
+        check_png_chunks(source.path(), source.shown());  // a probe reads only the header
+        if (own_png())
+            if (auto info = detail::probe_png(source.path(), source.shown(), opt)) return *info;
+    }
+    return detail::oiio().probe(source.path(), source.shown(), format, opt);
+}
+
+Image read_image(const std::string& path, const ReadOptions& opt) {
+    const detail::StdinFile source(path, opt.max_memory);
+    const std::string& shown = source.shown();
+    const QuietStderr quiet;
+    const std::string format = identify(source.path(), shown);
+    if (format == "openexr") return exr_call(source.path(), shown, [&] { return detail::read_exr(source.path(), opt); });
+    if (format == "png") {
+        if (own_png())
+            if (auto img = detail::read_png(source.path(), shown, opt)) return std::move(*img);
+        check_png_chunks(source.path(), shown);
+    }
+    return detail::oiio().read(source.path(), shown, format, opt);
+}
+
+void write_image_into(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
+    const QuietStderr quiet;
+    detail::write_oiio(file, shown, img, opt);
+}
+
+void write_tiled_oiio(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                      bool first_is_level0, Rounding rounding, const Attributes& attrs, const std::string& avg,
+                      const TiledOptions& o) {
+    detail::oiio().write_mip(file, shown, levels, first_is_level0, rounding, attrs, avg, o);
+}
+
+void write_image(const std::string& path, const Image& img, const WriteOptions& opt) {
+    AtomicOutput out(path, opt.format.empty() ? "exr" : opt.format);
+    const QuietStderr quiet;
+    detail::write_oiio(out.path(), path == "-" ? "<stdout>" : path, img, opt);
+    out.commit();
+}
+
+}  // namespace parvo

@@ -1,0 +1,134 @@
+// Tiled MIP and RIP OpenEXR through OpenEXR itself: OIIO writes no RIP maps and compresses
+// MIP tiles serially.
+#include <parvo/tiled.h>
+
+#include "io_internal.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
+#include <OpenEXR/ImfTiledInputFile.h>
+#include <OpenEXR/ImfTiledOutputFile.h>
+#include <fmt/format.h>
+#include <tbb/info.h>
+
+namespace parvo {
+
+namespace {
+
+Imf::Compression exr_compression(const std::string& name) {
+    if (name.empty() || name == "zip") return Imf::ZIP_COMPRESSION;
+    if (name == "none") return Imf::NO_COMPRESSION;
+    if (name == "zips") return Imf::ZIPS_COMPRESSION;
+    if (name == "piz") return Imf::PIZ_COMPRESSION;
+    if (name == "rle") return Imf::RLE_COMPRESSION;
+    if (name == "pxr24") return Imf::PXR24_COMPRESSION;
+    if (name == "b44") return Imf::B44_COMPRESSION;
+    if (name == "dwaa") return Imf::DWAA_COMPRESSION;
+    if (name == "dwab") return Imf::DWAB_COMPRESSION;
+    throw UsageError("EXR compression '" + name + "' is not one of: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab");
+}
+
+}  // namespace
+
+using namespace detail;
+
+// OpenEXR compresses tiles on its own thread pool, which OIIO's writer leaves serial.
+void write_tiled_exr(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                     int nx, int ny, bool rip, Rounding rounding, const Attributes& attrs, const TiledOptions& o) {
+    const Image& l0 = *levels.at(0);
+    const ImageSpec& s = l0.spec();
+    DataType type = o.type ? *o.type : s.original_type;
+    if (type == DataType::uint8 || type == DataType::uint16) type = DataType::half;  // EXR has no 8/16-bit ints
+    if (type == DataType::float64) type = DataType::float32;
+    const std::map<std::string, std::string> meta = metadata_attributes(attrs);
+    if (!rip && core_encodes(o.compression)) {  // OpenEXR 3.1's C core misplaces RIP-level chunks
+        write_exr_tiled_core(file, shown, levels, nx, ny, rip, rounding, meta, o, type);
+        return;
+    }
+    const Imf::PixelType pt = type == DataType::half ? Imf::HALF : type == DataType::uint32 ? Imf::UINT : Imf::FLOAT;
+    try {
+        Imf::setGlobalThreadCount(int(tbb::info::default_concurrency()));
+        const Window dw = s.data_window.width > 0 ? s.data_window : Window{0, 0, l0.width(), l0.height()};
+        const Window disp = s.display_window.width > 0 ? s.display_window : dw;
+        Imf::Header h(Imath::Box2i({disp.x, disp.y}, {disp.x + disp.width - 1, disp.y + disp.height - 1}),
+                      Imath::Box2i({dw.x, dw.y}, {dw.x + l0.width() - 1, dw.y + l0.height() - 1}));
+        h.setTileDescription(Imf::TileDescription(o.tile, o.tile, rip ? Imf::RIPMAP_LEVELS : Imf::MIPMAP_LEVELS,
+                                                  rounding == Rounding::down ? Imf::ROUND_DOWN : Imf::ROUND_UP));
+        h.compression() = exr_compression(o.compression);
+        for (const auto& n : s.channel_names) h.channels().insert(n, Imf::Channel(pt));
+        // metadata_attributes keeps input metadata from overriding the header's typed attributes
+        // (a bit-flipped TIFF brought a string "compression", which OpenEXR refused to write).
+        for (const auto& [k, v] : meta) h.insert(k, Imf::StringAttribute(v));
+        Imf::TiledOutputFile out(file.c_str(), h);
+        const int fx = out.numXLevels(), fy = out.numYLevels();
+        if (rip ? (fx != nx || fy != ny) : (out.numLevels() != nx))
+            throw Error(shown, fmt::format("{} levels do not match OpenEXR's count for this size", levels.size()));
+        const int nc = l0.channels();
+        const DataType want = pt == Imf::HALF ? DataType::half : pt == Imf::UINT ? DataType::uint32 : DataType::float32;
+        for (int ly = 0; ly < ny; ++ly)
+            for (int lx = 0; lx < nx; ++lx) {
+                if (!rip && lx != ly) continue;
+                const Image& lv = *levels[rip ? std::size_t(ly) * nx + lx : std::size_t(lx)];
+                Image conv;
+                if (lv.storage() != want) conv = lv.converted(want);
+                const Image& src = lv.storage() == want ? lv : conv;
+                const std::size_t es = type_size(want), xs = es * nc, ys = xs * src.width();
+                // Slices are addressed in data-window coordinates: level origin is dw.min.
+                const std::ptrdiff_t origin = std::ptrdiff_t(dw.x) * std::ptrdiff_t(xs) + std::ptrdiff_t(dw.y) * std::ptrdiff_t(ys);
+                Imf::FrameBuffer fb;
+                for (int c = 0; c < nc; ++c)
+                    fb.insert(s.channel_names[c],
+                              Imf::Slice(pt, (char*)src.raw() + c * es - origin, xs, ys));
+                out.setFrameBuffer(fb);
+                out.writeTiles(0, out.numXTiles(lx) - 1, 0, out.numYTiles(ly) - 1, lx, ly);
+            }
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw Error(shown, e.what());
+    }
+}
+
+RipLevels read_rip_levels(const std::string& path, const ReadOptions& ro) {
+    probe_image(path, ro);  // the guarded checks (existence, malformed EXR, memory cap)
+    RipLevels r;
+    try {
+        Imf::TiledInputFile file(path.c_str());
+        if (file.header().tileDescription().mode != Imf::RIPMAP_LEVELS) throw Error(path, "not a RIP-mapped OpenEXR file");
+        r.rounding = file.header().tileDescription().roundingMode == Imf::ROUND_UP ? Rounding::up : Rounding::down;
+        for (auto it = file.header().begin(); it != file.header().end(); ++it)
+            if (auto* a = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) r.attrs[it.name()] = a->value();
+        r.nx = file.numXLevels();
+        r.ny = file.numYLevels();
+        std::vector<std::string> stored, names;
+        for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
+            stored.push_back(it.name());
+        for (int i : detail::standard_channel_order(stored)) names.push_back(stored[i]);
+        const int nc = int(names.size());
+        for (int ly = 0; ly < r.ny; ++ly)
+            for (int lx = 0; lx < r.nx; ++lx) {
+                Image lv(file.levelWidth(lx), file.levelHeight(ly), nc, DataType::float32);
+                lv.spec().channel_names = names;
+                lv.spec().alpha_channel = -1;
+                for (int c = 0; c < nc; ++c)
+                    if (names[c] == "A") lv.spec().alpha_channel = c;
+                lv.spec().alpha_premultiplied = true;
+                const std::size_t xs = sizeof(float) * nc, ys = xs * lv.width();
+                Imf::FrameBuffer fb;
+                for (int c = 0; c < nc; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, (char*)(lv.row<float>(0) + c), xs, ys));
+                file.setFrameBuffer(fb);
+                file.readTiles(0, file.numXTiles(lx) - 1, 0, file.numYTiles(ly) - 1, lx, ly);
+                r.levels.push_back(std::move(lv));
+            }
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw Error(path, e.what());
+    }
+    return r;
+}
+
+}  // namespace parvo

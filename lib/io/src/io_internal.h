@@ -1,0 +1,70 @@
+// Shared by the io sources only: not a public header.
+#pragma once
+#include <optional>
+#include <parvo/io.h>
+#include <parvo/tiled.h>
+
+#include <map>
+#include <vector>
+
+#include <string>
+
+
+namespace parvo::detail {
+
+// For "-" (standard input) and named pipes, copies the stream to a temporary file (removed on
+// destruction; readers need to seek), refusing more than `max_bytes`; otherwise a pass-through.
+class StdinFile {
+public:
+    StdinFile(const std::string& path, std::size_t max_bytes);
+    ~StdinFile();
+    StdinFile(const StdinFile&) = delete;
+    StdinFile& operator=(const StdinFile&) = delete;
+    const std::string& path() const { return path_; }    // what to open
+    const std::string& shown() const { return shown_; }  // what to name in messages
+
+private:
+    std::string path_, shown_;
+    bool temp_ = false;
+    int slot_ = -1;
+};
+
+// Writes one image with OIIO (the plugin) to `file` (a temporary path), checking for a full
+// disk; errors name `shown` (the destination).
+void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt);
+
+// An OIIO/codec message as one printable line, naming `shown` instead of the `real` temporary.
+std::string one_line(std::string msg, const std::string& real, const std::string& shown);
+
+// A new empty file "<dir>/.<base>.parvo-tmp-<random>.<ext>" (mode 0666 less the umask; O_EXCL, so
+// parallel runs never share a name), registered so SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE
+// remove it before the process dies; `*slot` names the registration (-1 if the table was full).
+std::string make_temp_path(const std::string& dir, const std::string& base, const std::string& ext, int* slot);
+void forget_temp(int slot);                         // renamed into place: no cleanup any more
+void remove_temp(const std::string& path, int slot);  // unlink and forget
+
+// OIIO's channel order for EXR's alphabetical names: R, G, B, A (Y first), then the rest.
+std::vector<int> standard_channel_order(const std::vector<std::string>& names);
+
+// OpenEXR through OpenEXR's C core (io_exr.cpp): validated headers, parallel chunk decoding.
+ImageInfo probe_exr(const std::string& path, const ReadOptions& opt);
+Image read_exr(const std::string& path, const ReadOptions& opt);
+
+// What a file's "oiio:ColorSpace" name means; without a known name, 8-bit PNG, JPEG, BMP, Targa
+// and GIF are sRGB and everything else linear.
+ColorSpace colorspace_from_name(std::string cs, DataType original, const std::string& format);
+
+// Plain 8/16-bit PNGs without OIIO (io_png.cpp); nullopt: not one, or damaged (OIIO decides).
+std::optional<ImageInfo> probe_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
+std::optional<Image> read_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
+
+// String metadata to write into an EXR header: without the attributes the writer sets itself.
+std::map<std::string, std::string> metadata_attributes(const std::map<std::string, std::string>& attrs);
+
+// The lossless ZIP family and uncompressed, encoded by us in parallel (io_exr_encode.cpp).
+bool core_encodes(const std::string& compression);
+void write_exr_tiled_core(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                          int nx, int ny, bool rip, Rounding rounding, const std::map<std::string, std::string>& attrs,
+                          const TiledOptions& o, DataType type);
+
+}  // namespace parvo::detail

@@ -1,0 +1,368 @@
+// Tiled MIP TIFF through libtiff. OIIO's TIFF writer deflates tiles serially (only 8/16-bit
+// zip in parallel) and loading OIIO costs ~0.45 s a process; here tiles are packed and
+// deflated in parallel and written in order as raw tiles.
+// The tags follow OIIO 2.4's tiffoutput.cpp so OIIO reads the file as one it wrote: one
+// directory per level and no SubfileType (OIIO reads the directories of a "textureformat"
+// TIFF as MIP levels), TIFF tags for the string attributes it maps, an Exif ColorSpace 1 for
+// sRGB; attributes without a TIFF tag are dropped, as OIIO drops them.
+#include "band_pipeline.h"
+#include "io_internal.h"
+
+#include <fmt/format.h>
+#include <libdeflate.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
+#include <tbb/parallel_pipeline.h>
+#include <tiffio.h>
+
+#include <fcntl.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdarg>
+#include <cstring>
+#include <ctime>
+#include <memory>
+
+namespace parvo::detail {
+
+namespace {
+
+struct Codec {
+    uint16_t compression = COMPRESSION_NONE;
+    int zip_level = 6;  // OIIO's default zip quality
+};
+
+Codec tiff_codec(const std::string& name) {
+    if (name.empty() || name == "none") return {};
+    if (name == "lzw") return {COMPRESSION_LZW};
+    if (name == "zip" || name == "deflate") return {COMPRESSION_ADOBE_DEFLATE};
+    if (name.size() == 5 && name.rfind("zip:", 0) == 0 && name[4] >= '1' && name[4] <= '9')
+        return {COMPRESSION_ADOBE_DEFLATE, name[4] - '0'};
+    throw UsageError("TIFF compression '" + name + "' is not one of: none, zip, zip:1 ... zip:9, deflate, lzw");
+}
+
+// One open file: libtiff's messages land here instead of stderr (the library never prints).
+struct TiffFile {
+    TIFF* tif = nullptr;
+    int fd = -1;
+    std::string shown, message;
+    int err = 0;  // errno when libtiff reported the failure (a full disk, say)
+    ~TiffFile() {
+        if (tif) TIFFCleanup(tif);
+        if (fd >= 0) ::close(fd);
+    }
+    [[noreturn]] void fail(const char* what) const {
+        const std::string why = err ? std::strerror(err) : !message.empty() ? message : "libtiff failed";
+        throw Error(shown, fmt::format("{}: {}", what, why));
+    }
+    // Runs one libtiff step; on failure names what failed and why (errno text if libtiff saw one).
+    template <class F> void run(const char* what, F&& step) {
+        message.clear();
+        err = errno = 0;
+        if (!step()) fail(what);
+    }
+};
+
+int on_message(TIFF*, void* user, const char*, const char* fmt, va_list ap) {
+    auto* f = static_cast<TiffFile*>(user);
+    const int e = errno;  // before vsnprintf may touch it
+    char buf[512];
+    std::vsnprintf(buf, sizeof buf, fmt, ap);
+    f->message = buf;
+    f->err = e;
+    return 1;  // handled: libtiff's global handler (stderr) is not called
+}
+
+int on_warning(TIFF*, void*, const char*, const char*, va_list) { return 1; }
+
+bool iequals(const std::string& a, const char* b) { return strcasecmp(a.c_str(), b) == 0; }
+
+// The TIFF tag OIIO writes a string attribute into, or 0 (OIIO matches names case-blind).
+ttag_t string_tag(const std::string& k) {
+    static const std::pair<const char*, ttag_t> tags[] = {
+        {"Artist", TIFFTAG_ARTIST},          {"Copyright", TIFFTAG_COPYRIGHT},
+        {"DateTime", TIFFTAG_DATETIME},      {"DocumentName", TIFFTAG_DOCUMENTNAME},
+        {"name", TIFFTAG_DOCUMENTNAME},      {"HostComputer", TIFFTAG_HOSTCOMPUTER},
+        {"host", TIFFTAG_HOSTCOMPUTER},      {"ImageDescription", TIFFTAG_IMAGEDESCRIPTION},
+        {"description", TIFFTAG_IMAGEDESCRIPTION}, {"Make", TIFFTAG_MAKE},
+        {"Model", TIFFTAG_MODEL},            {"Software", TIFFTAG_SOFTWARE},
+        {"textureformat", TIFFTAG_PIXAR_TEXTUREFORMAT}, {"wrapmodes", TIFFTAG_PIXAR_WRAPMODES}};
+    for (const auto& [name, tag] : tags)
+        if (iequals(k, name)) return tag;
+    return 0;
+}
+
+std::string local_datetime() {  // what OIIO stamps when no DateTime is given
+    const std::time_t now = std::time(nullptr);
+    std::tm t{};
+    localtime_r(&now, &t);
+    return fmt::format("{:04}:{:02}:{:02} {:02}:{:02}:{:02}", t.tm_year + 1900, t.tm_mon + 1, t.tm_mday, t.tm_hour,
+                       t.tm_min, t.tm_sec);
+}
+
+DataType file_type(const Image& lv, const TiledOptions& o) {
+    const DataType t = o.type ? *o.type : lv.spec().original_type;
+    return t == DataType::half ? DataType::float32 : t;  // OIIO writes half as float unless "tiff:half"
+}
+
+void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, const TiledOptions& o,
+              const std::map<std::string, std::string>& attrs, bool windows) {
+    TIFF* t = f.tif;
+    const ImageSpec& s = lv.spec();
+    const int w = lv.width(), h = lv.height(), nc = lv.channels();
+    TIFFSetField(t, TIFFTAG_IMAGEWIDTH, uint32_t(w));
+    TIFFSetField(t, TIFFTAG_IMAGELENGTH, uint32_t(h));
+    if (windows) {  // level 0: TIFF has no full-window origin, so the full size grows to cover it
+        const int fw = s.display_window.width > 0 ? s.display_window.width : w;
+        const int fh = s.display_window.height > 0 ? s.display_window.height : h;
+        const int fx = s.display_window.x, fy = s.display_window.y;
+        if (fw != w || fh != h || fx != 0 || fy != 0) {
+            TIFFSetField(t, TIFFTAG_PIXAR_IMAGEFULLWIDTH, uint32_t(fw + fx));
+            TIFFSetField(t, TIFFTAG_PIXAR_IMAGEFULLLENGTH, uint32_t(fh + fy));
+        }
+        if (s.data_window.x || s.data_window.y) {  // no negative positions in TIFF: clamped as OIIO does
+            TIFFSetField(t, TIFFTAG_XPOSITION, std::max(0.f, float(s.data_window.x)));
+            TIFFSetField(t, TIFFTAG_YPOSITION, std::max(0.f, float(s.data_window.y)));
+        }
+    }
+    TIFFSetField(t, TIFFTAG_TILEWIDTH, uint32_t(o.tile));
+    TIFFSetField(t, TIFFTAG_TILELENGTH, uint32_t(o.tile));
+    TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, uint16_t(nc));
+    TIFFSetField(t, TIFFTAG_ORIENTATION, uint16_t(ORIENTATION_TOPLEFT));
+    const bool fp = type == DataType::float32 || type == DataType::float64;
+    TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, uint16_t(8 * type_size(type)));
+    TIFFSetField(t, TIFFTAG_SAMPLEFORMAT, uint16_t(fp ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT));
+    TIFFSetField(t, TIFFTAG_COMPRESSION, codec.compression);
+    if (codec.compression != COMPRESSION_NONE && (fp || type_size(type) <= 2))
+        TIFFSetField(t, TIFFTAG_PREDICTOR, uint16_t(fp ? PREDICTOR_FLOATINGPOINT : PREDICTOR_HORIZONTAL));
+    TIFFSetField(t, TIFFTAG_PHOTOMETRIC, uint16_t(nc >= 3 ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK));
+    if (s.alpha_channel >= 0 || nc > 3) {
+        const int base = nc >= 3 ? 3 : 1;
+        std::vector<uint16_t> extra(std::size_t(std::max(0, nc - base)), EXTRASAMPLE_UNSPECIFIED);
+        for (int c = base; c < nc; ++c)
+            if (c == s.alpha_channel)
+                extra[c - base] = s.alpha_premultiplied ? EXTRASAMPLE_ASSOCALPHA : EXTRASAMPLE_UNASSALPHA;
+        TIFFSetField(t, TIFFTAG_EXTRASAMPLES, uint16_t(extra.size()), extra.data());
+    }
+    TIFFSetField(t, TIFFTAG_PLANARCONFIG, uint16_t(PLANARCONFIG_CONTIG));
+    if (!attrs.count("DateTime")) TIFFSetField(t, TIFFTAG_DATETIME, local_datetime().c_str());
+    for (const auto& [k, v] : attrs) {
+        if (const ttag_t tag = string_tag(k)) {
+            TIFFSetField(t, tag, v.c_str());
+        } else if (iequals(k, "ResolutionUnit")) {
+            const bool in = iequals(v, "in") || iequals(v, "inch");
+            if (in || iequals(v, "none") || iequals(v, "cm"))
+                TIFFSetField(t, TIFFTAG_RESOLUTIONUNIT,
+                             uint16_t(in ? RESUNIT_INCH : iequals(v, "cm") ? RESUNIT_CENTIMETER : RESUNIT_NONE));
+        }
+    }
+    // The canonical names win over their aliases ("description", "name", "host").
+    for (const char* k : {"ImageDescription", "DocumentName", "HostComputer"})
+        if (auto it = attrs.find(k); it != attrs.end()) TIFFSetField(t, string_tag(k), it->second.c_str());
+}
+
+// Exif entries OIIO writes: ColorSpace 1 for sRGB and the "Exif:" strings libtiff knows as ASCII.
+// They go in one Exif IFD that directory 0 points to (OIIO links the last of one per level).
+void write_exif(TiffFile& f, const std::map<std::string, std::string>& attrs) {
+    auto cs = attrs.find("oiio:ColorSpace");
+    const bool srgb = cs != attrs.end() && iequals(cs->second, "sRGB");
+    const bool any = std::any_of(attrs.begin(), attrs.end(), [](const auto& a) { return a.first.rfind("Exif:", 0) == 0; });
+    if (!srgb && !any) return;
+    f.run("cannot create the Exif directory", [&] { return TIFFCreateEXIFDirectory(f.tif) == 0; });
+    std::vector<std::pair<ttag_t, std::string>> ascii;
+    for (const auto& [k, v] : attrs)
+        if (k.rfind("Exif:", 0) == 0 && k != "Exif:ColorSpace")
+            if (const TIFFField* fi = TIFFFieldWithName(f.tif, k.c_str() + 5); fi && TIFFFieldDataType(fi) == TIFF_ASCII)
+                ascii.emplace_back(TIFFFieldTag(fi), v);
+    if (!srgb && ascii.empty()) return;  // OIIO writes no empty Exif IFD
+    if (srgb) TIFFSetField(f.tif, EXIFTAG_COLORSPACE, uint16_t(1));
+    for (const auto& [tag, v] : ascii) TIFFSetField(f.tif, tag, v.c_str());
+    uint64_t at = 0;
+    f.run("cannot write the Exif directory", [&] { return TIFFWriteCustomDirectory(f.tif, &at); });
+    f.run("cannot reopen the first directory", [&] { return TIFFSetDirectory(f.tif, 0); });
+    TIFFSetField(f.tif, TIFFTAG_EXIFIFD, at);
+    f.run("cannot rewrite the first directory", [&] { return TIFFRewriteDirectory(f.tif); });
+}
+
+// TIFF predictors, one tile row of `n` samples `nc` apart: horizontal differences of the
+// samples (8/16-bit) or, for floats, of the bytes once split into planes, most significant
+// first (libtiff's fpDiff).
+template <class T> void horizontal_diff(unsigned char* row, std::size_t n, int nc) {
+    T* s = reinterpret_cast<T*>(row);
+    for (std::size_t i = n; i-- > std::size_t(nc);) s[i] = T(s[i] - s[i - nc]);
+}
+
+void float_diff(unsigned char* row, std::size_t n, int nc, std::size_t es, unsigned char* tmp) {
+    std::memcpy(tmp, row, n * es);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t b = 0; b < es; ++b) row[(es - b - 1) * n + i] = tmp[es * i + b];
+    for (std::size_t i = n * es; i-- > std::size_t(nc);) row[i] = (unsigned char)(row[i] - row[i - nc]);
+}
+
+struct TileCoder {
+    int T, nc;
+    std::size_t es;  // bytes per sample
+    DataType type;
+    Codec codec;
+    bool widen;  // half level in a float file: each band of rows is widened as it is packed
+    bool predict() const { return codec.compression == COMPRESSION_ADOBE_DEFLATE; }  // libtiff's own for LZW
+};
+
+// Rows y0 .. y0 + th - 1 of `src` in the file type, `stride` bytes apart: the level's own
+// rows, or (widen) those rows as float in `band`.
+const unsigned char* band_rows(const TileCoder& k, const Image& src, int y0, int th, Bytes& band, std::size_t& stride) {
+    if (!k.widen) {
+        stride = src.row_bytes();
+        return src.row<unsigned char>(y0);
+    }
+    stride = std::size_t(src.width()) * k.nc * sizeof(float);
+    band.resize(stride * th);
+    for (int y = 0; y < th; ++y) src.get_row(y0 + y, reinterpret_cast<float*>(band.data() + y * stride));
+    return band.data();
+}
+
+// Tile (tx, ty) of the band `rows` (from band_rows), padded with zeros to T×T, predicted and
+// deflated when zipping, appended to `out`.
+void encode_tile(const TileCoder& k, const Image& src, const unsigned char* rows, std::size_t stride, int tx, int ty,
+                 Deflater* d, Bytes& tile, Bytes& tmp, Bytes& out) {
+    const std::size_t px = k.es * k.nc, row = px * k.T, n = std::size_t(k.T) * k.nc;
+    const int x0 = tx * k.T, y0 = ty * k.T, tw = std::min(k.T, src.width() - x0), th = std::min(k.T, src.height() - y0);
+    const std::size_t at = out.size();
+    if (!d) out.resize(at + row * k.T);  // uncompressed: packed straight into `out`
+    else tile.resize(row * k.T);
+    unsigned char* base = d ? tile.data() : out.data() + at;
+    if (k.predict() && (k.type == DataType::float32 || k.type == DataType::float64)) tmp.resize(row);
+    for (int y = 0; y < k.T; ++y) {
+        unsigned char* dst = base + y * row;
+        const std::size_t have = y < th ? px * tw : 0;
+        if (have) std::memcpy(dst, rows + y * stride + px * x0, have);
+        std::memset(dst + have, 0, row - have);
+        if (!k.predict()) continue;
+        if (k.type == DataType::uint8) horizontal_diff<uint8_t>(dst, n, k.nc);
+        else if (k.type == DataType::uint16) horizontal_diff<uint16_t>(dst, n, k.nc);
+        else if (k.type != DataType::uint32) float_diff(dst, n, k.nc, k.es, tmp.data());
+    }
+    if (d) d->zlib_append(tile.data(), tile.size(), out);
+}
+
+// Buffers kept across levels: fresh ones per level cost page faults that outweighed the copying.
+struct Buffers {
+    struct Scratch {
+        Bytes tile, tmp, band;
+    };
+    std::vector<Band> slots;  // bands in flight
+    tbb::enumerable_thread_specific<Scratch> scratch;
+    tbb::enumerable_thread_specific<Deflater> deflaters;
+    explicit Buffers(int zip_level)
+        : slots(band_slots()), deflaters(zip_level) {}
+};
+
+// One level's tiles: a band (a row of tiles) per pipeline item, encoded in parallel and written
+// in tile order (TIFF numbers tiles row-major).
+void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& bufs) {
+    const int ntx = (src.width() + k.T - 1) / k.T, nty = (src.height() + k.T - 1) / k.T;
+    const bool zip = k.codec.compression == COMPRESSION_ADOBE_DEFLATE;
+    const std::size_t tile_bytes = std::size_t(k.T) * k.T * k.nc * k.es;
+    auto encode = [&](int ty, Band& b) {
+        Buffers::Scratch& s = bufs.scratch.local();
+        b.data.reserve(std::size_t(ntx) * (tile_bytes + tile_bytes / 64 + 64));  // room for a deflate bound
+        std::size_t stride = 0;
+        const unsigned char* rows = band_rows(k, src, ty * k.T, std::min(k.T, src.height() - ty * k.T), s.band, stride);
+        for (int tx = 0; tx < ntx; ++tx) {
+            encode_tile(k, src, rows, stride, tx, ty, zip ? &bufs.deflaters.local() : nullptr, s.tile, s.tmp, b.data);
+            b.ends.push_back(b.data.size());
+        }
+    };
+    auto put = [&](uint32_t tile, unsigned char* t, std::size_t n) {
+        // LZW stays libtiff's (serial): it applies the predictor and codes the plain tile.
+        f.run("cannot write a tile", [&] {
+            return (k.codec.compression == COMPRESSION_LZW ? TIFFWriteEncodedTile(f.tif, tile, t, tmsize_t(n))
+                                                           : TIFFWriteRawTile(f.tif, tile, t, tmsize_t(n))) >= 0;
+        });
+    };
+    auto write = [&](int ty, Band& b) {  // libtiff may transform an LZW tile in place
+        for (int tx = 0; tx < ntx; ++tx) {
+            const std::size_t from = tx ? b.ends[tx - 1] : 0;
+            put(uint32_t(ty) * ntx + tx, b.data.data() + from, b.ends[tx] - from);
+        }
+    };
+    if (!zip) {  // packing is a copy: tile by tile in cache beats a pipeline's spinning threads
+        Buffers::Scratch& s = bufs.scratch.local();
+        Bytes& out = bufs.slots[0].data;
+        for (int ty = 0; ty < nty; ++ty) {
+            std::size_t stride = 0;
+            const unsigned char* rows = band_rows(k, src, ty * k.T, std::min(k.T, src.height() - ty * k.T), s.band, stride);
+            for (int tx = 0; tx < ntx; ++tx) {
+                out.clear();
+                encode_tile(k, src, rows, stride, tx, ty, nullptr, s.tile, s.tmp, out);
+                put(uint32_t(ty) * ntx + tx, out.data(), out.size());
+            }
+        }
+        return;
+    }
+    run_bands(nty, bufs.slots, encode, write);
+}
+
+
+}  // namespace
+
+void write_tiff_levels(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                       const Attributes& attrs, const TiledOptions& o, bool first_is_level0) {
+    const Codec codec = tiff_codec(o.compression);
+    if (o.tile <= 0 || o.tile % 16 != 0)
+        throw UsageError(fmt::format("{}: TIFF tiles are a multiple of 16 pixels wide, not {}", shown, o.tile));
+    // Classic TIFF offsets are 32-bit: BigTIFF when the uncompressed pixels come near 4 GiB
+    // (OIIO decides by level 0 alone, and a long chain past 4 GiB then fails).
+    std::size_t total = 0;
+    for (const Image* lv : levels) total += std::size_t(lv->width()) * lv->height() * lv->channels() * type_size(file_type(*lv, o));
+    TiffFile f;
+    f.shown = shown;
+    f.run("cannot open for writing", [&] {
+        f.fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+        f.err = errno;
+        return f.fd >= 0;
+    });
+    const std::unique_ptr<TIFFOpenOptions, void (*)(TIFFOpenOptions*)> opts(TIFFOpenOptionsAlloc(), TIFFOpenOptionsFree);
+    TIFFOpenOptionsSetErrorHandlerExtR(opts.get(), on_message, &f);
+    TIFFOpenOptionsSetWarningHandlerExtR(opts.get(), on_warning, &f);
+    f.run("cannot start the TIFF file", [&] {
+        return (f.tif = TIFFFdOpenExt(f.fd, file.c_str(), total > (4000ull << 20) ? "w8" : "w", opts.get())) != nullptr;
+    });
+    Buffers bufs(codec.zip_level);
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        const Image& lv = *levels[i];
+        const DataType type = file_type(lv, o);
+        set_tags(f, lv, type, codec, o, attrs, i == 0 && first_is_level0);
+        // Half widens band by band (mkmip keeps level 0 half for this); other types convert whole.
+        const bool widen = lv.storage() == DataType::half && type == DataType::float32;
+        Image conv;
+        if (lv.storage() != type && !widen) conv = lv.converted(type);
+        write_tiles(f, TileCoder{o.tile, lv.channels(), type_size(type), type, codec, widen}, conv.empty() ? lv : conv,
+                    bufs);
+        f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(f.tif); });
+    }
+    write_exif(f, attrs);
+    f.run("cannot finish the file", [&] { return TIFFFlush(f.tif); });
+    TIFFCleanup(f.tif);  // frees; the descriptor is ours to close, so a failing close is seen
+    f.tif = nullptr;
+    f.run("cannot close the file", [&] {
+        const int r = ::close(f.fd);
+        f.fd = -1;
+        f.err = errno;
+        return r == 0;
+    });
+}
+
+}  // namespace parvo::detail
+
+namespace parvo {
+
+void write_tiled_tiff(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                      const Attributes& attrs, const TiledOptions& o, bool first_is_level0) {
+    detail::write_tiff_levels(file, shown, levels, attrs, o, first_is_level0);
+}
+
+}  // namespace parvo

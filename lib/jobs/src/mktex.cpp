@@ -1,0 +1,221 @@
+#include <parvo/mktex.h>
+
+#include <cctype>
+
+#include <parvo/color.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace parvo {
+
+ErrorStats level_error(const Image& level, const std::vector<double>& ref) {
+    const std::size_t n = std::size_t(level.width()) * level.channels();
+    if (ref.size() != n * level.height()) throw Error("reference and level sizes differ");
+    std::vector<double> row(n);
+    std::vector<float> rowf(n);
+    ErrorStats total;
+    double sq = 0, abs = 0;
+    for (int y = 0; y < level.height(); ++y) {
+        load_linear_row(level, y, row.data());
+        for (std::size_t i = 0; i < n; ++i) rowf[i] = float(row[i]);
+        const ErrorStats e = compare(rowf.data(), ref.data() + y * n, n);
+        sq += e.rmse * e.rmse * double(e.samples);
+        abs += e.mean_abs * double(e.samples);
+        total.samples += e.samples;
+        total.nonfinite += e.nonfinite;
+        total.max_abs = std::max(total.max_abs, e.max_abs);
+    }
+    total.rmse = total.samples ? std::sqrt(sq / double(total.samples)) : 0;
+    total.mean_abs = total.samples ? abs / double(total.samples) : 0;
+    total.psnr = total.rmse > 0 ? 20 * std::log10(1.0 / total.rmse) : std::numeric_limits<double>::infinity();
+    return total;
+}
+
+namespace {
+
+Json level_json(const Image& lv, int level, double seconds) {
+    Json j;
+    j["level"] = level;
+    j["width"] = lv.width();
+    j["height"] = lv.height();
+    j["seconds"] = seconds;
+    return j;
+}
+
+// Levels are filtered into the type the file will hold, so nothing is rounded twice: -d's type,
+// or float where the source is half but the format is not EXR (TIFF writes half as float, and
+// half-rounded levels in a float file would lose 13 bits for nothing).
+DataType level_storage(DataType source, const std::string& output, const TextureWriteOptions& w) {
+    if (w.type) return *w.type == DataType::float64 ? DataType::float32 : *w.type;
+    std::string ext = output.substr(std::min(output.size(), output.rfind('.') + 1));
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return source == DataType::half && ext != "exr" ? DataType::float32 : source;
+}
+
+// Every RIP level (lx, ly): size, time and, measured, its error against the direct double
+// reference of that size, beside the other construction's (a RIP level is a MIP step along
+// each axis, so a cascade drifts the same way).
+Json rip_levels_json(const RipMap& r, const Image& source, const PyramidOptions& po, bool measure, Json& rep) {
+    RipMap other;
+    if (measure) {
+        PyramidOptions q = po;
+        q.construction = cascades(po) ? Construction::direct : Construction::cascade;
+        q.progress = nullptr;
+        Stopwatch so;
+        other = build_rip(source, q);
+        rep[cascades(po) ? "direct_build_seconds" : "cascade_build_seconds"] = so.seconds();
+    }
+    Json out = Json::array();
+    for (int ly = 0; ly < r.ny; ++ly)
+        for (int lx = 0; lx < r.nx; ++lx) {
+            const Image& lv = r.at(lx, ly);
+            Json j = {{"lx", lx}, {"ly", ly}, {"width", lv.width()}, {"height", lv.height()},
+                      {"seconds", r.seconds[std::size_t(ly) * r.nx + lx]}};
+            if (measure) {
+                const auto ref = resample_reference(source, lv.width(), lv.height(), po);
+                j["error"] = to_json(level_error(lv, ref));
+                j[cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(other.at(lx, ly), ref));
+            }
+            out.push_back(j);
+        }
+    return out;
+}
+
+}  // namespace
+
+Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
+    refuse_overwriting_input({input}, output);
+    if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("--normal-map makes MIP pyramids, not RIP maps");
+    Json rep;
+    Stopwatch total, sw;
+    ReadOptions ro = o.read;
+    if (o.normal_map) ro.colorspace = ColorSpace::raw;  // normals are data
+    Image src = read_image(input, ro);
+    const double read_s = sw.seconds();
+    rep["input"] = {{"path", input},
+                    {"width", src.width()},
+                    {"height", src.height()},
+                    {"channels", src.channels()},
+                    {"type", to_string(src.spec().original_type)},
+                    {"colorspace", to_string(src.spec().colorspace)}};
+    PyramidOptions po = o.pyramid;
+    if (!po.storage) po.storage = level_storage(src.storage(), output, o.write);
+    // A half source in a float TIFF: the TIFF writer widens level 0 tile by tile, to the same
+    // values, without a full-size float copy (201 MiB for 4096² RGB).
+    po.keep_level0 = o.write.layout == Layout::mip && src.storage() == DataType::half &&
+                     po.storage == DataType::float32 && file_extension(output) != "exr" && output != "-";
+    rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
+                       {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
+                       {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
+    Image reference_src = o.measure ? src : Image();
+    sw.reset();
+    double build_s = 0, write_s = 0;
+    auto fail = [&](const Error& e) { return Error(input, e.what()); };
+    if (o.write.layout == Layout::rip) {
+        RipMap r;
+        try {
+            r = build_rip(std::move(src), po);
+        } catch (const Error& e) {
+            throw fail(e);
+        }
+        build_s = sw.seconds();
+        sw.reset();
+        write_rip(output, r, o.write);
+        write_s = sw.seconds();
+        rep["levels"] = {{"x", r.nx}, {"y", r.ny}, {"rip", rip_levels_json(r, reference_src, po, o.measure, rep)}};
+    } else {
+        Pyramid p;
+        try {
+            if (o.normal_map) {
+                NormalMipOptions no = o.normal;
+                no.pyramid = po;
+                p = build_normal_mip(src, no);
+                rep["settings"]["normal_map"] = {{"roughness", to_string(no.roughness)},
+                                                 {"specular_power", no.specular_power},
+                                                 {"encoding", to_string(no.encoding ? *no.encoding : guess_encoding(src))}};
+            } else {
+                p = build_mip(std::move(src), po);
+            }
+        } catch (const Error& e) {
+            throw fail(e);
+        }
+        if (o.region)
+            for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
+        build_s = sw.seconds();
+        sw.reset();
+        write_pyramid(output, p, o.write);
+        write_s = sw.seconds();
+        Json levels = Json::array();
+        for (std::size_t k = 0; k < p.levels.size(); ++k)
+            levels.push_back(level_json(p.levels[k], p.first_level + int(k), p.seconds[k]));
+        if (o.measure && !o.normal_map) {
+            // The other construction, timed and measured against the same reference.
+            PyramidOptions other = po;
+            other.construction = cascades(po) ? Construction::direct : Construction::cascade;
+            other.progress = nullptr;
+            Stopwatch so;
+            Pyramid q = build_mip(reference_src, other);
+            const double other_s = so.seconds();
+            Pyramid cmp;
+            if (!o.compare_with.empty()) cmp = read_pyramid(o.compare_with);
+            for (std::size_t k = 0; k < p.levels.size(); ++k) {
+                const Image& lv = p.levels[k];
+                const auto ref = resample_reference(reference_src, lv.width(), lv.height(), po);
+                levels[k]["error"] = to_json(level_error(lv, ref));
+                levels[k][cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
+                const std::size_t ck = std::size_t(p.first_level) + k;
+                if (ck < cmp.levels.size() && cmp.levels[ck].width() == lv.width() &&
+                    cmp.levels[ck].height() == lv.height() && cmp.levels[ck].channels() == lv.channels()) {
+                    Image c = std::move(cmp.levels[ck]);
+                    c.spec().colorspace = lv.spec().colorspace;  // judge it the way it will be sampled
+                    c.spec().alpha_channel = lv.spec().alpha_channel;
+                    c.spec().alpha_premultiplied = lv.spec().alpha_premultiplied;
+                    levels[k]["compare_error"] = to_json(level_error(c, ref));
+                }
+            }
+            rep[cascades(po) ? "direct_build_seconds" : "cascade_build_seconds"] = other_s;
+            if (!o.compare_with.empty()) rep["compare_with"] = o.compare_with;
+        }
+        rep["levels"] = levels;
+    }
+    rep["output"] = output;
+    rep["seconds"] = {{"read", read_s}, {"build", build_s}, {"write", write_s}, {"total", total.seconds()}};
+    rep["peak_mib"] = peak_memory_mib();
+    return rep;
+}
+
+void zero_outside(Image& img, const std::array<double, 4>& region, const Wrap& wrap) {
+    // keep[i]: texel i's extent [i/n, (i+1)/n] meets [lo, hi] (closed: conservative).
+    auto keep = [](int n, double lo, double hi, WrapMode m) {
+        std::vector<char> k(std::size_t(n), 0);
+        if (m == WrapMode::periodic && hi - lo >= 1) k.assign(std::size_t(n), 1);
+        for (int i = 0; i < n; ++i) {
+            const double a = double(i) / n, b = double(i + 1) / n;
+            if (m == WrapMode::periodic) {
+                const double s = lo - std::floor(lo), e = s + (hi - lo);
+                k[std::size_t(i)] |= (a <= e && b >= s) || (a <= e - 1 && b >= s - 1);
+            } else if (m == WrapMode::mirror) {
+                k[std::size_t(i)] = 1;  // folded coordinates: not worth the bookkeeping
+            } else {
+                k[std::size_t(i)] = a <= std::clamp(hi, 0.0, 1.0) && b >= std::clamp(lo, 0.0, 1.0);
+            }
+        }
+        return k;
+    };
+    const auto kx = keep(img.width(), region[0], region[2], wrap.s), ky = keep(img.height(), region[1], region[3], wrap.t);
+    const int nc = img.channels();
+    std::vector<float> row(std::size_t(img.width()) * nc);
+    for (int y = 0; y < img.height(); ++y) {
+        if (ky[std::size_t(y)] && std::all_of(kx.begin(), kx.end(), [](char c) { return c != 0; })) continue;
+        img.get_row(y, row.data());
+        for (int x = 0; x < img.width(); ++x)
+            if (!ky[std::size_t(y)] || !kx[std::size_t(x)])
+                for (int c = 0; c < nc; ++c) row[std::size_t(x) * nc + c] = 0;
+        img.set_row(y, row.data());
+    }
+}
+
+}  // namespace parvo

@@ -1,0 +1,83 @@
+// parvo/pyramid.h — MIP and RIP pyramids (Williams 1983), built in linear light.
+//
+//   parvo::PyramidOptions o;  o.filter = parvo::Filter::lanczos3;
+//   parvo::Pyramid p = parvo::build_mip(img, o);    // p.levels[0] is the input (or o.finest)
+//   parvo::RipMap r = parvo::build_rip(img, o);     // r.at(lx, ly): width/2^lx × height/2^ly
+//
+// Levels are stored like the source: same storage type, channels, colour space and alpha
+// association, so level 0 is bit-identical to the input. Filtering itself runs in float on
+// linear, premultiplied values (sRGB decoded, alpha associated) and is encoded back per level.
+// Cascade filters level k+1 from the float level k; direct filters every level from level 0
+// (slower, no drift); auto (default) cascades the box filter only. Level sizes follow OpenEXR's ROUND_DOWN/ROUND_UP rules.
+//
+// Pitfalls: non-finite input is refused unless fix_nan says how to repair it; negative lobes
+// (lanczos3, kaiser, mitchell) are clamped to the input's local range unless allow_negative.
+#pragma once
+#include <parvo/filter.h>
+#include <parvo/image.h>
+#include <parvo/levels.h>
+#include <parvo/repair.h>
+
+#include <functional>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace parvo {
+
+// How levels are made: each from the previous float level (cascade: fast, but a cascade of
+// 2:1 steps of a windowed-sinc kernel drifts from the kernel at the level's scale) or each
+// from level 0 (direct). auto cascades only the box filter, which cascades exactly on even sizes.
+enum class Construction { auto_, cascade, direct };
+template <> struct EnumNames<Construction> {
+    static constexpr std::string_view what = "construction";
+    static constexpr std::pair<Construction, std::string_view> names[] = {
+        {Construction::auto_, "auto"}, {Construction::cascade, "cascade"}, {Construction::direct, "direct"}};
+};
+
+struct PyramidOptions {
+    Filter filter = Filter::box;
+    Rounding rounding = Rounding::down;
+    Wrap wrap;
+    Construction construction = Construction::auto_;
+    bool allow_negative = false;    // keep negative-lobe overshoot (no clamping)
+    FixNan fix_nan = FixNan::none;  // none: non-finite input is an error
+    std::optional<float> coverage_alpha;  // keep alpha-test coverage at this threshold per level
+    int finest = 0, coarsest = -1;  // keep levels [finest, coarsest]; -1 = to 1×1
+    std::optional<DataType> storage;  // level storage type; default: the source's
+    bool keep_level0 = false;  // level 0 stays the source as stored (for a writer that converts per tile)
+    std::function<void(double)> progress;  // fraction done, may be empty
+};
+
+bool cascades(const PyramidOptions& o);  // the construction auto resolves to
+
+// Level sizes: mip_sizes and level_size (parvo/levels.h).
+
+struct Pyramid {
+    std::vector<Image> levels;  // levels[0] is level `first_level` of the full chain
+    int first_level = 0;        // index of levels[0] in the full chain (PyramidOptions::finest)
+    Filter filter = Filter::box;
+    Rounding rounding = Rounding::down;
+    Wrap wrap;
+    std::vector<double> seconds;  // build time per entry of `levels` (0 for the source)
+};
+
+struct RipMap {
+    int nx = 0, ny = 0;         // level counts along x and y
+    std::vector<Image> levels;  // row-major: levels[ly * nx + lx]
+    std::vector<double> seconds;  // filtering time of each level (0 for level (0, 0))
+    Rounding rounding = Rounding::down;
+    Wrap wrap;
+    Image& at(int lx, int ly) { return levels[std::size_t(ly) * nx + lx]; }
+    const Image& at(int lx, int ly) const { return levels[std::size_t(ly) * nx + lx]; }
+};
+
+Pyramid build_mip(Image src, const PyramidOptions& opt = {});  // move the source in to avoid a copy
+RipMap build_rip(Image src, const PyramidOptions& opt = {});
+
+// Resamples a whole image to w×h with the options' filter/wrap in linear light (what one
+// pyramid step does); `ref` variants accumulate in double from the source, for error reports.
+Image resample(const Image& src, int w, int h, const PyramidOptions& opt);
+std::vector<double> resample_reference(const Image& src, int w, int h, const PyramidOptions& opt);
+
+}  // namespace parvo

@@ -1,0 +1,297 @@
+#include <parvo/pyramid.h>
+
+#include <Imath/half.h>
+#include <parvo/stopwatch.h>
+
+#include "resample_internal.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace parvo {
+
+bool cascades(const PyramidOptions& o) {
+    return o.construction == Construction::cascade ||
+           (o.construction == Construction::auto_ && o.filter == Filter::box);
+}
+
+namespace {
+
+using detail::ResampleJob;
+
+// A level being built: linear premultiplied float, the cascade's input for the next level.
+struct Working {
+    int w = 0, h = 0, nc = 0;
+    std::vector<float, NoFill<float>> px;  // every texel is written by the resampler
+    float* row(int y) { return px.data() + std::size_t(y) * w * nc; }
+    const float* row(int y) const { return px.data() + std::size_t(y) * w * nc; }
+};
+
+// One parallel pass: non-finite census (count, first in row-major order) and the largest
+// finite magnitude, which decides whether sums may overflow float.
+struct Scan {
+    NonFinite nf;
+    double max_abs = 0;
+};
+
+Scan scan(const Image& img) {
+    if (is_integer(img.storage())) return {{}, 1.0};
+    const int nc = img.channels();
+    return tbb::parallel_reduce(
+        tbb::blocked_range<int>(0, img.height()), Scan{},
+        [&](const tbb::blocked_range<int>& r, Scan s) {
+            if (img.storage() == DataType::half) {  // on the bits: |h| orders like its magnitude bits
+                const std::size_t n = std::size_t(img.width()) * nc;
+                for (int y = r.begin(); y < r.end(); ++y) {
+                    const uint16_t* h = img.row<uint16_t>(y);
+                    uint16_t top = 0, all = 0;
+                    for (std::size_t i = 0; i < n; ++i) {
+                        const uint16_t m = h[i] & 0x7fff;
+                        all |= uint16_t((m >= 0x7c00) ? 1 : 0);
+                        top = std::max(top, uint16_t(m < 0x7c00 ? m : 0));
+                    }
+                    s.max_abs = std::max(s.max_abs, double(imath_half_to_float(top)));
+                    if (all)
+                        for (std::size_t i = 0; i < n; ++i)
+                            if ((h[i] & 0x7fff) >= 0x7c00 && (s.nf.count++ == 0 || y < s.nf.y))
+                                s.nf.x = int(i / nc), s.nf.y = y, s.nf.c = int(i % nc);
+                }
+                return s;
+            }
+            std::vector<float> row(std::size_t(img.width()) * nc);
+            for (int y = r.begin(); y < r.end(); ++y) {
+                img.get_row(y, row.data());
+                for (std::size_t i = 0; i < row.size(); ++i) {
+                    const float v = row[i];
+                    if (std::isfinite(v)) {
+                        s.max_abs = std::max(s.max_abs, double(std::abs(v)));
+                    } else if (s.nf.count++ == 0 || y < s.nf.y) {
+                        s.nf.x = int(i / nc), s.nf.y = y, s.nf.c = int(i % nc);
+                    }
+                }
+            }
+            return s;
+        },
+        [](Scan a, const Scan& b) {
+            const bool b_first = b.nf.count && (!a.nf.count || b.nf.y < a.nf.y);
+            a.max_abs = std::max(a.max_abs, b.max_abs);
+            const std::size_t n = a.nf.count + b.nf.count;
+            if (b_first) a.nf = b.nf;
+            a.nf.count = n;
+            return a;
+        });
+}
+
+// Repairs non-finite values (or refuses them). Returns the image to filter.
+Image checked_source(Image src, FixNan fix, double* max_abs) {
+    const Scan sc = scan(src);
+    *max_abs = sc.max_abs;
+    if (sc.nf.count == 0) return src;
+    if (fix == FixNan::none) throw Error(describe(sc.nf, src) + "; a repair mode (black or box3) would replace them");
+    Image wide = src.converted(DataType::float32);
+    std::size_t repaired = 0;
+    Image fixed = repair_nonfinite(wide, fix, repaired);
+    fixed.spec().original_type = src.spec().original_type;
+    return fixed;
+}
+
+// Fraction of texels whose alpha exceeds `threshold` after scaling alpha by `scale`.
+double coverage(const Working& lv, int a, float threshold, float scale) {
+    std::size_t n = 0;
+    for (std::size_t i = a; i < lv.px.size(); i += lv.nc) n += std::min(1.f, lv.px[i] * scale) > threshold;
+    return double(n) / double(std::size_t(lv.w) * lv.h);
+}
+
+// NVTT's scaleAlphaToCoverage: bisection on the alpha scale.
+float coverage_scale(const Working& lv, int a, float threshold, double target) {
+    float lo = 0.f, hi = 4.f;
+    for (int i = 0; i < 12; ++i) {
+        const float mid = 0.5f * (lo + hi);
+        (coverage(lv, a, threshold, mid) < target ? lo : hi) = mid;
+    }
+    return 0.5f * (lo + hi);
+}
+
+struct Builder {
+    const Image& src;
+    const PyramidOptions& opt;
+    bool clamp;
+    bool wide;  // values near float's range: accumulate in double
+    DataType storage;
+    double pixels_total = 0, pixels_done = 0;
+
+    Builder(const Image& s, const PyramidOptions& o, double max_abs)
+        : src(s), opt(o), clamp(detail::has_negative_lobes(o.filter) && !o.allow_negative),
+          wide(max_abs > 1e30), storage(o.storage ? *o.storage : s.storage()) {}
+
+    ImageSpec level_spec(int w, int h) const {
+        ImageSpec s = src.spec();
+        s.width = w;
+        s.height = h;
+        s.data_window = s.display_window = Window{0, 0, w, h};
+        return s;
+    }
+
+    void tick(int w, int h) {
+        pixels_done += double(w) * h;
+        if (opt.progress && pixels_total > 0) opt.progress(std::min(1.0, pixels_done / pixels_total));
+    }
+
+    // Resamples from `from` (the source when null) to w×h: float result, optionally encoded.
+    Working step(const Working* from, int w, int h, Image* encoded) const {
+        Working out{w, h, src.channels(), {}};
+        out.px.resize(std::size_t(w) * h * out.nc);
+        const int nw = from ? from->w : src.width(), nh = from ? from->h : src.height();
+        auto put = [&](int y, const float* row) {
+            std::copy(row, row + std::size_t(w) * out.nc, out.row(y));
+        };
+        if (wide) {  // double accumulation so sums of ±1e38 don't overflow on the way
+            ResampleJob<double> job{nw, nh, out.nc, w, h, kernel(opt.filter), opt.wrap, clamp, {}, {}};
+            job.load = [&](int y, double* row) {
+                if (from) std::copy(from->row(y), from->row(y) + std::size_t(nw) * out.nc, row);
+                else load_linear_row(src, y, row);
+            };
+            job.store = [&](int y, const double* row) {
+                float* o = out.row(y);
+                for (std::size_t i = 0; i < std::size_t(w) * out.nc; ++i)
+                    o[i] = float(std::clamp(row[i], -3.4028234663852886e38, 3.4028234663852886e38));
+            };
+            detail::resample(job);
+        } else {
+            ResampleJob<float> job{nw, nh, out.nc, w, h, kernel(opt.filter), opt.wrap, clamp, {}, put};
+            job.load = [&](int y, float* row) {
+                if (from) std::copy(from->row(y), from->row(y) + std::size_t(nw) * out.nc, row);
+                else load_linear_row(src, y, row);
+            };
+            detail::resample(job);
+        }
+        if (encoded) *encoded = encode(out);
+        return out;
+    }
+
+    Image encode(const Working& lv) const {
+        Image img(level_spec(lv.w, lv.h), storage, Uninitialized{});
+        float scale = 1.f;
+        const int a = src.spec().alpha_channel;
+        if (opt.coverage_alpha && a >= 0) scale = coverage_scale(lv, a, *opt.coverage_alpha, target_coverage);
+        tbb::parallel_for(0, lv.h, [&](int y) { store_encoded_row(img, y, lv.row(y), scale); });
+        return img;
+    }
+
+    double target_coverage = 0;
+    void measure_coverage() {
+        const int a = src.spec().alpha_channel;
+        if (!opt.coverage_alpha || a < 0) return;
+        std::size_t n = 0;
+        for (int y = 0; y < src.height(); ++y)
+            for (int x = 0; x < src.width(); ++x) n += src.get(x, y, a) > *opt.coverage_alpha;
+        target_coverage = double(n) / (double(src.width()) * src.height());
+    }
+};
+
+void check_options(const PyramidOptions& opt) {
+    if (opt.finest < 0) throw UsageError("finest level must be >= 0");
+    if (opt.coarsest >= 0 && opt.coarsest < opt.finest) throw UsageError("coarsest level is finer than the finest");
+    if (opt.coverage_alpha && !(*opt.coverage_alpha > 0.f && *opt.coverage_alpha < 1.f))
+        throw UsageError("alpha coverage threshold must be in (0, 1)");
+}
+
+}  // namespace
+
+Pyramid build_mip(Image source, const PyramidOptions& opt) {
+    check_options(opt);
+    double max_abs = 0;
+    Image src = checked_source(std::move(source), opt.fix_nan, &max_abs);
+    const auto sizes = mip_sizes(src.width(), src.height(), opt.rounding);
+    const int last = opt.coarsest < 0 ? int(sizes.size()) - 1 : std::min(opt.coarsest, int(sizes.size()) - 1);
+    if (opt.finest > last) throw UsageError(fmt::format("finest level {} does not exist (the pyramid has {} levels)",
+                                                        opt.finest, sizes.size()));
+    Builder b(src, opt, max_abs);
+    b.measure_coverage();
+    for (int k = 1; k <= last; ++k) b.pixels_total += double(sizes[k].first) * sizes[k].second;
+    Pyramid p;
+    p.first_level = opt.finest;
+    p.filter = opt.filter;
+    p.rounding = opt.rounding;
+    p.wrap = opt.wrap;
+    Working prev;
+    for (int k = 1; k <= last; ++k) {
+        Image enc;
+        Stopwatch sw;
+        const bool keep = k >= opt.finest;
+        Working cur = b.step(cascades(opt) && k > 1 ? &prev : nullptr, sizes[k].first, sizes[k].second,
+                             keep ? &enc : nullptr);
+        if (keep) {
+            p.levels.push_back(std::move(enc));
+            p.seconds.push_back(sw.seconds());
+        }
+        prev = std::move(cur);
+        b.tick(sizes[k].first, sizes[k].second);
+    }
+    if (opt.finest == 0) {
+        if (b.storage != src.storage() && !opt.keep_level0) src = src.converted(b.storage);
+        p.levels.insert(p.levels.begin(), std::move(src));
+        p.seconds.insert(p.seconds.begin(), 0.0);
+    }
+    return p;
+}
+
+RipMap build_rip(Image source, const PyramidOptions& opt) {
+    check_options(opt);
+    double max_abs = 0;
+    Image src = checked_source(std::move(source), opt.fix_nan, &max_abs);
+    const auto xs = mip_sizes(src.width(), 1, opt.rounding), ys = mip_sizes(1, src.height(), opt.rounding);
+    RipMap r;
+    r.nx = int(xs.size());
+    r.ny = int(ys.size());
+    r.rounding = opt.rounding;
+    r.wrap = opt.wrap;
+    r.levels.resize(std::size_t(r.nx) * r.ny);
+    r.seconds.assign(r.levels.size(), 0.0);
+    Builder b(src, opt, max_abs);
+    b.measure_coverage();
+    for (auto [w, _] : xs)
+        for (auto [__, h] : ys) b.pixels_total += double(w) * h;
+    Working column;  // level (0, ly), the start of row ly
+    for (int ly = 0; ly < r.ny; ++ly) {
+        const int h = ys[ly].second;
+        Stopwatch sw;
+        if (ly > 0) column = b.step(cascades(opt) && ly > 1 ? &column : nullptr, src.width(), h, &r.at(0, ly));
+        r.seconds[std::size_t(ly) * r.nx] = ly > 0 ? sw.seconds() : 0.0;
+        Working prev;
+        for (int lx = 1; lx < r.nx; ++lx) {
+            const Working* from = ly == 0 ? (lx > 1 && cascades(opt) ? &prev : nullptr) : (cascades(opt) ? (lx > 1 ? &prev : &column) : nullptr);
+            sw.reset();
+            prev = b.step(from, xs[lx].first, h, &r.at(lx, ly));
+            r.seconds[std::size_t(ly) * r.nx + lx] = sw.seconds();
+            b.tick(xs[lx].first, h);
+        }
+    }
+    r.at(0, 0) = b.storage != src.storage() ? src.converted(b.storage) : std::move(src);
+    return r;
+}
+
+Image resample(const Image& src, int w, int h, const PyramidOptions& opt) {
+    Builder b(src, opt, scan(src).max_abs);
+    Image out;
+    b.step(nullptr, w, h, &out);
+    return out;
+}
+
+std::vector<double> resample_reference(const Image& src, int w, int h, const PyramidOptions& opt) {
+    std::vector<double> out(std::size_t(w) * h * src.channels());
+    const bool clamp = detail::has_negative_lobes(opt.filter) && !opt.allow_negative;
+    ResampleJob<double> job{src.width(), src.height(), src.channels(), w, h, kernel(opt.filter), opt.wrap, clamp, {}, {}};
+    job.load = [&](int y, double* row) { load_linear_row(src, y, row); };
+    job.store = [&](int y, const double* row) {
+        std::copy(row, row + std::size_t(w) * src.channels(), out.data() + std::size_t(y) * w * src.channels());
+    };
+    detail::resample(job);
+    return out;
+}
+
+}  // namespace parvo

@@ -1,0 +1,207 @@
+// The separable resampler: output rows in parallel blocks; each block filters the input rows
+// it needs horizontally into a local buffer (so memory stays a few rows per thread), then
+// combines them vertically.
+#include "resample_internal.h"
+
+#include <parvo/color.h>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <type_traits>
+
+namespace parvo::detail {
+
+bool has_negative_lobes(Filter f) {
+    return f == Filter::lanczos3 || f == Filter::kaiser || f == Filter::mitchell;
+}
+
+simd::HorizontalTaps::HorizontalTaps(const Weights& w, int nw)
+    : taps(w.taps), index(w.index), range_index(w.index), weight(w.weight_d.data()) {
+    for (std::size_t x = 0; x * taps < index.size(); ++x) {
+        const std::size_t b = x * taps;
+        int counts = -1;  // a tap of this output with a nonzero weight
+        for (int t = 0; t < taps && counts < 0; ++t)
+            if (w.weight_d[b + t] != 0) counts = t;
+        for (int t = 0; t < taps; ++t)
+            if (index[b + t] < 0) index[b + t] = nw;
+        for (int t = 0; t < taps; ++t) range_index[b + t] = w.weight_d[b + t] == 0 && counts >= 0 ? index[b + counts] : index[b + t];
+    }
+}
+
+namespace {
+
+// Accumulation is in double with double weights whatever T is: then a constant image stays
+// exactly constant (float weights sum to 1 only to rounding), and the cost is small beside
+// memory traffic.
+using Acc = double;
+inline const double* weights_of(const Weights& w) { return w.weight_d.data(); }
+
+// One horizontal pass: in has nw+1 pixels (the last is zero, for black taps).
+template <class T, int NC>
+void filter_row(const T* in, int nc_dyn, const Weights& wx, const simd::HorizontalTaps* fast, int nw, int mw, T* out,
+                T* lo, T* hi) {
+    const int nc = NC > 0 ? NC : nc_dyn, taps = wx.taps;
+    const Acc* wt = weights_of(wx);
+    if constexpr (std::is_same_v<T, float>)
+        if (fast) return simd::filter_row_f32(in, nc, *fast, mw, out, lo, hi);
+    for (int x = 0; x < mw; ++x) {
+        std::array<Acc, 8> acc{};
+        T* o = out + std::size_t(x) * nc;
+        const int* ix = wx.index.data() + std::size_t(x) * taps;
+        const Acc* w = wt + std::size_t(x) * taps;
+        if (NC > 0) {
+            for (int t = 0; t < taps; ++t) {
+                const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * NC;
+                for (int c = 0; c < NC; ++c) acc[c] += w[t] * p[c];
+            }
+            for (int c = 0; c < NC; ++c) o[c] = T(acc[c]);
+        } else {
+            for (int c0 = 0; c0 < nc; c0 += 8) {
+                const int cn = std::min(8, nc - c0);
+                acc.fill(0);
+                for (int t = 0; t < taps; ++t) {
+                    const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * nc + c0;
+                    for (int c = 0; c < cn; ++c) acc[c] += w[t] * p[c];
+                }
+                for (int c = 0; c < cn; ++c) o[c0 + c] = T(acc[c]);
+            }
+        }
+        if (lo) {  // the range of the taps that count, kept in registers (lo/hi may alias nothing)
+            if (NC > 0) {
+                std::array<T, NC> l, h;
+                l.fill(std::numeric_limits<T>::max());
+                h.fill(std::numeric_limits<T>::lowest());
+                for (int t = 0; t < taps; ++t) {
+                    if (w[t] == 0) continue;
+                    const T* p = in + std::size_t(ix[t] < 0 ? nw : ix[t]) * NC;
+                    for (int c = 0; c < NC; ++c) l[c] = std::min(l[c], p[c]), h[c] = std::max(h[c], p[c]);
+                }
+                std::copy(l.begin(), l.end(), lo + std::size_t(x) * NC);
+                std::copy(h.begin(), h.end(), hi + std::size_t(x) * NC);
+            } else {
+                for (int c = 0; c < nc; ++c) {
+                    T l = std::numeric_limits<T>::max(), h = std::numeric_limits<T>::lowest();
+                    for (int t = 0; t < taps; ++t) {
+                        if (w[t] == 0) continue;
+                        const T v = in[std::size_t(ix[t] < 0 ? nw : ix[t]) * nc + c];
+                        l = std::min(l, v), h = std::max(h, v);
+                    }
+                    lo[std::size_t(x) * nc + c] = l;
+                    hi[std::size_t(x) * nc + c] = h;
+                }
+            }
+        }
+    }
+}
+
+template <class T, int NC>
+void run(const ResampleJob<T>& job) {
+    const Weights wx = resample_weights(job.nw, job.mw, job.kernel, job.wrap.s);
+    const Weights wy = resample_weights(job.nh, job.mh, job.kernel, job.wrap.t);
+    std::optional<simd::HorizontalTaps> fast;
+    if (std::is_same_v<T, float> && (NC == 3 || NC == 4) && wx.taps > 1 && simd::available()) fast.emplace(wx, job.nw);
+    const int nc = job.nc, mw = job.mw;
+    const std::size_t out_row = std::size_t(mw) * nc;
+    const bool clamp = job.clamp_to_range;
+    // Blocks of output rows sized so one block's input rows are a few MiB.
+    const int block = std::max(1, std::min(64, int((8u << 20) / (sizeof(T) * (out_row + 1) * std::max(1, wy.taps)))));
+    // Buffers live per thread for the whole job: fresh multi-MiB blocks per block of rows cost
+    // a page fault per 4 KiB (a third of the run time of wide kernels).
+    struct Scratch {
+        std::vector<int> need;
+        std::vector<T> in;
+        std::vector<T, NoFill<T>> rows, lo, hi, res, olo, ohi;
+        std::vector<Acc, NoFill<Acc>> out;
+    };
+    tbb::enumerable_thread_specific<Scratch> scratch;
+    tbb::parallel_for(0, (job.mh + block - 1) / block, [&](int b) {
+        Scratch& sc = scratch.local();
+        const int y0 = b * block, y1 = std::min(job.mh, y0 + block);
+        std::vector<int>& need = sc.need;
+        need.clear();
+        for (int y = y0; y < y1; ++y)
+            for (int t = 0; t < wy.taps; ++t)
+                if (wy.index[std::size_t(y) * wy.taps + t] >= 0) need.push_back(wy.index[std::size_t(y) * wy.taps + t]);
+        std::sort(need.begin(), need.end());
+        need.erase(std::unique(need.begin(), need.end()), need.end());
+        std::vector<T>& in = sc.in;  // load() writes nw pixels; the black pixel and padding stay 0
+        if (in.empty()) in.assign((std::size_t(job.nw) + 1) * nc + 1, T(0));
+        // Rows are written by filter_row; only the last (black) row needs its zeros.
+        auto& rows = sc.rows;
+        auto& lo = sc.lo;
+        auto& hi = sc.hi;
+        rows.resize((need.size() + 1) * out_row);
+        std::fill(rows.end() - std::ptrdiff_t(out_row), rows.end(), T(0));
+        if (clamp) {
+            lo.resize((need.size() + 1) * out_row);
+            hi.resize((need.size() + 1) * out_row);
+            std::fill(lo.end() - std::ptrdiff_t(out_row), lo.end(), T(0));
+            std::fill(hi.end() - std::ptrdiff_t(out_row), hi.end(), T(0));
+        }
+        for (std::size_t r = 0; r < need.size(); ++r) {
+            job.load(need[r], in.data());
+            filter_row<T, NC>(in.data(), nc, wx, fast ? &*fast : nullptr, job.nw, mw, rows.data() + r * out_row,
+                              clamp ? lo.data() + r * out_row : nullptr, clamp ? hi.data() + r * out_row : nullptr);
+        }
+        auto& out = sc.out;
+        auto& res = sc.res;
+        auto& olo = sc.olo;
+        auto& ohi = sc.ohi;
+        out.resize(out_row);
+        res.resize(out_row);
+        olo.resize(clamp ? out_row : 0);
+        ohi.resize(clamp ? out_row : 0);
+        const Acc* wt = weights_of(wy);
+        for (int y = y0; y < y1; ++y) {
+            std::fill(out.begin(), out.end(), Acc(0));
+            if (clamp) {
+                std::fill(olo.begin(), olo.end(), std::numeric_limits<T>::max());
+                std::fill(ohi.begin(), ohi.end(), std::numeric_limits<T>::lowest());
+            }
+            for (int t = 0; t < wy.taps; ++t) {
+                const int iy = wy.index[std::size_t(y) * wy.taps + t];
+                const Acc w = wt[std::size_t(y) * wy.taps + t];
+                if (w == 0) continue;
+                const std::size_t slot =
+                    iy < 0 ? need.size() : std::size_t(std::lower_bound(need.begin(), need.end(), iy) - need.begin());
+                const T* src = rows.data() + slot * out_row;
+                for (std::size_t i = 0; i < out_row; ++i) out[i] += w * src[i];
+                if (clamp) {
+                    const T* l = lo.data() + slot * out_row;
+                    const T* h = hi.data() + slot * out_row;
+                    for (std::size_t i = 0; i < out_row; ++i) {
+                        olo[i] = std::min(olo[i], l[i]);
+                        ohi[i] = std::max(ohi[i], h[i]);
+                    }
+                }
+            }
+            for (std::size_t i = 0; i < out_row; ++i) res[i] = T(out[i]);
+            if (clamp)
+                for (std::size_t i = 0; i < out_row; ++i) res[i] = std::clamp(res[i], olo[i], ohi[i]);
+            job.store(y, res.data());
+        }
+    });
+}
+
+}  // namespace
+
+template <class T>
+void resample(const ResampleJob<T>& job) {
+    switch (job.nc) {
+        case 1: return run<T, 1>(job);
+        case 2: return run<T, 2>(job);
+        case 3: return run<T, 3>(job);
+        case 4: return run<T, 4>(job);
+        default: return run<T, 0>(job);
+    }
+}
+template void resample<float>(const ResampleJob<float>&);
+template void resample<double>(const ResampleJob<double>&);
+
+}  // namespace parvo::detail

@@ -1,0 +1,52 @@
+// Separable polyphase resampling of interleaved float/double rows; shared by pyramid.cpp.
+#pragma once
+#include <parvo/filter.h>
+#include <parvo/color.h>
+#include <parvo/image.h>
+
+#include <parvo/detail/simd.h>
+
+#include <functional>
+#include <vector>
+
+namespace parvo::detail {
+
+// Row callbacks: load(y, out) fills input row y (n_w * nc values, linear premultiplied);
+// store(y, row) receives output row y (m_w * nc values). store is called concurrently for
+// different rows.
+template <class T>
+struct ResampleJob {
+    int nw = 0, nh = 0, nc = 0, mw = 0, mh = 0;
+    Kernel kernel;
+    Wrap wrap;
+    bool clamp_to_range = false;  // clamp each output to the min/max of its footprint
+    std::function<void(int, T*)> load;
+    std::function<void(int, const T*)> store;
+};
+
+template <class T> void resample(const ResampleJob<T>& job);
+extern template void resample<float>(const ResampleJob<float>&);
+extern template void resample<double>(const ResampleJob<double>&);
+
+// Whether the kernel has negative lobes (and so can overshoot).
+bool has_negative_lobes(Filter f);
+
+
+namespace simd {
+
+// Weights of a horizontal pass without branches: black taps (-1) point at pixel nw (zero), and
+// for the footprint's range a zero-weight tap points at a tap that counts (duplicates leave a
+// min/max unchanged), so both loops run over every tap.
+struct HorizontalTaps {
+    int taps = 0;
+    std::vector<int> index, range_index;
+    const double* weight = nullptr;
+    HorizontalTaps(const Weights& w, int nw);
+};
+
+// filter_row for 3 or 4 float channels (resample_avx2.cpp): same bits as the scalar loop. `in`
+// holds nw + 1 pixels (the last black) and one more float of padding.
+void filter_row_f32(const float* in, int nc, const HorizontalTaps& h, int mw, float* out, float* lo, float* hi);
+}  // namespace simd
+
+}  // namespace parvo::detail

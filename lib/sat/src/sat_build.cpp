@@ -1,0 +1,597 @@
+// Building order-1 summed-area tables: storage choice, non-finite input, and the strip engine.
+//
+// The rows are cut into strips of fixed height (independent of the thread count, so float
+// tables are bit-identical on any machine). A oneTBB pipeline runs, per strip: column totals
+// (parallel), the running sum of totals above the strip (serial, in order), then the strip's
+// rows (parallel): row prefix sums in registers, added to the column accumulator row. The
+// strip's input is still in cache (L3) for the second read, and every output entry is written once.
+#include "sat_internal.h"
+#include "sat_kernels.h"
+
+#include <parvo/error.h>
+
+#include <Imath/half.h>
+#include <fmt/format.h>
+#include <tbb/cache_aligned_allocator.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <sys/mman.h>
+
+namespace parvo {
+namespace detail {
+
+SatBuffer::SatBuffer(std::size_t bytes) : n_(bytes) {
+    constexpr std::size_t huge = std::size_t(2) << 20;
+    const std::size_t align = bytes >= huge ? huge : 64;
+    const std::size_t rounded = (bytes + align - 1) / align * align;
+    p_ = static_cast<unsigned char*>(std::aligned_alloc(align, std::max<std::size_t>(rounded, align)));
+    if (!p_) throw std::bad_alloc();
+    if (align == huge) ::madvise(p_, rounded, MADV_HUGEPAGE);
+}
+SatBuffer::~SatBuffer() { std::free(p_); }
+SatBuffer& SatBuffer::operator=(SatBuffer&& o) noexcept {
+    std::swap(p_, o.p_);
+    std::swap(n_, o.n_);
+    return *this;
+}
+
+std::size_t word_size(SatStorage s) {
+    switch (s) {
+        case SatStorage::exact32: case SatStorage::float32: return 4;
+        case SatStorage::exact128: return 16;
+        default: return 8;
+    }
+}
+bool is_exact(SatStorage s) {
+    return s == SatStorage::exact32 || s == SatStorage::exact64 || s == SatStorage::exact128;
+}
+int word_bits(SatStorage s) { return int(word_size(s) * 8); }
+std::size_t SatData::word() const { return word_size(storage); }
+
+double SatData::accumulation_error(int ch) const {
+    if (is_exact(storage)) return 0.0;
+    const double depth = double(w) + 2.0 * h + strips + 4;
+    return depth * 0x1p-53 * abs_sum[ch] * 1.01;
+}
+
+std::uint64_t SatData::max_exact_area() const {
+    if (!is_exact(storage)) return 0;
+    if (max_code <= 0) return std::numeric_limits<std::uint64_t>::max();
+    const double limit = std::ldexp(1.0, word_bits(storage) - (is_signed ? 1 : 0)) - 1;
+    const double a = std::floor(limit / max_code);
+    return a >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(a);
+}
+
+bool kernels::avx2::available() {
+    static const bool cpu = __builtin_cpu_supports("avx2");
+    return cpu && !std::getenv("PARVO_NO_SIMD");  // the variable forces the scalar twins (tests)
+}
+
+i128 binom(std::int64_t x, int k) {
+    // x (x-1) ... (x-k+1) / k!, exact: each partial product of j consecutive integers is
+    // divisible by j!.
+    i128 r = 1;
+    for (int j = 0; j < k; ++j) r = r * (x - j) / (j + 1);
+    return r;
+}
+
+namespace {
+
+bool last_entry_finite(const SatData& d) {
+    return with_word(d.storage, [&]<class W>() {
+        if constexpr (std::is_floating_point_v<W>) {
+            const W* e = d.row<W>(d.h) + std::size_t(d.w) * d.c;
+            for (int ch = 0; ch < d.c; ++ch)
+                if (!std::isfinite(e[ch])) return false;
+        }
+        return true;
+    });
+}
+
+double integer_max_code(DataType t) {
+    switch (t) {
+        case DataType::uint8: return 255.0;
+        case DataType::uint16: return 65535.0;
+        default: return 4294967295.0;
+    }
+}
+
+// Progress from worker threads: serialised and monotonic.
+class ProgressSink {
+public:
+    ProgressSink(const std::function<void(double)>& fn, int total) : fn_(fn), total_(std::max(1, total)) {}
+    void step() {
+        const int done = ++done_;
+        if (!fn_) return;
+        std::lock_guard<std::mutex> lock(m_);
+        if (done > shown_) {
+            shown_ = done;
+            fn_(double(done) / total_);
+        }
+    }
+
+private:
+    const std::function<void(double)>& fn_;
+    int total_;
+    std::atomic<int> done_{0};
+    int shown_ = 0;
+    std::mutex m_;
+};
+
+// Row buffers from oneTBB's allocator, which keeps freed blocks for the next build: malloc would
+// map and unmap them each time (page faults, and TLB shootdowns on the other threads).
+template <class T> using Row = std::vector<T, tbb::cache_aligned_allocator<T>>;
+
+// Runs the strip pipeline for one kernel. K provides: In (input element), A (accumulator),
+// Word (stored), row(y, scratch) -> const In*, and the static kernels in sat_kernels.h.
+template <class K>
+void run_strips(SatData& d, const K& k, const std::function<void(double)>& progress_fn) {
+    using A = typename K::A;
+    using Word = typename K::Word;
+    using In = typename K::In;
+    const int w = d.w, h = d.h, c = d.c;
+    const std::size_t n = std::size_t(w) * c;
+    const std::size_t in_row_bytes = std::max<std::size_t>(1, n * sizeof(In));
+    // Strips of about 4 MiB of input: each strip costs a few passes over n-wide rows, and the
+    // second read comes from L3 anyway (measured: 4096² 4-channel float builds ~15% faster than
+    // with 768 KiB strips that would fit L2).
+    int sh = int(std::clamp<std::size_t>((std::size_t(4) << 20) / in_row_bytes, 1, 1024));
+    sh = std::max(1, std::min(sh, (h + 7) / 8));
+    const int strips = (h + sh - 1) / sh;
+    d.strips = strips;
+    ProgressSink progress(progress_fn, strips);
+
+    struct Token {
+        int strip = 0;
+        Row<A> buf;
+        Row<In> scratch;
+        std::vector<double> mx, abs;
+    };
+    const int ntokens = std::max(2, 2 * tbb::this_task_arena::max_concurrency() + 1);
+    std::vector<Token> pool(static_cast<std::size_t>(ntokens));
+    std::vector<Token*> free_list;
+    for (auto& t : pool) {
+        t.buf.resize(n);
+        t.scratch.resize(K::needs_scratch ? n : 0);
+        t.mx.assign(std::size_t(c), 0.0);
+        t.abs.assign(std::size_t(std::max(c, 16)), 0.0);
+        free_list.push_back(&t);
+    }
+    std::mutex pool_mutex;
+    const int lanes = std::max(c, 16);  // the kernels' lanes of sum |v - offset| (see sat_kernels.h)
+    std::vector<double> strip_abs(std::size_t(strips) * lanes, 0.0);
+    Row<A> above(n, A(0));  // column totals of every strip so far
+    int next = 0;
+
+    tbb::parallel_pipeline(
+        std::size_t(ntokens),
+        tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order,
+                                       [&](tbb::flow_control& fc) -> Token* {
+                                           if (next >= strips) {
+                                               fc.stop();
+                                               return nullptr;
+                                           }
+                                           std::lock_guard<std::mutex> lock(pool_mutex);
+                                           Token* t = free_list.back();
+                                           free_list.pop_back();
+                                           t->strip = next++;
+                                           return t;
+                                       }) &
+            tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
+                                             [&](Token* t) {
+                                                 std::fill(t->buf.begin(), t->buf.end(), A(0));
+                                                 if (t->strip + 1 < strips) {  // the last strip's totals feed nobody
+                                                     const int y0 = t->strip * sh, y1 = std::min(h, y0 + sh);
+                                                     if (!k.strip_totals(y0, y1, t->buf.data()))
+                                                         for (int y = y0; y < y1; ++y)
+                                                             k.totals(k.row(y, t->scratch.data()), t->buf.data(), w, c);
+                                                 }
+                                                 return t;
+                                             }) &
+            tbb::make_filter<Token*, Token*>(tbb::filter_mode::serial_in_order,
+                                             [&](Token* t) {
+                                                 for (std::size_t i = 0; i < n; ++i) {
+                                                     const A mine = t->buf[i];
+                                                     t->buf[i] = above[i];
+                                                     above[i] += mine;
+                                                 }
+                                                 return t;
+                                             }) &
+            tbb::make_filter<Token*, void>(tbb::filter_mode::parallel, [&](Token* t) {
+                // buf holds the column sums above the strip; their row prefix starts the strip.
+                kernels::row_prefix_inplace(t->buf.data(), w, c);
+                const int y0 = t->strip * sh, y1 = std::min(h, y0 + sh);
+                A* buf = t->buf.data();
+                const A* prev = buf;
+                for (int y = y0; y < y1; ++y) {
+                    Word* row = d.row<Word>(y + 1);
+                    for (int ch = 0; ch < c; ++ch) row[ch] = Word(0);
+                    Word* entries = row + c;
+                    const In* in = k.row(y, t->scratch.data());
+                    if constexpr (std::is_same_v<A, Word>) {
+                        if (k.stream) {  // column sums stay in buf, the table row is streamed
+                            k.rows(in, buf, buf, entries, w, c, t->mx.data(), t->abs.data());
+                        } else {  // the table row above is the column sums
+                            k.rows(in, prev, entries, static_cast<Word*>(nullptr), w, c, t->mx.data(), t->abs.data());
+                            prev = entries;
+                        }
+                    } else {  // float32 words: the column sums stay in double in buf
+                        k.rows(in, buf, buf, entries, w, c, t->mx.data(), t->abs.data());
+                    }
+                }
+                // Sums |v - offset| per strip, reduced in strip order below: the same bits
+                // whatever the threads did.
+                std::copy(t->abs.begin(), t->abs.end(), strip_abs.begin() + std::ptrdiff_t(t->strip) * lanes);
+                std::fill(t->abs.begin(), t->abs.end(), 0.0);
+                progress.step();
+                std::lock_guard<std::mutex> lock(pool_mutex);
+                free_list.push_back(t);
+            }));
+
+    d.max_abs.assign(std::size_t(c), 0.0);
+    d.abs_sum.assign(std::size_t(c), 0.0);
+    for (const auto& t : pool)
+        for (int ch = 0; ch < c; ++ch) d.max_abs[ch] = std::max(d.max_abs[ch], t.mx[ch]);
+    for (std::size_t i = 0; i < strip_abs.size(); ++i) d.abs_sum[(i % lanes) % c] += strip_abs[i];
+    Word* top = d.row<Word>(0);
+    std::fill(top, top + d.row_words(), Word(0));
+}
+
+// Integer codes (uint8/16/32 input, or fixed-point quantised float) into modular words.
+template <class InT, class W>
+struct IntKernel {
+    using In = InT;
+    using A = W;
+    using Word = W;
+    static constexpr bool needs_scratch = false;
+    const Image& img;
+    bool stream = false;  // non-temporal table stores
+    static constexpr std::uint32_t zero4[4] = {0, 0, 0, 0};
+    const In* row(int y, In*) const { return img.row<In>(y); }
+    bool strip_totals(int y0, int y1, A* tot) const {  // whole strips in registers where possible
+        if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
+            if (!kernels::avx2::available()) return false;
+            kernels::avx2::totals_u8_u32(img.row<In>(y0), img.row_bytes(), y1 - y0, tot, img.row_bytes());
+            return true;
+        }
+        return false;
+    }
+    void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals(in, tot, w, c); }
+    void rows(const In* in, const A* prev, A* acc, Word* out, int w, int c, double*, double*) const {
+        if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
+            if (c == 1 && kernels::avx512::available()) return kernels::avx512::row_u8_u32_c1(in, prev, acc, out, w, 0);
+            if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c1(in, prev, acc, out, w, 0);
+            if (c == 4 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c4(in, prev, acc, out, w, zero4);
+        }
+        kernels::sat_row_int(in, prev, acc, out, w, c);
+    }
+};
+
+// Fixed point: float input quantised to int64 codes on the fly.
+template <class W>
+struct FixedKernel {
+    using In = std::int64_t;
+    using A = W;
+    using Word = W;
+    static constexpr bool needs_scratch = true;
+    const Image& img;
+    double inv_unit;
+    bool stream = false;
+    const In* row(int y, In* scratch) const {
+        thread_local std::vector<double> tmp;
+        tmp.resize(std::size_t(img.width()) * img.channels());
+        img.get_row(y, tmp.data());
+        for (std::size_t i = 0; i < tmp.size(); ++i) scratch[i] = std::llrint(tmp[i] * inv_unit);
+        return scratch;
+    }
+    bool strip_totals(int, int, A*) const { return false; }
+    void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals(in, tot, w, c); }
+    void rows(const In* in, const A* prev, A* acc, Word* out, int w, int c, double*, double*) const {
+        kernels::sat_row_int(in, prev, acc, out, w, c);
+    }
+};
+
+// Float input (half/float/double) into float32 or float64 words via double accumulation.
+template <class InT, class W>
+struct FloatKernel {
+    using In = InT;
+    using A = double;
+    using Word = W;
+    static constexpr bool needs_scratch = std::is_same_v<InT, double>;
+    const Image& img;
+    const double* offset;
+    bool stream = false;
+    const In* row(int y, In* scratch) const {
+        if constexpr (std::is_same_v<InT, float>) {
+            return img.row<float>(y);
+        } else {  // double, or any other type converted exactly to double
+            if (img.storage() == DataType::float64) return img.row<double>(y);
+            img.get_row(y, scratch);
+            return scratch;
+        }
+    }
+    const double* offset_row;  // offset[ch] repeated per pixel: pass 1 is one vector loop
+    bool strip_totals(int y0, int y1, A* tot) const {
+        const int c = img.channels();
+        if constexpr (std::is_same_v<In, float>) {  // AVX-512, AVX2 or the scalar twin: the same bits
+            const std::size_t n = std::size_t(img.width()) * c;
+            if ((c == 1 || c == 2 || c == 4) && kernels::avx512::available())
+                kernels::avx512::totals_f32(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
+            else if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available())
+                kernels::avx2::totals_f32(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
+            else
+                kernels::float_totals(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
+            return true;
+        }
+        return false;
+    }
+    void totals(const In* in, A* tot, int w, int c) const {
+        const std::size_t n = std::size_t(w) * c;
+        for (std::size_t i = 0; i < n; ++i) tot[i] += double(in[i]) - offset_row[i];
+    }
+    void rows(const In* in, const double* prev, double* acc, Word* out, int w, int c, double* mx, double* abs) const {
+        if constexpr (std::is_same_v<In, float>) {
+            if (c == 1 && kernels::avx2::available())
+                return kernels::avx2::row_f32_c1(in, prev, acc, out, w, offset[0], mx, abs);
+            if (c == 4 && kernels::avx512::available())
+                return kernels::avx512::row_f32_c4(in, prev, acc, out, w, offset, mx, abs, stream);
+            if (c == 4 && kernels::avx2::available())
+                return kernels::avx2::row_f32_c4(in, prev, acc, out, w, offset, mx, abs, stream);
+        }
+        if (c == 1) kernels::float_row_c1_tail(in, prev, acc, out, w, offset[0], 0.0, mx, abs);
+        else if (c == 4) kernels::float_row_c4(in, prev, acc, out, w, offset, mx, abs);
+        else kernels::float_row_any(in, prev, acc, out, w, c, offset, mx, abs);
+    }
+};
+
+}  // namespace
+}  // namespace detail
+
+int exact_bits_needed(int width, int height, double max_code, int order, bool is_signed) {
+    if (max_code <= 0) return 1;
+    if (order <= 1) return int(std::ceil(std::log2(double(width) * height * max_code + 1))) + (is_signed ? 1 : 0);
+    // Order m queries meet local m-fold sums over at most m*hmax + 2m + 1 texels per axis.
+    const double hmax = std::max(width, height);
+    const double span = std::log2(std::max(1.0, double(detail::binom(std::int64_t(order * hmax + 2 * order + 1), order))));
+    return int(std::ceil(std::log2(max_code) + 2 * span + 0.01)) + 1;
+}
+
+SatStorage default_storage(const ImageSpec& spec, DataType input, int order) {
+    if (is_integer(input)) {
+        const int bits = exact_bits_needed(spec.width, spec.height, detail::integer_max_code(input), order, false);
+        if (order == 1 && bits <= 32) return SatStorage::exact32;
+        return bits <= 64 ? SatStorage::exact64 : SatStorage::exact128;
+    }
+    if (order > 1) return SatStorage::exact128;
+    if (input == DataType::half) return SatStorage::exact64;  // build_sat checks it is lossless
+    return input == DataType::float64 ? SatStorage::float64 : SatStorage::float32;
+}
+
+namespace detail {
+void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress, double vmax);
+
+// The largest e such that codes round(v * 2^e) of |v| <= vmax keep every sum within `bits`.
+int fixed_exponent(int w, int h, double vmax, int order, int bits) {
+    if (!(vmax > 0)) return 62;
+    int e = 62 - int(std::ceil(std::log2(vmax))) - 1;
+    while (exact_bits_needed(w, h, std::ldexp(vmax, e), order, true) > bits || std::ldexp(vmax, e) > 0x1p62) --e;
+    return e;
+}
+
+double max_abs_value(const Image& img) {
+    double vmax = 0;
+    std::vector<double> row(std::size_t(img.width()) * img.channels());
+    for (int y = 0; y < img.height(); ++y) {
+        img.get_row(y, row.data());
+        for (double v : row) vmax = std::max(vmax, std::abs(v));
+    }
+    return vmax;
+}
+}  // namespace detail
+
+Sat build_sat(const Image& src, const SatOptions& opt) { return build_sat(src, opt, Sat()); }
+
+Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
+    using namespace detail;
+    if (src.empty()) throw Error("cannot build a summed-area table of an empty image");
+    if (opt.order < 1 || opt.order > 3) throw UsageError(fmt::format("order {} is not 1, 2 or 3", opt.order));
+    if (opt.texture_values) {  // the values Texture's lookups read, summed as any float image
+        SatOptions o = opt;
+        o.texture_values = false;
+        Sat s = build_sat(texture_values(src), o, std::move(recycle));
+        SatData& made = SatAccess::data(s);  // just made: no other handle
+        made.texture = true;
+        made.source = src.spec().colorspace;
+        return s;
+    }
+    auto d = std::make_shared<SatData>();
+    if (SatAccess::sole_handle(recycle)) {  // recycle's handle is the only one
+        d->table = std::move(SatAccess::data(recycle).table);
+        recycle = Sat();
+    }
+    d->w = src.width();
+    d->h = src.height();
+    d->c = src.channels();
+    d->order = opt.order;
+    d->input = src.storage();
+    d->names = src.spec().channel_names;
+
+    const Image* img = &src;
+    Image fixed;
+    // Non-finite input: float tables show it in their last entry (a NaN poisons everything
+    // below and right of it), so the input is only scanned when that entry is not finite; the
+    // fixed-point path scans anyway for its scale.
+    auto repair_or_refuse = [&]() -> bool {
+        const NonFinite nf = find_nonfinite(src);
+        if (nf.count == 0) return false;
+        if (opt.fix_nan == FixNan::none)
+            throw Error(describe(nf, src) + "; a NaN poisons every entry below and right of it (a repair "
+                                            "mode, black or box3, would replace them)");
+        fixed = parvo::repair_nonfinite(src, opt.fix_nan, d->repaired);
+        img = &fixed;
+        return true;
+    };
+
+    SatStorage st = opt.storage == SatStorage::automatic ? default_storage(src.spec(), d->input, opt.order) : opt.storage;
+    if (opt.order > 1 && !is_exact(st))
+        throw UsageError(fmt::format("order {} tables need exact storage (exact64 or exact128), not {}",
+                                     opt.order, to_string(st)));
+    d->storage = st;
+    d->note = opt.storage == SatStorage::automatic ? "chosen by input type" : "requested";
+    if (is_integer(d->input) && is_exact(st)) {
+        const int bits = exact_bits_needed(d->w, d->h, integer_max_code(d->input), opt.order, false);
+        if (opt.order > 1 && bits > word_bits(st))
+            throw UsageError(fmt::format("an order-{} table of this {}x{} {} image needs {} bits; {} has {} "
+                                         "(use exact128)",
+                                         opt.order, d->w, d->h, to_string(d->input), bits, to_string(st), word_bits(st)));
+        if (bits > word_bits(st))
+            d->note += fmt::format("; boxes over {} texels wrap ({} bits would hold every box)",
+                                   std::uint64_t(std::ldexp(1.0, word_bits(st)) / integer_max_code(d->input)), bits);
+    }
+
+    // Float input in exact storage is fixed point. Half values are all multiples of 2^-24, so
+    // a unit of 2^-24 or finer is lossless: automatic storage then makes half input exact.
+    double vmax = -1;
+    if (!is_integer(d->input) && (is_exact(st) || (opt.storage == SatStorage::automatic && d->input == DataType::half))) {
+        repair_or_refuse();
+        vmax = max_abs_value(*img);
+        if (opt.storage == SatStorage::automatic && d->input == DataType::half) {
+            const SatStorage exact = opt.order == 1 ? SatStorage::exact64 : st;
+            if (fixed_exponent(d->w, d->h, vmax, opt.order, word_bits(exact)) >= 24) {
+                st = d->storage = exact;
+                d->note = "half input: exact in fixed point (every half value is a multiple of 2^-24)";
+            } else if (opt.order == 1) {
+                st = d->storage = SatStorage::float64;
+                d->note = "half input too large for exact64 fixed point: float64";
+            }
+        }
+    }
+    for (;;) {
+        const double bytes = double(d->w + 1) * (d->h + 1) * d->c * word_size(d->storage);
+        if (opt.max_memory > 0 && bytes > double(opt.max_memory))
+            throw Error(fmt::format("a {}x{}x{} {} table needs {:.0f} MiB, over the memory cap of {} MiB "
+                                    "(--max-memory)",
+                                    d->w, d->h, d->c, to_string(d->storage), bytes / 1048576.0, opt.max_memory >> 20));
+        build_into(*d, *img, opt.progress, vmax);
+        if (!is_exact(d->storage) && img == &src && !last_entry_finite(*d) && repair_or_refuse()) continue;
+        // Overflow of finite sums: float32's shows in max |T| (inf), float64's too.
+        if (d->storage == SatStorage::float32 || d->storage == SatStorage::float64) {
+            const double limit = d->storage == SatStorage::float32 ? double(std::numeric_limits<float>::max())
+                                                                   : std::numeric_limits<double>::max();
+            int bad = -1;
+            for (int ch = 0; ch < d->c; ++ch)
+                if (!(d->max_abs[ch] <= limit)) bad = ch;
+            if (bad >= 0) {
+                if (opt.storage == SatStorage::automatic && d->storage == SatStorage::float32) {
+                    d->storage = SatStorage::float64;
+                    d->note = fmt::format("float32 would overflow (|sum| up to {:.3g} in channel {}): float64 used",
+                                          d->max_abs[bad], d->names[bad]);
+                    continue;
+                }
+                throw Error(fmt::format("the {} table overflows in channel {}: |sum| reaches {:.3g}, beyond {:.3g}{}",
+                                        to_string(d->storage), d->names[bad], d->max_abs[bad], limit,
+                                        d->storage == SatStorage::float32 ? " (use --mode float64)" : ""));
+            }
+        }
+        break;
+    }
+    if (d->order > 1) integrate_repeatedly(*d);
+    return SatAccess::make(std::move(d));
+}
+
+namespace detail {
+
+void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress, double vmax) {
+    d.offset.assign(std::size_t(d.c), 0.0);
+    const std::size_t bytes = std::size_t(d.w + 1) * (d.h + 1) * d.c * d.word();
+    if (d.table.size() != bytes) d.table = SatBuffer(bytes);
+    // Plain stores unless PARVO_SAT_STREAM=1 (tests): streaming stores measured 10-20% slower at
+    // every size tried (8-bit and float tables of 256 MiB to 2 GiB, AMD EPYC, oneTBB on 2 cores).
+    const char* force = std::getenv("PARVO_SAT_STREAM");
+    const bool stream = force && *force == '1';
+    if (is_integer(img.storage()) && is_exact(d.storage)) {
+        d.unit = 1.0 / integer_max_code(img.storage());
+        d.max_code = integer_max_code(img.storage());
+        d.is_signed = false;
+        with_word(d.storage, [&]<class W>() {
+            if constexpr (!std::is_floating_point_v<W>) {
+                switch (img.storage()) {
+                    case DataType::uint8: run_strips(d, IntKernel<std::uint8_t, W>{img, stream}, progress); break;
+                    case DataType::uint16: run_strips(d, IntKernel<std::uint16_t, W>{img, stream}, progress); break;
+                    default: run_strips(d, IntKernel<std::uint32_t, W>{img, stream}, progress); break;
+                }
+            }
+        });
+        d.max_abs.assign(std::size_t(d.c), 0.0);
+        d.abs_sum.assign(std::size_t(d.c), 0.0);
+        return;
+    }
+    if (is_exact(d.storage)) {
+        // Fixed point: the largest power-of-two scale whose sums still fit the word.
+        if (vmax < 0) vmax = max_abs_value(img);
+        const int e = fixed_exponent(d.w, d.h, vmax, d.order, word_bits(d.storage));
+        d.lossless = img.storage() == DataType::half && e >= 24;
+        d.unit = std::ldexp(1.0, -e);
+        d.max_code = std::max(1.0, std::round(std::ldexp(vmax, e)));
+        d.is_signed = true;
+        with_word(d.storage, [&]<class W>() {
+            if constexpr (std::is_integral_v<W> || std::is_same_v<W, u128>)
+                run_strips(d, FixedKernel<W>{img, std::ldexp(1.0, e)}, progress);
+        });
+        d.max_abs.assign(std::size_t(d.c), 0.0);
+        d.abs_sum.assign(std::size_t(d.c), 0.0);
+        return;
+    }
+    // Float storage: subtract an estimate of the mean (any value near it keeps |T| small; the
+    // bound uses sum |v - offset| for the offset actually used). Integer input is scaled to [0,1].
+    d.unit = 1.0;
+    d.max_code = 0;
+    d.is_signed = true;
+    {
+        const int samples = std::min(d.h, 64);
+        std::vector<double> row(std::size_t(d.w) * d.c), sum(std::size_t(d.c), 0.0);
+        for (int i = 0; i < samples; ++i) {
+            const int y = int((long(i) * d.h) / samples);
+            const bool f32 = img.storage() == DataType::float32;  // read in place: the same doubles
+            if (!f32) img.get_row(y, row.data());
+            kernels::by_channels(d.c, [&]<int C>() {  // per channel in pixel order, in registers for 1-4
+                const int c = C ? C : d.c;
+                double regs[C ? C : 1];
+                double* s = C ? regs : sum.data();
+                if (C) std::copy(sum.begin(), sum.end(), regs);
+                auto add = [&](const auto* r) {
+                    for (std::size_t j = 0; j < row.size(); j += std::size_t(c))
+                        for (int ch = 0; ch < c; ++ch) s[ch] += double(r[j + std::size_t(ch)]);
+                };
+                f32 ? add(img.row<float>(y)) : add(row.data());
+                if (C) std::copy(regs, regs + c, sum.begin());
+            });
+        }
+        for (int ch = 0; ch < d.c; ++ch) {
+            const double m = sum[ch] / (double(samples) * d.w);
+            d.offset[ch] = std::isfinite(m) ? double(float(m)) : 0.0;  // float: exact in either word
+        }
+    }
+    Row<double> offset_row(std::size_t(d.w) * d.c);
+    for (std::size_t i = 0; i < offset_row.size(); ++i) offset_row[i] = d.offset[i % d.c];
+    with_word(d.storage, [&]<class W>() {
+        if constexpr (std::is_floating_point_v<W>) {
+            if (img.storage() == DataType::float32)
+                run_strips(d, FloatKernel<float, W>{img, d.offset.data(), stream, offset_row.data()}, progress);
+            else
+                run_strips(d, FloatKernel<double, W>{img, d.offset.data(), stream, offset_row.data()}, progress);
+        }
+    });
+}
+
+}  // namespace detail
+}  // namespace parvo

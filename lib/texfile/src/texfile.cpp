@@ -1,0 +1,226 @@
+// Pyramid files: MIP and RIP EXR, MIP TIFF (io's tiled writers), other tiled formats through
+// the OIIO plugin, the Williams layout and one image per level.
+#include <parvo/texfile.h>
+#include <parvo/tiled.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace parvo {
+
+Layout layout_for_path(const std::string& path) {
+    return path.find("%d") != std::string::npos ? Layout::levels : Layout::mip;
+}
+
+namespace {
+
+std::string average_color(const Image& coarsest) {
+    std::string s;
+    std::vector<double> sum(coarsest.channels(), 0.0), row(std::size_t(coarsest.width()) * coarsest.channels());
+    for (int y = 0; y < coarsest.height(); ++y) {
+        coarsest.get_row(y, row.data());
+        for (std::size_t i = 0; i < row.size(); ++i) sum[i % coarsest.channels()] += row[i];
+    }
+    for (double v : sum) s += (s.empty() ? "" : ",") + fmt::format("{:g}", v / (double(coarsest.width()) * coarsest.height()));
+    return s;
+}
+
+// The string attributes of every level: the source's metadata, then what maketx records.
+std::map<std::string, std::string> mip_attributes(const Pyramid& p, const std::string& avg) {
+    std::map<std::string, std::string> a = p.levels[0].spec().metadata;
+    a["textureformat"] = "Plain Texture";
+    a["wrapmodes"] = to_string(p.wrap);
+    a["parvo:filter"] = std::string(to_string(p.filter));
+    a["parvo:rounding"] = std::string(to_string(p.rounding));
+    a["ImageDescription"] = "oiio:AverageColor=" + avg;  // where maketx puts it in TIFF
+    return a;
+}
+
+TiledOptions tiled(const TextureWriteOptions& o) {
+    TiledOptions t;
+    t.type = o.type;
+    t.compression = o.compression;
+    t.tile = o.tile;
+    return t;
+}
+
+void write_mip_file(const std::string& file, const std::string& shown, const Pyramid& p, const TextureWriteOptions& o) {
+    const std::string avg = average_color(p.levels.back());
+    const auto attrs = mip_attributes(p, avg);
+    std::vector<const Image*> levels;
+    for (const Image& lv : p.levels) levels.push_back(&lv);
+    const std::string ext = file_extension(file);
+    if (ext == "tx" || ext == "tif" || ext == "tiff") {  // libtiff directly: no OIIO to load
+        auto tiff_attrs = attrs;
+        tiff_attrs.erase("parvo:filter");  // as OIIO's TIFF writer: no tag for them
+        tiff_attrs.erase("parvo:rounding");
+        tiff_attrs["oiio:ColorSpace"] = p.levels[0].spec().colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
+        return write_tiled_tiff(file, shown, levels, tiff_attrs, tiled(o), p.first_level == 0);
+    }
+    if (ext != "exr") return write_tiled_oiio(file, shown, levels, p.first_level == 0, p.rounding, attrs, avg, tiled(o));
+    std::map<std::string, std::string> exr_attrs;  // OIIO's own "oiio:" bookkeeping stays out
+    for (const auto& [k, v] : attrs)
+        if (k.rfind("oiio:", 0) != 0 && k != "planarconfig") exr_attrs[k] = v;
+    exr_attrs["parvo:first_level"] = std::to_string(p.first_level);
+    const int n = int(p.levels.size());
+    const auto chain = mip_sizes(p.levels[0].width(), p.levels[0].height(), p.rounding);
+    if (n != int(chain.size()))
+        throw UsageError(shown + ": an OpenEXR MIP file holds every level down to 1x1; for a partial chain "
+                                 "(--coarsest) write .tx/.tif or one file per level");
+    write_tiled_exr(file, shown, levels, n, n, false, p.rounding, exr_attrs, tiled(o));
+}
+
+std::string level_path(const std::string& pattern, int level) {
+    const auto at = pattern.find("%d");
+    return pattern.substr(0, at) + std::to_string(level) + pattern.substr(at + 2);
+}
+
+}  // namespace
+
+Image williams_pack(const Pyramid& p) {
+    const Image& l0 = p.levels.at(0);
+    if (l0.channels() < 3) throw UsageError("the Williams layout holds RGB: the image has " + std::to_string(l0.channels()) +
+                                            " channel(s)");
+    // Each level's 2w×2h block starts where the previous one's colour quadrants end; once one
+    // side reaches 1 texel the blocks stop halving, so size the image from the sums.
+    int W = 0, H = 0, sx = 0, sy = 0;
+    for (const Image& lv : p.levels) {
+        W = std::max(W, sx + 2 * lv.width());
+        H = std::max(H, sy + 2 * lv.height());
+        sx += lv.width();
+        sy += lv.height();
+    }
+    Image out(W, H, 1, l0.storage());
+    out.spec().channel_names = {"Y"};
+    out.spec().colorspace = l0.spec().colorspace;
+    out.spec().original_type = l0.spec().original_type;
+    int ox = 0, oy = 0;  // where this level's 2w×2h block starts
+    for (const Image& lv : p.levels) {
+        const int w = lv.width(), h = lv.height();
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                out.set(ox + x, oy + y, 0, lv.get(x, y, 0));          // R top-left
+                out.set(ox + w + x, oy + y, 0, lv.get(x, y, 1));      // G top-right
+                out.set(ox + x, oy + h + y, 0, lv.get(x, y, 2));      // B bottom-left
+            }
+        ox += w;
+        oy += h;
+    }
+    return out;
+}
+
+Pyramid williams_unpack(const Image& img, int w0, int h0, int levels, Rounding r) {
+    Pyramid p;
+    p.rounding = r;
+    int ox = 0, oy = 0;
+    for (int k = 0; k < levels; ++k) {
+        const int w = level_size(w0, k, r), h = level_size(h0, k, r);
+        if (ox + 2 * w > img.width() || oy + 2 * h > img.height())
+            throw Error("Williams image is too small for its recorded levels");
+        Image lv(w, h, 3, img.storage());
+        lv.spec().colorspace = img.spec().colorspace;
+        lv.spec().original_type = img.spec().original_type;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                lv.set(x, y, 0, img.get(ox + x, oy + y, 0));
+                lv.set(x, y, 1, img.get(ox + w + x, oy + y, 0));
+                lv.set(x, y, 2, img.get(ox + x, oy + h + y, 0));
+            }
+        p.levels.push_back(std::move(lv));
+        ox += w;
+        oy += h;
+    }
+    return p;
+}
+
+void write_pyramid(const std::string& path, const Pyramid& p, const TextureWriteOptions& o) {
+    if (p.levels.empty()) throw Error(path, "no levels to write");
+    switch (o.layout) {
+        case Layout::levels: {
+            if (path.find("%d") == std::string::npos) throw UsageError("per-level output needs '%d' in the file name");
+            std::vector<std::unique_ptr<AtomicOutput>> outs;  // commit all only when all are written
+            for (std::size_t k = 0; k < p.levels.size(); ++k) {
+                const std::string dest = level_path(path, p.first_level + int(k));
+                outs.push_back(std::make_unique<AtomicOutput>(dest));
+                WriteOptions wo;
+                wo.type = o.type;
+                wo.compression = o.compression;
+                write_image_into(outs.back()->path(), dest, p.levels[k], wo);
+            }
+            for (auto& out : outs) out->commit();
+            return;
+        }
+        case Layout::williams: {
+            Image img = williams_pack(p);
+            img.spec().metadata["parvo:layout"] = "williams";
+            img.spec().metadata["parvo:levels"] = std::to_string(p.levels.size());
+            img.spec().metadata["parvo:width"] = std::to_string(p.levels[0].width());
+            img.spec().metadata["parvo:height"] = std::to_string(p.levels[0].height());
+            img.spec().metadata["parvo:rounding"] = std::string(to_string(p.rounding));
+            img.spec().metadata["parvo:filter"] = std::string(to_string(p.filter));
+            WriteOptions wo;
+            wo.type = o.type;
+            wo.compression = o.compression;
+            wo.format = o.format;
+            write_image(path, img, wo);
+            return;
+        }
+        case Layout::mip: {
+            AtomicOutput out(path, o.format.empty() ? "exr" : o.format);
+            write_mip_file(out.path(), path == "-" ? "<stdout>" : path, p, o);
+            out.commit();
+            return;
+        }
+        case Layout::rip: throw UsageError("a RIP map is written with write_rip");
+    }
+}
+
+void write_rip(const std::string& path, const RipMap& r, const TextureWriteOptions& o) {
+    std::vector<const Image*> levels;
+    for (const Image& lv : r.levels) levels.push_back(&lv);
+    Attributes attrs = r.at(0, 0).spec().metadata;
+    attrs["wrapmodes"] = to_string(r.wrap);
+    attrs["textureformat"] = "Plain Texture";
+    attrs["parvo:rounding"] = std::string(to_string(r.rounding));
+    AtomicOutput out(path, "exr");
+    write_tiled_exr(out.path(), path == "-" ? "<stdout>" : path, levels, r.nx, r.ny, true, r.rounding, attrs, tiled(o));
+    out.commit();
+}
+
+RipMap read_rip(const std::string& path, const ReadOptions& ro) {
+    RipLevels file = read_rip_levels(path, ro);
+    RipMap r;
+    r.nx = file.nx;
+    r.ny = file.ny;
+    r.rounding = file.rounding;
+    r.levels = std::move(file.levels);
+    if (auto w = file.attrs.find("wrapmodes"); w != file.attrs.end()) r.wrap = parse_wrap(w->second);
+    return r;
+}
+
+Pyramid read_pyramid(const std::string& path, const ReadOptions& ro) {
+    const ImageInfo info = probe_image(path, ro);
+    Pyramid p;
+    const auto& md = info.spec.metadata;
+    auto get = [&](const char* k) { auto it = md.find(k); return it == md.end() ? std::string() : it->second; };
+    if (get("parvo:rounding") == "up") p.rounding = Rounding::up;
+    if (!get("parvo:filter").empty()) p.filter = parse_enum<Filter>(get("parvo:filter"));
+    if (!get("wrapmodes").empty()) p.wrap = parse_wrap(get("wrapmodes"));
+    if (get("parvo:layout") == "williams") {
+        const Image img = read_image(path, ro);
+        Pyramid w = williams_unpack(img, std::stoi(get("parvo:width")), std::stoi(get("parvo:height")),
+                                    std::stoi(get("parvo:levels")), p.rounding);
+        w.filter = p.filter;
+        return w;
+    }
+    if (path == "-" && info.levels.size() > 1) throw Error("<stdin>", "MIP files can't be read from standard input");
+    for (std::size_t k = 0; k < info.levels.size(); ++k) {
+        ReadOptions r = ro;
+        r.miplevel = int(k);
+        p.levels.push_back(read_image(path, r));
+    }
+    return p;
+}
+
+}  // namespace parvo
