@@ -4,7 +4,7 @@
 # attribute read and written inside sat_io.cpp alone.
 set -u
 root=$1
-hits=$(grep -rln 'nlohmann\|parvo/json.h\|parvo/report.h' \
+hits=$(grep -rlE '^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"](nlohmann/|parvo/json.h|parvo/report.h)' \
   "$root"/lib/{core,io,pyramid,sat,normal,solid,texfile,sample,render} "$root"/lib/oiio |
   grep -v '/lib/sat/src/sat_io.cpp$')
 if [ -n "$hits" ]; then

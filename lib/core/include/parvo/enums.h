@@ -1,4 +1,4 @@
-// parvo/enums.h — names for every mode enum, so parsing, printing and --help share one list.
+// parvo/enums.h — names for every mode enum, so parsing, printing and --help share one list. (layer: core)
 //
 // Usage: specialise EnumNames<E> with a static `names` array of {value, "name"} pairs, then
 //   parvo::to_string(Filter::lanczos3)      -> "lanczos3"

@@ -1,4 +1,4 @@
-// parvo/error.h — the two kinds of failure the library reports.
+// parvo/error.h — the two kinds of failure the library reports. (layer: core)
 //
 // The library never prints and never exits. It throws:
 //   parvo::Error        a runtime failure (unreadable file, non-finite pixels, overflow, out of

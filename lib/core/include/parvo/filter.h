@@ -1,4 +1,4 @@
-// parvo/filter.h — reconstruction/prefilter kernels, polyphase resampling weights, wrap modes.
+// parvo/filter.h — reconstruction/prefilter kernels, polyphase resampling weights, wrap modes. (layer: core)
 //
 // A kernel is a function of distance in *output* texels, with its support radius:
 //   parvo::Kernel k = parvo::kernel(parvo::Filter::lanczos3);   // k.radius == 3

@@ -1,4 +1,4 @@
-// parvo/image.h — an in-memory image: pixels, channels, windows, colour space.
+// parvo/image.h — an in-memory image: pixels, channels, windows, colour space. (layer: core)
 //
 // Pixels are interleaved (RGBARGBA...) rows, stored in one of a few types so an 8-bit 8192²
 // texture stays 256 MiB instead of 1 GiB of float. Algorithms read and write rows as float:

@@ -1,4 +1,4 @@
-// parvo/vec.h — 3-vectors in double, for the seed scenes and shading.
+// parvo/vec.h — 3-vectors in double, for the seed scenes and shading. (layer: core)
 //
 //   parvo::Vec3 n = normalize(cross(b - a, c - a));
 //   double lambert = std::max(0.0, dot(n, l));

@@ -1,4 +1,4 @@
-// parvo/io.h — reading and writing images, atomically, within a memory budget.
+// parvo/io.h — reading and writing images, atomically, within a memory budget. (layer: io)
 //
 // Every format OpenImageIO reads or writes (EXR, TIFF, PNG, JPEG, HDR, ...) goes through here;
 // nothing else in the library touches files.

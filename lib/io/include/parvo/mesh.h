@@ -1,4 +1,4 @@
-// parvo/mesh.h — triangle meshes with texture coordinates, read from Wavefront OBJ.
+// parvo/mesh.h — triangle meshes with texture coordinates, read from Wavefront OBJ. (layer: io)
 //
 //   parvo::Mesh m = parvo::read_obj("vase.obj");   // polygons triangulated, UVs required
 //   for (const auto& t : m.triangles) { m.positions[t.p[0]]; m.uvs[t.uv[0]]; }

@@ -1,4 +1,4 @@
-// parvo/volume.h — a 3D grid of float voxels, written as OpenVDB or as a stack of images.
+// parvo/volume.h — a 3D grid of float voxels, written as OpenVDB or as a stack of images. (layer: io)
 //
 //   parvo::Volume v(64, 64, 64, 3);   v.at(x, y, z)[c] = ...;
 //   v.origin = {0, 0, 0};  v.voxel = {1.0 / 64, 1.0 / 64, 1.0 / 64};   // world placement

@@ -1,4 +1,4 @@
-// parvo/mknormal.h — the whole mknormal job: read heights as data, convert, write, measure.
+// parvo/mknormal.h — the whole mknormal job: read heights as data, convert, write, measure. (layer: jobs)
 //
 //   parvo::MakeNormalOptions o;  o.normal.kernel = parvo::DerivKernel::sobel;  o.measure = true;
 //   parvo::MakeNormalResult r = parvo::make_normal("height.png", "normal.png", o);

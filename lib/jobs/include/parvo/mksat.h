@@ -1,4 +1,4 @@
-// parvo/mksat.h — the mksat job: read an image, build its summed-area table, write it, report.
+// parvo/mksat.h — the mksat job: read an image, build its summed-area table, write it, report. (layer: jobs)
 //
 //   parvo::MakeSatOptions o;  o.sat.order = 2;  o.measure = true;
 //   parvo::Json report = parvo::make_sat("in.png", "in.sat.exr", o);

@@ -1,4 +1,4 @@
-// parvo/mktex.h — the whole mkmip job: read, check, build, write, measure.
+// parvo/mktex.h — the whole mkmip job: read, check, build, write, measure. (layer: jobs)
 //
 //   parvo::MakeTextureOptions o;  o.pyramid.filter = parvo::Filter::lanczos3;
 //   parvo::Json report = parvo::make_texture("in.png", "out.tx", o);

@@ -1,4 +1,4 @@
-// parvo/sat_check.h — brute-force references for summed-area queries, and the error report.
+// parvo/sat_check.h — brute-force references for summed-area queries, and the error report. (layer: jobs)
 //
 // Each reference integrates the box-reconstructed texture directly (texel (i,j) covers
 // [i,i+1)x[j,j+1)), in long double, over every texel the footprint touches:

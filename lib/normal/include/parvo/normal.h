@@ -1,4 +1,4 @@
-// parvo/normal.h — height map → tangent-space normal map, and normal-map MIP pyramids.
+// parvo/normal.h — height map → tangent-space normal map, and normal-map MIP pyramids. (layer: normal)
 //
 //   parvo::NormalOptions o;  o.height_range = 0.02;  o.tile_size = 1.0;   // 2 cm relief, 1 m tile
 //   parvo::NormalResult r = parvo::height_to_normal(height, o);          // r.image, r.warnings

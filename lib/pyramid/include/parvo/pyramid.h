@@ -1,4 +1,4 @@
-// parvo/pyramid.h — MIP and RIP pyramids (Williams 1983), built in linear light.
+// parvo/pyramid.h — MIP and RIP pyramids (Williams 1983), built in linear light. (layer: pyramid)
 //
 //   parvo::PyramidOptions o;  o.filter = parvo::Filter::lanczos3;
 //   parvo::Pyramid p = parvo::build_mip(img, o);    // p.levels[0] is the input (or o.finest)

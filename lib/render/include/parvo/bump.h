@@ -1,4 +1,4 @@
-// parvo/bump.h — bump mapping and normal mapping through a surface's tangent frame.
+// parvo/bump.h — bump mapping and normal mapping through a surface's tangent frame. (layer: render)
 //
 //   parvo::Vec3 n2 = parvo::bump_normal(n, dpdu, dpdv, scale * hu, scale * hv);   // Blinn 1978
 //   parvo::Lobe l = parvo::filtered_shininess(64, r, parvo::SpecularFilter::toksvig);  // r = |avg n|

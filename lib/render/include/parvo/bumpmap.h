@@ -1,4 +1,4 @@
-// parvo/bumpmap.h — the textures behind bump, normal and displacement mapping.
+// parvo/bumpmap.h — the textures behind bump, normal and displacement mapping. (layer: render)
 //
 //   parvo::Texture slopes = parvo::bump_texture(height_image);     // ∂h/∂u, ∂h/∂v, h per texel
 //   parvo::NormalMap nm = parvo::load_normal_map("normals.exr");   // mkmip --normal-map output

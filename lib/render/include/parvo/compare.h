@@ -1,4 +1,5 @@
 // parvo/compare.h — every sampling method against the reference: time, throughput, error, popping.
+// (layer: render)
 //
 //   parvo::CompareOptions co;  co.methods = {Method::nearest, Method::trilinear, Method::ewa};
 //   parvo::Comparison c = parvo::compare_methods(scene_opts, 512, 384, {&tex}, co);

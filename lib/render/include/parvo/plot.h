@@ -1,4 +1,5 @@
 // parvo/plot.h — a scatter plot as SVG (error against run time) and result tables (Markdown, CSV).
+// (layer: render)
 //
 //   std::vector<parvo::PlotPoint> pts = {{"trilinear", 0.012, 0.031}, {"ewa", 0.09, 0.018}};
 //   parvo::write_text("plot.svg", parvo::svg_scatter(pts, {"error vs time", "render s", "RMSE"}));

@@ -1,4 +1,4 @@
-// parvo/raster.h — a scanline triangle rasterizer with perspective-correct attributes.
+// parvo/raster.h — a scanline triangle rasterizer with perspective-correct attributes. (layer: render)
 //
 // After the perspective divide, w = 1/W (W = clip-space w, the view depth) is linear in screen
 // space, while attributes such as u are not. Between two points with w1, w2 and attributes

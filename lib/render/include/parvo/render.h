@@ -1,4 +1,4 @@
-// parvo/render.h — texrender's engine: G-buffer, shading through a Sampler, the reference.
+// parvo/render.h — texrender's engine: G-buffer, shading through a Sampler, the reference. (layer: render)
 //
 //   parvo::Scene scene = parvo::make_scene(so);
 //   parvo::GBuffer g = parvo::rasterize_scene(scene, 640, 480);     // uv, derivatives, normals

@@ -1,4 +1,4 @@
-// parvo/scene.h — the seed scenes: a tilted plane, a sphere, a cylinder, a vase; the bricks.
+// parvo/scene.h — the seed scenes: a tilted plane, a sphere, a cylinder, a vase; the bricks. (layer: render)
 //
 //   parvo::SceneOptions so;  so.shape = parvo::Shape::plane;  so.angle = 80;
 //   parvo::Scene scene = parvo::make_scene(so);

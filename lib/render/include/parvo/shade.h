@@ -1,4 +1,4 @@
-// parvo/shade.h — the Phong model with texture maps.
+// parvo/shade.h — the Phong model with texture maps. (layer: render)
 //
 //   I = ka·Ia + Σ_i Ii·(kd·(N·L) + ks·(V·R)^n)      (N·L ≤ 0: the light adds nothing)
 //

@@ -1,4 +1,4 @@
-// parvo/lod.h — which pyramid level a pixel's texture footprint needs.
+// parvo/lod.h — which pyramid level a pixel's texture footprint needs. (layer: sample)
 //
 // A pixel maps to a footprint in the texture, known from the screen-space derivatives of the
 // texture coordinates. Measured in level-0 texels (derivatives times the texture size):

@@ -1,4 +1,4 @@
-// parvo/sat.h — summed-area tables (Crow 1984) that stay exact, and filtering with them.
+// parvo/sat.h — summed-area tables (Crow 1984) that stay exact, and filtering with them. (layer: sat)
 //
 //   parvo::Sat t = parvo::build_sat(img);                  // storage picked by input type
 //   double avg[4];

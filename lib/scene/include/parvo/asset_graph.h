@@ -1,4 +1,4 @@
-// parvo/asset_graph.h — texbuild's plan: the tool runs that make exactly what a scene reads.
+// parvo/asset_graph.h — texbuild's plan: the tool runs that make exactly what a scene reads. (layer: scene)
 //
 //   parvo::SceneFile f = parvo::load_scene_file("scene.json");
 //   parvo::AssetGraph g = parvo::plan_assets(f, parvo::scene_needs(f), {.assets = "out/assets"});

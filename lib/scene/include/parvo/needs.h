@@ -1,4 +1,4 @@
-// parvo/needs.h — what a scene reads of each texture: levels, texel regions, tables, octaves.
+// parvo/needs.h — what a scene reads of each texture: levels, texel regions, tables, octaves. (layer: scene)
 //
 //   parvo::SceneFile f = parvo::load_scene_file("scene.json");
 //   parvo::SceneNeeds n = parvo::scene_needs(f);     // rasterizes the scene's footprints

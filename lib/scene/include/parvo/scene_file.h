@@ -1,4 +1,5 @@
 // parvo/scene_file.h — JSON scene files: camera, objects, materials, textures, sampling, lights.
+// (layer: scene)
 //
 //   parvo::SceneFile f = parvo::load_scene_file("data/scenes/brick_near.json");
 //   parvo::SceneTextures t = parvo::load_scene_textures(f);     // files read, bakes baked

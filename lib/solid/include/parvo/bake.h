@@ -1,4 +1,4 @@
-// parvo/bake.h — baking solid textures to grids: plane slices, UV layouts, volumes.
+// parvo/bake.h — baking solid textures to grids: plane slices, UV layouts, volumes. (layer: solid)
 //
 //   parvo::Surface plane;                                  // z = 0 slice of [0,1]²
 //   parvo::Surface vase{.kind = parvo::SurfaceKind::revolution, .profile = {0.3, 0.5, 0.2}};

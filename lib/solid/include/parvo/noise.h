@@ -1,4 +1,4 @@
-// parvo/noise.h — lattice noise: value noise and gradient noise, seeded and deterministic.
+// parvo/noise.h — lattice noise: value noise and gradient noise, seeded and deterministic. (layer: solid)
 //
 //   parvo::Lattice l;  l.seed = 7;
 //   float n = parvo::noise(parvo::NoiseType::gradient, l, x, y, z);   // in [-1, 1]

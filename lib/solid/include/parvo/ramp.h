@@ -1,4 +1,4 @@
-// parvo/ramp.h — colour ramps: a pattern value in [0, 1] to an RGB colour.
+// parvo/ramp.h — colour ramps: a pattern value in [0, 1] to an RGB colour. (layer: solid)
 //
 //   parvo::ColorRamp r = parvo::parse_ramp("0:f4f1ec,0.6:b9b6b0,0.85:6b6f78,1:2b2d33");
 //   r.interp = parvo::RampInterp::catmull_rom;

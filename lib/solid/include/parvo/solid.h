@@ -1,4 +1,4 @@
-// parvo/solid.h — solid textures: noise octaves, turbulence, fBm, marble and wood.
+// parvo/solid.h — solid textures: noise octaves, turbulence, fBm, marble and wood. (layer: solid)
 //
 //   parvo::Solid s;  s.pattern = parvo::Pattern::marble;  s.octaves = 6;
 //   parvo::SolidSampler m(s);                       // checks options, plans the octaves

@@ -1,4 +1,5 @@
 // parvo/texfile.h — pyramids to and from files: tiled MIP EXR/TIFF (.tx), RIP-mapped EXR, the
+// (layer: texfile)
 // single-image layout of Williams' paper, and one file per level.
 //
 //   parvo::TextureWriteOptions o;  o.layout = parvo::Layout::mip;
