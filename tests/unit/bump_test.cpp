@@ -39,7 +39,7 @@ double angle_deg(const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
-TEST_CASE("bump mapping keeps the silhouette; displacement moves it", "[bump]") {
+TEST_CASE("bump mapping keeps the silhouette, displacement moves it", "[bump]") {
     const Texture slopes = bump_texture(height_image(64, 64, egg_crate));
     for (Shape shape : {Shape::sphere, Shape::cylinder, Shape::vase}) {
         SceneOptions so;

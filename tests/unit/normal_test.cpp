@@ -168,7 +168,7 @@ TEST_CASE("no half-texel or one-texel shift", "[normal]") {
     CHECK(gx[4 * 24 + 12] == 0.f);
 }
 
-TEST_CASE("encodings: 8-bit flat is 128,128,255; xy; signed; bumpslopes layout", "[normal]") {
+TEST_CASE("encodings: 8-bit flat is 128,128,255, xy, signed, bumpslopes layout", "[normal]") {
     const Image flat = field(5, 3, [](double, double) { return 0.4; }, DataType::uint8);
     NormalOptions o;
     const Image u = height_to_normal(flat, o).image;
