@@ -10,7 +10,31 @@ target_include_directories(parvo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit 
 target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt OpenImageIO::OpenImageIO)
 target_compile_definitions(parvo_tests PRIVATE
   PARVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PARVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-catch_discover_tests(parvo_tests PROPERTIES ENVIRONMENT "PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+
+# The shared corpus (OpenEXR's test images), for the cases tagged [corpus] and the scripts:
+# $PARVO_CORPUS when CMake runs, else ../shared/corpus beside the source tree.
+if(DEFINED ENV{PARVO_CORPUS})
+  set(PARVO_CORPUS_DIR $ENV{PARVO_CORPUS})
+else()
+  get_filename_component(PARVO_CORPUS_DIR ${PROJECT_SOURCE_DIR}/../shared/corpus ABSOLUTE)
+endif()
+
+# Every case is a test of its own, run in its own process. The cases tagged [corpus] read the
+# corpus; without it they exit 77 (test::corpus_path, unit/main.cpp), which ctest reports as
+# Skipped. Any other case exiting 77 fails. PARVO_CORPUS goes in ENVIRONMENT_MODIFICATION: a
+# PROPERTIES value cannot hold a second variable (catch_discover_tests splits it at the ";").
+foreach(cases IN ITEMS plain corpus)
+  if(cases STREQUAL corpus)
+    set(spec "[corpus]")
+    set(skip SKIP_RETURN_CODE 77)
+  else()
+    set(spec "~[corpus]")
+    set(skip "")
+  endif()
+  catch_discover_tests(parvo_tests TEST_SPEC "${spec}" TEST_LIST parvo_${cases}_cases
+    PROPERTIES ${skip} ENVIRONMENT "PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+               ENVIRONMENT_MODIFICATION "PARVO_CORPUS=set:${PARVO_CORPUS_DIR}")
+endforeach()
 
 # The summed-area table builder picks AVX-512, AVX2 or scalar kernels at run time: its tests
 # run again on the kernels of a machine without AVX-512 and of one without AVX2.
@@ -35,12 +59,6 @@ endforeach()
 set(PARVO_STAGE ${PROJECT_BINARY_DIR}/stage)
 add_test(NAME stage_install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${PARVO_STAGE})
 set_tests_properties(stage_install PROPERTIES FIXTURES_SETUP staged)
-
-if(DEFINED ENV{PARVO_CORPUS})
-  set(PARVO_CORPUS_DIR $ENV{PARVO_CORPUS})
-else()
-  get_filename_component(PARVO_CORPUS_DIR ${PROJECT_SOURCE_DIR}/../shared/corpus ABSOLUTE)
-endif()
 
 # Sanitized builds run 2-3x slower: the scripts' per-run limits (PARVO_TIME_SCALE) and ctest's
 # scale with them.

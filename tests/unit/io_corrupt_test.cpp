@@ -167,12 +167,8 @@ TEST_CASE("lying OpenEXR headers are refused with an error naming the file", "[i
 }
 
 TEST_CASE("every file of the OpenEXR Damaged corpus is an error naming it, or NaNs", "[io][corrupt][corpus]") {
-    const std::string corpus = test::corpus_dir();
-    const fs::path damaged = fs::path(corpus) / "openexr-images" / "Damaged";
-    if (corpus.empty() || !fs::is_directory(damaged)) {
-        WARN("skipped: the OpenEXR corpus (PARVO_CORPUS/openexr-images/Damaged) is absent");
-        return;
-    }
+    const std::string damaged = test::corpus_path("openexr-images/Damaged");
+    if (damaged.empty()) return;  // skipped: the process exits 77
     int n = 0, probe_errors = 0, decodable = 0;
     for (const auto& e : fs::directory_iterator(damaged)) {
         const std::string p = e.path().string();
@@ -200,12 +196,8 @@ TEST_CASE("every file of the OpenEXR Damaged corpus is an error naming it, or Na
 }
 
 TEST_CASE("the size guards pass every valid OpenEXR file of the corpus", "[io][corrupt][corpus]") {
-    const std::string corpus = test::corpus_dir();
-    const fs::path root = fs::path(corpus) / "openexr-images";
-    if (corpus.empty() || !fs::is_directory(root)) {
-        WARN("skipped: the OpenEXR corpus (PARVO_CORPUS/openexr-images) is absent");
-        return;
-    }
+    const std::string root = test::corpus_path("openexr-images");
+    if (root.empty()) return;  // skipped: the process exits 77
     int n = 0;
     for (const auto& e : fs::recursive_directory_iterator(root)) {
         if (!e.is_regular_file() || e.path().extension() != ".exr") continue;

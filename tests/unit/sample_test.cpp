@@ -235,12 +235,8 @@ TEST_CASE("anisotropic filters average along the major axis only", "[sample]") {
 }
 
 TEST_CASE("loads a tiled MIP file level by level with its wrap modes", "[sample][corpus]") {
-    const std::string corpus = test::corpus_dir();
-    const std::string path = corpus + "/openexr-images/MultiResolution/ColorCodedLevels.exr";
-    if (corpus.empty() || !std::filesystem::exists(path)) {
-        WARN("SKIPPED: corpus absent (" << path << ")");
-        return;
-    }
+    const std::string path = test::corpus_path("openexr-images/MultiResolution/ColorCodedLevels.exr");
+    if (path.empty()) return;  // skipped: the process exits 77
     const Texture t = Texture::load(path);
     CHECK(t.levels() == 10);
     CHECK(t.width() == 512);
@@ -258,12 +254,8 @@ int hue(const float* c) {
 }  // namespace
 
 TEST_CASE("ColorCodedLevels on the tilted plane shows the levels the formulas predict", "[sample][corpus]") {
-    const std::string corpus = test::corpus_dir();
-    const std::string path = corpus + "/openexr-images/MultiResolution/ColorCodedLevels.exr";
-    if (corpus.empty() || !std::filesystem::exists(path)) {
-        WARN("SKIPPED: corpus absent (" << path << ")");
-        return;
-    }
+    const std::string path = test::corpus_path("openexr-images/MultiResolution/ColorCodedLevels.exr");
+    if (path.empty()) return;  // skipped: the process exits 77
     const Texture tex = Texture::load(path);
     std::vector<int> level_hue;
     for (int k = 0; k < tex.levels(); ++k) {
