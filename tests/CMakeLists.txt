@@ -32,7 +32,7 @@ foreach(cases IN ITEMS plain corpus)
     set(skip "")
   endif()
   catch_discover_tests(parvo_tests TEST_SPEC "${spec}" TEST_LIST parvo_${cases}_cases
-    PROPERTIES ${skip} ENVIRONMENT "PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    PROPERTIES LABELS unit ${skip} ENVIRONMENT "PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
                ENVIRONMENT_MODIFICATION "PARVO_CORPUS=set:${PARVO_CORPUS_DIR}")
 endforeach()
 
@@ -40,18 +40,18 @@ endforeach()
 # run again on the kernels of a machine without AVX-512 and of one without AVX2.
 foreach(path NO_AVX512 NO_SIMD)
   add_test(NAME sat_kernels.${path} COMMAND parvo_tests "[sat]")
-  set_tests_properties(sat_kernels.${path} PROPERTIES
+  set_tests_properties(sat_kernels.${path} PROPERTIES LABELS unit
     ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/sat_kernels.${path}")
 endforeach()
 # So does the resampler (AVX2 horizontal taps and half conversion, or scalar loops).
 add_test(NAME pyramid_kernels.NO_SIMD COMMAND parvo_tests "[pyramid]")
-set_tests_properties(pyramid_kernels.NO_SIMD PROPERTIES
+set_tests_properties(pyramid_kernels.NO_SIMD PROPERTIES LABELS unit
   ENVIRONMENT "PARVO_NO_SIMD=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/pyramid_kernels.NO_SIMD")
 # So do the noise kernels, solid sums and colour ramps (AVX-512, AVX2 or baseline; the known-
 # answer fingerprints pin each) and the fused 3×3 normal rows (checked against the generic loop).
 foreach(path NO_AVX512 NO_SIMD)
   add_test(NAME solid_kernels.${path} COMMAND parvo_tests "[noise],[solid],[normal_kernels]")
-  set_tests_properties(solid_kernels.${path} PROPERTIES
+  set_tests_properties(solid_kernels.${path} PROPERTIES LABELS unit
     ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/solid_kernels.${path}")
 endforeach()
 
@@ -69,7 +69,8 @@ endif()
 math(EXPR parvo_script_timeout "900 * ${parvo_time_scale}")
 math(EXPR parvo_corpus_timeout "2400 * ${parvo_time_scale}")
 
-# Each script is one test; exit 77 means skipped (e.g. the corpus is absent), and says why.
+# Each script is one test, labelled with its folder (ctest -L cli, -L corpus; the Catch2 cases
+# and kernel groups are -L unit); exit 77 means skipped (e.g. the corpus is absent), and says why.
 file(GLOB parvo_script_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*.sh)
 foreach(script ${parvo_script_tests})
   get_filename_component(name ${script} NAME_WE)
@@ -77,7 +78,7 @@ foreach(script ${parvo_script_tests})
   get_filename_component(kind ${kind} NAME)
   add_test(NAME ${kind}.${name} COMMAND bash ${script})
   set_tests_properties(${kind}.${name} PROPERTIES
-    FIXTURES_REQUIRED staged SKIP_RETURN_CODE 77 TIMEOUT ${parvo_script_timeout}
+    FIXTURES_REQUIRED staged SKIP_RETURN_CODE 77 LABELS ${kind} TIMEOUT ${parvo_script_timeout}
     ENVIRONMENT "PARVO_TIME_SCALE=${parvo_time_scale};PARVO_BIN=${PARVO_STAGE}/bin;PARVO_TEST_BIN=${CMAKE_CURRENT_BINARY_DIR}/tools;PARVO_CORPUS=${PARVO_CORPUS_DIR};PARVO_SOURCE_DIR=${PROJECT_SOURCE_DIR};PARVO_STAGE=${PARVO_STAGE};PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/${kind}.${name}")
 endforeach()
 
