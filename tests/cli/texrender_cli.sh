@@ -61,7 +61,13 @@ assert [m['method'] for m in r['methods']] == 'nearest bilinear mip-nearest tril
 for m in r['methods']:
     for k in 'render_s lookup_s lookups lookups_per_s rmse psnr_db max_abs popping flicker'.split():
         assert k in m, k
-assert r['reference']['converged'] in (True, False) and r['reference']['samples_per_pixel'] == 32
+ref = r['reference']
+assert ref['samples_per_pixel'] == 32, ref
+# converged: the reference moved less, when its samples doubled, than the smallest error it
+# judges (compare.cpp). Here 0.016 against 0.019: too close to pin as this scene's value.
+smallest = min(m['rmse'] for m in r['methods'])
+assert ref['smallest_method_rmse'] == smallest, (ref, smallest)
+assert ref['converged'] is (ref['change_when_samples_doubled_rmse'] < smallest), ref
 assert r['methods'][0]['rmse'] > r['methods'][6]['rmse'], 'ewa not better than nearest'
 assert len(report(f'{T}/one.json')['methods']) == 1
 "
