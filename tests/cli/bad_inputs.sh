@@ -6,6 +6,7 @@
 # "TOOL: error: FILE: reason", and no output file or temporary. A bit flip the format cannot
 # detect (pixel data without a checksum) may instead give exit 0 and a whole output.
 # Writes one row per tool and input to ../reliability/bad_inputs.tsv (docs/reliability.md).
+# Exit 77 (skipped) when all ran cleanly but a case could not be made here (see "SKIPPED (part)").
 set -uo pipefail
 . "$(dirname "$0")/../lib/reliability.sh"
 mkdir -p in out
@@ -59,11 +60,15 @@ for ext in ("png", "jpg", "tif", "exr"):
         open("in/flip%d.%s" % (k, ext), "wb").write(b)
 EOF
 for ext in png jpg tif exr; do for k in 0 1 2 3; do cases+=(in/flip$k.$ext); done; done
-oiiotool --pattern constant:color=1,1 4x4 2 --chnames Z,A --deepen -o in/deep.exr 2>/dev/null ||
-  echo "note: oiiotool cannot write a deep EXR here; deep input skipped"
 cases+=(in/empty.png in/png_named.exr in/text.tif in/folder.exr in/missing.exr in/unreadable.png
         in/huge.png in/huge.exr in/zero.png)
-[ -f in/deep.exr ] && cases+=(in/deep.exr)
+skipped_part=0
+if oiiotool --pattern constant:color=1,1 4x4 2 --chnames Z,A --deepen -o in/deep.exr 2>/dev/null && [ -f in/deep.exr ]; then
+  cases+=(in/deep.exr)
+else
+  echo "SKIPPED (part): oiiotool cannot write a deep EXR here: no deep input"
+  skipped_part=1
+fi
 
 # Broken meshes for bake-*: no faces, faces without UVs, indices out of range, binary noise,
 # a truncated line, an empty file, a directory, a missing file.
@@ -86,6 +91,7 @@ if [ "$(id -u)" -eq 0 ]; then
   else
     echo "SKIPPED (part): running as root and cannot run as nobody: in/unreadable.png would be readable"
     skip_unreadable=1
+    skipped_part=1
   fi
 fi
 
@@ -134,4 +140,8 @@ done
 rows=$(wc -l <"$table")
 bad=$(awk -F'\t' '$3 != "ok"' "$table" | wc -l)
 echo "bad_inputs: $rows runs, $bad failed"
+if [ $status = 0 ] && [ $skipped_part = 1 ]; then
+  echo "bad_inputs: the runs passed, but not every case could be made here (SKIPPED (part) above)"
+  exit 77
+fi
 exit $status

@@ -52,11 +52,9 @@ oiiotool --info vol_marble.vdb | grep -q "3 channel" || fail "marble vdb has RGB
 oiiotool --info slice_07.png | grep -q "16 x   12" || fail "slice size"
 
 # Chained: the baked texture becomes a MIP pyramid.
-if [ -x "$bin/mkmip" ]; then
-  "$bin/bake-marble" --tileable -r 128 -o tile.png -q
-  "$bin/mkmip" tile.png --wrap periodic -o tile.tx -q
-  oiiotool --info -v tile.tx | grep -q "MIP-map levels: 128x128 64x64" || fail "mkmip of a bake"
-fi
+"$bin/bake-marble" --tileable -r 128 -o tile.png -q
+"$bin/mkmip" tile.png --wrap periodic -o tile.tx -q
+oiiotool --info -v tile.tx | grep -q "MIP-map levels: 128x128 64x64" || fail "mkmip of a bake"
 
 # Standard output, and the same bytes for any thread count.
 "$bin/bake-noise" --pattern marble -r 80x60 -o - --format png > stdout.png

@@ -27,12 +27,10 @@ expect_status 0 texrender --angle 89.99 --size 32x24 --method ewa -o "$T/sliver.
 oiiotool --pattern checker:width=4:height=4 64x64 3 -d half -o "$T/check.exr"
 maketx "$T/check.exr" -o "$T/check.tx.exr" --wrap periodic >/dev/null 2>&1 && ok || fail "maketx failed"
 expect_status 0 texrender "$T/check.tx.exr" --size 48x32 --method trilinear -o "$T/tx.png"
-if command -v mkmip >/dev/null; then
-  expect_status 0 mkmip "$T/check.exr" -o "$T/rip.exr" --layout rip --wrap periodic -d float
-  expect_status 0 texrender "$T/rip.exr" --size 48x32 --method ripmap -o "$T/rip.png"
-  expect_status 0 mkmip "$T/check.exr" -o "$T/will.exr" --layout williams
-  expect_status 0 texrender "$T/will.exr" --size 48x32 --method aniso -o "$T/will.png"
-fi
+expect_status 0 mkmip "$T/check.exr" -o "$T/rip.exr" --layout rip --wrap periodic -d float
+expect_status 0 texrender "$T/rip.exr" --size 48x32 --method ripmap -o "$T/rip.png"
+expect_status 0 mkmip "$T/check.exr" -o "$T/will.exr" --layout williams
+expect_status 0 texrender "$T/will.exr" --size 48x32 --method aniso -o "$T/will.png"
 expect_status 0 texrender "$T/check.exr" --size 48x32 --method ripmap --wrap mirror -o "$T/plain.png"  # pyramid built in memory
 texrender - --size 16x16 -o "$T/stdin.png" <"$T/check.exr" 2>"$T/stderr" && ok || fail "stdin: $(cat "$T/stderr")"
 
@@ -79,12 +77,10 @@ expect_status 0 texrender --scene sphere --size 40x30 -o "$T/smooth.png"
 cmp -s "$T/bump.png" "$T/smooth.png" && fail "bump changed nothing" || ok
 expect_status 0 texrender --scene cylinder --size 40x30 --displace "$T/height.exr" --displace-scale 0.2 --tessellation 64 \
   --strata 2 --sweep-frames 0 --repeat 1 --report "$T/disp.json" -o "$T/disp.png"
-if command -v mknormal >/dev/null; then
-  expect_status 0 mknormal "$T/height.exr" --wrap periodic -o "$T/n.png"
-  expect_status 0 mkmip --normal-map "$T/n.png" -o "$T/n.exr"
-  expect_status 0 texrender --size 40x30 --normal-map "$T/n.exr" --specular-filter vmf -o "$T/nm.png"
-  expect_status 0 texrender --size 40x30 --normal-map "$T/n.png" --normal-convention dx -o "$T/nm_plain.png"
-fi
+expect_status 0 mknormal "$T/height.exr" --wrap periodic -o "$T/n.png"
+expect_status 0 mkmip --normal-map "$T/n.png" -o "$T/n.exr"
+expect_status 0 texrender --size 40x30 --normal-map "$T/n.exr" --specular-filter vmf -o "$T/nm.png"
+expect_status 0 texrender --size 40x30 --normal-map "$T/n.png" --normal-convention dx -o "$T/nm_plain.png"
 expect_status 0 texrender --scene vase --solid marble --size 40x40 --distance 6 --compare procedural,trilinear --bake-size 128 \
   --strata 2 --sweep-frames 2 --sweep-strata 1 --repeat 1 --report "$T/vase.json" -o "$T/vase.png"
 expect_status 0 texrender --scene sphere --solid wood --bake --bake-size 64 --size 24x24 -o "$T/wood.png"

@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
 # Every file of the OpenEXR project's Damaged corpus (fuzzer-found broken EXR files), fed to every
-# image-reading tool that exists: each run must end within 10 s (×PARVO_TIME_SCALE under the
-# sanitizers) with exit status 1, exactly one stderr line "TOOL: error: FILE: reason", and no
-# output file (nor temporary) left behind.
+# image-reading tool: each run must end within 10 s (×PARVO_TIME_SCALE under the sanitizers)
+# with exit status 1, exactly one stderr line "TOOL: error: FILE: reason", and no output file
+# (nor temporary) left behind.
 # The library itself is checked first, all files in one process of the test helper
-# parvo-read-check (so this test means something before any tool exists). Prints how many
-# files got which kind of reason.
+# parvo-read-check. Prints how many files got which kind of reason.
 set -uo pipefail
 damaged=${PARVO_CORPUS:-}/openexr-images/Damaged
 if [ -z "${PARVO_CORPUS:-}" ] || [ ! -d "$damaged" ]; then
@@ -16,8 +15,9 @@ tmp=${PARVO_TEST_TMP:-$(mktemp -d)}
 rm -rf "$tmp" && mkdir -p "$tmp"
 
 tools=()
-for t in mkmip mksat mknormal texrender; do
-  [ -x "${PARVO_BIN:-}/$t" ] && tools+=("$PARVO_BIN/$t")
+for t in mkmip mksat mknormal texrender; do  # built and staged by the project: always there
+  [ -x "${PARVO_BIN:-}/$t" ] || { echo "FAIL: ${PARVO_BIN:-}/$t is missing"; exit 1; }
+  tools+=("$PARVO_BIN/$t")
 done
 helper=${PARVO_TEST_BIN:-}/parvo-read-check
 [ -x "$helper" ] || { echo "FAIL: test helper $helper is missing"; exit 1; }
@@ -74,7 +74,6 @@ echo "library (read_image): $(grep -vc '^ok ' "$tmp/library.txt") of ${#files[@]
 [ "$(grep -c '^ok ' "$tmp/library.txt")" -le 1 ] || { echo "FAIL: more than one Damaged file decodes"; status=1; }
 sed -e "s|^$damaged/[^:]*: ||" -e 's/[0-9]\+/N/g' -e "s/'[^']*'/'X'/g" "$tmp/library.txt" | cut -c1-70 |
   sort | uniq -c | sort -rn | sed 's/^/    /'
-[ ${#tools[@]} -gt 0 ] || echo "no image-reading tool in $PARVO_BIN yet: only the library was checked"
 
 jobs=2  # the suite runs beside other tests on small machines
 table=$(dirname "$tmp")/reliability/damaged_corpus.tsv
