@@ -122,7 +122,10 @@ TEST_CASE("Blinn's formula is exact for a height field over a plane, either orie
     // Height F along +y over (x, z) = (2u, 3v): ∂F/∂x = 0.25, ∂F/∂z = −1/12; n ∝ (−Fx, 1, −Fz).
     CHECK(angle_deg(a, normalize(Vec3{-0.25, 1, 1.0 / 12})) < 1e-9);
     CHECK(angle_deg(normalize(bump_normal(up, pv, pu, -0.25, 0.5)), a) < 1e-9);  // swapped roles
-    CHECK(length(bump_normal(up, {0, 0, 0}, pv, 1, 1)) >= 0);                   // pole: finite
+    const Vec3 pole = bump_normal(up, {0, 0, 0}, pv, 1, 1);  // a pole: dP/du vanishes
+    CHECK(std::isfinite(pole.x));
+    CHECK(std::isfinite(pole.y));
+    CHECK(std::isfinite(pole.z));
 }
 
 TEST_CASE("specular filtering: Toksvig and vMF exponents from the average normal's length", "[bump]") {
