@@ -44,6 +44,7 @@ for dir in MultiResolution TestImages DisplayWindow ScanLines Tiles; do
     if [ "$nf" = 0 ]; then ok; else fail "$name: $nf non-finite values in the pyramid"; fi
   done
 done
+[ "$i" -ge 20 ] && ok || fail "only $i images under $C/{MultiResolution,TestImages,DisplayWindow,ScanLines,Tiles}"
 
 # Non-finite input: refused by default (count and first position), repaired on request.
 for name in AllHalfValues BrightRingsNanInf; do

@@ -139,14 +139,22 @@ TEST_CASE("edge-on and nearly edge-on planes", "[raster]") {
     // The plane y = 0 through the eye is seen edge-on: a line, no samples, no NaN.
     const Quad edge{{-3, 0, 1}, {6, 0, 0}, {0, 0, 30}};
     CHECK(draw(cam, edge).empty());
-    // Slightly below the eye it covers a sliver near the horizon with huge finite derivatives.
+    // Slightly below the eye it covers a sliver near the horizon, with finite derivatives. At
+    // 48 rows the sliver of y = -1e-3 from z = 1 is 0.04 rows high, under no pixel centre: a lens
+    // of focal factor 1/|y| spreads it over the lower half of the view (z = 1 at the bottom row).
     for (double y : {-1e-3, -1e-6, -1e-9}) {
+        Cam tele;
+        tele.f = 1 / -y;
         const Quad near_edge{{-3, y, 1}, {6, 0, 0}, {0, 0, 1e4}};
-        for (const Fragment& f : draw(cam, near_edge)) REQUIRE(finite(f));
+        const auto frags = draw(tele, near_edge);
+        CAPTURE(y);
+        REQUIRE(frags.size() == 64 * 24);
+        for (const Fragment& f : frags) REQUIRE(finite(f));
     }
-    // A plane running through the camera position itself (vertices at W = 0).
+    // A plane through the camera position itself (every vertex at W = 0) is behind the near
+    // plane: nothing, and no NaN on the way.
     const Quad through{{-1, -1, 0}, {2, 0, 0}, {0, 2, 0}};
-    for (const Fragment& f : draw(cam, through)) REQUIRE(finite(f));
+    CHECK(draw(cam, through).empty());
 }
 
 TEST_CASE("clip_near keeps the part in front", "[raster]") {
