@@ -50,7 +50,7 @@ set_tests_properties(pyramid_kernels.NO_SIMD PROPERTIES LABELS unit
 # So do the noise kernels, solid sums and colour ramps (AVX-512, AVX2 or baseline; the known-
 # answer fingerprints pin each) and the fused 3×3 normal rows (checked against the generic loop).
 foreach(path NO_AVX512 NO_SIMD)
-  add_test(NAME solid_kernels.${path} COMMAND parvo_tests "[noise],[solid],[normal_kernels]")
+  add_test(NAME solid_kernels.${path} COMMAND parvo_tests "[noise],[solid],[ramp],[normal_kernels]")
   set_tests_properties(solid_kernels.${path} PROPERTIES LABELS unit
     ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/solid_kernels.${path}")
 endforeach()

@@ -1,42 +1,19 @@
-// Scene files: strict parsing with key-path errors; texneeds known answers on simple scenes.
+// Scene files: strict parsing with key-path errors, objects, transforms, meshes and shapes.
 #include <catch2/catch.hpp>
 
-#include <parvo/asset_graph.h>
 #include <parvo/io.h>
-#include <parvo/mktex.h>
 #include <parvo/needs.h>
 
+#include "plane_scene.h"
 #include "test_util.h"
 
 #include <cmath>
-#include <unistd.h>
 #include <fstream>
 
 using namespace parvo;
+using test::plane_scene;
 
 namespace {
-
-// A 512² texture file and a one-plane scene facing the camera at `distance`.
-std::string texture_file() {
-    static const std::string path = [] {
-        // One folder per process: ctest runs the test cases as parallel processes.
-        const auto dir = test::temp_dir("scene_file_" + std::to_string(::getpid()));
-        const std::string p = (dir / "t512.png").string();
-        write_image(p, test::random_image(512, 512, 3, DataType::uint8, 7));
-        return p;
-    }();
-    return path;
-}
-
-Json plane_scene(double distance, const std::string& method = "trilinear") {
-    Json j = Json::parse(R"({"camera": {"resolution": [512, 384], "fov": 60},
-                             "objects": [{"shape": "plane", "angle": 0, "tiles": 1,
-                                          "material": {"texture": {"wrap": "periodic"}}}]})");
-    j["sampling"]["method"] = method;
-    j["objects"][0]["distance"] = distance;
-    j["objects"][0]["material"]["texture"]["file"] = texture_file();
-    return j;
-}
 
 std::string error_of(const Json& j) {
     try {
@@ -46,10 +23,6 @@ std::string error_of(const Json& j) {
     }
     return "";
 }
-
-// Distance at which one texel of a 512² texture (one repeat per unit) covers one pixel of a
-// 384-pixel-high, 60° view: 2·d·tan 30° world units over 384 pixels = 1/512 per pixel.
-const double kOne = 384.0 / (512.0 * 2.0 * std::tan(M_PI / 6));
 
 }  // namespace
 
@@ -118,96 +91,6 @@ TEST_CASE("scene file objects, transforms and relative paths", "[scene_file]") {
     CHECK(std::abs(f.objects[0].vertices[0].n.x) == Approx(1));
 }
 
-TEST_CASE("texneeds: a facing plane reads the level its distance predicts", "[scene_file][texneeds]") {
-    auto needs = [](double d, const std::string& method = "trilinear") {
-        return scene_needs(parse_scene_file(plane_scene(d, method), "s.json")).textures.at(0);
-    };
-    const TextureNeeds near = needs(0.9 * kOne);  // magnified everywhere
-    CHECK(near.pixels == 512u * 384u);
-    CHECK(near.magnified == near.pixels);
-    CHECK(near.finest == 0);
-    CHECK(near.coarsest == 0);
-    CHECK_FALSE(near.mip);
-    // The view spans 0.9 · 384 texels across (u wraps at the centre): that many columns read.
-    REQUIRE(near.levels.size() == 1);
-    CHECK(near.levels[0].columns == Approx(0.9 * 512).margin(3));
-
-    const TextureNeeds one = needs(kOne);  // one texel per pixel
-    CHECK(one.finest == 0);
-    CHECK(one.coarsest <= 1);
-
-    const TextureNeeds far = needs(8 * 1.1 * kOne);  // λ = 3 + log2 1.1 = 3.14
-    CHECK(far.finest == 3);
-    CHECK(far.coarsest == 4);
-    CHECK(far.drop_finest == 3);
-    CHECK(far.magnified == 0);
-    CHECK(far.footprint_min == Approx(8.8).epsilon(1e-3));
-    CHECK(needs(8 * 1.1 * kOne, "mip-nearest").coarsest == 3);
-    CHECK(needs(8 * 1.1 * kOne, "bilinear").coarsest == 0);
-
-    Json biased = plane_scene(8 * 1.1 * kOne);
-    biased["sampling"]["lod_bias"] = 1;
-    CHECK(scene_needs(parse_scene_file(biased, "s.json")).textures[0].finest == 4);
-    biased["sampling"]["min_lod"] = 1;
-    const TextureNeeds clamped = scene_needs(parse_scene_file(biased, "s.json")).textures[0];
-    CHECK(clamped.clamped);
-    CHECK(clamped.drop_finest == 0);
-}
-
-TEST_CASE("texneeds: a bake for a small object gets a smaller grid and fewer octaves", "[scene_file][texneeds]") {
-    Json j = plane_scene(8 * 1.1 * kOne);
-    j["objects"][0]["material"]["texture"] = {{"bake", {{"pattern", "marble"}, {"tileable", true}, {"resolution", 512}}},
-                                              {"wrap", "periodic"}};
-    const TextureNeeds n = scene_needs(parse_scene_file(j, "s.json")).textures.at(0);
-    CHECK(n.source == "bake");
-    CHECK(n.finest == 3);
-    CHECK(n.bake_resolution == 64);
-    CHECK(n.bake_octaves < n.bake_octaves_full);
-    CHECK(n.bake_octaves >= 1);
-}
-
-TEST_CASE("texbuild plan: jobs, levels and the rewritten scene", "[scene_file][texbuild]") {
-    const SceneFile f = parse_scene_file(plane_scene(8 * 1.1 * kOne), "s.json");
-    const AssetGraph g = plan_assets(f, scene_needs(f), {.assets = "/tmp/a", .bin = "/opt/bin"});
-    REQUIRE(g.jobs.size() == 1);
-    CHECK(g.jobs[0].tool == "mkmip");
-    const std::vector<std::string>& a = g.jobs[0].args;
-    CHECK(std::find(a.begin(), a.end(), "--finest") + 1 < a.end());
-    CHECK(*(std::find(a.begin(), a.end(), "--finest") + 1) == "3");
-    CHECK(*(std::find(a.begin(), a.end(), "--coarsest") + 1) == "4");
-    CHECK(g.scene["objects"][0]["material"]["texture"]["file"] == "/tmp/a/objects0_material_texture.tif");
-    const std::string ninja = g.ninja("/tmp/build.ninja", "texbuild");
-    CHECK_THAT(ninja, Catch::Contains("| " + g.scene_file + " /opt/bin/mkmip"));
-    const AssetGraph full = plan_assets(f, scene_needs(f), {.assets = "/tmp/a", .bin = "/opt/bin", .full = true});
-    CHECK(std::find(full.jobs[0].args.begin(), full.jobs[0].args.end(), "--finest") == full.jobs[0].args.end());
-    CHECK(shell_quote("a b'c") == "'a b'\\''c'");
-}
-
-TEST_CASE("mkmip region: texels outside the uv rectangle become 0, across a periodic edge", "[scene_file][mkmip]") {
-    Image img(16, 4, 1, DataType::float32);
-    std::vector<float> ones(16, 1.f);
-    for (int y = 0; y < 4; ++y) img.set_row(y, ones.data());
-    // u in [-0.1, 0.1] wraps: columns 0..1 and 14..15 touch it; v [0.3, 0.6] touches rows 1..2.
-    zero_outside(img, {-0.1, 0.3, 0.1, 0.6}, Wrap{WrapMode::periodic, WrapMode::clamp});
-    std::vector<float> row(16);
-    for (int y = 0; y < 4; ++y) {
-        img.get_row(y, row.data());
-        for (int x = 0; x < 16; ++x) {
-            const bool keep = (y == 1 || y == 2) && (x <= 1 || x >= 14);
-            CHECK(row[std::size_t(x)] == (keep ? 1.f : 0.f));
-        }
-    }
-}
-
-TEST_CASE("texneeds: the uv region of a near wall is the arc it shows", "[scene_file][texneeds]") {
-    const TextureNeeds n = scene_needs(parse_scene_file(plane_scene(0.5 * kOne), "s.json")).textures.at(0);
-    CHECK_FALSE(n.region_full);
-    // Half the one-texel distance: 256 of 512 columns across, centred on u = 0 (so it wraps).
-    CHECK(n.region[2] - n.region[0] == Approx(0.5).margin(3.0 / 512));
-    const double start = std::fmod(n.region[0] + 0.25 + 1, 1.0);  // circular distance to u = -0.25
-    CHECK(std::min(start, 1 - start) == Approx(0).margin(3.0 / 512));
-}
-
 TEST_CASE("scene file OBJ meshes: flat triangles, v flipped, errors named", "[scene_file]") {
     const auto dir = test::temp_dir("scene_file_obj");
     const std::string obj = (dir / "quad.obj").string();
@@ -231,49 +114,6 @@ TEST_CASE("scene file OBJ meshes: flat triangles, v flipped, errors named", "[sc
     std::ofstream(nouv) << "v 0 0 3\nv 1 0 3\nv 0 1 3\nf 1 2 3\n";
     j["objects"][0]["mesh"] = nouv;
     CHECK_THAT(error_of(j), Catch::Contains("objects[0].mesh: ") && Catch::Contains("texture coordinates"));
-}
-
-TEST_CASE("texbuild plan: mksat only where a summed-area table is read", "[scene_file][texbuild]") {
-    for (const std::string method : {"trilinear", "ewa", "sat", "sat-tent"}) {
-        const SceneFile f = parse_scene_file(plane_scene(8 * 1.1 * kOne, method), "s.json");
-        const SceneNeeds n = scene_needs(f);
-        const AssetGraph g = plan_assets(f, n, {.assets = "/tmp/a", .bin = "/opt/bin"});
-        const Json& entry = g.scene["objects"][0]["material"]["texture"];
-        if (method.rfind("sat", 0) != 0) {
-            CHECK_FALSE(n.textures[0].sat);
-            CHECK(g.jobs.size() == 1);
-            CHECK_FALSE(entry.contains("sat"));
-            continue;
-        }
-        CHECK(n.textures[0].sat);
-        REQUIRE(g.jobs.size() == 2);
-        const AssetJob& j = g.jobs[1];
-        CHECK(j.tool == "mksat");
-        CHECK(j.inputs == std::vector<std::string>{texture_file()});
-        CHECK(std::find(j.args.begin(), j.args.end(), "--texture") != j.args.end());
-        CHECK(*(std::find(j.args.begin(), j.args.end(), "--order") + 1) == (method == "sat" ? "1" : "2"));
-        CHECK(entry["sat"] == j.outputs[0]);
-        // The table sums level 0 whole, so level 0 is kept: no --finest, no region.
-        CHECK(std::find(g.jobs[0].args.begin(), g.jobs[0].args.end(), "--finest") == g.jobs[0].args.end());
-        CHECK(std::find(g.jobs[0].args.begin(), g.jobs[0].args.end(), "--region") == g.jobs[0].args.end());
-    }
-}
-
-TEST_CASE("texbuild plan: a texture no pixel reads keeps its 1x1 level only", "[scene_file][texbuild]") {
-    Json j = plane_scene(8 * 1.1 * kOne);
-    Json hidden = j["objects"][0];
-    hidden["transform"] = {{"translate", {0, 0, -50}}};  // behind the camera
-    j["objects"].push_back(hidden);
-    const SceneFile f = parse_scene_file(j, "s.json");
-    const SceneNeeds n = scene_needs(f);
-    REQUIRE(n.textures.size() == 2);
-    CHECK(n.textures[1].pixels == 0);
-    CHECK(n.textures[1].finest == -1);
-    const AssetGraph g = plan_assets(f, n, {.assets = "/tmp/a", .bin = "/opt/bin"});
-    REQUIRE(g.jobs.size() == 2);
-    const auto& a = g.jobs[1].args;
-    CHECK(*(std::find(a.begin(), a.end(), "--finest") + 1) == "9");
-    CHECK(*(std::find(a.begin(), a.end(), "--coarsest") + 1) == "9");
 }
 
 TEST_CASE("scene file: the vase takes its profile", "[scene_file]") {
