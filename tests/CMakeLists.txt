@@ -10,24 +10,48 @@ target_include_directories(parvo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit 
 target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt OpenImageIO::OpenImageIO)
 target_compile_definitions(parvo_tests PRIVATE
   PARVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PARVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-catch_discover_tests(parvo_tests PROPERTIES ENVIRONMENT "PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+
+# The shared corpus (OpenEXR's test images), for the cases tagged [corpus] and the scripts:
+# $PARVO_CORPUS when CMake runs, else ../shared/corpus beside the source tree.
+if(DEFINED ENV{PARVO_CORPUS})
+  set(PARVO_CORPUS_DIR $ENV{PARVO_CORPUS})
+else()
+  get_filename_component(PARVO_CORPUS_DIR ${PROJECT_SOURCE_DIR}/../shared/corpus ABSOLUTE)
+endif()
+
+# Every case is a test of its own, run in its own process. The cases tagged [corpus] read the
+# corpus; without it they exit 77 (test::corpus_path, unit/main.cpp), which ctest reports as
+# Skipped. Any other case exiting 77 fails. PARVO_CORPUS goes in ENVIRONMENT_MODIFICATION: a
+# PROPERTIES value cannot hold a second variable (catch_discover_tests splits it at the ";").
+foreach(cases IN ITEMS plain corpus)
+  if(cases STREQUAL corpus)
+    set(spec "[corpus]")
+    set(skip SKIP_RETURN_CODE 77)
+  else()
+    set(spec "~[corpus]")
+    set(skip "")
+  endif()
+  catch_discover_tests(parvo_tests TEST_SPEC "${spec}" TEST_LIST parvo_${cases}_cases
+    PROPERTIES LABELS unit ${skip} ENVIRONMENT "PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+               ENVIRONMENT_MODIFICATION "PARVO_CORPUS=set:${PARVO_CORPUS_DIR}")
+endforeach()
 
 # The summed-area table builder picks AVX-512, AVX2 or scalar kernels at run time: its tests
 # run again on the kernels of a machine without AVX-512 and of one without AVX2.
 foreach(path NO_AVX512 NO_SIMD)
   add_test(NAME sat_kernels.${path} COMMAND parvo_tests "[sat]")
-  set_tests_properties(sat_kernels.${path} PROPERTIES
+  set_tests_properties(sat_kernels.${path} PROPERTIES LABELS unit
     ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/sat_kernels.${path}")
 endforeach()
 # So does the resampler (AVX2 horizontal taps and half conversion, or scalar loops).
 add_test(NAME pyramid_kernels.NO_SIMD COMMAND parvo_tests "[pyramid]")
-set_tests_properties(pyramid_kernels.NO_SIMD PROPERTIES
+set_tests_properties(pyramid_kernels.NO_SIMD PROPERTIES LABELS unit
   ENVIRONMENT "PARVO_NO_SIMD=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/pyramid_kernels.NO_SIMD")
 # So do the noise kernels, solid sums and colour ramps (AVX-512, AVX2 or baseline; the known-
 # answer fingerprints pin each) and the fused 3×3 normal rows (checked against the generic loop).
 foreach(path NO_AVX512 NO_SIMD)
-  add_test(NAME solid_kernels.${path} COMMAND parvo_tests "[noise],[solid],[normal_kernels]")
-  set_tests_properties(solid_kernels.${path} PROPERTIES
+  add_test(NAME solid_kernels.${path} COMMAND parvo_tests "[noise],[solid],[ramp],[normal_kernels]")
+  set_tests_properties(solid_kernels.${path} PROPERTIES LABELS unit
     ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/solid_kernels.${path}")
 endforeach()
 
@@ -35,12 +59,6 @@ endforeach()
 set(PARVO_STAGE ${PROJECT_BINARY_DIR}/stage)
 add_test(NAME stage_install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${PARVO_STAGE})
 set_tests_properties(stage_install PROPERTIES FIXTURES_SETUP staged)
-
-if(DEFINED ENV{PARVO_CORPUS})
-  set(PARVO_CORPUS_DIR $ENV{PARVO_CORPUS})
-else()
-  get_filename_component(PARVO_CORPUS_DIR ${PROJECT_SOURCE_DIR}/../shared/corpus ABSOLUTE)
-endif()
 
 # Sanitized builds run 2-3x slower: the scripts' per-run limits (PARVO_TIME_SCALE) and ctest's
 # scale with them.
@@ -51,7 +69,8 @@ endif()
 math(EXPR parvo_script_timeout "900 * ${parvo_time_scale}")
 math(EXPR parvo_corpus_timeout "2400 * ${parvo_time_scale}")
 
-# Each script is one test; exit 77 means skipped (e.g. the corpus is absent), and says why.
+# Each script is one test, labelled with its folder (ctest -L cli, -L corpus; the Catch2 cases
+# and kernel groups are -L unit); exit 77 means skipped (e.g. the corpus is absent), and says why.
 file(GLOB parvo_script_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*.sh)
 foreach(script ${parvo_script_tests})
   get_filename_component(name ${script} NAME_WE)
@@ -59,7 +78,7 @@ foreach(script ${parvo_script_tests})
   get_filename_component(kind ${kind} NAME)
   add_test(NAME ${kind}.${name} COMMAND bash ${script})
   set_tests_properties(${kind}.${name} PROPERTIES
-    FIXTURES_REQUIRED staged SKIP_RETURN_CODE 77 TIMEOUT ${parvo_script_timeout}
+    FIXTURES_REQUIRED staged SKIP_RETURN_CODE 77 LABELS ${kind} TIMEOUT ${parvo_script_timeout}
     ENVIRONMENT "PARVO_TIME_SCALE=${parvo_time_scale};PARVO_BIN=${PARVO_STAGE}/bin;PARVO_TEST_BIN=${CMAKE_CURRENT_BINARY_DIR}/tools;PARVO_CORPUS=${PARVO_CORPUS_DIR};PARVO_SOURCE_DIR=${PROJECT_SOURCE_DIR};PARVO_STAGE=${PARVO_STAGE};PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/${kind}.${name}")
 endforeach()
 
