@@ -1,7 +1,7 @@
-// mkmip's path: bytes -> make_texture (read, pyramid, tiled MIP OpenEXR write) -> read back.
+// mkmip's path: bytes -> run_mkmip (read, pyramid, tiled MIP OpenEXR write) -> read back.
 #include "fuzz_input.h"
 
-#include <parvo/mktex.h>
+#include <parvo/mkmip.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string in = parvo_fuzz::write_input(data, size, "mkmip-in");
@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     o.read = parvo_fuzz::small_read(o.read);
     o.pyramid.fix_nan = size % 2 ? parvo::FixNan::black : parvo::FixNan::none;
     try {
-        (void)parvo::make_texture(in, out, o);
+        (void)parvo::run_mkmip(in, out, o);
         (void)parvo::probe_image(out);
     } catch (const parvo::Error& e) {
         parvo_fuzz::check_error(e, in, out);

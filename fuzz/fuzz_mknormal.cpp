@@ -1,4 +1,4 @@
-// mknormal's path: bytes -> make_normal (read heights, derivative kernel, encode, write).
+// mknormal's path: bytes -> run_mknormal (read heights, derivative kernel, encode, write).
 #include "fuzz_input.h"
 
 #include <parvo/mknormal.h>
@@ -9,7 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     parvo::MakeNormalOptions o;
     o.read = parvo_fuzz::small_read(o.read);
     try {
-        (void)parvo::make_normal(in, out, o);
+        (void)parvo::run_mknormal(in, out, o);
     } catch (const parvo::Error& e) {
         parvo_fuzz::check_error(e, in, out);
     }

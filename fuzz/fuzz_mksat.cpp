@@ -1,4 +1,4 @@
-// mksat's path: bytes -> make_sat (read, summed-area table, OpenEXR write) -> probe the table.
+// mksat's path: bytes -> run_mksat (read, summed-area table, OpenEXR write) -> probe the table.
 #include "fuzz_input.h"
 
 #include <parvo/mksat.h>
@@ -11,7 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     o.sat.max_memory = o.read.max_memory * 4;
     o.sat.fix_nan = size % 2 ? parvo::FixNan::box3 : parvo::FixNan::none;
     try {
-        (void)parvo::make_sat(in, out, o);
+        (void)parvo::run_mksat(in, out, o);
         (void)parvo::probe_image(out);
     } catch (const parvo::Error& e) {
         parvo_fuzz::check_error(e, in, out);

@@ -1,16 +1,12 @@
 // mkmip — build texture pyramids (MIP/RIP maps) from an image.
-#include <parvo/mktex.h>
+#include <parvo/mkmip.h>
 #include <parvo_cli/cli.h>
-
-#include <algorithm>
-#include <array>
-#include <cmath>
-#include <cstdio>
+#include <parvo_cli/parse.h>
 
 #include <fmt/format.h>
 
 int main(int argc, char** argv) {
-    std::string input, output, wrap = "clamp", type, max_memory, compare, region;
+    std::string input, output, wrap = "clamp", type, compare, region;
     std::optional<float> coverage;
     parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
     parvo::MakeTextureOptions o;
@@ -58,10 +54,10 @@ int main(int argc, char** argv) {
             app.add_option("--region", region,
                            "Zero the texels of every level outside this uv rectangle U0,V0,U1,V1 (what texneeds "
                            "reports as read; periodic axes wrap)");
-            app.add_option("--format", o.write.format, "File format (extension) when the output is '-' (default: exr)");
-            app.add_option("--max-memory", max_memory, "Refuse inputs needing more memory than this (e.g. 4G; default: half the RAM)");
-            app.add_option("--report", c.report, "Write a JSON report: per-level sizes, times and error against a "
-                                                 "double-precision direct reference");
+            parvo::cli::add_format(app, o.write.format, "exr");
+            parvo::cli::add_max_memory(app, c, "inputs");
+            parvo::cli::add_threads(app, c);
+            parvo::cli::add_report(app, c, "per-level sizes, times and error against a double-precision direct reference");
             app.add_flag("--normal-map", o.normal_map,
                          "Input is a normal map: average, renormalize each level, add a roughness channel");
             parvo::cli::add_enum(app, "--roughness", o.normal.roughness, "With --normal-map: the lost length r as");
@@ -75,21 +71,17 @@ int main(int argc, char** argv) {
             o.pyramid.coverage_alpha = coverage;
             if (!type.empty()) o.write.type = parvo::parse_enum<parvo::DataType>(type);
             if (auto cs = parvo::cli::colorspace(color)) o.read.colorspace = cs;
-            if (!max_memory.empty()) o.read.max_memory = parvo::parse_memory_size(max_memory);
+            if (c.max_memory) o.read.max_memory = *c.max_memory;
             o.write.layout = layout ? *layout : parvo::layout_for_path(output);
             if (o.write.layout == parvo::Layout::levels && output.find("%d") == std::string::npos)
                 throw parvo::UsageError("--layout levels needs '%d' in the output name");
             if (!compare.empty() && c.report.empty()) throw parvo::UsageError("--compare needs --report");
             if (!region.empty()) {
-                std::array<double, 4> r{};
-                char sep[3] = {0, 0, 0};
-                int used = 0;
-                if (std::sscanf(region.c_str(), "%lf%c%lf%c%lf%c%lf%n", &r[0], &sep[0], &r[1], &sep[1], &r[2], &sep[2], &r[3],
-                                &used) != 7 ||
-                    used != int(region.size()) || sep[0] != ',' || sep[1] != ',' || sep[2] != ',' ||
-                    !std::all_of(r.begin(), r.end(), [](double v) { return std::isfinite(v) && std::abs(v) < 1e6; }) ||
-                    !(r[2] > r[0]) || !(r[3] > r[1]))
-                    throw parvo::UsageError("--region '" + region + "' is not U0,V0,U1,V1 with U1 > U0 and V1 > V0");
+                const auto v = parvo::cli::parse_numbers("--region", region, 4, 4);
+                const std::array<double, 4> r{v[0], v[1], v[2], v[3]};
+                if (!(r[2] > r[0]) || !(r[3] > r[1]) || std::abs(r[0]) >= 1e6 || std::abs(r[1]) >= 1e6 ||
+                    std::abs(r[2]) >= 1e6 || std::abs(r[3]) >= 1e6)
+                    throw parvo::UsageError("--region '" + region + "' is not U0,V0,U1,V1 with U1 > U0 and V1 > V0 (|U|, |V| < 1e6)");
                 if (o.write.layout == parvo::Layout::rip) throw parvo::UsageError("--region applies to MIP layouts");
                 o.region = r;
             }
@@ -97,15 +89,11 @@ int main(int argc, char** argv) {
             o.compare_with = compare;
             parvo::cli::Progress progress(c, "building levels");
             o.pyramid.progress = [&](double f) { progress(f); };
-            parvo::Json rep = parvo::make_texture(input, output, o);
-            if (!c.report.empty()) {
-                parvo::Report r("mkmip");
-                for (auto& [k, v] : rep.items()) r.json()[k] = v;
-                r.write(c.report);
-            }
+            const parvo::JobResult r = parvo::run_mkmip(input, output, o);
+            parvo::cli::finish(c, r);
             if (c.verbose)
-                fmt::print(stderr, "mkmip: {} levels in {:.3f} s\n", rep["levels"].size(),
-                           rep["seconds"]["total"].get<double>());
+                fmt::print(stderr, "mkmip: {} levels in {:.3f} s\n", r.report["levels"].size(),
+                           r.report["seconds"]["total"].get<double>());
             return 0;
         });
 }

@@ -22,7 +22,7 @@ CLI::Validator wrap_check() {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string input, output, wrap, type, max_memory;
+    std::string input, output, wrap, type;
     parvo::MakeNormalOptions o;
     parvo::NormalOptions& n = o.normal;
     return parvo::cli::run(
@@ -59,29 +59,23 @@ int main(int argc, char** argv) {
                            "default: 1)")
                 ->check(parvo::cli::finite_range(0, 90));
             app.add_option("--compression", o.write.compression, "Compression (EXR: zip, piz, none, ...)");
-            app.add_option("--format", o.write.format, "File format (extension) when the output is '-'");
+            parvo::cli::add_format(app, o.write.format, "exr");
             parvo::cli::add_enum(app, "--fixnan", o.fix_nan, "Repair non-finite heights (none: refuse them)");
-            app.add_option("--max-memory", max_memory, "Refuse inputs needing more memory than this (e.g. 4G)");
+            parvo::cli::add_max_memory(app, c, "inputs");
+            parvo::cli::add_threads(app, c);
             app.add_flag("--check-analytic", o.check_analytic,
                          "With --report: also measure the kernel on analytic plane waves and a Gaussian bump "
                          "(max angle to the exact normals)");
-            app.add_option("--report", c.report,
-                           "Write a JSON report: times, throughput and the angle error against a double-precision "
-                           "evaluation");
+            parvo::cli::add_report(app, c, "times, throughput and the angle error against a double-precision evaluation");
         },
         [&](const parvo::cli::Common& c) {
             if (!wrap.empty()) n.wrap = parvo::parse_wrap(wrap);
             if (!type.empty()) o.write.type = n.type = parvo::parse_enum<parvo::DataType>(type);
-            if (!max_memory.empty()) o.read.max_memory = parvo::parse_memory_size(max_memory);
+            if (c.max_memory) o.read.max_memory = *c.max_memory;
             o.measure = !c.report.empty();
             if (o.check_analytic && c.report.empty()) throw parvo::UsageError("--check-analytic needs --report");
-            parvo::MakeNormalResult r = parvo::make_normal(input, output, o);
-            for (const auto& w : r.warnings) parvo::cli::warn(c, w);
-            if (!c.report.empty()) {
-                parvo::Report rep("mknormal");
-                for (auto& [k, v] : r.report.items()) rep.json()[k] = v;
-                rep.write(c.report);
-            }
+            const parvo::JobResult r = parvo::run_mknormal(input, output, o);
+            parvo::cli::finish(c, r);
             if (c.verbose)
                 fmt::print(stderr, "mknormal: {:.1f} Mpixel/s, {:.3f} s total\n",
                            r.report["throughput_mpixel_s"].get<double>(), r.report["seconds"]["total"].get<double>());

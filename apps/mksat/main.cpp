@@ -7,7 +7,7 @@
 #include <algorithm>
 
 int main(int argc, char** argv) {
-    std::string input, output, max_memory;
+    std::string input, output;
     parvo::MakeSatOptions o;
     parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
     return parvo::cli::run(
@@ -29,34 +29,25 @@ int main(int argc, char** argv) {
                                  "With --texture: the input's colour space (auto: the file's, 8-bit PNG/JPEG are "
                                  "srgb; raw: data maps, never linearized)")
                 ->needs(tex);
-            app.add_option("--max-memory", max_memory,
-                           "Refuse inputs or tables needing more memory than this (e.g. 4G; default: half the RAM)");
-            app.add_option("--report", c.report,
-                           "Write a JSON report: storage, bounds, times and the error measured against brute-force "
-                           "sums on sample boxes");
+            parvo::cli::add_max_memory(app, c, "inputs or tables");
+            parvo::cli::add_threads(app, c);
+            parvo::cli::add_report(app, c, "storage, bounds, times and the error measured against brute-force sums on "
+                                           "sample boxes");
             app.add_option("--samples", o.check.boxes, "Random boxes per size in the report (default: 200)")
                 ->check(CLI::Range(1, 100000));
             app.add_option("--seed", o.check.seed, "Seed of the report's random boxes (default: 1)");
         },
         [&](const parvo::cli::Common& c) {
             if (o.sat.texture_values) o.read.colorspace = parvo::cli::colorspace(color);  // decoded as texrender does
-            if (!max_memory.empty()) o.read.max_memory = o.sat.max_memory = parvo::parse_memory_size(max_memory);
+            if (c.max_memory) o.read.max_memory = o.sat.max_memory = *c.max_memory;
             else o.sat.max_memory = o.read.max_memory;
             o.measure = !c.report.empty();
             o.check.footprints = std::max(10, o.check.boxes / 2);
             parvo::cli::Progress progress(c, "summing");
             o.sat.progress = [&](double f) { progress(f); };
-            parvo::Json rep = parvo::make_sat(input, output, o);
-            const std::string note = rep["storage_note"].get<std::string>();
-            if (note.find("overflow") != std::string::npos || note.find("wrap") != std::string::npos)
-                parvo::cli::warn(c, note);
-            if (rep["repaired_nonfinite"].get<std::size_t>() > 0)
-                parvo::cli::warn(c, fmt::format("repaired {} non-finite values", rep["repaired_nonfinite"].get<std::size_t>()));
-            if (!c.report.empty()) {
-                parvo::Report r("mksat");
-                for (auto& [k, v] : rep.items()) r.json()[k] = v;
-                r.write(c.report);
-            }
+            const parvo::JobResult r = parvo::run_mksat(input, output, o);
+            parvo::cli::finish(c, r);
+            const parvo::Json& rep = r.report;
             if (c.verbose)
                 fmt::print(stderr, "mksat: {} order {} table in {:.3f} s ({:.2f} Gpixel/s)\n",
                            rep["storage"].get<std::string>(), rep["order"].get<int>(),

@@ -1,6 +1,5 @@
 // texbuild — a Ninja (or make, or JSON) graph of the tool runs that make exactly what a scene reads.
 #include <parvo_cli/cli.h>
-#include <parvo/report.h>
 
 #include <parvo/asset_graph.h>
 #include <parvo/io.h>
@@ -38,7 +37,7 @@ int main(int argc, char** argv) {
             app.add_option("--assets", assets, "Directory for the built files (default: OUTPUT's directory/assets)");
             app.add_option("--bin", o.bin, "Directory of the parvo tools (default: texbuild's own)");
             app.add_flag("--full", o.full, "Plan the unreduced assets: every level, full-size bakes (for comparisons)");
-            app.add_option("--report", c.report, "Also write what texneeds reports, as JSON");
+            parvo::cli::add_report(app, c, "what texneeds reports, the job count and the built scene");
         },
         [&](const parvo::cli::Common& c) {
             const fs::path out = fs::absolute(output).lexically_normal();
@@ -61,14 +60,10 @@ int main(int argc, char** argv) {
                 case GraphFormat::make: parvo::write_text(out.string(), g.makefile(out.string(), regen)); break;
                 case GraphFormat::json: parvo::write_text(out.string(), g.to_json().dump(2) + "\n"); break;
             }
-            if (!c.report.empty()) {
-                parvo::Report r("texbuild");
-                const parvo::Json j = needs.to_json();
-                for (const auto& [k, v] : j.items()) r.json()[k] = v;
-                r.json()["jobs"] = g.jobs.size();
-                r.json()["scene_built"] = g.scene_path;
-                r.write(c.report);
-            }
+            parvo::JobResult r{needs.to_json(), {}};
+            r.report["jobs"] = g.jobs.size();
+            r.report["scene_built"] = g.scene_path;
+            parvo::cli::finish(c, r);
             if (!c.quiet)
                 fmt::print(stderr, "texbuild: {} jobs; the built scene will be {}\n", g.jobs.size(), g.scene_path);
             return 0;

@@ -3,10 +3,14 @@
 #include <parvo/error.h>
 #include <parvo/report.h>
 
+#include <parvo/io.h>
+
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <new>
 #include <unistd.h>
 
@@ -14,7 +18,41 @@ namespace parvo::cli {
 
 namespace {
 const char* g_tool = "parvo";
+
+// What each Remedy is called on the command line; `option` (when set) must be one of the tool's.
+struct Hint {
+    Remedy remedy;
+    const char* option;
+    const char* text;
+};
+constexpr Hint kHints[] = {
+    {Remedy::memory_cap, "--max-memory", " (--max-memory)"},
+    {Remedy::repair_nonfinite, "--fixnan", " (--fixnan black|box3)"},
+    {Remedy::float64_table, "--mode", " (--mode float64)"},
+    {Remedy::texture_table, nullptr, " (make it with mksat --texture)"},
+    {Remedy::table_colorspace, nullptr, " (mksat --colorspace)"},
+    {Remedy::table_order2, nullptr, " (mksat --texture --order 2)"},
+    {Remedy::partial_chain, "--coarsest", " (--coarsest)"},
+};
+
+std::string hint(const CLI::App& app, Remedy r) {
+    for (const Hint& h : kHints)
+        if (h.remedy == r) return !h.option || app.get_option_no_throw(h.option) ? h.text : "";
+    return "";
 }
+
+int usage_error(const CLI::App& app, const char* tool, const UsageError& e) {
+    fmt::print(stderr, "{}: usage error: {}{}\n", tool, e.what(), hint(app, e.remedy()));
+    return 2;
+}
+
+// The body, with --threads applied for its whole run.
+int run_body(const Common& c, const std::function<int(const Common&)>& body) {
+    std::unique_ptr<tbb::global_control> limit;
+    if (c.threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
+    return body(c);
+}
+}  // namespace
 
 const char* tool_name() { return g_tool; }
 
@@ -45,22 +83,47 @@ int run(const char* tool, const char* description, int argc, char** argv,
         fmt::print(stderr, "{}: usage error: {}\nRun '{} --help' for the options.\n", tool, e.what(), tool);
         return 2;
     } catch (const UsageError& e) {
-        fmt::print(stderr, "{}: usage error: {}\n", tool, e.what());
-        return 2;
+        return usage_error(app, tool, e);
     }
     try {
-        return body(common);
+        return run_body(common, body);
     } catch (const UsageError& e) {
-        fmt::print(stderr, "{}: usage error: {}\n", tool, e.what());
-        return 2;
+        return usage_error(app, tool, e);
     } catch (const Error& e) {
-        fmt::print(stderr, "{}: error: {}\n", tool, e.what());
+        fmt::print(stderr, "{}: error: {}{}\n", tool, e.what(), hint(app, e.remedy()));
     } catch (const std::bad_alloc&) {
-        fmt::print(stderr, "{}: error: out of memory (try --max-memory or a smaller input)\n", tool);
+        fmt::print(stderr, "{}: error: out of memory (try{} a smaller input)\n", tool,
+                   app.get_option_no_throw("--max-memory") ? " --max-memory or" : "");
     } catch (const std::exception& e) {
         fmt::print(stderr, "{}: error: {}\n", tool, e.what());
     }
     return 1;
+}
+
+CLI::Option* add_threads(CLI::App& app, Common& c) {
+    return app.add_option("-j,--threads", c.threads, "Worker threads (default: 0, all cores)")->check(CLI::Range(0, 4096));
+}
+
+CLI::Option* add_max_memory(CLI::App& app, Common& c, const std::string& what) {
+    auto* opt = app.add_option_function<std::string>(
+        "--max-memory", [&c](const std::string& s) { c.max_memory = parse_memory_size(s); },
+        "Refuse " + what + " needing more memory than this (e.g. 4G; default: half the RAM)");
+    opt->type_name("SIZE");
+    return opt;
+}
+
+CLI::Option* add_report(CLI::App& app, Common& c, const std::string& what) {
+    return app.add_option("--report", c.report, "Write a JSON report ('-' for standard output): " + what);
+}
+
+CLI::Option* add_format(CLI::App& app, std::string& ext, const std::string& fallback) {
+    return app.add_option("--format", ext, "File format (extension) when the output is '-' (default: " + fallback + ")")
+        ->type_name("EXT");
+}
+
+void finish(const Common& c, const JobResult& r) {
+    for (const Warning& w : r.warnings) warn(c, w.message);
+    if (!c.report.empty()) write_report(g_tool, r, c.report);
 }
 
 Progress::Progress(const Common& c, std::string what) : on_(c.progress_tty()), what_(std::move(what)) {}

@@ -168,7 +168,7 @@ Image read_oiio(const std::string& path, const std::string& shown, const std::st
     } catch (const Error&) {
         throw;
     } catch (const std::bad_alloc&) {
-        throw Error(shown, "out of memory while reading the pixels (try a lower --max-memory to refuse earlier)");
+        throw Error(shown, "out of memory while reading the pixels (a lower memory cap refuses earlier)", Remedy::memory_cap);
     } catch (const std::exception& e) {
         throw Error(shown, one_line(e.what(), path, shown));
     }

@@ -33,8 +33,11 @@ grep -q "no work to do" "$T/ninja2.log" && ok || fail "second ninja -n has work:
 [ "$(mip_sizes "$T/econ/assets/objects0_material_texture.tif")" = "8x8 4x4" ] && ok ||
   fail "economized levels: $(mip_sizes "$T/econ/assets/objects0_material_texture.tif")"
 
-# Touching the scene regenerates the graph and reruns the jobs.
-touch -d "+2 seconds" "$T/scene.json"
+# Touching the scene regenerates the graph and reruns the jobs. Everything else is moved a
+# minute into the past rather than the scene into the future: a future mtime stays newer than
+# the regenerated build.ninja and ninja loops on its manifest.
+find "$T" -type f -exec touch -d "-1 minute" {} +
+touch "$T/scene.json"
 (cd "$T/econ" && ninja) >"$T/ninja3.log" 2>&1 && ok || fail "ninja after touch failed: $(tail -5 "$T/ninja3.log")"
 grep -q "texbuild" "$T/ninja3.log" && grep -q "mkmip" "$T/ninja3.log" && ok || fail "touch did not rebuild: $(cat "$T/ninja3.log")"
 (cd "$T/econ" && ninja -n) 2>&1 | grep -q "no work to do" && ok || fail "not up to date after the rebuild"

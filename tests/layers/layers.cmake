@@ -32,3 +32,4 @@ endforeach()
 add_test(NAME layers.backedge
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers/probe.sh ${PROJECT_BINARY_DIR} ${parvo_probe_list})
 add_test(NAME layers.no_json_below_scene COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers/no_json.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME layers.no_cli_words_below_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers/no_cli_words.sh ${PROJECT_SOURCE_DIR})

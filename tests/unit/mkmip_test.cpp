@@ -1,7 +1,7 @@
-// mkmip's library side (mktex.h): the pieces of make_texture tested on their own.
+// mkmip's library side (mkmip.h): the pieces of run_mkmip tested on their own.
 #include <catch2/catch.hpp>
 
-#include <parvo/mktex.h>
+#include <parvo/mkmip.h>
 
 #include <vector>
 

@@ -7,10 +7,17 @@
 //           [&](const parvo::cli::Common& c) { ...one library call...; return 0; });
 //   }
 //
-// Exit status: 0 success, 1 runtime error ("tool: error: FILE: reason"), 2 usage error.
+// Exit status: 0 success, 1 runtime error ("tool: error: FILE: reason"), 2 usage error. An
+// error's Remedy becomes a hint naming this tool's option for it (" (--max-memory)"), only
+// when the tool has that option.
+//
+// Options several tools share are added here, so they have one spelling and one meaning:
+// -q/-v (every tool), add_threads, add_max_memory, add_report, add_format. Their values land in
+// Common; run() applies --threads to the whole body.
 #pragma once
 #include <parvo/enums.h>
 #include <parvo/image.h>
+#include <parvo/job.h>
 
 #include <CLI/CLI.hpp>
 
@@ -30,9 +37,23 @@ inline std::optional<ColorSpace> colorspace(ColorChoice c) {
 struct Common {
     bool quiet = false;
     int verbose = 0;
-    std::string report;  // --report FILE.json ("" = none)
-    bool progress_tty() const;  // stderr is a terminal and not --quiet
+    std::string report;                     // --report FILE.json ("" = none)
+    int threads = 0;                        // -j,--threads (0: all cores)
+    std::optional<std::size_t> max_memory;  // --max-memory (none: the library's default)
+    bool progress_tty() const;              // stderr is a terminal and not --quiet
 };
+
+// -j,--threads N: worker threads, 0 (the default) for all cores.
+CLI::Option* add_threads(CLI::App& app, Common& c);
+// --max-memory SIZE: "Refuse <what> needing more memory than this (e.g. 4G; default: half the RAM)".
+CLI::Option* add_max_memory(CLI::App& app, Common& c, const std::string& what);
+// --report FILE.json: "Write a JSON report: <what>" ('-' for standard output).
+CLI::Option* add_report(CLI::App& app, Common& c, const std::string& what);
+// --format EXT: the file format when the output is '-'.
+CLI::Option* add_format(CLI::App& app, std::string& ext, const std::string& fallback);
+
+// A job's end: its warnings on stderr (unless --quiet) and, with --report, its report file.
+void finish(const Common& c, const JobResult& r);
 
 int run(const char* tool, const char* description, int argc, char** argv,
         const std::function<void(CLI::App&, Common&)>& setup, const std::function<int(const Common&)>& body);

@@ -175,7 +175,7 @@ auto exr_call(const std::string& path, const std::string& shown, F f) -> decltyp
     } catch (const Error& e) {
         const std::string what = e.what();
         const std::string reason = what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
-        throw Error(shown, detail::one_line(reason, path, shown));
+        throw Error(shown, detail::one_line(reason, path, shown), e.remedy());
     } catch (const std::bad_alloc&) {
         throw Error(shown, "out of memory while reading it");
     }

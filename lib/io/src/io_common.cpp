@@ -26,8 +26,9 @@ std::size_t default_memory_cap() {
 
 void require_memory(const std::string& file, double bytes, std::size_t cap, const std::string& what) {
     if (bytes > double(cap))
-        throw Error(file, fmt::format("{} needs {:.0f} MiB, over the memory cap of {} MiB (--max-memory)", what,
-                                      std::ceil(bytes / 1048576.0), cap >> 20));
+        throw Error(file, fmt::format("{} needs {:.0f} MiB, over the memory cap of {} MiB", what,
+                                      std::ceil(bytes / 1048576.0), cap >> 20),
+                    Remedy::memory_cap);
 }
 
 std::size_t parse_memory_size(const std::string& text) {

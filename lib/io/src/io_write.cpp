@@ -39,7 +39,7 @@ void copy_fd(int from, int to, const std::string& what, std::size_t limit = SIZE
         }
         total += std::size_t(n);
         if (total > limit)
-            throw Error(what, fmt::format("input is larger than the memory cap of {} MiB (--max-memory)", limit >> 20));
+            throw Error(what, fmt::format("input is larger than the memory cap of {} MiB", limit >> 20), Remedy::memory_cap);
         for (ssize_t off = 0; off < n;) {
             ssize_t w = ::write(to, buf + off, size_t(n - off));
             if (w < 0) {

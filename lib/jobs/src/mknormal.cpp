@@ -128,9 +128,9 @@ Json check_analytic(const NormalOptions& o) {
             {"bump_sigma5", {{"max_normal_deg", b.normal_deg}, {"max_direction_deg", b.direction_deg}}}};
 }
 
-MakeNormalResult make_normal(const std::string& input, const std::string& output, const MakeNormalOptions& o) {
+JobResult run_mknormal(const std::string& input, const std::string& output, const MakeNormalOptions& o) {
     refuse_overwriting_input({input}, output);
-    MakeNormalResult res;
+    JobResult res;
     Json& rep = res.report;
     Stopwatch total, sw;
     ReadOptions ro = o.read;
@@ -150,10 +150,10 @@ MakeNormalResult make_normal(const std::string& input, const std::string& output
     try {
         nr = height_to_normal(src, o.normal);
     } catch (const Error& e) {
-        throw Error(input, e.what());
+        throw Error(input, e);
     }
     const double conv_s = sw.seconds();
-    res.warnings = nr.warnings;
+    for (const std::string& w : nr.warnings) res.warn(WarningKind::quantization, w);  // the kernel's only kind
     const NormalOptions& no = o.normal;
     rep["settings"] = {{"kernel", to_string(no.kernel)},         {"sigma", no.sigma},
                        {"strength", nr.strength},                {"wrap", to_string(nr.wrap)},
@@ -168,7 +168,7 @@ MakeNormalResult make_normal(const std::string& input, const std::string& output
     rep["seconds"] = {{"read", read_s}, {"convert", conv_s}, {"write", write_s}, {"total", total.seconds()}};
     rep["throughput_mpixel_s"] = conv_s > 0 ? mpix / conv_s : 0.0;
     rep["quantization_tilt_deg"] = quantization_tilt_degrees(no, src.width(), src.spec().original_type);
-    rep["warnings"] = res.warnings;
+    rep["warnings"] = nr.warnings;
     if (o.measure && no.output == NormalOutput::normal)
         rep["error_vs_double"] = normal_angle_error(nr.image, src, no, nr.wrap);
     if (o.check_analytic) {

@@ -1,4 +1,5 @@
 #include <parvo/io.h>
+#include <parvo/job.h>
 #include <parvo/report.h>
 
 #include <cmath>
@@ -31,6 +32,16 @@ void Report::write(const std::string& path) const {
         if (!f) throw Error(path, "cannot write report");
     }
     out.commit();
+}
+
+void merge_json(Json& into, const Json& from) {
+    for (const auto& [k, v] : from.items()) into[k] = v;
+}
+
+void write_report(const std::string& tool, const JobResult& r, const std::string& path) {
+    Report rep(tool);
+    merge_json(rep.json(), r.report);
+    rep.write(path);
 }
 
 }  // namespace parvo

@@ -311,8 +311,10 @@ void check_finite_heights(const float* h, int w, int hgt) {
     for (std::size_t i = 0; i < n; ++i)
         if (!std::isfinite(h[i])) bad++, first = std::min(first, i);
     if (bad)
-        throw Error(fmt::format("{} non-finite height value{} (first at x={}, y={}); use --fixnan black|box3 to repair",
-                                bad, bad == 1 ? "" : "s", first % std::size_t(w), first / std::size_t(w)));
+        throw Error(fmt::format("{} non-finite height value{} (first at x={}, y={}); a repair mode (black or box3) "
+                                "would replace them",
+                                bad, bad == 1 ? "" : "s", first % std::size_t(w), first / std::size_t(w)),
+                    Remedy::repair_nonfinite);
 }
 
 NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
@@ -320,7 +322,7 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
     for (double v : {o.height_range, o.scale, o.texel_size, o.tile_size})
         if (!std::isfinite(v)) throw UsageError("height range, scale, texel and tile size must be finite");
     if (o.texel_size < 0 || o.tile_size < 0) throw UsageError("texel and tile size must be positive");
-    if (o.texel_size > 0 && o.tile_size > 0) throw UsageError("give --texel-size or --tile-size, not both");
+    if (o.texel_size > 0 && o.tile_size > 0) throw UsageError("give a texel size or a tile size, not both");
     const int w = height.width(), hgt = height.height();
     NormalResult res;
     res.wrap = wrap_of(height, o);

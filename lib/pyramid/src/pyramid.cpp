@@ -91,7 +91,8 @@ Image checked_source(Image src, FixNan fix, double* max_abs) {
     const Scan sc = scan(src);
     *max_abs = sc.max_abs;
     if (sc.nf.count == 0) return src;
-    if (fix == FixNan::none) throw Error(describe(sc.nf, src) + "; a repair mode (black or box3) would replace them");
+    if (fix == FixNan::none) throw Error(describe(sc.nf, src) + "; a repair mode (black or box3) would replace them",
+                                         Remedy::repair_nonfinite);
     Image wide = src.converted(DataType::float32);
     std::size_t repaired = 0;
     Image fixed = repair_nonfinite(wide, fix, repaired);

@@ -255,7 +255,7 @@ inline void fold(float& u, WrapMode m, float& d1, float& d2) {
 Sampler::Sampler(const Texture& tex, const SampleOptions& opt) : tex_(&tex), opt_(opt) {
     if (tex.levels() == 0) throw Error("empty texture");
     if (opt.method == Method::ripmap && !tex.has_rip())
-        throw UsageError("ripmap lookups need RIP levels (mkmip --rip, or build them when loading)");
+        throw UsageError("ripmap lookups need RIP levels (a RIP-map file, or TextureOptions::rip when loading)");
     if (opt.max_aniso < 1 || opt.max_aniso > 64) throw UsageError("max_aniso must be in [1, 64]");
     if (!(opt.ewa_alpha > 0) || !std::isfinite(opt.ewa_alpha)) throw UsageError("ewa_alpha must be positive");
     if (!std::isfinite(opt.lod.bias) || std::isnan(opt.lod.min_lod) || std::isnan(opt.lod.max_lod))

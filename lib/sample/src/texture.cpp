@@ -136,8 +136,8 @@ detail::SatTable make_sat_table(const TexLevel& L, const Wrap& wrap, int order) 
 // A table file's channels (the source's) read the way to_level fills RGBA.
 detail::SatTable file_table(const Sat& file, const std::string& name, int alpha, int order) {
     if (file.order() < order)
-        throw UsageError(fmt::format("{}: an order-{} summed-area table; sat-tent lookups need order 2 (mksat "
-                                     "--texture --order 2)", name, file.order()));
+        throw UsageError(fmt::format("{}: an order-{} summed-area table; sat-tent lookups need order 2", name,
+                                     file.order()), Remedy::table_order2);
     detail::SatTable st;
     st.sats = {file};
     const std::array<int, 4> src = rgba_sources(file.channels(), alpha);
@@ -213,10 +213,11 @@ void Texture::use_sat(const Sat& table, const std::string& name) {
         throw Error(name, fmt::format("the table's channels ({}) are not the texture's ({})",
                                       fmt::join(table.channel_names(), ","), fmt::join(names_, ",")));
     if (!table.texture_values())
-        throw Error(name, "the table sums stored values, not texture values (make it with mksat --texture)");
+        throw Error(name, "the table sums stored values, not texture values", Remedy::texture_table);
     if (table.source_colorspace() != colorspace_)
-        throw Error(name, fmt::format("the table was made from {} values, the texture is {} (mksat --colorspace)",
-                                      to_string(table.source_colorspace()), to_string(colorspace_)));
+        throw Error(name, fmt::format("the table was made from {} values, the texture is {}",
+                                      to_string(table.source_colorspace()), to_string(colorspace_)),
+                    Remedy::table_colorspace);
     sat_ = std::make_shared<detail::SatCache>();
     sat_->file = table;
     sat_->name = name;

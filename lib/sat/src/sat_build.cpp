@@ -435,7 +435,8 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
         if (nf.count == 0) return false;
         if (opt.fix_nan == FixNan::none)
             throw Error(describe(nf, src) + "; a NaN poisons every entry below and right of it (a repair "
-                                            "mode, black or box3, would replace them)");
+                                            "mode, black or box3, would replace them)",
+                        Remedy::repair_nonfinite);
         fixed = parvo::repair_nonfinite(src, opt.fix_nan, d->repaired);
         img = &fixed;
         return true;
@@ -453,6 +454,7 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
             throw UsageError(fmt::format("an order-{} table of this {}x{} {} image needs {} bits; {} has {} "
                                          "(use exact128)",
                                          opt.order, d->w, d->h, to_string(d->input), bits, to_string(st), word_bits(st)));
+        if (bits > word_bits(st)) d->wraps = true;
         if (bits > word_bits(st))
             d->note += fmt::format("; boxes over {} texels wrap ({} bits would hold every box)",
                                    std::uint64_t(std::ldexp(1.0, word_bits(st)) / integer_max_code(d->input)), bits);
@@ -478,9 +480,9 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
     for (;;) {
         const double bytes = double(d->w + 1) * (d->h + 1) * d->c * word_size(d->storage);
         if (opt.max_memory > 0 && bytes > double(opt.max_memory))
-            throw Error(fmt::format("a {}x{}x{} {} table needs {:.0f} MiB, over the memory cap of {} MiB "
-                                    "(--max-memory)",
-                                    d->w, d->h, d->c, to_string(d->storage), bytes / 1048576.0, opt.max_memory >> 20));
+            throw Error(fmt::format("a {}x{}x{} {} table needs {:.0f} MiB, over the memory cap of {} MiB",
+                                    d->w, d->h, d->c, to_string(d->storage), bytes / 1048576.0, opt.max_memory >> 20),
+                        Remedy::memory_cap);
         build_into(*d, *img, opt.progress, vmax);
         if (!is_exact(d->storage) && img == &src && !last_entry_finite(*d) && repair_or_refuse()) continue;
         // Overflow of finite sums: float32's shows in max |T| (inf), float64's too.
@@ -493,13 +495,15 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
             if (bad >= 0) {
                 if (opt.storage == SatStorage::automatic && d->storage == SatStorage::float32) {
                     d->storage = SatStorage::float64;
+                    d->widened = true;
                     d->note = fmt::format("float32 would overflow (|sum| up to {:.3g} in channel {}): float64 used",
                                           d->max_abs[bad], d->names[bad]);
                     continue;
                 }
                 throw Error(fmt::format("the {} table overflows in channel {}: |sum| reaches {:.3g}, beyond {:.3g}{}",
                                         to_string(d->storage), d->names[bad], d->max_abs[bad], limit,
-                                        d->storage == SatStorage::float32 ? " (use --mode float64)" : ""));
+                                        d->storage == SatStorage::float32 ? "; float64 storage would hold it" : ""),
+                            d->storage == SatStorage::float32 ? Remedy::float64_table : Remedy::none);
             }
         }
         break;

@@ -48,6 +48,8 @@ struct SatData {
     std::vector<double> offset, abs_sum, max_abs;  // per channel: offset, sum |v-offset|, max |T|
     std::size_t repaired = 0;
     std::string note;
+    bool wraps = false;    // exact storage too narrow for the largest boxes
+    bool widened = false;  // automatic float32 overflowed: float64 used
     bool texture = false;    // texture values (linear, premultiplied), not the stored ones
     ColorSpace source = ColorSpace::raw;
     SatBuffer table;  // (h+1) rows of (w+1)*c words, row 0 and column 0 zero

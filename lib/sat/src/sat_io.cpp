@@ -25,6 +25,8 @@ double Sat::unit() const { return d_->unit; }
 std::uint64_t Sat::max_exact_area() const { return d_->max_exact_area(); }
 std::size_t Sat::repaired() const { return d_->repaired; }
 const std::string& Sat::note() const { return d_->note; }
+bool Sat::boxes_wrap() const { return d_->wraps; }
+bool Sat::widened() const { return d_->widened; }
 bool Sat::texture_values() const { return d_->texture; }
 ColorSpace Sat::source_colorspace() const { return d_->source; }
 std::size_t Sat::table_bytes() const { return d_->table.size(); }

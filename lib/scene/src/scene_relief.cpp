@@ -84,7 +84,7 @@ Texture detail::height_slopes(const TextureSource& t, const ReadOptions& read) {
     try {
         return bump_texture(img, bo);
     } catch (const Error& e) {
-        throw Error(t.file, e.what());
+        throw Error(t.file, e);
     }
 }
 
@@ -100,7 +100,7 @@ NormalMap detail::load_scene_normals(const TextureSource& t, const ReadOptions& 
         return normal_map(height_to_normal(read_heights_image(t.file, read), no).image, t.convention, t.wrap);
     } catch (const Error& e) {
         if (!e.file().empty()) throw;
-        throw Error(t.file, e.what());
+        throw Error(t.file, e);
     }
 }
 

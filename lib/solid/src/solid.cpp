@@ -43,7 +43,7 @@ SolidSampler::SolidSampler(const Solid& s) : s_(s) {
     if (!finite(s.gain) || s.gain <= 0 || s.gain > 4) bad(fmt::format("gain {} must be in (0, 4]", s.gain));
     if (s.octaves < 0 || s.octaves > kMaxOctaves)
         bad(fmt::format("octaves {} must be in 1..{} (or auto)", s.octaves, kMaxOctaves));
-    if (s.octaves == 0 && !s.clamp) bad("automatic octaves need band-limiting (drop --no-clamp or give a count)");
+    if (s.octaves == 0 && !s.clamp) bad("automatic octaves need band-limiting (clamp on, or give a count)");
     if (!finite(s.stripes) || s.stripes < 0) bad(fmt::format("stripes {} must be finite and >= 0", s.stripes));
     if (!finite(s.amplitude)) bad("amplitude must be finite");
     if (!finite(s.axis) || length(s.axis) == 0) bad("axis must be a finite, non-zero vector");

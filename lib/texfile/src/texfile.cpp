@@ -67,7 +67,8 @@ void write_mip_file(const std::string& file, const std::string& shown, const Pyr
     const auto chain = mip_sizes(p.levels[0].width(), p.levels[0].height(), p.rounding);
     if (n != int(chain.size()))
         throw UsageError(shown + ": an OpenEXR MIP file holds every level down to 1x1; for a partial chain "
-                                 "(--coarsest) write .tx/.tif or one file per level");
+                                 "write .tx/.tif or one file per level",
+                         Remedy::partial_chain);
     write_tiled_exr(file, shown, levels, n, n, false, p.rounding, exr_attrs, tiled(o));
 }
 

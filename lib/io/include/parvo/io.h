@@ -39,7 +39,7 @@ namespace parvo {
 
 std::size_t default_memory_cap();  // half the machine's physical memory
 std::size_t parse_memory_size(const std::string& text);  // "512M", "4G", "1000000" (bytes)
-// Throws Error(file, "WHAT needs N MiB, over the memory cap of M MiB (--max-memory)") when
+// Throws Error(file, "WHAT needs N MiB, over the memory cap of M MiB", Remedy::memory_cap) when
 // `bytes` exceed `cap`: for sizes a header or an option claims, before allocating them.
 void require_memory(const std::string& file, double bytes, std::size_t cap, const std::string& what);
 

@@ -1,8 +1,10 @@
 // parvo/mknormal.h — the whole mknormal job: read heights as data, convert, write, measure. (layer: jobs)
 //
 //   parvo::MakeNormalOptions o;  o.normal.kernel = parvo::DerivKernel::sobel;  o.measure = true;
-//   parvo::MakeNormalResult r = parvo::make_normal("height.png", "normal.png", o);
+//   parvo::JobResult r = parvo::run_mknormal("height.png", "normal.png", o);
 //   for (auto& w : r.warnings) ...print...;   r.report["seconds"]["convert"]
+//
+// Warnings: quantization (one height step tilts the normal past facet_warning_degrees).
 //
 // With `check_analytic` (normal output only) the report also has the kernel's accuracy on
 // analytic fields with exact normals (check_analytic). The report always has the times and the conversion throughput (Mpixel/s). With `measure`, a
@@ -11,9 +13,9 @@
 // what float arithmetic plus the encoding's quantization cost.
 #pragma once
 #include <parvo/io.h>
+#include <parvo/job.h>
 #include <parvo/normal.h>
-#include <parvo/pyramid.h>  // FixNan
-#include <parvo/report.h>
+#include <parvo/repair.h>
 
 #include <string>
 #include <vector>
@@ -29,12 +31,7 @@ struct MakeNormalOptions {
     bool check_analytic = false;  // also run the kernel on analytic fields (check_analytic below)
 };
 
-struct MakeNormalResult {
-    Json report;
-    std::vector<std::string> warnings;
-};
-
-MakeNormalResult make_normal(const std::string& input, const std::string& output, const MakeNormalOptions& o);
+JobResult run_mknormal(const std::string& input, const std::string& output, const MakeNormalOptions& o);
 
 // Angles (degrees) between the normals `encoded` holds and a double-precision evaluation from
 // `height` with the options (kernel, edges, strength, convention): {"max_deg", "rms_deg"}.

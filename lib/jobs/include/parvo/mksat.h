@@ -1,15 +1,16 @@
 // parvo/mksat.h — the mksat job: read an image, build its summed-area table, write it, report. (layer: jobs)
 //
 //   parvo::MakeSatOptions o;  o.sat.order = 2;  o.measure = true;
-//   parvo::Json report = parvo::make_sat("in.png", "in.sat.exr", o);
+//   parvo::JobResult r = parvo::run_mksat("in.png", "in.sat.exr", o);
 //
-// The report holds the storage chosen (and why), sizes, times (read/build/write), throughput,
+// Warnings: overflow (automatic float32 widened to float64), wrap (exact storage whose largest
+// boxes wrap; the note says from what area), nonfinite (texels repaired). The report holds the storage chosen (and why), sizes, times (read/build/write), throughput,
 // peak memory, the stated bounds and, with `measure`, the error measured against brute-force
 // sums (parvo/sat_check.h). With sat.texture_values, set read.colorspace to the texture's (the
 // default, raw, sums data as stored). Pitfalls: the output must be OpenEXR; it may not be the input.
 #pragma once
 #include <parvo/io.h>
-#include <parvo/report.h>
+#include <parvo/job.h>
 #include <parvo/sat.h>
 #include <parvo/sat_check.h>
 
@@ -24,6 +25,6 @@ struct MakeSatOptions {
     SatCheckOptions check;
 };
 
-Json make_sat(const std::string& input, const std::string& output, const MakeSatOptions& opt);
+JobResult run_mksat(const std::string& input, const std::string& output, const MakeSatOptions& opt);
 
 }  // namespace parvo

@@ -102,6 +102,8 @@ public:
     std::uint64_t max_exact_area() const;  // texels a box may cover and stay exact (0: float)
     std::size_t repaired() const;   // non-finite texels fix_nan replaced
     const std::string& note() const;  // why this storage was chosen
+    bool boxes_wrap() const;        // exact storage narrower than the largest box needs (see note)
+    bool widened() const;           // automatic storage went from float32 to float64 (overflow)
     bool texture_values() const;    // sums texture values (SatOptions::texture_values)
     ColorSpace source_colorspace() const;  // the input's colour space as it was read
     std::size_t table_bytes() const;

@@ -14,7 +14,7 @@ decltype(auto) naming_file(const std::string& file, F&& f) {
         return f();
     } catch (const Error& e) {
         if (!e.file().empty()) throw;
-        throw Error(file, e.what());
+        throw Error(file, e);
     }
 }
 

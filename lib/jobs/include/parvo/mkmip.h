@@ -1,7 +1,7 @@
-// parvo/mktex.h — the whole mkmip job: read, check, build, write, measure. (layer: jobs)
+// parvo/mkmip.h — the whole mkmip job: read, check, build, write, measure. (layer: jobs)
 //
 //   parvo::MakeTextureOptions o;  o.pyramid.filter = parvo::Filter::lanczos3;
-//   parvo::Json report = parvo::make_texture("in.png", "out.tx", o);
+//   parvo::JobResult r = parvo::run_mkmip("in.png", "out.tx", o);   // r.report["levels"], ...
 //
 // With `measure`, every level is compared against a reference filtered directly from the
 // original image in double precision with the same filter (not by cascading), and the other
@@ -14,9 +14,9 @@
 // renormalized levels with a roughness channel; MIP layouts only, no filtering error report.
 #pragma once
 #include <parvo/io.h>
+#include <parvo/job.h>
 #include <parvo/normal.h>
 #include <parvo/pyramid.h>
-#include <parvo/report.h>
 #include <parvo/texfile.h>
 
 #include <array>
@@ -42,7 +42,7 @@ struct MakeTextureOptions {
 // Zeroes the texels of `img` (one level) outside `region` (see MakeTextureOptions::region).
 void zero_outside(Image& img, const std::array<double, 4>& region, const Wrap& wrap);
 
-Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o);
+JobResult run_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& o);
 
 // Error of `level` (any storage/encoding, decoded to linear premultiplied) against `ref`.
 ErrorStats level_error(const Image& level, const std::vector<double>& ref);

@@ -1,4 +1,4 @@
-#include <parvo/mktex.h>
+#include <parvo/mkmip.h>
 
 #include <cctype>
 
@@ -86,105 +86,139 @@ Json rip_levels_json(const RipMap& r, const Image& source, const PyramidOptions&
 
 }  // namespace
 
-Json make_texture(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
-    refuse_overwriting_input({input}, output);
-    if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("--normal-map makes MIP pyramids, not RIP maps");
-    Json rep;
-    Stopwatch total, sw;
-    ReadOptions ro = o.read;
-    if (o.normal_map) ro.colorspace = ColorSpace::raw;  // normals are data
-    Image src = read_image(input, ro);
-    const double read_s = sw.seconds();
-    rep["input"] = {{"path", input},
-                    {"width", src.width()},
-                    {"height", src.height()},
-                    {"channels", src.channels()},
-                    {"type", to_string(src.spec().original_type)},
-                    {"colorspace", to_string(src.spec().colorspace)}};
+namespace {
+
+Json input_json(const std::string& input, const Image& src) {
+    return {{"path", input},
+            {"width", src.width()},
+            {"height", src.height()},
+            {"channels", src.channels()},
+            {"type", to_string(src.spec().original_type)},
+            {"colorspace", to_string(src.spec().colorspace)}};
+}
+
+// The pyramid options as built: level storage from the output, level 0 kept where it can be.
+PyramidOptions level_options(const Image& src, const std::string& output, const MakeTextureOptions& o) {
     PyramidOptions po = o.pyramid;
     if (!po.storage) po.storage = level_storage(src.storage(), output, o.write);
     // A half source in a float TIFF: the TIFF writer widens level 0 tile by tile, to the same
     // values, without a full-size float copy (201 MiB for 4096² RGB).
     po.keep_level0 = o.write.layout == Layout::mip && src.storage() == DataType::half &&
                      po.storage == DataType::float32 && file_extension(output) != "exr" && output != "-";
+    return po;
+}
+
+Pyramid build_levels(Image&& src, const PyramidOptions& po, const MakeTextureOptions& o, Json& settings) {
+    if (!o.normal_map) return build_mip(std::move(src), po);
+    NormalMipOptions no = o.normal;
+    no.pyramid = po;
+    Pyramid p = build_normal_mip(src, no);
+    settings["normal_map"] = {{"roughness", to_string(no.roughness)},
+                              {"specular_power", no.specular_power},
+                              {"encoding", to_string(no.encoding ? *no.encoding : guess_encoding(src))}};
+    return p;
+}
+
+// Every level against a reference filtered directly from `original` in double precision; the
+// other construction timed and measured the same way, and o.compare_with's levels too.
+void measure_levels(const Pyramid& p, const Image& original, const PyramidOptions& po, const MakeTextureOptions& o,
+                    Json& levels, Json& rep) {
+    PyramidOptions other = po;
+    other.construction = cascades(po) ? Construction::direct : Construction::cascade;
+    other.progress = nullptr;
+    Stopwatch so;
+    const Pyramid q = build_mip(original, other);
+    const double other_s = so.seconds();
+    Pyramid cmp;
+    if (!o.compare_with.empty()) cmp = read_pyramid(o.compare_with);
+    for (std::size_t k = 0; k < p.levels.size(); ++k) {
+        const Image& lv = p.levels[k];
+        const auto ref = resample_reference(original, lv.width(), lv.height(), po);
+        levels[k]["error"] = to_json(level_error(lv, ref));
+        levels[k][cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
+        const std::size_t ck = std::size_t(p.first_level) + k;
+        if (ck < cmp.levels.size() && cmp.levels[ck].width() == lv.width() && cmp.levels[ck].height() == lv.height() &&
+            cmp.levels[ck].channels() == lv.channels()) {
+            Image c = std::move(cmp.levels[ck]);
+            c.spec().colorspace = lv.spec().colorspace;  // judge it the way it will be sampled
+            c.spec().alpha_channel = lv.spec().alpha_channel;
+            c.spec().alpha_premultiplied = lv.spec().alpha_premultiplied;
+            levels[k]["compare_error"] = to_json(level_error(c, ref));
+        }
+    }
+    rep[cascades(po) ? "direct_build_seconds" : "cascade_build_seconds"] = other_s;
+    if (!o.compare_with.empty()) rep["compare_with"] = o.compare_with;
+}
+
+struct Timed {
+    double build_s = 0, write_s = 0;
+};
+
+Timed make_rip(const std::string& input, const std::string& output, Image&& src, const Image& original,
+               const PyramidOptions& po, const MakeTextureOptions& o, Json& rep) {
+    Timed t;
+    Stopwatch sw;
+    RipMap r;
+    try {
+        r = build_rip(std::move(src), po);
+    } catch (const Error& e) {
+        throw Error(input, e);
+    }
+    t.build_s = sw.seconds();
+    sw.reset();
+    write_rip(output, r, o.write);
+    t.write_s = sw.seconds();
+    rep["levels"] = {{"x", r.nx}, {"y", r.ny}, {"rip", rip_levels_json(r, original, po, o.measure, rep)}};
+    return t;
+}
+
+Timed make_mip(const std::string& input, const std::string& output, Image&& src, const Image& original,
+               const PyramidOptions& po, const MakeTextureOptions& o, Json& rep) {
+    Timed t;
+    Stopwatch sw;
+    Pyramid p;
+    try {
+        p = build_levels(std::move(src), po, o, rep["settings"]);
+    } catch (const Error& e) {
+        throw Error(input, e);
+    }
+    if (o.region)
+        for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
+    t.build_s = sw.seconds();
+    sw.reset();
+    write_pyramid(output, p, o.write);
+    t.write_s = sw.seconds();
+    Json levels = Json::array();
+    for (std::size_t k = 0; k < p.levels.size(); ++k)
+        levels.push_back(level_json(p.levels[k], p.first_level + int(k), p.seconds[k]));
+    if (o.measure && !o.normal_map) measure_levels(p, original, po, o, levels, rep);
+    rep["levels"] = levels;
+    return t;
+}
+
+}  // namespace
+
+JobResult run_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
+    refuse_overwriting_input({input}, output);
+    if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("a normal map makes MIP pyramids, not RIP maps");
+    Json rep;
+    Stopwatch total, sw;
+    ReadOptions ro = o.read;
+    if (o.normal_map) ro.colorspace = ColorSpace::raw;  // normals are data
+    Image src = read_image(input, ro);
+    const double read_s = sw.seconds();
+    rep["input"] = input_json(input, src);
+    const PyramidOptions po = level_options(src, output, o);
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
-    Image reference_src = o.measure ? src : Image();
-    sw.reset();
-    double build_s = 0, write_s = 0;
-    auto fail = [&](const Error& e) { return Error(input, e.what()); };
-    if (o.write.layout == Layout::rip) {
-        RipMap r;
-        try {
-            r = build_rip(std::move(src), po);
-        } catch (const Error& e) {
-            throw fail(e);
-        }
-        build_s = sw.seconds();
-        sw.reset();
-        write_rip(output, r, o.write);
-        write_s = sw.seconds();
-        rep["levels"] = {{"x", r.nx}, {"y", r.ny}, {"rip", rip_levels_json(r, reference_src, po, o.measure, rep)}};
-    } else {
-        Pyramid p;
-        try {
-            if (o.normal_map) {
-                NormalMipOptions no = o.normal;
-                no.pyramid = po;
-                p = build_normal_mip(src, no);
-                rep["settings"]["normal_map"] = {{"roughness", to_string(no.roughness)},
-                                                 {"specular_power", no.specular_power},
-                                                 {"encoding", to_string(no.encoding ? *no.encoding : guess_encoding(src))}};
-            } else {
-                p = build_mip(std::move(src), po);
-            }
-        } catch (const Error& e) {
-            throw fail(e);
-        }
-        if (o.region)
-            for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
-        build_s = sw.seconds();
-        sw.reset();
-        write_pyramid(output, p, o.write);
-        write_s = sw.seconds();
-        Json levels = Json::array();
-        for (std::size_t k = 0; k < p.levels.size(); ++k)
-            levels.push_back(level_json(p.levels[k], p.first_level + int(k), p.seconds[k]));
-        if (o.measure && !o.normal_map) {
-            // The other construction, timed and measured against the same reference.
-            PyramidOptions other = po;
-            other.construction = cascades(po) ? Construction::direct : Construction::cascade;
-            other.progress = nullptr;
-            Stopwatch so;
-            Pyramid q = build_mip(reference_src, other);
-            const double other_s = so.seconds();
-            Pyramid cmp;
-            if (!o.compare_with.empty()) cmp = read_pyramid(o.compare_with);
-            for (std::size_t k = 0; k < p.levels.size(); ++k) {
-                const Image& lv = p.levels[k];
-                const auto ref = resample_reference(reference_src, lv.width(), lv.height(), po);
-                levels[k]["error"] = to_json(level_error(lv, ref));
-                levels[k][cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
-                const std::size_t ck = std::size_t(p.first_level) + k;
-                if (ck < cmp.levels.size() && cmp.levels[ck].width() == lv.width() &&
-                    cmp.levels[ck].height() == lv.height() && cmp.levels[ck].channels() == lv.channels()) {
-                    Image c = std::move(cmp.levels[ck]);
-                    c.spec().colorspace = lv.spec().colorspace;  // judge it the way it will be sampled
-                    c.spec().alpha_channel = lv.spec().alpha_channel;
-                    c.spec().alpha_premultiplied = lv.spec().alpha_premultiplied;
-                    levels[k]["compare_error"] = to_json(level_error(c, ref));
-                }
-            }
-            rep[cascades(po) ? "direct_build_seconds" : "cascade_build_seconds"] = other_s;
-            if (!o.compare_with.empty()) rep["compare_with"] = o.compare_with;
-        }
-        rep["levels"] = levels;
-    }
+    const Image original = o.measure ? src : Image();
+    const Timed t = o.write.layout == Layout::rip ? make_rip(input, output, std::move(src), original, po, o, rep)
+                                                  : make_mip(input, output, std::move(src), original, po, o, rep);
     rep["output"] = output;
-    rep["seconds"] = {{"read", read_s}, {"build", build_s}, {"write", write_s}, {"total", total.seconds()}};
+    rep["seconds"] = {{"read", read_s}, {"build", t.build_s}, {"write", t.write_s}, {"total", total.seconds()}};
     rep["peak_mib"] = peak_memory_mib();
-    return rep;
+    return {std::move(rep), {}};
 }
 
 void zero_outside(Image& img, const std::array<double, 4>& region, const Wrap& wrap) {

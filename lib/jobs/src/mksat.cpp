@@ -7,9 +7,11 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 namespace parvo {
 
-Json make_sat(const std::string& input, const std::string& output, const MakeSatOptions& opt) {
+JobResult run_mksat(const std::string& input, const std::string& output, const MakeSatOptions& opt) {
     refuse_overwriting_input({input}, output);
     if (output != "-" && file_extension(output) != "exr")
         throw UsageError(output + ": summed-area tables are written as OpenEXR (.exr)");
@@ -63,7 +65,11 @@ Json make_sat(const std::string& input, const std::string& output, const MakeSat
     sec["total"] = total.seconds();
     r["seconds"] = sec;
     r["peak_mib"] = peak_memory_mib();
-    return r;
+    JobResult res{std::move(r), {}};
+    if (sat.widened()) res.warn(WarningKind::overflow, sat.note());
+    if (sat.boxes_wrap()) res.warn(WarningKind::wrap, sat.note());
+    if (sat.repaired() > 0) res.warn(WarningKind::nonfinite, fmt::format("repaired {} non-finite values", sat.repaired()));
+    return res;
 }
 
 }  // namespace parvo
