@@ -1,1 +1,1 @@
-parvo_add_tool(texrender main.cpp)
+parvo_add_tool(texrender main.cpp options.cpp)

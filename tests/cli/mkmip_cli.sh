@@ -80,7 +80,7 @@ expect_status 2 mkmip "$T/same.png" -o "$T/same.png"
 expect_stderr "would overwrite input"
 cmp -s "$T/in.png" "$T/same.png" && ok || fail "input was touched"
 expect_status 1 mkmip "$T/in.png" -o "$T/x.exr" --max-memory 1K
-expect_stderr "over the memory cap"
+expect_stderr "over the memory cap of 0 MiB \(--max-memory\)$"
 oiiotool --pattern constant:color=0.5 8x8 1 -d half -o "$T/gray.exr"
 expect_status 2 mkmip "$T/gray.exr" -o "$T/w2.exr" --layout williams
 expect_stderr "Williams layout holds RGB"

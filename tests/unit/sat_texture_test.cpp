@@ -84,20 +84,21 @@ TEST_CASE("a texture-values table file serves sat lookups like the texture's own
 TEST_CASE("tables that do not match the texture are refused with the reason", "[sat]") {
     const Image img = srgb_rgba(16, 12, 5);
     Texture t = texture_of(img);
-    auto refused = [&](const Sat& s, const std::string& why) {
+    auto refused = [&](const Sat& s, const std::string& why, Remedy remedy = Remedy::none) {
         try {
             t.use_sat(s, "bad.sat.exr");
             FAIL("accepted");
         } catch (const Error& e) {
             CHECK_THAT(e.what(), Catch::Contains("bad.sat.exr") && Catch::Contains(why));
+            CHECK(e.remedy() == remedy);
         }
     };
     refused(texture_table(srgb_rgba(15, 12, 5), 1), "15x12");
     refused(texture_table(test::random_image(16, 12, 3, DataType::uint8), 1), "channels");
-    refused(build_sat(img), "mksat --texture");  // stored values
+    refused(build_sat(img), "stored values", Remedy::texture_table);
     Image linear = img;
     linear.spec().colorspace = ColorSpace::linear;
-    refused(texture_table(linear, 1), "linear");
+    refused(texture_table(linear, 1), "linear", Remedy::table_colorspace);
     CHECK_FALSE(t.sat_from_file());
     // An order-1 table cannot give tents: the sampler says which order is needed.
     t.use_sat(texture_table(img, 1), "box.sat.exr");

@@ -250,7 +250,7 @@ SceneObject read_object(const Node& n, SceneFile& f) {
         if (d >= 0 && so.shape == Shape::plane)
             n.at("material").at("displace").fail("needs a sphere, cylinder or vase (the plane is two triangles)");
         std::optional<Texture> slopes;
-        if (d >= 0) slopes = height_slopes(f.textures[std::size_t(d)]);
+        if (d >= 0) slopes = load_height_slopes(f.textures[std::size_t(d)]);
         so.displace = o.displace;
         Scene s = make_scene(so, slopes ? &*slopes : nullptr);
         o.vertices = std::move(s.vertices);
@@ -340,6 +340,30 @@ Scene SceneFile::scene() const {
     return s;
 }
 
+namespace {
+
+// The built-in bricks as a texture: periodic unless the source says otherwise.
+Texture brick_pyramid(const TextureSource& t, const TextureOptions& o) {
+    BrickOptions b;
+    b.size = t.bricks;
+    PyramidOptions p = o.pyramid;
+    p.wrap = o.wrap ? *o.wrap : Wrap{WrapMode::periodic, WrapMode::periodic};
+    return o.rip ? Texture(build_rip(brick_texture(b), p)) : Texture(build_mip(brick_texture(b), p));
+}
+
+}  // namespace
+
+SceneFile one_object_scene(std::vector<TextureSource> maps) {
+    SceneFile f;
+    f.objects.emplace_back();
+    for (std::size_t i = 0; i < maps.size(); ++i) {
+        if (maps[i].key.empty()) maps[i].key = std::string(to_string(maps[i].slot));
+        f.objects[0].maps[int(maps[i].slot)] = int(i);
+    }
+    f.textures = std::move(maps);
+    return f;
+}
+
 SceneTextures load_scene_textures(const SceneFile& f, const TextureOptions& base) {
     SceneTextures out;
     out.maps.resize(f.textures.size());
@@ -348,7 +372,7 @@ SceneTextures load_scene_textures(const SceneFile& f, const TextureOptions& base
         const TextureSource& t = f.textures[i];
         if (t.slot == MapSlot::displace) continue;  // already in the geometry
         if (t.slot == MapSlot::bump) {
-            out.maps[i] = height_slopes(t, base.read);
+            out.maps[i] = load_height_slopes(t, base);
             continue;
         }
         if (t.slot == MapSlot::normal) {
@@ -356,14 +380,17 @@ SceneTextures load_scene_textures(const SceneFile& f, const TextureOptions& base
             continue;
         }
         TextureOptions o = base;
-        o.wrap = t.wrap;
+        if (!t.file_wrap) o.wrap = o.pyramid.wrap = t.wrap;
         o.pyramid.filter = t.filter;
-        o.pyramid.wrap = t.wrap;
         if (t.raw) o.read.colorspace = ColorSpace::raw;
         auto with_table = [&](Texture tex) {
             if (!t.sat.empty()) tex.use_sat(read_sat(t.sat, o.read.max_memory), t.sat);
             return tex;
         };
+        if (t.bricks > 0) {
+            out.maps[i] = with_table(brick_pyramid(t, o));
+            continue;
+        }
         if (!t.bake) {
             out.maps[i] = with_table(Texture::load(t.file, o));
             continue;

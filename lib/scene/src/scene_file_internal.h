@@ -108,7 +108,6 @@ inline std::vector<std::string_view> solid_keys() {
 // "bump", "normal_map", "displace" and "solid" of a material (scene_relief.cpp).
 void read_relief(const Node& n, SceneFile& f, SceneObject& o, bool builtin);
 // A height map's slopes (bumpmap.h's bump_texture) with the entry's wrap.
-Texture height_slopes(const TextureSource& t, const ReadOptions& read = {});
 NormalMap load_scene_normals(const TextureSource& t, const ReadOptions& read = {});
 
 }  // namespace parvo::detail

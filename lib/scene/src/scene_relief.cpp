@@ -77,10 +77,12 @@ void detail::read_relief(const Node& n, SceneFile& f, SceneObject& o, bool built
     o.solid = solid;
 }
 
-Texture detail::height_slopes(const TextureSource& t, const ReadOptions& read) {
+Texture load_height_slopes(const TextureSource& t, const TextureOptions& base) {
     BumpMapOptions bo;
-    bo.wrap = t.wrap;
-    const Image img = read_heights_image(t.file, read);
+    if (!t.file_wrap) bo.wrap = t.wrap;
+    Image img = read_heights_image(t.file, base.read);
+    std::size_t repaired = 0;
+    if (base.pyramid.fix_nan != FixNan::none) img = repair_nonfinite(img, base.pyramid.fix_nan, repaired);
     try {
         return bump_texture(img, bo);
     } catch (const Error& e) {
@@ -91,7 +93,8 @@ Texture detail::height_slopes(const TextureSource& t, const ReadOptions& read) {
 NormalMap detail::load_scene_normals(const TextureSource& t, const ReadOptions& read) {
     try {
         if (!t.heights) {
-            return load_normal_map(t.file, t.convention, t.wrap, read, t.roughness);
+            const std::optional<Wrap> wrap = t.file_wrap ? std::nullopt : std::optional<Wrap>(t.wrap);
+            return load_normal_map(t.file, t.convention, wrap, read, t.roughness);
         }
         NormalOptions no;  // what texbuild's mknormal run gets: --scale, --wrap, --convention
         no.scale = t.strength;

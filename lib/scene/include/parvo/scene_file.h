@@ -86,6 +86,9 @@ struct TextureSource {
     double strength = 1;
     NormalConvention convention = NormalConvention::gl;
     std::optional<NormalRoughness> roughness;  // channel 3 of a pyramid file without metadata
+    // Given directly (one_object_scene), not by a scene file:
+    bool file_wrap = false;  // the file's own wrap modes (`wrap` is then unused)
+    int bricks = 0;          // > 0: the built-in brick texture of this size, no file
 };
 
 struct SceneObject {
@@ -136,6 +139,16 @@ struct SceneTextures {
 // `base` gives every texture its read options (the memory cap) and non-finite policy
 // (pyramid.fix_nan); the file sets wrap, filter and raw.
 SceneTextures load_scene_textures(const SceneFile& f, const TextureOptions& base = {});
+
+// One object whose maps are given directly (texrender's options), each source's `slot` saying
+// what it is; loaded by load_scene_textures exactly as a scene file's maps are. The geometry,
+// camera and lights stay the caller's (SceneOptions); displacement maps go to
+// load_height_slopes.
+SceneFile one_object_scene(std::vector<TextureSource> maps);
+
+// Height slopes (bump_texture) of a bump or displacement source, as load_scene_textures makes
+// them; base.pyramid.fix_nan repairs non-finite heights (none: they are an error).
+Texture load_height_slopes(const TextureSource& t, const TextureOptions& base = {});
 
 // The object (index `i`) maps as shade() and render_reference() take them.
 Maps object_maps(const SceneFile& f, std::size_t i, const SceneTextures& t);
