@@ -1,7 +1,6 @@
 // texneeds — what a scene reads of each texture: MIP levels, texel regions, RIP/SAT, bake size.
+#include <parvo/texbuild.h>
 #include <parvo_cli/cli.h>
-
-#include <parvo/needs.h>
 
 #include <fmt/format.h>
 
@@ -15,9 +14,9 @@ int main(int argc, char** argv) {
             parvo::cli::add_report(app, c, "the needs");
         },
         [&](const parvo::cli::Common& c) {
-            const parvo::SceneNeeds n = parvo::scene_needs(parvo::load_scene_file(scene));
-            parvo::cli::finish(c, {n.to_json(), {}});
-            if (c.report != "-" && !c.quiet) fmt::print("{}", n.summary());
+            std::string summary;
+            parvo::cli::finish(c, parvo::run_texneeds(scene, &summary));
+            if (c.report != "-" && !c.quiet) fmt::print("{}", summary);
             return 0;
         });
 }

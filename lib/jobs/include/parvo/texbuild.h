@@ -1,0 +1,46 @@
+// parvo/texbuild.h — the texneeds and texbuild jobs: what a scene reads, and the build graph
+// that makes exactly that. (layer: jobs)
+//
+//   parvo::JobResult n = parvo::run_texneeds("scene.json");   // n.report: the needs; summary()
+//   parvo::TexbuildOptions o;  o.scene = "scene.json";  o.output = "out/build.ninja";
+//   parvo::JobResult b = parvo::run_texbuild(o);   // writes the graph and the built scene's JSON
+//
+// The graph rewrites itself when the scene changes (Ninja's generator rule, make's Makefile
+// rule) with the same settings; it works from its own folder whatever paths were given (all
+// paths in it are absolute). The report is what texneeds reports, the job count and the built
+// scene's path. Pitfall: the output may not be the scene file.
+#pragma once
+#include <parvo/asset_graph.h>
+#include <parvo/job.h>
+#include <parvo/needs.h>
+
+#include <optional>
+#include <string>
+
+namespace parvo {
+
+enum class GraphFormat { ninja, make, json };
+template <> struct EnumNames<GraphFormat> {
+    static constexpr std::string_view what = "graph format";
+    static constexpr std::pair<GraphFormat, std::string_view> names[] = {
+        {GraphFormat::ninja, "ninja"}, {GraphFormat::make, "make"}, {GraphFormat::json, "json"}};
+};
+
+// The needs as the report; `summary` gets the human-readable lines when not null.
+JobResult run_texneeds(const std::string& scene, std::string* summary = nullptr);
+
+struct TexbuildOptions {
+    std::string scene, output;
+    GraphFormat format = GraphFormat::ninja;
+    std::optional<std::string> assets;  // default: the output's directory / assets
+    std::string bin;                    // the tools' directory; default: this program's
+    bool full = false;                  // every level, full-size bakes (for comparisons)
+};
+
+struct TexbuildResult : JobResult {
+    std::size_t jobs = 0;
+    std::string scene_built;  // the scene with the built files, written by the graph's last job
+};
+TexbuildResult run_texbuild(const TexbuildOptions& o);
+
+}  // namespace parvo
