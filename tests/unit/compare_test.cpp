@@ -3,23 +3,13 @@
 #include <parvo/compare.h>
 #include <parvo/json.h>
 
+#include "constant_texture.h"
+
 #include <catch2/catch.hpp>
 
 using namespace parvo;
 
-namespace {
-
-// A periodic MIP texture of one colour.
-Texture constant_texture(float r, float g, float b) {
-    Image img(16, 16, 3, DataType::float32);
-    for (int y = 0; y < 16; ++y)
-        for (int x = 0; x < 16; ++x) img.set(x, y, 0, r), img.set(x, y, 1, g), img.set(x, y, 2, b);
-    PyramidOptions po;
-    po.wrap = Wrap{WrapMode::periodic, WrapMode::periodic};
-    return Texture(build_mip(img, po));
-}
-
-}  // namespace
+using test::constant_texture;
 
 TEST_CASE("a constant texture: reference and every method agree exactly", "[compare]") {
     const Texture tex = constant_texture(0.25f, 0.5f, 0.75f);

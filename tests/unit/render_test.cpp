@@ -3,6 +3,8 @@
 #include <parvo/render.h>
 #include <parvo/repair.h>
 
+#include "constant_texture.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -13,14 +15,7 @@ namespace {
 
 bool finite_image(const Image& img) { return find_nonfinite(img).count == 0; }
 
-Texture constant_texture(float r, float g, float b) {
-    Image img(16, 16, 3, DataType::float32);
-    for (int y = 0; y < 16; ++y)
-        for (int x = 0; x < 16; ++x) img.set(x, y, 0, r), img.set(x, y, 1, g), img.set(x, y, 2, b);
-    PyramidOptions po;
-    po.wrap = Wrap{WrapMode::periodic, WrapMode::periodic};
-    return Texture(build_mip(img, po));
-}
+using test::constant_texture;
 
 }  // namespace
 

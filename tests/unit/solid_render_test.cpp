@@ -77,7 +77,7 @@ TEST_CASE("a bake on the shape's UV layout holds the solid at the pixel's object
 TEST_CASE("per-pixel solid: band-limiting to the footprint stops the popping", "[solid-render]") {
     // Octaves whose cells span under 2 pixels are left out: what aliases in motion. (Against a
     // box-filtered still, a half-resolved octave left in can cost less RMSE than leaving it
-    // out; the measured figures are in the README.)
+    // out; the measured figures are in docs/background.md.)
     SceneOptions so;
     so.shape = Shape::vase;
     so.distance = 12;  // far: the upper octaves fall far above the pixels' Nyquist
