@@ -1,1 +1,1 @@
-parvo_add_tool(bake-noise main.cpp bake_front.cpp)
+parvo_add_tool(bake-noise main.cpp)

@@ -1,0 +1,51 @@
+// parvo/bake_job.h — the bake-noise / bake-marble job: check, bake, write, report. (layer: jobs)
+//
+//   parvo::BakeJobOptions o;  o.solid.pattern = parvo::Pattern::marble;  o.output = "m.png";
+//   o.width = 1024;  o.height = 512;                      // depth > 0: a volume (.vdb or %d slices)
+//   parvo::JobResult r = parvo::run_bake(o);              // r.report["octaves_used"], ...
+//
+// An image (depth 0) is carved from `surface`, or from the OBJ `mesh` when it is set (which
+// makes the surface a mesh; surface.mesh may also point at a mesh already loaded). A volume
+// bakes `box` at width×height×depth voxels into .vdb, or into one image per slice when the
+// output names one %d. `box.nx..nz` and `bake.width/height/type` are set from the options.
+// Before any work: the output kind must match the resolution, a slice pattern must be valid,
+// the baked texels must fit `max_memory` (volumes are float), and a mesh may not be the output.
+//
+// The report: pattern, noise, seed, resolution, kind (plane, sphere, ..., mesh, vdb, slices),
+// clamp, threads (the worker threads tbb allows now), the bake's to_json(BakeReport) fields,
+// seconds_total and outputs (the files written). Warnings: skipped (mesh faces without UVs).
+// Pitfalls: `type` unset picks one by extension (half for EXR, float for HDR/PFM/VDB, uint16
+// for TIFF, else uint8); `format` only matters when the output is "-".
+#pragma once
+#include <parvo/bake.h>
+#include <parvo/io.h>
+#include <parvo/job.h>
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+namespace parvo {
+
+struct BakeJobOptions {
+    Solid solid;
+    Surface surface;    // images only; a volume bakes `box`
+    BakeOptions bake;   // ramp, tileable, progress, reference samples
+    Box box;            // volumes only (origin, size)
+    int width = 512, height = 512, depth = 0;  // depth 0: an image
+    std::string output;                          // image, .vdb, a name with one %d, or "-"
+    std::string format = "png";                  // the file format when output is "-"
+    std::string compression;                     // "" = the format's default
+    std::string mesh;                            // OBJ with UVs ("" = none)
+    std::optional<DataType> type;                // unset: by extension (see above)
+    std::size_t max_memory = default_memory_cap();
+    std::string resolution_text;  // how messages name the resolution ("" = WxH or WxHxD)
+};
+
+JobResult run_bake(const BakeJobOptions& o);
+
+// The first checks run_bake makes (output kind against the resolution, the slice pattern), for
+// a caller that wants them before its own later checks (the tools did them in that order).
+void check_bake_output(const BakeJobOptions& o);
+
+}  // namespace parvo

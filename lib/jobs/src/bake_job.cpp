@@ -1,0 +1,131 @@
+// The bake job (bake_job.h): output checks, the mesh, the memory cap, one bake, its files, the report.
+#include <parvo/bake_job.h>
+
+#include <parvo/error.h>
+#include <parvo/json.h>
+#include <parvo/report.h>
+#include <parvo/volume.h>
+
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+namespace parvo {
+
+namespace {
+
+DataType default_type(const std::string& out) {
+    const std::string e = file_extension(out);
+    if (e == "exr") return DataType::half;
+    if (e == "hdr" || e == "pfm" || e == "vdb") return DataType::float32;
+    if (e == "tif" || e == "tiff") return DataType::uint16;
+    return DataType::uint8;
+}
+
+// Worker threads this bake may use: the active limit (cli's -j sets one), at most the cores.
+int threads_in_use() {
+    const std::size_t allowed = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    return int(std::min<std::size_t>(allowed, std::size_t(tbb::info::default_concurrency())));
+}
+
+// What is checked before anything is read or allocated, in the order the tools always did.
+struct Plan {
+    bool volume = false, stack = false;
+    std::string ext;  // the output's format
+    std::vector<int> resolution;
+};
+
+Plan plan(const BakeJobOptions& o) {
+    Plan p;
+    p.volume = o.depth > 0;
+    p.resolution = p.volume ? std::vector<int>{o.width, o.height, o.depth} : std::vector<int>{o.width, o.height};
+    p.ext = o.output != "-" ? file_extension(o.output) : o.format.empty() ? "png" : o.format;
+    p.stack = o.output.find('%') != std::string::npos;
+    if (p.volume && p.ext != "vdb" && !p.stack)
+        throw UsageError("a volume (WxHxD) is written as .vdb or as slices named with %d, not '" + o.output + "'");
+    if (!p.volume && (p.ext == "vdb" || p.stack))
+        throw UsageError("'" + o.output + "' is a volume output: give the resolution as WxHxD");
+    if (p.stack) slice_path(o.output, 0);  // checks the pattern before any work
+    return p;
+}
+
+// The surface to bake, with the mesh (loaded into `mesh`) when one is named.
+Surface surface_of(const BakeJobOptions& o, const Plan& p, std::unique_ptr<Mesh>& mesh, JobResult& res) {
+    Surface s = o.surface;
+    if (!o.mesh.empty()) {
+        refuse_overwriting_input({o.mesh}, o.output);
+        mesh = std::make_unique<Mesh>(read_obj(o.mesh));
+        s.kind = SurfaceKind::mesh;
+        s.mesh = mesh.get();
+        if (mesh->faces_without_uv)
+            res.warn(WarningKind::skipped, fmt::format("{}: {} faces without UVs skipped", o.mesh, mesh->faces_without_uv));
+    } else if (s.kind == SurfaceKind::mesh && !s.mesh) {
+        throw UsageError("a mesh surface needs an OBJ mesh file with UVs");
+    }
+    if (p.volume && s.kind != SurfaceKind::plane)
+        throw UsageError("a volume bakes its box: surfaces apply to 2D textures only");
+    return s;
+}
+
+// The baked texels (volumes as float), refused before anything is allocated.
+void check_memory(const BakeJobOptions& o, const Plan& p, DataType type, int channels) {
+    const double texels = double(o.width) * o.height * (p.volume ? o.depth : 1);
+    std::string res = o.resolution_text;
+    if (res.empty()) res = fmt::format("{}", fmt::join(p.resolution, "x"));
+    require_memory(o.output == "-" ? "<stdout>" : o.output,
+                   texels * channels * (p.volume ? 4.0 : double(type_size(type))), o.max_memory,
+                   fmt::format("{} {} of {} channel{}", p.volume ? "a volume" : "an image", res, channels,
+                               channels > 1 ? "s" : ""));
+}
+
+}  // namespace
+
+void check_bake_output(const BakeJobOptions& o) { plan(o); }
+
+JobResult run_bake(const BakeJobOptions& o) {
+    const Plan p = plan(o);
+    JobResult res;
+    std::unique_ptr<Mesh> mesh;
+    const Surface surface = surface_of(o, p, mesh, res);
+    BakeOptions bake = o.bake;
+    bake.type = o.type ? *o.type : default_type(o.output == "-" ? "x." + p.ext : o.output);
+    check_memory(o, p, bake.type, bake.ramp ? 3 : 1);
+
+    Stopwatch total;
+    BakeReport rep;
+    std::vector<std::string> files{o.output};
+    WriteOptions wo;
+    wo.compression = o.compression;
+    wo.format = p.ext;
+    if (p.volume) {
+        Box box = o.box;
+        box.nx = o.width, box.ny = o.height, box.nz = o.depth;
+        const Volume v = bake_volume(o.solid, box, bake, &rep);
+        if (p.stack) files = write_slices(o.output, v, bake.type, wo);
+        else write_vdb(o.output, v);
+    } else {
+        bake.width = o.width, bake.height = o.height;
+        const Image img = bake_image(o.solid, surface, bake, &rep);
+        wo.type = bake.type;
+        write_image(o.output, img, wo);
+    }
+
+    Json& j = res.report;
+    j["pattern"] = to_string(o.solid.pattern);
+    j["noise"] = to_string(o.solid.noise);
+    j["seed"] = o.solid.seed;
+    j["resolution"] = p.resolution;
+    j["kind"] = p.volume ? (p.stack ? "slices" : "vdb") : std::string(to_string(surface.kind));
+    j["clamp"] = o.solid.clamp;
+    j["threads"] = threads_in_use();
+    merge_json(j, to_json(rep));
+    j["seconds_total"] = total.seconds();
+    j["outputs"] = files;
+    return res;
+}
+
+}  // namespace parvo
