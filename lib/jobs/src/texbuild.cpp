@@ -17,18 +17,6 @@ JobResult run_texneeds(const std::string& scene, std::string* summary) {
     return {n.to_json(), {}};
 }
 
-namespace {
-
-// The command that rewrites this graph when the scene changes (Ninja's generator rule).
-std::string regenerate(const AssetGraph& g, const TexbuildOptions& o, const fs::path& out, const std::string& assets) {
-    return shell_quote(g.tool_path("texbuild")) + " -q " + shell_quote(g.scene_file) + " -o " + shell_quote(out.string()) +
-           " --format " + std::string(to_string(o.format)) + " --assets " +
-           shell_quote(fs::absolute(assets).lexically_normal().string()) + " --bin " + shell_quote(g.bin) +
-           (o.full ? " --full" : "");
-}
-
-}  // namespace
-
 TexbuildResult run_texbuild(const TexbuildOptions& o) {
     const fs::path out = fs::absolute(o.output).lexically_normal();
     AssetOptions ao;
@@ -39,7 +27,7 @@ TexbuildResult run_texbuild(const TexbuildOptions& o) {
     refuse_overwriting_input({o.scene}, o.output);
     const SceneNeeds needs = scene_needs(f);
     const AssetGraph g = plan_assets(f, needs, ao);
-    const std::string regen = regenerate(g, o, out, ao.assets);
+    const std::string regen = regenerate_command(g, out.string(), std::string(to_string(o.format)), ao.assets, o.full);
     fs::create_directories(fs::path(g.scene_path).parent_path());
     write_text(g.scene_path, g.scene.dump(2) + "\n");
     switch (o.format) {

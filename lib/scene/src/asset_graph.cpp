@@ -71,6 +71,13 @@ std::string command(const AssetGraph& g, const AssetJob& j) {
 
 }  // namespace
 
+std::string regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
+                               const std::string& assets, bool full) {
+    return shell_quote(g.tool_path("texbuild")) + " -q " + shell_quote(g.scene_file) + " -o " + shell_quote(self) +
+           " --format " + format + " --assets " + shell_quote(absolute(assets)) + " --bin " + shell_quote(g.bin) +
+           (full ? " --full" : "");
+}
+
 std::string shell_quote(const std::string& s) {
     if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./,:@%") ==
                           std::string::npos)

@@ -57,4 +57,9 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
 // One word for a POSIX shell.
 std::string shell_quote(const std::string& s);
 
+// The texbuild command that rewrites the build file `self` (absolute) in `format` with the same
+// assets directory, tools and reduction: what ninja() and makefile() take as `regenerate`.
+std::string regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
+                               const std::string& assets, bool full);
+
 }  // namespace parvo
