@@ -11,6 +11,7 @@
 // pixel with its analytic derivatives, in scanline order.
 #include <parvo/compare.h>
 #include <parvo/io.h>
+#include <parvo/report.h>
 
 #include <OpenImageIO/texture.h>
 #include <fmt/format.h>
