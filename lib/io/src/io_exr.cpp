@@ -231,6 +231,157 @@ ImageSpec spec_of(const Context& f, const Layout& L, const ReadOptions& opt) {
     return s;
 }
 
+// The header's claims against the file: a header can claim any size; the file has to hold it.
+// Every chunk needs an 8-byte offset, and no codec expands data beyond its ceiling, so a
+// 355-byte file can't be 3 GiB of pixels (fuzzed files claiming that made OpenEXR allocate
+// gigabytes and spin). Returns the part's compression.
+exr_compression_t check_file_holds(const Context& f, const Layout& L, const ImageSpec& spec, const std::string& path) {
+    struct stat st_file{};
+    const double file_size = ::stat(path.c_str(), &st_file) == 0 ? double(st_file.st_size) : 0.0;
+    int32_t nchunks = 0;
+    f.check(exr_get_chunk_count(f.ctx, L.part, &nchunks), "bad chunk table");
+    if (double(nchunks) * 8.0 > file_size)
+        throw Error(path, fmt::format("truncated or malformed: {} chunks need a {:.0f}-byte offset table, the file has {:.0f} bytes",
+                                      nchunks, double(nchunks) * 8.0, file_size));
+    exr_compression_t comp = EXR_COMPRESSION_NONE;
+    f.check(exr_get_compression(f.ctx, L.part, &comp), "bad compression");
+    const double raw_level0 = double(L.level_sizes[0].first) * L.level_sizes[0].second * spec.channels * 2.0;
+    const double ceiling = max_expansion(comp);
+    if (raw_level0 > file_size * ceiling)
+        throw Error(path, fmt::format("malformed: {:.0f} MiB of pixels can't come from a {:.0f}-byte file ({} expands at most {:.0f}:1)",
+                                      raw_level0 / 1048576.0, file_size, compression_name(comp), ceiling));
+    return comp;
+}
+
+// The chunks of the level: scanline blocks (a: first line) or tiles (a, b: tile column, row).
+struct Chunk { int a, b; };
+struct Chunks {
+    std::vector<Chunk> list;
+    int32_t tw = 0, th = 0, lines = 0;
+};
+
+Chunks level_chunks(const Context& f, const Layout& L, const std::string& path) {
+    std::vector<Chunk> chunks;
+    int32_t tw = 0, th = 0, lines = 0;
+    if (L.storage == EXR_STORAGE_TILED) {
+        f.check(exr_get_tile_sizes(f.ctx, L.part, L.lx, L.ly, &tw, &th), "bad tile size");
+        if (tw <= 0 || th <= 0) throw Error(path, "bad tile size");
+        for (int ty = 0; ty < (L.height + th - 1) / th; ++ty)
+            for (int tx = 0; tx < (L.width + tw - 1) / tw; ++tx) chunks.push_back({tx, ty});
+    } else {
+        f.check(exr_get_scanlines_per_chunk(f.ctx, L.part, &lines), "bad chunk size");
+        if (lines <= 0) throw Error(path, "bad chunk size");
+        for (long long y = L.dw.min.y; y <= L.dw.max.y; y += lines) chunks.push_back({int(y), 0});
+    }
+    return {std::move(chunks), tw, th, lines};
+}
+
+// Decodes the level's chunks straight into the image's rows, each file channel at its place
+// in our channel order. A failure leaves its reason in g_exr_message.
+struct ChunkDecoder {
+    const Context& f;
+    const Layout& L;
+    const Chunks& chunks;
+    exr_compression_t comp;
+    unsigned char* base;
+    std::size_t row_bytes;
+    int nc, esize;
+    uint16_t user_type;
+    std::vector<int> file_to_ours;
+
+    ChunkDecoder(const Context& f, const Layout& L, const Chunks& chunks, exr_compression_t comp, Image& img)
+        : f(f), L(L), chunks(chunks), comp(comp), base(static_cast<unsigned char*>(img.raw())),
+          row_bytes(img.row_bytes()), nc(img.channels()), esize(int(type_size(img.storage()))),
+          user_type(img.storage() == DataType::half     ? EXR_PIXEL_HALF
+                    : img.storage() == DataType::uint32 ? EXR_PIXEL_UINT
+                                                        : EXR_PIXEL_FLOAT),
+          file_to_ours(L.names.size()) {
+        for (int c = 0; c < nc; ++c) file_to_ours[L.order[c]] = c;
+    }
+
+    // Chunk i's header; `dec` set up for it (initialized once per thread, then updated).
+    exr_result_t start(std::size_t i, exr_chunk_info_t& ci, exr_decode_pipeline_t& dec, bool& init) const {
+        exr_result_t rv = L.storage == EXR_STORAGE_TILED
+                              ? exr_read_tile_chunk_info(f.ctx, L.part, chunks.list[i].a, chunks.list[i].b, L.lx, L.ly, &ci)
+                              : exr_read_scanline_chunk_info(f.ctx, L.part, chunks.list[i].a, &ci);
+        // The core copies an uncompressed chunk's bytes as stored: a short one would leave
+        // pixels zero without a word (a lying byte count in the chunk header).
+        if (rv == EXR_ERR_SUCCESS && comp == EXR_COMPRESSION_NONE && ci.packed_size != ci.unpacked_size) {
+            rv = EXR_ERR_BAD_CHUNK_LEADER;
+            g_exr_message = fmt::format("uncompressed chunk holds {} bytes, its pixels need {}", ci.packed_size,
+                                        ci.unpacked_size);
+        }
+        if (rv == EXR_ERR_SUCCESS) rv = init ? exr_decoding_update(f.ctx, L.part, &ci, &dec)
+                                             : exr_decoding_initialize(f.ctx, L.part, &ci, &dec);
+        if (rv == EXR_ERR_SUCCESS) init = true;
+        return rv;
+    }
+
+    // Each channel decoded into the block at (x0, y0) of the level.
+    void point_channels(exr_decode_pipeline_t& dec, long long x0, long long y0) const {
+        for (int c = 0; c < dec.channel_count; ++c) {
+            exr_coding_channel_info_t& oc = dec.channels[c];
+            int ours = -1;
+            for (std::size_t k = 0; k < L.names.size(); ++k)
+                if (L.names[k] == oc.channel_name) ours = file_to_ours[k];
+            if (ours < 0) {
+                oc.decode_to_ptr = nullptr;
+                continue;
+            }
+            oc.decode_to_ptr = base + std::size_t(y0) * row_bytes + (std::size_t(x0) * nc + ours) * esize;
+            oc.user_pixel_stride = nc * esize;
+            oc.user_line_stride = int32_t(row_bytes);
+            oc.user_bytes_per_element = int16_t(esize);
+            oc.user_data_type = user_type;
+        }
+    }
+
+    // Chunk i decoded into its block, which it must fill exactly: the image is not zero-filled.
+    exr_result_t decode(std::size_t i, exr_decode_pipeline_t& dec, bool& init) const {
+        exr_chunk_info_t ci{};
+        exr_result_t rv = start(i, ci, dec, init);
+        if (rv != EXR_ERR_SUCCESS) return rv;
+        const int32_t tw = chunks.tw, th = chunks.th, lines = chunks.lines;
+        // Chunk origin within the level: tiles count from 0, scanlines from the data window.
+        const long long x0 = L.storage == EXR_STORAGE_TILED ? (long long)chunks.list[i].a * tw : ci.start_x - L.dw.min.x;
+        const long long y0 = L.storage == EXR_STORAGE_TILED ? (long long)chunks.list[i].b * th : ci.start_y - L.dw.min.y;
+        const long long want_w = L.storage == EXR_STORAGE_TILED ? std::min<long long>(tw, L.width - x0) : L.width;
+        const long long want_h = std::min<long long>(L.storage == EXR_STORAGE_TILED ? th : lines, L.height - y0);
+        const bool placed = L.storage == EXR_STORAGE_TILED || ci.start_y == chunks.list[i].a;
+        if (x0 < 0 || y0 < 0 || !placed || ci.width != want_w || ci.height != want_h) {
+            g_exr_message = "chunk outside the data window";
+            return EXR_ERR_BAD_CHUNK_LEADER;
+        }
+        point_channels(dec, x0, y0);
+        rv = exr_decoding_choose_default_routines(f.ctx, L.part, &dec);
+        if (dec.decompress_fn && (comp == EXR_COMPRESSION_ZIP || comp == EXR_COMPRESSION_ZIPS))
+            dec.decompress_fn = inflate_zip;
+        if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(f.ctx, L.part, &dec);
+        return rv;
+    }
+
+    // Every chunk, in parallel; the first failure's reason, or "".
+    std::string run() const {
+        std::string failure;
+        std::mutex failure_mutex;
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks.list.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+            exr_decode_pipeline_t dec = EXR_DECODE_PIPELINE_INITIALIZER;
+            bool init = false;
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                const exr_result_t rv = decode(i, dec, init);
+                if (rv != EXR_ERR_SUCCESS) {
+                    std::lock_guard<std::mutex> lock(failure_mutex);
+                    if (failure.empty())
+                        failure = g_exr_message.empty() ? exr_get_default_error_message(rv) : g_exr_message;
+                    break;
+                }
+            }
+            if (init) exr_decoding_destroy(f.ctx, &dec);
+        });
+        return failure;
+    }
+};
+
 }  // namespace
 
 std::vector<int> standard_channel_order(const std::vector<std::string>& names) {
@@ -258,107 +409,10 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
     const Layout L = describe(f, opt);
     ImageSpec spec = spec_of(f, L, opt);
     const DataType st = opt.keep_storage ? L.type : DataType::float32;
-    // A header can claim any size; the file has to hold it. Every chunk needs an 8-byte offset,
-    // and no codec expands data beyond its ceiling, so a 355-byte file can't be 3 GiB of pixels
-    // (fuzzed files claiming that made OpenEXR allocate gigabytes and spin).
-    struct stat st_file{};
-    const double file_size = ::stat(path.c_str(), &st_file) == 0 ? double(st_file.st_size) : 0.0;
-    int32_t nchunks = 0;
-    f.check(exr_get_chunk_count(f.ctx, L.part, &nchunks), "bad chunk table");
-    if (double(nchunks) * 8.0 > file_size)
-        throw Error(path, fmt::format("truncated or malformed: {} chunks need a {:.0f}-byte offset table, the file has {:.0f} bytes",
-                                      nchunks, double(nchunks) * 8.0, file_size));
-    exr_compression_t comp = EXR_COMPRESSION_NONE;
-    f.check(exr_get_compression(f.ctx, L.part, &comp), "bad compression");
-    const double raw_level0 = double(L.level_sizes[0].first) * L.level_sizes[0].second * spec.channels * 2.0;
-    const double ceiling = max_expansion(comp);
-    if (raw_level0 > file_size * ceiling)
-        throw Error(path, fmt::format("malformed: {:.0f} MiB of pixels can't come from a {:.0f}-byte file ({} expands at most {:.0f}:1)",
-                                      raw_level0 / 1048576.0, file_size, compression_name(comp), ceiling));
+    const exr_compression_t comp = check_file_holds(f, L, spec, path);
     Image img(spec, st, Uninitialized{});  // every chunk's block is checked below
-    const int nc = spec.channels, esize = int(type_size(st));
-    const uint16_t user_type = st == DataType::half ? EXR_PIXEL_HALF : st == DataType::uint32 ? EXR_PIXEL_UINT : EXR_PIXEL_FLOAT;
-    std::vector<int> file_to_ours(L.names.size());
-    for (int c = 0; c < nc; ++c) file_to_ours[L.order[c]] = c;
-
-    // The chunks of the level: scanline blocks or tiles.
-    struct Chunk { int a, b; };
-    std::vector<Chunk> chunks;
-    int32_t tw = 0, th = 0, lines = 0;
-    if (L.storage == EXR_STORAGE_TILED) {
-        f.check(exr_get_tile_sizes(f.ctx, L.part, L.lx, L.ly, &tw, &th), "bad tile size");
-        if (tw <= 0 || th <= 0) throw Error(path, "bad tile size");
-        for (int ty = 0; ty < (L.height + th - 1) / th; ++ty)
-            for (int tx = 0; tx < (L.width + tw - 1) / tw; ++tx) chunks.push_back({tx, ty});
-    } else {
-        f.check(exr_get_scanlines_per_chunk(f.ctx, L.part, &lines), "bad chunk size");
-        if (lines <= 0) throw Error(path, "bad chunk size");
-        for (long long y = L.dw.min.y; y <= L.dw.max.y; y += lines) chunks.push_back({int(y), 0});
-    }
-    std::string failure;
-    std::mutex failure_mutex;
-    unsigned char* base = static_cast<unsigned char*>(img.raw());
-    const std::size_t row_bytes = img.row_bytes();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
-        exr_decode_pipeline_t dec = EXR_DECODE_PIPELINE_INITIALIZER;
-        bool init = false;
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-            exr_chunk_info_t ci{};
-            exr_result_t rv = L.storage == EXR_STORAGE_TILED
-                                  ? exr_read_tile_chunk_info(f.ctx, L.part, chunks[i].a, chunks[i].b, L.lx, L.ly, &ci)
-                                  : exr_read_scanline_chunk_info(f.ctx, L.part, chunks[i].a, &ci);
-            // The core copies an uncompressed chunk's bytes as stored: a short one would leave
-            // pixels zero without a word (a lying byte count in the chunk header).
-            if (rv == EXR_ERR_SUCCESS && comp == EXR_COMPRESSION_NONE && ci.packed_size != ci.unpacked_size) {
-                rv = EXR_ERR_BAD_CHUNK_LEADER;
-                g_exr_message = fmt::format("uncompressed chunk holds {} bytes, its pixels need {}", ci.packed_size,
-                                            ci.unpacked_size);
-            }
-            if (rv == EXR_ERR_SUCCESS) rv = init ? exr_decoding_update(f.ctx, L.part, &ci, &dec)
-                                                 : exr_decoding_initialize(f.ctx, L.part, &ci, &dec);
-            if (rv == EXR_ERR_SUCCESS) {
-                init = true;
-                // Chunk origin within the level: tiles count from 0, scanlines from the data window.
-                const long long x0 = L.storage == EXR_STORAGE_TILED ? (long long)chunks[i].a * tw : ci.start_x - L.dw.min.x;
-                const long long y0 = L.storage == EXR_STORAGE_TILED ? (long long)chunks[i].b * th : ci.start_y - L.dw.min.y;
-                // Each chunk must fill exactly its own block: the image is not zero-filled.
-                const long long want_w = L.storage == EXR_STORAGE_TILED ? std::min<long long>(tw, L.width - x0) : L.width;
-                const long long want_h = std::min<long long>(L.storage == EXR_STORAGE_TILED ? th : lines, L.height - y0);
-                const bool placed = L.storage == EXR_STORAGE_TILED || ci.start_y == chunks[i].a;
-                if (x0 < 0 || y0 < 0 || !placed || ci.width != want_w || ci.height != want_h) {
-                    rv = EXR_ERR_BAD_CHUNK_LEADER;
-                    g_exr_message = "chunk outside the data window";
-                } else {
-                    for (int c = 0; c < dec.channel_count; ++c) {
-                        exr_coding_channel_info_t& oc = dec.channels[c];
-                        int ours = -1;
-                        for (std::size_t k = 0; k < L.names.size(); ++k)
-                            if (L.names[k] == oc.channel_name) ours = file_to_ours[k];
-                        if (ours < 0) {
-                            oc.decode_to_ptr = nullptr;
-                            continue;
-                        }
-                        oc.decode_to_ptr = base + std::size_t(y0) * row_bytes + (std::size_t(x0) * nc + ours) * esize;
-                        oc.user_pixel_stride = nc * esize;
-                        oc.user_line_stride = int32_t(row_bytes);
-                        oc.user_bytes_per_element = int16_t(esize);
-                        oc.user_data_type = user_type;
-                    }
-                    rv = exr_decoding_choose_default_routines(f.ctx, L.part, &dec);
-                    if (dec.decompress_fn && (comp == EXR_COMPRESSION_ZIP || comp == EXR_COMPRESSION_ZIPS))
-                        dec.decompress_fn = inflate_zip;
-                    if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(f.ctx, L.part, &dec);
-                }
-            }
-            if (rv != EXR_ERR_SUCCESS) {
-                std::lock_guard<std::mutex> lock(failure_mutex);
-                if (failure.empty())
-                    failure = g_exr_message.empty() ? exr_get_default_error_message(rv) : g_exr_message;
-                break;
-            }
-        }
-        if (init) exr_decoding_destroy(f.ctx, &dec);
-    });
+    const Chunks chunks = level_chunks(f, L, path);
+    const std::string failure = ChunkDecoder(f, L, chunks, comp, img).run();
     if (!failure.empty()) throw Error(path, "corrupt pixel data (" + failure + ")");
     return img;
 }
