@@ -43,89 +43,116 @@ bool slurp(const std::string& path, Bytes& out, bool header_only) {
     return ok;
 }
 
+bool is(const unsigned char* type, const char* t) { return std::memcmp(type, t, 4) == 0; }
+
+// IHDR: size, channels and depth; false for what only OIIO reads (palette, interlacing, ...).
+bool read_header(const unsigned char* type, const unsigned char* d, uint32_t len, ImageSpec& s) {
+    if (!is(type, "IHDR") || len != 13) return false;
+    const uint32_t w = be32(d), ht = be32(d + 4);
+    const int depth = d[8], colour = d[9];
+    if (w == 0 || ht == 0 || w > 0x7fffffffu || ht > 0x7fffffffu) return false;
+    if ((depth != 8 && depth != 16) || d[10] != 0 || d[11] != 0 || d[12] != 0) return false;
+    const int nc = colour == 0 ? 1 : colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 0;
+    if (nc == 0) return false;  // palette (3) and reserved types
+    s.width = int(w), s.height = int(ht), s.channels = nc;
+    s.channel_names = nc == 1   ? std::vector<std::string>{"Y"}
+                      : nc == 2 ? std::vector<std::string>{"Y", "A"}
+                      : nc == 3 ? std::vector<std::string>{"R", "G", "B"}
+                                : std::vector<std::string>{"R", "G", "B", "A"};
+    s.alpha_channel = nc == 2 ? 1 : nc == 4 ? 3 : -1;
+    s.alpha_premultiplied = false;    // PNG's alpha is always unassociated
+    s.original_type = depth == 16 ? DataType::uint16 : DataType::uint8;
+    s.data_window = Window{0, 0, s.width, s.height};
+    s.display_window = s.data_window;
+    s.metadata["oiio:ColorSpace"] = "sRGB";
+    return true;
+}
+
+// A tEXt chunk into the metadata; false for the keys OIIO renames or decodes.
+bool read_text(const unsigned char* d, uint32_t len, ImageSpec& s, bool& named) {
+    const auto* z = static_cast<const unsigned char*>(std::memchr(d, 0, len));
+    if (!z || z == d || z - d > 79) return false;
+    const std::string key(reinterpret_cast<const char*>(d), std::size_t(z - d));
+    const std::string text(reinterpret_cast<const char*>(z + 1), std::size_t(d + len - z - 1));
+    // OIIO renames these three and decodes XMP and EXIF profiles.
+    for (const char* special : {"Description", "Author", "Title"})
+        if (::strcasecmp(key.c_str(), special) == 0) return false;
+    if (key.rfind("XML:", 0) == 0 || key.rfind("Raw profile", 0) == 0 || text.find('\0') != std::string::npos)
+        return false;
+    s.metadata[key] = text;
+    named = named || key == "oiio:ColorSpace";
+    return true;
+}
+
+// What the chunk walk carries from chunk to chunk.
+struct Walk {
+    std::size_t stream = 0;  // IDAT bytes moved to the front of the file so far
+    bool seen_idat = false, after_idat = false, gamma = false, named = false;
+};
+
+// A chunk after IHDR (CRC checked): IDAT payloads moved together at the front of `file`, the
+// rest checked or kept in `s`. False for a chunk only OIIO handles; `end` set at IEND.
+bool take_chunk(Bytes& file, const unsigned char* type, const unsigned char* d, uint32_t len, ImageSpec& s, Walk& k,
+                bool& end) {
+    if (is(type, "IDAT")) {
+        if (k.after_idat) return false;  // IDATs must be consecutive
+        k.seen_idat = true;
+        std::memmove(file.data() + k.stream, d, len);
+        k.stream += len;
+    } else if (is(type, "IEND")) {
+        end = true;
+    } else if (k.seen_idat) {
+        // After the pixels OIIO reads chunks without keeping them (png_read_end(sp, NULL)).
+        k.after_idat = true;
+        if (!is(type, "tEXt") && !is(type, "zTXt") && !is(type, "iTXt") && !is(type, "tIME")) return false;
+    } else if (is(type, "sRGB")) {
+        if (len != 1) return false;
+    } else if (is(type, "cHRM")) {
+        // OIIO ignores chromaticities.
+    } else if (is(type, "gAMA")) {
+        k.gamma = true;  // OIIO's name for it ("Gamma2.2", libpng's view with sRGB) is kept only
+                         // when a tEXt oiio:ColorSpace, which OIIO's writer adds, overrides it
+    } else if (is(type, "pHYs")) {
+        if (len != 9 || d[8] != 1) return false;
+        s.metadata["ResolutionUnit"] = "inch";  // OIIO converts metres; XResolution is a float
+    } else if (is(type, "oFFs")) {
+        if (len != 9 || d[8] != 0) return false;  // offsets in pixels only
+        s.data_window.x = int32_t(be32(d)), s.data_window.y = int32_t(be32(d + 4));
+    } else if (is(type, "tEXt")) {
+        return read_text(d, len, s, k.named);
+    } else {
+        return false;  // iCCP, tRNS, bKGD, zTXt, tIME, ...: OIIO's reader knows them
+    }
+    return true;
+}
+
 // Walks the chunks. Returns false for anything only OIIO handles. Without `idat` (a probe) it
 // stops at the first IDAT; with it, the IDAT payloads are moved together to the front of `file`
 // (the zlib stream) and their total size stored.
 bool parse(Bytes& file, ImageSpec& s, std::size_t* idat) {
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
     if (file.size() < 8 + 25 || std::memcmp(file.data(), sig, 8) != 0) return false;
-    std::size_t at = 8, stream = 0;
-    bool seen_idat = false, after_idat = false, gamma = false, named = false;
+    std::size_t at = 8;
+    Walk k;
     for (int index = 0;; ++index) {
         if (at + 12 > file.size()) return false;
         const uint32_t len = be32(&file[at]);
         const unsigned char* type = &file[at + 4];
         const unsigned char* d = type + 4;
-        const auto is = [&](const char* t) { return std::memcmp(type, t, 4) == 0; };
-        if (is("IDAT") && !idat) {  // a probe: the header is complete
+        if (is(type, "IDAT") && !idat) {  // a probe: the header is complete
             if (index == 0) return false;
-            seen_idat = true;
+            k.seen_idat = true;
             break;
         }
         if (len > file.size() - at - 12 || libdeflate_crc32(0, type, len + 4) != be32(d + len)) return false;
-        if (index == 0) {
-            if (!is("IHDR") || len != 13) return false;
-            const uint32_t w = be32(d), ht = be32(d + 4);
-            const int depth = d[8], colour = d[9];
-            if (w == 0 || ht == 0 || w > 0x7fffffffu || ht > 0x7fffffffu) return false;
-            if ((depth != 8 && depth != 16) || d[10] != 0 || d[11] != 0 || d[12] != 0) return false;
-            const int nc = colour == 0 ? 1 : colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 0;
-            if (nc == 0) return false;  // palette (3) and reserved types
-            s.width = int(w), s.height = int(ht), s.channels = nc;
-            s.channel_names = nc == 1   ? std::vector<std::string>{"Y"}
-                              : nc == 2 ? std::vector<std::string>{"Y", "A"}
-                              : nc == 3 ? std::vector<std::string>{"R", "G", "B"}
-                                        : std::vector<std::string>{"R", "G", "B", "A"};
-            s.alpha_channel = nc == 2 ? 1 : nc == 4 ? 3 : -1;
-            s.alpha_premultiplied = false;    // PNG's alpha is always unassociated
-            s.original_type = depth == 16 ? DataType::uint16 : DataType::uint8;
-            s.data_window = Window{0, 0, s.width, s.height};
-            s.display_window = s.data_window;
-            s.metadata["oiio:ColorSpace"] = "sRGB";
-        } else if (is("IDAT")) {
-            if (after_idat) return false;  // IDATs must be consecutive
-            seen_idat = true;
-            std::memmove(file.data() + stream, d, len);
-            stream += len;
-        } else if (is("IEND")) {
-            break;
-        } else if (seen_idat) {
-            // After the pixels OIIO reads chunks without keeping them (png_read_end(sp, NULL)).
-            after_idat = true;
-            if (!is("tEXt") && !is("zTXt") && !is("iTXt") && !is("tIME")) return false;
-        } else if (is("sRGB")) {
-            if (len != 1) return false;
-        } else if (is("cHRM")) {
-            // OIIO ignores chromaticities.
-        } else if (is("gAMA")) {
-            gamma = true;  // OIIO's name for it ("Gamma2.2", libpng's view with sRGB) is kept only
-                           // when a tEXt oiio:ColorSpace, which OIIO's writer adds, overrides it
-        } else if (is("pHYs")) {
-            if (len != 9 || d[8] != 1) return false;
-            s.metadata["ResolutionUnit"] = "inch";  // OIIO converts metres; XResolution is a float
-        } else if (is("oFFs")) {
-            if (len != 9 || d[8] != 0) return false;  // offsets in pixels only
-            s.data_window.x = int32_t(be32(d)), s.data_window.y = int32_t(be32(d + 4));
-        } else if (is("tEXt")) {
-            const auto* z = static_cast<const unsigned char*>(std::memchr(d, 0, len));
-            if (!z || z == d || z - d > 79) return false;
-            const std::string key(reinterpret_cast<const char*>(d), std::size_t(z - d));
-            const std::string text(reinterpret_cast<const char*>(z + 1), std::size_t(d + len - z - 1));
-            // OIIO renames these three and decodes XMP and EXIF profiles.
-            for (const char* special : {"Description", "Author", "Title"})
-                if (::strcasecmp(key.c_str(), special) == 0) return false;
-            if (key.rfind("XML:", 0) == 0 || key.rfind("Raw profile", 0) == 0 || text.find('\0') != std::string::npos)
-                return false;
-            s.metadata[key] = text;
-            named = named || key == "oiio:ColorSpace";
-        } else {
-            return false;  // iCCP, tRNS, bKGD, zTXt, tIME, ...: OIIO's reader knows them
-        }
+        bool end = false;
+        if (!(index == 0 ? read_header(type, d, len, s) : take_chunk(file, type, d, len, s, k, end))) return false;
+        if (end) break;
         at += 12 + std::size_t(len);
     }
-    if (!seen_idat || (gamma && !named)) return false;
+    if (!k.seen_idat || (k.gamma && !k.named)) return false;
     s.colorspace = colorspace_from_name(s.metadata["oiio:ColorSpace"], s.original_type, "png");
-    if (idat) *idat = stream;
+    if (idat) *idat = k.stream;
     return true;
 }
 
