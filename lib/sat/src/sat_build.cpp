@@ -7,23 +7,19 @@
 // strip's input is still in cache (L3) for the second read, and every output entry is written once.
 #include "sat_internal.h"
 #include "sat_kernels.h"
+#include "sat_strips.h"
 
 #include <parvo/error.h>
 
 #include <Imath/half.h>
 #include <fmt/format.h>
-#include <tbb/cache_aligned_allocator.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_pipeline.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
-#include <mutex>
 #include <sys/mman.h>
 
 namespace parvo {
@@ -103,147 +99,6 @@ double integer_max_code(DataType t) {
         case DataType::uint16: return 65535.0;
         default: return 4294967295.0;
     }
-}
-
-// Progress from worker threads: serialised and monotonic.
-class ProgressSink {
-public:
-    ProgressSink(const std::function<void(double)>& fn, int total) : fn_(fn), total_(std::max(1, total)) {}
-    void step() {
-        const int done = ++done_;
-        if (!fn_) return;
-        std::lock_guard<std::mutex> lock(m_);
-        if (done > shown_) {
-            shown_ = done;
-            fn_(double(done) / total_);
-        }
-    }
-
-private:
-    const std::function<void(double)>& fn_;
-    int total_;
-    std::atomic<int> done_{0};
-    int shown_ = 0;
-    std::mutex m_;
-};
-
-// Row buffers from oneTBB's allocator, which keeps freed blocks for the next build: malloc would
-// map and unmap them each time (page faults, and TLB shootdowns on the other threads).
-template <class T> using Row = std::vector<T, tbb::cache_aligned_allocator<T>>;
-
-// Runs the strip pipeline for one kernel. K provides: In (input element), A (accumulator),
-// Word (stored), row(y, scratch) -> const In*, and the static kernels in sat_kernels.h.
-template <class K>
-void run_strips(SatData& d, const K& k, const std::function<void(double)>& progress_fn) {
-    using A = typename K::A;
-    using Word = typename K::Word;
-    using In = typename K::In;
-    const int w = d.w, h = d.h, c = d.c;
-    const std::size_t n = std::size_t(w) * c;
-    const std::size_t in_row_bytes = std::max<std::size_t>(1, n * sizeof(In));
-    // Strips of about 4 MiB of input: each strip costs a few passes over n-wide rows, and the
-    // second read comes from L3 anyway (measured: 4096² 4-channel float builds ~15% faster than
-    // with 768 KiB strips that would fit L2).
-    int sh = int(std::clamp<std::size_t>((std::size_t(4) << 20) / in_row_bytes, 1, 1024));
-    sh = std::max(1, std::min(sh, (h + 7) / 8));
-    const int strips = (h + sh - 1) / sh;
-    d.strips = strips;
-    ProgressSink progress(progress_fn, strips);
-
-    struct Token {
-        int strip = 0;
-        Row<A> buf;
-        Row<In> scratch;
-        std::vector<double> mx, abs;
-    };
-    const int ntokens = std::max(2, 2 * tbb::this_task_arena::max_concurrency() + 1);
-    std::vector<Token> pool(static_cast<std::size_t>(ntokens));
-    std::vector<Token*> free_list;
-    for (auto& t : pool) {
-        t.buf.resize(n);
-        t.scratch.resize(K::needs_scratch ? n : 0);
-        t.mx.assign(std::size_t(c), 0.0);
-        t.abs.assign(std::size_t(std::max(c, 16)), 0.0);
-        free_list.push_back(&t);
-    }
-    std::mutex pool_mutex;
-    const int lanes = std::max(c, 16);  // the kernels' lanes of sum |v - offset| (see sat_kernels.h)
-    std::vector<double> strip_abs(std::size_t(strips) * lanes, 0.0);
-    Row<A> above(n, A(0));  // column totals of every strip so far
-    int next = 0;
-
-    tbb::parallel_pipeline(
-        std::size_t(ntokens),
-        tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order,
-                                       [&](tbb::flow_control& fc) -> Token* {
-                                           if (next >= strips) {
-                                               fc.stop();
-                                               return nullptr;
-                                           }
-                                           std::lock_guard<std::mutex> lock(pool_mutex);
-                                           Token* t = free_list.back();
-                                           free_list.pop_back();
-                                           t->strip = next++;
-                                           return t;
-                                       }) &
-            tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
-                                             [&](Token* t) {
-                                                 std::fill(t->buf.begin(), t->buf.end(), A(0));
-                                                 if (t->strip + 1 < strips) {  // the last strip's totals feed nobody
-                                                     const int y0 = t->strip * sh, y1 = std::min(h, y0 + sh);
-                                                     if (!k.strip_totals(y0, y1, t->buf.data()))
-                                                         for (int y = y0; y < y1; ++y)
-                                                             k.totals(k.row(y, t->scratch.data()), t->buf.data(), w, c);
-                                                 }
-                                                 return t;
-                                             }) &
-            tbb::make_filter<Token*, Token*>(tbb::filter_mode::serial_in_order,
-                                             [&](Token* t) {
-                                                 for (std::size_t i = 0; i < n; ++i) {
-                                                     const A mine = t->buf[i];
-                                                     t->buf[i] = above[i];
-                                                     above[i] += mine;
-                                                 }
-                                                 return t;
-                                             }) &
-            tbb::make_filter<Token*, void>(tbb::filter_mode::parallel, [&](Token* t) {
-                // buf holds the column sums above the strip; their row prefix starts the strip.
-                kernels::row_prefix_inplace(t->buf.data(), w, c);
-                const int y0 = t->strip * sh, y1 = std::min(h, y0 + sh);
-                A* buf = t->buf.data();
-                const A* prev = buf;
-                for (int y = y0; y < y1; ++y) {
-                    Word* row = d.row<Word>(y + 1);
-                    for (int ch = 0; ch < c; ++ch) row[ch] = Word(0);
-                    Word* entries = row + c;
-                    const In* in = k.row(y, t->scratch.data());
-                    if constexpr (std::is_same_v<A, Word>) {
-                        if (k.stream) {  // column sums stay in buf, the table row is streamed
-                            k.rows(in, buf, buf, entries, w, c, t->mx.data(), t->abs.data());
-                        } else {  // the table row above is the column sums
-                            k.rows(in, prev, entries, static_cast<Word*>(nullptr), w, c, t->mx.data(), t->abs.data());
-                            prev = entries;
-                        }
-                    } else {  // float32 words: the column sums stay in double in buf
-                        k.rows(in, buf, buf, entries, w, c, t->mx.data(), t->abs.data());
-                    }
-                }
-                // Sums |v - offset| per strip, reduced in strip order below: the same bits
-                // whatever the threads did.
-                std::copy(t->abs.begin(), t->abs.end(), strip_abs.begin() + std::ptrdiff_t(t->strip) * lanes);
-                std::fill(t->abs.begin(), t->abs.end(), 0.0);
-                progress.step();
-                std::lock_guard<std::mutex> lock(pool_mutex);
-                free_list.push_back(t);
-            }));
-
-    d.max_abs.assign(std::size_t(c), 0.0);
-    d.abs_sum.assign(std::size_t(c), 0.0);
-    for (const auto& t : pool)
-        for (int ch = 0; ch < c; ++ch) d.max_abs[ch] = std::max(d.max_abs[ch], t.mx[ch]);
-    for (std::size_t i = 0; i < strip_abs.size(); ++i) d.abs_sum[(i % lanes) % c] += strip_abs[i];
-    Word* top = d.row<Word>(0);
-    std::fill(top, top + d.row_words(), Word(0));
 }
 
 // Integer codes (uint8/16/32 input, or fixed-point quantised float) into modular words.
@@ -400,19 +255,11 @@ double max_abs_value(const Image& img) {
 
 Sat build_sat(const Image& src, const SatOptions& opt) { return build_sat(src, opt, Sat()); }
 
-Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
-    using namespace detail;
-    if (src.empty()) throw Error("cannot build a summed-area table of an empty image");
-    if (opt.order < 1 || opt.order > 3) throw UsageError(fmt::format("order {} is not 1, 2 or 3", opt.order));
-    if (opt.texture_values) {  // the values Texture's lookups read, summed as any float image
-        SatOptions o = opt;
-        o.texture_values = false;
-        Sat s = build_sat(texture_values(src), o, std::move(recycle));
-        SatData& made = SatAccess::data(s);  // just made: no other handle
-        made.texture = true;
-        made.source = src.spec().colorspace;
-        return s;
-    }
+namespace detail {
+namespace {
+
+// The table's shape and names; recycle's buffer reused when its handle is the only one.
+std::shared_ptr<SatData> new_table(const Image& src, const SatOptions& opt, Sat& recycle) {
     auto d = std::make_shared<SatData>();
     if (SatAccess::sole_handle(recycle)) {  // recycle's handle is the only one
         d->table = std::move(SatAccess::data(recycle).table);
@@ -424,13 +271,23 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
     d->order = opt.order;
     d->input = src.storage();
     d->names = src.spec().channel_names;
+    return d;
+}
 
+// One table's build after its shape: storage, fixed-point scale, then builds until it holds.
+// `img` is what the table sums: the source, or its repair once non-finite values are found.
+struct SatBuild {
+    const Image& src;
+    const SatOptions& opt;
+    SatData* d;
     const Image* img = &src;
-    Image fixed;
+    Image fixed{};
+    SatStorage st = SatStorage::automatic;  // as chosen, before the half-input rule
+
     // Non-finite input: float tables show it in their last entry (a NaN poisons everything
     // below and right of it), so the input is only scanned when that entry is not finite; the
-    // fixed-point path scans anyway for its scale.
-    auto repair_or_refuse = [&]() -> bool {
+    // fixed-point path scans anyway for its scale. False when there is none.
+    bool repair_or_refuse() {
         const NonFinite nf = find_nonfinite(src);
         if (nf.count == 0) return false;
         if (opt.fix_nan == FixNan::none)
@@ -439,9 +296,15 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
         fixed = parvo::repair_nonfinite(src, opt.fix_nan, d->repaired);
         img = &fixed;
         return true;
-    };
+    }
+    void choose_storage();
+    double scan_for_fixed_point();
+    void build_until_sound(double vmax);
+};
 
-    SatStorage st = opt.storage == SatStorage::automatic ? default_storage(src.spec(), d->input, opt.order) : opt.storage;
+// Storage as asked or chosen by input type; integer input checked against the word size.
+void SatBuild::choose_storage() {
+    st = opt.storage == SatStorage::automatic ? default_storage(src.spec(), d->input, opt.order) : opt.storage;
     if (opt.order > 1 && !is_exact(st))
         throw UsageError(fmt::format("order {} tables need exact storage (exact64 or exact128), not {}",
                                      opt.order, to_string(st)));
@@ -457,9 +320,12 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
             d->note += fmt::format("; boxes over {} texels wrap ({} bits would hold every box)",
                                    std::uint64_t(std::ldexp(1.0, word_bits(st)) / integer_max_code(d->input)), bits);
     }
+}
 
-    // Float input in exact storage is fixed point. Half values are all multiples of 2^-24, so
-    // a unit of 2^-24 or finer is lossless: automatic storage then makes half input exact.
+// Float input in exact storage is fixed point. Half values are all multiples of 2^-24, so
+// a unit of 2^-24 or finer is lossless: automatic storage then makes half input exact.
+// Returns max |v| when the input was scanned for it, else -1.
+double SatBuild::scan_for_fixed_point() {
     double vmax = -1;
     if (!is_integer(d->input) && (is_exact(st) || (opt.storage == SatStorage::automatic && d->input == DataType::half))) {
         repair_or_refuse();
@@ -475,6 +341,12 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
             }
         }
     }
+    return vmax;
+}
+
+// Builds under the memory cap until the table holds: again after a repair of non-finite
+// input, or in float64 when automatic storage's float32 sums overflow.
+void SatBuild::build_until_sound(double vmax) {
     for (;;) {
         const double bytes = double(d->w + 1) * (d->h + 1) * d->c * word_size(d->storage);
         if (opt.max_memory > 0 && bytes > double(opt.max_memory))
@@ -504,83 +376,111 @@ Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
         }
         break;
     }
+}
+
+}  // namespace
+}  // namespace detail
+
+Sat build_sat(const Image& src, const SatOptions& opt, Sat&& recycle) {
+    using namespace detail;
+    if (src.empty()) throw Error("cannot build a summed-area table of an empty image");
+    if (opt.order < 1 || opt.order > 3) throw UsageError(fmt::format("order {} is not 1, 2 or 3", opt.order));
+    if (opt.texture_values) {  // the values Texture's lookups read, summed as any float image
+        SatOptions o = opt;
+        o.texture_values = false;
+        Sat s = build_sat(texture_values(src), o, std::move(recycle));
+        SatData& made = SatAccess::data(s);  // just made: no other handle
+        made.texture = true;
+        made.source = src.spec().colorspace;
+        return s;
+    }
+    std::shared_ptr<SatData> d = new_table(src, opt, recycle);
+    SatBuild b{src, opt, d.get()};
+    b.choose_storage();
+    b.build_until_sound(b.scan_for_fixed_point());
     if (d->order > 1) integrate_repeatedly(*d);
     return SatAccess::make(std::move(d));
 }
 
 namespace detail {
+namespace {
 
-void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress, double vmax) {
-    d.offset.assign(std::size_t(d.c), 0.0);
-    const std::size_t bytes = std::size_t(d.w + 1) * (d.h + 1) * d.c * d.word();
-    if (d.table.size() != bytes) d.table = SatBuffer(bytes);
-    // Plain stores unless PARVO_SAT_STREAM=1 (tests): streaming stores measured 10-20% slower at
-    // every size tried (8-bit and float tables of 256 MiB to 2 GiB, AMD EPYC, oneTBB on 2 cores).
+// Plain stores unless PARVO_SAT_STREAM=1 (tests): streaming stores measured 10-20% slower at
+// every size tried (8-bit and float tables of 256 MiB to 2 GiB, AMD EPYC, oneTBB on 2 cores).
+bool stream_stores() {
     const char* force = std::getenv("PARVO_SAT_STREAM");
-    const bool stream = force && *force == '1';
-    if (is_integer(img.storage()) && is_exact(d.storage)) {
-        d.unit = 1.0 / integer_max_code(img.storage());
-        d.max_code = integer_max_code(img.storage());
-        d.is_signed = false;
-        with_word(d.storage, [&]<class W>() {
-            if constexpr (!std::is_floating_point_v<W>) {
-                switch (img.storage()) {
-                    case DataType::uint8: run_strips(d, IntKernel<std::uint8_t, W>{img, stream}, progress); break;
-                    case DataType::uint16: run_strips(d, IntKernel<std::uint16_t, W>{img, stream}, progress); break;
-                    default: run_strips(d, IntKernel<std::uint32_t, W>{img, stream}, progress); break;
-                }
+    return force && *force == '1';
+}
+
+// Integer input in exact storage: the codes themselves, in modular words.
+void build_integer(SatData& d, const Image& img, const std::function<void(double)>& progress, bool stream) {
+    d.unit = 1.0 / integer_max_code(img.storage());
+    d.max_code = integer_max_code(img.storage());
+    d.is_signed = false;
+    with_word(d.storage, [&]<class W>() {
+        if constexpr (!std::is_floating_point_v<W>) {
+            switch (img.storage()) {
+                case DataType::uint8: run_strips(d, IntKernel<std::uint8_t, W>{img, stream}, progress); break;
+                case DataType::uint16: run_strips(d, IntKernel<std::uint16_t, W>{img, stream}, progress); break;
+                default: run_strips(d, IntKernel<std::uint32_t, W>{img, stream}, progress); break;
             }
+        }
+    });
+    d.max_abs.assign(std::size_t(d.c), 0.0);
+    d.abs_sum.assign(std::size_t(d.c), 0.0);
+}
+
+// Fixed point: the largest power-of-two scale whose sums still fit the word.
+void build_fixed(SatData& d, const Image& img, const std::function<void(double)>& progress, double vmax) {
+    if (vmax < 0) vmax = max_abs_value(img);
+    const int e = fixed_exponent(d.w, d.h, vmax, d.order, word_bits(d.storage));
+    d.lossless = img.storage() == DataType::half && e >= 24;
+    d.unit = std::ldexp(1.0, -e);
+    d.max_code = std::max(1.0, std::round(std::ldexp(vmax, e)));
+    d.is_signed = true;
+    with_word(d.storage, [&]<class W>() {
+        if constexpr (std::is_integral_v<W> || std::is_same_v<W, u128>)
+            run_strips(d, FixedKernel<W>{img, std::ldexp(1.0, e)}, progress);
+    });
+    d.max_abs.assign(std::size_t(d.c), 0.0);
+    d.abs_sum.assign(std::size_t(d.c), 0.0);
+}
+
+// An estimate of each channel's mean from up to 64 evenly spaced rows, rounded to float
+// (exact in either word) into d.offset.
+void estimate_offset(SatData& d, const Image& img) {
+    const int samples = std::min(d.h, 64);
+    std::vector<double> row(std::size_t(d.w) * d.c), sum(std::size_t(d.c), 0.0);
+    for (int i = 0; i < samples; ++i) {
+        const int y = int((long(i) * d.h) / samples);
+        const bool f32 = img.storage() == DataType::float32;  // read in place: the same doubles
+        if (!f32) img.get_row(y, row.data());
+        kernels::by_channels(d.c, [&]<int C>() {  // per channel in pixel order, in registers for 1-4
+            const int c = C ? C : d.c;
+            double regs[C ? C : 1];
+            double* s = C ? regs : sum.data();
+            if (C) std::copy(sum.begin(), sum.end(), regs);
+            auto add = [&](const auto* r) {
+                for (std::size_t j = 0; j < row.size(); j += std::size_t(c))
+                    for (int ch = 0; ch < c; ++ch) s[ch] += double(r[j + std::size_t(ch)]);
+            };
+            f32 ? add(img.row<float>(y)) : add(row.data());
+            if (C) std::copy(regs, regs + c, sum.begin());
         });
-        d.max_abs.assign(std::size_t(d.c), 0.0);
-        d.abs_sum.assign(std::size_t(d.c), 0.0);
-        return;
     }
-    if (is_exact(d.storage)) {
-        // Fixed point: the largest power-of-two scale whose sums still fit the word.
-        if (vmax < 0) vmax = max_abs_value(img);
-        const int e = fixed_exponent(d.w, d.h, vmax, d.order, word_bits(d.storage));
-        d.lossless = img.storage() == DataType::half && e >= 24;
-        d.unit = std::ldexp(1.0, -e);
-        d.max_code = std::max(1.0, std::round(std::ldexp(vmax, e)));
-        d.is_signed = true;
-        with_word(d.storage, [&]<class W>() {
-            if constexpr (std::is_integral_v<W> || std::is_same_v<W, u128>)
-                run_strips(d, FixedKernel<W>{img, std::ldexp(1.0, e)}, progress);
-        });
-        d.max_abs.assign(std::size_t(d.c), 0.0);
-        d.abs_sum.assign(std::size_t(d.c), 0.0);
-        return;
+    for (int ch = 0; ch < d.c; ++ch) {
+        const double m = sum[ch] / (double(samples) * d.w);
+        d.offset[ch] = std::isfinite(m) ? double(float(m)) : 0.0;  // float: exact in either word
     }
-    // Float storage: subtract an estimate of the mean (any value near it keeps |T| small; the
-    // bound uses sum |v - offset| for the offset actually used). Integer input is scaled to [0,1].
+}
+
+// Float storage: subtract an estimate of the mean (any value near it keeps |T| small; the
+// bound uses sum |v - offset| for the offset actually used). Integer input is scaled to [0,1].
+void build_float(SatData& d, const Image& img, const std::function<void(double)>& progress, bool stream) {
     d.unit = 1.0;
     d.max_code = 0;
     d.is_signed = true;
-    {
-        const int samples = std::min(d.h, 64);
-        std::vector<double> row(std::size_t(d.w) * d.c), sum(std::size_t(d.c), 0.0);
-        for (int i = 0; i < samples; ++i) {
-            const int y = int((long(i) * d.h) / samples);
-            const bool f32 = img.storage() == DataType::float32;  // read in place: the same doubles
-            if (!f32) img.get_row(y, row.data());
-            kernels::by_channels(d.c, [&]<int C>() {  // per channel in pixel order, in registers for 1-4
-                const int c = C ? C : d.c;
-                double regs[C ? C : 1];
-                double* s = C ? regs : sum.data();
-                if (C) std::copy(sum.begin(), sum.end(), regs);
-                auto add = [&](const auto* r) {
-                    for (std::size_t j = 0; j < row.size(); j += std::size_t(c))
-                        for (int ch = 0; ch < c; ++ch) s[ch] += double(r[j + std::size_t(ch)]);
-                };
-                f32 ? add(img.row<float>(y)) : add(row.data());
-                if (C) std::copy(regs, regs + c, sum.begin());
-            });
-        }
-        for (int ch = 0; ch < d.c; ++ch) {
-            const double m = sum[ch] / (double(samples) * d.w);
-            d.offset[ch] = std::isfinite(m) ? double(float(m)) : 0.0;  // float: exact in either word
-        }
-    }
+    estimate_offset(d, img);
     Row<double> offset_row(std::size_t(d.w) * d.c);
     for (std::size_t i = 0; i < offset_row.size(); ++i) offset_row[i] = d.offset[i % d.c];
     with_word(d.storage, [&]<class W>() {
@@ -591,6 +491,18 @@ void build_into(SatData& d, const Image& img, const std::function<void(double)>&
                 run_strips(d, FloatKernel<double, W>{img, d.offset.data(), stream, offset_row.data()}, progress);
         }
     });
+}
+
+}  // namespace
+
+void build_into(SatData& d, const Image& img, const std::function<void(double)>& progress, double vmax) {
+    d.offset.assign(std::size_t(d.c), 0.0);
+    const std::size_t bytes = std::size_t(d.w + 1) * (d.h + 1) * d.c * d.word();
+    if (d.table.size() != bytes) d.table = SatBuffer(bytes);
+    const bool stream = stream_stores();
+    if (is_integer(img.storage()) && is_exact(d.storage)) return build_integer(d, img, progress, stream);
+    if (is_exact(d.storage)) return build_fixed(d, img, progress, vmax);
+    build_float(d, img, progress, stream);
 }
 
 }  // namespace detail

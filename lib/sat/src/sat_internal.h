@@ -2,10 +2,13 @@
 #pragma once
 #include <parvo/sat.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -114,5 +117,27 @@ void box_integral(const SatData& d, double x0, double y0, double x1, double y1, 
 
 // Repeated integration: turns an order-1 table into order d.order in place.
 void integrate_repeatedly(SatData& d);
+
+// Progress from worker threads: serialised and monotonic.
+class ProgressSink {
+public:
+    ProgressSink(const std::function<void(double)>& fn, int total) : fn_(fn), total_(std::max(1, total)) {}
+    void step() {
+        const int done = ++done_;
+        if (!fn_) return;
+        std::lock_guard<std::mutex> lock(m_);
+        if (done > shown_) {
+            shown_ = done;
+            fn_(double(done) / total_);
+        }
+    }
+
+private:
+    const std::function<void(double)>& fn_;
+    int total_;
+    std::atomic<int> done_{0};
+    int shown_ = 0;
+    std::mutex m_;
+};
 
 }  // namespace parvo::detail
