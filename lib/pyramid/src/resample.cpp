@@ -100,92 +100,124 @@ void filter_row(const T* in, int nc_dyn, const Weights& wx, const simd::Horizont
     }
 }
 
+// Buffers live per thread for the whole job: fresh multi-MiB blocks per block of rows cost
+// a page fault per 4 KiB (a third of the run time of wide kernels).
+template <class T>
+struct Scratch {
+    std::vector<int> need;
+    std::vector<T> in;
+    std::vector<T, NoFill<T>> rows, lo, hi, res, olo, ohi;
+    std::vector<Acc, NoFill<Acc>> out;
+};
+
+// The input rows that output rows y0 .. y1 - 1 read, sorted, each once.
+void rows_needed(const Weights& wy, int y0, int y1, std::vector<int>& need) {
+    need.clear();
+    for (int y = y0; y < y1; ++y)
+        for (int t = 0; t < wy.taps; ++t)
+            if (wy.index[std::size_t(y) * wy.taps + t] >= 0) need.push_back(wy.index[std::size_t(y) * wy.taps + t]);
+    std::sort(need.begin(), need.end());
+    need.erase(std::unique(need.begin(), need.end()), need.end());
+}
+
+// The two passes are kept out of line ([[gnu::noinline]]): a split whose passes the compiler
+// inlined back into one function made mkmip on a 4096² image 28% slower.
+
+// Horizontal pass: needed input row need[r] filtered into slot r of sc.rows (with its
+// footprint's range in lo/hi when clamping); slot need.size() is the black row.
+template <class T, int NC>
+[[gnu::noinline]] void horizontal_pass(const ResampleJob<T>& job, const Weights& wx, const simd::HorizontalTaps* fast,
+                                       Scratch<T>& sc) {
+    const int nc = job.nc, mw = job.mw;
+    const std::size_t out_row = std::size_t(mw) * nc;
+    const bool clamp = job.clamp_to_range;
+    const std::vector<int>& need = sc.need;
+    std::vector<T>& in = sc.in;  // load() writes nw pixels; the black pixel and padding stay 0
+    if (in.empty()) in.assign((std::size_t(job.nw) + 1) * nc + 1, T(0));
+    // Rows are written by filter_row; only the last (black) row needs its zeros.
+    auto& rows = sc.rows;
+    auto& lo = sc.lo;
+    auto& hi = sc.hi;
+    rows.resize((need.size() + 1) * out_row);
+    std::fill(rows.end() - std::ptrdiff_t(out_row), rows.end(), T(0));
+    if (clamp) {
+        lo.resize((need.size() + 1) * out_row);
+        hi.resize((need.size() + 1) * out_row);
+        std::fill(lo.end() - std::ptrdiff_t(out_row), lo.end(), T(0));
+        std::fill(hi.end() - std::ptrdiff_t(out_row), hi.end(), T(0));
+    }
+    for (std::size_t r = 0; r < need.size(); ++r) {
+        job.load(need[r], in.data());
+        filter_row<T, NC>(in.data(), nc, wx, fast, job.nw, mw, rows.data() + r * out_row,
+                          clamp ? lo.data() + r * out_row : nullptr, clamp ? hi.data() + r * out_row : nullptr);
+    }
+}
+
+// Vertical pass: output rows y0 .. y1 - 1 combined from the filtered rows (clamped to their
+// footprint's range when asked) and stored.
+template <class T>
+[[gnu::noinline]] void vertical_pass(const ResampleJob<T>& job, const Weights& wy, int y0, int y1, Scratch<T>& sc) {
+    const std::size_t out_row = std::size_t(job.mw) * job.nc;
+    const bool clamp = job.clamp_to_range;
+    const std::vector<int>& need = sc.need;
+    const auto& rows = sc.rows;
+    const auto& lo = sc.lo;
+    const auto& hi = sc.hi;
+    auto& out = sc.out;
+    auto& res = sc.res;
+    auto& olo = sc.olo;
+    auto& ohi = sc.ohi;
+    out.resize(out_row);
+    res.resize(out_row);
+    olo.resize(clamp ? out_row : 0);
+    ohi.resize(clamp ? out_row : 0);
+    const Acc* wt = weights_of(wy);
+    for (int y = y0; y < y1; ++y) {
+        std::fill(out.begin(), out.end(), Acc(0));
+        if (clamp) {
+            std::fill(olo.begin(), olo.end(), std::numeric_limits<T>::max());
+            std::fill(ohi.begin(), ohi.end(), std::numeric_limits<T>::lowest());
+        }
+        for (int t = 0; t < wy.taps; ++t) {
+            const int iy = wy.index[std::size_t(y) * wy.taps + t];
+            const Acc w = wt[std::size_t(y) * wy.taps + t];
+            if (w == 0) continue;
+            const std::size_t slot =
+                iy < 0 ? need.size() : std::size_t(std::lower_bound(need.begin(), need.end(), iy) - need.begin());
+            const T* src = rows.data() + slot * out_row;
+            for (std::size_t i = 0; i < out_row; ++i) out[i] += w * src[i];
+            if (clamp) {
+                const T* l = lo.data() + slot * out_row;
+                const T* h = hi.data() + slot * out_row;
+                for (std::size_t i = 0; i < out_row; ++i) {
+                    olo[i] = std::min(olo[i], l[i]);
+                    ohi[i] = std::max(ohi[i], h[i]);
+                }
+            }
+        }
+        for (std::size_t i = 0; i < out_row; ++i) res[i] = T(out[i]);
+        if (clamp)
+            for (std::size_t i = 0; i < out_row; ++i) res[i] = std::clamp(res[i], olo[i], ohi[i]);
+        job.store(y, res.data());
+    }
+}
+
 template <class T, int NC>
 void run(const ResampleJob<T>& job) {
     const Weights wx = resample_weights(job.nw, job.mw, job.kernel, job.wrap.s);
     const Weights wy = resample_weights(job.nh, job.mh, job.kernel, job.wrap.t);
     std::optional<simd::HorizontalTaps> fast;
     if (std::is_same_v<T, float> && (NC == 3 || NC == 4) && wx.taps > 1 && simd::available()) fast.emplace(wx, job.nw);
-    const int nc = job.nc, mw = job.mw;
-    const std::size_t out_row = std::size_t(mw) * nc;
-    const bool clamp = job.clamp_to_range;
+    const std::size_t out_row = std::size_t(job.mw) * job.nc;
     // Blocks of output rows sized so one block's input rows are a few MiB.
     const int block = std::max(1, std::min(64, int((8u << 20) / (sizeof(T) * (out_row + 1) * std::max(1, wy.taps)))));
-    // Buffers live per thread for the whole job: fresh multi-MiB blocks per block of rows cost
-    // a page fault per 4 KiB (a third of the run time of wide kernels).
-    struct Scratch {
-        std::vector<int> need;
-        std::vector<T> in;
-        std::vector<T, NoFill<T>> rows, lo, hi, res, olo, ohi;
-        std::vector<Acc, NoFill<Acc>> out;
-    };
-    tbb::enumerable_thread_specific<Scratch> scratch;
+    tbb::enumerable_thread_specific<Scratch<T>> scratch;
     tbb::parallel_for(0, (job.mh + block - 1) / block, [&](int b) {
-        Scratch& sc = scratch.local();
+        Scratch<T>& sc = scratch.local();
         const int y0 = b * block, y1 = std::min(job.mh, y0 + block);
-        std::vector<int>& need = sc.need;
-        need.clear();
-        for (int y = y0; y < y1; ++y)
-            for (int t = 0; t < wy.taps; ++t)
-                if (wy.index[std::size_t(y) * wy.taps + t] >= 0) need.push_back(wy.index[std::size_t(y) * wy.taps + t]);
-        std::sort(need.begin(), need.end());
-        need.erase(std::unique(need.begin(), need.end()), need.end());
-        std::vector<T>& in = sc.in;  // load() writes nw pixels; the black pixel and padding stay 0
-        if (in.empty()) in.assign((std::size_t(job.nw) + 1) * nc + 1, T(0));
-        // Rows are written by filter_row; only the last (black) row needs its zeros.
-        auto& rows = sc.rows;
-        auto& lo = sc.lo;
-        auto& hi = sc.hi;
-        rows.resize((need.size() + 1) * out_row);
-        std::fill(rows.end() - std::ptrdiff_t(out_row), rows.end(), T(0));
-        if (clamp) {
-            lo.resize((need.size() + 1) * out_row);
-            hi.resize((need.size() + 1) * out_row);
-            std::fill(lo.end() - std::ptrdiff_t(out_row), lo.end(), T(0));
-            std::fill(hi.end() - std::ptrdiff_t(out_row), hi.end(), T(0));
-        }
-        for (std::size_t r = 0; r < need.size(); ++r) {
-            job.load(need[r], in.data());
-            filter_row<T, NC>(in.data(), nc, wx, fast ? &*fast : nullptr, job.nw, mw, rows.data() + r * out_row,
-                              clamp ? lo.data() + r * out_row : nullptr, clamp ? hi.data() + r * out_row : nullptr);
-        }
-        auto& out = sc.out;
-        auto& res = sc.res;
-        auto& olo = sc.olo;
-        auto& ohi = sc.ohi;
-        out.resize(out_row);
-        res.resize(out_row);
-        olo.resize(clamp ? out_row : 0);
-        ohi.resize(clamp ? out_row : 0);
-        const Acc* wt = weights_of(wy);
-        for (int y = y0; y < y1; ++y) {
-            std::fill(out.begin(), out.end(), Acc(0));
-            if (clamp) {
-                std::fill(olo.begin(), olo.end(), std::numeric_limits<T>::max());
-                std::fill(ohi.begin(), ohi.end(), std::numeric_limits<T>::lowest());
-            }
-            for (int t = 0; t < wy.taps; ++t) {
-                const int iy = wy.index[std::size_t(y) * wy.taps + t];
-                const Acc w = wt[std::size_t(y) * wy.taps + t];
-                if (w == 0) continue;
-                const std::size_t slot =
-                    iy < 0 ? need.size() : std::size_t(std::lower_bound(need.begin(), need.end(), iy) - need.begin());
-                const T* src = rows.data() + slot * out_row;
-                for (std::size_t i = 0; i < out_row; ++i) out[i] += w * src[i];
-                if (clamp) {
-                    const T* l = lo.data() + slot * out_row;
-                    const T* h = hi.data() + slot * out_row;
-                    for (std::size_t i = 0; i < out_row; ++i) {
-                        olo[i] = std::min(olo[i], l[i]);
-                        ohi[i] = std::max(ohi[i], h[i]);
-                    }
-                }
-            }
-            for (std::size_t i = 0; i < out_row; ++i) res[i] = T(out[i]);
-            if (clamp)
-                for (std::size_t i = 0; i < out_row; ++i) res[i] = std::clamp(res[i], olo[i], ohi[i]);
-            job.store(y, res.data());
-        }
+        rows_needed(wy, y0, y1, sc.need);
+        horizontal_pass<T, NC>(job, wx, fast ? &*fast : nullptr, sc);
+        vertical_pass<T>(job, wy, y0, y1, sc);
     });
 }
 
