@@ -203,90 +203,103 @@ bool unsigned_encoding(const NormalOptions& o) {
     return o.output == NormalOutput::normal && (o.encoding == NormalEncoding::unorm || o.encoding == NormalEncoding::xy);
 }
 
-}  // namespace
+// Slopes of a row into output values: bump slopes, derivatives or encoded normals.
+struct SlopeEncoder {
+    const float* h;
+    int w, nc;
+    NormalOutput output;
+    float st, vsign, off, mul;  // strength, v sign (rows run down; gl's v runs up), encoding
 
-void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wrap wrap, Image& out) {
-    const int nc = output_channels(o);
-    if (out.width() != w || out.height() != hgt || out.channels() != nc)
-        throw Error("height_to_normal: output image has the wrong shape");
-    const DerivativeTaps k = derivative_taps(o.kernel, o.sigma);
-    const float st = float(strength(o, w));
-    const float vsign = o.convention == NormalConvention::gl ? 1.f : -1.f;  // rows run down; gl's v runs up
-    const bool unsig = unsigned_encoding(o);
-    const float off = unsig ? 0.5f : 0.f, mul = unsig ? 0.5f : 1.f;
-    const bool direct = out.storage() == DataType::float32;  // write in place, no row copy
-    // Slopes of row y into p (w·nc floats). Captures by value: stores through float pointers
-    // can't alias them, so loops vectorize.
-    auto encode = [&, st, vsign, off, mul](int y, const float* __restrict gx, const float* __restrict gy,
-                                           float* __restrict p) {
+    // Normals of one row: n = (−∂h/∂u, −∂h/∂v, 1)/len with ∂h/∂v = −vsign·gy, interleaved.
+    void normals(const float* __restrict gx, const float* __restrict gy, float* __restrict p) const {
+        // Locals: stores through float pointers can't alias them, so loops vectorize.
+        const float st = this->st, vsign = this->vsign, off = this->off, mul = this->mul;
+        const int w = this->w;
+        float big = 0;  // slopes whose squares overflow float need the scaled normalization
+        for (int x = 0; x < w; ++x) big = std::max(big, std::max(std::abs(gx[x]), std::abs(gy[x])));
+        const bool safe = double(big) * std::abs(st) > 1e18;
+        thread_local std::vector<float> tmp;
+        tmp.resize(3 * std::size_t(w));
+        float* __restrict tx = tmp.data();
+        float* __restrict ty = tx + w;
+        float* __restrict tz = ty + w;
+        if (!safe) {  // the same operations as normal_row3 (normal_kernels.cpp)
+            for (int x = 0; x < w; ++x) {
+                const float nx = -st * gx[x], ny = vsign * st * gy[x];
+                const float inv = mul / std::sqrt(nx * nx + ny * ny + 1.f);
+                tx[x] = nx * inv + off, ty[x] = ny * inv + off, tz[x] = inv + off;
+            }
+        } else {
+            for (int x = 0; x < w; ++x) {
+                float nx = -st * gx[x], ny = vsign * st * gy[x];
+                const float m = std::max({std::abs(nx), std::abs(ny), 1.f}), nz = 1.f / m;
+                nx /= m, ny /= m;
+                const float inv = mul / std::sqrt(nx * nx + ny * ny + nz * nz);
+                tx[x] = nx * inv + off, ty[x] = ny * inv + off, tz[x] = nz * inv + off;
+            }
+        }
+        if (nc == 3)
+            for (int x = 0; x < w; ++x) p[3 * x] = tx[x], p[3 * x + 1] = ty[x], p[3 * x + 2] = tz[x];
+        else
+            for (int x = 0; x < w; ++x) p[2 * x] = tx[x], p[2 * x + 1] = ty[x];
+    }
+
+    // Row y's slopes into p (w·nc floats).
+    void operator()(int y, const float* __restrict gx, const float* __restrict gy, float* __restrict p) const {
+        const float st = this->st, vsign = this->vsign;
+        const int w = this->w;
         const float* hr = h + std::size_t(y) * w;
-        if (o.output == NormalOutput::bumpslopes) {
+        if (output == NormalOutput::bumpslopes) {
             for (int x = 0; x < w; ++x) {
                 const float a = st * gx[x], b = st * gy[x];
                 p[6 * x] = hr[x], p[6 * x + 1] = a, p[6 * x + 2] = b;
                 p[6 * x + 3] = a * a, p[6 * x + 4] = b * b, p[6 * x + 5] = a * b;
             }
-        } else if (o.output == NormalOutput::derivative) {
+        } else if (output == NormalOutput::derivative) {
             for (int x = 0; x < w; ++x) p[2 * x] = st * gx[x], p[2 * x + 1] = -vsign * st * gy[x];
         } else {
-            float big = 0;  // slopes whose squares overflow float need the scaled normalization
-            for (int x = 0; x < w; ++x) big = std::max(big, std::max(std::abs(gx[x]), std::abs(gy[x])));
-            const bool safe = double(big) * std::abs(st) > 1e18;
-            thread_local std::vector<float> tmp;
-            tmp.resize(3 * std::size_t(w));
-            float* __restrict tx = tmp.data();
-            float* __restrict ty = tx + w;
-            float* __restrict tz = ty + w;
-            if (!safe) {  // the same operations as normal_row3 (normal_kernels.cpp)
-                for (int x = 0; x < w; ++x) {  // n = (−∂h/∂u, −∂h/∂v, 1)/len with ∂h/∂v = −vsign·gy
-                    const float nx = -st * gx[x], ny = vsign * st * gy[x];
-                    const float inv = mul / std::sqrt(nx * nx + ny * ny + 1.f);
-                    tx[x] = nx * inv + off, ty[x] = ny * inv + off, tz[x] = inv + off;
-                }
-            } else {
-                for (int x = 0; x < w; ++x) {
-                    float nx = -st * gx[x], ny = vsign * st * gy[x];
-                    const float m = std::max({std::abs(nx), std::abs(ny), 1.f}), nz = 1.f / m;
-                    nx /= m, ny /= m;
-                    const float inv = mul / std::sqrt(nx * nx + ny * ny + nz * nz);
-                    tx[x] = nx * inv + off, ty[x] = ny * inv + off, tz[x] = nz * inv + off;
-                }
-            }
-            if (nc == 3)
-                for (int x = 0; x < w; ++x) p[3 * x] = tx[x], p[3 * x + 1] = ty[x], p[3 * x + 2] = tz[x];
-            else
-                for (int x = 0; x < w; ++x) p[2 * x] = tx[x], p[2 * x + 1] = ty[x];
+            normals(gx, gy, p);
         }
-    };
-    const std::size_t m = std::size_t(w) * nc;
-    auto store = [&](int y, const float* __restrict p) {
-        auto quantize = [&](auto* __restrict q, float scale) {  // as Image::set_row: clamp, round half up
-            for (std::size_t i = 0; i < m; ++i) q[i] = decltype(+q[0])(std::min(std::max(p[i], 0.f), 1.f) * scale + 0.5f);
-        };
-        if (out.storage() == DataType::uint8)
-            quantize(out.row<uint8_t>(y), 255.f);
-        else if (out.storage() == DataType::uint16)
-            quantize(out.row<uint16_t>(y), 65535.f);
-        else if (!direct)
-            out.set_row(y, p);
-    };
-    auto row_out = [&](int y) {
+    }
+};
+
+SlopeEncoder slope_encoder(const float* h, int w, int nc, const NormalOptions& o) {
+    const bool unsig = unsigned_encoding(o);
+    return {h, w, nc, o.output, float(strength(o, w)), o.convention == NormalConvention::gl ? 1.f : -1.f,
+            unsig ? 0.5f : 0.f, unsig ? 0.5f : 1.f};
+}
+
+// As Image::set_row: clamp, round half up.
+template <class T> void quantize(const float* __restrict p, std::size_t m, T* __restrict q, float scale) {
+    for (std::size_t i = 0; i < m; ++i) q[i] = decltype(+q[0])(std::min(std::max(p[i], 0.f), 1.f) * scale + 0.5f);
+}
+
+// Output rows: float ones written in place, others through a row buffer per thread.
+struct RowStore {
+    Image& out;
+    std::size_t m;  // floats per row
+    bool direct = out.storage() == DataType::float32;
+    float* row(int y) const {
         thread_local std::vector<float> buf;
         if (!direct) buf.resize(m);
         return direct ? out.row<float>(y) : buf.data();
-    };
-    if (k.radius != 1 || o.output != NormalOutput::normal) {
-        for_rows(h, w, hgt, k, wrap, [&](int y, const float* gx, const float* gy) {
-            float* p = row_out(y);
-            encode(y, gx, gy, p);
-            store(y, p);
-        });
-        return;
     }
-    // 3×3 normals: the fused row kernel, or the generic path for rows with huge slopes.
+    void operator()(int y, const float* __restrict p) const {
+        if (out.storage() == DataType::uint8)
+            quantize(p, m, out.row<uint8_t>(y), 255.f);
+        else if (out.storage() == DataType::uint16)
+            quantize(p, m, out.row<uint16_t>(y), 65535.f);
+        else if (!direct)
+            out.set_row(y, p);
+    }
+};
+
+// 3×3 normals: the fused row kernel, or the generic path for rows with huge slopes.
+void fused_normals(const float* h, int w, int hgt, const DerivativeTaps& k, Wrap wrap, const SlopeEncoder& encode,
+                   const RowStore& store) {
     const auto d = to_float(k.d), s = to_float(k.s);
-    const detail::NormalRow3 kr{s[0], s[1], s[2], d[0], d[1], d[2], st, vsign, off, mul,
-                                wrap_index(-1, w, wrap.s), wrap_index(w, w, wrap.s), nc};
+    const detail::NormalRow3 kr{s[0], s[1], s[2], d[0], d[1], d[2], encode.st, encode.vsign, encode.off, encode.mul,
+                                wrap_index(-1, w, wrap.s), wrap_index(w, w, wrap.s), encode.nc};
     tbb::parallel_for(tbb::blocked_range<int>(0, hgt, 8), [&](const tbb::blocked_range<int>& rr) {
         std::vector<float> vs(w + 2), vd(w + 2), gx, gy, zero(w);
         for (int y = rr.begin(); y < rr.end(); ++y) {
@@ -294,7 +307,7 @@ void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wr
                 const int yy = wrap_index(y + i, hgt, wrap.t);
                 return yy < 0 ? zero.data() : h + std::size_t(yy) * w;
             };
-            float* p = row_out(y);
+            float* p = store.row(y);
             if (!detail::normal_row3(kr, row(-1), row(0), row(1), w, vs.data(), vd.data(), p)) {
                 gx.resize(w), gy.resize(w);
                 gradient_row(h, w, hgt, y, k, d, s, wrap, zero.data(), vs.data(), vd.data(), gx.data(), gy.data());
@@ -302,6 +315,23 @@ void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wr
             }
             store(y, p);
         }
+    });
+}
+
+}  // namespace
+
+void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wrap wrap, Image& out) {
+    const int nc = output_channels(o);
+    if (out.width() != w || out.height() != hgt || out.channels() != nc)
+        throw Error("height_to_normal: output image has the wrong shape");
+    const DerivativeTaps k = derivative_taps(o.kernel, o.sigma);
+    const SlopeEncoder encode = slope_encoder(h, w, nc, o);
+    const RowStore store{out, std::size_t(w) * nc};
+    if (k.radius == 1 && o.output == NormalOutput::normal) return fused_normals(h, w, hgt, k, wrap, encode, store);
+    for_rows(h, w, hgt, k, wrap, [&](int y, const float* gx, const float* gy) {
+        float* p = store.row(y);
+        encode(y, gx, gy, p);
+        store(y, p);
     });
 }
 
