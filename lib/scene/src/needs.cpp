@@ -174,34 +174,73 @@ SolidNeeds solid_needs(const SceneFile& f, std::size_t oi, const GBuffer& g, con
 
 }  // namespace
 
-SceneNeeds scene_needs(const SceneFile& f) {
-    SceneNeeds out;
-    out.scene = f.path;
-    out.width = f.width, out.height = f.height;
-    out.method = std::string(to_string(f.sample.method));
-    std::vector<int> object;
-    const GBuffer g = rasterize_scene_file(f, &object);
-    const SampleOptions& so = f.sample;
-    for (std::size_t ti = 0; ti < f.textures.size(); ++ti) {
-        const TextureSource& src = f.textures[ti];
-        TextureNeeds n;
-        n.key = src.key;
-        n.source = src.bake ? "bake" : src.file;
-        n.slot = src.slot;
-        if (src.bake) n.width = n.height = src.bake->resolution;
-        else {
-            const ImageInfo info = probe_image(src.file);
-            n.width = info.spec.width, n.height = info.spec.height;
-        }
-        n.chain = chain_length(n.width, n.height);
+namespace {
+
+// A texture's key, source and size, and its full MIP chain.
+TextureNeeds texture_shape(const TextureSource& src) {
+    TextureNeeds n;
+    n.key = src.key;
+    n.source = src.bake ? "bake" : src.file;
+    n.slot = src.slot;
+    if (src.bake) n.width = n.height = src.bake->resolution;
+    else {
+        const ImageInfo info = probe_image(src.file);
+        n.width = info.spec.width, n.height = info.spec.height;
+    }
+    n.chain = chain_length(n.width, n.height);
+    return n;
+}
+
+// What the pixels' lookups of one texture read: texel marks per level, RIP levels per axis.
+struct Lookups {
+    Marks marks;
+    std::vector<char> rip_u, rip_v;
+    float rho_min = std::numeric_limits<float>::infinity();
+
+    Lookups(const TextureNeeds& n, Wrap wrap)
+        : marks(n.width, n.height, n.chain, wrap), rip_u(std::size_t(n.chain)), rip_v(std::size_t(n.chain)) {}
+
+    // One lookup at folded (u, v) with the pixel's derivatives, as the method samples.
+    void lookup(const SampleOptions& so, const GSample& p, float u, float v, float lod, TextureNeeds& n) {
         const int last = n.chain - 1;
-        Marks marks(n.width, n.height, n.chain, src.wrap);
-        std::vector<char> rip_u(std::size_t(n.chain)), rip_v(std::size_t(n.chain));
         const float W = float(n.width), H = float(n.height);
-        float rho_min = std::numeric_limits<float>::infinity();
-        for (std::size_t oi = 0; oi < f.objects.size(); ++oi)
-            if (f.objects[oi].index_of(src.slot) == int(ti) && (src.slot == MapSlot::bump || src.slot == MapSlot::normal))
-                n.matters = normals_matter(f, f.objects[oi]);
+        switch (so.method) {
+            case Method::nearest:
+                marks.touch(0, std::floor(u * W), std::floor(u * W), std::floor(v * H), std::floor(v * H));
+                break;
+            case Method::bilinear: marks.bilinear(0, u, v); break;
+            case Method::mip_nearest: marks.bilinear(std::min(int(lod + 0.5f), last), u, v); break;
+            case Method::trilinear: marks.trilinear(n.chain, u, v, lod); break;
+            case Method::ripmap: {
+                const RipLod r = select_rip_lod(p.d, W, H, last, last, so.lod);
+                for (int k : {int(r.u), std::min(int(r.u) + (r.u > int(r.u)), last)}) rip_u[std::size_t(k)] = 1;
+                for (int k : {int(r.v), std::min(int(r.v) + (r.v > int(r.v)), last)}) rip_v[std::size_t(k)] = 1;
+                n.rip = true;
+                break;
+            }
+            case Method::aniso: {
+                const AnisoFootprint a = aniso_footprint(p.d, W, H, last, so.max_aniso, so.lod);
+                for (int k = 0; k < a.probes; ++k) {
+                    const float t = (float(k) + 0.5f) / float(a.probes) - 0.5f;
+                    marks.trilinear(n.chain, u + t * a.du, v + t * a.dv, a.lod);
+                }
+                break;
+            }
+            case Method::ewa: ewa(marks, n.chain, so, u, v, p.d); break;
+            case Method::sat:
+            case Method::sat_tent:  // the table of level 0 sums every texel above-left of a corner
+                marks.touch(0, 0, W - 1, 0, H - 1);
+                n.sat = true;
+                break;
+        }
+    }
+
+    // Every pixel of an object that maps texture ti; counts pixels and footprints in n.
+    void replay(const SceneFile& f, std::size_t ti, const GBuffer& g, const std::vector<int>& object, TextureNeeds& n) {
+        const TextureSource& src = f.textures[ti];
+        const SampleOptions& so = f.sample;
+        const int last = n.chain - 1;
+        const float W = float(n.width), H = float(n.height);
         // Displacement: read whole when the scene loads (bumpmap.h displace), by no pixel.
         for (std::size_t i = 0; i < g.px.size() && src.slot != MapSlot::displace; ++i) {
             if (object[i] < 0) continue;
@@ -215,74 +254,79 @@ SceneNeeds scene_needs(const SceneFile& f) {
             ++n.pixels;
             if (rho < 1) ++n.magnified;
             rho_min = std::min(rho_min, rho);
-            const float lod = select_lod(rho, last, so.lod);
-            switch (so.method) {
-                case Method::nearest:
-                    marks.touch(0, std::floor(u * W), std::floor(u * W), std::floor(v * H), std::floor(v * H));
-                    break;
-                case Method::bilinear: marks.bilinear(0, u, v); break;
-                case Method::mip_nearest: marks.bilinear(std::min(int(lod + 0.5f), last), u, v); break;
-                case Method::trilinear: marks.trilinear(n.chain, u, v, lod); break;
-                case Method::ripmap: {
-                    const RipLod r = select_rip_lod(p.d, W, H, last, last, so.lod);
-                    for (int k : {int(r.u), std::min(int(r.u) + (r.u > int(r.u)), last)}) rip_u[std::size_t(k)] = 1;
-                    for (int k : {int(r.v), std::min(int(r.v) + (r.v > int(r.v)), last)}) rip_v[std::size_t(k)] = 1;
-                    n.rip = true;
-                    break;
-                }
-                case Method::aniso: {
-                    const AnisoFootprint a = aniso_footprint(p.d, W, H, last, so.max_aniso, so.lod);
-                    for (int k = 0; k < a.probes; ++k) {
-                        const float t = (float(k) + 0.5f) / float(a.probes) - 0.5f;
-                        marks.trilinear(n.chain, u + t * a.du, v + t * a.dv, a.lod);
-                    }
-                    break;
-                }
-                case Method::ewa: ewa(marks, n.chain, so, u, v, p.d); break;
-                case Method::sat:
-                case Method::sat_tent:  // the table of level 0 sums every texel above-left of a corner
-                    marks.touch(0, 0, W - 1, 0, H - 1);
-                    n.sat = true;
-                    break;
-            }
+            lookup(so, p, u, v, select_lod(rho, last, so.lod), n);
         }
-        n.footprint_min = std::isfinite(rho_min) ? rho_min : 0;
-        for (int k = 0; k < n.chain; ++k) {
-            const auto& c = marks.cols[std::size_t(k)];
-            const auto& r = marks.rows[std::size_t(k)];
-            if (c.empty()) continue;
-            LevelRegion L;
-            L.level = k, L.width = int(c.size()), L.height = int(r.size());
-            L.x0 = int(std::find(c.begin(), c.end(), 1) - c.begin());
-            L.x1 = int(c.rend() - std::find(c.rbegin(), c.rend(), 1));
-            L.y0 = int(std::find(r.begin(), r.end(), 1) - r.begin());
-            L.y1 = int(r.rend() - std::find(r.rbegin(), r.rend(), 1));
-            L.columns = std::size_t(std::count(c.begin(), c.end(), 1));
-            L.rows = std::size_t(std::count(r.begin(), r.end(), 1));
-            if (L.columns == 0 || L.rows == 0) continue;  // only black-border reads
-            n.levels.push_back(L);
-        }
-        for (int k = 0; k < n.chain; ++k) {
-            if (rip_u[std::size_t(k)]) n.rip_u[0] = n.rip_u[0] < 0 ? k : n.rip_u[0], n.rip_u[1] = k;
-            if (rip_v[std::size_t(k)]) n.rip_v[0] = n.rip_v[0] < 0 ? k : n.rip_v[0], n.rip_v[1] = k;
-        }
-        if (!n.levels.empty()) {
-            n.finest = n.levels.front().level, n.coarsest = n.levels.back().level;
-            const auto [u0, u1] = covering(marks.cols, n.finest, src.wrap.s == WrapMode::periodic);
-            const auto [v0, v1] = covering(marks.rows, n.finest, src.wrap.t == WrapMode::periodic);
-            n.region[0] = u0, n.region[1] = v0, n.region[2] = u1, n.region[3] = v1;
-            n.region_full = n.sat || (u1 - u0 >= 1 && v1 - v0 >= 1);
-        }
-        n.mip = n.coarsest > 0;
-        n.clamped = so.lod.min_lod > 0 || so.lod.max_lod < float(last);
-        n.drop_finest = n.clamped || n.finest < 0 ? 0 : n.finest;
-        if (src.bake) {
-            n.bake_resolution = level_size(src.bake->resolution, n.drop_finest, Rounding::down);
-            n.bake_octaves = bake_octaves(*src.bake, n.bake_resolution, n.bake_resolution);
-            n.bake_octaves_full = bake_octaves(*src.bake, src.bake->resolution, src.bake->resolution);
-        }
-        out.textures.push_back(n);
     }
+};
+
+// The levels read and, per level, the texel box and counts of marked columns and rows.
+void level_regions(const Marks& marks, TextureNeeds& n) {
+    for (int k = 0; k < n.chain; ++k) {
+        const auto& c = marks.cols[std::size_t(k)];
+        const auto& r = marks.rows[std::size_t(k)];
+        if (c.empty()) continue;
+        LevelRegion L;
+        L.level = k, L.width = int(c.size()), L.height = int(r.size());
+        L.x0 = int(std::find(c.begin(), c.end(), 1) - c.begin());
+        L.x1 = int(c.rend() - std::find(c.rbegin(), c.rend(), 1));
+        L.y0 = int(std::find(r.begin(), r.end(), 1) - r.begin());
+        L.y1 = int(r.rend() - std::find(r.rbegin(), r.rend(), 1));
+        L.columns = std::size_t(std::count(c.begin(), c.end(), 1));
+        L.rows = std::size_t(std::count(r.begin(), r.end(), 1));
+        if (L.columns == 0 || L.rows == 0) continue;  // only black-border reads
+        n.levels.push_back(L);
+    }
+}
+
+// What the lookups add up to: levels, RIP ranges, the uv region, what mkmip may drop, the bake.
+void summarize(const Lookups& lk, const TextureSource& src, const SampleOptions& so, TextureNeeds& n) {
+    const int last = n.chain - 1;
+    n.footprint_min = std::isfinite(lk.rho_min) ? lk.rho_min : 0;
+    level_regions(lk.marks, n);
+    for (int k = 0; k < n.chain; ++k) {
+        if (lk.rip_u[std::size_t(k)]) n.rip_u[0] = n.rip_u[0] < 0 ? k : n.rip_u[0], n.rip_u[1] = k;
+        if (lk.rip_v[std::size_t(k)]) n.rip_v[0] = n.rip_v[0] < 0 ? k : n.rip_v[0], n.rip_v[1] = k;
+    }
+    if (!n.levels.empty()) {
+        n.finest = n.levels.front().level, n.coarsest = n.levels.back().level;
+        const auto [u0, u1] = covering(lk.marks.cols, n.finest, src.wrap.s == WrapMode::periodic);
+        const auto [v0, v1] = covering(lk.marks.rows, n.finest, src.wrap.t == WrapMode::periodic);
+        n.region[0] = u0, n.region[1] = v0, n.region[2] = u1, n.region[3] = v1;
+        n.region_full = n.sat || (u1 - u0 >= 1 && v1 - v0 >= 1);
+    }
+    n.mip = n.coarsest > 0;
+    n.clamped = so.lod.min_lod > 0 || so.lod.max_lod < float(last);
+    n.drop_finest = n.clamped || n.finest < 0 ? 0 : n.finest;
+    if (src.bake) {
+        n.bake_resolution = level_size(src.bake->resolution, n.drop_finest, Rounding::down);
+        n.bake_octaves = bake_octaves(*src.bake, n.bake_resolution, n.bake_resolution);
+        n.bake_octaves_full = bake_octaves(*src.bake, src.bake->resolution, src.bake->resolution);
+    }
+}
+
+// Texture ti: its shape, whether its relief matters, and what the pixels read of it.
+TextureNeeds texture_needs(const SceneFile& f, std::size_t ti, const GBuffer& g, const std::vector<int>& object) {
+    const TextureSource& src = f.textures[ti];
+    TextureNeeds n = texture_shape(src);
+    Lookups lk(n, src.wrap);
+    for (std::size_t oi = 0; oi < f.objects.size(); ++oi)
+        if (f.objects[oi].index_of(src.slot) == int(ti) && (src.slot == MapSlot::bump || src.slot == MapSlot::normal))
+            n.matters = normals_matter(f, f.objects[oi]);
+    lk.replay(f, ti, g, object, n);
+    summarize(lk, src, f.sample, n);
+    return n;
+}
+
+}  // namespace
+
+SceneNeeds scene_needs(const SceneFile& f) {
+    SceneNeeds out;
+    out.scene = f.path;
+    out.width = f.width, out.height = f.height;
+    out.method = std::string(to_string(f.sample.method));
+    std::vector<int> object;
+    const GBuffer g = rasterize_scene_file(f, &object);
+    for (std::size_t ti = 0; ti < f.textures.size(); ++ti) out.textures.push_back(texture_needs(f, ti, g, object));
     for (std::size_t oi = 0; oi < f.objects.size(); ++oi)
         if (f.objects[oi].solid) out.solids.push_back(solid_needs(f, oi, g, object));
     return out;
