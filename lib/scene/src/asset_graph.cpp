@@ -80,6 +80,118 @@ std::string shell_quote(const std::string& s) {
     return q + "'";
 }
 
+namespace {
+
+// One texture's build: the files of its jobs and the levels mkmip keeps.
+struct TextureBuild {
+    std::string stem, out, input, table;  // mkmip makes `out` from `input`; mksat `table`
+    int finest = 0, coarsest = -1;        // -1: down to 1×1
+};
+
+// TIFF: an OpenEXR MIP file must hold every level down to 1×1, a partial chain cannot be one.
+TextureBuild levels_to_build(const TextureSource& t, const TextureNeeds& need, const AssetOptions& o,
+                             const std::string& dir) {
+    TextureBuild b;
+    b.stem = dir + "/" + file_stem(t.key), b.out = b.stem + ".tif";
+    b.input = t.file;
+    b.finest = o.full ? 0 : need.drop_finest;
+    b.coarsest = o.full ? -1 : std::max(need.coarsest, b.finest);
+    if (!o.full && need.finest < 0 && !need.rip) b.finest = b.coarsest = need.chain - 1;  // never read: 1×1
+    return b;
+}
+
+// A baked texture: bake-noise makes mkmip's input at the finest level kept.
+void add_bake(AssetGraph& g, const TextureSource& t, const TextureNeeds& need, const AssetOptions& o, TextureBuild& b) {
+    if (!t.bake) return;
+    const int res = o.full ? t.bake->resolution : need.bake_resolution;
+    b.input = b.stem + ".bake.exr";
+    g.jobs.push_back({"bake-noise", bake_args(*t.bake, res, b.input), {}, {b.input}, t.key});
+    if (b.coarsest >= 0) b.coarsest -= b.finest;  // the bake is level `finest` already
+    b.finest = 0;
+}
+
+// Normals from heights: mknormal makes mkmip's input.
+void add_normal(AssetGraph& g, const TextureSource& t, TextureBuild& b) {
+    if (t.slot != MapSlot::normal || !t.heights) return;
+    b.input = b.stem + ".normal.png";
+    g.jobs.push_back({"mknormal",
+                      {t.file, "-o", b.input, "--wrap", to_string(t.wrap), "--scale", fmt::format("{}", t.strength),
+                       "--convention", std::string(to_string(t.convention))},
+                      {t.file},
+                      {b.input},
+                      t.key});
+}
+
+void add_mkmip(AssetGraph& g, const TextureSource& t, const TextureNeeds& need, const AssetOptions& o,
+               const TextureBuild& b) {
+    std::vector<std::string> a = {b.input, "-o", b.out, "--compression", "zip", "--wrap", to_string(t.wrap), "--filter",
+                                  std::string(to_string(t.filter))};
+    // TIFF keeps no parvo: metadata, so the built entry says what channel 3 holds.
+    if (t.slot == MapSlot::normal) a.insert(a.end(), {"--normal-map", "--roughness", "length"});
+    else if (t.raw) a.insert(a.end(), {"--colorspace", "raw"});
+    if (need.rip) a.insert(a.end(), {"--layout", "rip"});
+    else {
+        if (b.finest > 0) a.insert(a.end(), {"--finest", std::to_string(b.finest)});
+        if (b.coarsest >= 0) a.insert(a.end(), {"--coarsest", std::to_string(b.coarsest)});
+        if (!o.full && !need.region_full && need.finest >= 0)
+            a.insert(a.end(), {"--region", fmt::format("{},{},{},{}", need.region[0], need.region[1],
+                                                       need.region[2], need.region[3])});
+    }
+    g.jobs.push_back({"mkmip", a, {b.input}, {b.out}, t.key});
+}
+
+// sat methods read level 0's summed-area table: mksat makes it (the same values the
+// texture's lookups read), so texrender does not sum the texture at every load.
+void add_mksat(AssetGraph& g, const SceneFile& f, const TextureSource& t, const TextureNeeds& need, TextureBuild& b) {
+    if (!need.sat || t.slot == MapSlot::normal) return;
+    b.table = b.stem + ".sat.exr";
+    std::vector<std::string> s = {b.input, "-o", b.table, "--texture", "--order",
+                                  std::to_string(sat_order(f.sample.method))};
+    if (t.raw) s.insert(s.end(), {"--colorspace", "raw"});
+    g.jobs.push_back({"mksat", s, {b.input}, {b.table}, t.key});
+}
+
+// The scene's entry now names the built file (same wrap and filter).
+void rewrite_entry(Json& entry, const TextureSource& t, const TextureBuild& b) {
+    if (t.slot == MapSlot::normal) {
+        entry.erase("heights"), entry.erase("strength");
+        entry["file"] = b.out, entry["roughness"] = "length", entry["wrap"] = to_string(t.wrap);
+    } else {
+        entry = {{"file", b.out}, {"wrap", to_string(t.wrap)}, {"filter", std::string(to_string(t.filter))}};
+        if (!b.table.empty()) entry["sat"] = b.table;
+    }
+}
+
+// Texture i's jobs, and its entry in the built scene.
+void plan_texture(AssetGraph& g, const SceneFile& f, std::size_t i, const TextureNeeds& need, const AssetOptions& o,
+                  const std::string& dir) {
+    const TextureSource& t = f.textures[i];
+    // The scene's entry for this texture, rewritten to name what the build makes.
+    const std::size_t dot = t.key.rfind('.');
+    const std::size_t lb = t.key.find('['), rb = t.key.find(']');
+    Json& material = g.scene["objects"][std::stoul(t.key.substr(lb + 1, rb - lb - 1))]["material"];
+    const std::string slot = t.key.substr(dot + 1);
+    if (!o.full && !need.matters) {  // an unlit bump or normal map changes no pixel
+        material.erase(slot);
+        return;
+    }
+    if (t.slot == MapSlot::bump || t.slot == MapSlot::displace) {
+        // Read whole and differentiated in memory (bumpmap.h): used as it is.
+        check_path(t.file);
+        material[slot]["file"] = absolute(t.file);
+        return;
+    }
+    TextureBuild b = levels_to_build(t, need, o, dir);
+    add_bake(g, t, need, o, b);
+    check_path(b.input);
+    add_normal(g, t, b);
+    add_mkmip(g, t, need, o, b);
+    add_mksat(g, f, t, need, b);
+    rewrite_entry(material[slot], t, b);
+}
+
+}  // namespace
+
 AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptions& o) {
     AssetGraph g;
     g.scene_file = absolute(f.path);
@@ -88,81 +200,7 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
     for (const std::string& p : {g.scene_file, g.bin, dir}) check_path(p);
     g.scene = f.json;
     g.scene_path = dir + "/" + fs::path(f.path).stem().string() + (o.full ? ".full" : "") + ".built.json";
-    for (std::size_t i = 0; i < f.textures.size(); ++i) {
-        const TextureSource& t = f.textures[i];
-        const TextureNeeds& need = n.textures[i];
-        // The scene's entry for this texture, rewritten to name what the build makes.
-        const std::size_t dot = t.key.rfind('.');
-        const std::size_t lb = t.key.find('['), rb = t.key.find(']');
-        Json& material = g.scene["objects"][std::stoul(t.key.substr(lb + 1, rb - lb - 1))]["material"];
-        const std::string slot = t.key.substr(dot + 1);
-        if (!o.full && !need.matters) {  // an unlit bump or normal map changes no pixel
-            material.erase(slot);
-            continue;
-        }
-        if (t.slot == MapSlot::bump || t.slot == MapSlot::displace) {
-            // Read whole and differentiated in memory (bumpmap.h): used as it is.
-            check_path(t.file);
-            material[slot]["file"] = absolute(t.file);
-            continue;
-        }
-        // TIFF: an OpenEXR MIP file must hold every level down to 1×1, a partial chain cannot be one.
-        const std::string stem = dir + "/" + file_stem(t.key), out = stem + ".tif";
-        std::string input = t.file;
-        int finest = o.full ? 0 : need.drop_finest;
-        int coarsest = o.full ? -1 : std::max(need.coarsest, finest);
-        if (!o.full && need.finest < 0 && !need.rip) finest = coarsest = need.chain - 1;  // never read: 1×1
-        if (t.bake) {
-            const int res = o.full ? t.bake->resolution : need.bake_resolution;
-            input = stem + ".bake.exr";
-            g.jobs.push_back({"bake-noise", bake_args(*t.bake, res, input), {}, {input}, t.key});
-            if (coarsest >= 0) coarsest -= finest;  // the bake is level `finest` already
-            finest = 0;
-        }
-        check_path(input);
-        if (t.slot == MapSlot::normal && t.heights) {
-            input = stem + ".normal.png";
-            g.jobs.push_back({"mknormal",
-                              {t.file, "-o", input, "--wrap", to_string(t.wrap), "--scale", fmt::format("{}", t.strength),
-                               "--convention", std::string(to_string(t.convention))},
-                              {t.file},
-                              {input},
-                              t.key});
-        }
-        std::vector<std::string> a = {input, "-o", out, "--compression", "zip", "--wrap", to_string(t.wrap), "--filter",
-                                      std::string(to_string(t.filter))};
-        // TIFF keeps no parvo: metadata, so the built entry says what channel 3 holds.
-        if (t.slot == MapSlot::normal) a.insert(a.end(), {"--normal-map", "--roughness", "length"});
-        else if (t.raw) a.insert(a.end(), {"--colorspace", "raw"});
-        if (need.rip) a.insert(a.end(), {"--layout", "rip"});
-        else {
-            if (finest > 0) a.insert(a.end(), {"--finest", std::to_string(finest)});
-            if (coarsest >= 0) a.insert(a.end(), {"--coarsest", std::to_string(coarsest)});
-            if (!o.full && !need.region_full && need.finest >= 0)
-                a.insert(a.end(), {"--region", fmt::format("{},{},{},{}", need.region[0], need.region[1],
-                                                           need.region[2], need.region[3])});
-        }
-        g.jobs.push_back({"mkmip", a, {input}, {out}, t.key});
-        // sat methods read level 0's summed-area table: mksat makes it (the same values the
-        // texture's lookups read), so texrender does not sum the texture at every load.
-        std::string table;
-        if (need.sat && t.slot != MapSlot::normal) {
-            table = stem + ".sat.exr";
-            std::vector<std::string> s = {input, "-o", table, "--texture", "--order",
-                                          std::to_string(sat_order(f.sample.method))};
-            if (t.raw) s.insert(s.end(), {"--colorspace", "raw"});
-            g.jobs.push_back({"mksat", s, {input}, {table}, t.key});
-        }
-        // The scene's entry now names the built file (same wrap and filter).
-        Json& entry = material[slot];
-        if (t.slot == MapSlot::normal) {
-            entry.erase("heights"), entry.erase("strength");
-            entry["file"] = out, entry["roughness"] = "length", entry["wrap"] = to_string(t.wrap);
-        } else {
-            entry = {{"file", out}, {"wrap", to_string(t.wrap)}, {"filter", std::string(to_string(t.filter))}};
-            if (!table.empty()) entry["sat"] = table;
-        }
-    }
+    for (std::size_t i = 0; i < f.textures.size(); ++i) plan_texture(g, f, i, n.textures[i], o, dir);
     return g;
 }
 
