@@ -19,13 +19,15 @@ endfunction()
 find_path(PARVO_DEFLATE_INCLUDE libdeflate.h REQUIRED)
 find_library(PARVO_DEFLATE_LIBRARY deflate REQUIRED)
 find_package(TIFF REQUIRED)
+# zlib (CMake's FindZLIB): PNG's deflate in bands (libdeflate cannot end a stream on a sync flush).
+find_package(ZLIB REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 
 parvo_layer(core TBB::tbb Imath::Imath fmt::fmt)
 target_include_directories(parvo_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/detail>)
 parvo_layer(io parvo_core)
 target_include_directories(parvo_io SYSTEM PRIVATE ${PARVO_DEFLATE_INCLUDE})
-target_link_libraries(parvo_io PRIVATE OpenEXR::OpenEXR TIFF::TIFF tinyobjloader::tinyobjloader)
+target_link_libraries(parvo_io PRIVATE OpenEXR::OpenEXR TIFF::TIFF ZLIB::ZLIB tinyobjloader::tinyobjloader)
 parvo_layer(pyramid parvo_core)
 parvo_layer(sat parvo_io)
 parvo_layer(normal parvo_pyramid)
@@ -61,7 +63,7 @@ target_include_directories(parvo PUBLIC ${parvo_build_includes}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Public headers include nlohmann JSON (json.h); TBB is public as tools share its thread pool.
 target_link_libraries(parvo PUBLIC TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE Imath::Imath fmt::fmt OpenEXR::OpenEXR OpenEXR::OpenEXRUtil OpenEXR::OpenEXRCore ${PARVO_DEFLATE_LIBRARY} TIFF::TIFF tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
+  PRIVATE Imath::Imath fmt::fmt OpenEXR::OpenEXR OpenEXR::OpenEXRUtil OpenEXR::OpenEXRCore ${PARVO_DEFLATE_LIBRARY} TIFF::TIFF ZLIB::ZLIB tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
 
 # libparvo_oiio.so: everything that needs OpenImageIO or OpenVDB, dlopened on first use so that
 # OpenEXR-only runs skip loading OIIO's 260 libraries (src/oiio_plugin.h). It carries its own

@@ -5,6 +5,7 @@
 #include <parvo/io.h>
 
 #include "io_internal.h"
+#include "io_png_write.h"
 #include "oiio_plugin.h"
 
 #include <fmt/format.h>
@@ -164,7 +165,8 @@ std::string identify(const std::string& path, const std::string& shown) {
     return format.empty() ? named : format;
 }
 
-// Plain PNGs are read by io_png.cpp; PARVO_PNG_OIIO forces OIIO's reader (tests compare the two).
+// Plain PNGs are read by io_png.cpp and written by io_png_write.cpp; PARVO_PNG_OIIO forces OIIO's
+// reader and writer (tests compare the two).
 bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
 
 // OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
@@ -213,7 +215,8 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
 
 void write_image_into(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
     const QuietStderr quiet;
-    detail::write_oiio(file, shown, img, opt);
+    // .png: parvo's parallel writer (io_png_write.h) unless PARVO_PNG_OIIO or it declines.
+    if (!own_png() || !detail::write_png(file, shown, img, opt)) detail::write_oiio(file, shown, img, opt);
 }
 
 void write_tiled_oiio(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
@@ -224,8 +227,7 @@ void write_tiled_oiio(const std::string& file, const std::string& shown, const s
 
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt) {
     AtomicOutput out(path, opt.format.empty() ? "exr" : opt.format);
-    const QuietStderr quiet;
-    detail::write_oiio(out.path(), path == "-" ? "<stdout>" : path, img, opt);
+    write_image_into(out.path(), path == "-" ? "<stdout>" : path, img, opt);
     out.commit();
 }
 
