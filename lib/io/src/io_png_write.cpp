@@ -5,8 +5,9 @@
 // zlib stream whose Adler-32 is combined from theirs, as pigz does.
 //
 // Library: zlib. ISA-L's igzip (Debian's libisal-dev 2.30) deflated filtered rows 3x faster than
-// zlib's run-length strategy but 7% (16-bit normals) to 49% (smooth ones) larger, and larger
-// than OIIO's files; zlib's Z_RLE was 1-2% smaller than OIIO's level 6 at 1/6-1/17 of its CPU.
+// zlib's run-length strategy but, at its best level, 7% (detailed 16-bit normals) to 50% (smooth
+// ones) larger, larger than OIIO's files too; Z_RLE came out 1-1.5% smaller than OIIO's level 6
+// at 1/8-1/17 of its time (docs/pipelines.md has the table).
 #include "io_png_write.h"
 
 #include "band_pipeline.h"
