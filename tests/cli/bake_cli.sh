@@ -88,7 +88,7 @@ expect 1 "missing.obj" "$bin/bake-noise" --mesh missing.obj -o x.png
 expect 1 "nodir" "$bin/bake-noise" -o nodir/x.png
 [ ! -e x.png ] || fail "a failed run left its output"
 ls -a | grep -q "parvo-tmp" && fail "temporary files left behind"
-"$bin/bake-noise" --help | grep -q -- "--pattern" || fail "--help"
+"$bin/bake-noise" --help >help.txt 2>&1 && grep -q -- "--pattern" help.txt || fail "--help"  # a file: grep -q would close a pipe early (SIGPIPE)
 "$bin/bake-marble" --version | grep -q "parvo" || fail "--version"
 # The README's pictures in data/ are made by scripts/demo.d/60-solid.sh: the same bits today.
 src=${PARVO_SOURCE_DIR:?}

@@ -88,6 +88,6 @@ oiiotool --pattern constant:color=1 300x300 1 -d uint16 -o big.png || fail "cann
 grep -q "mksat: warning: .*wrap" warn.txt || fail "no wrap warning: $(cat warn.txt)"
 "$bin" big.png -o big.exr --mode exact32 -q 2>warn.txt || fail "exact32 big quiet"
 [ ! -s warn.txt ] || fail "--quiet printed: $(cat warn.txt)"
-"$bin" --help | grep -q "exact128" || fail "--help lacks the modes"
+"$bin" --help >help.txt 2>&1 && grep -q "exact128" help.txt || fail "--help lacks the modes"
 "$bin" --version | grep -q "mksat (parvo)" || fail "--version"
 echo "mksat_cli: ok"

@@ -257,7 +257,9 @@ TEST_CASE("PNG: files OIIO writes are read on the fast path", "[io][png]") {
                 Image img = test::random_image(61, 17, c, t, unsigned(c));
                 img.spec().colorspace = cs;
                 const std::string path = (dir / "w.png").string();
+                ::setenv("PARVO_PNG_OIIO", "1", 1);  // OIIO's writer, not parvo's (png_write_test has that)
                 write_image(path, img);
+                ::unsetenv("PARVO_PNG_OIIO");
                 REQUIRE(detail::read_png(path, path, ReadOptions{}));
                 require_same_as_oiio(path);
             }
