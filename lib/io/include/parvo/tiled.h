@@ -26,7 +26,7 @@ namespace parvo {
 
 struct TiledOptions {
     std::optional<DataType> type;  // default: each level's original type
-    std::string compression;       // "" = zip for EXR, none for TIFF
+    std::string compression;       // "" = zip (EXR, TIFF)
     int tile = 64;
 };
 

@@ -33,7 +33,7 @@ Layout layout_for_path(const std::string& path);
 struct TextureWriteOptions {
     Layout layout = Layout::mip;
     std::optional<DataType> type;  // default: the levels' original type
-    std::string compression;       // "" = zip for EXR, none for TIFF
+    std::string compression;       // "" = zip (EXR, TIFF)
     int tile = 64;
     std::string format;            // extension for "-" (standard output)
 };
