@@ -40,7 +40,7 @@ std::map<std::string, std::string> mip_attributes(const Pyramid& p, const std::s
 TiledOptions tiled(const TextureWriteOptions& o) {
     TiledOptions t;
     t.type = o.type;
-    t.compression = o.compression;
+    t.compression = o.compression.empty() ? "zip" : o.compression;  // parvo's writers and OIIO's alike
     t.tile = o.tile;
     return t;
 }
