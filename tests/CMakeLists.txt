@@ -1,4 +1,5 @@
 find_package(Catch2 REQUIRED)
+find_package(TIFF REQUIRED)
 include(Catch)
 
 # Unit tests: one Catch2 executable from every tests/unit/*_test.cpp.
@@ -6,8 +7,9 @@ file(GLOB parvo_unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/
 add_executable(parvo_tests unit/main.cpp ${parvo_unit_sources})
 # lib/io/src: unit tests of internal pieces (the PNG reader against OIIO's).
 target_include_directories(parvo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${PROJECT_SOURCE_DIR}/lib/io/src)
-# OIIO only to fabricate inputs parvo cannot write itself (signed TIFFs, deep EXRs).
-target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt OpenImageIO::OpenImageIO)
+# OIIO only to fabricate inputs parvo cannot write itself (signed TIFFs, deep EXRs); libtiff to
+# write the TIFF variants the reader is checked on.
+target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt OpenImageIO::OpenImageIO TIFF::TIFF)
 target_compile_definitions(parvo_tests PRIVATE
   PARVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PARVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 

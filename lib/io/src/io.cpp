@@ -1,5 +1,5 @@
 // Image I/O through OpenImageIO (the plugin, oiio_plugin.h; OpenEXR through OpenEXR's core,
-// io_exr.cpp), with the guards
+// io_exr.cpp; plain PNG and common TIFF through io_png.cpp and io_tiff_read.cpp), with the guards
 // asset builds need: the contents decide the reader, sizes are checked against the memory cap before allocation,
 // and every output goes through AtomicOutput.
 #include <parvo/io.h>
@@ -140,11 +140,13 @@ void check_readable(const std::string& path, const std::string& shown) {
     if (st.st_size == 0) throw Error(shown, "empty file");
 }
 
-// The format an extension names. OpenEXR's own needs no OIIO (no plugin load for EXR-only runs).
+// The format an extension names. OpenEXR's, PNG's and TIFF's need no OIIO (no plugin load for
+// runs that read only those); TIFF's are OIIO's list for its TIFF reader.
 std::string format_named(const std::string& ext) {
     if (ext.empty()) return "";
     if (ext == "exr" || ext == "sxr" || ext == "mxr") return "openexr";
     if (ext == "png") return "png";
+    if (ext == "tif" || ext == "tiff" || ext == "tx" || ext == "env" || ext == "sm" || ext == "vsm") return "tiff";
     return detail::oiio().format_for_extension(ext);
 }
 
@@ -168,6 +170,18 @@ std::string identify(const std::string& path, const std::string& shown) {
 // Plain PNGs are read by io_png.cpp and written by io_png_write.cpp; PARVO_PNG_OIIO forces OIIO's
 // reader and writer (tests compare the two).
 bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
+bool own_tiff() { return !std::getenv("PARVO_TIFF_OIIO"); }  // likewise for TIFF (io_tiff_write.cpp)
+
+// TIFF is read by io_tiff_read.cpp unless PARVO_TIFF_OIIO (own_tiff) or it declines. Its errors
+// name `shown` already; only an allocation failure needs wording.
+template <class F>
+auto tiff_call(const std::string& shown, F f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const std::bad_alloc&) {
+        throw Error(shown, "out of memory while reading it");
+    }
+}
 
 // OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
 template <class F>
@@ -196,6 +210,9 @@ ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
         if (own_png())
             if (auto info = detail::probe_png(source.path(), source.shown(), opt)) return *info;
     }
+    if (format == "tiff" && own_tiff())
+        if (auto info = tiff_call(source.shown(), [&] { return detail::probe_tiff(source.path(), source.shown(), opt); }))
+            return *info;
     return detail::oiio().probe(source.path(), source.shown(), format, opt);
 }
 
@@ -210,6 +227,9 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
             if (auto img = detail::read_png(source.path(), shown, opt)) return std::move(*img);
         check_png_chunks(source.path(), shown);
     }
+    if (format == "tiff" && own_tiff())
+        if (auto img = tiff_call(shown, [&] { return detail::read_tiff(source.path(), shown, opt); }))
+            return std::move(*img);
     return detail::oiio().read(source.path(), shown, format, opt);
 }
 

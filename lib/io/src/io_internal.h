@@ -58,6 +58,11 @@ ColorSpace colorspace_from_name(std::string cs, DataType original, const std::st
 std::optional<ImageInfo> probe_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
 std::optional<Image> read_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
 
+// TIFF through libtiff, strips or tiles decoded in parallel (io_tiff_read.cpp); nullopt: a kind
+// only OIIO reads as parvo expects (palette, CMYK, signed, odd depths, unknown tags, ...).
+std::optional<ImageInfo> probe_tiff(const std::string& path, const std::string& shown, const ReadOptions& opt);
+std::optional<Image> read_tiff(const std::string& path, const std::string& shown, const ReadOptions& opt);
+
 // String metadata to write into an EXR header: without the attributes the writer sets itself.
 std::map<std::string, std::string> metadata_attributes(const std::map<std::string, std::string>& attrs);
 

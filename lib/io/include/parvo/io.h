@@ -1,7 +1,9 @@
 // parvo/io.h — reading and writing images, atomically, within a memory budget. (layer: io)
 //
 // Every format OpenImageIO reads or writes (EXR, TIFF, PNG, JPEG, HDR, ...) goes through here;
-// nothing else in the library touches files.
+// nothing else in the library touches files. OpenEXR, plain PNG and common TIFF (8/16/32-bit
+// unsigned or float samples, grey or RGB, uncompressed, LZW, deflate or PackBits) are read
+// without OIIO, with the same pixels, spec and metadata; the rest through OIIO.
 //
 //   parvo::Image img = parvo::read_image("in.png");          // 8-bit PNG -> ColorSpace::srgb
 //   parvo::ReadOptions ro;  ro.colorspace = parvo::ColorSpace::raw;   // heights, normals
