@@ -307,7 +307,7 @@ TEST_CASE("TIFF: alpha, windows and string tags give OIIO's spec and metadata", 
     }
 }
 
-TEST_CASE("TIFF: MIP files from write_tiled_tiff and from OIIO read level by level", "[io][tiff]") {
+TEST_CASE("TIFF: MIP files from write_tiled_tiff read level by level", "[io][tiff]") {
     const auto dir = test::temp_dir("tiff_read_mip");
     const std::string path = (dir / "m.tx").string();
     for (DataType type : {DataType::uint8, DataType::uint16, DataType::half, DataType::float32})
@@ -340,6 +340,43 @@ TEST_CASE("TIFF: MIP files from write_tiled_tiff and from OIIO read level by lev
                 CHECK_FALSE(detail::read_tiff(path, path, past));  // OIIO's "has no MIP level"
                 require_same_as_oiio(path, past);
             }
+}
+
+TEST_CASE("TIFF: MIP files OIIO writes (as maketx does) read level by level", "[io][tiff]") {
+    const auto dir = test::temp_dir("tiff_read_oiio_mip");
+    const std::string path = (dir / "o.tx").string();
+    using OIIO::TypeDesc;
+    for (TypeDesc t : {TypeDesc::UINT8, TypeDesc::UINT16, TypeDesc::FLOAT})
+        for (int c : {1, 2, 4}) {
+            CAPTURE(t.c_str(), c);
+            auto out = OIIO::ImageOutput::create(path);
+            REQUIRE(out);
+            int levels = 0;  // subimages of a "textureformat" file, which OIIO reads as MIP levels
+            for (int s = 45; s >= 1; s /= 2, ++levels) {
+                OIIO::ImageSpec spec(s, std::max(1, s / 3), c, t);
+                spec.tile_width = spec.tile_height = 16;
+                spec.attribute("textureformat", "Plain Texture");
+                spec.attribute("compression", "zip");
+                spec.attribute("oiio:AverageColor", "0.5,0.5");
+                spec.attribute("oiio:ColorSpace", c == 4 ? "sRGB" : "Linear");
+                std::vector<unsigned char> px(spec.image_bytes());
+                std::mt19937 rng(unsigned(s + c));
+                for (auto& b : px) b = (unsigned char)(rng() & 0x3f);
+                const bool opened = out->open(path, spec, levels ? OIIO::ImageOutput::AppendSubimage : OIIO::ImageOutput::Create);
+                CAPTURE(out->geterror());
+                REQUIRE(opened);
+                REQUIRE(out->write_image(t, px.data()));
+            }
+            REQUIRE(out->close());
+            require_same_probe(path);
+            for (int m = 0; m <= levels; ++m) {  // and one past the last: OIIO's error
+                CAPTURE(m);
+                ReadOptions r;
+                r.miplevel = m;
+                CHECK(bool(detail::read_tiff(path, path, r)) == (m < levels));
+                require_same_as_oiio(path, r);
+            }
+        }
 }
 
 TEST_CASE("TIFF: files OIIO writes are read on the fast path", "[io][tiff]") {
