@@ -429,6 +429,9 @@ TEST_CASE("TIFF: kinds only OIIO reads are declined and still read", "[io][tiff]
          }},
         {"XMP", [](Tiff& t) { t.more = [](TIFF* tif) { TIFFSetField(tif, TIFFTAG_XMLPACKET, uint32_t(3), "<a>"); }; }},
         {"a shadow map", [](Tiff& t) { t.tile = 16, t.strings = {{TIFFTAG_PIXAR_TEXTUREFORMAT, "Shadow"}}; }},
+        {"positions from OIIO before 1.8.3", [](Tiff& t) {
+             t.xpos = 3, t.xres = 2, t.strings = {{TIFFTAG_SOFTWARE, "OpenImageIO 1.7.2 : old"}};
+         }},
     };
     for (auto& [name, make] : cases) {
         CAPTURE(name);
@@ -440,6 +443,17 @@ TEST_CASE("TIFF: kinds only OIIO reads are declined and still read", "[io][tiff]
         CHECK_FALSE(detail::read_tiff(path, path, ReadOptions{}));
         CHECK_FALSE(detail::probe_tiff(path, path, ReadOptions{}));
         require_same_as_oiio(path);
+    }
+    SECTION("Exif entries beyond ColorSpace are OIIO's metadata") {
+        const Image img = test::random_image(20, 20, 3, DataType::uint8, 3);
+        TiledOptions o;
+        o.tile = 16;
+        write_tiled_tiff(path, path, {&img}, {{"oiio:ColorSpace", "sRGB"}, {"Exif:ImageUniqueID", "abc"}}, o, true);
+        CHECK_FALSE(detail::read_tiff(path, path, ReadOptions{}));
+        require_same_as_oiio(path);
+        write_tiled_tiff(path, path, {&img}, {{"oiio:ColorSpace", "sRGB"}}, o, true);
+        REQUIRE(detail::read_tiff(path, path, ReadOptions{}));
+        CHECK(require_same_as_oiio(path).spec().colorspace == ColorSpace::srgb);
     }
     SECTION("a second page: read as OIIO reads it; the count is OIIO's to probe") {
         Tiff t, u;
