@@ -172,17 +172,6 @@ std::string identify(const std::string& path, const std::string& shown) {
 bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
 bool own_tiff() { return !std::getenv("PARVO_TIFF_OIIO"); }  // likewise for TIFF (io_tiff_write.cpp)
 
-// TIFF is read by io_tiff_read.cpp unless PARVO_TIFF_OIIO (own_tiff) or it declines. Its errors
-// name `shown` already; only an allocation failure needs wording.
-template <class F>
-auto tiff_call(const std::string& shown, F f) -> decltype(f()) {
-    try {
-        return f();
-    } catch (const std::bad_alloc&) {
-        throw Error(shown, "out of memory while reading it");
-    }
-}
-
 // OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
 template <class F>
 auto exr_call(const std::string& path, const std::string& shown, F f) -> decltype(f()) {
@@ -192,6 +181,17 @@ auto exr_call(const std::string& path, const std::string& shown, F f) -> decltyp
         const std::string what = e.what();
         const std::string reason = what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
         throw Error(shown, detail::one_line(reason, path, shown), e.remedy());
+    } catch (const std::bad_alloc&) {
+        throw Error(shown, "out of memory while reading it");
+    }
+}
+
+// TIFF is read by io_tiff_read.cpp unless PARVO_TIFF_OIIO (own_tiff) or it declines. Its errors
+// name `shown` already; only an allocation failure needs wording.
+template <class F>
+auto tiff_call(const std::string& shown, F f) -> decltype(f()) {
+    try {
+        return f();
     } catch (const std::bad_alloc&) {
         throw Error(shown, "out of memory while reading it");
     }

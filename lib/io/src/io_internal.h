@@ -50,6 +50,11 @@ std::vector<int> standard_channel_order(const std::vector<std::string>& names);
 ImageInfo probe_exr(const std::string& path, const ReadOptions& opt);
 Image read_exr(const std::string& path, const ReadOptions& opt);
 
+// TIFF through libtiff, strips or tiles decoded in parallel (io_tiff_read.cpp); nullopt: a kind
+// only OIIO reads as parvo expects (palette, CMYK, signed, odd depths, unknown tags, ...).
+std::optional<ImageInfo> probe_tiff(const std::string& path, const std::string& shown, const ReadOptions& opt);
+std::optional<Image> read_tiff(const std::string& path, const std::string& shown, const ReadOptions& opt);
+
 // What a file's "oiio:ColorSpace" name means; without a known name, 8-bit PNG, JPEG, BMP, Targa
 // and GIF are sRGB and everything else linear.
 ColorSpace colorspace_from_name(std::string cs, DataType original, const std::string& format);
@@ -57,11 +62,6 @@ ColorSpace colorspace_from_name(std::string cs, DataType original, const std::st
 // Plain 8/16-bit PNGs without OIIO (io_png.cpp); nullopt: not one, or damaged (OIIO decides).
 std::optional<ImageInfo> probe_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
 std::optional<Image> read_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
-
-// TIFF through libtiff, strips or tiles decoded in parallel (io_tiff_read.cpp); nullopt: a kind
-// only OIIO reads as parvo expects (palette, CMYK, signed, odd depths, unknown tags, ...).
-std::optional<ImageInfo> probe_tiff(const std::string& path, const std::string& shown, const ReadOptions& opt);
-std::optional<Image> read_tiff(const std::string& path, const std::string& shown, const ReadOptions& opt);
 
 // String metadata to write into an EXR header: without the attributes the writer sets itself.
 std::map<std::string, std::string> metadata_attributes(const std::map<std::string, std::string>& attrs);
