@@ -62,7 +62,7 @@ void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
         ->check(parvo::cli::finite_range(1e-6, 1 - 1e-6));
     app.add_option("-d,--type", type, "Output data type: uint8, uint16, uint32, half, float (default: input's)")
         ->check(CLI::IsMember({"uint8", "uint16", "uint32", "half", "float"}));
-    app.add_option("--compression", o.write.compression, "Compression (EXR: zip, piz, none, ...; TIFF: zip, zip:1 ... zip:9, lzw, none; PNG: zip, zip:1 ... zip:9, none)");
+    parvo::cli::add_compression(app, o.write.compression);
     app.add_option("--tile", o.write.tile, "Tile size in texels (default: 64)")->check(CLI::Range(8, 4096));
     app.add_option("--finest", o.pyramid.finest, "Finest level to keep (default: 0)")->check(CLI::Range(0, 30));
     app.add_option("--coarsest", o.pyramid.coarsest, "Coarsest level to keep (default: down to 1x1)")

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
                            "Warn when one height quantization step tilts the normal more than this (degrees; "
                            "default: 1)")
                 ->check(parvo::cli::finite_range(0, 90));
-            app.add_option("--compression", o.write.compression, "Compression (EXR: zip, piz, none, ...; PNG: zip, zip:1 ... zip:9, none)");
+            parvo::cli::add_compression(app, o.write.compression);
             parvo::cli::add_format(app, o.write.format, "exr");
             parvo::cli::add_enum(app, "--fixnan", o.fix_nan, "Repair non-finite heights (none: refuse them)");
             parvo::cli::add_max_memory(app, c, "inputs");

@@ -118,7 +118,7 @@ void add_bake_options(CLI::App& app, Common& c, BakeFront& f, BakeTool tool) {
            "-d,--type", [&f](const std::string& s) { f.job.type = parse_enum<DataType>(s); },
            "Data type {" + enum_choice_list<DataType>() + "} (default: uint8; uint16 for TIFF, half for EXR, float for VDB)")
         ->type_name("NAME");
-    app.add_option("--compression", f.job.compression, "Image compression (EXR: zip, piz, ...; TIFF: zip, lzw)");
+    add_compression(app, f.job.compression);
     add_format(app, f.job.format, "png");
     add_max_memory(app, c, "resolutions");
     add_threads(app, c);

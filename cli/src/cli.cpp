@@ -121,6 +121,33 @@ CLI::Option* add_format(CLI::App& app, std::string& ext, const std::string& fall
         ->type_name("EXT");
 }
 
+void add_compression(CLI::App& app, std::string& out) {
+    struct Choice {
+        std::string name;
+        int level = 0;
+    };
+    auto ch = std::make_shared<Choice>();
+    auto combine = [ch, &out] {
+        if (ch->level == 0) return void(out = ch->name);
+        if (ch->name.find(':') != std::string::npos)
+            throw CLI::ValidationError("--compression-level", "the level is already in --compression " + ch->name);
+        if (ch->name == "none" || ch->name == "lzw" || ch->name == "piz" || ch->name == "rle")
+            throw CLI::ValidationError("--compression-level", ch->name + " has no compression level");
+        out = (ch->name.empty() ? "zip" : ch->name) + ":" + std::to_string(ch->level);
+    };
+    app.add_option_function<std::string>(
+           "--compression", [ch, combine](const std::string& v) { ch->name = v, combine(); },
+           "Compression (EXR: zip, zips, piz, dwaa, none, ...; TIFF: zip, lzw, none; PNG: zip, none; "
+           "default: zip, none to '-')")
+        ->type_name("NAME");
+    app.add_option_function<int>(
+           "--compression-level", [ch, combine](int v) { ch->level = v, combine(); },
+           "Compression level where the codec has one (zip: 1 fastest ... 9 smallest; default: TIFF 6, EXR 4, "
+           "PNG run-length)")
+        ->type_name("N")
+        ->check(CLI::Range(1, 100));
+}
+
 void finish(const Common& c, const JobResult& r) {
     for (const Warning& w : r.warnings) warn(c, w.message);
     if (!c.report.empty()) write_report(g_tool, r, c.report);

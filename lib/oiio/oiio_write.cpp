@@ -120,7 +120,9 @@ void write_oiio_unguarded(const std::string& file, const std::string& shown, con
         spec.tile_width = opt.tile_width;
         spec.tile_height = opt.tile_height > 0 ? opt.tile_height : opt.tile_width;
     }
-    const bool proxied = out->supports("ioproxy") && out->set_ioproxy(&proxy);
+    // Not for TIFF: libtiff sees its own short writes, and through the proxy OIIO 2.4 pointed the
+    // header of a TIFF with an Exif block (every sRGB one) at that block: an unreadable file.
+    const bool proxied = std::string(out->format_name()) != "tiff" && out->supports("ioproxy") && out->set_ioproxy(&proxy);
     if (!proxied) proxy.close();  // this writer opens the path itself
     auto written = [&] {
         if (proxied && proxy.error_number()) throw Error(shown, std::strerror(proxy.error_number()));

@@ -35,6 +35,10 @@ mknormal|--type int8|uint8,uint16,half,float
 mknormal|--max-memory lots|memory size
 mknormal|--check-analytic|needs --report
 mknormal|--bogus|bogus
+mknormal|--compression none --compression-level 3|none has no compression level
+mknormal|--compression zip:3 --compression-level 3|already in --compression
+mknormal|--compression-level 0|not in range
+mkmip|--compression-level 3 --compression lzw|lzw has no compression level
 texrender|--method magic|trilinear
 texrender|--lod-bias nan|not finite
 texrender|--lod-bias 1e9|outside

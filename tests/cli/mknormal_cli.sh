@@ -32,6 +32,15 @@ expect_status 0 mknormal -q "$T/h8.png" -o "$T/steep.png" --height-range 0.5 --t
 [ ! -s "$T/stderr" ] && ok || fail "-q still printed: $(cat "$T/stderr")"
 # Pipes and the report.
 cat "$T/h8.png" | mknormal - -o - --format png >"$T/piped.png" 2>"$T/stderr" && ok || fail "pipe: $(cat "$T/stderr")"
+# Between tools the stream is uncompressed unless --compression says otherwise; files get zip.
+for f in exr tif; do
+  mknormal "$T/h8.png" -o - --format $f 2>"$T/stderr" | mkmip - -o "$T/piped_$f.tx" 2>>"$T/stderr" && ok || fail "pipe $f: $(cat "$T/stderr")"
+  mknormal "$T/h8.png" -o - --format $f >"$T/stream.$f" && oiiotool --info -v "$T/stream.$f" | grep -q 'compression: "none"' &&
+    ok || fail "$f stream is compressed: $(oiiotool --info -v "$T/stream.$f" | grep compression)"
+  mknormal "$T/h8.png" -o - --format $f --compression-level 2 >"$T/stream.$f" &&
+    oiiotool --info -v "$T/stream.$f" | grep -q 'compression: "zip' && ok || fail "$f --compression-level 2 stream is not zip"
+  mknormal "$T/h8.png" -o "$T/file.$f" && oiiotool --info -v "$T/file.$f" | grep -q 'compression: "zip' && ok || fail "$f file is not zip"
+done
 expect_status 0 mknormal "$T/h16.png" -o "$T/r.png" --report "$T/r.json"
 expect_status 0 mknormal "$T/h16.png" -o "$T/r2.png" --report "$T/r2.json" --check-analytic
 grep -q '"max_direction_deg"' "$T/r2.json" && ok || fail "report lacks the analytic check"

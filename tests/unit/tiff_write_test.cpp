@@ -1,5 +1,6 @@
-// The direct libtiff MIP writer (io_tiff_write.cpp), checked through OIIO's reader: the file must
+// The direct libtiff writers (io_tiff_write.cpp), MIP and plain, checked through OIIO's reader: the file must
 // read back as one OIIO's own TIFF writer made (levels, types, tiles, alpha, maketx metadata).
+#include <parvo/io.h>
 #include <parvo/texfile.h>
 
 #include "test_util.h"
@@ -8,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
 using namespace parvo;
@@ -182,4 +184,84 @@ TEST_CASE("MIP TIFFs: doubles, partial chains, windows and refusals", "[tiff]") 
     bad.tile = 24;
     CHECK_THROWS_AS(write_pyramid((dir / "bad.tx").string(), p, bad), UsageError);
     CHECK(!std::filesystem::exists(dir / "bad.tx"));
+}
+
+namespace {
+// write_image through parvo's strip/tile writer and through OIIO's (PARVO_TIFF_OIIO).
+void write_both(const std::string& path, const Image& img, const WriteOptions& wo) {
+    write_image(path, img, wo);
+    setenv("PARVO_TIFF_OIIO", "1", 1);
+    try {
+        write_image(path + ".oiio.tif", img, wo);
+    } catch (...) {
+        unsetenv("PARVO_TIFF_OIIO");
+        throw;
+    }
+    unsetenv("PARVO_TIFF_OIIO");
+}
+}  // namespace
+
+TEST_CASE("plain TIFFs are the files OIIO's writer makes: strips, tiles, every type", "[tiff]") {
+    const auto dir = test::temp_dir("tiff-plain");
+    struct Plain {
+        int w, h, c;
+        DataType t;
+        std::string compression;
+        int tile = 0;
+        bool unassociated = false;
+    };
+    const Plain cases[] = {{300, 70, 3, DataType::uint8, ""},      {1, 1, 1, DataType::uint8, "zip"},
+                           {1, 97, 4, DataType::uint16, "", 0, true}, {97, 1, 2, DataType::float32, "zip:1"},
+                           {65, 33, 3, DataType::uint16, "lzw"},  {40, 64, 5, DataType::uint8, "none"},
+                           {33, 40, 4, DataType::half, ""},        {20, 9, 3, DataType::uint32, "zip"},
+                           {17, 65, 1, DataType::float64, "zip:9"}, {50, 50, 4, DataType::uint8, "", 32},
+                           {70, 20, 3, DataType::float32, "none", 16}, {2000, 3, 3, DataType::uint16, "deflate"}};
+    int n = 0;
+    for (const Plain& c : cases) {
+        INFO(c.w << "x" << c.h << "x" << c.c << " " << to_string(c.t) << " '" << c.compression << "' tile " << c.tile);
+        Image img = test::random_image(c.w, c.h, c.c, c.t == DataType::half ? DataType::float32 : c.t, 40 + n);
+        if (c.t == DataType::half) img = img.converted(DataType::half);
+        img.spec().original_type = c.t;
+        img.spec().colorspace = n % 3 ? ColorSpace::raw : ColorSpace::srgb;
+        if (c.c == 4 || c.c == 2) {
+            img.spec().alpha_channel = c.c - 1;
+            img.spec().alpha_premultiplied = !c.unassociated;
+        }
+        if (n % 4 == 1) {
+            img.spec().data_window = {3, 4, c.w, c.h};
+            img.spec().display_window = {0, 0, c.w + 5, c.h + 9};
+        }
+        img.spec().metadata["Software"] = "parvo test";
+        img.spec().metadata["compression"] = "lzw";  // the input's: never carried over
+        img.spec().metadata["parvo:unknown"] = "dropped by both writers";
+        WriteOptions wo;
+        wo.compression = c.compression;
+        wo.tile_width = wo.tile_height = c.tile;
+        const std::string path = (dir / ("p" + std::to_string(n++) + ".tif")).string();
+        write_both(path, img, wo);
+        check_same_as_oiio(path, path + ".oiio.tif");
+        const Image back = read_image(path);
+        const Image want = img.converted(back.storage());
+        REQUIRE(back.bytes() == want.bytes());
+        CHECK(std::memcmp(back.raw(), want.raw(), want.bytes()) == 0);
+    }
+}
+
+TEST_CASE("plain TIFFs: what only OIIO writes goes to OIIO", "[tiff]") {
+    const auto dir = test::temp_dir("tiff-plain-oiio");
+    Image img = test::random_image(40, 30, 3, DataType::uint8, 5);
+    img.spec().metadata["planarconfig"] = "separate";  // OIIO's writer splits the channels
+    const std::string path = (dir / "separate.tif").string();
+    write_image(path, img);
+    auto in = OIIO::ImageInput::open(path);
+    REQUIRE(in);
+    CHECK(in->spec().get_string_attribute("planarconfig") == "separate");
+    const Image back = read_image(path);
+    CHECK(std::memcmp(back.raw(), img.raw(), img.bytes()) == 0);
+    WriteOptions wo;
+    wo.compression = "packbits";
+    write_image(path, test::random_image(40, 30, 3, DataType::uint8, 6), wo);
+    in = OIIO::ImageInput::open(path);
+    REQUIRE(in);
+    CHECK(in->spec().get_string_attribute("compression") == "packbits");
 }

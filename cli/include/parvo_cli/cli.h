@@ -12,7 +12,7 @@
 // when the tool has that option.
 //
 // Options several tools share are added here, so they have one spelling and one meaning:
-// -q/-v (every tool), add_threads, add_max_memory, add_report, add_format. Their values land in
+// -q/-v (every tool), add_threads, add_max_memory, add_report, add_format, add_compression. Their values land in
 // Common; run() applies --threads to the whole body.
 #pragma once
 #include <parvo/enums.h>
@@ -51,6 +51,10 @@ CLI::Option* add_max_memory(CLI::App& app, Common& c, const std::string& what);
 CLI::Option* add_report(CLI::App& app, Common& c, const std::string& what);
 // --format EXT: the file format when the output is '-'.
 CLI::Option* add_format(CLI::App& app, std::string& ext, const std::string& fallback);
+// --compression NAME and --compression-level N, in either order: `out` gets the writers'
+// spelling, "zip:4" for `--compression zip --compression-level 4` (a level alone levels the
+// format's default, zip). Unset: "" (the format's default; uncompressed to '-').
+void add_compression(CLI::App& app, std::string& out);
 
 // A job's end: its warnings on stderr (unless --quiet) and, with --report, its report file.
 void finish(const Common& c, const JobResult& r);

@@ -168,6 +168,7 @@ std::string identify(const std::string& path, const std::string& shown) {
 // Plain PNGs are read by io_png.cpp and written by io_png_write.cpp; PARVO_PNG_OIIO forces OIIO's
 // reader and writer (tests compare the two).
 bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
+bool own_tiff() { return !std::getenv("PARVO_TIFF_OIIO"); }  // likewise for TIFF (io_tiff_write.cpp)
 
 // OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
 template <class F>
@@ -215,8 +216,10 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
 
 void write_image_into(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
     const QuietStderr quiet;
-    // .png: parvo's parallel writer (io_png_write.h) unless PARVO_PNG_OIIO or it declines.
-    if (!own_png() || !detail::write_png(file, shown, img, opt)) detail::write_oiio(file, shown, img, opt);
+    // .png and .tif: parvo's parallel writers unless PARVO_PNG_OIIO / PARVO_TIFF_OIIO or they decline.
+    if (own_png() && detail::write_png(file, shown, img, opt)) return;
+    if (own_tiff() && detail::write_tiff(file, shown, img, opt)) return;
+    detail::write_oiio(file, shown, img, opt);
 }
 
 void write_tiled_oiio(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
@@ -225,9 +228,19 @@ void write_tiled_oiio(const std::string& file, const std::string& shown, const s
     detail::oiio().write_mip(file, shown, levels, first_is_level0, rounding, attrs, avg, o);
 }
 
+std::string output_compression(const std::string& dest, const std::string& ext, const std::string& asked) {
+    if (dest != "-" || !asked.empty()) return asked;
+    for (const char* e : {"exr", "sxr", "tif", "tiff", "tx", "png"})
+        if (ext == e) return "none";
+    return asked;
+}
+
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt) {
-    AtomicOutput out(path, opt.format.empty() ? "exr" : opt.format);
-    write_image_into(out.path(), path == "-" ? "<stdout>" : path, img, opt);
+    const std::string ext = opt.format.empty() ? "exr" : opt.format;
+    AtomicOutput out(path, ext);
+    WriteOptions o = opt;
+    o.compression = output_compression(path, ext, opt.compression);
+    write_image_into(out.path(), path == "-" ? "<stdout>" : path, img, o);
     out.commit();
 }
 

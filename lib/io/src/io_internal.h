@@ -58,6 +58,11 @@ ColorSpace colorspace_from_name(std::string cs, DataType original, const std::st
 std::optional<ImageInfo> probe_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
 std::optional<Image> read_png(const std::string& path, const std::string& shown, const ReadOptions& opt);
 
+// A plain image as TIFF strips (or tiles, WriteOptions::tile_width) through libtiff, deflated in
+// parallel (io_tiff_write.cpp); false: not a .tif/.tiff/.tx name, or what only OIIO writes
+// (JPEG/PackBits, separate planes, IPTC/XMP metadata).
+bool write_tiff(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt);
+
 // String metadata to write into an EXR header: without the attributes the writer sets itself.
 std::map<std::string, std::string> metadata_attributes(const std::map<std::string, std::string>& attrs);
 

@@ -1,6 +1,6 @@
-// Tiled MIP TIFF through libtiff. OIIO's TIFF writer deflates tiles serially (only 8/16-bit
-// zip in parallel) and loading OIIO costs ~0.45 s a process; here tiles are packed and
-// deflated in parallel and written in order as raw tiles.
+// TIFF through libtiff: tiled MIP files and plain (strip) images. OIIO's TIFF writer deflates
+// serially (4096² 16-bit RGB: 11.7 s) and loading OIIO costs ~0.45 s a process; here tiles and
+// strips are packed, predicted and deflated in parallel and written in order as raw chunks.
 // The tags follow OIIO 2.4's tiffoutput.cpp so OIIO reads the file as one it wrote: one
 // directory per level and no SubfileType (OIIO reads the directories of a "textureformat"
 // TIFF as MIP levels), TIFF tags for the string attributes it maps, an Exif ColorSpace 1 for
@@ -104,6 +104,9 @@ std::string local_datetime() {  // what OIIO stamps when no DateTime is given
                        t.tm_min, t.tm_sec);
 }
 
+// Rows per strip of a plain (untiled) file: OIIO's, so the file is the one its writer makes.
+constexpr int kStripRows = 32;
+
 DataType file_type(const Image& lv, const TiledOptions& o) {
     const DataType t = o.type ? *o.type : lv.spec().original_type;
     return t == DataType::half ? DataType::float32 : t;  // OIIO writes half as float unless "tiff:half"
@@ -129,8 +132,12 @@ void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, c
             TIFFSetField(t, TIFFTAG_YPOSITION, std::max(0.f, float(s.data_window.y)));
         }
     }
-    TIFFSetField(t, TIFFTAG_TILEWIDTH, uint32_t(o.tile));
-    TIFFSetField(t, TIFFTAG_TILELENGTH, uint32_t(o.tile));
+    if (o.tile > 0) {
+        TIFFSetField(t, TIFFTAG_TILEWIDTH, uint32_t(o.tile));
+        TIFFSetField(t, TIFFTAG_TILELENGTH, uint32_t(o.tile));
+    } else {
+        TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, uint32_t(kStripRows));
+    }
     TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, uint16_t(nc));
     TIFFSetField(t, TIFFTAG_ORIENTATION, uint16_t(ORIENTATION_TOPLEFT));
     const bool fp = type == DataType::float32 || type == DataType::float64;
@@ -208,20 +215,25 @@ struct TileCoder {
     std::size_t es;  // bytes per sample
     DataType type;
     Codec codec;
-    bool widen;  // half level in a float file: each band of rows is widened as it is packed
+    DataType from;  // the level's storage: rows not in the file's type are converted band by band
     bool predict() const { return codec.compression == COMPRESSION_ADOBE_DEFLATE; }  // libtiff's own for LZW
 };
 
 // Rows y0 .. y0 + th - 1 of `src` in the file type, `stride` bytes apart: the level's own
-// rows, or (widen) those rows as float in `band`.
+// rows, or those rows converted into `band` (half widened to float directly; other types as
+// Image::converted converts them, a band at a time instead of a whole copy).
 const unsigned char* band_rows(const TileCoder& k, const Image& src, int y0, int th, Bytes& band, std::size_t& stride) {
-    if (!k.widen) {
-        stride = src.row_bytes();
-        return src.row<unsigned char>(y0);
-    }
-    stride = std::size_t(src.width()) * k.nc * sizeof(float);
+    stride = std::size_t(src.width()) * k.nc * k.es;
+    if (k.from == k.type) return src.row<unsigned char>(y0);
     band.resize(stride * th);
-    for (int y = 0; y < th; ++y) src.get_row(y0 + y, reinterpret_cast<float*>(band.data() + y * stride));
+    if (k.from == DataType::half && k.type == DataType::float32) {
+        for (int y = 0; y < th; ++y) src.get_row(y0 + y, reinterpret_cast<float*>(band.data() + y * stride));
+        return band.data();
+    }
+    Image part(src.width(), th, k.nc, k.from);
+    std::memcpy(part.raw(), src.row<unsigned char>(y0), part.bytes());
+    const Image conv = part.converted(k.type);
+    std::memcpy(band.data(), conv.raw(), conv.bytes());
     return band.data();
 }
 
@@ -308,19 +320,68 @@ void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& buf
 }
 
 
-}  // namespace
+// Predicts the `th` rows at `rows` (a strip's, packed) in place, as libtiff would per row.
+void predict_rows(const TileCoder& k, unsigned char* rows, int w, int th, Bytes& tmp) {
+    const std::size_t n = std::size_t(w) * k.nc, row = n * k.es;
+    if (k.type == DataType::float32 || k.type == DataType::float64) tmp.resize(row);
+    for (int y = 0; y < th; ++y) {
+        unsigned char* r = rows + y * row;
+        if (k.type == DataType::uint8) horizontal_diff<uint8_t>(r, n, k.nc);
+        else if (k.type == DataType::uint16) horizontal_diff<uint16_t>(r, n, k.nc);
+        else if (k.type != DataType::uint32) float_diff(r, n, k.nc, k.es, tmp.data());
+    }
+}
 
-void write_tiff_levels(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
-                       const Attributes& attrs, const TiledOptions& o, bool first_is_level0) {
-    const Codec codec = tiff_codec(o.compression);
-    if (o.tile <= 0 || o.tile % 16 != 0)
-        throw UsageError(fmt::format("{}: TIFF tiles are a multiple of 16 pixels wide, not {}", shown, o.tile));
-    // Classic TIFF offsets are 32-bit: BigTIFF when the uncompressed pixels come near 4 GiB
-    // (OIIO decides by level 0 alone, and a long chain past 4 GiB then fails).
-    std::size_t total = 0;
-    for (const Image* lv : levels) total += std::size_t(lv->width()) * lv->height() * lv->channels() * type_size(file_type(*lv, o));
-    TiffFile f;
-    f.shown = shown;
+// A plain image's strips of kStripRows rows. Zip: bands of strips (about 256 KiB of pixels
+// each) predicted and deflated in parallel, written in order. Uncompressed: the rows go out as
+// they are (converted a strip at a time if the file's type differs). LZW: libtiff's, serial.
+void write_strips(TiffFile& f, const TileCoder& k, const Image& src, Buffers& bufs) {
+    const int h = src.height(), nstrips = (h + kStripRows - 1) / kStripRows;
+    const std::size_t strip_bytes = std::size_t(src.width()) * k.nc * k.es * kStripRows;
+    const int per_band = int(std::max<std::size_t>(1, (std::size_t(256) << 10) / strip_bytes));
+    auto rows_of = [&](int strip) { return std::min(kStripRows, h - strip * kStripRows); };
+    if (k.codec.compression != COMPRESSION_ADOBE_DEFLATE) {
+        Buffers::Scratch& s = bufs.scratch.local();
+        for (int i = 0; i < nstrips; ++i) {
+            std::size_t stride = 0;
+            const int th = rows_of(i);
+            const unsigned char* rows = band_rows(k, src, i * kStripRows, th, s.band, stride);
+            const std::size_t n = stride * th;
+            f.run("cannot write a strip", [&] {
+                if (k.codec.compression == COMPRESSION_NONE)
+                    return TIFFWriteRawStrip(f.tif, uint32_t(i), const_cast<unsigned char*>(rows), tmsize_t(n)) >= 0;
+                s.tile.assign(rows, rows + n);  // libtiff predicts in place
+                return TIFFWriteEncodedStrip(f.tif, uint32_t(i), s.tile.data(), tmsize_t(n)) >= 0;
+            });
+        }
+        return;
+    }
+    auto encode = [&](int band, Band& b) {
+        Buffers::Scratch& s = bufs.scratch.local();
+        Deflater& d = bufs.deflaters.local();
+        for (int i = band * per_band; i < std::min(nstrips, (band + 1) * per_band); ++i) {
+            std::size_t stride = 0;
+            const int th = rows_of(i);
+            const unsigned char* rows = band_rows(k, src, i * kStripRows, th, s.band, stride);
+            s.tile.assign(rows, rows + stride * th);
+            predict_rows(k, s.tile.data(), src.width(), th, s.tmp);
+            d.zlib_append(s.tile.data(), s.tile.size(), b.data);
+            b.ends.push_back(b.data.size());
+        }
+    };
+    auto write = [&](int band, Band& b) {
+        for (std::size_t j = 0; j < b.ends.size(); ++j) {
+            const std::size_t from = j ? b.ends[j - 1] : 0;
+            f.run("cannot write a strip", [&] {
+                return TIFFWriteRawStrip(f.tif, uint32_t(band * per_band + int(j)), b.data.data() + from,
+                                         tmsize_t(b.ends[j] - from)) >= 0;
+            });
+        }
+    };
+    run_bands((nstrips + per_band - 1) / per_band, bufs.slots, encode, write);
+}
+
+void open_tiff(TiffFile& f, const std::string& file, bool big) {
     f.run("cannot open for writing", [&] {
         f.fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
         f.err = errno;
@@ -329,23 +390,11 @@ void write_tiff_levels(const std::string& file, const std::string& shown, const 
     const std::unique_ptr<TIFFOpenOptions, void (*)(TIFFOpenOptions*)> opts(TIFFOpenOptionsAlloc(), TIFFOpenOptionsFree);
     TIFFOpenOptionsSetErrorHandlerExtR(opts.get(), on_message, &f);
     TIFFOpenOptionsSetWarningHandlerExtR(opts.get(), on_warning, &f);
-    f.run("cannot start the TIFF file", [&] {
-        return (f.tif = TIFFFdOpenExt(f.fd, file.c_str(), total > (4000ull << 20) ? "w8" : "w", opts.get())) != nullptr;
-    });
-    Buffers bufs(codec.zip_level);
-    for (std::size_t i = 0; i < levels.size(); ++i) {
-        const Image& lv = *levels[i];
-        const DataType type = file_type(lv, o);
-        set_tags(f, lv, type, codec, o, attrs, i == 0 && first_is_level0);
-        // Half widens band by band (mkmip keeps level 0 half for this); other types convert whole.
-        const bool widen = lv.storage() == DataType::half && type == DataType::float32;
-        Image conv;
-        if (lv.storage() != type && !widen) conv = lv.converted(type);
-        write_tiles(f, TileCoder{o.tile, lv.channels(), type_size(type), type, codec, widen}, conv.empty() ? lv : conv,
-                    bufs);
-        f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(f.tif); });
-    }
-    write_exif(f, attrs);
+    f.run("cannot start the TIFF file",
+          [&] { return (f.tif = TIFFFdOpenExt(f.fd, file.c_str(), big ? "w8" : "w", opts.get())) != nullptr; });
+}
+
+void close_tiff(TiffFile& f) {
     f.run("cannot finish the file", [&] { return TIFFFlush(f.tif); });
     TIFFCleanup(f.tif);  // frees; the descriptor is ours to close, so a failing close is seen
     f.tif = nullptr;
@@ -357,12 +406,86 @@ void write_tiff_levels(const std::string& file, const std::string& shown, const 
     });
 }
 
+// String attributes of a plain image as OIIO's writer passes them (write_oiio): the metadata
+// without its compression and OIIO's bookkeeping, then the colour space.
+Attributes plain_attributes(const ImageSpec& s) {
+    Attributes a;
+    for (const auto& [k, v] : s.metadata)
+        if (k != "compression" && k.rfind("oiio:", 0) != 0) a[k] = v;
+    a["oiio:ColorSpace"] = s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
+    return a;
+}
+
+// What only OIIO's writer does: separate planes, CMYK, IPTC and XMP metadata. Other prefixed
+// names ("parvo:...", "openexr:...") have no TIFF tag, and OIIO's writer drops them too.
+bool only_oiio_writes(const ImageSpec& s) {
+    static const char* oiio_only[] = {"IPTC:", "GPS:", "tiff:", "photoshop:", "xmp", "dc:", "Iptc4xmpCore:",
+                                      "aux:", "crs:", "pdf:"};
+    for (const auto& [k, v] : s.metadata) {
+        if (iequals(k, "planarconfig")) {
+            if (!iequals(v, "contig")) return true;
+            continue;
+        }
+        for (const char* p : oiio_only)
+            if (strncasecmp(k.c_str(), p, std::strlen(p)) == 0) return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+void write_tiff_levels(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
+                       const Attributes& attrs, const TiledOptions& o, bool first_is_level0) {
+    const Codec codec = tiff_codec(o.compression);
+    if (o.tile < 0 || o.tile % 16 != 0)
+        throw UsageError(fmt::format("{}: TIFF tiles are a multiple of 16 pixels wide, not {}", shown, o.tile));
+    // Classic TIFF offsets are 32-bit: BigTIFF when the uncompressed pixels come near 4 GiB
+    // (OIIO decides by level 0 alone, and a long chain past 4 GiB then fails).
+    std::size_t total = 0;
+    for (const Image* lv : levels) total += std::size_t(lv->width()) * lv->height() * lv->channels() * type_size(file_type(*lv, o));
+    TiffFile f;
+    f.shown = shown;
+    open_tiff(f, file, total > (4000ull << 20));
+    Buffers bufs(codec.zip_level);
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        const Image& lv = *levels[i];
+        const DataType type = file_type(lv, o);
+        set_tags(f, lv, type, codec, o, attrs, i == 0 && first_is_level0);
+        // The directory goes before the pixels, as OIIO's writer puts it: a file cut short then
+        // loses pixels, which every reader notices, not the tail of a tag it may shrug off.
+        f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(f.tif); });
+        const TileCoder k{o.tile, lv.channels(), type_size(type), type, codec, lv.storage()};
+        if (o.tile > 0) write_tiles(f, k, lv, bufs);
+        else write_strips(f, k, lv, bufs);
+        f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(f.tif); });
+    }
+    write_exif(f, attrs);
+    close_tiff(f);
+}
+
+bool write_tiff(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
+    const std::string ext = file_extension(file);
+    if ((ext != "tif" && ext != "tiff" && ext != "tx") || img.empty() || only_oiio_writes(img.spec())) return false;
+    const std::string& c = opt.compression;
+    if (!(c.empty() || c == "none" || c == "zip" || c == "deflate" || c == "lzw" || (c.size() == 5 && c.rfind("zip:", 0) == 0)))
+        return false;  // jpeg, packbits, ...: OIIO's
+    if (opt.tile_width > 0 && opt.tile_height > 0 && opt.tile_height != opt.tile_width) return false;
+    TiledOptions o;
+    o.type = opt.type;
+    o.compression = c;
+    o.tile = std::max(0, opt.tile_width);
+    write_tiff_levels(file, shown, {&img}, plain_attributes(img.spec()), o, true);
+    return true;
+}
+
 }  // namespace parvo::detail
 
 namespace parvo {
 
 void write_tiled_tiff(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
                       const Attributes& attrs, const TiledOptions& o, bool first_is_level0) {
+    if (o.tile <= 0)
+        throw UsageError(fmt::format("{}: TIFF tiles are a multiple of 16 pixels wide, not {}", shown, o.tile));
     detail::write_tiff_levels(file, shown, levels, attrs, o, first_is_level0);
 }
 

@@ -115,8 +115,7 @@ void write_sat(const std::string& path, const Sat& sat) {
     s.metadata["parvo:sat"] = j.dump();
     WriteOptions wo;
     wo.type = img.storage();
-    wo.compression = "zip";
-    wo.format = "exr";
+    wo.format = "exr";  // zip, the EXR default; none to a pipe
     write_image(path, img, wo);
 }
 

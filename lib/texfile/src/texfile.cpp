@@ -168,8 +168,11 @@ void write_pyramid(const std::string& path, const Pyramid& p, const TextureWrite
             return;
         }
         case Layout::mip: {
-            AtomicOutput out(path, o.format.empty() ? "exr" : o.format);
-            write_mip_file(out.path(), path == "-" ? "<stdout>" : path, p, o);
+            const std::string ext = o.format.empty() ? "exr" : o.format;
+            AtomicOutput out(path, ext);
+            TextureWriteOptions piped = o;
+            piped.compression = output_compression(path, ext, o.compression);
+            write_mip_file(out.path(), path == "-" ? "<stdout>" : path, p, piped);
             out.commit();
             return;
         }
@@ -185,7 +188,9 @@ void write_rip(const std::string& path, const RipMap& r, const TextureWriteOptio
     attrs["textureformat"] = "Plain Texture";
     attrs["parvo:rounding"] = std::string(to_string(r.rounding));
     AtomicOutput out(path, "exr");
-    write_tiled_exr(out.path(), path == "-" ? "<stdout>" : path, levels, r.nx, r.ny, true, r.rounding, attrs, tiled(o));
+    TextureWriteOptions piped = o;
+    piped.compression = output_compression(path, "exr", o.compression);
+    write_tiled_exr(out.path(), path == "-" ? "<stdout>" : path, levels, r.nx, r.ny, true, r.rounding, attrs, tiled(piped));
     out.commit();
 }
 

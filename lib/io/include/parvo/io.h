@@ -64,11 +64,16 @@ Image read_image(const std::string& path, const ReadOptions& opt = {});
 
 struct WriteOptions {
     std::optional<DataType> type;  // default: spec().original_type, narrowed to what the format takes
-    std::string compression;       // "" = format default ("zip" for EXR, "none" for TIFF)
+    std::string compression;       // "" = format default (zip for EXR, TIFF, PNG; none to "-")
     int tile_width = 0, tile_height = 0;  // 0 = scanline
     std::string format;            // file extension to use when the path is "-"
 };
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt = {});
+
+// The compression an output gets: `asked`, or for standard output ("-", a pipe between tools)
+// "none" where the format `ext` has it (EXR, TIFF, PNG): deflating on one end of a pipe and
+// inflating on the other buys nothing. "" stays "" (the format's default) for files.
+std::string output_compression(const std::string& dest, const std::string& ext, const std::string& asked);
 
 // A temporary file beside `dest` that becomes `dest` on commit(): given the old file's
 // permissions (a new file gets 0666 less the umask) and renamed over `dest`; with PARVO_FSYNC=1
