@@ -101,17 +101,22 @@ JobResult run_bake(const BakeJobOptions& o) {
     WriteOptions wo;
     wo.compression = o.compression;
     wo.format = p.ext;
+    double write_s = 0;
     if (p.volume) {
         Box box = o.box;
         box.nx = o.width, box.ny = o.height, box.nz = o.depth;
         const Volume v = bake_volume(o.solid, box, bake, &rep);
+        Stopwatch sw;
         if (p.stack) files = write_slices(o.output, v, bake.type, wo);
         else write_vdb(o.output, v);
+        write_s = sw.seconds();
     } else {
         bake.width = o.width, bake.height = o.height;
         const Image img = bake_image(o.solid, surface, bake, &rep);
         wo.type = bake.type;
+        Stopwatch sw;
         write_image(o.output, img, wo);
+        write_s = sw.seconds();
     }
 
     Json& j = res.report;
@@ -123,6 +128,7 @@ JobResult run_bake(const BakeJobOptions& o) {
     j["clamp"] = o.solid.clamp;
     j["threads"] = threads_in_use();
     merge_json(j, to_json(rep));
+    j["write_seconds"] = write_s;
     j["seconds_total"] = total.seconds();
     j["outputs"] = files;
     return res;
