@@ -56,12 +56,20 @@ add_codec "seams bake-marble 4096² -> tif (zip)" m.tif bake-marble -r 4096
 add_codec "seams bake-marble 4096² -> exr (zip)" m.exr bake-marble -r 4096
 add_codec "seams mksat 4096² RGBA half -> exr" s.exr mksat rgba.exr
 
-# Height -> bumpslopes MIP: a pipe of two parvo tools (uncompressed between them) against
-# maketx's one command. maketx keeps the input's uint16 (negative slopes clamp to 0); parvo
-# writes float, so its file is larger for correct values.
+# Height -> bumpslopes MIP: mkmip --bumpslopes (one command), and a pipe of two parvo tools
+# (uncompressed between them), against maketx's one command. maketx keeps the input's uint16
+# (negative slopes clamp to 0); parvo writes float, so its file is larger for correct values
+# and its zip has 4x the bytes to deflate: the last case compares both uncompressed.
+obj=$(bench_pair "seams bumpslopes 4096² uint16: mkmip --bumpslopes -> tx (zip)" "maketx --bumpslopes" \
+  "$B/mkmip -q --bumpslopes h16.tif -o ours.tx" "maketx -v0 --bumpslopes h16.tif -o peer.tx")
+add "$obj" ours.tx peer.tx
 obj=$(bench_pair "seams bumpslopes 4096² uint16: mknormal | mkmip -> tx (zip)" "maketx --bumpslopes" \
   "$B/mknormal -q h16.tif --output-kind bumpslopes -o - | $B/mkmip -q - --colorspace raw -o ours.tx" \
   "maketx -v0 --bumpslopes h16.tif -o peer.tx")
+add "$obj" ours.tx peer.tx
+obj=$(bench_pair "seams bumpslopes 4096² uint16: mkmip --bumpslopes -> tx (none)" "maketx --bumpslopes --compression none" \
+  "$B/mkmip -q --bumpslopes h16.tif -o ours.tx --compression none" \
+  "maketx -v0 --bumpslopes h16.tif -o peer.tx --compression none")
 add "$obj" ours.tx peer.tx
 
 # 8192² RGB 8-bit PNG -> zip pyramid TIFF, against vips (the command line).

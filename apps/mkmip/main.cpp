@@ -74,6 +74,9 @@ void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
     parvo::cli::add_max_memory(app, c, "inputs");
     parvo::cli::add_threads(app, c);
     parvo::cli::add_report(app, c, "per-level sizes, times and error against a double-precision direct reference");
+    app.add_flag("--bumpslopes", o.bumpslopes,
+                 "Input is a height map: build maketx's six bump-slope channels (h, dh/ds, dh/dt and their "
+                 "products) in float, then their pyramid");
     app.add_flag("--normal-map", o.normal_map,
                  "Input is a normal map: average, renormalize each level, add a roughness channel");
     parvo::cli::add_enum(app, "--roughness", o.normal.roughness, "With --normal-map: the lost length r as");

@@ -39,6 +39,7 @@ mknormal|--compression none --compression-level 3|none has no compression level
 mknormal|--compression zip:3 --compression-level 3|already in --compression
 mknormal|--compression-level 0|not in range
 mkmip|--compression-level 3 --compression lzw|lzw has no compression level
+mkmip|--bumpslopes --normal-map|not a normal map
 texrender|--method magic|trilinear
 texrender|--lod-bias nan|not finite
 texrender|--lod-bias 1e9|outside

@@ -51,6 +51,15 @@ for key in '"throughput_mpixel_s"' '"convert"' '"error_vs_double"' '"max_deg"' '
   grep -q "$key" "$T/r.json" && ok || fail "report lacks $key"
 done
 
+# mkmip --bumpslopes is the chain mknormal --output-kind bumpslopes | mkmip, pixel for pixel.
+expect_status 0 mkmip --bumpslopes "$T/h16.png" -o "$T/bs1.tx"
+mknormal "$T/h16.png" --output-kind bumpslopes -o - | mkmip - --colorspace raw -o "$T/bs2.tx" 2>"$T/stderr" && ok ||
+  fail "bumpslopes chain: $(cat "$T/stderr")"
+oiiotool --info "$T/bs1.tx" | grep -q "6 channel, float tiff (+mipmap)" && ok || fail "bs1.tx: $(oiiotool --info "$T/bs1.tx")"
+for k in 0 3 6; do
+  oiiotool "$T/bs1.tx" --selectmip $k "$T/bs2.tx" --selectmip $k --diff --fail 0 --failpercent 0 >/dev/null && ok ||
+    fail "--bumpslopes level $k differs from the chain"
+done
 # Chain: normal map -> normal-map pyramid with roughness.
 expect_status 0 mkmip --normal-map "$T/n.png" -o "$T/n.tx"
 [ "$(mip_sizes "$T/n.tx")" = "96x64 48x32 24x16 12x8 6x4 3x2 1x1" ] && ok || fail "n.tx levels: $(mip_sizes "$T/n.tx")"

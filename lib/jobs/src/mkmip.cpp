@@ -196,6 +196,21 @@ Timed make_mip(const std::string& input, const std::string& output, Image&& src,
     return t;
 }
 
+// The six bump-slope channels of a height map, as the image to build the pyramid of.
+Image bump_slopes(const std::string& input, const Image& height, NormalOptions n, JobResult& res, Json& rep) {
+    Stopwatch sw;
+    n.output = NormalOutput::bumpslopes;
+    NormalResult r;
+    try {
+        r = height_to_normal(height, n);
+    } catch (const Error& e) {
+        throw Error(input, e);
+    }
+    for (const std::string& w : r.warnings) res.warn(WarningKind::quantization, w);
+    rep["bumpslopes"] = {{"strength", r.strength}, {"wrap", to_string(r.wrap)}, {"seconds", sw.seconds()}};
+    return std::move(r.image);
+}
+
 }  // namespace
 
 JobResult run_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
@@ -203,11 +218,14 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("a normal map makes MIP pyramids, not RIP maps");
     Json rep;
     Stopwatch total, sw;
+    if (o.normal_map && o.bumpslopes) throw UsageError("a height map for bump slopes is not a normal map");
     ReadOptions ro = o.read;
-    if (o.normal_map) ro.colorspace = ColorSpace::raw;  // normals are data
+    if (o.normal_map || o.bumpslopes) ro.colorspace = ColorSpace::raw;  // normals and heights are data
     Image src = read_image(input, ro);
     const double read_s = sw.seconds();
     rep["input"] = input_json(input, src);
+    JobResult res;
+    if (o.bumpslopes) src = bump_slopes(input, src, o.bump, res, rep);
     const PyramidOptions po = level_options(src, output, o);
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
@@ -218,7 +236,8 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     rep["output"] = output;
     rep["seconds"] = {{"read", read_s}, {"build", t.build_s}, {"write", t.write_s}, {"total", total.seconds()}};
     rep["peak_mib"] = peak_memory_mib();
-    return {std::move(rep), {}};
+    res.report = std::move(rep);
+    return res;
 }
 
 void zero_outside(Image& img, const std::array<double, 4>& region, const Wrap& wrap) {

@@ -12,6 +12,10 @@
 // included); RMSE/PSNR use peak 1.
 // With `normal_map`, the input is read as raw data and built by build_normal_mip (normal.h):
 // renormalized levels with a roughness channel; MIP layouts only, no filtering error report.
+// With `bumpslopes`, the input is a height map (read as raw data) turned into maketx's six
+// bump-slope channels by height_to_normal (normal.h, `bump` with output = bumpslopes, float),
+// whose pyramid is then built and measured like any image's: one command for
+// `mknormal --output-kind bumpslopes | mkmip`, without the file between them.
 #pragma once
 #include <parvo/io.h>
 #include <parvo/job.h>
@@ -33,6 +37,8 @@ struct MakeTextureOptions {
     std::string compare_with;  // another pyramid file to measure against the same reference
     bool normal_map = false;   // build_normal_mip with `normal` (its pyramid options come from `pyramid`)
     NormalMipOptions normal;
+    bool bumpslopes = false;  // height_to_normal(input, bump) first, output = bumpslopes
+    NormalOptions bump;
     // u0, v0, u1, v1: texels of every level not touching this uv rectangle are written as 0
     // (texneeds' region: no lookup reads them, and zero tiles compress to almost nothing).
     // Periodic axes take it modulo 1 (u0 may be negative); others clamp it to [0, 1].
