@@ -26,7 +26,7 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 s = r.get("seconds")
 if not isinstance(s, dict):
-    s = {"compute": r.get("seconds", 0), "total": r.get("seconds_total", 0)}
+    s = {"compute": r.get("seconds", 0), "write": r.get("write_seconds", 0), "total": r.get("seconds_total", 0)}
 print(", ".join('"%s_s": %.3f' % (k, v) for k, v in s.items() if isinstance(v, (int, float))))
 PY
 }
