@@ -62,7 +62,7 @@ void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
         ->check(parvo::cli::finite_range(1e-6, 1 - 1e-6));
     app.add_option("-d,--type", type, "Output data type: uint8, uint16, uint32, half, float (default: input's)")
         ->check(CLI::IsMember({"uint8", "uint16", "uint32", "half", "float"}));
-    app.add_option("--compression", o.write.compression, "Compression (EXR: zip, piz, none, ...; TIFF: zip, zip:1 ... zip:9, lzw, none; PNG: zip, zip:1 ... zip:9, none)");
+    parvo::cli::add_compression(app, o.write.compression);
     app.add_option("--tile", o.write.tile, "Tile size in texels (default: 64)")->check(CLI::Range(8, 4096));
     app.add_option("--finest", o.pyramid.finest, "Finest level to keep (default: 0)")->check(CLI::Range(0, 30));
     app.add_option("--coarsest", o.pyramid.coarsest, "Coarsest level to keep (default: down to 1x1)")
@@ -74,6 +74,9 @@ void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
     parvo::cli::add_max_memory(app, c, "inputs");
     parvo::cli::add_threads(app, c);
     parvo::cli::add_report(app, c, "per-level sizes, times and error against a double-precision direct reference");
+    app.add_flag("--bumpslopes", o.bumpslopes,
+                 "Input is a height map: build maketx's six bump-slope channels (h, dh/ds, dh/dt and their "
+                 "products) in float, then their pyramid");
     app.add_flag("--normal-map", o.normal_map,
                  "Input is a normal map: average, renormalize each level, add a roughness channel");
     parvo::cli::add_enum(app, "--roughness", o.normal.roughness, "With --normal-map: the lost length r as");

@@ -32,6 +32,15 @@ expect_status 0 mknormal -q "$T/h8.png" -o "$T/steep.png" --height-range 0.5 --t
 [ ! -s "$T/stderr" ] && ok || fail "-q still printed: $(cat "$T/stderr")"
 # Pipes and the report.
 cat "$T/h8.png" | mknormal - -o - --format png >"$T/piped.png" 2>"$T/stderr" && ok || fail "pipe: $(cat "$T/stderr")"
+# Between tools the stream is uncompressed unless --compression says otherwise; files get zip.
+for f in exr tif; do
+  mknormal "$T/h8.png" -o - --format $f 2>"$T/stderr" | mkmip - -o "$T/piped_$f.tx" 2>>"$T/stderr" && ok || fail "pipe $f: $(cat "$T/stderr")"
+  mknormal "$T/h8.png" -o - --format $f >"$T/stream.$f" && oiiotool --info -v "$T/stream.$f" | grep -q 'compression: "none"' &&
+    ok || fail "$f stream is compressed: $(oiiotool --info -v "$T/stream.$f" | grep compression)"
+  mknormal "$T/h8.png" -o - --format $f --compression-level 2 >"$T/stream.$f" &&
+    oiiotool --info -v "$T/stream.$f" | grep -q 'compression: "zip' && ok || fail "$f --compression-level 2 stream is not zip"
+  mknormal "$T/h8.png" -o "$T/file.$f" && oiiotool --info -v "$T/file.$f" | grep -q 'compression: "zip' && ok || fail "$f file is not zip"
+done
 expect_status 0 mknormal "$T/h16.png" -o "$T/r.png" --report "$T/r.json"
 expect_status 0 mknormal "$T/h16.png" -o "$T/r2.png" --report "$T/r2.json" --check-analytic
 grep -q '"max_direction_deg"' "$T/r2.json" && ok || fail "report lacks the analytic check"
@@ -42,6 +51,15 @@ for key in '"throughput_mpixel_s"' '"convert"' '"error_vs_double"' '"max_deg"' '
   grep -q "$key" "$T/r.json" && ok || fail "report lacks $key"
 done
 
+# mkmip --bumpslopes is the chain mknormal --output-kind bumpslopes | mkmip, pixel for pixel.
+expect_status 0 mkmip --bumpslopes "$T/h16.png" -o "$T/bs1.tx"
+mknormal "$T/h16.png" --output-kind bumpslopes -o - | mkmip - --colorspace raw -o "$T/bs2.tx" 2>"$T/stderr" && ok ||
+  fail "bumpslopes chain: $(cat "$T/stderr")"
+oiiotool --info "$T/bs1.tx" | grep -q "6 channel, float tiff (+mipmap)" && ok || fail "bs1.tx: $(oiiotool --info "$T/bs1.tx")"
+for k in 0 3 6; do
+  oiiotool "$T/bs1.tx" --selectmip $k "$T/bs2.tx" --selectmip $k --diff --fail 0 --failpercent 0 >/dev/null && ok ||
+    fail "--bumpslopes level $k differs from the chain"
+done
 # Chain: normal map -> normal-map pyramid with roughness.
 expect_status 0 mkmip --normal-map "$T/n.png" -o "$T/n.tx"
 [ "$(mip_sizes "$T/n.tx")" = "96x64 48x32 24x16 12x8 6x4 3x2 1x1" ] && ok || fail "n.tx levels: $(mip_sizes "$T/n.tx")"
