@@ -197,10 +197,7 @@ void require_taken(const std::string& path, const Tiff& t) {
     require_same_probe(path);
 }
 
-struct Kind {
-    int bits;
-    uint16_t format;
-};
+struct Kind { int bits; uint16_t format; };
 const Kind kinds[] = {{8, SAMPLEFORMAT_UINT},    {16, SAMPLEFORMAT_UINT},   {32, SAMPLEFORMAT_UINT},
                       {16, SAMPLEFORMAT_IEEEFP}, {32, SAMPLEFORMAT_IEEEFP}, {64, SAMPLEFORMAT_IEEEFP}};
 
@@ -243,20 +240,14 @@ TEST_CASE("TIFF: odd sizes, separate planes, byte orders and BigTIFF", "[io][tif
                         CAPTURE(w, h, tile, planar, mode, ki);
                         Tiff t;
                         t.w = w, t.h = h, t.tile = tile, t.planar = planar, t.mode = mode, t.nc = 3 + (seed & 1);
-                        t.bits = kinds[ki].bits, t.format = kinds[ki].format, t.rows = int(seed % 7) + 1;
+                        t.bits = kinds[ki].bits, t.format = kinds[ki].format;
+                        t.rows = seed % 5 ? int(seed % 7) + 1 : 1000;  // or one strip taller than the image
                         t.compression = seed % 3 ? COMPRESSION_ADOBE_DEFLATE : COMPRESSION_LZW;
                         t.predictor = ki == 4 ? PREDICTOR_FLOATINGPOINT : PREDICTOR_HORIZONTAL;
                         t.pixels = random_samples(t, seed++);
                         write_tiff(path, t);
                         require_taken(path, t);
                     }
-    SECTION("one strip taller than the image") {
-        Tiff t;
-        t.rows = 1000, t.compression = COMPRESSION_ADOBE_DEFLATE;
-        t.pixels = random_samples(t, 7);
-        write_tiff(path, t);
-        require_taken(path, t);
-    }
 }
 
 TEST_CASE("TIFF: alpha, windows and string tags give OIIO's spec and metadata", "[io][tiff]") {
@@ -409,6 +400,28 @@ TEST_CASE("TIFF: files OIIO writes are read on the fast path", "[io][tiff]") {
             }
 }
 
+TEST_CASE("TIFF: files parvo's own writer makes are read on the fast path", "[io][tiff]") {
+    const auto dir = test::temp_dir("tiff_read_parvo_written");
+    const std::string path = (dir / "p.tif").string();
+    for (DataType t : {DataType::uint8, DataType::uint16, DataType::uint32, DataType::half, DataType::float32})
+        for (int c : {1, 2, 3, 4, 5})
+            for (int tile : {0, 16}) {
+                CAPTURE(int(t), c, tile);
+                Image img = test::random_image(31, 13, c, t, unsigned(c + tile));
+                img.spec().colorspace = c == 3 ? ColorSpace::srgb : ColorSpace::linear;
+                img.spec().metadata["Artist"] = "someone";
+                if (c == 2) img.spec().data_window = Window{4, 6, 31, 13}, img.spec().display_window = Window{0, 0, 60, 30};
+                if (c >= 4) img.spec().alpha_channel = 3, img.spec().alpha_premultiplied = c == 5;
+                WriteOptions wo;
+                wo.tile_width = wo.tile_height = tile;
+                wo.compression = c % 3 == 0 ? "none" : c % 3 == 1 ? "zip" : "lzw";
+                write_image(path, img, wo);
+                REQUIRE(detail::read_tiff(path, path, ReadOptions{}));
+                require_same_as_oiio(path);
+                require_same_probe(path);
+            }
+}
+
 TEST_CASE("TIFF: kinds only OIIO reads are declined and still read", "[io][tiff]") {
     const auto dir = test::temp_dir("tiff_read_declined");
     const std::string path = (dir / "d.tif").string();
@@ -482,9 +495,7 @@ TEST_CASE("TIFF: kinds only OIIO reads are declined and still read", "[io][tiff]
 }
 
 // What our reader did with the damaged files: threw, declined, read.
-struct Outcomes {
-    int threw = 0, declined = 0, read = 0;
-};
+struct Outcomes { int threw = 0, declined = 0, read = 0; };
 
 // Our error, one line naming the file, or OIIO's result exactly.
 void require_error_or_oiio(const std::string& path, Outcomes& seen) {
