@@ -169,6 +169,21 @@ std::string identify(const std::string& path, const std::string& shown) {
 // reader and writer (tests compare the two).
 bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
 
+// Plain scanline EXRs are written by io_exr_scanline.cpp; PARVO_EXR_OIIO forces OIIO's writer
+// (tests compare the two; EXR is always read by io_exr.cpp).
+bool own_exr() { return !std::getenv("PARVO_EXR_OIIO"); }
+
+// An Image as rows (its spec's size taken from the pixels, whatever the spec says).
+ImageRows rows_of(const Image& img) {
+    const auto* base = static_cast<const unsigned char*>(img.raw());
+    const std::size_t stride = img.row_bytes();
+    ImageRows r{img.spec(), img.storage(), [base, stride](int y) { return base + std::size_t(y) * stride; }};
+    r.spec.width = img.width();
+    r.spec.height = img.height();
+    r.spec.channels = img.channels();
+    return r;
+}
+
 // OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
 template <class F>
 auto exr_call(const std::string& path, const std::string& shown, F f) -> decltype(f()) {
@@ -215,8 +230,11 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
 
 void write_image_into(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
     const QuietStderr quiet;
-    // .png: parvo's parallel writer (io_png_write.h) unless PARVO_PNG_OIIO or it declines.
-    if (!own_png() || !detail::write_png(file, shown, img, opt)) detail::write_oiio(file, shown, img, opt);
+    // .png and plain .exr: parvo's parallel writers unless PARVO_PNG_OIIO / PARVO_EXR_OIIO or
+    // they decline (io_png_write.h, io_internal.h).
+    if (own_png() && detail::write_png(file, shown, img, opt)) return;
+    if (own_exr() && detail::write_exr_scanline(file, shown, rows_of(img), opt)) return;
+    detail::write_oiio(file, shown, img, opt);
 }
 
 void write_tiled_oiio(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
@@ -228,6 +246,17 @@ void write_tiled_oiio(const std::string& file, const std::string& shown, const s
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt) {
     AtomicOutput out(path, opt.format.empty() ? "exr" : opt.format);
     write_image_into(out.path(), path == "-" ? "<stdout>" : path, img, opt);
+    out.commit();
+}
+
+void write_image(const std::string& path, const ImageRows& rows, const WriteOptions& opt) {
+    AtomicOutput out(path, opt.format.empty() ? "exr" : opt.format);
+    const std::string shown = path == "-" ? "<stdout>" : path;
+    if (!own_exr() || !detail::write_exr_scanline(out.path(), shown, rows, opt)) {
+        Image img(rows.spec, rows.storage, Uninitialized{});
+        for (int y = 0; y < img.height(); ++y) std::memcpy(img.row<unsigned char>(y), rows.row(y), img.row_bytes());
+        write_image_into(out.path(), shown, img, opt);
+    }
     out.commit();
 }
 

@@ -225,7 +225,8 @@ ImageSpec spec_of(const Context& f, const Layout& L, const ReadOptions& opt) {
         for (int32_t i = 0; i < n; ++i) {
             const exr_attribute_t* a = nullptr;
             if (exr_get_attribute_by_index(f.ctx, L.part, EXR_ATTR_LIST_FILE_ORDER, i, &a) != EXR_ERR_SUCCESS || !a) continue;
-            if (a->type == EXR_ATTR_STRING && a->string && a->string->str)
+            // "type" is structure (OpenEXR's core writes it into single-part files too; OIIO skips it)
+            if (a->type == EXR_ATTR_STRING && a->string && a->string->str && std::strcmp(a->name, "type") != 0)
                 s.metadata[a->name] = std::string(a->string->str, std::size_t(std::max(0, a->string->length)));
         }
     return s;

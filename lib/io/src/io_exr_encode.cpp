@@ -2,44 +2,47 @@
 // lossless ZIP family: tiles are packed and deflated in parallel (libdeflate, 2–3× zlib's speed
 // at the same level) and written in chunk order. OpenEXR's C++ writer compresses with zlib and
 // is what maketx uses; 80% of a pyramid build's CPU time went into it.
-#include "band_pipeline.h"
+#include "io_exr_chunks.h"
 #include "io_internal.h"
 
-#include <OpenEXR/openexr.h>
 #include <Imath/half.h>
 #include <fmt/format.h>
-#include <libdeflate.h>
 #include <emmintrin.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/info.h>
-#include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
-#include <memory>
+#include <fcntl.h>
 #include <numeric>
 #include <set>
+#include <unistd.h>
 
 namespace parvo::detail {
 
 namespace {
 
-struct CoreWriter {
-    exr_context_t ctx = nullptr;
-    std::string shown, message;
-    ~CoreWriter() {
-        if (ctx) exr_finish(&ctx);
-    }
-    void check(exr_result_t r, const char* what) {
-        if (r == EXR_ERR_SUCCESS) return;
-        throw Error(shown, fmt::format("{}: {}", what, message.empty() ? exr_get_default_error_message(r) : message));
-    }
-};
-
 void on_error(exr_const_context_t ctx, exr_result_t code, const char* msg) {
     void* self = nullptr;
     if (exr_get_user_data(ctx, &self) == EXR_ERR_SUCCESS && self)
         static_cast<CoreWriter*>(self)->message = msg ? msg : exr_get_default_error_message(code);
+}
+
+// The core's stream: every byte written or the errno kept (a full disk must not pass as done).
+int64_t write_fd(exr_const_context_t, void* self, const void* buf, uint64_t size, uint64_t offset,
+                 exr_stream_error_func_ptr_t) {
+    auto& w = *static_cast<CoreWriter*>(self);
+    const char* p = static_cast<const char*>(buf);
+    for (uint64_t done = 0; done < size;) {
+        const ssize_t n = ::pwrite(w.fd, p + done, std::size_t(size - done), off_t(offset + done));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            if (w.write_errno == 0) w.write_errno = n < 0 ? errno : EIO;
+            return -1;
+        }
+        done += uint64_t(n);
+    }
+    return int64_t(size);
 }
 
 // Even bytes to the first half of s, odd to the second, then each byte minus the one before
@@ -67,19 +70,6 @@ void split_and_delta(const unsigned char* data, std::size_t n, unsigned char* s)
         _mm_storeu_si128(reinterpret_cast<__m128i*>(s + i - 16), _mm_add_epi8(_mm_sub_epi8(x, p), bias));
     }
     for (; i-- > 1;) s[i] = (unsigned char)(int(s[i]) - int(s[i - 1]) + 384);
-}
-
-// OpenEXR's ZIP filter: bytes split into even and odd halves, then delta-coded, then zlib. A chunk
-// that does not shrink is stored raw (readers take size == unpacked size as uncompressed).
-// Appends the chunk to `dst`.
-void zip_chunk(Deflater& d, const unsigned char* data, std::size_t n, Bytes& dst) {
-    unsigned char* s = d.grow(n);
-    split_and_delta(data, n, s);
-    const std::size_t at = dst.size(), m = d.zlib_append(s, n, dst);
-    if (m == 0 || m >= n) {
-        dst.resize(at);
-        dst.insert(dst.end(), data, data + n);
-    }
 }
 
 // Little-endian pixels of one channel span, converted to the file's type.
@@ -146,12 +136,7 @@ struct TileWriter {
 
     TileWriter(CoreWriter& w, int part, const Image& l0, const TiledOptions& o, exr_pixel_type_t pt, bool zip)
         : w(w), part(part), nc(l0.channels()), T(o.tile), pt(pt), zip(zip), es(pt == EXR_PIXEL_HALF ? 2 : 4),
-          order(std::size_t(nc)), deflaters(4), slots(band_slots()) {  // 4: OpenEXR's default ZIP level
-        // File channel order is alphabetical; ours is the image's.
-        const ImageSpec& s = l0.spec();
-        std::iota(order.begin(), order.end(), 0);
-        std::sort(order.begin(), order.end(), [&](int a, int b) { return s.channel_names[a] < s.channel_names[b]; });
-    }
+          order(exr_channel_order(l0.spec().channel_names)), deflaters(kExrZipLevel), slots(band_slots()) {}
 
     // Rows y0 .. y0 + th - 1 of `lv` into `raw` as the band's tiles side by side in the file's
     // type and channel order: tile tx starts at x0 * th * nc * es.
@@ -208,6 +193,54 @@ struct TileWriter {
 
 }  // namespace
 
+CoreWriter::CoreWriter(const std::string& file, const std::string& shown_as) : shown(shown_as) {
+    fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) throw Error(shown, std::strerror(errno));
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = on_error;
+    init.write_fn = write_fd;
+    init.user_data = this;
+    check(exr_start_write(&ctx, file.c_str(), EXR_WRITE_FILE_DIRECTLY, &init), "cannot create the file");
+}
+
+CoreWriter::~CoreWriter() {
+    if (ctx) exr_finish(&ctx);
+    if (fd >= 0) ::close(fd);
+}
+
+void CoreWriter::check(exr_result_t r, const char* what) {
+    if (r == EXR_ERR_SUCCESS) return;
+    if (write_errno) throw Error(shown, std::strerror(write_errno));
+    throw Error(shown, fmt::format("{}: {}", what, message.empty() ? exr_get_default_error_message(r) : message));
+}
+
+void CoreWriter::finish() {
+    const exr_result_t r = exr_finish(&ctx);
+    ctx = nullptr;
+    check(r, "cannot finish the file");
+    const int closed = ::close(fd);
+    fd = -1;
+    if (closed != 0) throw Error(shown, std::strerror(errno));
+}
+
+// OpenEXR's ZIP filter (see io_exr_chunks.h); readers take size == unpacked size as stored raw.
+void zip_chunk(Deflater& d, const unsigned char* data, std::size_t n, Bytes& dst) {
+    unsigned char* s = d.grow(n);
+    split_and_delta(data, n, s);
+    const std::size_t at = dst.size(), m = d.zlib_append(s, n, dst);
+    if (m == 0 || m >= n) {
+        dst.resize(at);
+        dst.insert(dst.end(), data, data + n);
+    }
+}
+
+std::vector<int> exr_channel_order(const std::vector<std::string>& names) {
+    std::vector<int> order(names.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return names[a] < names[b]; });
+    return order;
+}
+
 std::map<std::string, std::string> metadata_attributes(const std::map<std::string, std::string>& attrs) {
     // The header's structural attributes are the writer's own; a source file's copies are not metadata.
     static const std::set<std::string> structural = {"type", "name", "tiles", "chunkCount", "version", "channels",
@@ -230,12 +263,7 @@ void write_exr_tiled_core(const std::string& file, const std::string& shown, con
     const exr_pixel_type_t pt =
         type == DataType::half ? EXR_PIXEL_HALF : type == DataType::uint32 ? EXR_PIXEL_UINT : EXR_PIXEL_FLOAT;
     const bool zip = o.compression != "none";
-    CoreWriter w;
-    w.shown = shown;
-    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_error;
-    init.user_data = &w;
-    w.check(exr_start_write(&w.ctx, file.c_str(), EXR_WRITE_FILE_DIRECTLY, &init), "cannot create the file");
+    CoreWriter w(file, shown);
     const int part = write_header(w, l0, rip, rounding, attrs, o, pt, zip);
     int fx = 0, fy = 0;
     w.check(exr_get_tile_levels(w.ctx, part, &fx, &fy), "no tile levels");
@@ -245,9 +273,7 @@ void write_exr_tiled_core(const std::string& file, const std::string& shown, con
     for (int ly = 0; ly < ny; ++ly)
         for (int lx = 0; lx < nx; ++lx)
             if (rip || lx == ly) tiles.write_level(*levels[rip ? std::size_t(ly) * nx + lx : std::size_t(lx)], lx, ly);
-    const exr_result_t r = exr_finish(&w.ctx);
-    w.ctx = nullptr;
-    w.check(r, "cannot finish the file");
+    w.finish();
 }
 
 }  // namespace parvo::detail

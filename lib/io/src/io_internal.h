@@ -67,4 +67,10 @@ void write_exr_tiled_core(const std::string& file, const std::string& shown, con
                           int nx, int ny, bool rip, Rounding rounding, const std::map<std::string, std::string>& attrs,
                           const TiledOptions& o, DataType type);
 
+// A plain image as a scanline EXR (io_exr_scanline.cpp): compression "", "zip", "zips" or "none",
+// the file OIIO's writer makes from write_oiio's spec. Returns false, having written nothing,
+// where OIIO must decide (other compressions, tiles, metadata it rewrites, uint32 from others).
+bool write_exr_scanline(const std::string& file, const std::string& shown, const ImageRows& img,
+                        const WriteOptions& opt);
+
 }  // namespace parvo::detail

@@ -75,19 +75,22 @@ void write_sat(const std::string& path, const Sat& sat) {
                                 "the channel names and the layout attribute");
     const int words = words_per_entry(d.storage);
     const bool as_float = d.storage == SatStorage::float32;
-    Image img(d.w, d.h, d.c * words, as_float ? DataType::float32 : DataType::uint32);
-    ImageSpec& s = img.spec();
-    s.channel_names.clear();
+    // The table's rows inside its zero border, written as they are (little-endian words): no copy.
+    ImageRows img;
+    img.storage = as_float ? DataType::float32 : DataType::uint32;
+    const std::size_t bytes = d.word(), stride = d.row_words() * bytes;
+    const unsigned char* first = d.table.data() + (d.row_words() + std::size_t(d.c)) * bytes;
+    img.row = [first, stride](int y) { return first + std::size_t(y) * stride; };
+    ImageSpec& s = img.spec;
+    s.width = d.w;
+    s.height = d.h;
+    s.channels = d.c * words;
+    s.data_window = s.display_window = Window{0, 0, d.w, d.h};
     for (int ch = 0; ch < d.c; ++ch)
         for (int k = 0; k < words; ++k) s.channel_names.push_back(word_name(k, d.names[std::size_t(ch)], words));
     s.alpha_channel = -1;
     s.colorspace = ColorSpace::raw;
-    s.original_type = img.storage();
-    const std::size_t bytes = d.word();
-    for (int y = 0; y < d.h; ++y) {
-        const unsigned char* src = d.table.data() + (std::size_t(y + 1) * d.row_words() + d.c) * bytes;
-        std::memcpy(img.row<unsigned char>(y), src, std::size_t(d.w) * d.c * bytes);  // little-endian words
-    }
+    s.original_type = img.storage;
     Json j;
     j["format"] = "parvo summed-area table";
     j["version"] = 1;
@@ -114,7 +117,7 @@ void write_sat(const std::string& path, const Sat& sat) {
                             : "w0 = least significant 32 bits; float64 entries are their IEEE-754 bits";
     s.metadata["parvo:sat"] = j.dump();
     WriteOptions wo;
-    wo.type = img.storage();
+    wo.type = img.storage;
     wo.compression = "zip";
     wo.format = "exr";
     write_image(path, img, wo);

@@ -70,6 +70,15 @@ struct WriteOptions {
 };
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt = {});
 
+// Pixels that live elsewhere, row by row (a summed-area table inside its zero border): plain
+// EXR is written from them without a copy; other writers get them copied into an Image.
+struct ImageRows {
+    ImageSpec spec;     // width, height, channels, names, windows, metadata, original_type
+    DataType storage = DataType::float32;
+    std::function<const void*(int y)> row;  // row y: width × channels samples of `storage`
+};
+void write_image(const std::string& path, const ImageRows& rows, const WriteOptions& opt = {});
+
 // A temporary file beside `dest` that becomes `dest` on commit(): given the old file's
 // permissions (a new file gets 0666 less the umask) and renamed over `dest`; with PARVO_FSYNC=1
 // in the environment the file is fsynced before and its directory after the rename.

@@ -1,0 +1,46 @@
+// What parvo's two OpenEXR writers share (io_exr_encode.cpp: tiled MIP/RIP; io_exr_scanline.cpp:
+// plain scanline images): OpenEXR's C core writing through our own descriptor, and the ZIP
+// chunk encoding. Shared by the io sources only: not a public header.
+#pragma once
+#include "band_pipeline.h"
+
+#include <OpenEXR/openexr.h>
+#include <parvo/image.h>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace parvo::detail {
+
+// A write context on `file`, written with pwrite on our descriptor: the first failed write's
+// errno becomes the message ("FILE: No space left on device"), where the core's own stream
+// would only say that a write failed. Errors name `shown`.
+class CoreWriter {
+public:
+    CoreWriter(const std::string& file, const std::string& shown);
+    ~CoreWriter();
+    CoreWriter(const CoreWriter&) = delete;
+    CoreWriter& operator=(const CoreWriter&) = delete;
+    exr_context_t ctx = nullptr;
+    // Throws Error(shown, ...) unless r is success: the write error if there was one, else the
+    // core's message after `what`.
+    void check(exr_result_t r, const char* what);
+    void finish();  // the chunk table, then close: throws on any failure
+
+    std::string shown, message;
+    int fd = -1, write_errno = 0;
+};
+
+// OpenEXR's ZIP chunk: bytes split into even and odd halves, delta-coded, deflated; a chunk that
+// does not shrink is stored raw. Appends the chunk to `dst`.
+void zip_chunk(Deflater& d, const unsigned char* data, std::size_t n, Bytes& dst);
+
+// A file's channel order: alphabetical (by byte), as OpenEXR sorts them; order[k] is the image
+// channel stored k-th.
+std::vector<int> exr_channel_order(const std::vector<std::string>& names);
+
+// OpenEXR's default ZIP level (OIIO asks OpenEXR for 4 too).
+inline constexpr int kExrZipLevel = 4;
+
+}  // namespace parvo::detail

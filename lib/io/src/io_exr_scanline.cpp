@@ -1,0 +1,288 @@
+// Plain (scanline) OpenEXR written by parvo: OpenEXR's C core for the header and chunk table,
+// our ZIP encoding (io_exr_chunks.h) in parallel bands. The file is the one OIIO 2.4's writer
+// makes from write_oiio's spec (types, windows, channels, header attributes), which compressed
+// serially with zlib and cost a plugin load besides: 8 of mksat's 10 seconds.
+#include "io_exr_chunks.h"
+#include "io_internal.h"
+
+#include <Imath/half.h>
+#include <fmt/format.h>
+#include <tbb/enumerable_thread_specific.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <ctime>
+#include <optional>
+#include <set>
+
+namespace parvo::detail {
+
+namespace {
+
+std::string lower(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+// OIIO's own names (compared in any case) and what its EXR writer makes of a string value:
+// renamed, or "" dropped (the typed ones refuse a string: "type mismatch").
+const std::map<std::string, std::string>& oiio_renames() {
+    static const std::map<std::string, std::string> m = {
+        {"worldtocamera", ""}, {"worldtondc", ""}, {"worldtoscreen", ""}, {"datetime", "capDate"},
+        {"capdate", "capDate"}, {"imagedescription", "comments"}, {"description", "comments"},
+        {"comments", "comments"}, {"copyright", "owner"}, {"owner", "owner"}, {"xdensity", ""},
+        {"exposuretime", ""}, {"exptime", ""}, {"fnumber", ""}, {"aperture", ""},
+        {"openexr:dwacompressionlevel", ""}, {"dwacompressionlevel", ""}, {"smpte:timecode", ""},
+        {"timecode", ""}, {"smpte:keycode", ""}, {"keycode", ""}, {"yresolution", ""}, {"planarconfig", ""}, {"type", ""},
+        {"tiles", ""}, {"chunkcount", ""}, {"maxsamplesperpixel", ""}, {"openexr:roundingmode", ""}};
+    return m;
+}
+
+// Keys whose effect is more than a string attribute (compression, line order, MIP levels,
+// aspect fix-ups, the part name), and OpenEXR's typed standard attributes as strings: OIIO
+// writes those files.
+bool oiio_decides(const std::string& key, const std::string& exr_name) {
+    static const std::set<std::string> keys = {"compression", "openexr:lineorder", "textureformat", "xresolution",
+                                               "pixelaspectratio", "name", "oiio:subimagename"};
+    static const std::set<std::string> typed = {
+        "name", "version", "envmap", "multiView", "deepImageState", "originalDataWindow", "adoptedNeutral",
+        "chromaticities", "whiteLuminance", "utcOffset", "longitude", "latitude", "altitude", "focus", "isoSpeed",
+        "framesPerSecond", "imageCounter", "preview", "idManifest", "tiledesc"};
+    return keys.count(lower(key)) || typed.count(exr_name) || key.size() > 255 || key.find('\0') != std::string::npos;
+}
+
+// Where OIIO puts metadata key `k` ("" = dropped); nullopt: only OIIO knows.
+std::optional<std::string> exr_name_for(const std::string& k) {
+    static const std::set<std::string> header = {"channels", "compression", "dataWindow", "displayWindow",
+                                                 "lineOrder", "pixelAspectRatio", "screenWindowCenter",
+                                                 "screenWindowWidth"};
+    const std::string lk = lower(k);
+    const auto r = oiio_renames().find(lk);
+    std::string name = r != oiio_renames().end() ? r->second : k;
+    if (oiio_decides(k, name)) return std::nullopt;
+    if (name.empty() || header.count(name)) return "";  // OpenEXR refuses a string there: dropped
+    if (lk.rfind("oiio:", 0) == 0)
+        return lk == "oiio:constantcolor" || lk == "oiio:averagecolor" || lk == "oiio:sha-1" ? name : "";
+    const auto colon = lk.find(':');
+    if (colon == std::string::npos) return name;
+    const std::string prefix = lk.substr(0, colon);
+    if (prefix == "parvo" || prefix == "openexr") return name;
+    if (prefix == "tiff" || prefix == "png" || prefix == "jpeg") return "";  // another format's
+    return std::nullopt;  // a prefix OIIO drops only if it names one of its plugins
+}
+
+// "YYYY:MM:DD HH:MM:SS" local time, the capDate OIIO adds when there is no DateTime.
+std::string now_stamp() {
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    localtime_r(&t, &tm);
+    return fmt::format("{:4d}:{:02d}:{:02d} {:02d}:{:02d}:{:02d}", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
+                       tm.tm_hour, tm.tm_min, tm.tm_sec);
+}
+
+// The string attributes OIIO's EXR writer puts in the header for write_oiio's spec of `s`
+// (which leaves out "compression" and "oiio:*" and adds colour space and alpha flags OIIO then
+// drops); a later key mapping to the same name wins, as in its header. nullopt: OIIO decides.
+std::optional<std::map<std::string, std::string>> header_attributes(const ImageSpec& s) {
+    std::map<std::string, std::string> out;
+    std::set<std::string> seen;
+    bool dated = false;
+    for (const auto& [k, v] : s.metadata) {
+        if (k == "compression" || k.rfind("oiio:", 0) == 0 || k.empty()) continue;
+        if (!seen.insert(lower(k)).second) return std::nullopt;  // OIIO's spec keeps one of "Key", "key"
+        const auto name = exr_name_for(k);
+        if (!name) return std::nullopt;
+        dated |= lower(k) == "datetime";
+        if (!name->empty()) out[*name] = v.c_str();  // a C string there too
+    }
+    if (!dated) out["capDate"] = now_stamp();
+    return out;
+}
+
+// OIIO's conversion to float (convert_to_float: integers times 1/max in float, half by table).
+void oiio_floats(const void* src, DataType t, std::size_t n, float* out) {
+    auto scale = [&](auto* p, float k) {
+        for (std::size_t i = 0; i < n; ++i) out[i] = float(p[i]) * k;
+    };
+    switch (t) {
+        case DataType::uint8: scale(static_cast<const uint8_t*>(src), 1.f / 255.f); break;
+        case DataType::uint16: scale(static_cast<const uint16_t*>(src), 1.f / 65535.f); break;
+        case DataType::uint32: scale(static_cast<const uint32_t*>(src), 1.f / 4294967295.f); break;
+        case DataType::half: {  // Imath's table, as OIIO: F16C would quiet signalling NaNs
+            const auto* p = static_cast<const uint16_t*>(src);
+            for (std::size_t i = 0; i < n; ++i) out[i] = imath_half_to_float(p[i]);
+            break;
+        }
+        case DataType::float32: std::memcpy(out, src, n * 4); break;
+        case DataType::float64: scale(static_cast<const double*>(src), 1.f); break;  // OIIO's cast
+    }
+}
+
+// libdeflate's level 1, not OpenEXR's 4: twice the speed, and within 3% of OIIO's zlib-4 files
+// (mksat's 512 MiB table +1.5%, a marble texture +3%, normals +1.4%, RGBA half photos 0%);
+// level 4 took 8 s of CPU for mksat's table.
+constexpr int kScanlineZipLevel = 1;
+
+// Channel c of an interleaved row, as stored (a fixed size per sample: no memcpy call each).
+template <class T> void gather(const unsigned char* row, int width, int nc, int c, unsigned char* dst) {
+    for (int x = 0; x < width; ++x) {
+        T v;
+        std::memcpy(&v, row + (std::size_t(x) * nc + c) * sizeof(T), sizeof(T));
+        std::memcpy(dst + std::size_t(x) * sizeof(T), &v, sizeof(T));
+    }
+}
+
+struct Layout {
+    exr_pixel_type_t pt;
+    std::size_t es;    // bytes a sample in the file
+    bool direct;       // samples copied as stored
+    int lines;         // per chunk
+    bool zip;
+};
+
+// Chunks packed (per line, each file channel's samples), deflated in parallel bands, written
+// in order. Buffers are per thread; a band holds chunks worth about 1 MiB raw.
+struct ScanlineWriter {
+    CoreWriter& w;
+    const ImageRows& img;
+    const int width, height, nc;
+    const Layout L;
+    int part, y0;
+    std::vector<int> order;
+    std::size_t chunk_raw;
+    int chunks, per_band;
+    tbb::enumerable_thread_specific<Deflater> deflaters{kScanlineZipLevel};
+    tbb::enumerable_thread_specific<Bytes> raws;
+    tbb::enumerable_thread_specific<std::vector<float>> rows;
+
+    ScanlineWriter(CoreWriter& w, const ImageRows& img, const Layout& L, int part)
+        : w(w), img(img), width(img.spec.width), height(img.spec.height), nc(img.spec.channels), L(L), part(part),
+          y0(img.spec.data_window.y), order(exr_channel_order(img.spec.channel_names)),
+          chunk_raw(std::size_t(width) * nc * L.es * L.lines), chunks((height + L.lines - 1) / L.lines),
+          per_band(int(std::clamp<std::size_t>((std::size_t(1) << 20) / chunk_raw, 1, 256))) {}
+
+    // Image row y into dst as the file stores a line: channel by channel in file order.
+    void pack_line(int y, unsigned char* dst) {
+        const int wd = width;
+        const auto* src = static_cast<const unsigned char*>(img.row(y));
+        std::vector<float>& row = rows.local();
+        if (!L.direct) {
+            row.resize(std::size_t(wd) * nc);
+            oiio_floats(src, img.storage, row.size(), row.data());
+        }
+        for (int k = 0; k < nc; ++k, dst += std::size_t(wd) * L.es) {
+            const int c = order[std::size_t(k)];
+            if (L.direct && L.es == 4) gather<uint32_t>(src, wd, nc, c, dst);
+            else if (L.direct) gather<uint16_t>(src, wd, nc, c, dst);
+            else if (L.pt == EXR_PIXEL_HALF)
+                for (int x = 0; x < wd; ++x) {
+                    const uint16_t h = imath_float_to_half(row[std::size_t(x) * nc + c]);
+                    std::memcpy(dst + 2 * std::size_t(x), &h, 2);
+                }
+            else
+                for (int x = 0; x < wd; ++x) std::memcpy(dst + 4 * std::size_t(x), &row[std::size_t(x) * nc + c], 4);
+        }
+    }
+
+    void encode_band(int band, Band& b) {
+        Bytes& raw = raws.local();
+        raw.resize(chunk_raw);
+        const std::size_t line = chunk_raw / L.lines;
+        for (int ch = band * per_band; ch < std::min(chunks, (band + 1) * per_band); ++ch) {
+            const int first = ch * L.lines, n = std::min(L.lines, height - first);
+            for (int i = 0; i < n; ++i) pack_line(first + i, raw.data() + line * i);
+            if (L.zip) zip_chunk(deflaters.local(), raw.data(), line * n, b.data);
+            else b.data.insert(b.data.end(), raw.data(), raw.data() + line * n);
+            b.ends.push_back(b.data.size());
+        }
+    }
+
+    void run() {
+        std::vector<Band> slots(band_slots());
+        run_bands((chunks + per_band - 1) / per_band, slots, [&](int i, Band& b) { encode_band(i, b); },
+                  [&](int i, const Band& b) {
+                      for (std::size_t j = 0; j < b.ends.size(); ++j) {
+                          const std::size_t from = j ? b.ends[j - 1] : 0;
+                          const int y = y0 + (i * per_band + int(j)) * L.lines;
+                          w.check(exr_write_scanline_chunk(w.ctx, part, y, b.data.data() + from, b.ends[j] - from),
+                                  "cannot write a scanline chunk");
+                      }
+                  });
+    }
+};
+
+// The part's header, as OIIO's spec_to_header makes it from write_oiio's spec.
+int write_header(CoreWriter& w, const ImageSpec& s, const Layout& L, exr_compression_t comp,
+                 const std::map<std::string, std::string>& attrs) {
+    int part = 0;
+    w.check(exr_add_part(w.ctx, nullptr, EXR_STORAGE_SCANLINE, &part), "cannot add the image part");
+    const Window& d = s.data_window;
+    const Window& f = s.display_window;
+    const int fw = f.width > 0 ? f.width : s.width, fh = f.height > 0 ? f.height : s.height;
+    const exr_attr_box2i_t dw{{d.x, d.y}, {d.x + s.width - 1, d.y + s.height - 1}};
+    const exr_attr_box2i_t disp{{f.x, f.y}, {f.x + fw - 1, f.y + fh - 1}};
+    const exr_attr_v2f_t centre{0.f, 0.f};
+    w.check(exr_initialize_required_attr(w.ctx, part, &disp, &dw, 1.f, &centre, 1.f, EXR_LINEORDER_INCREASING_Y, comp),
+            "cannot set the header");
+    for (const auto& n : s.channel_names)
+        w.check(exr_add_channel(w.ctx, part, n.c_str(), L.pt, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1), "cannot add a channel");
+    for (const auto& [k, v] : attrs) w.check(exr_attr_set_string(w.ctx, part, k.c_str(), v.c_str()), "bad attribute");
+    w.check(exr_write_header(w.ctx), "cannot write the header");
+    int32_t lines = 0;
+    w.check(exr_get_scanlines_per_chunk(w.ctx, part, &lines), "no chunk size");
+    if (lines != L.lines) throw Error(w.shown, fmt::format("OpenEXR puts {} lines in a chunk, not {}", lines, L.lines));
+    return part;
+}
+
+// Channel names OIIO would write as given: present, distinct, within OpenEXR's 255 bytes.
+bool plain_names(const ImageSpec& s) {
+    const int channels = s.channels;
+    if (int(s.channel_names.size()) != channels) return false;
+    const std::set<std::string> distinct(s.channel_names.begin(), s.channel_names.end());
+    if (int(distinct.size()) != channels) return false;
+    for (const auto& n : s.channel_names)
+        if (n.empty() || n.size() > 255 || n.find('\0') != std::string::npos) return false;
+    return true;
+}
+
+}  // namespace
+
+bool write_exr_scanline(const std::string& file, const std::string& shown, const ImageRows& img,
+                        const WriteOptions& opt) {
+    const ImageSpec& s = img.spec;
+    const std::string ext = file_extension(file);
+    if ((ext != "exr" && ext != "sxr" && ext != "mxr") || s.width <= 0 || s.height <= 0 || s.channels <= 0 ||
+        opt.tile_width > 0 || !core_encodes(opt.compression) || !plain_names(s))
+        return false;
+    // OIIO's EXR types: uint32 stays, float and double become float, the rest half.
+    const DataType type = opt.type ? *opt.type : s.original_type;
+    Layout L{};
+    L.pt = type == DataType::uint32 ? EXR_PIXEL_UINT
+           : type == DataType::float32 || type == DataType::float64 ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
+    if (L.pt == EXR_PIXEL_UINT && img.storage != DataType::uint32) return false;  // OIIO's rounding via double
+    L.es = L.pt == EXR_PIXEL_HALF ? 2 : 4;
+    L.direct = img.storage == (L.pt == EXR_PIXEL_HALF ? DataType::half
+                               : L.pt == EXR_PIXEL_UINT ? DataType::uint32 : DataType::float32);
+    L.zip = opt.compression != "none";
+    L.lines = opt.compression.empty() || opt.compression == "zip" ? 16 : 1;
+    const exr_compression_t comp = !L.zip ? EXR_COMPRESSION_NONE : L.lines == 16 ? EXR_COMPRESSION_ZIP
+                                                                                 : EXR_COMPRESSION_ZIPS;
+    const auto attrs = header_attributes(s);
+    if (!attrs) return false;
+    try {
+        CoreWriter w(file, shown);
+        const int part = write_header(w, s, L, comp, *attrs);
+        ScanlineWriter(w, img, L, part).run();
+        w.finish();
+    } catch (const Error&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw Error(shown, "out of memory while writing");
+    } catch (const std::exception& e) {
+        throw Error(shown, one_line(e.what(), file, shown));
+    }
+    return true;
+}
+
+}  // namespace parvo::detail
