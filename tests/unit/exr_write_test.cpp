@@ -66,7 +66,8 @@ OiioView read_oiio(const std::string& path) {
 std::map<std::string, std::string> oiio_attributes(const OIIO::ImageSpec& s, bool undated) {
     std::map<std::string, std::string> out;
     for (const auto& p : s.extra_attribs)
-        if (!(undated && p.name() == "DateTime")) out[p.name().string()] = p.type().c_str() + std::string("=") + p.get_string();
+        if (!(undated && p.name() == "DateTime"))
+            out[p.name().string()] = p.type().c_str() + std::string("=") + p.get_string();
     return out;
 }
 
@@ -216,7 +217,8 @@ TEST_CASE("exr writer: every channel set at every size, heights across chunk bou
                     bool same = true;
                     for (int y = 0; y < h; ++y)
                         for (int x = 0; x < w; ++x)
-                            same &= back.row<uint16_t>(y)[x * img.channels() + at] == img.row<uint16_t>(y)[x * img.channels() + c];
+                            same &= back.row<uint16_t>(y)[x * img.channels() + at] ==
+                                    img.row<uint16_t>(y)[x * img.channels() + c];
                     CHECK(same);
                 }
             }
@@ -264,7 +266,8 @@ TEST_CASE("exr writer: the header attributes OIIO writes from the metadata", "[i
     for (const auto& meta : metas)
         for (ColorSpace cs : {ColorSpace::linear, ColorSpace::srgb}) {
             CAPTURE(k++, int(cs));
-            Image img = sample_image(19, 7, channel_sets[std::size_t(k) % 4], k % 2 ? DataType::half : DataType::uint8, k);
+            const DataType t = k % 2 ? DataType::half : DataType::uint8;
+            Image img = sample_image(19, 7, channel_sets[std::size_t(k) % 4], t, unsigned(k));
             img.spec().metadata = meta;
             img.spec().colorspace = cs;
             img.spec().alpha_premultiplied = k % 3 == 0;

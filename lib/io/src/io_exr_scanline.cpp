@@ -7,6 +7,7 @@
 
 #include <Imath/half.h>
 #include <fmt/format.h>
+#include <parvo/detail/simd.h>
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
@@ -34,7 +35,8 @@ const std::map<std::string, std::string>& oiio_renames() {
         {"comments", "comments"}, {"copyright", "owner"}, {"owner", "owner"}, {"xdensity", ""},
         {"exposuretime", ""}, {"exptime", ""}, {"fnumber", ""}, {"aperture", ""},
         {"openexr:dwacompressionlevel", ""}, {"dwacompressionlevel", ""}, {"smpte:timecode", ""},
-        {"timecode", ""}, {"smpte:keycode", ""}, {"keycode", ""}, {"yresolution", ""}, {"planarconfig", ""}, {"type", ""},
+        {"timecode", ""}, {"smpte:keycode", ""}, {"keycode", ""}, {"yresolution", ""}, {"planarconfig", ""},
+        {"type", ""},
         {"tiles", ""}, {"chunkcount", ""}, {"maxsamplesperpixel", ""}, {"openexr:roundingmode", ""}};
     return m;
 }
@@ -155,6 +157,7 @@ struct ScanlineWriter {
     tbb::enumerable_thread_specific<Deflater> deflaters{kScanlineZipLevel};
     tbb::enumerable_thread_specific<Bytes> raws;
     tbb::enumerable_thread_specific<std::vector<float>> rows;
+    tbb::enumerable_thread_specific<std::vector<uint16_t>> halves;
 
     ScanlineWriter(CoreWriter& w, const ImageRows& img, const Layout& L, int part)
         : w(w), img(img), width(img.spec.width), height(img.spec.height), nc(img.spec.channels), L(L), part(part),
@@ -166,23 +169,26 @@ struct ScanlineWriter {
     void pack_line(int y, unsigned char* dst) {
         const int wd = width;
         const auto* src = static_cast<const unsigned char*>(img.row(y));
-        std::vector<float>& row = rows.local();
-        if (!L.direct) {
-            row.resize(std::size_t(wd) * nc);
-            oiio_floats(src, img.storage, row.size(), row.data());
-        }
+        if (!L.direct) src = converted(src);
         for (int k = 0; k < nc; ++k, dst += std::size_t(wd) * L.es) {
-            const int c = order[std::size_t(k)];
-            if (L.direct && L.es == 4) gather<uint32_t>(src, wd, nc, c, dst);
-            else if (L.direct) gather<uint16_t>(src, wd, nc, c, dst);
-            else if (L.pt == EXR_PIXEL_HALF)
-                for (int x = 0; x < wd; ++x) {
-                    const uint16_t h = imath_float_to_half(row[std::size_t(x) * nc + c]);
-                    std::memcpy(dst + 2 * std::size_t(x), &h, 2);
-                }
-            else
-                for (int x = 0; x < wd; ++x) std::memcpy(dst + 4 * std::size_t(x), &row[std::size_t(x) * nc + c], 4);
+            if (L.es == 4) gather<uint32_t>(src, wd, nc, order[std::size_t(k)], dst);
+            else gather<uint16_t>(src, wd, nc, order[std::size_t(k)], dst);
         }
+    }
+
+    // A row in the file's type (float or half), as OIIO converts it; a per-thread buffer.
+    const unsigned char* converted(const unsigned char* src) {
+        std::vector<float>& row = rows.local();
+        row.resize(std::size_t(width) * nc);
+        oiio_floats(src, img.storage, row.size(), row.data());
+        if (L.pt == EXR_PIXEL_FLOAT) return reinterpret_cast<const unsigned char*>(row.data());
+        std::vector<uint16_t>& h = halves.local();
+        h.resize(row.size());
+        static const bool fast = simd::available();
+        if (fast) simd::float_to_half(row.data(), h.data(), row.size());
+        else
+            for (std::size_t i = 0; i < row.size(); ++i) h[i] = imath_float_to_half(row[i]);
+        return reinterpret_cast<const unsigned char*>(h.data());
     }
 
     void encode_band(int band, Band& b) {
@@ -226,7 +232,8 @@ int write_header(CoreWriter& w, const ImageSpec& s, const Layout& L, exr_compres
     w.check(exr_initialize_required_attr(w.ctx, part, &disp, &dw, 1.f, &centre, 1.f, EXR_LINEORDER_INCREASING_Y, comp),
             "cannot set the header");
     for (const auto& n : s.channel_names)
-        w.check(exr_add_channel(w.ctx, part, n.c_str(), L.pt, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1), "cannot add a channel");
+        w.check(exr_add_channel(w.ctx, part, n.c_str(), L.pt, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1),
+                "cannot add a channel");
     for (const auto& [k, v] : attrs) w.check(exr_attr_set_string(w.ctx, part, k.c_str(), v.c_str()), "bad attribute");
     w.check(exr_write_header(w.ctx), "cannot write the header");
     int32_t lines = 0;

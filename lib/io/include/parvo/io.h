@@ -17,6 +17,11 @@
 // - Pixels are kept in the file's type (uint8/uint16/uint32/half/float/double); signed integer
 //   files are widened to float. A file whose pixels would exceed
 //   `max_memory` is refused before anything is allocated, saying how many MiB it needs.
+// - Plain .exr outputs in zip (the default), zips or none are written by parvo through
+//   OpenEXR's C core, chunks compressed in parallel: the file OIIO's writer makes (types,
+//   windows, channels, header attributes, with its capDate of now when there is no DateTime)
+//   but for attribute order. Other compressions, tiles and metadata OIIO alone maps go to OIIO;
+//   PARVO_EXR_OIIO=1 sends every write there. A failed write is "FILE: <errno text>".
 // - OpenEXR goes through OpenEXR's C core, which validates headers and chunk tables against
 //   the file; parvo adds what it cannot know: the file must be large enough for its offset table
 //   and, at its codec's best ratio, for the pixels the header claims. probe_image reads headers

@@ -11,4 +11,8 @@ bool available();  // the CPU has AVX2 (so F16C), and PARVO_NO_SIMD is not set (
 // out[i] = the value of half bits in[i] (exact, as Imath::half's table).
 void half_to_float(const std::uint16_t* in, float* out, std::size_t n);
 
+// out[i] = the half bits of in[i] as Imath's scalar imath_float_to_half gives them (rounded to
+// nearest even; NaNs keep their top mantissa bits, not quietened as F16C would).
+void float_to_half(const float* in, std::uint16_t* out, std::size_t n);
+
 }  // namespace parvo::detail::simd
