@@ -1,7 +1,7 @@
 // Image I/O through OpenImageIO (the plugin, oiio_plugin.h; OpenEXR read through OpenEXR's core,
-// io_exr.cpp; plain PNG and scanline EXR written by parvo, io_png_write.cpp, io_exr_scanline.cpp), with the guards
-// asset builds need: the contents decide the reader, sizes are checked against the memory cap before allocation,
-// and every output goes through AtomicOutput.
+// io_exr.cpp; plain PNG and scanline EXR written by parvo, io_png_write.cpp and
+// io_exr_scanline.cpp), with the guards asset builds need: the contents decide the reader, sizes
+// are checked against the memory cap before allocation, and every output goes through AtomicOutput.
 #include <parvo/io.h>
 
 #include "io_internal.h"

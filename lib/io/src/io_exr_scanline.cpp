@@ -36,8 +36,7 @@ const std::map<std::string, std::string>& oiio_renames() {
         {"exposuretime", ""}, {"exptime", ""}, {"fnumber", ""}, {"aperture", ""},
         {"openexr:dwacompressionlevel", ""}, {"dwacompressionlevel", ""}, {"smpte:timecode", ""},
         {"timecode", ""}, {"smpte:keycode", ""}, {"keycode", ""}, {"yresolution", ""}, {"planarconfig", ""},
-        {"type", ""},
-        {"tiles", ""}, {"chunkcount", ""}, {"maxsamplesperpixel", ""}, {"openexr:roundingmode", ""}};
+        {"type", ""}, {"tiles", ""}, {"chunkcount", ""}, {"maxsamplesperpixel", ""}, {"openexr:roundingmode", ""}};
     return m;
 }
 
@@ -137,9 +136,9 @@ template <class T> void gather(const unsigned char* row, int width, int nc, int 
 
 struct Layout {
     exr_pixel_type_t pt;
-    std::size_t es;    // bytes a sample in the file
-    bool direct;       // samples copied as stored
-    int lines;         // per chunk
+    std::size_t es;  // bytes a sample in the file
+    bool direct;     // samples copied as stored
+    int lines;       // per chunk
     bool zip;
 };
 
