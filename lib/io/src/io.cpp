@@ -1,7 +1,8 @@
-// Image I/O through OpenImageIO (the plugin, oiio_plugin.h; OpenEXR through OpenEXR's core,
-// io_exr.cpp; plain PNG and common TIFF through io_png.cpp and io_tiff_read.cpp), with the guards
-// asset builds need: the contents decide the reader, sizes are checked against the memory cap before allocation,
-// and every output goes through AtomicOutput.
+// Image I/O through OpenImageIO (the plugin, oiio_plugin.h; OpenEXR read through OpenEXR's core,
+// io_exr.cpp; plain PNG and common TIFF read by io_png.cpp and io_tiff_read.cpp; PNG, TIFF and
+// scanline EXR written by parvo, io_png_write.cpp, io_tiff_write.cpp and io_exr_scanline.cpp),
+// with the guards asset builds need: the contents decide the reader, sizes are checked against
+// the memory cap before allocation, and every output goes through AtomicOutput.
 #include <parvo/io.h>
 
 #include "io_internal.h"
@@ -172,6 +173,21 @@ std::string identify(const std::string& path, const std::string& shown) {
 bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
 bool own_tiff() { return !std::getenv("PARVO_TIFF_OIIO"); }  // likewise for TIFF (io_tiff_write.cpp)
 
+// Plain scanline EXRs are written by io_exr_scanline.cpp; PARVO_EXR_OIIO forces OIIO's writer
+// (tests compare the two; EXR is always read by io_exr.cpp).
+bool own_exr() { return !std::getenv("PARVO_EXR_OIIO"); }
+
+// An Image as rows (its spec's size taken from the pixels, whatever the spec says).
+ImageRows rows_of(const Image& img) {
+    const auto* base = static_cast<const unsigned char*>(img.raw());
+    const std::size_t stride = img.row_bytes();
+    ImageRows r{img.spec(), img.storage(), [base, stride](int y) { return base + std::size_t(y) * stride; }};
+    r.spec.width = img.width();
+    r.spec.height = img.height();
+    r.spec.channels = img.channels();
+    return r;
+}
+
 // OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
 template <class F>
 auto exr_call(const std::string& path, const std::string& shown, F f) -> decltype(f()) {
@@ -235,9 +251,11 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
 
 void write_image_into(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
     const QuietStderr quiet;
-    // .png and .tif: parvo's parallel writers unless PARVO_PNG_OIIO / PARVO_TIFF_OIIO or they decline.
+    // .png, .tif and plain .exr: parvo's parallel writers unless PARVO_PNG_OIIO / PARVO_TIFF_OIIO /
+    // PARVO_EXR_OIIO or they decline (io_png_write.h, io_internal.h).
     if (own_png() && detail::write_png(file, shown, img, opt)) return;
     if (own_tiff() && detail::write_tiff(file, shown, img, opt)) return;
+    if (own_exr() && detail::write_exr_scanline(file, shown, rows_of(img), opt)) return;
     detail::write_oiio(file, shown, img, opt);
 }
 
@@ -260,6 +278,20 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
     WriteOptions o = opt;
     o.compression = output_compression(path, ext, opt.compression);
     write_image_into(out.path(), path == "-" ? "<stdout>" : path, img, o);
+    out.commit();
+}
+
+void write_image(const std::string& path, const ImageRows& rows, const WriteOptions& opt) {
+    const std::string ext = opt.format.empty() ? "exr" : opt.format;
+    AtomicOutput out(path, ext);
+    const std::string shown = path == "-" ? "<stdout>" : path;
+    WriteOptions o = opt;
+    o.compression = output_compression(path, ext, opt.compression);
+    if (!own_exr() || !detail::write_exr_scanline(out.path(), shown, rows, o)) {
+        Image img(rows.spec, rows.storage, Uninitialized{});
+        for (int y = 0; y < img.height(); ++y) std::memcpy(img.row<unsigned char>(y), rows.row(y), img.row_bytes());
+        write_image_into(out.path(), shown, img, o);
+    }
     out.commit();
 }
 

@@ -19,6 +19,14 @@
 // - Pixels are kept in the file's type (uint8/uint16/uint32/half/float/double); signed integer
 //   files are widened to float. A file whose pixels would exceed
 //   `max_memory` is refused before anything is allocated, saying how many MiB it needs.
+// - Plain .exr outputs in zip (the default), zips or none are written by parvo through
+//   OpenEXR's C core, chunks compressed in parallel: the file OIIO's writer makes (types,
+//   windows, channels, header attributes, with its capDate of now when there is no DateTime)
+//   but for attribute order. Other compressions, tiles and metadata OIIO alone maps go to OIIO;
+//   PARVO_EXR_OIIO=1 sends every write there. A failed write is "FILE: <errno text>".
+// - Plain .tif/.tiff/.tx outputs (zip, lzw, none; strips or tiles) and .png are parvo's too
+//   (io_tiff_write.cpp, io_png_write.cpp; PARVO_TIFF_OIIO / PARVO_PNG_OIIO send them to OIIO).
+//   Standard output gets no compression unless asked (output_compression).
 // - OpenEXR goes through OpenEXR's C core, which validates headers and chunk tables against
 //   the file; parvo adds what it cannot know: the file must be large enough for its offset table
 //   and, at its codec's best ratio, for the pixels the header claims. probe_image reads headers
@@ -76,6 +84,15 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
 // "none" where the format `ext` has it (EXR, TIFF, PNG): deflating on one end of a pipe and
 // inflating on the other buys nothing. "" stays "" (the format's default) for files.
 std::string output_compression(const std::string& dest, const std::string& ext, const std::string& asked);
+
+// Pixels that live elsewhere, row by row (a summed-area table inside its zero border): plain
+// EXR is written from them without a copy; other writers get them copied into an Image.
+struct ImageRows {
+    ImageSpec spec;     // width, height, channels, names, windows, metadata, original_type
+    DataType storage = DataType::float32;
+    std::function<const void*(int y)> row;  // row y: width × channels samples of `storage`
+};
+void write_image(const std::string& path, const ImageRows& rows, const WriteOptions& opt = {});
 
 // A temporary file beside `dest` that becomes `dest` on commit(): given the old file's
 // permissions (a new file gets 0666 less the umask) and renamed over `dest`; with PARVO_FSYNC=1
