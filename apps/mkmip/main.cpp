@@ -12,7 +12,7 @@
 namespace {
 
 struct Front {
-    std::string input, output, wrap = "clamp", type, compare, region;
+    std::string input, output, wrap = "clamp", type, compare, region, full_size;
     std::optional<float> coverage;
     parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
     parvo::MakeTextureOptions o;
@@ -29,7 +29,7 @@ std::array<double, 4> parse_region(const std::string& text) {
 }
 
 void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
-    auto& [input, output, wrap, type, compare, region, coverage, color, o, layout] = f;
+    auto& [input, output, wrap, type, compare, region, full_size, coverage, color, o, layout] = f;
     app.add_option("input", input, "Input image ('-' for standard input)")->required();
     app.add_option("-o,--output", output,
                    "Output: .exr/.tx/.tif (tiled MIP), or a name with %d for one file per level ('-' for "
@@ -70,6 +70,9 @@ void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
     app.add_option("--region", region,
                    "Zero the texels of every level outside this uv rectangle U0,V0,U1,V1 (what texneeds "
                    "reports as read; periodic axes wrap)");
+    app.add_option("--full-size", full_size,
+                   "W,H: the input is a level of a W x H texture's chain (a reduced bake): the file records "
+                   "its place, so lookups measure the level against W x H");
     parvo::cli::add_format(app, o.write.format, "exr");
     parvo::cli::add_max_memory(app, c, "inputs");
     parvo::cli::add_threads(app, c);
@@ -87,7 +90,7 @@ void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
 }
 
 int run(Front& f, const parvo::cli::Common& c) {
-    auto& [input, output, wrap, type, compare, region, coverage, color, o, layout] = f;
+    auto& [input, output, wrap, type, compare, region, full_size, coverage, color, o, layout] = f;
     o.pyramid.wrap = parvo::parse_wrap(wrap);
     o.pyramid.coverage_alpha = coverage;
     if (!type.empty()) o.write.type = parvo::parse_enum<parvo::DataType>(type);
@@ -100,6 +103,13 @@ int run(Front& f, const parvo::cli::Common& c) {
     if (!region.empty()) {
         if (o.write.layout == parvo::Layout::rip) throw parvo::UsageError("--region applies to MIP layouts");
         o.region = parse_region(region);
+    }
+    if (!full_size.empty()) {
+        const auto v = parvo::cli::parse_numbers("--full-size", full_size, 2, 2);
+        if (!(v[0] >= 1 && v[1] >= 1 && v[0] <= 1 << 30 && v[1] <= 1 << 30) || v[0] != std::floor(v[0]) ||
+            v[1] != std::floor(v[1]))
+            throw parvo::UsageError("--full-size '" + full_size + "' is not W,H in whole texels");
+        o.full_size = std::array<int, 2>{int(v[0]), int(v[1])};
     }
     o.measure = !c.report.empty();
     o.compare_with = compare;

@@ -5,8 +5,8 @@ set -euo pipefail
 out=$PARVO_OUT/assets
 rm -rf "$out" && mkdir -p "$out"
 {
-  echo "| scene | assets | jobs | files | bytes | ninja wall s | CPU s | levels kept (first texture) | max abs diff | RMSE |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
+  echo "| scene | assets | jobs | files | bytes | ninja wall s | CPU s | levels kept (first texture) | max abs diff | RMSE | pixels changed |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
 } >"$out/summary.md"
 for scene in "$PARVO_DATA"/scenes/*.json; do
   name=$(basename "$scene" .json)
@@ -23,11 +23,14 @@ for scene in "$PARVO_DATA"/scenes/*.json; do
   python3 - "$out" "$name" >>"$out/summary.md" <<'PY'
 import glob, os, subprocess, sys
 out, name = sys.argv[1], sys.argv[2]
-diff = subprocess.run(["idiff", f"{out}/{name}.econ.exr", f"{out}/{name}.full.exr"], capture_output=True, text=True).stdout
-mx = rms = "0"
+# -fail 0: every pixel that differs at all is counted ("N pixels (p%) over 0"); identical: PASS.
+diff = subprocess.run(["idiff", "-fail", "0", "-warn", "0", f"{out}/{name}.econ.exr", f"{out}/{name}.full.exr"],
+                      capture_output=True, text=True).stdout
+mx = rms = changed = "0"
 for line in diff.splitlines():
     if "Max error" in line: mx = line.split("=")[1].split()[0]
     if "RMS error" in line: rms = line.split("=")[1].split()[0]
+    if "pixels (" in line: changed = line.split()[0]
 for kind in ("full", "econ"):
     files = [f for f in glob.glob(f"{out}/{name}/{kind}/assets/*") if not f.endswith(".json")]
     size = sum(os.path.getsize(f) for f in files)
@@ -36,7 +39,7 @@ for kind in ("full", "econ"):
     tif = sorted(f for f in files if f.endswith(".tif"))
     info = subprocess.run(["oiiotool", "--info", "-v", tif[0]], capture_output=True, text=True).stdout if tif else ""
     levels = next((l.split(":", 1)[1].strip() for l in info.splitlines() if "MIP-map levels" in l), "1 level")
-    print(f"| {name} | {kind} | {jobs} | {len(files)} | {size} | {wall:.2f} | {user + system:.2f} | {levels} | {mx if kind == 'econ' else ''} | {rms if kind == 'econ' else ''} |")
+    print(f"| {name} | {kind} | {jobs} | {len(files)} | {size} | {wall:.2f} | {user + system:.2f} | {levels} | {mx if kind == 'econ' else ''} | {rms if kind == 'econ' else ''} | {changed if kind == 'econ' else ''} |")
 PY
 done
 cat "$out/summary.md"

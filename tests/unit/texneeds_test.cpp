@@ -45,7 +45,7 @@ TEST_CASE("texneeds: a facing plane reads the level its distance predicts", "[sc
     biased["sampling"]["min_lod"] = 1;
     const TextureNeeds clamped = scene_needs(parse_scene_file(biased, "s.json")).textures[0];
     CHECK(clamped.clamped);
-    CHECK(clamped.drop_finest == 0);
+    CHECK(clamped.drop_finest == 4);  // clamps count in the full chain, which the file records
 }
 
 TEST_CASE("texneeds: a bake for a small object gets a smaller grid and fewer octaves", "[scene_file][texneeds]") {

@@ -150,6 +150,20 @@ void measure_levels(const Pyramid& p, const Image& original, const PyramidOption
     if (!o.compare_with.empty()) rep["compare_with"] = o.compare_with;
 }
 
+// The input is level k of a full_size chain: the pyramid's levels move k levels down it.
+void place_in_chain(Pyramid& p, const std::array<int, 2>& full, const std::string& input) {
+    for (int k = 0; k <= 30; ++k) {
+        const int w = level_size(full[0], k, p.rounding), h = level_size(full[1], k, p.rounding);
+        if (w == p.full_width && h == p.full_height) {
+            p.first_level += k, p.full_width = full[0], p.full_height = full[1];
+            return;
+        }
+        if (w == 1 && h == 1) break;
+    }
+    throw UsageError(fmt::format("{}: a {}x{} image is no level of a {}x{} texture", input, p.full_width, p.full_height,
+                                 full[0], full[1]));
+}
+
 struct Timed {
     double build_s = 0, write_s = 0;
 };
@@ -182,6 +196,7 @@ Timed make_mip(const std::string& input, const std::string& output, Image&& src,
     } catch (const Error& e) {
         throw Error(input, e);
     }
+    if (o.full_size) place_in_chain(p, *o.full_size, input);
     if (o.region)
         for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
     t.build_s = sw.seconds();

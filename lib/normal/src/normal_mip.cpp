@@ -89,7 +89,8 @@ Pyramid build_normal_mip(const Image& normals, const NormalMipOptions& o) {
     const bool unsig = enc == NormalEncoding::unorm || enc == NormalEncoding::xy;
     const DataType type = o.roughness == NormalRoughness::vmf ? DataType::float32 : normals.storage();
     Pyramid out;
-    out.first_level = avg.first_level, out.filter = avg.filter, out.rounding = avg.rounding, out.wrap = avg.wrap;
+    out.first_level = avg.first_level, out.full_width = avg.full_width, out.full_height = avg.full_height;
+    out.filter = avg.filter, out.rounding = avg.rounding, out.wrap = avg.wrap;
     out.seconds = avg.seconds;
     out.levels.resize(avg.levels.size());
     for (std::size_t k = 0; k < avg.levels.size(); ++k) {

@@ -216,6 +216,7 @@ Pyramid build_mip(Image source, const PyramidOptions& opt) {
     for (int k = 1; k <= last; ++k) b.pixels_total += double(sizes[k].first) * sizes[k].second;
     Pyramid p;
     p.first_level = opt.finest;
+    p.full_width = src.width(), p.full_height = src.height();
     p.filter = opt.filter;
     p.rounding = opt.rounding;
     p.wrap = opt.wrap;

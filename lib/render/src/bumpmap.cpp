@@ -49,7 +49,8 @@ NormalMap split_levels(const Pyramid& p, NormalEncoding enc, Wrap wrap, NormalCo
         }
         n.push_back(std::move(ni)), r.push_back(std::move(ri));
     }
-    return {Texture(n, wrap), Texture(r, wrap), c};
+    const ChainPlace place{p.first_level, p.full_width, p.full_height};
+    return {Texture(n, wrap, place), Texture(r, wrap, place), c};
 }
 
 }  // namespace

@@ -37,8 +37,8 @@ float footprint_texels(const Derivs& d, float width, float height, LodFormula f)
     return finite_or_inf(rho);
 }
 
-float select_lod(float rho, int coarsest, const LodOptions& o) {
-    const float lo = std::max(0.f, o.min_lod), hi = std::min(float(std::max(coarsest, 0)), o.max_lod);
+float select_lod(float rho, int coarsest, const LodOptions& o, int finest) {
+    const float lo = std::max(float(std::max(finest, 0)), o.min_lod), hi = std::min(float(std::max(coarsest, 0)), o.max_lod);
     return clamp_lod(std::log2(rho) + o.bias, lo, hi);  // log2(0) = -inf: magnification
 }
 
@@ -51,19 +51,19 @@ RipLod select_rip_lod(const Derivs& d, float width, float height, int coarsest_u
 }
 
 AnisoFootprint aniso_footprint(const Derivs& d, float width, float height, int coarsest, int max_aniso,
-                               const LodOptions& o) {
+                               const LodOptions& o, int finest) {
     const float px = length(d.dudx * width, d.dvdx * height);
     const float py = length(d.dudy * width, d.dvdy * height);
     AnisoFootprint a;
     if (!std::isfinite(px) || !std::isfinite(py)) {  // unbounded: one probe at the coarsest level
-        a.lod = select_lod(kInf, coarsest, o);
+        a.lod = select_lod(kInf, coarsest, o, finest);
         return a;
     }
     const bool x_major = px >= py;
     const float major = x_major ? px : py, minor = x_major ? py : px;
     const float ratio = minor > 0 ? std::ceil(major / minor) : (major > 0 ? kInf : 1.f);
     a.probes = int(std::clamp(ratio, 1.f, float(std::max(max_aniso, 1))));
-    a.lod = select_lod(major / float(a.probes), coarsest, o);
+    a.lod = select_lod(major / float(a.probes), coarsest, o, finest);
     a.du = x_major ? d.dudx : d.dudy;
     a.dv = x_major ? d.dvdx : d.dvdy;
     return a;

@@ -75,19 +75,24 @@ void bilinear(const TexLevel& L, const Wrap& w, float u, float v, float out[4]) 
     lerp(lerp(F4::load(p00), F4::load(p10), fx), lerp(F4::load(p01), F4::load(p11), fx), fy).store(out);
 }
 
+// λ and levels count from the full chain's level 0 (Texture::first_level() and full size), so
+// a file without its finest levels computes the same λ, fraction and level as the full file.
+inline int coarsest(const Texture& t) { return t.first_level() + t.levels() - 1; }
+
 float mip_lod(const Texture& t, const SampleOptions& o, const Derivs& d) {
-    const float rho = footprint_texels(d, float(t.width()), float(t.height()), o.lod.formula);
-    return select_lod(rho, t.levels() - 1, o.lod);
+    const float rho = footprint_texels(d, float(t.full_width()), float(t.full_height()), o.lod.formula);
+    return select_lod(rho, coarsest(t), o.lod, t.first_level());
 }
 
 // Williams: bilinear in the two levels around λ, blended by its fraction.
 void trilinear(const Texture& t, float u, float v, float lod, float out[4]) {
     const int l0 = int(lod);
     const float f = lod - float(l0);
-    bilinear(t.level(l0), t.wrap(), u, v, out);
-    if (f > 0 && l0 + 1 < t.levels()) {
+    const int k = l0 - t.first_level();
+    bilinear(t.level(k), t.wrap(), u, v, out);
+    if (f > 0 && k + 1 < t.levels()) {
         float b[4];
-        bilinear(t.level(l0 + 1), t.wrap(), u, v, b);
+        bilinear(t.level(k + 1), t.wrap(), u, v, b);
         lerp4(out, b, f, out);
     }
 }
@@ -116,7 +121,8 @@ void ripmap(const Texture& t, const SampleOptions& o, float u, float v, const De
 
 // N trilinear probes spread evenly along the major axis of the footprint, averaged.
 void aniso(const Texture& t, const SampleOptions& o, float u, float v, const Derivs& d, float out[4]) {
-    const AnisoFootprint a = aniso_footprint(d, float(t.width()), float(t.height()), t.levels() - 1, o.max_aniso, o.lod);
+    const AnisoFootprint a = aniso_footprint(d, float(t.full_width()), float(t.full_height()), coarsest(t), o.max_aniso,
+                                             o.lod, t.first_level());
     for (int i = 0; i < a.probes; ++i) {
         const float k = (float(i) + 0.5f) / float(a.probes) - 0.5f;
         float p[4];
@@ -179,7 +185,7 @@ void ewa_level(const TexLevel& L, const Wrap& w, const std::vector<float>& g, fl
 // blur on top of the Gaussian.
 void ewa(const Texture& t, const SampleOptions& o, const std::vector<float>& g, float u, float v, const Derivs& d,
          float out[4]) {
-    const double w0 = t.width(), h0 = t.height();
+    const double w0 = t.full_width(), h0 = t.full_height();
     double ax = d.dudx * w0, ay = d.dvdx * h0, bx = d.dudy * w0, by = d.dvdy * h0;  // level-0 texels
     if (!std::isfinite(ax + ay + bx + by)) return bilinear(t.level(t.levels() - 1), t.wrap(), u, v, out);
     if (ax * ax + ay * ay < bx * bx + by * by) std::swap(ax, bx), std::swap(ay, by);
@@ -190,9 +196,9 @@ void ewa(const Texture& t, const SampleOptions& o, const std::vector<float>& g, 
         else bx = -ay / cap, by = ax / cap;
         minor = major / cap;
     }
-    const float lod = select_lod(float(minor / 2), t.levels() - 1, o.lod);
-    const int l0 = int(lod);
-    const float f = lod - float(l0);
+    const float lod = select_lod(float(minor / 2), coarsest(t), o.lod, t.first_level());
+    const int l0 = int(lod) - t.first_level();
+    const float f = lod - float(int(lod));
     auto at = [&](int k, float* res) {
         const TexLevel& L = t.level(k);
         const double sx = L.width / w0, sy = L.height / h0;
@@ -284,8 +290,8 @@ void Sampler::operator()(float u, float v, const Derivs& d0, float out[4]) const
         case Method::nearest: return nearest(t.level(0), t.wrap(), u, v, out);
         case Method::bilinear: return bilinear(t.level(0), t.wrap(), u, v, out);
         case Method::mip_nearest: {
-            const int k = std::min(int(mip_lod(t, opt_, d) + 0.5f), t.levels() - 1);
-            return bilinear(t.level(k), t.wrap(), u, v, out);
+            const int k = std::min(int(mip_lod(t, opt_, d) + 0.5f), coarsest(t));
+            return bilinear(t.level(k - t.first_level()), t.wrap(), u, v, out);
         }
         case Method::trilinear: return trilinear(t, u, v, mip_lod(t, opt_, d), out);
         case Method::ripmap: return ripmap(t, opt_, u, v, d, out);

@@ -149,10 +149,11 @@ detail::SatTable file_table(const Sat& file, const std::string& name, int alpha,
 }  // namespace
 
 struct TextureBuilder {
-    static Texture from(const std::vector<const Image*>& mip, const RipMap* rip, Wrap wrap) {
+    static Texture from(const std::vector<const Image*>& mip, const RipMap* rip, Wrap wrap, const ChainPlace& place) {
         if (mip.empty() && !rip) throw Error("texture has no levels");
         Texture t;
         t.wrap_ = wrap;
+        t.place_ = place;
         for (const Image* img : mip) t.mip_.push_back(to_level(*img, t.nonfinite_));
         if (rip) {
             t.rip_nx_ = rip->nx;
@@ -171,17 +172,21 @@ struct TextureBuilder {
     }
 };
 
-Texture::Texture(const std::vector<Image>& mip_levels, Wrap wrap) {
+Texture::Texture(const std::vector<Image>& mip_levels, Wrap wrap, const ChainPlace& place) {
     std::vector<const Image*> p;
     for (const Image& img : mip_levels) p.push_back(&img);
-    *this = TextureBuilder::from(p, nullptr, wrap);
+    *this = TextureBuilder::from(p, nullptr, wrap, place);
 }
 
-Texture::Texture(const Pyramid& p) : Texture(p.levels, p.wrap) {}
+Texture::Texture(const Pyramid& p) : Texture(p.levels, p.wrap, {p.first_level, p.full_width, p.full_height}) {}
 
-Texture::Texture(const RipMap& r) { *this = TextureBuilder::from({}, &r, r.wrap); }
+Texture::Texture(const RipMap& r) { *this = TextureBuilder::from({}, &r, r.wrap, {}); }
 
 void Texture::finish() {
+    if (place_.width <= 0 || place_.height <= 0) place_ = {0, mip_[0].width, mip_[0].height};
+    if (place_.first < 0 || place_.width < mip_[0].width || place_.height < mip_[0].height)
+        throw Error(fmt::format("texture levels from level {} of {}x{} cannot start with {}x{}", place_.first,
+                                place_.width, place_.height, mip_[0].width, mip_[0].height));
     for (std::size_t k = 1; k < mip_.size(); ++k)
         if (mip_[k].width > mip_[k - 1].width || mip_[k].height > mip_[k - 1].height)
             throw Error("texture levels must get smaller from the finest to the coarsest");
@@ -265,16 +270,18 @@ Texture Texture::load(const std::string& path, const TextureOptions& opt) {
     Pyramid p = read_pyramid(path, opt.read);  // MIP levels, Williams layout, or one plain image
     if (opt.wrap) p.wrap = *opt.wrap;
     po.wrap = p.wrap;
-    if (p.levels.size() == 1 && (p.levels[0].width() > 1 || p.levels[0].height() > 1)) {
+    // One level 0 is a plain image; one level of a chain (first_level > 0) is used as it is.
+    if (p.levels.size() == 1 && p.first_level == 0 && (p.levels[0].width() > 1 || p.levels[0].height() > 1)) {
         Image img = std::move(p.levels[0]);  // a plain image: the pyramid is built here
         if (opt.rip) return Texture(detail::naming_file(path, [&] { return build_rip(std::move(img), po); }));
         return Texture(detail::naming_file(path, [&] { return build_mip(std::move(img), po); }));
     }
     std::vector<const Image*> levels;
     for (const Image& img : p.levels) levels.push_back(&img);
-    if (!opt.rip) return TextureBuilder::from(levels, nullptr, p.wrap);
+    const ChainPlace place{p.first_level, p.full_width, p.full_height};
+    if (!opt.rip) return TextureBuilder::from(levels, nullptr, p.wrap, place);
     const RipMap rip = build_rip(p.levels[0], po);  // a MIP file asked for RIP lookups too
-    return TextureBuilder::from(levels, &rip, p.wrap);
+    return TextureBuilder::from(levels, &rip, p.wrap, place);
 }
 
 void Texture::reference(double u, double v, double out[4]) const {

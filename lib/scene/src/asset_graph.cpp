@@ -93,6 +93,7 @@ namespace {
 struct TextureBuild {
     std::string stem, out, input, table;  // mkmip makes `out` from `input`; mksat `table`
     int finest = 0, coarsest = -1;        // -1: down to 1×1
+    int full_size = 0;                    // a reduced bake: the full bake's resolution
 };
 
 // TIFF: an OpenEXR MIP file must hold every level down to 1×1, a partial chain cannot be one.
@@ -114,6 +115,7 @@ void add_bake(AssetGraph& g, const TextureSource& t, const TextureNeeds& need, c
     b.input = b.stem + ".bake.exr";
     g.jobs.push_back({"bake-noise", bake_args(*t.bake, res, b.input), {}, {b.input}, t.key});
     if (b.coarsest >= 0) b.coarsest -= b.finest;  // the bake is level `finest` already
+    if (res < t.bake->resolution) b.full_size = t.bake->resolution;  // mkmip records which level it is
     b.finest = 0;
 }
 
@@ -140,6 +142,7 @@ void add_mkmip(AssetGraph& g, const TextureSource& t, const TextureNeeds& need, 
     else {
         if (b.finest > 0) a.insert(a.end(), {"--finest", std::to_string(b.finest)});
         if (b.coarsest >= 0) a.insert(a.end(), {"--coarsest", std::to_string(b.coarsest)});
+        if (b.full_size > 0) a.insert(a.end(), {"--full-size", fmt::format("{},{}", b.full_size, b.full_size)});
         if (!o.full && !need.region_full && need.finest >= 0)
             a.insert(a.end(), {"--region", fmt::format("{},{},{},{}", need.region[0], need.region[1],
                                                        need.region[2], need.region[3])});

@@ -296,7 +296,7 @@ void summarize(const Lookups& lk, const TextureSource& src, const SampleOptions&
     }
     n.mip = n.coarsest > 0;
     n.clamped = so.lod.min_lod > 0 || so.lod.max_lod < float(last);
-    n.drop_finest = n.clamped || n.finest < 0 ? 0 : n.finest;
+    n.drop_finest = n.finest < 0 ? 0 : n.finest;  // clamps count in the full chain too (sample.h)
     if (src.bake) {
         n.bake_resolution = level_size(src.bake->resolution, n.drop_finest, Rounding::down);
         n.bake_octaves = bake_octaves(*src.bake, n.bake_resolution, n.bake_resolution);
@@ -395,7 +395,7 @@ std::string SceneNeeds::summary() const {
             s += "    never read\n";
         else
             s += fmt::format("    MIP levels {}..{} of 0..{}{}\n", n.finest, n.coarsest, n.chain - 1,
-                             n.clamped ? " (LOD clamps: finest levels kept)" : "");
+                             n.clamped ? " (limited by the LOD clamps)" : "");
         if (!n.region_full)
             s += fmt::format("    uv region [{:.4f}, {:.4f}] x [{:.4f}, {:.4f}]\n", n.region[0], n.region[2], n.region[1],
                              n.region[3]);

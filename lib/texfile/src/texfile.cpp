@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace parvo {
 
@@ -22,7 +23,10 @@ std::string average_color(const Image& coarsest) {
         coarsest.get_row(y, row.data());
         for (std::size_t i = 0; i < row.size(); ++i) sum[i % coarsest.channels()] += row[i];
     }
-    for (double v : sum) s += (s.empty() ? "" : ",") + fmt::format("{:g}", v / (double(coarsest.width()) * coarsest.height()));
+    for (double v : sum) {
+        if (!s.empty()) s += ',';
+        s += fmt::format("{:g}", v / (double(coarsest.width()) * coarsest.height()));
+    }
     return s;
 }
 
@@ -34,7 +38,44 @@ std::map<std::string, std::string> mip_attributes(const Pyramid& p, const std::s
     a["parvo:filter"] = std::string(to_string(p.filter));
     a["parvo:rounding"] = std::string(to_string(p.rounding));
     a["ImageDescription"] = "oiio:AverageColor=" + avg;  // where maketx puts it in TIFF
+    a.erase("parvo:first_level"), a.erase("parvo:full_size");  // the source's place is not ours
+    if (p.first_level > 0 && p.full_width > 0) {
+        // Where these levels sit in the full chain, so that lookups measure λ against level 0's
+        // size. TIFF has no tag for parvo: attributes; OIIO keeps the description's words.
+        const std::string place = fmt::format("parvo:first_level={} parvo:full_size={}x{}", p.first_level,
+                                              p.full_width, p.full_height);
+        a["ImageDescription"] += " " + place;
+        a["parvo:first_level"] = std::to_string(p.first_level);
+        a["parvo:full_size"] = fmt::format("{}x{}", p.full_width, p.full_height);
+    }
     return a;
+}
+
+// `key` from the attribute, else from the description's "key=value" words.
+std::string place_value(const Attributes& md, const std::string& key) {
+    if (auto it = md.find(key); it != md.end()) return it->second;
+    auto d = md.find("ImageDescription");
+    if (d == md.end()) return "";
+    const std::size_t at = d->second.find(key + "=");
+    if (at == std::string::npos) return "";
+    const std::size_t from = at + key.size() + 1;
+    return d->second.substr(from, d->second.find(' ', from) - from);
+}
+
+// The pyramid's place in the full chain from its metadata; a place its levels contradict is an error.
+void read_place(const std::string& path, const Attributes& md, Pyramid& p) {
+    const std::string first = place_value(md, "parvo:first_level"), full = place_value(md, "parvo:full_size");
+    const int w = p.levels[0].width(), h = p.levels[0].height();
+    p.full_width = w, p.full_height = h;
+    if (first.empty() || first == "0") return;
+    int f = -1, fw = 0, fh = 0;
+    auto is_level = [&](Rounding r) { return level_size(fw, f, r) == w && level_size(fh, f, r) == h; };
+    // Either rounding: TIFF does not record which one made the levels.
+    if (std::sscanf(first.c_str(), "%d", &f) != 1 || std::sscanf(full.c_str(), "%dx%d", &fw, &fh) != 2 || f < 1 ||
+        f > 30 || fw < 1 || fh < 1 || !(is_level(p.rounding) || is_level(Rounding::up) || is_level(Rounding::down)))
+        throw Error(path, fmt::format("parvo:first_level '{}' and parvo:full_size '{}' do not describe its {}x{} level 0",
+                                      first, full, w, h));
+    p.first_level = f, p.full_width = fw, p.full_height = fh;
 }
 
 TiledOptions tiled(const TextureWriteOptions& o) {
@@ -226,6 +267,7 @@ Pyramid read_pyramid(const std::string& path, const ReadOptions& ro) {
         r.miplevel = int(k);
         p.levels.push_back(read_image(path, r));
     }
+    read_place(path, md, p);
     return p;
 }
 

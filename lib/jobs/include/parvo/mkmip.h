@@ -43,6 +43,9 @@ struct MakeTextureOptions {
     // (texneeds' region: no lookup reads them, and zero tiles compress to almost nothing).
     // Periodic axes take it modulo 1 (u0 may be negative); others clamp it to [0, 1].
     std::optional<std::array<double, 4>> region;
+    // W, H: the input is a level of a W×H texture's chain (texbuild's reduced bakes); the file
+    // records which one (Pyramid::first_level, full size), so lookups measure λ against W×H.
+    std::optional<std::array<int, 2>> full_size;
 };
 
 // Zeroes the texels of `img` (one level) outside `region` (see MakeTextureOptions::region).

@@ -56,6 +56,9 @@ bool cascades(const PyramidOptions& o);  // the construction auto resolves to
 struct Pyramid {
     std::vector<Image> levels;  // levels[0] is level `first_level` of the full chain
     int first_level = 0;        // index of levels[0] in the full chain (PyramidOptions::finest)
+    // Level 0 of the full chain (0: unknown, then first_level is 0 and levels[0] is it). Kept so
+    // that lookups measure λ against it: dropping finest levels then changes no lookup.
+    int full_width = 0, full_height = 0;
     Filter filter = Filter::box;
     Rounding rounding = Rounding::down;
     Wrap wrap;

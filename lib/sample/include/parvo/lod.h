@@ -42,8 +42,9 @@ struct LodOptions {
 // The footprint size ρ in level-0 texels of a width×height texture; +∞ when not finite.
 float footprint_texels(const Derivs& d, float width, float height, LodFormula f);
 
-// λ = log2 ρ + bias, clamped to [max(0, min_lod), min(coarsest, max_lod)].
-float select_lod(float rho, int coarsest, const LodOptions& o);
+// λ = log2 ρ + bias, clamped to [max(finest, min_lod), min(coarsest, max_lod)]. Levels count
+// from the full chain's level 0 (ρ measured in its texels); `finest` is the finest one stored.
+float select_lod(float rho, int coarsest, const LodOptions& o, int finest = 0);
 
 // Separate levels along u and v for RIP maps: λu = log2 du, λv = log2 dv (each clamped).
 struct RipLod {
@@ -61,6 +62,6 @@ struct AnisoFootprint {
     float du = 0, dv = 0;
 };
 AnisoFootprint aniso_footprint(const Derivs& d, float width, float height, int coarsest, int max_aniso,
-                               const LodOptions& o);
+                               const LodOptions& o, int finest = 0);
 
 }  // namespace parvo

@@ -11,6 +11,9 @@
 // texel and channel, error ~1e-7 of the values), sat-tent a fixed-point one, exact64 (8 bytes,
 // unit <= 2^-20 of the largest value) up to about 1024² texels, else exact128 (16 bytes). Only
 // channels that vary are summed (not a constant alpha, nor grey's copies of R).
+// A file without its finest levels (mkmip --finest F) records F and level 0's size; lookups
+// measure λ against that size and count levels in the full chain (ChainPlace), so such a file
+// gives the full file's lookups bit for bit wherever they read only the levels it holds.
 // Pitfalls: wrap modes come from the file's "wrapmodes" (as OIIO writes them) unless
 // TextureOptions::wrap overrides them. NaN texels are replaced by 0 at load (nonfinite_texels()
 // counts them) and values are clamped to ±1e38 so that differences of texels cannot overflow.
@@ -37,6 +40,12 @@ struct TexLevel {
     const float* texel(int x, int y) const { return texels.data() + (std::size_t(y) * width + x) * 4; }
 };
 
+// Where the stored levels sit in the full MIP chain: level(0) is level `first` of a chain whose
+// level 0 is width × height (0 × 0: level(0)'s own size, first 0).
+struct ChainPlace {
+    int first = 0, width = 0, height = 0;
+};
+
 struct TextureOptions {
     std::optional<Wrap> wrap;  // default: the file's wrapmodes, else clamp
     bool rip = false;          // plain image: also build RIP levels (for Method::ripmap)
@@ -50,14 +59,18 @@ public:
     // mkmip outputs (tiled MIP EXR/TIFF, RIP EXR, Williams layout) or maketx's; a plain image
     // gets its pyramid built in memory with opt.pyramid.
     static Texture load(const std::string& path, const TextureOptions& opt = {});
-    Texture(const std::vector<Image>& mip_levels, Wrap wrap);  // finest first, each half the last
+    // Finest first, each half the last.
+    Texture(const std::vector<Image>& mip_levels, Wrap wrap, const ChainPlace& place = {});
     explicit Texture(const Pyramid& p);
     explicit Texture(const RipMap& r);  // also fills the MIP chain from its diagonal
 
     int width() const { return mip_.empty() ? 0 : mip_[0].width; }
     int height() const { return mip_.empty() ? 0 : mip_[0].height; }
     int channels() const { return channels_; }  // of the source (1..4 are used)
-    int levels() const { return int(mip_.size()); }
+    int levels() const { return int(mip_.size()); }  // stored; level(k) is chain level first_level() + k
+    int first_level() const { return place_.first; }
+    int full_width() const { return place_.width; }  // level 0 of the full chain: what λ is measured against
+    int full_height() const { return place_.height; }
     const TexLevel& level(int k) const { return mip_[std::size_t(k)]; }
     bool has_rip() const { return rip_nx_ > 0; }
     int rip_nx() const { return rip_nx_; }
@@ -85,6 +98,7 @@ private:
     std::vector<TexLevel> mip_, rip_;
     int rip_nx_ = 0, rip_ny_ = 0, channels_ = 0;
     Wrap wrap_;
+    ChainPlace place_;
     std::array<float, 4> mean_{};
     std::size_t nonfinite_ = 0;
     ColorSpace colorspace_ = ColorSpace::raw;  // of the source's level 0, and its channels

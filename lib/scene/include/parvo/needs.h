@@ -12,12 +12,11 @@
 //
 // Economy (what texbuild passes to the tools):
 //   mkmip --finest F --coarsest C    F = finest level read, C = coarsest level read. Dropping
-//     the F finest levels keeps every lookup the same because levels are chosen from uv
-//     derivatives times the stored size: exact for power-of-two sizes (up to the last bit of
-//     float log2), ~2^-F/width-relative off otherwise. LOD clamps (min_lod > 0 or max_lod
-//     below the chain) are relative to the stored finest level: then F is 0 (`clamped`).
+//     the F finest levels changes no lookup, bit for bit, for every size: the file records F
+//     and level 0's size, and the sampler measures λ (and the LOD clamps) in the full chain.
 //   bakes: resolution = the base resolution >> F (level F's size), so the bake itself is the
-//     finest level; octaves = what the bake's grid carries at that size (solid.h Bands).
+//     finest level (mkmip --full-size records which); octaves = what the bake's grid carries
+//     at that size (solid.h Bands).
 //   mkmip --region u0,v0,u1,v1    texels of every level outside the uv rectangle read are
 //     zeroed (they compress to nearly nothing; no lookup reads them).
 //   RIP maps are made only when the method reads them; sat methods read level 0's table
@@ -58,8 +57,8 @@ struct TextureNeeds {
     std::vector<LevelRegion> levels;        // each level read, finest first
     bool mip = false, rip = false, sat = false;  // pyramid levels beyond 0 / RIP levels / SAT read
     int rip_u[2] = {-1, -1}, rip_v[2] = {-1, -1};  // RIP levels read along u and v
-    bool clamped = false;          // LOD clamps forbid dropping fine levels
-    int drop_finest = 0;           // what mkmip --finest gets (F, or 0 when clamped)
+    bool clamped = false;          // the scene's LOD clamps limit the levels read
+    int drop_finest = 0;           // what mkmip --finest gets (F; 0 when nothing is read)
     double footprint_min = 0;      // smallest footprint over its pixels, in level-0 texels
     // The uv rectangle holding every texel read at any level (u0, v0, u1, v1; on a periodic
     // axis the shortest arc, so u0 may be negative); `region_full`: it is the whole texture.
