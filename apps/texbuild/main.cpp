@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
             app.add_option("--assets", o.assets, "Directory for the built files (default: OUTPUT's directory/assets)");
             app.add_option("--bin", o.bin, "Directory of the parvo tools (default: texbuild's own)");
             app.add_flag("--full", o.full, "Plan the unreduced assets: every level, full-size bakes (for comparisons)");
+            parvo::cli::add_enum(app, "--bakes", o.bakes,
+                                 "Reduced bakes: exact (level F of the full bake, its CPU time; no pixel changes) or "
+                                 "band-limited (baked at level F's size: cheaper, pixels change)");
             parvo::cli::add_report(app, c, "what texneeds reports, the job count and the built scene");
         },
         [&](const parvo::cli::Common& c) {

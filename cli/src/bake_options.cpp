@@ -118,6 +118,10 @@ void add_bake_options(CLI::App& app, Common& c, BakeFront& f, BakeTool tool) {
            "-d,--type", [&f](const std::string& s) { f.job.type = parse_enum<DataType>(s); },
            "Data type {" + enum_choice_list<DataType>() + "} (default: uint8; uint16 for TIFF, half for EXR, float for VDB)")
         ->type_name("NAME");
+    app.add_option("--box-level", f.job.box_level,
+                   "K: write level K of the bake's box pyramid in float (what mkmip's level K of the full bake "
+                   "holds, from full-density texels; sides divisible by 2^K, a float --type)")
+        ->check(CLI::Range(1, 20));
     add_compression(app, f.job.compression);
     add_format(app, f.job.format, "png");
     add_max_memory(app, c, "resolutions");

@@ -3,6 +3,7 @@
 
 #include <parvo/error.h>
 #include <parvo/json.h>
+#include <parvo/pyramid.h>
 #include <parvo/report.h>
 #include <parvo/volume.h>
 
@@ -82,6 +83,39 @@ void check_memory(const BakeJobOptions& o, const Plan& p, DataType type, int cha
                                channels > 1 ? "s" : ""));
 }
 
+// Level k of the box pyramid of the full bake, in float: strips of full-density rows (a
+// multiple of 2^k, so every 2:1 step stays inside a strip), each through build_mip as mkmip
+// builds the whole bake: the same texels, the same box sums in the same order.
+Image box_level_image(const Solid& solid, const Surface& surface, BakeOptions bake, int k, BakeReport& rep) {
+    const int step = 1 << k;
+    if (surface.kind == SurfaceKind::mesh || is_integer(bake.type) || bake.width % step || bake.height % step)
+        throw UsageError(fmt::format("a box level {} bake needs sides divisible by {}, a float type and no mesh", k, step));
+    PyramidOptions po;
+    po.finest = po.coarsest = k;
+    po.storage = DataType::float32;
+    const int strip = step * std::max(1, 64 / step);
+    Image out;
+    for (int y0 = 0; y0 < bake.height; y0 += strip) {
+        bake.row0 = y0, bake.rows = std::min(strip, bake.height - y0);
+        BakeReport r;
+        const Pyramid p = build_mip(bake_image(solid, surface, bake, &r), po);
+        bake.reference_samples = 1;  // the first strip's check stands for the bake
+        const Image& lv = p.levels.at(0);
+        if (out.empty()) {
+            out = Image(bake.width >> k, bake.height >> k, lv.channels(), DataType::float32);
+            out.spec().channel_names = lv.spec().channel_names, out.spec().colorspace = lv.spec().colorspace;
+            out.spec().metadata = lv.spec().metadata;
+            rep = r, rep.samples = 0, rep.seconds = 0;
+        }
+        for (int y = 0; y < lv.height(); ++y) out.set_row(y0 / step + y, lv.row<float>(y));
+        if (r.footprint_min < rep.footprint_min) rep.footprint_min = r.footprint_min, rep.bands = r.bands, rep.octaves_max = r.octaves_max;
+        if (r.footprint_max > rep.footprint_max) rep.footprint_max = r.footprint_max, rep.octaves_min = r.octaves_min;
+        rep.samples += r.samples, rep.seconds += r.seconds;
+    }
+    rep.samples_per_s = rep.seconds > 0 ? double(rep.samples) / rep.seconds : 0;
+    return out;
+}
+
 }  // namespace
 
 void check_bake_output(const BakeJobOptions& o) { plan(o); }
@@ -112,8 +146,9 @@ JobResult run_bake(const BakeJobOptions& o) {
         write_s = sw.seconds();
     } else {
         bake.width = o.width, bake.height = o.height;
-        const Image img = bake_image(o.solid, surface, bake, &rep);
-        wo.type = bake.type;
+        const Image img = o.box_level > 0 ? box_level_image(o.solid, surface, bake, o.box_level, rep)
+                                          : bake_image(o.solid, surface, bake, &rep);
+        wo.type = o.box_level > 0 ? DataType::float32 : bake.type;
         Stopwatch sw;
         write_image(o.output, img, wo);
         write_s = sw.seconds();
@@ -124,6 +159,7 @@ JobResult run_bake(const BakeJobOptions& o) {
     j["noise"] = to_string(o.solid.noise);
     j["seed"] = o.solid.seed;
     j["resolution"] = p.resolution;
+    if (o.box_level > 0) j["box_level"] = o.box_level;
     j["kind"] = p.volume ? (p.stack ? "slices" : "vdb") : std::string(to_string(surface.kind));
     j["clamp"] = o.solid.clamp;
     j["threads"] = threads_in_use();

@@ -23,11 +23,12 @@ TexbuildResult run_texbuild(const TexbuildOptions& o) {
     ao.assets = o.assets ? *o.assets : (out.parent_path() / "assets").string();
     ao.bin = o.bin.empty() ? fs::read_symlink("/proc/self/exe").parent_path().string() : o.bin;
     ao.full = o.full;
+    ao.bakes = o.bakes;
     const SceneFile f = load_scene_file(o.scene);
     refuse_overwriting_input({o.scene}, o.output);
     const SceneNeeds needs = scene_needs(f);
     const AssetGraph g = plan_assets(f, needs, ao);
-    const std::string regen = regenerate_command(g, out.string(), std::string(to_string(o.format)), ao.assets, o.full);
+    const std::string regen = regenerate_command(g, out.string(), std::string(to_string(o.format)), ao.assets, o.full, o.bakes);
     fs::create_directories(fs::path(g.scene_path).parent_path());
     write_text(g.scene_path, g.scene.dump(2) + "\n");
     switch (o.format) {

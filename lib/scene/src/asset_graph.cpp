@@ -72,10 +72,10 @@ std::string command(const AssetGraph& g, const AssetJob& j) {
 }  // namespace
 
 std::string regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
-                               const std::string& assets, bool full) {
+                               const std::string& assets, bool full, BakeReduction bakes) {
     return shell_quote(g.tool_path("texbuild")) + " -q " + shell_quote(g.scene_file) + " -o " + shell_quote(self) +
            " --format " + format + " --assets " + shell_quote(absolute(assets)) + " --bin " + shell_quote(g.bin) +
-           (full ? " --full" : "");
+           (full ? " --full" : "") + (bakes == BakeReduction::exact ? "" : " --bakes " + std::string(to_string(bakes)));
 }
 
 std::string shell_quote(const std::string& s) {
@@ -108,14 +108,20 @@ TextureBuild levels_to_build(const TextureSource& t, const TextureNeeds& need, c
     return b;
 }
 
-// A baked texture: bake-noise makes mkmip's input at the finest level kept.
+// A baked texture: bake-noise makes mkmip's input at the finest level kept (AssetOptions::bakes).
 void add_bake(AssetGraph& g, const TextureSource& t, const TextureNeeds& need, const AssetOptions& o, TextureBuild& b) {
     if (!t.bake) return;
-    const int res = o.full ? t.bake->resolution : need.bake_resolution;
+    const int full = t.bake->resolution, f = b.finest;
+    const bool exact = !o.full && o.bakes == BakeReduction::exact && f > 0;
+    const bool box_level = exact && t.filter == Filter::box && full % (1 << f) == 0;
+    int res = o.full || exact ? full : need.bake_resolution;
     b.input = b.stem + ".bake.exr";
-    g.jobs.push_back({"bake-noise", bake_args(*t.bake, res, b.input), {}, {b.input}, t.key});
+    std::vector<std::string> args = bake_args(*t.bake, res, b.input);
+    if (box_level) args.insert(args.end() - 2, {"--box-level", std::to_string(f)}), res = full >> f;
+    g.jobs.push_back({"bake-noise", args, {}, {b.input}, t.key});
+    if (exact && !box_level) return;  // the full bake, mkmip --finest F
     if (b.coarsest >= 0) b.coarsest -= b.finest;  // the bake is level `finest` already
-    if (res < t.bake->resolution) b.full_size = t.bake->resolution;  // mkmip records which level it is
+    if (res < full) b.full_size = full;  // mkmip records which level it is
     b.finest = 0;
 }
 

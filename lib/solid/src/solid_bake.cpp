@@ -124,12 +124,14 @@ Tile bake_tile(const Box& b) { return Tile{b.origin, b.size}; }
 
 Image bake_image(const Solid& solid, const Surface& surface, const BakeOptions& o, BakeReport* report) {
     const SurfaceMap map(surface, o.width, o.height);
+    const int y0 = o.rows > 0 ? o.row0 : 0, ny = o.rows > 0 ? o.rows : o.height;
+    if (y0 < 0 || y0 + ny > o.height) throw UsageError("bake rows outside the grid");
     Solid s = solid;
     if (o.tileable) s.tile = bake_tile(surface);
     const SolidSampler sampler(s);
     const bool alpha = surface.kind == SurfaceKind::mesh;
     const int nc = (o.ramp ? 3 : 1) + (alpha ? 1 : 0);
-    Image img(o.width, o.height, nc, o.type);
+    Image img(o.width, ny, nc, o.type);
     ImageSpec& spec = img.spec();
     spec.channel_names = o.ramp ? std::vector<std::string>{"R", "G", "B"} : std::vector<std::string>{"Y"};
     if (alpha) spec.channel_names.push_back("A");
@@ -139,12 +141,12 @@ Image bake_image(const Solid& solid, const Surface& surface, const BakeOptions& 
     spec.metadata["parvo:pattern"] = std::string(to_string(s.pattern));
     spec.metadata["parvo:noise"] = std::string(to_string(s.noise));
 
-    Progress progress(o.progress, std::size_t(o.height));
+    Progress progress(o.progress, std::size_t(ny));
     std::atomic<std::size_t> covered_count{0};
     std::mutex mm;
     double fmin = std::numeric_limits<double>::infinity(), fmax = 0;
     Stopwatch sw;
-    tbb::parallel_for(tbb::blocked_range<int>(0, o.height, 4), [&](const tbb::blocked_range<int>& r) {
+    tbb::parallel_for(tbb::blocked_range<int>(y0, y0 + ny, 4), [&](const tbb::blocked_range<int>& r) {
         const std::size_t w = std::size_t(o.width);
         std::vector<double> px(w), py(w), pz(w), fp(w);
         std::vector<unsigned char> cov(w);
@@ -155,7 +157,7 @@ Image bake_image(const Solid& solid, const Surface& surface, const BakeOptions& 
             map.row(y, px.data(), py.data(), pz.data(), fp.data(), cov.data());
             sampler.values(px.data(), py.data(), pz.data(), w, 0, v.data(), fp.data());
             compose(o, linear_out, alpha, v.data(), cov.data(), o.width, out.data(), rgb);
-            img.set_row(y, out.data());
+            img.set_row(y - y0, out.data());
             for (std::size_t x = 0; x < w; ++x)
                 if (cov[x]) lo = std::min(lo, fp[x]), hi = std::max(hi, fp[x]), ++in;
         }
@@ -168,7 +170,7 @@ Image bake_image(const Solid& solid, const Surface& surface, const BakeOptions& 
     });
     const double seconds = sw.seconds();
     if (report) {
-        const std::size_t total = std::size_t(o.width) * std::size_t(o.height);
+        const std::size_t total = std::size_t(o.width) * std::size_t(ny);
         finish(sampler, report, std::isfinite(fmin) ? fmin : 0, fmax, total, seconds);
         report->coverage = double(covered_count) / double(total);
         report->error = check_reference(sampler, o.width, o.height, o.reference_samples,

@@ -14,6 +14,12 @@
 // The report: pattern, noise, seed, resolution, kind (plane, sphere, ..., mesh, vdb, slices),
 // clamp, threads (the worker threads tbb allows now), the bake's to_json(BakeReport) fields,
 // seconds_total and outputs (the files written). Warnings: skipped (mesh faces without UVs).
+// With `box_level` k > 0 (images only: no mesh, a float type, sides divisible by 2^k), the
+// output is level k of the bake's box pyramid instead, in float: the width × height grid is
+// baked in strips of full-density texels (stored as `type` would store them), each strip's box
+// cascade run as mkmip runs it on the whole bake. So the (width/2^k)² file holds bit for bit
+// what mkmip's level k (and, built on, every coarser level) of the full bake holds; the cost is
+// the full bake's CPU time, not its bytes (texbuild's exact reduced bakes). Report: `box_level`.
 // Pitfalls: `type` unset picks one by extension (half for EXR, float for HDR/PFM/VDB, uint16
 // for TIFF, else uint8); `format` only matters when the output is "-".
 #pragma once
@@ -40,6 +46,7 @@ struct BakeJobOptions {
     std::optional<DataType> type;                // unset: by extension (see above)
     std::size_t max_memory = default_memory_cap();
     std::string resolution_text;  // how messages name the resolution ("" = WxH or WxHxD)
+    int box_level = 0;            // > 0: write level k of the bake's box pyramid (see above)
 };
 
 JobResult run_bake(const BakeJobOptions& o);

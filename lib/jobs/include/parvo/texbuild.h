@@ -35,6 +35,7 @@ struct TexbuildOptions {
     std::optional<std::string> assets;  // default: the output's directory / assets
     std::string bin;                    // the tools' directory; default: this program's
     bool full = false;                  // every level, full-size bakes (for comparisons)
+    BakeReduction bakes = BakeReduction::exact;  // reduced bakes: exact or band-limited (asset_graph.h)
 };
 
 struct TexbuildResult : JobResult {

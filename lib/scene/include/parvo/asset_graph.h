@@ -11,7 +11,14 @@
 // (the built scene's entry gets "sat", so texrender reads it instead of summing at load). Every job depends on its input files, on the scene file and on the tool's binary
 // (implicit), so editing the scene or rebuilding a tool reruns exactly the jobs it affects.
 // `full` plans the unreduced assets (every level, the bake at its full resolution) for
-// comparisons. Paths are absolute, so the same graph runs from any directory or host that
+// comparisons.
+// Reduced bakes (`bakes`): exact (default) bakes at the full density and keeps level F of its
+// box pyramid (bake-noise --box-level F), so every texel is what the full bake's level F holds
+// and the render does not change; the CPU time is the full bake's. band_limited bakes at level
+// F's size with the octaves that grid carries: cheaper, but it band-limits the solid before
+// its colour ramp where the full bake's level box-filters colours after it, so pixels change.
+// An exact bake whose filter is not box or whose size 2^F does not divide is the full bake
+// with mkmip --finest F (exact too, more bytes). Paths are absolute, so the same graph runs from any directory or host that
 // mounts them at the same place.
 //
 // Pitfalls: Ninja and make both split on spaces; paths containing whitespace, '$', ':' or '#'
@@ -25,10 +32,18 @@
 
 namespace parvo {
 
+enum class BakeReduction { exact, band_limited };
+template <> struct EnumNames<BakeReduction> {
+    static constexpr std::string_view what = "bake reduction";
+    static constexpr std::pair<BakeReduction, std::string_view> names[] = {
+        {BakeReduction::exact, "exact"}, {BakeReduction::band_limited, "band-limited"}};
+};
+
 struct AssetOptions {
     std::string assets = "assets";  // directory for the built files (made absolute)
     std::string bin;                // directory of the tools ("" = texbuild's own directory)
     bool full = false;              // every level, full-size bakes (the comparison build)
+    BakeReduction bakes = BakeReduction::exact;  // how reduced bakes are made (see above)
 };
 
 struct AssetJob {
@@ -60,6 +75,6 @@ std::string shell_quote(const std::string& s);
 // The texbuild command that rewrites the build file `self` (absolute) in `format` with the same
 // assets directory, tools and reduction: what ninja() and makefile() take as `regenerate`.
 std::string regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
-                               const std::string& assets, bool full);
+                               const std::string& assets, bool full, BakeReduction bakes = BakeReduction::exact);
 
 }  // namespace parvo

@@ -67,6 +67,9 @@ struct BakeOptions {
     DataType type = DataType::uint8;  // of the returned image (volumes are float)
     bool tileable = false;
     int reference_samples = 4096;     // texels checked against SolidSampler::reference
+    // Only rows [row0, row0 + rows) of the width × height grid (rows 0: all): a strip of the
+    // larger bake, texel for texel the same values.
+    int row0 = 0, rows = 0;
     std::function<void(double)> progress;  // fraction done; called from one thread at a time
 };
 
