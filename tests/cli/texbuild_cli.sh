@@ -42,19 +42,26 @@ touch "$T/scene.json"
 grep -q "texbuild" "$T/ninja3.log" && grep -q "mkmip" "$T/ninja3.log" && ok || fail "touch did not rebuild: $(cat "$T/ninja3.log")"
 (cd "$T/econ" && ninja -n) 2>&1 | grep -q "no work to do" && ok || fail "not up to date after the rebuild"
 
-# The full graph, and the same image from both (the wall exactly; the bake within a tolerance).
+# The full graph, and the same image from both, bit for bit: the wall's levels from level 3 on
+# (the file records its place in the chain) and the bake's level of its full-density bake.
 expect_status 0 texbuild "$T/scene.json" --full -o "$T/full/build.ninja"
 (cd "$T/full" && ninja >/dev/null 2>&1) && ok || fail "full ninja failed"
 [ "$(mip_sizes "$T/full/assets/objects0_material_texture.tif" | wc -w)" = 7 ] && ok || fail "full pyramid is not 7 levels"
 expect_status 0 texrender --scene "$T/econ/assets/scene.built.json" -o "$T/econ.exr"
 expect_status 0 texrender --scene "$T/full/assets/scene.full.built.json" -o "$T/full.exr"
-# The wall (left half, away from the sphere) is the same to float rounding; the whole image,
-# with the sphere whose 16² bake has no octaves left (the ramp of the mean, not the mean of
-# the ramp), within RMS 0.03.
-oiiotool "$T/econ.exr" --cut 27x48+0+0 -o "$T/econ_wall.exr" && oiiotool "$T/full.exr" --cut 27x48+0+0 -o "$T/full_wall.exr"
-idiff -fail 1e-6 "$T/econ_wall.exr" "$T/full_wall.exr" >"$T/idiff.log" 2>&1 && ok || fail "walls differ: $(tail -3 "$T/idiff.log")"
-rms=$(idiff "$T/econ.exr" "$T/full.exr" 2>&1 | awk '/RMS error/ {print $4}')
-python3 -c "import sys; sys.exit(0 if float('$rms') < 0.03 else 1)" && ok || fail "image RMS $rms over 0.03"
+idiff -fail 0 "$T/econ.exr" "$T/full.exr" >"$T/idiff.log" 2>&1 && ok || fail "economized image differs: $(tail -3 "$T/idiff.log")"
+# --bakes band-limited: the 16² bake has no octaves left (the ramp of the mean, not the mean of
+# the ramp), so the sphere's pixels change, within RMS 0.03; the wall stays the same.
+mkdir -p "$T/band"
+expect_status 0 texbuild "$T/scene.json" --bakes band-limited -o "$T/band/build.ninja"
+(cd "$T/band" && ninja >/dev/null 2>&1) && ok || fail "band-limited ninja failed"
+grep -q -- "--box-level" "$T/econ/build.ninja" && ! grep -q -- "--box-level" "$T/band/build.ninja" && ok ||
+  fail "exact and band-limited graphs: $(grep -o 'bake-noise.*' "$T/band/build.ninja" | head -1)"
+expect_status 0 texrender --scene "$T/band/assets/scene.built.json" -o "$T/band.exr"
+rms=$(idiff "$T/band.exr" "$T/full.exr" 2>&1 | awk '/RMS error/ {print $4}')
+python3 -c "import sys; sys.exit(0 if 0 < float('$rms') < 0.03 else 1)" && ok || fail "band-limited image RMS $rms not in (0, 0.03)"
+oiiotool "$T/band.exr" --cut 27x48+0+0 -o "$T/band_wall.exr" && oiiotool "$T/full.exr" --cut 27x48+0+0 -o "$T/full_wall.exr"
+idiff -fail 0 "$T/band_wall.exr" "$T/full_wall.exr" >"$T/idiff.log" 2>&1 && ok || fail "walls differ: $(tail -3 "$T/idiff.log")"
 
 # make and JSON forms.
 expect_status 0 texbuild "$T/scene.json" --format make -o "$T/econ/Makefile" --assets "$T/make-assets"
