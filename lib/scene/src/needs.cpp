@@ -403,8 +403,8 @@ std::string SceneNeeds::summary() const {
             s += fmt::format("      level {} ({}x{}): texels [{},{})x[{},{})\n", L.level, L.width, L.height, L.x0, L.x1,
                              L.y0, L.y1);
         if (n.source == "bake")
-            s += fmt::format("    bake {}² with {} octaves (full {}² has {})\n", n.bake_resolution, n.bake_octaves,
-                             n.width, n.bake_octaves_full);
+            s += fmt::format("    bake: level {} of the full {}² (band-limited: {}² with {} octaves of {})\n",
+                             n.drop_finest, n.width, n.bake_resolution, n.bake_octaves, n.bake_octaves_full);
     }
     for (const SolidNeeds& n : solids) {
         s += fmt::format("  {} ({} per pixel): {} pixels, finest footprint {:.3g}\n", n.key, n.pattern, n.pixels,
