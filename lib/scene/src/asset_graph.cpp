@@ -72,10 +72,10 @@ std::string command(const AssetGraph& g, const AssetJob& j) {
 }  // namespace
 
 std::string regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
-                               const std::string& assets, bool full) {
+                               const std::string& assets, bool full, BakeReduction bakes) {
     return shell_quote(g.tool_path("texbuild")) + " -q " + shell_quote(g.scene_file) + " -o " + shell_quote(self) +
            " --format " + format + " --assets " + shell_quote(absolute(assets)) + " --bin " + shell_quote(g.bin) +
-           (full ? " --full" : "");
+           (full ? " --full" : "") + (bakes == BakeReduction::exact ? "" : " --bakes " + std::string(to_string(bakes)));
 }
 
 std::string shell_quote(const std::string& s) {
@@ -93,6 +93,7 @@ namespace {
 struct TextureBuild {
     std::string stem, out, input, table;  // mkmip makes `out` from `input`; mksat `table`
     int finest = 0, coarsest = -1;        // -1: down to 1×1
+    int full_size = 0;                    // a reduced bake: the full bake's resolution
 };
 
 // TIFF: an OpenEXR MIP file must hold every level down to 1×1, a partial chain cannot be one.
@@ -107,13 +108,20 @@ TextureBuild levels_to_build(const TextureSource& t, const TextureNeeds& need, c
     return b;
 }
 
-// A baked texture: bake-noise makes mkmip's input at the finest level kept.
+// A baked texture: bake-noise makes mkmip's input at the finest level kept (AssetOptions::bakes).
 void add_bake(AssetGraph& g, const TextureSource& t, const TextureNeeds& need, const AssetOptions& o, TextureBuild& b) {
     if (!t.bake) return;
-    const int res = o.full ? t.bake->resolution : need.bake_resolution;
+    const int full = t.bake->resolution, f = b.finest;
+    const bool exact = !o.full && o.bakes == BakeReduction::exact && f > 0;
+    const bool box_level = exact && t.filter == Filter::box && full % (1 << f) == 0;
+    int res = o.full || exact ? full : need.bake_resolution;
     b.input = b.stem + ".bake.exr";
-    g.jobs.push_back({"bake-noise", bake_args(*t.bake, res, b.input), {}, {b.input}, t.key});
+    std::vector<std::string> args = bake_args(*t.bake, res, b.input);
+    if (box_level) args.insert(args.end() - 2, {"--box-level", std::to_string(f)}), res = full >> f;
+    g.jobs.push_back({"bake-noise", args, {}, {b.input}, t.key});
+    if (exact && !box_level) return;  // the full bake, mkmip --finest F
     if (b.coarsest >= 0) b.coarsest -= b.finest;  // the bake is level `finest` already
+    if (res < full) b.full_size = full;  // mkmip records which level it is
     b.finest = 0;
 }
 
@@ -140,6 +148,7 @@ void add_mkmip(AssetGraph& g, const TextureSource& t, const TextureNeeds& need, 
     else {
         if (b.finest > 0) a.insert(a.end(), {"--finest", std::to_string(b.finest)});
         if (b.coarsest >= 0) a.insert(a.end(), {"--coarsest", std::to_string(b.coarsest)});
+        if (b.full_size > 0) a.insert(a.end(), {"--full-size", fmt::format("{},{}", b.full_size, b.full_size)});
         if (!o.full && !need.region_full && need.finest >= 0)
             a.insert(a.end(), {"--region", fmt::format("{},{},{},{}", need.region[0], need.region[1],
                                                        need.region[2], need.region[3])});

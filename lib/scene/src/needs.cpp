@@ -296,7 +296,7 @@ void summarize(const Lookups& lk, const TextureSource& src, const SampleOptions&
     }
     n.mip = n.coarsest > 0;
     n.clamped = so.lod.min_lod > 0 || so.lod.max_lod < float(last);
-    n.drop_finest = n.clamped || n.finest < 0 ? 0 : n.finest;
+    n.drop_finest = n.finest < 0 ? 0 : n.finest;  // clamps count in the full chain too (sample.h)
     if (src.bake) {
         n.bake_resolution = level_size(src.bake->resolution, n.drop_finest, Rounding::down);
         n.bake_octaves = bake_octaves(*src.bake, n.bake_resolution, n.bake_resolution);
@@ -395,7 +395,7 @@ std::string SceneNeeds::summary() const {
             s += "    never read\n";
         else
             s += fmt::format("    MIP levels {}..{} of 0..{}{}\n", n.finest, n.coarsest, n.chain - 1,
-                             n.clamped ? " (LOD clamps: finest levels kept)" : "");
+                             n.clamped ? " (limited by the LOD clamps)" : "");
         if (!n.region_full)
             s += fmt::format("    uv region [{:.4f}, {:.4f}] x [{:.4f}, {:.4f}]\n", n.region[0], n.region[2], n.region[1],
                              n.region[3]);
@@ -403,8 +403,8 @@ std::string SceneNeeds::summary() const {
             s += fmt::format("      level {} ({}x{}): texels [{},{})x[{},{})\n", L.level, L.width, L.height, L.x0, L.x1,
                              L.y0, L.y1);
         if (n.source == "bake")
-            s += fmt::format("    bake {}² with {} octaves (full {}² has {})\n", n.bake_resolution, n.bake_octaves,
-                             n.width, n.bake_octaves_full);
+            s += fmt::format("    bake: level {} of the full {}² (band-limited: {}² with {} octaves of {})\n",
+                             n.drop_finest, n.width, n.bake_resolution, n.bake_octaves, n.bake_octaves_full);
     }
     for (const SolidNeeds& n : solids) {
         s += fmt::format("  {} ({} per pixel): {} pixels, finest footprint {:.3g}\n", n.key, n.pattern, n.pixels,
