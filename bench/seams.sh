@@ -61,15 +61,15 @@ add_codec "seams mksat 4096² RGBA half -> exr" s.exr mksat rgba.exr
 # (negative slopes clamp to 0); parvo writes float, so its file is larger for correct values
 # and its zip has 4x the bytes to deflate: the last case compares both uncompressed.
 obj=$(bench_pair "seams bumpslopes 4096² uint16: mkmip --bumpslopes -> tx (zip)" "maketx --bumpslopes" \
-  "$B/mkmip -q --bumpslopes h16.tif -o ours.tx" "maketx -v0 --bumpslopes h16.tif -o peer.tx")
+  "$B/mkmip -q --bumpslopes h16.tif -o ours.tx" "maketx --bumpslopes h16.tif -o peer.tx")
 add "$obj" ours.tx peer.tx
 obj=$(bench_pair "seams bumpslopes 4096² uint16: mknormal | mkmip -> tx (zip)" "maketx --bumpslopes" \
   "$B/mknormal -q h16.tif --output-kind bumpslopes -o - | $B/mkmip -q - --colorspace raw -o ours.tx" \
-  "maketx -v0 --bumpslopes h16.tif -o peer.tx")
+  "maketx --bumpslopes h16.tif -o peer.tx")
 add "$obj" ours.tx peer.tx
 obj=$(bench_pair "seams bumpslopes 4096² uint16: mkmip --bumpslopes -> tx (none)" "maketx --bumpslopes --compression none" \
   "$B/mkmip -q --bumpslopes h16.tif -o ours.tx --compression none" \
-  "maketx -v0 --bumpslopes h16.tif -o peer.tx --compression none")
+  "maketx --bumpslopes h16.tif -o peer.tx --compression none")
 add "$obj" ours.tx peer.tx
 
 # 8192² RGB 8-bit PNG -> zip pyramid TIFF, against vips (the command line).

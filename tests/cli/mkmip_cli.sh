@@ -15,6 +15,16 @@ oiiotool --info -v "$T/mip.exr" | grep -q 'wrapmodes: "periodic,mirror"' && ok |
 oiiotool --info -v "$T/mip.exr" | grep -q 'openexr:roundingmode: 1' && ok || fail "exr rounding mode not recorded"
 idiff "$T/rgba.exr" "$T/mip.exr" >/dev/null && ok || fail "level 0 changed"
 expect_status 0 mkmip "$T/rgba.exr" -o "$T/rip.exr" --layout rip
+# Compression levels reach every EXR writer (parvo's tiled MIP, OpenEXR's for RIP and dwaa) with
+# the same pixels; a zip level is smaller or equal at 9 than at 1.
+for args in "-o $T/z1.exr --compression-level 1" "-o $T/z9.exr --compression zip --compression-level 9" \
+  "-o $T/zr.exr --layout rip --compression-level 2" "-o $T/zd.exr --compression dwaa --compression-level 90"; do
+  expect_status 0 mkmip "$T/rgba.exr" $args
+done
+idiff "$T/z1.exr" "$T/z9.exr" >/dev/null && ok || fail "zip:1 and zip:9 pyramids differ"
+[ "$(stat -c %s "$T/z9.exr")" -le "$(stat -c %s "$T/z1.exr")" ] && ok || fail "zip:9 is larger than zip:1"
+oiiotool --info -v "$T/zd.exr" | grep -q 'compression: "dwaa' && ok || fail "dwaa level lost the codec"
+expect_status 2 mkmip "$T/rgba.exr" -o "$T/x.exr" --compression piz --compression-level 3
 # The RIP report: every (lx, ly) level with its size, time and error against the direct reference.
 expect_status 0 mkmip "$T/rgba.exr" -o "$T/rip2.exr" --layout rip --filter lanczos3 --report "$T/rip.json"
 python3 - "$T/rip.json" <<'PY' && ok || fail "RIP report lacks per-level errors"

@@ -2,6 +2,7 @@
 // plain scanline images): OpenEXR's C core writing through our own descriptor, and the ZIP
 // chunk encoding. Shared by the io sources only: not a public header.
 #pragma once
+#include <utility>
 #include "band_pipeline.h"
 
 #include <OpenEXR/openexr.h>
@@ -42,5 +43,9 @@ std::vector<int> exr_channel_order(const std::vector<std::string>& names);
 
 // OpenEXR's default ZIP level (OIIO asks OpenEXR for 4 too).
 inline constexpr int kExrZipLevel = 4;
+
+// "zip", "zips", "zip:N", "zips:N" (N = 1..9): {"zip" or "zips", N, or `level` when not given};
+// "" is "zip". Anything else: {"", 0}. Throws UsageError for a ZIP name with a bad level.
+std::pair<std::string, int> exr_zip(const std::string& compression, int level);
 
 }  // namespace parvo::detail

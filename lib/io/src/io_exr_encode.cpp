@@ -108,7 +108,7 @@ int write_header(CoreWriter& w, const Image& l0, bool rip, Rounding rounding,
     const exr_attr_v2f_t centre{0.f, 0.f};
     w.check(exr_initialize_required_attr(w.ctx, part, &edisp, &edw, 1.f, &centre, 1.f, EXR_LINEORDER_INCREASING_Y,
                                          !zip                       ? EXR_COMPRESSION_NONE
-                                         : o.compression == "zips" ? EXR_COMPRESSION_ZIPS
+                                         : exr_zip(o.compression, kExrZipLevel).first == "zips" ? EXR_COMPRESSION_ZIPS
                                                                    : EXR_COMPRESSION_ZIP),
             "cannot set the header");
     w.check(exr_set_tile_descriptor(w.ctx, part, o.tile, o.tile, rip ? EXR_TILE_RIPMAP_LEVELS : EXR_TILE_MIPMAP_LEVELS,
@@ -136,7 +136,8 @@ struct TileWriter {
 
     TileWriter(CoreWriter& w, int part, const Image& l0, const TiledOptions& o, exr_pixel_type_t pt, bool zip)
         : w(w), part(part), nc(l0.channels()), T(o.tile), pt(pt), zip(zip), es(pt == EXR_PIXEL_HALF ? 2 : 4),
-          order(exr_channel_order(l0.spec().channel_names)), deflaters(kExrZipLevel), slots(band_slots()) {}
+          order(exr_channel_order(l0.spec().channel_names)),
+          deflaters(zip ? exr_zip(o.compression, kExrZipLevel).second : kExrZipLevel), slots(band_slots()) {}
 
     // Rows y0 .. y0 + th - 1 of `lv` into `raw` as the band's tiles side by side in the file's
     // type and channel order: tile tx starts at x0 * th * nc * es.
@@ -252,8 +253,20 @@ std::map<std::string, std::string> metadata_attributes(const std::map<std::strin
     return out;
 }
 
+std::pair<std::string, int> exr_zip(const std::string& c, int level) {
+    if (c.empty()) return {"zip", level};
+    const auto colon = c.find(':');
+    const std::string base = c.substr(0, colon);
+    if (base != "zip" && base != "zips") return {"", 0};
+    if (colon == std::string::npos) return {base, level};
+    const std::string n = c.substr(colon + 1);
+    if (n.size() != 1 || n[0] < '1' || n[0] > '9')
+        throw UsageError("EXR compression '" + c + "': the zip level is 1 ... 9");
+    return {base, n[0] - '0'};
+}
+
 bool core_encodes(const std::string& compression) {
-    return compression.empty() || compression == "zip" || compression == "zips" || compression == "none";
+    return compression == "none" || !exr_zip(compression, kExrZipLevel).first.empty();
 }
 
 void write_exr_tiled_core(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,

@@ -140,6 +140,7 @@ struct Layout {
     bool direct;     // samples copied as stored
     int lines;       // per chunk
     bool zip;
+    int level;       // libdeflate's, when zip
 };
 
 // Chunks packed (per line, each file channel's samples), deflated in parallel bands, written
@@ -153,7 +154,7 @@ struct ScanlineWriter {
     std::vector<int> order;
     std::size_t chunk_raw;
     int chunks, per_band;
-    tbb::enumerable_thread_specific<Deflater> deflaters{kScanlineZipLevel};
+    tbb::enumerable_thread_specific<Deflater> deflaters{L.level};
     tbb::enumerable_thread_specific<Bytes> raws;
     tbb::enumerable_thread_specific<std::vector<float>> rows;
     tbb::enumerable_thread_specific<std::vector<uint16_t>> halves;
@@ -271,7 +272,9 @@ bool write_exr_scanline(const std::string& file, const std::string& shown, const
     L.direct = img.storage == (L.pt == EXR_PIXEL_HALF ? DataType::half
                                : L.pt == EXR_PIXEL_UINT ? DataType::uint32 : DataType::float32);
     L.zip = opt.compression != "none";
-    L.lines = opt.compression.empty() || opt.compression == "zip" ? 16 : 1;
+    const auto [zip_name, level] = exr_zip(opt.compression, kScanlineZipLevel);
+    L.level = L.zip ? level : kScanlineZipLevel;
+    L.lines = zip_name == "zip" ? 16 : 1;
     const exr_compression_t comp = !L.zip ? EXR_COMPRESSION_NONE : L.lines == 16 ? EXR_COMPRESSION_ZIP
                                                                                  : EXR_COMPRESSION_ZIPS;
     const auto attrs = header_attributes(s);

@@ -12,23 +12,40 @@
 #include <OpenEXR/ImfTiledInputFile.h>
 #include <OpenEXR/ImfTiledOutputFile.h>
 #include <fmt/format.h>
+
+#include <cstdlib>
 #include <tbb/info.h>
 
 namespace parvo {
 
 namespace {
 
-Imf::Compression exr_compression(const std::string& name) {
-    if (name.empty() || name == "zip") return Imf::ZIP_COMPRESSION;
-    if (name == "none") return Imf::NO_COMPRESSION;
-    if (name == "zips") return Imf::ZIPS_COMPRESSION;
-    if (name == "piz") return Imf::PIZ_COMPRESSION;
-    if (name == "rle") return Imf::RLE_COMPRESSION;
-    if (name == "pxr24") return Imf::PXR24_COMPRESSION;
-    if (name == "b44") return Imf::B44_COMPRESSION;
-    if (name == "dwaa") return Imf::DWAA_COMPRESSION;
-    if (name == "dwab") return Imf::DWAB_COMPRESSION;
-    throw UsageError("EXR compression '" + name + "' is not one of: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab");
+// The codec and, after a colon, its level: zip/zips 1 ... 9, dwaa/dwab their quality (OpenEXR's
+// default 45), none for the rest.
+void set_exr_compression(Imf::Header& h, const std::string& spelled) {
+    const auto colon = spelled.find(':');
+    const std::string name = spelled.substr(0, colon), level = colon == std::string::npos ? "" : spelled.substr(colon + 1);
+    static const std::pair<const char*, Imf::Compression> codecs[] = {
+        {"", Imf::ZIP_COMPRESSION},     {"zip", Imf::ZIP_COMPRESSION},   {"none", Imf::NO_COMPRESSION},
+        {"zips", Imf::ZIPS_COMPRESSION}, {"piz", Imf::PIZ_COMPRESSION},  {"rle", Imf::RLE_COMPRESSION},
+        {"pxr24", Imf::PXR24_COMPRESSION}, {"b44", Imf::B44_COMPRESSION}, {"dwaa", Imf::DWAA_COMPRESSION},
+        {"dwab", Imf::DWAB_COMPRESSION}};
+    for (const auto& [n, c] : codecs) {
+        if (name != n) continue;
+        h.compression() = c;
+        if (level.empty()) return;
+        char* end = nullptr;
+        const double v = std::strtod(level.c_str(), &end);
+        const bool zip = c == Imf::ZIP_COMPRESSION || c == Imf::ZIPS_COMPRESSION;
+        const bool dwa = c == Imf::DWAA_COMPRESSION || c == Imf::DWAB_COMPRESSION;
+        if (*end || !(zip ? v >= 1 && v <= 9 && v == int(v) : dwa && v > 0 && v <= 1000))
+            throw UsageError("EXR compression '" + spelled + "': " +
+                             (zip ? "the zip level is 1 ... 9" : dwa ? "the dwa level is in (0, 1000]" : name + " has no level"));
+        if (zip) h.zipCompressionLevel() = int(v);
+        else h.dwaCompressionLevel() = float(v);
+        return;
+    }
+    throw UsageError("EXR compression '" + spelled + "' is not one of: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab");
 }
 
 }  // namespace
@@ -57,7 +74,7 @@ void write_tiled_exr(const std::string& file, const std::string& shown, const st
                       Imath::Box2i({dw.x, dw.y}, {dw.x + l0.width() - 1, dw.y + l0.height() - 1}));
         h.setTileDescription(Imf::TileDescription(o.tile, o.tile, rip ? Imf::RIPMAP_LEVELS : Imf::MIPMAP_LEVELS,
                                                   rounding == Rounding::down ? Imf::ROUND_DOWN : Imf::ROUND_UP));
-        h.compression() = exr_compression(o.compression);
+        set_exr_compression(h, o.compression);
         for (const auto& n : s.channel_names) h.channels().insert(n, Imf::Channel(pt));
         // metadata_attributes keeps input metadata from overriding the header's typed attributes
         // (a bit-flipped TIFF brought a string "compression", which OpenEXR refused to write).
