@@ -63,7 +63,7 @@ add_codec "seams mksat 4096² RGBA half -> exr" s.exr mksat rgba.exr
 obj=$(bench_pair "seams bumpslopes 4096² uint16: mkmip --bumpslopes -> tx (zip)" "maketx --bumpslopes" \
   "$B/mkmip -q --bumpslopes h16.tif -o ours.tx" "maketx --bumpslopes h16.tif -o peer.tx")
 add "$obj" ours.tx peer.tx
-obj=$(bench_pair "seams bumpslopes 4096² uint16: mknormal | mkmip -> tx (zip)" "maketx --bumpslopes" \
+obj=$(bench_pair "seams bumpslopes 4096² uint16: mknormal piped into mkmip -> tx (zip)" "maketx --bumpslopes" \
   "$B/mknormal -q h16.tif --output-kind bumpslopes -o - | $B/mkmip -q - --colorspace raw -o ours.tx" \
   "maketx --bumpslopes h16.tif -o peer.tx")
 add "$obj" ours.tx peer.tx

@@ -306,7 +306,7 @@ TEST_CASE("exr writer: what only OIIO maps is written by OIIO", "[io][exr_write]
         check_oiio_wrote(img, {});
     }
     const Image img = sample_image(23, 40, channel_sets[3], DataType::float32, 4);
-    for (const char* comp : {"piz", "rle", "b44", "zip:6", "ZIP"}) {
+    for (const char* comp : {"piz", "rle", "b44", "pxr24", "dwaa:45", "ZIP"}) {
         CAPTURE(comp);
         WriteOptions o;
         o.compression = comp;
