@@ -28,6 +28,17 @@ mkdir -p "$T/econ" "$T/full"
 expect_status 0 texbuild "$T/scene.json" -o "$T/econ/build.ninja"
 (cd "$T/econ" && ninja >"$T/ninja1.log" 2>&1) && ok || fail "ninja failed: $(tail -5 "$T/ninja1.log")"
 grep -q "bake-noise" "$T/ninja1.log" && grep -q "mkmip" "$T/ninja1.log" && ok || fail "ninja did not run the tools"
+# A relative scene path, built from another folder: the graph works from its own (ninja -C).
+mkdir -p "$T/rel" "$T/tree"
+(cd "$T" && texbuild -q scene.json -o rel/build.ninja) && ok || fail "texbuild with a relative scene path"
+(cd / && ninja -C "$T/rel" >"$T/ninja_rel.log" 2>&1) && ok || fail "ninja -C from /: $(tail -3 "$T/ninja_rel.log")"
+# texbuild run from the build tree finds the tools beside its own folder (apps/TOOL/TOOL).
+tree=$PARVO_TEST_BIN/../../apps
+if [ -x "$tree/texbuild/texbuild" ]; then
+  "$tree/texbuild/texbuild" -q "$T/scene.json" -o "$T/tree/build.ninja" && ok || fail "build-tree texbuild"
+  grep -q "apps/mkmip/mkmip" "$T/tree/build.ninja" && ok || fail "build-tree graph names no apps/mkmip/mkmip"
+  (cd / && ninja -C "$T/tree" >"$T/ninja_tree.log" 2>&1) && ok || fail "build-tree graph: $(tail -3 "$T/ninja_tree.log")"
+fi
 (cd "$T/econ" && ninja -n) >"$T/ninja2.log" 2>&1
 grep -q "no work to do" "$T/ninja2.log" && ok || fail "second ninja -n has work: $(cat "$T/ninja2.log")"
 [ "$(mip_sizes "$T/econ/assets/objects0_material_texture.tif")" = "8x8 4x4" ] && ok ||

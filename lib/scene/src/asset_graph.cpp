@@ -15,6 +15,15 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string absolute(const std::string& p) { return fs::absolute(fs::path(p)).lexically_normal().string(); }
+}  // namespace
+
+std::string AssetGraph::tool_path(const std::string& tool) const {
+    const fs::path installed = fs::path(bin) / tool, built = fs::path(bin).parent_path() / tool / tool;
+    std::error_code ec;
+    return !fs::exists(installed, ec) && fs::exists(built, ec) ? built.string() : installed.string();
+}
+
+namespace {
 
 void check_path(const std::string& p) {
     if (p.find_first_of(" \t\n$:#\"'\\") != std::string::npos)
@@ -101,7 +110,7 @@ TextureBuild levels_to_build(const TextureSource& t, const TextureNeeds& need, c
                              const std::string& dir) {
     TextureBuild b;
     b.stem = dir + "/" + file_stem(t.key), b.out = b.stem + ".tif";
-    b.input = t.file;
+    b.input = t.file.empty() ? t.file : absolute(t.file);  // the graph runs from its own folder
     b.finest = o.full ? 0 : need.drop_finest;
     b.coarsest = o.full ? -1 : std::max(need.coarsest, b.finest);
     if (!o.full && need.finest < 0 && !need.rip) b.finest = b.coarsest = need.chain - 1;  // never read: 1×1
@@ -130,9 +139,9 @@ void add_normal(AssetGraph& g, const TextureSource& t, TextureBuild& b) {
     if (t.slot != MapSlot::normal || !t.heights) return;
     b.input = b.stem + ".normal.png";
     g.jobs.push_back({"mknormal",
-                      {t.file, "-o", b.input, "--wrap", to_string(t.wrap), "--scale", fmt::format("{}", t.strength),
+                      {absolute(t.file), "-o", b.input, "--wrap", to_string(t.wrap), "--scale", fmt::format("{}", t.strength),
                        "--convention", std::string(to_string(t.convention))},
-                      {t.file},
+                      {absolute(t.file)},
                       {b.input},
                       t.key});
 }

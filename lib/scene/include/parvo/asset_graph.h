@@ -60,7 +60,8 @@ struct AssetGraph {
     Json scene;                     // the scene with texture entries pointing at the outputs
     std::string scene_path;         // where texbuild writes it (inside the assets directory)
 
-    std::string tool_path(const std::string& tool) const { return bin + "/" + tool; }
+    // bin/TOOL, or in a build tree (bin = apps/texbuild) the sibling apps/TOOL/TOOL.
+    std::string tool_path(const std::string& tool) const;
     // Build files; `self` and `regenerate` let Ninja/make rerun texbuild when the scene changes.
     std::string ninja(const std::string& self, const std::string& regenerate) const;
     std::string makefile(const std::string& self, const std::string& regenerate) const;
