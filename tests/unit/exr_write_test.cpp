@@ -28,21 +28,13 @@ namespace {
 
 using namespace parvo;
 
-// PARVO_EXR_OIIO=1 for the lifetime of the object: OIIO's writer.
-struct OiioExr {
-    OiioExr() { ::setenv("PARVO_EXR_OIIO", "1", 1); }
-    ~OiioExr() { ::unsetenv("PARVO_EXR_OIIO"); }
-};
-
 void write_with(const std::string& path, const Image& img, bool oiio, const WriteOptions& o = {}) {
     if (!oiio) return write_image(path, img, o);
-    const OiioExr env;
+    const test::ScopedEnv env("PARVO_EXR_OIIO", "1");
     write_image(path, img, o);
 }
 
-bool same_pixels(const Image& a, const Image& b) {
-    return a.storage() == b.storage() && a.bytes() == b.bytes() && std::memcmp(a.raw(), b.raw(), a.bytes()) == 0;
-}
+using test::same_pixels;
 
 // What OIIO's reader makes of a file: spec (windows, channels, formats, attributes) and the
 // samples in the file's types.
@@ -389,20 +381,9 @@ TEST_CASE("exr writer: standard output gets the file", "[io][exr_write]") {
     const auto dir = test::temp_dir("exr_write_stdout");
     const std::string path = (dir / "out.exr").string();
     const Image img = sample_image(45, 33, channel_sets[4], DataType::half, 9);
-    const int saved = ::dup(1), fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    REQUIRE((saved >= 0 && fd >= 0));
-    ::dup2(fd, 1);
-    ::close(fd);
     WriteOptions o;
     o.format = "exr";
-    try {
-        write_image("-", img, o);
-    } catch (...) {
-        ::dup2(saved, 1);
-        throw;
-    }
-    ::dup2(saved, 1);
-    ::close(saved);
+    test::stdout_to(path, [&] { write_image("-", img, o); });
     CHECK(same_pixels(read_image(path), img));
     CHECK(read_oiio(path).spec.nchannels == 5);
 }
@@ -429,10 +410,11 @@ TEST_CASE("exr writer: rows that live elsewhere, written without a copy or copie
         for (bool oiio : {false, true}) {
             CAPTURE(name, oiio);
             const std::string a = (dir / name).string(), b = (dir / (std::string("image-") + name)).string();
-            if (oiio) ::setenv("PARVO_EXR_OIIO", "1", 1);
-            write_image(a, rows);
-            write_image(b, img);
-            ::unsetenv("PARVO_EXR_OIIO");
+            {
+                const test::ScopedEnv env("PARVO_EXR_OIIO", oiio ? "1" : nullptr);
+                write_image(a, rows);
+                write_image(b, img);
+            }
             CHECK(test::slurp(a) == test::slurp(b));  // the same writer either way
             const Image back = read_image(a);
             if (std::string(name) == "rows.tif") {  // TIFF keeps neither names nor order

@@ -22,21 +22,15 @@ namespace {
 
 using namespace parvo;
 
-// PARVO_PNG_OIIO=1 for the lifetime of the object: OIIO's reader and writer.
-struct OiioPng {
-    OiioPng() { ::setenv("PARVO_PNG_OIIO", "1", 1); }
-    ~OiioPng() { ::unsetenv("PARVO_PNG_OIIO"); }
-};
-
 Image read_with(const std::string& path, bool oiio) {
     if (!oiio) return read_image(path);
-    const OiioPng env;
+    const test::ScopedEnv env("PARVO_PNG_OIIO", "1");
     return read_image(path);
 }
 
 void write_with(const std::string& path, const Image& img, bool oiio, const WriteOptions& o = {}) {
     if (!oiio) return write_image(path, img, o);
-    const OiioPng env;
+    const test::ScopedEnv env("PARVO_PNG_OIIO", "1");
     write_image(path, img, o);
 }
 
@@ -109,9 +103,7 @@ int check_structure(const std::string& path, const Image& img, int bytes_per_sam
     return idats;
 }
 
-bool same_pixels(const Image& a, const Image& b) {
-    return a.storage() == b.storage() && a.bytes() == b.bytes() && std::memcmp(a.raw(), b.raw(), a.bytes()) == 0;
-}
+using test::same_pixels;
 
 void check_same_spec(const ImageSpec& a, const ImageSpec& b) {
     CHECK(a.width == b.width);
@@ -288,20 +280,9 @@ TEST_CASE("png writer: standard output gets the file", "[io][png_write]") {
     const auto dir = test::temp_dir("png_write_stdout");
     const std::string path = (dir / "out.png").string();
     const Image img = plain_image(45, 33, 4, DataType::uint8, 9);
-    const int saved = ::dup(1), fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    REQUIRE((saved >= 0 && fd >= 0));
-    ::dup2(fd, 1);
-    ::close(fd);
     WriteOptions o;
     o.format = "png";
-    try {
-        write_image("-", img, o);
-    } catch (...) {
-        ::dup2(saved, 1);
-        throw;
-    }
-    ::dup2(saved, 1);
-    ::close(saved);
+    test::stdout_to(path, [&] { write_image("-", img, o); });
     check_structure(path, img, 1);
     CHECK(same_pixels(read_with(path, true), img));
 }

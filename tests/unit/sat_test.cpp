@@ -502,25 +502,6 @@ TEST_CASE("the references themselves: constants, areas, weights", "[sat]") {
     CHECK(reference_quad_average(img, {{{2, 1}, {3, 1}, {2, 2}, {2, 2}}}, 0, {}) == Approx(1.25).epsilon(1e-13));
 }
 
-namespace {
-
-// Sets an environment variable for a scope and restores what was there: the whole [sat] suite
-// also runs with PARVO_NO_SIMD or PARVO_NO_AVX512 set from outside (tests/CMakeLists.txt).
-class ScopedEnv {
-public:
-    ScopedEnv(const char* name, const char* value) : name_(name) {
-        if (const char* old = std::getenv(name)) old_ = old, had_ = true;
-        value ? ::setenv(name, value, 1) : ::unsetenv(name);
-    }
-    ~ScopedEnv() { had_ ? ::setenv(name_, old_.c_str(), 1) : ::unsetenv(name_); }
-
-private:
-    const char* name_;
-    std::string old_;
-    bool had_ = false;
-};
-
-}  // namespace
 
 TEST_CASE("AVX-512, AVX2 and scalar builders, streamed or not, give the same bits", "[sat]") {
     // Strips of 5 and 6 rows; width 1030 starts the rows on every 16-byte phase of a cache line.
@@ -533,8 +514,8 @@ TEST_CASE("AVX-512, AVX2 and scalar builders, streamed or not, give the same bit
                 o.storage = st;
                 const Sat simd = build_sat(img, o);
                 auto with = [&](std::initializer_list<std::pair<const char*, const char*>> env) {
-                    std::vector<std::unique_ptr<ScopedEnv>> set;
-                    for (const auto& [name, value] : env) set.push_back(std::make_unique<ScopedEnv>(name, value));
+                    std::vector<std::unique_ptr<test::ScopedEnv>> set;
+                    for (const auto& [name, value] : env) set.push_back(std::make_unique<test::ScopedEnv>(name, value));
                     return build_sat(img, o);
                 };
                 const Sat avx2 = with({{"PARVO_NO_AVX512", "1"}});  // AVX2 where AVX-512 would be used

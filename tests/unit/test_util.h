@@ -5,11 +5,55 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
+#include <unistd.h>
 
 namespace parvo::test {
+
+// Sets an environment variable for a scope and restores what was there (PARVO_*_OIIO forces
+// OIIO's codecs; the [sat] suite also runs with PARVO_NO_SIMD or PARVO_NO_AVX512 set from outside).
+class ScopedEnv {
+public:
+    ScopedEnv(const char* name, const char* value) : name_(name) {
+        if (const char* old = std::getenv(name)) old_ = old, had_ = true;
+        value ? ::setenv(name, value, 1) : ::unsetenv(name);
+    }
+    ~ScopedEnv() { had_ ? ::setenv(name_, old_.c_str(), 1) : ::unsetenv(name_); }
+    ScopedEnv(const ScopedEnv&) = delete;
+    ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+private:
+    const char* name_;
+    std::string old_;
+    bool had_ = false;
+};
+
+// The same storage and the same bytes.
+inline bool same_pixels(const Image& a, const Image& b) {
+    return a.storage() == b.storage() && a.bytes() == b.bytes() && std::memcmp(a.raw(), b.raw(), a.bytes()) == 0;
+}
+
+// Runs `f` with standard output going to the file `path` (created or truncated).
+inline void stdout_to(const std::string& path, const std::function<void()>& f) {
+    const int saved = ::dup(1), fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    REQUIRE((saved >= 0 && fd >= 0));
+    ::dup2(fd, 1);
+    ::close(fd);
+    try {
+        f();
+    } catch (...) {
+        ::dup2(saved, 1);
+        ::close(saved);
+        throw;
+    }
+    ::dup2(saved, 1);
+    ::close(saved);
+}
 
 // A fresh folder for one test's files, under the build tree.
 inline std::filesystem::path temp_dir(const std::string& name) {

@@ -21,12 +21,6 @@ namespace {
 
 using namespace parvo;
 
-// PARVO_TIFF_OIIO=1 while alive: OIIO's TIFF reader.
-struct OiioTiff {
-    OiioTiff() { ::setenv("PARVO_TIFF_OIIO", "1", 1); }
-    ~OiioTiff() { ::unsetenv("PARVO_TIFF_OIIO"); }
-};
-
 // A TIFF written with libtiff: interleaved host-order samples `pixels`, stored as asked.
 struct Tiff {
     int w = 17, h = 33, nc = 3, bits = 8;
@@ -155,7 +149,7 @@ Image require_same_as_oiio(const std::string& path, ReadOptions o = {}, bool oii
         ours_error = e.what();
     }
     try {
-        const OiioTiff forced;
+        const test::ScopedEnv forced("PARVO_TIFF_OIIO", "1");
         oiio = read_image(path, o);
     } catch (const Error& e) {
         oiio_error = e.what();
@@ -173,7 +167,7 @@ void require_same_probe(const std::string& path, ReadOptions o = {}) {
     const ImageInfo ours = probe_image(path, o);
     ImageInfo oiio;
     {
-        const OiioTiff forced;
+        const test::ScopedEnv forced("PARVO_TIFF_OIIO", "1");
         oiio = probe_image(path, o);
     }
     check_same_spec(ours.spec, oiio.spec);
@@ -507,7 +501,7 @@ void require_error_or_oiio(const std::string& path, Outcomes& seen) {
     std::string ours_error;
     try {
         const Image ours = read_image(path);
-        const OiioTiff forced;
+        const test::ScopedEnv forced("PARVO_TIFF_OIIO", "1");
         const Image oiio = read_image(path);  // OIIO must read it too, to the same pixels
         check_same_spec(ours.spec(), oiio.spec());
         REQUIRE(ours.bytes() == oiio.bytes());

@@ -190,14 +190,8 @@ namespace {
 // write_image through parvo's strip/tile writer and through OIIO's (PARVO_TIFF_OIIO).
 void write_both(const std::string& path, const Image& img, const WriteOptions& wo) {
     write_image(path, img, wo);
-    setenv("PARVO_TIFF_OIIO", "1", 1);
-    try {
-        write_image(path + ".oiio.tif", img, wo);
-    } catch (...) {
-        unsetenv("PARVO_TIFF_OIIO");
-        throw;
-    }
-    unsetenv("PARVO_TIFF_OIIO");
+    const test::ScopedEnv env("PARVO_TIFF_OIIO", "1");
+    write_image(path + ".oiio.tif", img, wo);
 }
 }  // namespace
 
