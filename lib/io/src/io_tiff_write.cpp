@@ -435,9 +435,9 @@ bool only_oiio_writes(const ImageSpec& s) {
 }  // namespace
 
 void write_tiff_levels(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
-                       const Attributes& attrs, const TiledOptions& o, bool first_is_level0) {
+                       const Attributes& attrs, const TiledOptions& o, bool first_is_level0, bool tiled) {
     const Codec codec = tiff_codec(o.compression);
-    if (o.tile < 0 || o.tile % 16 != 0)
+    if (o.tile < (tiled ? 16 : 0) || o.tile % 16 != 0)  // 0: strips, for plain images only
         throw UsageError(fmt::format("{}: TIFF tiles are a multiple of 16 pixels wide, not {}", shown, o.tile));
     // Classic TIFF offsets are 32-bit: BigTIFF when the uncompressed pixels come near 4 GiB
     // (OIIO decides by level 0 alone, and a long chain past 4 GiB then fails).
@@ -474,7 +474,7 @@ bool write_tiff(const std::string& file, const std::string& shown, const Image& 
     o.type = opt.type;
     o.compression = c;
     o.tile = std::max(0, opt.tile_width);
-    write_tiff_levels(file, shown, {&img}, plain_attributes(img.spec()), o, true);
+    write_tiff_levels(file, shown, {&img}, plain_attributes(img.spec()), o, true, false);
     return true;
 }
 
@@ -484,9 +484,7 @@ namespace parvo {
 
 void write_tiled_tiff(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
                       const Attributes& attrs, const TiledOptions& o, bool first_is_level0) {
-    if (o.tile <= 0)
-        throw UsageError(fmt::format("{}: TIFF tiles are a multiple of 16 pixels wide, not {}", shown, o.tile));
-    detail::write_tiff_levels(file, shown, levels, attrs, o, first_is_level0);
+    detail::write_tiff_levels(file, shown, levels, attrs, o, first_is_level0, true);
 }
 
 }  // namespace parvo
