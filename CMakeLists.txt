@@ -11,6 +11,7 @@ endif()
 option(PARVO_TESTS "Build the tests" ON)
 option(PARVO_BENCH "Build benchmark programs against peers (needs their -dev packages)" OFF)
 option(PARVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PARVO_OCIO "Colour spaces of OpenColorIO configs (libopencolorio-dev); OFF: the built-in linear, srgb, raw only" ON)
 option(PARVO_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; implies the sanitizers)" OFF)
 
 # Noise and filters must give the same bits on every x86-64 build: no FMA contraction.

@@ -3,7 +3,7 @@
 # includes a higher layer's header fails to compile (tests/layers checks that it does).
 # Public headers are lib/<layer>/include/parvo/*.h; lib/core/detail/ holds the few internals
 # shared upward inside the build (never installed).
-set(PARVO_LAYERS core io pyramid sat normal solid texfile sample render scene jobs)
+set(PARVO_LAYERS core io ocio pyramid sat normal solid texfile sample render scene jobs)
 set(PARVO_LAYERS ${PARVO_LAYERS} PARENT_SCOPE)
 function(parvo_layer name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/src/*.cpp)
@@ -28,6 +28,22 @@ target_include_directories(parvo_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 parvo_layer(io parvo_core)
 target_include_directories(parvo_io SYSTEM PRIVATE ${PARVO_DEFLATE_INCLUDE})
 target_link_libraries(parvo_io PRIVATE OpenEXR::OpenEXR TIFF::TIFF ZLIB::ZLIB tinyobjloader::tinyobjloader)
+# OpenColorIO in its own layer beside io (never through OIIO): the config, names, conversions.
+parvo_layer(ocio parvo_core)
+if(PARVO_OCIO)
+  # Debian 12 puts OpenColorIOConfig.cmake straight in /usr/share/cmake, where find_package does
+  # not look; its pkg-config file is where pkg-config looks.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(PARVO_OCIO_PC REQUIRED IMPORTED_TARGET OpenColorIO)
+  target_sources(parvo_ocio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ocio/src/opencolorio/ocio_config.cpp)
+  target_link_libraries(parvo_ocio PRIVATE PkgConfig::PARVO_OCIO_PC)
+  set(parvo_ocio_link PkgConfig::PARVO_OCIO_PC)
+  set(PARVO_PC_OCIO " OpenColorIO")
+else()
+  target_sources(parvo_ocio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ocio/src/none/ocio_config.cpp)
+  set(parvo_ocio_link "")
+  set(PARVO_PC_OCIO "")
+endif()
 parvo_layer(pyramid parvo_core)
 parvo_layer(sat parvo_io)
 parvo_layer(normal parvo_pyramid)
@@ -37,7 +53,7 @@ target_link_libraries(parvo_texfile PRIVATE OpenEXR::OpenEXR)
 parvo_layer(sample parvo_texfile parvo_sat)
 parvo_layer(render parvo_sample parvo_normal parvo_solid)
 parvo_layer(scene parvo_render nlohmann_json::nlohmann_json)
-parvo_layer(jobs parvo_scene)
+parvo_layer(jobs parvo_scene parvo_ocio)
 # sat_io.cpp keeps the table's description as JSON text in the file; nothing public sees it.
 target_link_libraries(parvo_sat PRIVATE nlohmann_json::nlohmann_json OpenEXR::OpenEXR)
 
@@ -63,7 +79,7 @@ target_include_directories(parvo PUBLIC ${parvo_build_includes}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Public headers include nlohmann JSON (json.h); TBB is public as tools share its thread pool.
 target_link_libraries(parvo PUBLIC TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE Imath::Imath fmt::fmt OpenEXR::OpenEXR OpenEXR::OpenEXRUtil OpenEXR::OpenEXRCore ${PARVO_DEFLATE_LIBRARY} TIFF::TIFF ZLIB::ZLIB tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
+  PRIVATE Imath::Imath fmt::fmt OpenEXR::OpenEXR OpenEXR::OpenEXRUtil OpenEXR::OpenEXRCore ${PARVO_DEFLATE_LIBRARY} TIFF::TIFF ZLIB::ZLIB tinyobjloader::tinyobjloader ${parvo_ocio_link} ${CMAKE_DL_LIBS})
 
 # libparvo_oiio.so: everything that needs OpenImageIO or OpenVDB, dlopened on first use so that
 # OpenEXR-only runs skip loading OIIO's 260 libraries (src/oiio_plugin.h). It carries its own

@@ -1,6 +1,7 @@
 // mkmip — build texture pyramids (MIP/RIP maps) from an image.
 #include <parvo/mkmip.h>
 #include <parvo_cli/cli.h>
+#include <parvo_cli/color_options.h>
 #include <parvo_cli/parse.h>
 
 #include <fmt/format.h>
@@ -14,7 +15,7 @@ namespace {
 struct Front {
     std::string input, output, wrap = "clamp", type, compare, region, full_size;
     std::optional<float> coverage;
-    parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
+    parvo::cli::ColorFront color;
     parvo::MakeTextureOptions o;
     std::optional<parvo::Layout> layout;
 };
@@ -51,7 +52,7 @@ void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
         "Output layout {" + parvo::enum_choice_list<parvo::Layout>() +
             "} (default: mip, or levels when the name has %d)");
     lay->type_name("NAME");
-    parvo::cli::add_enum(app, "--colorspace", color, "Input colour space (raw: data, never linearized)");
+    parvo::cli::add_color(app, color, "Input colour space");
     parvo::cli::add_enum(app, "--construction", o.pyramid.construction,
                          "Build each level from the previous one (cascade) or from level 0 (direct); auto "
                          "cascades box only");
@@ -94,7 +95,8 @@ int run(Front& f, const parvo::cli::Common& c) {
     o.pyramid.wrap = parvo::parse_wrap(wrap);
     o.pyramid.coverage_alpha = coverage;
     if (!type.empty()) o.write.type = parvo::parse_enum<parvo::DataType>(type);
-    if (auto cs = parvo::cli::colorspace(color)) o.read.colorspace = cs;
+    if (auto cs = parvo::cli::builtin_colorspace(color)) o.read.colorspace = cs;
+    o.color = parvo::cli::color_conversion(color);
     if (c.max_memory) o.read.max_memory = *c.max_memory;
     o.write.layout = layout ? *layout : parvo::layout_for_path(output);
     if (o.write.layout == parvo::Layout::levels && output.find("%d") == std::string::npos)

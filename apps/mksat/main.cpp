@@ -1,6 +1,7 @@
 // mksat — build a summed-area table (or an order-2/3 repeated-integration table) of an image.
 #include <parvo/mksat.h>
 #include <parvo_cli/cli.h>
+#include <parvo_cli/color_options.h>
 
 #include <fmt/format.h>
 
@@ -9,7 +10,7 @@
 int main(int argc, char** argv) {
     std::string input, output;
     parvo::MakeSatOptions o;
-    parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
+    parvo::cli::ColorFront color;
     return parvo::cli::run(
         "mksat", "Build a summed-area table that stays exact (or within a stated bound) from an image.", argc, argv,
         [&](CLI::App& app, parvo::cli::Common& c) {
@@ -25,10 +26,7 @@ int main(int argc, char** argv) {
                                      "Sum what texrender's sat lookups read (colour decoded to linear light, alpha "
                                      "premultiplied; float32 or exact fixed point) so texrender --sat and scene "
                                      "files can use the table; without it the stored values are summed");
-            parvo::cli::add_enum(app, "--colorspace", color,
-                                 "With --texture: the input's colour space (auto: the file's, 8-bit PNG/JPEG are "
-                                 "srgb; raw: data maps, never linearized)")
-                ->needs(tex);
+            parvo::cli::add_color(app, color, "With --texture: the input's colour space")->needs(tex);
             parvo::cli::add_max_memory(app, c, "inputs or tables");
             parvo::cli::add_threads(app, c);
             parvo::cli::add_report(app, c, "storage, bounds, times and the error measured against brute-force sums on "
@@ -38,7 +36,9 @@ int main(int argc, char** argv) {
             app.add_option("--seed", o.check.seed, "Seed of the report's random boxes (default: 1)");
         },
         [&](const parvo::cli::Common& c) {
-            if (o.sat.texture_values) o.read.colorspace = parvo::cli::colorspace(color);  // decoded as texrender does
+            if (o.sat.texture_values) o.read.colorspace = parvo::cli::builtin_colorspace(color);  // as texrender decodes
+            if (!color.convert.empty() && !o.sat.texture_values) throw parvo::UsageError("--colorconvert needs --texture");
+            o.color = parvo::cli::color_conversion(color);
             if (c.max_memory) o.read.max_memory = o.sat.max_memory = *c.max_memory;
             else o.sat.max_memory = o.read.max_memory;
             o.measure = !c.report.empty();

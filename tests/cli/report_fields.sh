@@ -17,6 +17,10 @@ mknormal -q h.exr -o n.png
 run mknormal.1 mknormal h.exr -o n2.png
 run mkmip.4 mkmip n.png -o nn.exr --normal-map
 run mkmip.5 mkmip h.exr -o bs.tx --bumpslopes
+ocio=$PARVO_SOURCE_DIR/tests/data/ocio/config.ocio
+if mkmip -q in.png -o cc0.exr --colorspace ACEScg --ocio-config "$ocio" 2>/dev/null; then  # built with OpenColorIO
+  run mkmip.6 mkmip in.png -o cc.exr --colorconvert "sRGB - Texture" ACEScg --ocio-config "$ocio"
+fi
 run mksat.1 mksat in.png -o o.sat.exr
 run mksat.2 mksat in.png -o o2.sat.exr --order 2
 run mksat.3 mksat in.png -o o3.sat.exr --texture

@@ -5,6 +5,7 @@
 set(parvo_layer_probes
   "core:parvo/image.h:parvo/io.h"
   "io:parvo/io.h:parvo/pyramid.h"
+  "ocio:parvo/ocio.h:parvo/io.h"
   "pyramid:parvo/pyramid.h:parvo/sat.h"
   "sat:parvo/sat.h:parvo/pyramid.h"
   "normal:parvo/normal.h:parvo/sat.h"

@@ -119,6 +119,11 @@ Pyramid build_levels(Image&& src, const PyramidOptions& po, const MakeTextureOpt
     return p;
 }
 
+// A stored level's error; with a config, measured after converting it back to scene_linear.
+ErrorStats color_level_error(const ColorConversion& c, const Image& level, const std::vector<double>& ref) {
+    return c ? level_error(stored_to_working(c, level), ref) : level_error(level, ref);
+}
+
 // Every level against a reference filtered directly from `original` in double precision; the
 // other construction timed and measured the same way, and o.compare_with's levels too.
 void measure_levels(const Pyramid& p, const Image& original, const PyramidOptions& po, const MakeTextureOptions& o,
@@ -134,8 +139,10 @@ void measure_levels(const Pyramid& p, const Image& original, const PyramidOption
     for (std::size_t k = 0; k < p.levels.size(); ++k) {
         const Image& lv = p.levels[k];
         const auto ref = resample_reference(original, lv.width(), lv.height(), po);
-        levels[k]["error"] = to_json(level_error(lv, ref));
-        levels[k][cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
+        levels[k]["error"] = to_json(color_level_error(o.color, lv, ref));
+        Image other_level = q.levels[k];
+        if (o.color) from_working(o.color, other_level, lv.storage());  // stored as the output is
+        levels[k][cascades(po) ? "direct_error" : "cascade_error"] = to_json(color_level_error(o.color, other_level, ref));
         const std::size_t ck = std::size_t(p.first_level) + k;
         if (ck < cmp.levels.size() && cmp.levels[ck].width() == lv.width() && cmp.levels[ck].height() == lv.height() &&
             cmp.levels[ck].channels() == lv.channels()) {
@@ -143,11 +150,25 @@ void measure_levels(const Pyramid& p, const Image& original, const PyramidOption
             c.spec().colorspace = lv.spec().colorspace;  // judge it the way it will be sampled
             c.spec().alpha_channel = lv.spec().alpha_channel;
             c.spec().alpha_premultiplied = lv.spec().alpha_premultiplied;
-            levels[k]["compare_error"] = to_json(level_error(c, ref));
+            levels[k]["compare_error"] = to_json(color_level_error(o.color, c, ref));
         }
     }
     rep[cascades(po) ? "direct_build_seconds" : "cascade_build_seconds"] = other_s;
     if (!o.compare_with.empty()) rep["compare_with"] = o.compare_with;
+}
+
+// With a config: the source into scene_linear float, levels filtered in float (each converted
+// to color.to afterwards); data spaces stay as they are.
+void to_working_levels(const ColorConversion& c, Image& src, PyramidOptions& po, Json& rep) {
+    rep["input"]["colorspace"] = c.from;
+    rep["settings"]["colorconvert"] = {{"config", c.config->path()}, {"from", c.from}, {"to", c.to},
+                                       {"working", c.data() ? c.from : c.config->scene_linear()}};
+    if (c.data()) return;
+    Stopwatch sw;
+    src = to_working(c, std::move(src));
+    po.storage = DataType::float32;
+    po.keep_level0 = false;
+    rep["settings"]["colorconvert"]["seconds_in"] = sw.seconds();
 }
 
 // The input is level k of a full_size chain: the pyramid's levels move k levels down it.
@@ -169,7 +190,7 @@ struct Timed {
 };
 
 Timed make_rip(const std::string& input, const std::string& output, Image&& src, const Image& original,
-               const PyramidOptions& po, const MakeTextureOptions& o, Json& rep) {
+               const PyramidOptions& po, DataType stored, const MakeTextureOptions& o, Json& rep) {
     Timed t;
     Stopwatch sw;
     RipMap r;
@@ -178,6 +199,8 @@ Timed make_rip(const std::string& input, const std::string& output, Image&& src,
     } catch (const Error& e) {
         throw Error(input, e);
     }
+    if (o.color)
+        for (Image& level : r.levels) from_working(o.color, level, stored);
     t.build_s = sw.seconds();
     sw.reset();
     write_rip(output, r, o.write);
@@ -187,7 +210,7 @@ Timed make_rip(const std::string& input, const std::string& output, Image&& src,
 }
 
 Timed make_mip(const std::string& input, const std::string& output, Image&& src, const Image& original,
-               const PyramidOptions& po, const MakeTextureOptions& o, Json& rep) {
+               const PyramidOptions& po, DataType stored, const MakeTextureOptions& o, Json& rep) {
     Timed t;
     Stopwatch sw;
     Pyramid p;
@@ -197,6 +220,11 @@ Timed make_mip(const std::string& input, const std::string& output, Image&& src,
         throw Error(input, e);
     }
     if (o.full_size) place_in_chain(p, *o.full_size, input);
+    if (o.color) {
+        Stopwatch cs;
+        for (Image& level : p.levels) from_working(o.color, level, stored);
+        rep["settings"]["colorconvert"]["seconds_out"] = cs.seconds();
+    }
     if (o.region)
         for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
     t.build_s = sw.seconds();
@@ -236,18 +264,25 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     if (o.normal_map && o.bumpslopes) throw UsageError("a height map for bump slopes is not a normal map");
     ReadOptions ro = o.read;
     if (o.normal_map || o.bumpslopes) ro.colorspace = ColorSpace::raw;  // normals and heights are data
+    if ((o.normal_map || o.bumpslopes) && o.color && !o.color.data())
+        throw UsageError("normals and heights are data: '" + o.color.from + "' is a colour space");
+    if (o.color) ro.colorspace = ColorSpace::raw;  // the values as stored: the config decodes them
     Image src = read_image(input, ro);
+    src.spec().metadata.erase("parvo:colorspace");  // the input's own name is not the output's
     const double read_s = sw.seconds();
     rep["input"] = input_json(input, src);
     JobResult res;
     if (o.bumpslopes) src = bump_slopes(input, src, o.bump, res, rep);
-    const PyramidOptions po = level_options(src, output, o);
+    PyramidOptions po = level_options(src, output, o);
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
+    const DataType stored = *po.storage;
+    if (o.color) to_working_levels(o.color, src, po, rep);
     const Image original = o.measure ? src : Image();
-    const Timed t = o.write.layout == Layout::rip ? make_rip(input, output, std::move(src), original, po, o, rep)
-                                                  : make_mip(input, output, std::move(src), original, po, o, rep);
+    const Timed t = o.write.layout == Layout::rip
+                        ? make_rip(input, output, std::move(src), original, po, stored, o, rep)
+                        : make_mip(input, output, std::move(src), original, po, stored, o, rep);
     rep["output"] = output;
     rep["seconds"] = {{"read", read_s}, {"build", t.build_s}, {"write", t.write_s}, {"total", total.seconds()}};
     rep["peak_mib"] = peak_memory_mib();

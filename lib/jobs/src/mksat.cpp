@@ -11,13 +11,28 @@
 
 namespace parvo {
 
+namespace {
+
+// With a config, the texture values mkmip stores for the same options, read as linear light:
+// color.to's values when it is a linear space, else the scene_linear role's.
+Image linear_texture(const std::string& input, const MakeSatOptions& opt) {
+    ReadOptions ro = opt.read;
+    ro.colorspace = ColorSpace::raw;  // the values as stored: the config decodes them
+    Image img = to_working(opt.color, read_image(input, ro));
+    const ColorConfig& cfg = *opt.color.config;
+    if (!opt.color.data() && cfg.is_linear(opt.color.to)) convert_image(cfg, cfg.scene_linear(), opt.color.to, img);
+    return img;
+}
+
+}  // namespace
+
 JobResult run_mksat(const std::string& input, const std::string& output, const MakeSatOptions& opt) {
     refuse_overwriting_input({input}, output);
     if (output != "-" && file_extension(output) != "exr")
         throw UsageError(output + ": summed-area tables are written as OpenEXR (.exr)");
     Stopwatch total;
     Stopwatch sw;
-    const Image img = read_image(input, opt.read);
+    const Image img = opt.color && opt.sat.texture_values ? linear_texture(input, opt) : read_image(input, opt.read);
     const double t_read = sw.seconds();
     sw.reset();
     const Sat sat = detail::naming_file(input, [&] { return build_sat(img, opt.sat); });

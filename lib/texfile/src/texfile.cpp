@@ -96,6 +96,7 @@ void write_mip_file(const std::string& file, const std::string& shown, const Pyr
         auto tiff_attrs = attrs;
         tiff_attrs.erase("parvo:filter");  // as OIIO's TIFF writer: no tag for them
         tiff_attrs.erase("parvo:rounding");
+        tiff_attrs.erase("parvo:colorspace");  // TIFF holds no colour space name (Exif: sRGB or not)
         tiff_attrs["oiio:ColorSpace"] = p.levels[0].spec().colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
         return write_tiled_tiff(file, shown, levels, tiff_attrs, tiled(o), p.first_level == 0);
     }
@@ -104,6 +105,7 @@ void write_mip_file(const std::string& file, const std::string& shown, const Pyr
     for (const auto& [k, v] : attrs)
         if (k.rfind("oiio:", 0) != 0 && k != "planarconfig") exr_attrs[k] = v;
     exr_attrs["parvo:first_level"] = std::to_string(p.first_level);
+    if (const auto cs = attrs.find("parvo:colorspace"); cs != attrs.end()) exr_attrs["oiio:ColorSpace"] = cs->second;
     const int n = int(p.levels.size());
     const auto chain = mip_sizes(p.levels[0].width(), p.levels[0].height(), p.rounding);
     if (n != int(chain.size()))

@@ -16,10 +16,15 @@
 // bump-slope channels by height_to_normal (normal.h, `bump` with output = bumpslopes, float),
 // whose pyramid is then built and measured like any image's: one command for
 // `mknormal --output-kind bumpslopes | mkmip`, without the file between them.
+// With `color` (an OpenColorIO config's spaces, parvo/ocio.h), the input's stored values are
+// converted from color.from into the config's scene_linear role, filtered there in float, and
+// each level converted to color.to and stored in the output type (default: the input's); the
+// errors are measured in scene_linear. Data spaces pass through as raw data, named.
 #pragma once
 #include <parvo/io.h>
 #include <parvo/job.h>
 #include <parvo/normal.h>
+#include <parvo/ocio.h>
 #include <parvo/pyramid.h>
 #include <parvo/texfile.h>
 
@@ -46,6 +51,7 @@ struct MakeTextureOptions {
     // W, H: the input is a level of a W×H texture's chain (texbuild's reduced bakes); the file
     // records which one (Pyramid::first_level, full size), so lookups measure λ against W×H.
     std::optional<std::array<int, 2>> full_size;
+    ColorConversion color;  // none: the read's built-in colour space, as stored
 };
 
 // Zeroes the texels of `img` (one level) outside `region` (see MakeTextureOptions::region).

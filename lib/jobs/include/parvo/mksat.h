@@ -7,10 +7,12 @@
 // boxes wrap; the note says from what area), nonfinite (texels repaired). The report holds the storage chosen (and why), sizes, times (read/build/write), throughput,
 // peak memory, the stated bounds and, with `measure`, the error measured against brute-force
 // sums (parvo/sat_check.h). With sat.texture_values, set read.colorspace to the texture's (the
-// default, raw, sums data as stored). Pitfalls: the output must be OpenEXR; it may not be the input.
+// default, raw, sums data as stored), or `color` to an OpenColorIO config's spaces (texture
+// values only: the values mkmip stores with the same conversion, linear). Pitfalls: the output must be OpenEXR; it may not be the input.
 #pragma once
 #include <parvo/io.h>
 #include <parvo/job.h>
+#include <parvo/ocio.h>
 #include <parvo/sat.h>
 #include <parvo/sat_check.h>
 
@@ -23,6 +25,7 @@ struct MakeSatOptions {
     ReadOptions read = [] { ReadOptions r; r.colorspace = ColorSpace::raw; return r; }();
     bool measure = false;  // brute-force error report (costs about one pass per sampled box)
     SatCheckOptions check;
+    ColorConversion color;  // with sat.texture_values: the input's space (and the texture's)
 };
 
 JobResult run_mksat(const std::string& input, const std::string& output, const MakeSatOptions& opt);

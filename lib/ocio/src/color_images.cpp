@@ -1,0 +1,82 @@
+// Images into the config's scene_linear role and back, row by row in parallel.
+#include <parvo/error.h>
+#include <parvo/ocio.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <fmt/format.h>
+
+namespace parvo {
+
+bool ColorConversion::data() const { return config && (config->is_data(from) || config->is_data(to)); }
+
+namespace {
+
+// OCIO converts colour, never coverage: premultiplied pixels are divided by alpha first and
+// multiplied back after (a zero alpha leaves its pixel as it is).
+void premultiply(Image& img, bool divide) {
+    const int a = img.spec().alpha_channel, nc = img.channels();
+    if (a < 0 || !img.spec().alpha_premultiplied) return;
+    tbb::parallel_for(0, img.height(), [&](int y) {
+        float* p = img.row<float>(y);
+        for (int x = 0; x < img.width(); ++x, p += nc) {
+            const float al = p[a];
+            if (al == 0) continue;
+            for (int c = 0; c < std::min(nc, 3); ++c)
+                if (c != a) p[c] = divide ? p[c] / al : p[c] * al;
+        }
+    });
+}
+
+void check_channels(const Image& img) {
+    const int a = img.spec().alpha_channel;
+    if (img.channels() >= 3 && a >= 0 && a < 3)
+        throw Error(fmt::format("alpha is channel {}, among the colour channels R, G, B an OpenColorIO conversion reads", a));
+}
+
+}  // namespace
+
+void convert_image(const ColorConfig& cfg, const std::string& from, const std::string& to, Image& img) {
+    if (img.storage() != DataType::float32) throw Error("a colour conversion needs float pixels");
+    if (from == to) return;
+    cfg.convert(from, to, nullptr, 0, img.channels());  // refusals and the processor, once, before the rows
+    tbb::parallel_for(tbb::blocked_range<int>(0, img.height(), 16), [&](const tbb::blocked_range<int>& r) {
+        for (int y = r.begin(); y < r.end(); ++y) cfg.convert(from, to, img.row<float>(y), img.width(), img.channels());
+    });
+}
+
+Image to_working(const ColorConversion& c, Image img) {
+    if (c.data()) {
+        img.spec().colorspace = ColorSpace::raw;
+        return img;
+    }
+    check_channels(img);
+    if (img.storage() != DataType::float32) img = img.converted(DataType::float32);
+    premultiply(img, true);
+    convert_image(*c.config, c.from, c.config->scene_linear(), img);
+    premultiply(img, false);
+    img.spec().colorspace = ColorSpace::linear;
+    return img;
+}
+
+void from_working(const ColorConversion& c, Image& level, DataType storage) {
+    if (!c.data()) {
+        check_channels(level);
+        if (level.storage() != DataType::float32) level = level.converted(DataType::float32);
+        premultiply(level, true);
+        convert_image(*c.config, c.config->scene_linear(), c.to, level);
+        premultiply(level, false);
+        level.spec().colorspace = c.config->is_linear(c.to) ? ColorSpace::linear : ColorSpace::raw;
+    }
+    if (level.storage() != storage) level = level.converted(storage);
+    level.spec().metadata["parvo:colorspace"] = c.to;
+}
+
+Image stored_to_working(const ColorConversion& c, const Image& level) {
+    ColorConversion back{c.config, c.to, c.to};
+    Image out = to_working(back, level);
+    return out;
+}
+
+}  // namespace parvo

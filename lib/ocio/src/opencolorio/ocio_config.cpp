@@ -1,0 +1,115 @@
+// ColorConfig through OpenColorIO 2 (CMake PARVO_OCIO=ON).
+#include <parvo/error.h>
+#include <parvo/ocio.h>
+
+#include "ocio_names.h"
+
+#include <OpenColorIO/OpenColorIO.h>
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <mutex>
+
+namespace OCIO = OCIO_NAMESPACE;
+
+namespace parvo {
+
+struct ColorConfig::Impl {
+    OCIO::ConstConfigRcPtr config;
+    mutable std::mutex mutex;
+    mutable std::map<std::pair<std::string, std::string>, OCIO::ConstCPUProcessorRcPtr> processors;
+};
+
+bool ColorConfig::available() { return true; }
+
+std::shared_ptr<const ColorConfig> ColorConfig::open(const std::string& path) {
+    std::string file = path;
+    if (file.empty()) {
+        const char* env = std::getenv("OCIO");
+        if (!env || !*env) throw UsageError("no OpenColorIO config: name one, or set $OCIO");
+        file = env;
+    }
+    if (!std::ifstream(file)) throw Error(file, "cannot read the OpenColorIO config");
+    auto impl = std::make_shared<Impl>();
+    try {
+        impl->config = OCIO::Config::CreateFromFile(file.c_str());
+        impl->config->validate();
+    } catch (const OCIO::Exception& e) {
+        throw Error(file, std::string("not a valid OpenColorIO config: ") + e.what());
+    }
+    return std::make_shared<const ColorConfig>(file, impl);
+}
+
+std::vector<std::string> ColorConfig::spaces() const {
+    std::vector<std::string> out;
+    const auto& c = *impl_->config;
+    for (int i = 0; i < c.getNumColorSpaces(); ++i) out.emplace_back(c.getColorSpaceNameByIndex(i));
+    return out;
+}
+
+std::string ColorConfig::resolve(const std::string& name) const {
+    const auto& c = *impl_->config;
+    if (auto cs = c.getColorSpace(name.c_str())) return cs->getName();  // names, aliases, roles
+    std::vector<std::string> known = spaces();
+    for (int i = 0; i < c.getNumRoles(); ++i) known.emplace_back(c.getRoleName(i));
+    throw UsageError(fmt::format("'{}' is no colour space or role of {}{}", name, path_, detail::close_matches(name, known)));
+}
+
+bool ColorConfig::is_data(const std::string& space) const {
+    auto cs = impl_->config->getColorSpace(space.c_str());
+    return cs && cs->isData();
+}
+
+std::string ColorConfig::scene_linear() const {
+    auto cs = impl_->config->getColorSpace(OCIO::ROLE_SCENE_LINEAR);
+    if (!cs) throw Error(path_, "the config has no scene_linear role to filter in");
+    return cs->getName();
+}
+
+bool ColorConfig::is_linear(const std::string& space) const {
+    auto cs = impl_->config->getColorSpace(space.c_str());
+    return cs && (std::string(cs->getEncoding()) == "scene-linear" || cs->getName() == scene_linear());
+}
+
+namespace {
+
+OCIO::ConstCPUProcessorRcPtr processor(const ColorConfig::Impl& impl, const std::string& path, const std::string& from,
+                                       const std::string& to) {
+    std::lock_guard<std::mutex> lock(impl.mutex);
+    auto& p = impl.processors[{from, to}];
+    if (!p) {
+        try {
+            p = impl.config->getProcessor(from.c_str(), to.c_str())
+                    ->getOptimizedCPUProcessor(OCIO::BIT_DEPTH_F32, OCIO::BIT_DEPTH_F32, OCIO::OPTIMIZATION_DEFAULT);
+        } catch (const OCIO::Exception& e) {
+            throw Error(path, fmt::format("no conversion from '{}' to '{}': {}", from, to, e.what()));
+        }
+    }
+    return p;
+}
+
+}  // namespace
+
+void ColorConfig::convert(const std::string& from, const std::string& to, float* pixels, long n, int channels) const {
+    if (from == to) return;
+    if (is_data(from) != is_data(to))
+        throw UsageError(fmt::format("'{}' to '{}': a data space and a colour space do not convert ({})", from, to, path_));
+    const auto p = processor(*impl_, path_, from, to);
+    if (n <= 0) return;
+    const std::ptrdiff_t f = sizeof(float);
+    if (channels >= 3) {
+        OCIO::PackedImageDesc d(pixels, n, 1, 3, OCIO::BIT_DEPTH_F32, f, f * channels, f * channels * n);
+        p->apply(d);
+        return;
+    }
+    std::vector<float> rgb(std::size_t(n) * 3);  // grey: R = G = B, keep R
+    for (long i = 0; i < n; ++i) rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = pixels[i * channels];
+    OCIO::PackedImageDesc d(rgb.data(), n, 1, 3);
+    p->apply(d);
+    for (long i = 0; i < n; ++i) pixels[i * channels] = rgb[3 * i];
+}
+
+}  // namespace parvo
