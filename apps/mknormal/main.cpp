@@ -1,6 +1,7 @@
 // mknormal — tangent-space normal maps (or slope maps) from height maps.
 #include <parvo/mknormal.h>
 #include <parvo_cli/cli.h>
+#include <parvo_cli/color_options.h>
 
 #include <fmt/format.h>
 
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
     std::string input, output, wrap, type;
     parvo::MakeNormalOptions o;
     parvo::NormalOptions& n = o.normal;
+    parvo::cli::ColorFront color;
     return parvo::cli::run(
         "mknormal", "Convert a height map into a tangent-space normal map.", argc, argv,
         [&](CLI::App& app, parvo::cli::Common& c) {
@@ -32,6 +34,8 @@ int main(int argc, char** argv) {
                 ->required();
             app.add_option("-o,--output", output, "Output image ('-' for standard output, with --format)")->required();
             parvo::cli::add_enum(app, "-k,--kernel", n.kernel, "Derivative kernel, all with unit gain on a ramp");
+            parvo::cli::add_color(app, color, "The heights' colour space when they are a colour image, decoded to "
+                                  "scene_linear first (default: data, as stored)", false, false);
             app.add_option("--sigma", n.sigma, "Gaussian kernel's sigma in texels (default: 1)")
                 ->check(parvo::cli::finite_range(0.3, 64));
             app.add_option("--height-range", n.height_range, "World height spanned by heights 0..1 (default: 1)")
@@ -72,6 +76,9 @@ int main(int argc, char** argv) {
             if (!wrap.empty()) n.wrap = parvo::parse_wrap(wrap);
             if (!type.empty()) o.write.type = n.type = parvo::parse_enum<parvo::DataType>(type);
             if (c.max_memory) o.read.max_memory = *c.max_memory;
+            if (parvo::cli::builtin_colorspace(color).value_or(parvo::ColorSpace::raw) != parvo::ColorSpace::raw)
+                throw parvo::UsageError("--colorspace " + color.space + ": heights are data; name a config's space");
+            o.color = parvo::cli::color_conversion(color);
             o.measure = !c.report.empty();
             if (o.check_analytic && c.report.empty()) throw parvo::UsageError("--check-analytic needs --report");
             const parvo::JobResult r = parvo::run_mknormal(input, output, o);

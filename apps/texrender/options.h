@@ -2,6 +2,7 @@
 #pragma once
 #include <parvo/texrender.h>
 #include <parvo_cli/cli.h>
+#include <parvo_cli/color_options.h>
 
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ struct Front {
     }();
     Text text;
     bool write_bricks = false;
+    parvo::cli::DisplayFront display;
 };
 
 // Every option; after parsing, the texts are parsed into `o` and combinations checked.

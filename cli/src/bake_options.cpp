@@ -124,6 +124,7 @@ void add_bake_options(CLI::App& app, Common& c, BakeFront& f, BakeTool tool) {
         ->check(CLI::Range(1, 20));
     add_compression(app, f.job.compression);
     add_format(app, f.job.format, "png");
+    add_color(app, f.color, "The output's colour space, which the ramp's linear colours are taken to be in", false);
     add_max_memory(app, c, "resolutions");
     add_threads(app, c);
     add_report(app, c, "octaves used, time, samples/s, error against the double-precision reference");
@@ -142,6 +143,9 @@ BakeJobOptions bake_job_options(const BakeFront& f, const Common& c) {
     const bool volume = res.size() == 3;
     o.width = res[0], o.height = res[1], o.depth = volume ? res[2] : 0;
     o.resolution_text = f.resolution;
+    if (builtin_colorspace(f.color))
+        throw UsageError("--colorspace " + f.color.space + ": a bake's encoding follows its type; name a config's space");
+    o.color = color_conversion(f.color);
     check_bake_output(o);  // before the texts below, as the tools always did
     parse_placement(f, volume, o);
     if (o.mesh.empty() && o.surface.kind == SurfaceKind::mesh) throw UsageError("--surface mesh needs --mesh FILE.obj");

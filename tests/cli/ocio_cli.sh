@@ -48,6 +48,50 @@ expect_status 0 mkmip "$T/rgba.png" -o "$T/rgba.exr" --colorconvert "sRGB - Text
 expect_status 0 mksat "$T/in.png" -o "$T/sat.exr" --texture --colorspace "sRGB - Texture" --ocio-config "$cfg" --report "$T/sat.json"
 python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['source_colorspace']=='linear', r" "$T/sat.json" && ok || fail "mksat did not sum linear values"
 
+# Bakes: a ramp's linear colours into the output's space, named; noise without a ramp is data.
+expect_status 0 bake-marble -r 32 -o "$T/m.exr" -d float
+expect_status 0 bake-marble -r 32 -o "$T/m_cg.exr" -d float --colorconvert lin_rec709 ACEScg --ocio-config "$cfg"
+oiiotool --info -v "$T/m_cg.exr" | grep -q 'parvo:colorspace: "ACEScg"' && ok || fail "bake lacks its space"
+python3 - "$T/m.exr" "$T/m_cg.exr" <<'PY' && ok || fail "the bake's ACEScg values are not the Rec.709 matrix of its linear ones"
+import subprocess, sys
+def dump(f):
+    o = subprocess.run(["oiiotool", "--dumpdata:empty=0", f], capture_output=True, text=True).stdout.splitlines()
+    row = [l for l in o if l.strip().startswith("Pixel (7, 5)")][0]
+    return [float(v) for v in row.split(":")[1].split()]
+a, b = dump(sys.argv[1]), dump(sys.argv[2])
+m = [[0.613097402401188, 0.339523146184106, 0.0473794514147066],
+     [0.0701937224695816, 0.916353879057344, 0.0134523984730741],
+     [0.0206155928822269, 0.109569772938135, 0.869814634179637]]
+want = [sum(m[r][k] * a[k] for k in range(3)) for r in range(3)]
+assert all(abs(w - g) < 1e-5 for w, g in zip(want, b[:3])), (a, b, want)
+PY
+expect_status 0 bake-marble -r 32 -o "$T/m_srgb.png" --colorspace "sRGB - Texture" --ocio-config "$cfg"
+oiiotool --info -v "$T/m_srgb.png" | grep -q 'oiio:ColorSpace: "sRGB - Texture"' && ok || fail "PNG bake lacks its space"
+expect_status 2 bake-noise -r 32 -o "$T/x.exr" --colorspace ACEScg --ocio-config "$cfg"
+expect_stderr "a bake without a ramp is data"
+expect_status 0 bake-noise -r 32 -o "$T/n_raw.exr" --colorspace Raw --ocio-config "$cfg"
+expect_status 2 bake-marble -r 32 -o "$T/x.exr" --colorspace srgb
+
+# mknormal: a colour image as heights is decoded to scene_linear first; data as stored.
+expect_status 0 mknormal "$T/in.png" -o "$T/n_data.exr" -c r
+expect_status 0 mknormal "$T/in.png" -o "$T/n_raw.exr" -c r --colorspace Raw --ocio-config "$cfg"
+idiff "$T/n_data.exr" "$T/n_raw.exr" >/dev/null && ok || fail "a data space changed mknormal's heights"
+expect_status 0 mknormal "$T/in.png" -o "$T/n_cg.exr" -c r --colorspace "sRGB - Texture" --ocio-config "$cfg"
+idiff "$T/n_data.exr" "$T/n_cg.exr" >/dev/null && fail "decoded heights gave the same normals" || ok
+expect_status 2 mknormal "$T/in.png" -o "$T/x.exr" --colorspace srgb
+
+# texrender: display formats through the config's display and view of scene_linear. Its
+# "Standard" view is sRGB - Texture, so an ACEScg texture shows as parvo's own sRGB display of
+# the Rec.709 texture does, to 8-bit rounding.
+expect_status 0 mkmip "$T/in.png" -o "$T/tex709.exr" -d float --colorconvert srgb_tx lin_rec709 --ocio-config "$cfg"
+expect_status 0 mkmip "$T/in.png" -o "$T/texcg.exr" -d float --colorconvert "sRGB - Texture" ACEScg --ocio-config "$cfg"
+expect_status 0 texrender "$T/tex709.exr" --size 48x32 -o "$T/r709.png"
+expect_status 0 texrender "$T/texcg.exr" --size 48x32 -o "$T/rcg.png" --display sRGB --view Standard --ocio-config "$cfg"
+oiiotool --info -v "$T/rcg.png" | grep -q 'oiio:ColorSpace: "sRGB/Standard"' && ok || fail "render lacks its display/view"
+idiff -fail 0.0079 -failpercent 0.1 "$T/r709.png" "$T/rcg.png" >/dev/null && ok || fail "display view differs from parvo's sRGB"
+expect_status 2 texrender "$T/texcg.exr" --size 48x32 -o "$T/x.png" --display sRBG --ocio-config "$cfg"
+expect_stderr "'sRBG' is no display of .*; close: 'sRGB'"
+
 # Bad input: one line, exit 2 before any work (or 1 for a file that is no config).
 expect_status 2 mkmip "$T/in.png" -o "$T/x.exr" --colorspace ACEScgg --ocio-config "$cfg"
 expect_stderr "^mkmip: usage error: 'ACEScgg' is no colour space or role of .*config.ocio; close: 'ACEScg'"

@@ -121,7 +121,7 @@ TEST_CASE("ocio: round trips stay within float rounding", "[ocio]") {
     }
 }
 
-TEST_CASE("ocio: names, aliases and roles resolve; unknown names list close ones", "[ocio]") {
+TEST_CASE("ocio: names aliases and roles resolve and unknown names list close ones", "[ocio]") {
     if (!ColorConfig::available()) return;
     const auto cfg = ColorConfig::open(config_path);
     CHECK(cfg->resolve("ACEScg") == "ACEScg");

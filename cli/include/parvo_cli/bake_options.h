@@ -13,6 +13,7 @@
 #pragma once
 #include <parvo/bake_job.h>
 #include <parvo_cli/cli.h>
+#include <parvo_cli/color_options.h>
 
 #include <string>
 
@@ -26,6 +27,7 @@ struct BakeFront {
     RampInterp interp = RampInterp::catmull_rom;
     std::string resolution = "512", octaves = "4", ramp;
     std::string origin, u_axis, v_axis, size, region, center, axis, axis_point, profile;
+    ColorFront color;  // the output's space in an OpenColorIO config
 };
 
 void add_bake_options(CLI::App& app, Common& c, BakeFront& f, BakeTool tool);

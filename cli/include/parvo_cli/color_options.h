@@ -28,11 +28,20 @@ struct ColorFront {
     std::string config;                // --ocio-config FILE
 };
 
-// Adds the three options; `what` is --colorspace's help. Returns --colorspace.
-CLI::Option* add_color(CLI::App& app, ColorFront& f, const std::string& what);
+// Adds the options; `what` begins --colorspace's help, which lists the built-in words when
+// `words` is true; --colorconvert only when `convert` is. Returns --colorspace.
+CLI::Option* add_color(CLI::App& app, ColorFront& f, const std::string& what, bool words = true, bool convert = true);
 // The built-in word's colour space (none for auto, a config's name or --colorconvert).
 std::optional<ColorSpace> builtin_colorspace(const ColorFront& f);
 // The config's conversion (empty for the built-in words): --colorspace NAME is NAME to NAME.
 ColorConversion color_conversion(const ColorFront& f);
+
+// --display NAME, --view NAME and --ocio-config FILE: how display formats show a render.
+struct DisplayFront {
+    std::string display, view, config;
+};
+void add_display(CLI::App& app, DisplayFront& f);
+// The config's display and view (empty when neither option is given); checked before any work.
+ColorDisplay color_display(const DisplayFront& f);
 
 }  // namespace parvo::cli

@@ -176,7 +176,9 @@ std::optional<std::string> metadata_chunks(const ImageSpec& s) {
         if (!plain_keyword(key)) return std::nullopt;
         add_chunk(text, "tEXt", key + '\0' + std::string(v.c_str()));  // libpng stops at a NUL
     }
-    add_chunk(text, "tEXt", std::string("oiio:ColorSpace") + '\0' + (s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear"));
+    const auto named = s.metadata.find("parvo:colorspace");  // an OpenColorIO config's name (parvo/ocio.h)
+    const std::string cs = named != s.metadata.end() ? named->second : s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
+    add_chunk(text, "tEXt", std::string("oiio:ColorSpace") + '\0' + cs);
     return phys + time + text;
 }
 

@@ -116,6 +116,25 @@ Image box_level_image(const Solid& solid, const Surface& surface, BakeOptions ba
     return out;
 }
 
+// The bake in the config's output space (see BakeJobOptions::color), stored as `type`.
+Image in_output_space(const ColorConversion& c, Image img, DataType type) {
+    if (!c.data()) {
+        convert_image(*c.config, c.from, c.to, img);
+        img.spec().colorspace = c.config->is_linear(c.to) ? ColorSpace::linear : ColorSpace::raw;
+    }
+    if (img.storage() != type) img = img.converted(type);
+    img.spec().metadata["parvo:colorspace"] = c.to;
+    return img;
+}
+
+void check_color(const BakeJobOptions& o, const Plan& p) {
+    if (!o.color) return;
+    if (p.volume) throw UsageError("a volume records no colour space name");
+    if (o.color.data() == bool(o.bake.ramp))
+        throw UsageError(o.bake.ramp ? "a ramp's colours are no data: '" + o.color.to + "' is a data space"
+                                     : "a bake without a ramp is data: '" + o.color.to + "' is a colour space");
+}
+
 }  // namespace
 
 void check_bake_output(const BakeJobOptions& o) { plan(o); }
@@ -128,6 +147,9 @@ JobResult run_bake(const BakeJobOptions& o) {
     BakeOptions bake = o.bake;
     bake.type = o.type ? *o.type : default_type(o.output == "-" ? "x." + p.ext : o.output);
     check_memory(o, p, bake.type, bake.ramp ? 3 : 1);
+    check_color(o, p);
+    const DataType stored = bake.type;
+    if (o.color && !o.color.data()) bake.type = DataType::float32;  // converted in float, then stored
 
     Stopwatch total;
     BakeReport rep;
@@ -146,9 +168,10 @@ JobResult run_bake(const BakeJobOptions& o) {
         write_s = sw.seconds();
     } else {
         bake.width = o.width, bake.height = o.height;
-        const Image img = o.box_level > 0 ? box_level_image(o.solid, surface, bake, o.box_level, rep)
-                                          : bake_image(o.solid, surface, bake, &rep);
-        wo.type = o.box_level > 0 ? DataType::float32 : bake.type;
+        Image img = o.box_level > 0 ? box_level_image(o.solid, surface, bake, o.box_level, rep)
+                                    : bake_image(o.solid, surface, bake, &rep);
+        wo.type = o.box_level > 0 ? DataType::float32 : stored;
+        if (o.color) img = in_output_space(o.color, std::move(img), *wo.type);
         Stopwatch sw;
         write_image(o.output, img, wo);
         write_s = sw.seconds();

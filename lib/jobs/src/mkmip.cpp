@@ -55,10 +55,17 @@ DataType level_storage(DataType source, const std::string& output, const Texture
     return source == DataType::half && ext != "exr" ? DataType::float32 : source;
 }
 
+// A stored level's error; with a config, measured after converting it back to scene_linear.
+ErrorStats color_level_error(const ColorConversion& c, const Image& level, const std::vector<double>& ref) {
+    return c ? level_error(stored_to_working(c, level), ref) : level_error(level, ref);
+}
+
 // Every RIP level (lx, ly): size, time and, measured, its error against the direct double
 // reference of that size, beside the other construction's (a RIP level is a MIP step along
 // each axis, so a cascade drifts the same way).
-Json rip_levels_json(const RipMap& r, const Image& source, const PyramidOptions& po, bool measure, Json& rep) {
+Json rip_levels_json(const RipMap& r, const Image& source, const PyramidOptions& po, const MakeTextureOptions& o,
+                     Json& rep) {
+    const bool measure = o.measure;
     RipMap other;
     if (measure) {
         PyramidOptions q = po;
@@ -76,8 +83,10 @@ Json rip_levels_json(const RipMap& r, const Image& source, const PyramidOptions&
                       {"seconds", r.seconds[std::size_t(ly) * r.nx + lx]}};
             if (measure) {
                 const auto ref = resample_reference(source, lv.width(), lv.height(), po);
-                j["error"] = to_json(level_error(lv, ref));
-                j[cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(other.at(lx, ly), ref));
+                j["error"] = to_json(color_level_error(o.color, lv, ref));
+                Image ol = other.at(lx, ly);
+                if (o.color) from_working(o.color, ol, lv.storage());  // stored as the output is
+                j[cascades(po) ? "direct_error" : "cascade_error"] = to_json(color_level_error(o.color, ol, ref));
             }
             out.push_back(j);
         }
@@ -117,11 +126,6 @@ Pyramid build_levels(Image&& src, const PyramidOptions& po, const MakeTextureOpt
                               {"specular_power", no.specular_power},
                               {"encoding", to_string(no.encoding ? *no.encoding : guess_encoding(src))}};
     return p;
-}
-
-// A stored level's error; with a config, measured after converting it back to scene_linear.
-ErrorStats color_level_error(const ColorConversion& c, const Image& level, const std::vector<double>& ref) {
-    return c ? level_error(stored_to_working(c, level), ref) : level_error(level, ref);
 }
 
 // Every level against a reference filtered directly from `original` in double precision; the
@@ -205,7 +209,7 @@ Timed make_rip(const std::string& input, const std::string& output, Image&& src,
     sw.reset();
     write_rip(output, r, o.write);
     t.write_s = sw.seconds();
-    rep["levels"] = {{"x", r.nx}, {"y", r.ny}, {"rip", rip_levels_json(r, original, po, o.measure, rep)}};
+    rep["levels"] = {{"x", r.nx}, {"y", r.ny}, {"rip", rip_levels_json(r, original, po, o, rep)}};
     return t;
 }
 

@@ -136,6 +136,10 @@ JobResult run_mknormal(const std::string& input, const std::string& output, cons
     ReadOptions ro = o.read;
     ro.colorspace = ColorSpace::raw;
     Image src = read_image(input, ro);
+    if (o.color) {
+        src = to_working(o.color, std::move(src));
+        src.spec().colorspace = ColorSpace::raw;  // decoded light, filtered as heights (data)
+    }
     std::size_t repaired = 0;
     if (o.fix_nan != FixNan::none) src = repair_nonfinite(src, o.fix_nan, repaired);
     const double read_s = sw.seconds();

@@ -14,11 +14,12 @@ namespace parvo {
 
 namespace {
 
-// Display formats get 8-bit sRGB; EXR, HDR and TIFF keep linear float.
-void write_picture(const std::string& path, const Image& linear) {
+// Display formats get 8-bit sRGB (or the config's display and view); EXR, HDR and TIFF keep
+// linear float.
+void write_picture(const std::string& path, const Image& linear, const ColorDisplay& d = {}) {
     const std::string ext = file_extension(path);
     if (ext == "exr" || ext == "hdr" || ext == "tif" || ext == "tiff") write_image(path, linear);
-    else write_image(path, to_display(linear));
+    else write_image(path, d ? display_image(*d.config, d.display, d.view, linear) : to_display(linear));
 }
 
 // MIP files keep their NaN texels (read as 0 by the lookups): say how many.
@@ -101,10 +102,10 @@ Table result_table(const Comparison& cmp, bool swept) {
 void write_comparison(const TexrenderOptions& o, const SceneOptions& so, const Comparison& cmp, bool swept) {
     std::vector<const Image*> panels;
     for (const MethodResult& m : cmp.methods) panels.push_back(&m.image);
-    write_picture(o.output, panels.size() == 1 ? *panels[0] : side_by_side(panels));
+    write_picture(o.output, panels.size() == 1 ? *panels[0] : side_by_side(panels), o.display);
     if (!o.each.empty())
-        for (const MethodResult& m : cmp.methods) write_picture(o.each + m.name + ".png", m.image);
-    if (!o.save_reference.empty()) write_picture(o.save_reference, cmp.reference);
+        for (const MethodResult& m : cmp.methods) write_picture(o.each + m.name + ".png", m.image, o.display);
+    if (!o.save_reference.empty()) write_picture(o.save_reference, cmp.reference, o.display);
     const Table table = result_table(cmp, swept);
     if (!o.markdown.empty()) write_text(o.markdown, markdown_table(table));
     if (!o.csv.empty()) write_text(o.csv, csv_table(table));
@@ -165,13 +166,14 @@ JobResult run_seed(const TexrenderOptions& o) {
     const Scene scene = make_scene(so, l.displace ? &*l.displace : nullptr);
     auto progress = [&](double f) { if (o.progress) o.progress(f); };
     if (o.reference) {
-        write_picture(o.output, render_reference(scene, o.width, o.height, l.maps, o.cmp.reference, progress).image);
+        write_picture(o.output, render_reference(scene, o.width, o.height, l.maps, o.cmp.reference, progress).image,
+                      o.display);
         return r;
     }
     if (!comparing && !o.measure) {
         SampleOptions s = o.sample;
         s.method = o.method;
-        write_picture(o.output, render(scene, o.width, o.height, l.maps, s));
+        write_picture(o.output, render(scene, o.width, o.height, l.maps, s), o.display);
         return r;
     }
     CompareOptions co = o.cmp;
@@ -207,11 +209,12 @@ JobResult run_scene_file(const TexrenderOptions& o) {
                                          o.scene_file, f.objects.size()));
         write_picture(o.output, render_reference(f.scene(), f.width, f.height, object_maps(f, 0, textures),
                                                  o.cmp.reference, [&](double x) { if (o.progress) o.progress(x); })
-                                    .image);
+                                    .image,
+                      o.display);
         return r;
     }
     RenderStats st;
-    write_picture(o.output, render_scene_file(f, textures, &st));
+    write_picture(o.output, render_scene_file(f, textures, &st), o.display);
     r.report = {{"scene_file", o.scene_file}, {"width", f.width},       {"height", f.height},
                 {"method", std::string(to_string(f.sample.method))},   {"raster_s", st.raster_s},
                 {"shade_s", st.shade_s},       {"lookups", st.lookups}, {"peak_mib", peak_memory_mib()}};

@@ -46,6 +46,21 @@ void convert_image(const ColorConfig& cfg, const std::string& from, const std::s
     });
 }
 
+Image display_image(const ColorConfig& cfg, const std::string& display, const std::string& view, const Image& linear) {
+    check_channels(linear);
+    Image img = linear.storage() == DataType::float32 ? linear : linear.converted(DataType::float32);
+    premultiply(img, true);
+    cfg.to_display(display, view, nullptr, 0, img.channels());  // the processor, once
+    tbb::parallel_for(tbb::blocked_range<int>(0, img.height(), 16), [&](const tbb::blocked_range<int>& r) {
+        for (int y = r.begin(); y < r.end(); ++y) cfg.to_display(display, view, img.row<float>(y), img.width(), img.channels());
+    });
+    img.spec().alpha_premultiplied = false;
+    Image out = img.converted(DataType::uint8);
+    out.spec().colorspace = ColorSpace::raw;
+    out.spec().metadata["parvo:colorspace"] = display + "/" + view;
+    return out;
+}
+
 Image to_working(const ColorConversion& c, Image img) {
     if (c.data()) {
         img.spec().colorspace = ColorSpace::raw;

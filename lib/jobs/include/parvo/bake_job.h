@@ -26,6 +26,7 @@
 #include <parvo/bake.h>
 #include <parvo/io.h>
 #include <parvo/job.h>
+#include <parvo/ocio.h>
 
 #include <cstddef>
 #include <optional>
@@ -47,6 +48,10 @@ struct BakeJobOptions {
     std::size_t max_memory = default_memory_cap();
     std::string resolution_text;  // how messages name the resolution ("" = WxH or WxHxD)
     int box_level = 0;            // > 0: write level k of the bake's box pyramid (see above)
+    // An OpenColorIO config's spaces (images only): a ramp's linear colours, taken as color.from,
+    // are converted to color.to in float, then stored in the output type and named; a bake
+    // without a ramp is data and takes only a data space (named, untouched).
+    ColorConversion color;
 };
 
 JobResult run_bake(const BakeJobOptions& o);

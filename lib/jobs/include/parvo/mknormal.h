@@ -14,6 +14,7 @@
 #pragma once
 #include <parvo/io.h>
 #include <parvo/job.h>
+#include <parvo/ocio.h>
 #include <parvo/normal.h>
 #include <parvo/repair.h>
 
@@ -29,6 +30,9 @@ struct MakeNormalOptions {
     FixNan fix_nan = FixNan::none;  // none: non-finite heights are an error (height_to_normal)
     bool measure = false;
     bool check_analytic = false;  // also run the kernel on analytic fields (check_analytic below)
+    // The height image's space in an OpenColorIO config: a colour space (a photo or painting used
+    // as heights) is decoded into scene_linear first, what --channel weighs; data spaces as stored.
+    ColorConversion color;
 };
 
 JobResult run_mknormal(const std::string& input, const std::string& output, const MakeNormalOptions& o);

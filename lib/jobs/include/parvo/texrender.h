@@ -12,7 +12,8 @@
 // What is rendered: the reference alone (`reference`); else, with `compare` (or `procedural`)
 // or `measure`, compare_methods over the methods (side by side in one picture, timed and
 // measured); else `method` alone. Display formats (PNG, JPEG, ...) get 8-bit sRGB; EXR, HDR
-// and TIFF linear float.
+// and TIFF linear float; with `display`, display formats get the config's display and view of
+// the render, taken as its scene_linear role.
 // Warnings: nonfinite (texels of a MIP file read as 0).
 // Pitfalls: a baked solid needs a curved shape (the plane has no bake layout); the
 // supersampled reference of a scene file needs a one-object scene (UsageError otherwise).
@@ -20,6 +21,7 @@
 #include <parvo/compare.h>
 #include <parvo/io.h>
 #include <parvo/job.h>
+#include <parvo/ocio.h>
 #include <parvo/repair.h>
 
 #include <functional>
@@ -59,6 +61,7 @@ struct TexrenderOptions {
     SampleOptions sample;
     CompareOptions cmp;           // reference, sweep and repeat settings (methods: from above)
     std::string markdown, csv, plot, each, save_reference;  // extra outputs; empty: none
+    ColorDisplay display;  // display formats through a config's display/view (the render is its scene_linear)
     // Reading.
     FixNan fix_nan = FixNan::none;  // plain images and height maps
     std::size_t max_memory = default_memory_cap();

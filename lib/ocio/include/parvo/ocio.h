@@ -49,6 +49,12 @@ public:
     // In place: n pixels of `channels` interleaved floats, from -> to (names as resolve() gives).
     void convert(const std::string& from, const std::string& to, float* pixels, long n, int channels) const;
 
+    // Displays and their views: "" picks the config's default; an unknown name is a UsageError
+    // listing the known ones. to_display: scene_linear pixels to what `view` of `display` shows.
+    std::string resolve_display(const std::string& display) const;
+    std::string resolve_view(const std::string& display, const std::string& view) const;
+    void to_display(const std::string& display, const std::string& view, float* pixels, long n, int channels) const;
+
     struct Impl;
     ColorConfig(std::string path, std::shared_ptr<Impl> impl) : path_(std::move(path)), impl_(std::move(impl)) {}
 
@@ -65,6 +71,13 @@ struct ColorConversion {
     bool data() const;  // either end is a data space: values pass through untouched
 };
 
+// What a display format shows: a config's display and view of scene_linear; none: parvo's sRGB.
+struct ColorDisplay {
+    std::shared_ptr<const ColorConfig> config;
+    std::string display, view;
+    explicit operator bool() const { return config != nullptr; }
+};
+
 // `img` (any storage, values as stored, never sRGB-decoded by parvo) in the config's scene_linear
 // role as float32 with colorspace linear; for a data space, `img` itself with colorspace raw.
 Image to_working(const ColorConversion& c, Image img);
@@ -78,5 +91,8 @@ Image stored_to_working(const ColorConversion& c, const Image& level);
 
 // Converts every row of a float32 image in place (parallel), from -> to.
 void convert_image(const ColorConfig& cfg, const std::string& from, const std::string& to, Image& img);
+// A linear (scene_linear) image as `view` of `display` shows it, 8-bit (colorspace raw, named
+// "display/view" in metadata "parvo:colorspace").
+Image display_image(const ColorConfig& cfg, const std::string& display, const std::string& view, const Image& linear);
 
 }  // namespace parvo

@@ -20,6 +20,9 @@ std::string ColorConfig::resolve(const std::string&) const { absent(); }
 bool ColorConfig::is_data(const std::string&) const { absent(); }
 std::string ColorConfig::scene_linear() const { absent(); }
 bool ColorConfig::is_linear(const std::string&) const { absent(); }
+std::string ColorConfig::resolve_display(const std::string&) const { absent(); }
+std::string ColorConfig::resolve_view(const std::string&, const std::string&) const { absent(); }
+void ColorConfig::to_display(const std::string&, const std::string&, float*, long, int) const { absent(); }
 void ColorConfig::convert(const std::string&, const std::string&, float*, long, int) const { absent(); }
 
 }  // namespace parvo

@@ -76,29 +76,23 @@ bool ColorConfig::is_linear(const std::string& space) const {
 
 namespace {
 
-OCIO::ConstCPUProcessorRcPtr processor(const ColorConfig::Impl& impl, const std::string& path, const std::string& from,
-                                       const std::string& to) {
+// The cached processor of `key`, made by `make` the first time.
+template <class Make>
+OCIO::ConstCPUProcessorRcPtr processor(const ColorConfig::Impl& impl, const std::string& path,
+                                       const std::pair<std::string, std::string>& key, const Make& make) {
     std::lock_guard<std::mutex> lock(impl.mutex);
-    auto& p = impl.processors[{from, to}];
+    auto& p = impl.processors[key];
     if (!p) {
         try {
-            p = impl.config->getProcessor(from.c_str(), to.c_str())
-                    ->getOptimizedCPUProcessor(OCIO::BIT_DEPTH_F32, OCIO::BIT_DEPTH_F32, OCIO::OPTIMIZATION_DEFAULT);
+            p = make()->getOptimizedCPUProcessor(OCIO::BIT_DEPTH_F32, OCIO::BIT_DEPTH_F32, OCIO::OPTIMIZATION_DEFAULT);
         } catch (const OCIO::Exception& e) {
-            throw Error(path, fmt::format("no conversion from '{}' to '{}': {}", from, to, e.what()));
+            throw Error(path, fmt::format("no conversion from '{}' to '{}': {}", key.first, key.second, e.what()));
         }
     }
     return p;
 }
 
-}  // namespace
-
-void ColorConfig::convert(const std::string& from, const std::string& to, float* pixels, long n, int channels) const {
-    if (from == to) return;
-    if (is_data(from) != is_data(to))
-        throw UsageError(fmt::format("'{}' to '{}': a data space and a colour space do not convert ({})", from, to, path_));
-    const auto p = processor(*impl_, path_, from, to);
-    if (n <= 0) return;
+void apply(const OCIO::ConstCPUProcessorRcPtr& p, float* pixels, long n, int channels) {
     const std::ptrdiff_t f = sizeof(float);
     if (channels >= 3) {
         OCIO::PackedImageDesc d(pixels, n, 1, 3, OCIO::BIT_DEPTH_F32, f, f * channels, f * channels * n);
@@ -110,6 +104,51 @@ void ColorConfig::convert(const std::string& from, const std::string& to, float*
     OCIO::PackedImageDesc d(rgb.data(), n, 1, 3);
     p->apply(d);
     for (long i = 0; i < n; ++i) pixels[i * channels] = rgb[3 * i];
+}
+
+}  // namespace
+
+void ColorConfig::convert(const std::string& from, const std::string& to, float* pixels, long n, int channels) const {
+    if (from == to) return;
+    if (is_data(from) != is_data(to))
+        throw UsageError(fmt::format("'{}' to '{}': a data space and a colour space do not convert ({})", from, to, path_));
+    const auto p = processor(*impl_, path_, {from, to}, [&] { return impl_->config->getProcessor(from.c_str(), to.c_str()); });
+    if (n > 0) apply(p, pixels, n, channels);
+}
+
+std::string ColorConfig::resolve_display(const std::string& display) const {
+    const auto& c = *impl_->config;
+    if (display.empty()) return c.getDefaultDisplay();
+    std::vector<std::string> known;
+    for (int i = 0; i < c.getNumDisplays(); ++i) {
+        known.emplace_back(c.getDisplay(i));
+        if (known.back() == display) return display;
+    }
+    throw UsageError(fmt::format("'{}' is no display of {}{}", display, path_, detail::close_matches(display, known)));
+}
+
+std::string ColorConfig::resolve_view(const std::string& display, const std::string& view) const {
+    const auto& c = *impl_->config;
+    if (view.empty()) return c.getDefaultView(display.c_str());
+    std::vector<std::string> known;
+    for (int i = 0; i < c.getNumViews(display.c_str()); ++i) {
+        known.emplace_back(c.getView(display.c_str(), i));
+        if (known.back() == view) return view;
+    }
+    throw UsageError(fmt::format("'{}' is no view of display '{}' in {}{}", view, display, path_,
+                                 detail::close_matches(view, known)));
+}
+
+void ColorConfig::to_display(const std::string& display, const std::string& view, float* pixels, long n,
+                             int channels) const {
+    const auto p = processor(*impl_, path_, {"display " + display, view}, [&] {
+        auto t = OCIO::DisplayViewTransform::Create();
+        t->setSrc(OCIO::ROLE_SCENE_LINEAR);
+        t->setDisplay(display.c_str());
+        t->setView(view.c_str());
+        return impl_->config->getProcessor(t);
+    });
+    if (n > 0) apply(p, pixels, n, channels);
 }
 
 }  // namespace parvo
