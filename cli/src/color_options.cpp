@@ -38,7 +38,7 @@ std::optional<ColorSpace> builtin_colorspace(const ColorFront& f) {
 ColorConversion color_conversion(const ColorFront& f) {
     const bool named = !f.convert.empty() || !builtin(f.space);
     if (!named) {
-        if (!f.config.empty() && !ColorConfig::available()) ColorConfig::open(f.config);  // says why it cannot
+        if (!f.config.empty()) ColorConfig::open(f.config);  // a bad config (or none in this build) says so
         return {};
     }
     if (f.config.empty() && !std::getenv("OCIO") && ColorConfig::available())
