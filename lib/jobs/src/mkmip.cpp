@@ -170,7 +170,9 @@ void to_working_levels(const ColorConversion& c, Image& src, PyramidOptions& po,
     if (c.data()) return;
     Stopwatch sw;
     src = to_working(c, std::move(src));
-    po.storage = DataType::float32;
+    // Levels in another space than scene_linear stay float until converted; in scene_linear itself
+    // they are filtered straight into the output type, as without a config.
+    if (c.to != c.config->scene_linear()) po.storage = DataType::float32;
     po.keep_level0 = false;
     rep["settings"]["colorconvert"]["seconds_in"] = sw.seconds();
 }

@@ -35,6 +35,28 @@ void check_channels(const Image& img) {
         throw Error(fmt::format("alpha is channel {}, among the colour channels R, G, B an OpenColorIO conversion reads", a));
 }
 
+// One pass from `src` to a new image of `storage` (both of a type ColorConfig::converts), where
+// unassociated alpha (or none) lets OCIO see the pixels as they are.
+bool one_pass(const Image& src, DataType storage) {
+    const auto& s = src.spec();
+    return ColorConfig::converts(src.storage(), src.channels()) && ColorConfig::converts(storage, src.channels()) &&
+           (s.alpha_channel < 0 || (s.alpha_channel == 3 && !s.alpha_premultiplied));
+}
+
+Image convert_into(const ColorConfig& cfg, const std::string& from, const std::string& to, const Image& src,
+                   DataType storage) {
+    Image out(src.spec(), storage, Uninitialized{});
+    cfg.convert(from, to, nullptr, src.storage(), nullptr, storage, 0, src.channels());  // the processor, once
+    const auto* in = static_cast<const unsigned char*>(src.raw());
+    auto* o = static_cast<unsigned char*>(out.raw());
+    tbb::parallel_for(tbb::blocked_range<int>(0, src.height(), 16), [&](const tbb::blocked_range<int>& r) {
+        for (int y = r.begin(); y < r.end(); ++y)
+            cfg.convert(from, to, in + std::size_t(y) * src.row_bytes(), src.storage(), o + std::size_t(y) * out.row_bytes(),
+                        storage, src.width(), src.channels());
+    });
+    return out;
+}
+
 }  // namespace
 
 void convert_image(const ColorConfig& cfg, const std::string& from, const std::string& to, Image& img) {
@@ -67,21 +89,30 @@ Image to_working(const ColorConversion& c, Image img) {
         return img;
     }
     check_channels(img);
-    if (img.storage() != DataType::float32) img = img.converted(DataType::float32);
-    premultiply(img, true);
-    convert_image(*c.config, c.from, c.config->scene_linear(), img);
-    premultiply(img, false);
+    if (one_pass(img, DataType::float32)) {
+        img = convert_into(*c.config, c.from, c.config->scene_linear(), img, DataType::float32);
+    } else {
+        if (img.storage() != DataType::float32) img = img.converted(DataType::float32);
+        premultiply(img, true);
+        convert_image(*c.config, c.from, c.config->scene_linear(), img);
+        premultiply(img, false);
+    }
     img.spec().colorspace = ColorSpace::linear;
     return img;
 }
 
 void from_working(const ColorConversion& c, Image& level, DataType storage) {
-    if (!c.data()) {
+    const std::string working = c.data() ? c.to : c.config->scene_linear();
+    if (working != c.to) {
         check_channels(level);
-        if (level.storage() != DataType::float32) level = level.converted(DataType::float32);
-        premultiply(level, true);
-        convert_image(*c.config, c.config->scene_linear(), c.to, level);
-        premultiply(level, false);
+        if (one_pass(level, storage)) {
+            level = convert_into(*c.config, working, c.to, level, storage);
+        } else {
+            if (level.storage() != DataType::float32) level = level.converted(DataType::float32);
+            premultiply(level, true);
+            convert_image(*c.config, working, c.to, level);
+            premultiply(level, false);
+        }
         level.spec().colorspace = c.config->is_linear(c.to) ? ColorSpace::linear : ColorSpace::raw;
     }
     if (level.storage() != storage) level = level.converted(storage);

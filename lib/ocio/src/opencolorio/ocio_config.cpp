@@ -79,12 +79,13 @@ namespace {
 // The cached processor of `key`, made by `make` the first time.
 template <class Make>
 OCIO::ConstCPUProcessorRcPtr processor(const ColorConfig::Impl& impl, const std::string& path,
-                                       const std::pair<std::string, std::string>& key, const Make& make) {
+                                       const std::pair<std::string, std::string>& key, const Make& make,
+                                       OCIO::BitDepth in = OCIO::BIT_DEPTH_F32, OCIO::BitDepth out = OCIO::BIT_DEPTH_F32) {
     std::lock_guard<std::mutex> lock(impl.mutex);
-    auto& p = impl.processors[key];
+    auto& p = impl.processors[{key.first + '\n' + std::to_string(int(in)), key.second + '\n' + std::to_string(int(out))}];
     if (!p) {
         try {
-            p = make()->getOptimizedCPUProcessor(OCIO::BIT_DEPTH_F32, OCIO::BIT_DEPTH_F32, OCIO::OPTIMIZATION_DEFAULT);
+            p = make()->getOptimizedCPUProcessor(in, out, OCIO::OPTIMIZATION_DEFAULT);
         } catch (const OCIO::Exception& e) {
             throw Error(path, fmt::format("no conversion from '{}' to '{}': {}", key.first, key.second, e.what()));
         }
@@ -114,6 +115,41 @@ void ColorConfig::convert(const std::string& from, const std::string& to, float*
         throw UsageError(fmt::format("'{}' to '{}': a data space and a colour space do not convert ({})", from, to, path_));
     const auto p = processor(*impl_, path_, {from, to}, [&] { return impl_->config->getProcessor(from.c_str(), to.c_str()); });
     if (n > 0) apply(p, pixels, n, channels);
+}
+
+namespace {
+
+OCIO::BitDepth bit_depth(DataType t) {
+    switch (t) {
+    case DataType::uint8: return OCIO::BIT_DEPTH_UINT8;
+    case DataType::uint16: return OCIO::BIT_DEPTH_UINT16;
+    case DataType::half: return OCIO::BIT_DEPTH_F16;
+    case DataType::float32: return OCIO::BIT_DEPTH_F32;
+    default: return OCIO::BIT_DEPTH_UNKNOWN;
+    }
+}
+
+}  // namespace
+
+bool ColorConfig::converts(DataType t, int channels) {
+    return bit_depth(t) != OCIO::BIT_DEPTH_UNKNOWN && (channels == 3 || channels == 4);
+}
+
+void ColorConfig::convert(const std::string& from, const std::string& to, const void* in, DataType in_type, void* out,
+                          DataType out_type, long n, int channels) const {
+    if (!converts(in_type, channels) || !converts(out_type, channels))
+        throw Error(fmt::format("no OpenColorIO conversion of {} channels of {} to {}", channels, to_string(in_type),
+                                to_string(out_type)));
+    if (is_data(from) != is_data(to))
+        throw UsageError(fmt::format("'{}' to '{}': a data space and a colour space do not convert ({})", from, to, path_));
+    const auto bi = bit_depth(in_type), bo = bit_depth(out_type);
+    const auto p = processor(
+        *impl_, path_, {from, to}, [&] { return impl_->config->getProcessor(from.c_str(), to.c_str()); }, bi, bo);
+    if (n <= 0) return;
+    OCIO::PackedImageDesc src(const_cast<void*>(in), n, 1, channels, bi, OCIO::AutoStride, OCIO::AutoStride,
+                              OCIO::AutoStride);
+    OCIO::PackedImageDesc dst(out, n, 1, channels, bo, OCIO::AutoStride, OCIO::AutoStride, OCIO::AutoStride);
+    p->apply(src, dst);
 }
 
 std::string ColorConfig::resolve_display(const std::string& display) const {
