@@ -150,7 +150,8 @@ TEST_CASE("ocio: a missing or broken config is one error naming the file", "[oci
     if (!ColorConfig::available()) return;
     const auto dir = test::temp_dir("ocio_broken");
     const std::string broken = (dir / "broken.ocio").string();
-    std::ofstream(broken) << "ocio_profile_version: 2\ncolorspaces:\n  - !<ColorSpace> {name: a, to_scene_reference: !<MatrixTransform> {matrix: [1]}}\n";
+    std::ofstream(broken) << "ocio_profile_version: 2\ncolorspaces:\n"
+                             "  - !<ColorSpace> {name: a, to_scene_reference: !<MatrixTransform> {matrix: [1]}}\n";
     for (const std::string& f : {broken, (dir / "absent.ocio").string()}) {
         try {
             ColorConfig::open(f);

@@ -9,7 +9,9 @@ struct ColorConfig::Impl {};
 
 namespace {
 [[noreturn]] void absent() {
-    throw UsageError("parvo was built without OpenColorIO: only the colour spaces auto, linear, srgb and raw are known");
+    throw UsageError(
+        "parvo was built without OpenColorIO: only the built-in colour spaces auto, linear, srgb and raw work (no "
+        "configs, displays or views)");
 }
 }  // namespace
 
