@@ -173,7 +173,7 @@ void to_working_levels(const ColorConversion& c, Image& src, PyramidOptions& po,
     // Levels in another space than scene_linear stay float until converted; in scene_linear itself
     // they are filtered straight into the output type, as without a config.
     if (c.to != c.config->scene_linear()) po.storage = DataType::float32;
-    po.keep_level0 = false;
+    po.keep_level0 = true;  // the float level 0 is narrowed by from_working
     rep["settings"]["colorconvert"]["seconds_in"] = sw.seconds();
 }
 

@@ -49,10 +49,10 @@ Image convert_into(const ColorConfig& cfg, const std::string& from, const std::s
     cfg.convert(from, to, nullptr, src.storage(), nullptr, storage, 0, src.channels());  // the processor, once
     const auto* in = static_cast<const unsigned char*>(src.raw());
     auto* o = static_cast<unsigned char*>(out.raw());
-    tbb::parallel_for(tbb::blocked_range<int>(0, src.height(), 16), [&](const tbb::blocked_range<int>& r) {
-        for (int y = r.begin(); y < r.end(); ++y)
-            cfg.convert(from, to, in + std::size_t(y) * src.row_bytes(), src.storage(), o + std::size_t(y) * out.row_bytes(),
-                        storage, src.width(), src.channels());
+    tbb::parallel_for(tbb::blocked_range<int>(0, src.height(), 32), [&](const tbb::blocked_range<int>& r) {
+        const std::size_t y = std::size_t(r.begin());
+        cfg.convert(from, to, in + y * src.row_bytes(), src.storage(), o + y * out.row_bytes(), storage, src.width(),
+                    src.channels(), long(r.size()));
     });
     return out;
 }
@@ -64,7 +64,7 @@ void convert_image(const ColorConfig& cfg, const std::string& from, const std::s
     if (from == to) return;
     cfg.convert(from, to, nullptr, 0, img.channels());  // refusals and the processor, once, before the rows
     tbb::parallel_for(tbb::blocked_range<int>(0, img.height(), 16), [&](const tbb::blocked_range<int>& r) {
-        for (int y = r.begin(); y < r.end(); ++y) cfg.convert(from, to, img.row<float>(y), img.width(), img.channels());
+        cfg.convert(from, to, img.row<float>(r.begin()), img.width(), img.channels(), long(r.size()));
     });
 }
 
@@ -115,7 +115,10 @@ void from_working(const ColorConversion& c, Image& level, DataType storage) {
         }
         level.spec().colorspace = c.config->is_linear(c.to) ? ColorSpace::linear : ColorSpace::raw;
     }
-    if (level.storage() != storage) level = level.converted(storage);
+    if (level.storage() != storage) {  // OCIO's identity narrows in one vector pass
+        level = !c.data() && one_pass(level, storage) ? convert_into(*c.config, c.to, c.to, level, storage)
+                                                      : level.converted(storage);
+    }
     level.spec().metadata["parvo:colorspace"] = c.to;
 }
 

@@ -46,15 +46,17 @@ public:
     bool is_linear(const std::string& space) const;  // encoding scene-linear, or scene_linear's space
     std::vector<std::string> spaces() const;
 
-    // In place: n pixels of `channels` interleaved floats, from -> to (names as resolve() gives).
-    void convert(const std::string& from, const std::string& to, float* pixels, long n, int channels) const;
+    // In place: `rows` contiguous rows of n pixels of `channels` interleaved floats, from -> to
+    // (names as resolve() gives). OCIO allocates a row buffer per call: pass blocks of rows.
+    void convert(const std::string& from, const std::string& to, float* pixels, long n, int channels,
+                 long rows = 1) const;
     // Out of place between storage types (uint8, uint16, half, float32; integers as [0, 1]), 3 or 4
     // channels (the fourth passes through, converted in type only): one pass where a float copy
     // and a conversion would take two; for 8- and 16-bit inputs OCIO turns the leading per-channel
     // curve into a table.
     static bool converts(DataType t, int channels);
     void convert(const std::string& from, const std::string& to, const void* in, DataType in_type, void* out,
-                 DataType out_type, long n, int channels) const;
+                 DataType out_type, long n, int channels, long rows = 1) const;
 
     // Displays and their views: "" picks the config's default; an unknown name is a UsageError
     // listing the known ones. to_display: scene_linear pixels to what `view` of `display` shows.

@@ -25,9 +25,10 @@ bool ColorConfig::is_linear(const std::string&) const { absent(); }
 std::string ColorConfig::resolve_display(const std::string&) const { absent(); }
 std::string ColorConfig::resolve_view(const std::string&, const std::string&) const { absent(); }
 void ColorConfig::to_display(const std::string&, const std::string&, float*, long, int) const { absent(); }
-void ColorConfig::convert(const std::string&, const std::string&, float*, long, int) const { absent(); }
+void ColorConfig::convert(const std::string&, const std::string&, float*, long, int, long) const { absent(); }
 bool ColorConfig::converts(DataType, int) { return false; }
-void ColorConfig::convert(const std::string&, const std::string&, const void*, DataType, void*, DataType, long, int) const {
+void ColorConfig::convert(const std::string&, const std::string&, const void*, DataType, void*, DataType, long, int,
+                          long) const {
     absent();
 }
 

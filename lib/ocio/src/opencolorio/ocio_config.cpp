@@ -93,13 +93,14 @@ OCIO::ConstCPUProcessorRcPtr processor(const ColorConfig::Impl& impl, const std:
     return p;
 }
 
-void apply(const OCIO::ConstCPUProcessorRcPtr& p, float* pixels, long n, int channels) {
+void apply(const OCIO::ConstCPUProcessorRcPtr& p, float* pixels, long n, int channels, long rows) {
     const std::ptrdiff_t f = sizeof(float);
     if (channels >= 3) {
-        OCIO::PackedImageDesc d(pixels, n, 1, 3, OCIO::BIT_DEPTH_F32, f, f * channels, f * channels * n);
+        OCIO::PackedImageDesc d(pixels, n, rows, 3, OCIO::BIT_DEPTH_F32, f, f * channels, f * channels * n);
         p->apply(d);
         return;
     }
+    n *= rows;
     std::vector<float> rgb(std::size_t(n) * 3);  // grey: R = G = B, keep R
     for (long i = 0; i < n; ++i) rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = pixels[i * channels];
     OCIO::PackedImageDesc d(rgb.data(), n, 1, 3);
@@ -109,12 +110,13 @@ void apply(const OCIO::ConstCPUProcessorRcPtr& p, float* pixels, long n, int cha
 
 }  // namespace
 
-void ColorConfig::convert(const std::string& from, const std::string& to, float* pixels, long n, int channels) const {
+void ColorConfig::convert(const std::string& from, const std::string& to, float* pixels, long n, int channels,
+                          long rows) const {
     if (from == to) return;
     if (is_data(from) != is_data(to))
         throw UsageError(fmt::format("'{}' to '{}': a data space and a colour space do not convert ({})", from, to, path_));
     const auto p = processor(*impl_, path_, {from, to}, [&] { return impl_->config->getProcessor(from.c_str(), to.c_str()); });
-    if (n > 0) apply(p, pixels, n, channels);
+    if (n > 0) apply(p, pixels, n, channels, rows);
 }
 
 namespace {
@@ -136,7 +138,7 @@ bool ColorConfig::converts(DataType t, int channels) {
 }
 
 void ColorConfig::convert(const std::string& from, const std::string& to, const void* in, DataType in_type, void* out,
-                          DataType out_type, long n, int channels) const {
+                          DataType out_type, long n, int channels, long rows) const {
     if (!converts(in_type, channels) || !converts(out_type, channels))
         throw Error(fmt::format("no OpenColorIO conversion of {} channels of {} to {}", channels, to_string(in_type),
                                 to_string(out_type)));
@@ -146,9 +148,9 @@ void ColorConfig::convert(const std::string& from, const std::string& to, const 
     const auto p = processor(
         *impl_, path_, {from, to}, [&] { return impl_->config->getProcessor(from.c_str(), to.c_str()); }, bi, bo);
     if (n <= 0) return;
-    OCIO::PackedImageDesc src(const_cast<void*>(in), n, 1, channels, bi, OCIO::AutoStride, OCIO::AutoStride,
+    OCIO::PackedImageDesc src(const_cast<void*>(in), n, rows, channels, bi, OCIO::AutoStride, OCIO::AutoStride,
                               OCIO::AutoStride);
-    OCIO::PackedImageDesc dst(out, n, 1, channels, bo, OCIO::AutoStride, OCIO::AutoStride, OCIO::AutoStride);
+    OCIO::PackedImageDesc dst(out, n, rows, channels, bo, OCIO::AutoStride, OCIO::AutoStride, OCIO::AutoStride);
     p->apply(src, dst);
 }
 
@@ -184,7 +186,7 @@ void ColorConfig::to_display(const std::string& display, const std::string& view
         t->setView(view.c_str());
         return impl_->config->getProcessor(t);
     });
-    if (n > 0) apply(p, pixels, n, channels);
+    if (n > 0) apply(p, pixels, n, channels, 1);
 }
 
 }  // namespace parvo
