@@ -283,7 +283,10 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
-    const DataType stored = *po.storage;
+    DataType stored = *po.storage;
+    if (o.color && !o.color.data() && !o.write.type && is_integer(stored) &&
+        (output == "-" ? o.write.format : file_extension(output)) == "exr")
+        po.storage = stored = DataType::half;  // as maketx: OpenEXR holds no 8/16-bit levels; no rounding to them first
     if (o.color) to_working_levels(o.color, src, po, rep);
     const Image original = o.measure ? src : Image();
     const Timed t = o.write.layout == Layout::rip
