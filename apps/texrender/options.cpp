@@ -33,7 +33,10 @@ CLI::Option* count(CLI::App& app, const char* name, T& v, const char* desc, int 
 void finish(CLI::App& app, Front& f) {
     const Text& t = f.text;
     TexrenderOptions& o = f.o;
+    f.display.config = f.color.config;
     o.display = cli::color_display(f.display);
+    o.texture_colorspace = cli::builtin_colorspace(f.color);
+    o.texture_color = cli::color_conversion(f.color);
     const auto wh = cli::parse_dims("--size", t.size, 2, 1, 16384);
     if (wh.size() != 2) throw UsageError("--size '" + t.size + "' is not WIDTHxHEIGHT (1..16384)");
     o.width = wh[0], o.height = wh[1];
@@ -63,7 +66,7 @@ void finish(CLI::App& app, Front& f) {
     // The file is the whole scene: options that would silently be ignored are refused.
     const std::vector<std::string> allowed = {"--scene",   "--output", "--reference",  "--strata", "--threads", "--report",
                                               "--max-memory", "--fixnan", "--quiet", "--verbose", "--help", "--version",
-                                              "--display", "--view", "--ocio-config"};
+                                              "--display", "--view", "--ocio-config", "--colorspace"};
     for (const CLI::Option* opt : app.get_options())
         if (opt->count() && std::find(allowed.begin(), allowed.end(), opt->get_name()) == allowed.end())
             throw UsageError(opt->get_name() + " does not apply with --scene FILE.json (the file sets it)");
@@ -117,7 +120,8 @@ void add_render_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
     TexrenderOptions& o = f.o;
     SceneOptions& sc = o.scene;
     CompareOptions& cmp = o.cmp;
-    cli::add_display(app, f.display);
+    cli::add_color(app, f.color, "Colour maps' colour space (data maps stay raw)", true, false);
+    cli::add_display(app, f.display, false);
     Text& t = f.text;
     cli::add_enum(app, "--lod-formula", o.sample.lod.formula, "Level selection formula");
     num(app, "--lod-bias", o.sample.lod.bias, "Added to the level", -16, 16);

@@ -25,6 +25,7 @@ struct Front {
     Text text;
     bool write_bricks = false;
     parvo::cli::DisplayFront display;
+    parvo::cli::ColorFront color;  // the colour maps' space; its --ocio-config is the display's too
 };
 
 // Every option; after parsing, the texts are parsed into `o` and combinations checked.

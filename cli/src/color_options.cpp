@@ -55,12 +55,13 @@ ColorConversion color_conversion(const ColorFront& f) {
     return c;
 }
 
-void add_display(CLI::App& app, DisplayFront& f) {
+void add_display(CLI::App& app, DisplayFront& f, bool config) {
     app.add_option("--display", f.display,
                    "Show display formats (PNG, JPEG) through this display of the OpenColorIO config, the render "
                    "taken as its scene_linear (default with --view: the config's default display)")
         ->type_name("NAME");
     app.add_option("--view", f.view, "With a display: its view (default: the display's default view)")->type_name("NAME");
+    if (!config) return;
     app.add_option("--ocio-config", f.config, "The OpenColorIO config naming displays and views (default: $OCIO)")
         ->type_name("FILE");
 }

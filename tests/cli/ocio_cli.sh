@@ -91,6 +91,22 @@ oiiotool --info -v "$T/rcg.png" | grep -q 'oiio:ColorSpace: "sRGB/Standard"' && 
 idiff -fail 0.0079 -failpercent 0.1 "$T/r709.png" "$T/rcg.png" >/dev/null && ok || fail "display view differs from parvo's sRGB"
 expect_status 2 texrender "$T/texcg.exr" --size 48x32 -o "$T/x.png" --display sRBG --ocio-config "$cfg"
 expect_stderr "'sRBG' is no display of .*; close: 'sRGB'"
+# texrender --colorspace: the colour maps' space, converted into scene_linear at load. The 8-bit
+# sRGB texture named "sRGB - Texture", shown through the Standard view, is parvo's own sRGB
+# render to 8-bit rounding (filters commute with the ACEScg matrix); named ACEScg it is not.
+expect_status 0 texrender "$T/in.png" --size 48x32 -o "$T/rsrgb.png" --colorspace srgb
+expect_status 0 texrender "$T/in.png" --size 48x32 -o "$T/rtx.png" --colorspace "sRGB - Texture" \
+  --display sRGB --view Standard --ocio-config "$cfg"
+idiff -fail 0.0079 -failpercent 0.1 "$T/rsrgb.png" "$T/rtx.png" >/dev/null && ok || fail "texture space differs from parvo's sRGB"
+expect_status 0 texrender "$T/in.png" --size 48x32 -o "$T/rwrong.png" --colorspace ACEScg \
+  --display sRGB --view Standard --ocio-config "$cfg"
+idiff -fail 0.02 "$T/rsrgb.png" "$T/rwrong.png" >/dev/null && fail "--colorspace ACEScg changed nothing" || ok
+# A data space reads the values as stored, as the built-in raw does.
+expect_status 0 texrender "$T/in.png" --size 48x32 -o "$T/rraw.png" --colorspace raw
+expect_status 0 texrender "$T/in.png" --size 48x32 -o "$T/rdata.png" --colorspace Raw --ocio-config "$cfg"
+cmp -s "$T/rraw.png" "$T/rdata.png" && ok || fail "data space texture differs from raw"
+expect_status 2 texrender "$T/in.png" --size 48x32 -o "$T/x.png" --colorspace ACEScgg --ocio-config "$cfg"
+expect_stderr "close: 'ACEScg'"
 
 # Bad input: one line, exit 2 before any work (or 1 for a file that is no config).
 expect_status 2 mkmip "$T/in.png" -o "$T/x.exr" --colorspace ACEScgg --ocio-config "$cfg"

@@ -40,7 +40,8 @@ ColorConversion color_conversion(const ColorFront& f);
 struct DisplayFront {
     std::string display, view, config;
 };
-void add_display(CLI::App& app, DisplayFront& f);
+// `config`: also add --ocio-config (false when add_color already has; share ColorFront::config).
+void add_display(CLI::App& app, DisplayFront& f, bool config = true);
 // The config's display and view (empty when neither option is given); checked before any work.
 ColorDisplay color_display(const DisplayFront& f);
 

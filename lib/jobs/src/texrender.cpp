@@ -47,6 +47,8 @@ TextureOptions base_options(const TexrenderOptions& o, bool rip) {
     t.pyramid.filter = o.filter;
     t.pyramid.fix_nan = o.fix_nan;
     t.read.max_memory = o.max_memory;
+    t.read.colorspace = o.texture_colorspace;
+    if (o.texture_color) t.to_linear = [c = o.texture_color](Image img) { return to_working(c, std::move(img)); };
     return t;
 }
 
@@ -197,9 +199,7 @@ JobResult run_scene_file(const TexrenderOptions& o) {
         for (const std::string& p : {t.file, t.sat})
             if (!p.empty()) inputs.push_back(p);
     refuse_overwriting_input(inputs, o.output);
-    TextureOptions base;
-    base.pyramid.fix_nan = o.fix_nan;
-    base.read.max_memory = o.max_memory;
+    const TextureOptions base = base_options(o, false);  // each texture sets its own filter
     const SceneTextures textures = load_scene_textures(f, base);
     JobResult r;
     warn_nonfinite(f, textures, r);

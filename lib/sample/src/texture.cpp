@@ -251,6 +251,7 @@ Texture Texture::load(const std::string& path, const TextureOptions& opt) {
     if (!po.storage) po.storage = DataType::float32;  // in memory: no requantisation per level
     if (path == "-") {  // standard input can be read once: one image, its pyramid built here
         Image img = read_image(path, opt.read);
+        if (opt.to_linear) img = opt.to_linear(std::move(img));
         if (opt.wrap) po.wrap = *opt.wrap;
         if (opt.rip) return Texture(build_rip(std::move(img), po));
         return Texture(build_mip(std::move(img), po));
@@ -264,12 +265,16 @@ Texture Texture::load(const std::string& path, const TextureOptions& opt) {
         }
         if (rip) {
             if (opt.wrap) rip->wrap = *opt.wrap;
+            if (opt.to_linear)
+                for (Image& img : rip->levels) img = opt.to_linear(std::move(img));
             return Texture(*rip);
         }
     }
     Pyramid p = read_pyramid(path, opt.read);  // MIP levels, Williams layout, or one plain image
     if (opt.wrap) p.wrap = *opt.wrap;
     po.wrap = p.wrap;
+    if (opt.to_linear)
+        for (Image& img : p.levels) img = opt.to_linear(std::move(img));
     // One level 0 is a plain image; one level of a chain (first_level > 0) is used as it is.
     if (p.levels.size() == 1 && p.first_level == 0 && (p.levels[0].width() > 1 || p.levels[0].height() > 1)) {
         Image img = std::move(p.levels[0]);  // a plain image: the pyramid is built here

@@ -382,7 +382,7 @@ SceneTextures load_scene_textures(const SceneFile& f, const TextureOptions& base
         TextureOptions o = base;
         if (!t.file_wrap) o.wrap = o.pyramid.wrap = t.wrap;
         o.pyramid.filter = t.filter;
-        if (t.raw) o.read.colorspace = ColorSpace::raw;
+        if (t.raw) o.read.colorspace = ColorSpace::raw, o.to_linear = nullptr;  // data maps: values as stored
         auto with_table = [&](Texture tex) {
             if (!t.sat.empty()) tex.use_sat(read_sat(t.sat, o.read.max_memory), t.sat);
             return tex;

@@ -7,8 +7,8 @@
 //
 // The seed scene (no scene_file) is one object of SceneOptions whose maps are files given
 // here; they become a one-object scene (scene_file.h: one_object_scene) and load exactly as a
-// scene file's maps do. With a scene file, only output, reference, cmp.reference, fix_nan and
-// max_memory apply; the file sets the rest.
+// scene file's maps do. With a scene file, only output, reference, cmp.reference, fix_nan,
+// max_memory and the colour settings apply; the file sets the rest.
 // What is rendered: the reference alone (`reference`); else, with `compare` (or `procedural`)
 // or `measure`, compare_methods over the methods (side by side in one picture, timed and
 // measured); else `method` alone. Display formats (PNG, JPEG, ...) get 8-bit sRGB; EXR, HDR
@@ -61,6 +61,10 @@ struct TexrenderOptions {
     SampleOptions sample;
     CompareOptions cmp;           // reference, sweep and repeat settings (methods: from above)
     std::string markdown, csv, plot, each, save_reference;  // extra outputs; empty: none
+    // The colour maps' values: a built-in space overriding the files', or an OpenColorIO space
+    // converted into the config's scene_linear at load (data maps are never converted).
+    std::optional<ColorSpace> texture_colorspace;
+    ColorConversion texture_color;
     ColorDisplay display;  // display formats through a config's display/view (the render is its scene_linear)
     // Reading.
     FixNan fix_nan = FixNan::none;  // plain images and height maps

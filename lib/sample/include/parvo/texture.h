@@ -22,6 +22,7 @@
 #include <parvo/pyramid.h>
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -51,6 +52,9 @@ struct TextureOptions {
     bool rip = false;          // plain image: also build RIP levels (for Method::ripmap)
     PyramidOptions pyramid;    // plain image: how the levels are built
     ReadOptions read;
+    // Stored values to float linear, applied to every image read (each level of a pyramid file,
+    // or a plain image before its pyramid is built): an OpenColorIO space into scene_linear.
+    std::function<Image(Image)> to_linear;
 };
 
 class Texture {
