@@ -241,6 +241,9 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     rep["input"] = input_json(input, src);
     JobResult res;
     if (o.bumpslopes) src = bump_slopes(input, src, o.bump, res, rep);
+    sw.reset();
+    rep["source"] = prepare_source(src, o);
+    rep["source"]["seconds"] = sw.seconds();
     const PyramidOptions po = level_options(src, output, o);
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},

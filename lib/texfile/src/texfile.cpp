@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -30,24 +31,41 @@ std::string average_color(const Image& coarsest) {
     return s;
 }
 
-// The string attributes of every level: the source's metadata, then what maketx records.
-std::map<std::string, std::string> mip_attributes(const Pyramid& p, const std::string& avg) {
+// maketx's hints, in the order it appends them to a TIFF's ImageDescription.
+constexpr const char* kHints[] = {"oiio:SHA-1", "oiio:ConstantColor", "oiio:AverageColor"};
+
+// The string attributes of every level: the source's metadata, then what maketx records. The
+// hints (kHints) stay attributes here; write_mip_file moves them where the format keeps them.
+std::map<std::string, std::string> mip_attributes(const Pyramid& p) {
     std::map<std::string, std::string> a = p.levels[0].spec().metadata;
     a["textureformat"] = "Plain Texture";
     a["wrapmodes"] = to_string(p.wrap);
     a["parvo:filter"] = std::string(to_string(p.filter));
     a["parvo:rounding"] = std::string(to_string(p.rounding));
-    a["ImageDescription"] = "oiio:AverageColor=" + avg;  // where maketx puts it in TIFF
+    if (!a.count("oiio:AverageColor")) a["oiio:AverageColor"] = average_color(p.levels.back());
     a.erase("parvo:first_level"), a.erase("parvo:full_size");  // the source's place is not ours
     if (p.first_level > 0 && p.full_width > 0) {
-        // Where these levels sit in the full chain, so that lookups measure λ against level 0's
-        // size. TIFF has no tag for parvo: attributes; OIIO keeps the description's words.
-        const std::string place = fmt::format("parvo:first_level={} parvo:full_size={}x{}", p.first_level,
-                                              p.full_width, p.full_height);
-        a["ImageDescription"] += " " + place;
         a["parvo:first_level"] = std::to_string(p.first_level);
         a["parvo:full_size"] = fmt::format("{}x{}", p.full_width, p.full_height);
     }
+    return a;
+}
+
+// TIFF has no tag for them: the hints and parvo's place in the chain become ImageDescription
+// words, as maketx writes them (OIIO's reader turns the words back into attributes).
+Attributes tiff_attributes(Attributes a, const Pyramid& p) {
+    std::string desc;
+    for (const char* k : kHints)
+        if (auto it = a.find(k); it != a.end()) {
+            desc += fmt::format("{}{}={}", desc.empty() ? "" : " ", k, it->second);
+            a.erase(it);
+        }
+    if (p.first_level > 0 && p.full_width > 0)
+        desc += fmt::format(" parvo:first_level={} parvo:full_size={}x{}", p.first_level, p.full_width, p.full_height);
+    a["ImageDescription"] = desc;
+    a.erase("parvo:filter");  // as OIIO's TIFF writer: no tag for them
+    a.erase("parvo:rounding");
+    a["oiio:ColorSpace"] = p.levels[0].spec().colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
     return a;
 }
 
@@ -87,22 +105,20 @@ TiledOptions tiled(const TextureWriteOptions& o) {
 }
 
 void write_mip_file(const std::string& file, const std::string& shown, const Pyramid& p, const TextureWriteOptions& o) {
-    const std::string avg = average_color(p.levels.back());
-    const auto attrs = mip_attributes(p, avg);
+    const auto attrs = mip_attributes(p);
     std::vector<const Image*> levels;
     for (const Image& lv : p.levels) levels.push_back(&lv);
     const std::string ext = file_extension(file);
-    if (ext == "tx" || ext == "tif" || ext == "tiff") {  // libtiff directly: no OIIO to load
-        auto tiff_attrs = attrs;
-        tiff_attrs.erase("parvo:filter");  // as OIIO's TIFF writer: no tag for them
-        tiff_attrs.erase("parvo:rounding");
-        tiff_attrs["oiio:ColorSpace"] = p.levels[0].spec().colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
-        return write_tiled_tiff(file, shown, levels, tiff_attrs, tiled(o), p.first_level == 0);
-    }
-    if (ext != "exr") return write_tiled_oiio(file, shown, levels, p.first_level == 0, p.rounding, attrs, avg, tiled(o));
-    std::map<std::string, std::string> exr_attrs;  // OIIO's own "oiio:" bookkeeping stays out
+    if (ext == "tx" || ext == "tif" || ext == "tiff")  // libtiff directly: no OIIO to load
+        return write_tiled_tiff(file, shown, levels, tiff_attributes(attrs, p), tiled(o), p.first_level == 0);
+    if (ext != "exr")
+        return write_tiled_oiio(file, shown, levels, p.first_level == 0, p.rounding, attrs, attrs.at("oiio:AverageColor"),
+                                tiled(o));
+    std::map<std::string, std::string> exr_attrs;  // OIIO's own "oiio:" bookkeeping stays out, but for maketx's hints
     for (const auto& [k, v] : attrs)
-        if (k.rfind("oiio:", 0) != 0 && k != "planarconfig") exr_attrs[k] = v;
+        if ((k.rfind("oiio:", 0) != 0 || std::find(std::begin(kHints), std::end(kHints), k) != std::end(kHints)) &&
+            k != "planarconfig")
+            exr_attrs[k] = v;
     exr_attrs["parvo:first_level"] = std::to_string(p.first_level);
     const int n = int(p.levels.size());
     const auto chain = mip_sizes(p.levels[0].width(), p.levels[0].height(), p.rounding);

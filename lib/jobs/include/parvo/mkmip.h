@@ -24,10 +24,20 @@
 #include <parvo/texfile.h>
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 
 namespace parvo {
+
+// maketx's rewrites of the source, before anything else and in its order (prepare_source).
+struct ShapeOptions {
+    bool constant = false;    // a constant image becomes one tile of its colour (maketx --constant-color-detect)
+    bool opaque = false;      // drop a last alpha channel that is 1 everywhere (--opaque-detect)
+    bool monochrome = false;  // RGB with R = G = B everywhere becomes one channel Y (--monochrome-detect)
+    int channels = 0;         // keep the first N channels, new ones 0 (--nchannels); 0: as is; turns the detections off
+    std::vector<std::string> names;  // rename channels in order ("" keeps one); "A"/"alpha" makes it the alpha
+};
 
 struct MakeTextureOptions {
     ReadOptions read;
@@ -46,7 +56,20 @@ struct MakeTextureOptions {
     // W, H: the input is a level of a W×H texture's chain (texbuild's reduced bakes); the file
     // records which one (Pyramid::first_level, full size), so lookups measure λ against W×H.
     std::optional<std::array<int, 2>> full_size;
+    ShapeOptions shape;
+    // The hints maketx writes and TextureSystem reads: oiio:AverageColor (always), oiio:ConstantColor
+    // (a constant image), oiio:SHA-1 (with `fingerprint`: pixel_fingerprint of the shaped source
+    // with `fingerprint_extra`, default "<filter> " as maketx; lower levels enter only through it).
+    bool fingerprint = true;
+    std::optional<std::string> fingerprint_extra;
+    std::string software;  // the Software tag; "": "maketx-compatible parvo VERSION" (OIIO trusts the hints then)
+    std::map<std::string, std::string> attributes;  // NAME -> string VALUE, written into every level (after everything else)
 };
+
+// Applies o.shape to `src` and sets its hints, Software and attributes in its metadata (the
+// source's own hints dropped). Returns the report's "source" object: what was detected, the
+// channels kept, the fingerprint.
+Json prepare_source(Image& src, const MakeTextureOptions& o);
 
 // Zeroes the texels of `img` (one level) outside `region` (see MakeTextureOptions::region).
 void zero_outside(Image& img, const std::array<double, 4>& region, const Wrap& wrap);

@@ -46,6 +46,12 @@ void write_rip(const std::string& path, const RipMap& r, const TextureWriteOptio
 Pyramid read_pyramid(const std::string& path, const ReadOptions& ro = {});
 RipMap read_rip(const std::string& path, const ReadOptions& ro = {});
 
+// maketx's pixel fingerprint (oiio:SHA-1, what TextureSystem shares identical textures by): the
+// SHA-1 of the rows as float (integers times 1/max, as OIIO converts them), by blocks of 256
+// rows whose hex digests are hashed again, then `extra` (maketx: the filter name and a space).
+// Equal to maketx's for the same top level and extra.
+std::string pixel_fingerprint(const Image& top, const std::string& extra);
+
 // Williams layout in memory (exposed for tests): pack the first 3 channels of every level.
 Image williams_pack(const Pyramid& p);
 Pyramid williams_unpack(const Image& img, int w, int h, int levels, Rounding r);

@@ -1,0 +1,1 @@
+parvo_add_tool(parvo-maketx main.cpp maketx_table.cpp)

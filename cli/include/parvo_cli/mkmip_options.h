@@ -1,0 +1,39 @@
+// parvo_cli/mkmip_options.h — mkmip's command line, shared with parvo-maketx.
+//
+//   parvo::cli::MkmipFront f;
+//   parvo::cli::run("mkmip", "...", argc, argv,
+//       [&](CLI::App& app, parvo::cli::Common& c) { add_mkmip_options(app, c, f); },
+//       [&](const parvo::cli::Common& c) { return run_mkmip_front(f, c); });
+//
+// Typed values land in `o` as CLI11 parses them; list-valued options stay text until
+// mkmip_job_options() parses them (parse.h), so their errors quote the option. parvo-maketx
+// fills the same struct from maketx's spelling and runs it the same way.
+#pragma once
+#include <parvo/mkmip.h>
+#include <parvo_cli/cli.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace parvo::cli {
+
+struct MkmipFront {
+    std::string input, output, wrap = "clamp", type, compare, region, full_size, detect, channel_names;
+    std::vector<std::string> attributes;  // NAME=VALUE
+    std::optional<float> coverage;
+    ColorChoice color = ColorChoice::auto_;
+    MakeTextureOptions o;
+    std::optional<Layout> layout;
+    bool runstats = false;  // parvo-maketx --runstats: the time summary on stderr
+};
+
+void add_mkmip_options(CLI::App& app, Common& c, MkmipFront& f);
+
+// The job the parsed options ask for (throws UsageError for bad or conflicting values).
+MakeTextureOptions mkmip_job_options(MkmipFront& f, const Common& c);
+
+// mkmip_job_options, run_mkmip, the warnings and report (cli::finish), the -v line.
+int run_mkmip_front(MkmipFront& f, const Common& c);
+
+}  // namespace parvo::cli

@@ -1,0 +1,162 @@
+// maketx's rewrites of the source before the pyramid (constant, opaque and monochrome detection,
+// channel count and names) and the hints it records (average and constant colour, fingerprint).
+#include <parvo/mkmip.h>
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <limits>
+
+namespace parvo {
+
+namespace {
+
+// Per-channel min, max and sum of the values as stored (no colour decoding: maketx's stats).
+struct Stats {
+    std::vector<double> min, max, sum;
+    bool monochrome = true;  // channels 0, 1 and 2 equal in every pixel
+    explicit Stats(int n = 0)
+        : min(std::size_t(n), std::numeric_limits<double>::infinity()),
+          max(std::size_t(n), -std::numeric_limits<double>::infinity()), sum(std::size_t(n), 0.0) {}
+    void join(const Stats& o) {
+        for (std::size_t c = 0; c < min.size(); ++c)
+            min[c] = std::min(min[c], o.min[c]), max[c] = std::max(max[c], o.max[c]), sum[c] += o.sum[c];
+        monochrome = monochrome && o.monochrome;
+    }
+};
+
+Stats pixel_stats(const Image& img) {
+    const int nc = img.channels(), w = img.width();
+    return tbb::parallel_reduce(
+        tbb::blocked_range<int>(0, img.height(), 16), Stats(nc),
+        [&](const tbb::blocked_range<int>& r, Stats s) {
+            std::vector<float> row(std::size_t(w) * nc);
+            for (int y = r.begin(); y < r.end(); ++y) {
+                img.get_row(y, row.data());
+                for (int x = 0; x < w; ++x) {
+                    const float* p = &row[std::size_t(x) * nc];
+                    for (int c = 0; c < nc; ++c) {
+                        s.min[c] = std::min(s.min[c], double(p[c])), s.max[c] = std::max(s.max[c], double(p[c]));
+                        s.sum[c] += p[c];
+                    }
+                    if (nc >= 3) s.monochrome = s.monochrome && p[0] == p[1] && p[1] == p[2];
+                }
+            }
+            return s;
+        },
+        [](Stats a, const Stats& b) { a.join(b); return a; });
+}
+
+std::string join(const std::vector<double>& v) {
+    std::string s;
+    for (double x : v) s += fmt::format("{}{:g}", s.empty() ? "" : ",", float(x));
+    return s;
+}
+
+// The first n channels of img, new ones 0; the alpha kept where it still is one.
+Image first_channels(const Image& img, int n) {
+    ImageSpec spec = img.spec();
+    spec.channels = n;
+    spec.channel_names = default_channel_names(n);
+    for (int c = 0; c < std::min(n, img.channels()); ++c) spec.channel_names[c] = img.spec().channel_names[c];
+    if (spec.alpha_channel >= n) spec.alpha_channel = -1;
+    Image out(spec, img.storage());
+    const int nc = img.channels(), w = img.width();
+    std::vector<float> in(std::size_t(w) * nc), row(std::size_t(w) * n, 0.0f);
+    for (int y = 0; y < img.height(); ++y) {
+        img.get_row(y, in.data());
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < std::min(n, nc); ++c) row[std::size_t(x) * n + c] = in[std::size_t(x) * nc + c];
+        out.set_row(y, row.data());
+    }
+    return out;
+}
+
+bool whole_window(const Image& img) {
+    const ImageSpec& s = img.spec();
+    return (s.data_window.width == 0 || (s.data_window.x == 0 && s.data_window.y == 0)) &&
+           (s.display_window.width == 0 || s.display_window == s.data_window || s.data_window.width == 0);
+}
+
+bool is_alpha_name(const std::string& n) {
+    auto ends = [&](const char* t) {
+        const std::size_t k = std::char_traits<char>::length(t);
+        return n.size() >= k && std::equal(n.end() - long(k), n.end(), t, [](char a, char b) {
+                   return std::tolower(static_cast<unsigned char>(a)) == b;
+               });
+    };
+    return n == "A" || n == "a" || ends(".a") || ends("alpha");
+}
+
+// maketx's order: constant, then opaque or monochrome, then the channel count and names.
+Json shape_source(Image& src, const ShapeOptions& o, int tile_w, int tile_h, std::vector<double>& average,
+                  std::vector<double>& constant) {
+    const Stats st = pixel_stats(src);
+    const int nc = src.channels();
+    const double n = double(src.width()) * src.height();
+    average.resize(std::size_t(nc));
+    for (int c = 0; c < nc; ++c) average[c] = st.sum[c] / n;
+    Json j = {{"constant", false}, {"opaque", false}, {"monochrome", false}};
+    constant.clear();
+    if (st.min == st.max && whole_window(src)) {
+        constant = st.min;
+        j["constant"] = true;
+        if (o.constant && (src.width() > tile_w || src.height() > tile_h)) {
+            ImageSpec spec = src.spec();
+            spec.width = std::min(tile_w, src.width()), spec.height = std::min(tile_h, src.height());
+            spec.data_window = spec.display_window = Window{};
+            Image small(spec, src.storage());
+            std::vector<float> row(std::size_t(spec.width) * nc);
+            for (int x = 0; x < spec.width; ++x)
+                for (int c = 0; c < nc; ++c) row[std::size_t(x) * nc + c] = float(constant[c]);
+            for (int y = 0; y < spec.height; ++y) small.set_row(y, row.data());
+            src = std::move(small);
+        }
+    }
+    const int a = src.spec().alpha_channel;
+    int keep = o.channels > 0 ? o.channels : nc;
+    if (o.opaque && o.channels <= 0 && a == nc - 1 && st.min[a] == 1 && st.max[a] == 1) {
+        keep = nc - 1, j["opaque"] = true;
+    } else if (o.monochrome && o.channels <= 0 && nc == 3 && a < 0 && st.monochrome) {
+        keep = 1, j["monochrome"] = true;
+    }
+    if (keep != nc) {
+        src = first_channels(src, keep);
+        if (keep == 1 && o.channels <= 0) src.spec().channel_names = default_channel_names(1);
+    }
+    average.resize(std::size_t(keep), 0.0);
+    if (!constant.empty()) constant.resize(std::size_t(keep), 0.0);
+    for (int c = 0; c < std::min(int(o.names.size()), src.channels()); ++c) {
+        if (o.names[c].empty()) continue;
+        src.spec().channel_names[c] = o.names[c];
+        if (is_alpha_name(o.names[c])) src.spec().alpha_channel = c;
+    }
+    j["channels"] = src.channels();
+    j["channel_names"] = src.spec().channel_names;
+    return j;
+}
+
+}  // namespace
+
+Json prepare_source(Image& src, const MakeTextureOptions& o) {
+    std::vector<double> average, constant;
+    Json j = shape_source(src, o.shape, o.write.tile, o.write.tile, average, constant);
+    auto& md = src.spec().metadata;
+    for (const char* k : {"oiio:SHA-1", "oiio:ConstantColor", "oiio:AverageColor", "SHA-1", "ConstantColor", "AverageColor"})
+        md.erase(k);  // the source's hints describe other pixels
+    md["oiio:AverageColor"] = join(average);
+    if (!constant.empty()) md["oiio:ConstantColor"] = join(constant);
+    if (o.fingerprint) {
+        const std::string extra = o.fingerprint_extra ? *o.fingerprint_extra : std::string(to_string(o.pyramid.filter)) + " ";
+        md["oiio:SHA-1"] = pixel_fingerprint(src, extra);
+        j["fingerprint"] = md["oiio:SHA-1"];
+    }
+    // OIIO trusts the hints only in files whose Software names OpenImageIO or maketx.
+    md["Software"] = o.software.empty() ? std::string("maketx-compatible parvo ") + version_string() : o.software;
+    for (const auto& [k, v] : o.attributes) md[k] = v;
+    return j;
+}
+
+}  // namespace parvo
