@@ -88,6 +88,10 @@ endforeach()
 add_executable(parvo-read-check tools/parvo-read-check.cpp)
 target_link_libraries(parvo-read-check PRIVATE parvo_cli)
 set_target_properties(parvo-read-check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
+# OIIO's TextureSystem reading a texture, as renderers do (maketx_compare.sh).
+add_executable(parvo-texsys tools/parvo-texsys.cpp)
+target_link_libraries(parvo-texsys PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(parvo-texsys PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
 # 186 files x 4 tools, each a process loading ~260 shared libraries: ~150 s on 2 idle cores,
 # much more on a shared machine.
 set_tests_properties(corpus.damaged_corpus PROPERTIES TIMEOUT ${parvo_corpus_timeout})

@@ -4,6 +4,8 @@
 
 #include <parvo/error.h>
 
+#include <fmt/format.h>
+
 #include <functional>
 
 namespace parvo::maketx {
@@ -110,8 +112,8 @@ void add_maketx_options(CLI::App& app, cli::MkmipFront& f, Said& said) {
         const std::string name = row.name;
         const std::string help = row.apply ? std::string(row.what) : std::string("Refused: ") + row.what;
         auto act = [&f, &said, &row, name](const Args& a) {
-            if (!row.apply) throw UsageError("maketx option " + name + " is not supported: " + row.what);
-            row.apply(f, said, a);
+            if (row.apply) row.apply(f, said, a);
+            else said.refused.push_back(name + " is not supported: " + row.what);
         };
         if (row.nargs == 0)
             app.add_flag_function(name, [act](std::int64_t) { act({}); }, help);
@@ -142,10 +144,20 @@ std::string format_of(const std::string& output) {
 }  // namespace
 
 void resolve(const Said& s, cli::MkmipFront& f) {
+    if (!s.refused.empty()) {
+        std::string all;
+        for (const std::string& r : s.refused) all += (all.empty() ? "" : "; ") + r;
+        throw UsageError("maketx option " + all);
+    }
     f.o.pyramid.filter = filter_for(s.filter);
     f.o.fingerprint_extra = s.filter + " ";  // maketx's words, so equal pixels give maketx's fingerprint
     f.o.software = std::string("maketx-compatible parvo-maketx ") + version_string();
-    f.wrap = (s.swrap.empty() ? s.wrap : s.swrap) + "," + (s.twrap.empty() ? s.wrap : s.twrap);
+    // maketx's --wrap is what the file records; its filters clamp at the edges, so a black axis
+    // is filtered clamped (blending black into the levels would darken the edges twice).
+    const Wrap file = parse_wrap((s.swrap.empty() ? s.wrap : s.swrap) + "," + (s.twrap.empty() ? s.wrap : s.twrap));
+    auto filtered = [](WrapMode m) { return m == WrapMode::black ? WrapMode::clamp : m; };
+    f.o.file_wrap = file;
+    f.wrap = fmt::format("{},{}", to_string(filtered(file.s)), to_string(filtered(file.t)));
     if (s.type == "sint8" || s.type == "sint16" || s.type == "double")
         throw UsageError("maketx option -d " + s.type + " is not supported: parvo writes uint8, uint16, half and float");
     f.type = s.type;

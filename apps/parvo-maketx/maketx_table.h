@@ -14,10 +14,11 @@ struct Said {
     std::string wrap = "black", swrap, twrap, filter = "box", type, format;
     int tile_w = 0, tile_h = 0;
     bool oiio = false, nomipmap = false;
+    std::vector<std::string> refused;  // "OPTION is not supported: why"
 };
 
-// Registers every maketx option on `app`: mapped ones fill `f` and `said`, refused ones throw
-// a UsageError naming the option and the reason as soon as CLI11 meets them.
+// Registers every maketx option on `app`: mapped ones fill `f` and `said`, refused ones are
+// listed in said.refused (resolve() makes them one usage error naming each and why).
 void add_maketx_options(CLI::App& app, cli::MkmipFront& f, Said& said);
 
 // The rest of the mapping, once everything is parsed (throws UsageError for what maketx would

@@ -180,6 +180,7 @@ Timed make_rip(const std::string& input, const std::string& output, Image&& src,
     }
     t.build_s = sw.seconds();
     sw.reset();
+    if (o.file_wrap) r.wrap = *o.file_wrap;
     write_rip(output, r, o.write);
     t.write_s = sw.seconds();
     rep["levels"] = {{"x", r.nx}, {"y", r.ny}, {"rip", rip_levels_json(r, original, po, o.measure, rep)}};
@@ -197,6 +198,7 @@ Timed make_mip(const std::string& input, const std::string& output, Image&& src,
         throw Error(input, e);
     }
     if (o.full_size) place_in_chain(p, *o.full_size, input);
+    if (o.file_wrap) p.wrap = *o.file_wrap;
     if (o.region)
         for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
     t.build_s = sw.seconds();
@@ -248,6 +250,7 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
+    if (o.file_wrap) rep["settings"]["file_wrap"] = to_string(*o.file_wrap);
     const Image original = o.measure ? src : Image();
     const Timed t = o.write.layout == Layout::rip ? make_rip(input, output, std::move(src), original, po, o, rep)
                                                   : make_mip(input, output, std::move(src), original, po, o, rep);

@@ -63,6 +63,9 @@ struct MakeTextureOptions {
     bool fingerprint = true;
     std::optional<std::string> fingerprint_extra;
     std::string software;  // the Software tag; "": "maketx-compatible parvo VERSION" (OIIO trusts the hints then)
+    // The wrap modes the file records, when not the filter's (pyramid.wrap): maketx filters
+    // every level with clamped edges whatever the file says (black by default).
+    std::optional<Wrap> file_wrap;
     std::map<std::string, std::string> attributes;  // NAME -> string VALUE, written into every level (after everything else)
 };
 

@@ -1,0 +1,81 @@
+# parvo-maketx against maketx, read back by the real client: the same command line through
+# both, then OIIO's TextureSystem (tests/tools/parvo-texsys) reads the metadata it acts on
+# (textureformat, wrapmodes, fingerprint, constant and average colour) and lookups from each.
+# Box pyramids agree within half rounding; other filters within both tools' measured error
+# against mkmip's double-precision reference (--report --compare). Skipped without maketx.
+. "$(dirname "$0")/../lib/common.sh"
+command -v maketx >/dev/null || { echo "SKIPPED: maketx is not installed"; exit 77; }
+TS=$PARVO_TEST_BIN/parvo-texsys
+CMP="python3 $PARVO_SOURCE_DIR/tests/lib/texsys_compare.py"
+
+# Power-of-two inputs, so maketx's box halves texels exactly as parvo's does.
+oiiotool --pattern noise:type=uniform:min=0:max=1 256x128 4 \
+  --pattern checker:width=8:height=8:color1=0.05,0.1,0.2,1:color2=0.95,0.8,0.6,1 256x128 4 --mul \
+  --ch R,G,B,A=1.0 -d half -o "$T/rgba.exr"
+oiiotool "$T/rgba.exr" --ch R,G,B -d uint8 -o "$T/rgb.png"
+oiiotool --pattern constant:color=0.25,0.5,0.75 200x120 3 -d float -o "$T/const.exr"
+oiiotool --pattern noise:type=uniform:min=0:max=1:mono=1 128x128 3 -d uint16 -o "$T/grey.tif"
+
+# same TOL IN OUT ARGS...: maketx and parvo-maketx with ARGS, compared through TextureSystem.
+same() {
+  local tol=$1 in=$2 out=$3; shift 3
+  maketx "$@" "$T/$in" -o "$T/m_$out" >"$T/stderr" 2>&1 || { fail "maketx $*: $(cat "$T/stderr")"; return; }
+  expect_status 0 parvo-maketx "$@" "$T/$in" -o "$T/p_$out"
+  "$TS" "$T/m_$out" 5 >"$T/m_$out.txt" && "$TS" "$T/p_$out" 5 >"$T/p_$out.txt" || { fail "texsys $out"; return; }
+  $CMP "$T/m_$out.txt" "$T/p_$out.txt" "$tol" >"$T/cmp" 2>&1 && ok || fail "$* ($out): $(cat "$T/cmp")"
+}
+
+# The renderer-cache line and the others, box filter: equal within half rounding.
+same 1e-6 rgba.exr zip.exr -d half --compression zip
+same 1e-6 rgba.exr dwaa.exr -d half --compression dwaa
+same 1e-6 rgba.exr oiio.exr --oiio --checknan --unpremult
+same 1e-6 rgb.png rgb.tx --wrap periodic
+same 1e-6 rgb.png st.tx --swrap clamp --twrap mirror --tile 32 32
+# maketx's detections, channel count and the attributes TextureSystem keeps.
+same 1e-6 const.exr cc.exr --constant-color-detect
+same 1e-6 const.exr cn.tx
+same 1e-6 rgba.exr op.exr --opaque-detect
+same 1e-6 grey.tif mono.tx --monochrome-detect
+same 1e-6 rgba.exr two.exr --nchannels 2 --chnames X,Y --sattrib project demo
+oiiotool --info -v "$T/p_two.exr" | grep -q 'project: "demo"' && ok || fail "--sattrib not written"
+grep -q "^info channels 1" "$T/p_mono.tx.txt" && grep -q "^info channels 3" "$T/p_op.exr.txt" && ok || fail "detections"
+grep -q "^info resolution 64x64" "$T/p_cc.exr.txt" && ok || fail "constant image is not one tile"
+
+# The quoted lanczos3 line (less -u and --colorconvert, below): within both tools' errors
+# against the double-precision reference, as mkmip measures them with the same settings.
+args="--oiio --checknan --filter lanczos3 --unpremult"
+maketx $args "$T/rgba.exr" -o "$T/m_l3.exr" >/dev/null 2>&1
+expect_status 0 mkmip "$T/rgba.exr" -o "$T/q_l3.exr" -f lanczos3 --colorspace raw --wrap clamp \
+  --report "$T/l3.json" --compare "$T/m_l3.exr"
+tol=$(python3 -c "
+import json, sys
+L = json.load(open(sys.argv[1]))['levels']
+print(1.5 * max(l['error']['max_abs'] + l['compare_error']['max_abs'] for l in L))" "$T/l3.json")
+expect_status 0 parvo-maketx $args "$T/rgba.exr" -o "$T/p_l3.exr"
+idiff "$T/q_l3.exr" "$T/p_l3.exr" >/dev/null && ok || fail "parvo-maketx's lanczos3 is not mkmip's"
+"$TS" "$T/m_l3.exr" 5 >"$T/m_l3.txt" && "$TS" "$T/p_l3.exr" 5 >"$T/p_l3.txt"
+$CMP "$T/m_l3.txt" "$T/p_l3.txt" "$tol" >"$T/cmp" 2>&1 && ok || fail "lanczos3: $(cat "$T/cmp")"
+
+# What parvo-maketx does not do is one usage error naming the option, before any work.
+while IFS='|' read -r want args; do
+  [ -z "$args" ] && continue
+  rm -f "$T/x.exr" "$T/x.tx"
+  expect_status 2 parvo-maketx $args
+  expect_stderr "$want"
+  expect_no_file "$T/x.exr"
+  expect_no_file "$T/x.tx"
+done <<EOF2
+--colorconvert is not supported: OpenColorIO.*; -u is not supported: update mode|-u --oiio --checknan --filter lanczos3 --unpremult --colorconvert A B $T/rgba.exr -o $T/x.exr
+--colorconvert is not supported|--oiio --colorconvert sRGB linear $T/rgba.exr -o $T/x.exr
+--envlatl is not supported|--envlatl $T/rgba.exr -o $T/x.exr
+--tile 64 32 is not supported|--tile 64 32 $T/rgba.exr -o $T/x.exr
+--filter catmull-rom is not supported|--filter catmull-rom $T/rgba.exr -o $T/x.exr
+--attrib gain 2: a numeric|--attrib gain 2 $T/rgba.exr -o $T/x.exr
+-d sint16 is not supported|-d sint16 $T/rgba.exr -o $T/x.tx
+--nomipmap is not supported for OpenEXR|--nomipmap $T/rgba.exr -o $T/x.exr
+--format tiff is not supported|--format tiff $T/rgba.exr -o $T/x.exr
+--sharpen is not supported|--sharpen 0.5 $T/rgba.exr -o $T/x.exr
+not expected|--no-such-option $T/rgba.exr -o $T/x.exr
+no output file|$T/rgba.exr
+EOF2
+finish
