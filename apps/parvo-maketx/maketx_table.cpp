@@ -87,7 +87,8 @@ const std::vector<Row>& rows() {
         {"--cdfsigma", 1, "Gaussian CDF tables are not written by parvo", {}},
         {"--cdfbits", 1, "Gaussian CDF tables are not written by parvo", {}},
         {"--shadow", 0, "shadow maps are not made by parvo", {}},
-        {"--envlatl", 0, "lat-long environment maps are not made by parvo yet", {}},
+        {"--envlatl", 0, "--latlong (the file's wrap is periodic,clamp whatever --wrap says, as in maketx)",
+         [](F& f, Said&, const Args&) { f.o.latlong = true; }},
         {"--lightprobe", 0, "light probes are not converted by parvo", {}},
         {"--bumpslopes", 0, "--bumpslopes (height maps)", [](F& f, Said&, const Args&) { f.o.bumpslopes = true; }},
         {"--uvslopes_scale", 1, "parvo's bump slopes are in texel space", {}},
@@ -156,8 +157,8 @@ void resolve(const Said& s, cli::MkmipFront& f) {
     // is filtered clamped (blending black into the levels would darken the edges twice).
     const Wrap file = parse_wrap((s.swrap.empty() ? s.wrap : s.swrap) + "," + (s.twrap.empty() ? s.wrap : s.twrap));
     auto filtered = [](WrapMode m) { return m == WrapMode::black ? WrapMode::clamp : m; };
-    f.o.file_wrap = file;
-    f.wrap = fmt::format("{},{}", to_string(filtered(file.s)), to_string(filtered(file.t)));
+    if (!f.o.latlong) f.o.file_wrap = file;
+    if (!f.o.latlong) f.wrap = fmt::format("{},{}", to_string(filtered(file.s)), to_string(filtered(file.t)));
     if (s.type == "sint8" || s.type == "sint16" || s.type == "double")
         throw UsageError("maketx option -d " + s.type + " is not supported: parvo writes uint8, uint16, half and float");
     f.type = s.type;

@@ -86,6 +86,9 @@ void add_source_options(CLI::App& app, MkmipFront& f) {
     app.add_option("--full-size", f.full_size,
                    "W,H: the input is a level of a W x H texture's chain (a reduced bake): the file records "
                    "its place, so lookups measure the level against W x H");
+    app.add_flag("--latlong", o.latlong,
+                 "The input is a lat-long environment map: periodic in s, clamped in t, filtered by the solid "
+                 "angle of its rows (OpenEXR: border-sampled poles, as maketx --envlatl)");
     app.add_flag("--bumpslopes", o.bumpslopes,
                  "Input is a height map: build maketx's six bump-slope channels (h, dh/ds, dh/dt and their "
                  "products) in float, then their pyramid");
@@ -136,7 +139,8 @@ void add_mkmip_options(CLI::App& app, Common& c, MkmipFront& f) {
 
 MakeTextureOptions mkmip_job_options(MkmipFront& f, const Common& c) {
     MakeTextureOptions o = f.o;
-    o.pyramid.wrap = parse_wrap(f.wrap);
+    if (o.latlong && !f.wrap.empty()) throw UsageError("--latlong wraps periodic in s and clamps t: no --wrap");
+    o.pyramid.wrap = parse_wrap(f.wrap.empty() ? "clamp" : f.wrap);
     o.pyramid.coverage_alpha = f.coverage;
     if (!f.type.empty()) o.write.type = parse_enum<DataType>(f.type);
     if (auto cs = colorspace(f.color)) o.read.colorspace = cs;

@@ -40,6 +40,18 @@ mknormal|--compression zip:3 --compression-level 3|already in --compression
 mknormal|--compression-level 0|not in range
 mkmip|--compression-level 3 --compression lzw|lzw has no compression level
 mkmip|--bumpslopes --normal-map|not a normal map
+mkmip|--detect shiny|--detect 'shiny' is not one of: constant, opaque, monochrome
+mkmip|--channels 2 --detect opaque|--channels sets the channel count
+mkmip|--channels 0|not in range
+mkmip|--attrib nothing|--attrib 'nothing' is not NAME=VALUE
+mkmip|--latlong --wrap periodic|--latlong wraps periodic
+mkmip|--latlong --layout rip|lat-long environment map is a MIP pyramid
+parvo-maketx|--envlatl --shadow|--shadow is not supported
+parvo-maketx|--tile 64 32|--tile 64 32 is not supported
+parvo-maketx|--filter sinc|--filter sinc is not supported
+parvo-maketx|--colorconvert sRGB linear|--colorconvert is not supported
+parvo-maketx|-u|-u is not supported
+parvo-maketx|--bogus|bogus
 texrender|--method magic|trilinear
 texrender|--lod-bias nan|not finite
 texrender|--lod-bias 1e9|outside

@@ -15,6 +15,9 @@ oiiotool --pattern noise:type=uniform:min=0:max=1 256x128 4 \
 oiiotool "$T/rgba.exr" --ch R,G,B -d uint8 -o "$T/rgb.png"
 oiiotool --pattern constant:color=0.25,0.5,0.75 200x120 3 -d float -o "$T/const.exr"
 oiiotool --pattern noise:type=uniform:min=0:max=1:mono=1 128x128 3 -d uint16 -o "$T/grey.tif"
+# An HDR lat-long map brighter in the north, so solid-angle weighting shows in coarse levels.
+oiiotool --pattern checker:width=16:height=16:color1=0.2,0.4,0.6:color2=1,1,1 256x128 3 \
+  --pattern fill:top=4,4,4:bottom=0.1,0.1,0.1 256x128 3 --mul --powc 2 -d half -o "$T/env.exr"
 
 # same TOL IN OUT ARGS...: maketx and parvo-maketx with ARGS, compared through TextureSystem.
 same() {
@@ -31,6 +34,12 @@ same 1e-6 rgba.exr dwaa.exr -d half --compression dwaa
 same 1e-6 rgba.exr oiio.exr --oiio --checknan --unpremult
 same 1e-6 rgb.png rgb.tx --wrap periodic
 same 1e-6 rgb.png st.tx --swrap clamp --twrap mirror --tile 32 32
+# Lat-long maps (environment() lookups): OpenEXR's border-sampled poles, TIFF's plain rows.
+same 1e-6 env.exr env.exr --envlatl
+same 1e-6 env.exr env.tx --envlatl --wrap black
+grep -q "^info textureformat LatLong Environment" "$T/p_env.exr.txt" && grep -q "^info wrapmodes periodic,clamp" "$T/p_env.tx.txt" \
+  && ok || fail "lat-long metadata"
+grep -q "^env " "$T/p_env.tx.txt" && ok || fail "no environment lookups"
 # maketx's detections, channel count and the attributes TextureSystem keeps.
 same 1e-6 const.exr cc.exr --constant-color-detect
 same 1e-6 const.exr cn.tx
@@ -67,7 +76,7 @@ while IFS='|' read -r want args; do
 done <<EOF2
 --colorconvert is not supported: OpenColorIO.*; -u is not supported: update mode|-u --oiio --checknan --filter lanczos3 --unpremult --colorconvert A B $T/rgba.exr -o $T/x.exr
 --colorconvert is not supported|--oiio --colorconvert sRGB linear $T/rgba.exr -o $T/x.exr
---envlatl is not supported|--envlatl $T/rgba.exr -o $T/x.exr
+--shadow is not supported|--shadow $T/rgba.exr -o $T/x.exr
 --tile 64 32 is not supported|--tile 64 32 $T/rgba.exr -o $T/x.exr
 --filter catmull-rom is not supported|--filter catmull-rom $T/rgba.exr -o $T/x.exr
 --attrib gain 2: a numeric|--attrib gain 2 $T/rgba.exr -o $T/x.exr

@@ -19,8 +19,8 @@
 namespace parvo::cli {
 
 struct MkmipFront {
-    std::string input, output, wrap = "clamp", type, compare, region, full_size, detect, channel_names;
-    std::vector<std::string> attributes;  // NAME=VALUE
+    std::string input, output, wrap, type, compare, region, full_size, detect, channel_names;
+    std::vector<std::string> attributes;  // NAME=VALUE; wrap: "" is clamp (or the lat-long's)
     std::optional<float> coverage;
     ColorChoice color = ColorChoice::auto_;
     MakeTextureOptions o;

@@ -1,5 +1,7 @@
 #include <parvo/mkmip.h>
 
+#include "mkmip_internal.h"
+
 #include <cctype>
 
 #include <parvo/color.h>
@@ -108,7 +110,27 @@ PyramidOptions level_options(const Image& src, const std::string& output, const 
     return po;
 }
 
+// A lat-long map's pyramid: built from rows weighted by their solid angle, then unweighted, so
+// each texel is the solid-angle mean of what it covers; level 0 stays the source.
+Pyramid build_latlong(Image&& src, const PyramidOptions& po, bool border) {
+    PyramidOptions q = po;
+    q.storage = DataType::float32, q.keep_level0 = false;
+    Pyramid p = build_mip(latlong_weighted(src), q);
+    const DataType st = po.storage ? *po.storage : src.storage();
+    for (std::size_t k = 0; k < p.levels.size(); ++k) {
+        if (k == 0 && p.first_level == 0) {
+            p.levels[0] = src.storage() == st ? std::move(src) : src.converted(st);
+            continue;
+        }
+        latlong_unweight(p.levels[k]);
+        if (border) latlong_border(p.levels[k]);
+        if (st != DataType::float32) p.levels[k] = p.levels[k].converted(st);
+    }
+    return p;
+}
+
 Pyramid build_levels(Image&& src, const PyramidOptions& po, const MakeTextureOptions& o, Json& settings) {
+    if (o.latlong) return build_latlong(std::move(src), po, o.latlong_border);
     if (!o.normal_map) return build_mip(std::move(src), po);
     NormalMipOptions no = o.normal;
     no.pyramid = po;
@@ -127,13 +149,16 @@ void measure_levels(const Pyramid& p, const Image& original, const PyramidOption
     other.construction = cascades(po) ? Construction::direct : Construction::cascade;
     other.progress = nullptr;
     Stopwatch so;
-    const Pyramid q = build_mip(original, other);
+    Pyramid q = build_mip(original, other);
     const double other_s = so.seconds();
+    if (o.latlong)
+        for (Image& lv : q.levels) lv = lv.converted(DataType::float32), latlong_unweight(lv);
     Pyramid cmp;
     if (!o.compare_with.empty()) cmp = read_pyramid(o.compare_with);
     for (std::size_t k = 0; k < p.levels.size(); ++k) {
         const Image& lv = p.levels[k];
-        const auto ref = resample_reference(original, lv.width(), lv.height(), po);
+        auto ref = resample_reference(original, lv.width(), lv.height(), po);
+        if (o.latlong) latlong_unweight(ref, lv.width(), lv.height(), lv.channels());
         levels[k]["error"] = to_json(level_error(lv, ref));
         levels[k][cascades(po) ? "direct_error" : "cascade_error"] = to_json(level_error(q.levels[k], ref));
         const std::size_t ck = std::size_t(p.first_level) + k;
@@ -230,7 +255,31 @@ Image bump_slopes(const std::string& input, const Image& height, NormalOptions n
 
 }  // namespace
 
-JobResult run_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
+namespace {
+
+// --latlong's settings: periodic in s, clamped in t, and OpenEXR's border-sampled edges.
+MakeTextureOptions latlong_options(const MakeTextureOptions& given, const std::string& output) {
+    MakeTextureOptions o = given;
+    if (!o.latlong) return o;
+    if (o.write.layout != Layout::mip || o.normal_map || o.bumpslopes)
+        throw UsageError("a lat-long environment map is a MIP pyramid of an image (no RIP, normal map or bump slopes)");
+    o.pyramid.wrap = Wrap{WrapMode::periodic, WrapMode::clamp};
+    o.file_wrap.reset();
+    o.latlong_border = file_extension(output) == "exr" || (output == "-" && (o.write.format.empty() || o.write.format == "exr"));
+    return o;
+}
+
+void check_latlong(const std::string& input, const Image& src) {
+    if (src.spec().colorspace == ColorSpace::srgb)
+        throw Error(input, "a lat-long map is filtered by solid angle in linear values: this image is sRGB-encoded");
+    if (src.spec().alpha_channel >= 0 && !src.spec().alpha_premultiplied)
+        throw Error(input, "a lat-long map is filtered by solid angle: its alpha must be associated");
+}
+
+}  // namespace
+
+JobResult run_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& given) {
+    const MakeTextureOptions o = latlong_options(given, output);
     refuse_overwriting_input({input}, output);
     if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("a normal map makes MIP pyramids, not RIP maps");
     Json rep;
@@ -246,12 +295,15 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     sw.reset();
     rep["source"] = prepare_source(src, o);
     rep["source"]["seconds"] = sw.seconds();
+    if (o.latlong) check_latlong(input, src);
+    if (o.latlong_border) latlong_border(src);  // after the fingerprint, as maketx
     const PyramidOptions po = level_options(src, output, o);
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
     if (o.file_wrap) rep["settings"]["file_wrap"] = to_string(*o.file_wrap);
-    const Image original = o.measure ? src : Image();
+    // A lat-long map is measured as it is built: against the reference of its weighted rows.
+    const Image original = !o.measure ? Image() : o.latlong ? latlong_weighted(src) : src;
     const Timed t = o.write.layout == Layout::rip ? make_rip(input, output, std::move(src), original, po, o, rep)
                                                   : make_mip(input, output, std::move(src), original, po, o, rep);
     rep["output"] = output;

@@ -155,6 +155,9 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
     }
     // OIIO trusts the hints only in files whose Software names OpenImageIO or maketx.
     md["Software"] = o.software.empty() ? std::string("maketx-compatible parvo ") + version_string() : o.software;
+    md["textureformat"] = o.latlong ? "LatLong Environment" : "Plain Texture";
+    md.erase("oiio:sampleborder"), md.erase("oiio:updirection");
+    if (o.latlong_border) md["oiio:sampleborder"] = "1", md["oiio:updirection"] = "y";
     for (const auto& [k, v] : o.attributes) md[k] = v;
     return j;
 }

@@ -38,7 +38,7 @@ constexpr const char* kHints[] = {"oiio:SHA-1", "oiio:ConstantColor", "oiio:Aver
 // hints (kHints) stay attributes here; write_mip_file moves them where the format keeps them.
 std::map<std::string, std::string> mip_attributes(const Pyramid& p) {
     std::map<std::string, std::string> a = p.levels[0].spec().metadata;
-    a["textureformat"] = "Plain Texture";
+    if (!a.count("textureformat")) a["textureformat"] = "Plain Texture";  // or what the job said
     a["wrapmodes"] = to_string(p.wrap);
     a["parvo:filter"] = std::string(to_string(p.filter));
     a["parvo:rounding"] = std::string(to_string(p.rounding));
@@ -114,10 +114,14 @@ void write_mip_file(const std::string& file, const std::string& shown, const Pyr
     if (ext != "exr")
         return write_tiled_oiio(file, shown, levels, p.first_level == 0, p.rounding, attrs, attrs.at("oiio:AverageColor"),
                                 tiled(o));
-    std::map<std::string, std::string> exr_attrs;  // OIIO's own "oiio:" bookkeeping stays out, but for maketx's hints
+    // OIIO's own "oiio:" bookkeeping stays out, but for maketx's hints and a lat-long map's sampling.
+    auto kept = [](const std::string& k) {
+        return k.rfind("oiio:", 0) != 0 || std::find(std::begin(kHints), std::end(kHints), k) != std::end(kHints) ||
+               k == "oiio:sampleborder" || k == "oiio:updirection";
+    };
+    std::map<std::string, std::string> exr_attrs;
     for (const auto& [k, v] : attrs)
-        if ((k.rfind("oiio:", 0) != 0 || std::find(std::begin(kHints), std::end(kHints), k) != std::end(kHints)) &&
-            k != "planarconfig")
+        if (kept(k) && k != "planarconfig")
             exr_attrs[k] = v;
     exr_attrs["parvo:first_level"] = std::to_string(p.first_level);
     const int n = int(p.levels.size());

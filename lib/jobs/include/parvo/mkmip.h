@@ -66,7 +66,14 @@ struct MakeTextureOptions {
     // The wrap modes the file records, when not the filter's (pyramid.wrap): maketx filters
     // every level with clamped edges whatever the file says (black by default).
     std::optional<Wrap> file_wrap;
-    std::map<std::string, std::string> attributes;  // NAME -> string VALUE, written into every level (after everything else)
+    std::map<std::string, std::string> attributes;
+    // A lat-long environment map (maketx --envlatl): textureformat "LatLong Environment", wrap
+    // periodic in s and clamped in t, every filter weighted by the solid angle of the rows (the
+    // mean of sin(pi t) over each row: exact under box cascades), an sRGB or unassociated-alpha
+    // source refused. In OpenEXR, as maketx writes it there, oiio:sampleborder = 1 (texels on the
+    // poles and the meridian): each level's pole rows are one value, its first and last columns equal.
+    bool latlong = false;
+    bool latlong_border = false;  // set by run_mkmip from the output format  // NAME -> string VALUE, written into every level (after everything else)
 };
 
 // Applies o.shape to `src` and sets its hints, Software and attributes in its metadata (the
