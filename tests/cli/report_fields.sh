@@ -17,6 +17,7 @@ mknormal -q h.exr -o n.png
 run mknormal.1 mknormal h.exr -o n2.png
 run mkmip.4 mkmip n.png -o nn.exr --normal-map
 run mkmip.5 mkmip h.exr -o bs.tx --bumpslopes
+run mkmip.6 mkmip h.exr -o ll.exr --latlong --detect constant,monochrome --attrib a=b --channel-names Z
 run mksat.1 mksat in.png -o o.sat.exr
 run mksat.2 mksat in.png -o o2.sat.exr --order 2
 run mksat.3 mksat in.png -o o3.sat.exr --texture
