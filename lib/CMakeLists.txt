@@ -33,11 +33,9 @@ parvo_layer(sat parvo_io)
 parvo_layer(normal parvo_pyramid)
 parvo_layer(solid parvo_io)
 parvo_layer(texfile parvo_pyramid parvo_io)
-# nettle: SHA-1 for maketx's pixel fingerprint.
-find_path(PARVO_NETTLE_INCLUDE nettle/sha1.h REQUIRED)
-find_library(PARVO_NETTLE_LIBRARY nettle REQUIRED)
-target_link_libraries(parvo_texfile PRIVATE OpenEXR::OpenEXR)
-target_include_directories(parvo_texfile SYSTEM PRIVATE ${PARVO_NETTLE_INCLUDE})
+# OpenSSL's libcrypto: SHA-1 for maketx's pixel fingerprint (SHA-NI where the CPU has it).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(parvo_texfile PRIVATE OpenEXR::OpenEXR OpenSSL::Crypto)
 parvo_layer(sample parvo_texfile parvo_sat)
 parvo_layer(render parvo_sample parvo_normal parvo_solid)
 parvo_layer(scene parvo_render nlohmann_json::nlohmann_json)
@@ -67,7 +65,7 @@ target_include_directories(parvo PUBLIC ${parvo_build_includes}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Public headers include nlohmann JSON (json.h); TBB is public as tools share its thread pool.
 target_link_libraries(parvo PUBLIC TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE Imath::Imath fmt::fmt OpenEXR::OpenEXR OpenEXR::OpenEXRUtil OpenEXR::OpenEXRCore ${PARVO_DEFLATE_LIBRARY} ${PARVO_NETTLE_LIBRARY} TIFF::TIFF ZLIB::ZLIB tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
+  PRIVATE Imath::Imath fmt::fmt OpenEXR::OpenEXR OpenEXR::OpenEXRUtil OpenEXR::OpenEXRCore ${PARVO_DEFLATE_LIBRARY} OpenSSL::Crypto TIFF::TIFF ZLIB::ZLIB tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
 
 # libparvo_oiio.so: everything that needs OpenImageIO or OpenVDB, dlopened on first use so that
 # OpenEXR-only runs skip loading OIIO's 260 libraries (src/oiio_plugin.h). It carries its own

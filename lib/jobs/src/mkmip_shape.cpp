@@ -2,6 +2,8 @@
 // channel count and names) and the hints it records (average and constant colour, fingerprint).
 #include <parvo/mkmip.h>
 
+#include <parvo/stopwatch.h>
+
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
@@ -35,13 +37,24 @@ Stats pixel_stats(const Image& img) {
             std::vector<float> row(std::size_t(w) * nc);
             for (int y = r.begin(); y < r.end(); ++y) {
                 img.get_row(y, row.data());
-                for (int x = 0; x < w; ++x) {
-                    const float* p = &row[std::size_t(x) * nc];
-                    for (int c = 0; c < nc; ++c) {
-                        s.min[c] = std::min(s.min[c], double(p[c])), s.max[c] = std::max(s.max[c], double(p[c]));
-                        s.sum[c] += p[c];
+                for (int c = 0; c < nc; ++c) {  // a channel at a time: float min/max, the sum in double
+                    float lo = row[c], hi = row[c];
+                    double sum = 0;
+                    for (int x = 0; x < w; ++x) {
+                        const float v = row[std::size_t(x) * nc + c];
+                        lo = v < lo ? v : lo, hi = v > hi ? v : hi;
+                        sum += v;
                     }
-                    if (nc >= 3) s.monochrome = s.monochrome && p[0] == p[1] && p[1] == p[2];
+                    s.min[c] = std::min(s.min[c], double(lo)), s.max[c] = std::max(s.max[c], double(hi));
+                    s.sum[c] += sum;
+                }
+                if (nc >= 3 && s.monochrome) {
+                    bool same = true;
+                    for (int x = 0; x < w; ++x) {
+                        const float* p = &row[std::size_t(x) * nc];
+                        same &= (p[0] == p[1]) & (p[1] == p[2]);
+                    }
+                    s.monochrome = same;
                 }
             }
             return s;
@@ -150,7 +163,9 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
     if (!constant.empty()) md["oiio:ConstantColor"] = join(constant);
     if (o.fingerprint) {
         const std::string extra = o.fingerprint_extra ? *o.fingerprint_extra : std::string(to_string(o.pyramid.filter)) + " ";
+        Stopwatch sw;
         md["oiio:SHA-1"] = pixel_fingerprint(src, extra);
+        j["fingerprint_seconds"] = sw.seconds();
         j["fingerprint"] = md["oiio:SHA-1"];
     }
     // OIIO trusts the hints only in files whose Software names OpenImageIO or maketx.

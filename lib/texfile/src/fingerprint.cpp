@@ -2,8 +2,10 @@
 // between textures that carry the same one.
 #include <parvo/texfile.h>
 
-#include <nettle/sha1.h>
+#include <openssl/evp.h>
 #include <tbb/parallel_for.h>
+
+#include <parvo/error.h>
 
 #include <cstring>
 #include <string>
@@ -13,14 +15,29 @@ namespace parvo {
 
 namespace {
 
-std::string hex_digest(sha1_ctx& ctx) {
-    unsigned char d[SHA1_DIGEST_SIZE];
-    sha1_digest(&ctx, SHA1_DIGEST_SIZE, d);
-    static const char* digits = "0123456789ABCDEF";
-    std::string s;
-    for (unsigned char c : d) s += digits[c >> 4], s += digits[c & 15];
-    return s;
-}
+// OpenSSL's SHA-1 (SHA-NI where the CPU has it: 7x nettle's on this kind of machine).
+class Sha1 {
+public:
+    Sha1() : ctx_(EVP_MD_CTX_new()) {
+        if (!ctx_ || EVP_DigestInit_ex(ctx_, EVP_sha1(), nullptr) != 1) throw Error("SHA-1 is not available");
+    }
+    ~Sha1() { EVP_MD_CTX_free(ctx_); }
+    Sha1(const Sha1&) = delete;
+    Sha1& operator=(const Sha1&) = delete;
+    void update(const void* data, std::size_t n) { EVP_DigestUpdate(ctx_, data, n); }
+    std::string hex() {
+        unsigned char d[EVP_MAX_MD_SIZE];
+        unsigned n = 0;
+        EVP_DigestFinal_ex(ctx_, d, &n);
+        static const char* digits = "0123456789ABCDEF";
+        std::string s;
+        for (unsigned i = 0; i < n; ++i) s += digits[d[i] >> 4], s += digits[d[i] & 15];
+        return s;
+    }
+
+private:
+    EVP_MD_CTX* ctx_;
+};
 
 // Row y as OIIO's float conversion gives it: integers times 1/max in float (not a division,
 // whose last bit differs for half of the 8-bit values), half and float exactly.
@@ -46,39 +63,37 @@ void float_row(const Image& img, int y, float* out) {
     }
 }
 
-std::string rows_digest(const Image& img, int y0, int y1) {
-    sha1_ctx ctx;
-    sha1_init(&ctx);
+void hash_rows(Sha1& sha, const Image& img, int y0, int y1) {
     std::vector<float> row(std::size_t(img.width()) * img.channels());
     for (int y = y0; y < y1; ++y) {
+        if (img.storage() == DataType::float32) {
+            sha.update(img.row<float>(y), row.size() * sizeof(float));  // already the bytes hashed
+            continue;
+        }
         float_row(img, y, row.data());
-        sha1_update(&ctx, row.size() * sizeof(float), reinterpret_cast<const uint8_t*>(row.data()));
+        sha.update(row.data(), row.size() * sizeof(float));
     }
-    return hex_digest(ctx);
 }
 
 }  // namespace
 
 std::string pixel_fingerprint(const Image& top, const std::string& extra) {
     constexpr int kBlock = 256;  // maketx's block: 256 rows, hashed apart, then their digests
-    sha1_ctx ctx;
-    sha1_init(&ctx);
+    Sha1 sha;
     if (top.height() <= kBlock) {
-        std::vector<float> row(std::size_t(top.width()) * top.channels());
-        for (int y = 0; y < top.height(); ++y) {
-            float_row(top, y, row.data());
-            sha1_update(&ctx, row.size() * sizeof(float), reinterpret_cast<const uint8_t*>(row.data()));
-        }
+        hash_rows(sha, top, 0, top.height());
     } else {
         std::vector<std::string> blocks(std::size_t((top.height() + kBlock - 1) / kBlock));
         tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
             const int y0 = int(b) * kBlock;
-            blocks[b] = rows_digest(top, y0, std::min(top.height(), y0 + kBlock));
+            Sha1 block;
+            hash_rows(block, top, y0, std::min(top.height(), y0 + kBlock));
+            blocks[b] = block.hex();
         });
-        for (const std::string& d : blocks) sha1_update(&ctx, d.size(), reinterpret_cast<const uint8_t*>(d.data()));
+        for (const std::string& d : blocks) sha.update(d.data(), d.size());
     }
-    sha1_update(&ctx, extra.size(), reinterpret_cast<const uint8_t*>(extra.data()));
-    return hex_digest(ctx);
+    sha.update(extra.data(), extra.size());
+    return sha.hex();
 }
 
 }  // namespace parvo
