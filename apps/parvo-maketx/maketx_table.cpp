@@ -40,7 +40,7 @@ const std::vector<Row>& rows() {
         {"--chnames", 1, "--channel-names LIST", [](F& f, Said&, const Args& a) { f.channel_names = a[0]; }},
         {"-d", 1, "-d TYPE (uint8, uint16, half, float; parvo has no signed integers)",
          [](F&, Said& s, const Args& a) { s.type = a[0]; }},
-        {"--tile", 2, "--tile N when WIDTH = HEIGHT", [](F&, Said& s, const Args& a) {
+        {"--tile", 2, "--tile WxH", [](F&, Said& s, const Args& a) {
              s.tile_w = std::stoi(a[0]), s.tile_h = std::stoi(a[1]);
          }},
         {"--separate", 0, "planar TIFF channels are not written by parvo", {}},
@@ -165,10 +165,7 @@ void resolve(const Said& s, cli::MkmipFront& f) {
     if (s.oiio) {
         f.o.write.tile = 64;  // maketx applies the preset after --tile
     } else if (s.tile_w || s.tile_h) {
-        if (s.tile_w != s.tile_h)
-            throw UsageError("maketx option --tile " + std::to_string(s.tile_w) + " " + std::to_string(s.tile_h) +
-                             " is not supported: parvo writes square tiles");
-        f.o.write.tile = s.tile_w;
+        f.tile = std::to_string(s.tile_w) + "x" + std::to_string(s.tile_h);  // checked as mkmip's --tile WxH
     }
     if (!s.format.empty() && s.format != format_of(f.output))
         throw UsageError("maketx option --format " + s.format + " is not supported: parvo writes the format the output name says (" +

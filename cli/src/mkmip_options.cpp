@@ -62,7 +62,7 @@ void add_io_options(CLI::App& app, MkmipFront& f) {
     app.add_option("-d,--type", f.type, "Output data type: uint8, uint16, uint32, half, float (default: input's)")
         ->check(CLI::IsMember({"uint8", "uint16", "uint32", "half", "float"}));
     add_compression(app, o.write.compression);
-    app.add_option("--tile", o.write.tile, "Tile size in texels (default: 64)")->check(CLI::Range(8, 4096));
+    app.add_option("--tile", f.tile, "Tile size in texels, N or WxH (default: 64)")->type_name("N|WxH");
     app.add_option("--finest", o.pyramid.finest, "Finest level to keep (default: 0)")->check(CLI::Range(0, 30));
     app.add_option("--coarsest", o.pyramid.coarsest, "Coarsest level to keep (default: down to 1x1)")
         ->check(CLI::Range(0, 30));
@@ -152,6 +152,10 @@ MakeTextureOptions mkmip_job_options(MkmipFront& f, const Common& c) {
     if (!f.region.empty()) {
         if (o.write.layout == Layout::rip) throw UsageError("--region applies to MIP layouts");
         o.region = parse_region(f.region);
+    }
+    if (!f.tile.empty()) {
+        const auto t = parse_dims("--tile", f.tile, 2, 8, 4096);
+        o.write.tile = t[0], o.write.tile_h = t.size() > 1 ? t[1] : 0;
     }
     apply_source_options(f, o);
     o.measure = !c.report.empty();

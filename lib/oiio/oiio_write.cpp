@@ -142,7 +142,7 @@ OIIO::ImageSpec level_spec(const Image& lv, bool level0, Rounding rounding, Data
     const ImageSpec& s = lv.spec();
     OIIO::ImageSpec spec = base_spec(lv, type, level0);  // level 0 keeps its windows
     for (const auto& [k, v] : attrs) spec.attribute(k, v);
-    spec.tile_width = spec.tile_height = o.tile;
+    spec.tile_width = o.tile, spec.tile_height = o.height();
     spec.attribute("openexr:roundingmode", rounding == Rounding::down ? 0 : 1);
     spec.attribute("oiio:AverageColor", avg);
     spec.attribute("oiio:ColorSpace", s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear");

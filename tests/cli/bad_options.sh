@@ -14,7 +14,8 @@ mkmip|--round sideways|not one of
 mkmip|--coverage nan|not finite
 mkmip|--coverage inf|not finite
 mkmip|--coverage 2|outside
-mkmip|--tile 3|not in range
+mkmip|--tile 3|--tile '3' must be W or WxH with sides 8..4096
+mkmip|--tile 64x2|--tile '64x2' must be W or WxH
 mkmip|--max-memory 12Q|unknown unit
 mkmip|--max-memory -1G|memory size
 mkmip|--wrap spiral|black, clamp, periodic, mirror
@@ -47,7 +48,6 @@ mkmip|--attrib nothing|--attrib 'nothing' is not NAME=VALUE
 mkmip|--latlong --wrap periodic|--latlong wraps periodic
 mkmip|--latlong --layout rip|lat-long environment map is a MIP pyramid
 parvo-maketx|--envlatl --shadow|--shadow is not supported
-parvo-maketx|--tile 64 32|--tile 64 32 is not supported
 parvo-maketx|--filter sinc|--filter sinc is not supported
 parvo-maketx|--colorconvert sRGB linear|--colorconvert is not supported
 parvo-maketx|-u|-u is not supported

@@ -33,7 +33,8 @@ same 1e-6 rgba.exr zip.exr -d half --compression zip
 same 1e-6 rgba.exr dwaa.exr -d half --compression dwaa
 same 1e-6 rgba.exr oiio.exr --oiio --checknan --unpremult
 same 1e-6 rgb.png rgb.tx --wrap periodic
-same 1e-6 rgb.png st.tx --swrap clamp --twrap mirror --tile 32 32
+same 1e-6 rgb.png st.tx --swrap clamp --twrap mirror --tile 64 32
+same 1e-6 rgba.exr tile.exr --tile 16 64
 # Lat-long maps (environment() lookups): OpenEXR's border-sampled poles, TIFF's plain rows.
 same 1e-6 env.exr env.exr --envlatl
 same 1e-6 env.exr env.tx --envlatl --wrap black
@@ -77,7 +78,7 @@ done <<EOF2
 --colorconvert is not supported: OpenColorIO.*; -u is not supported: update mode|-u --oiio --checknan --filter lanczos3 --unpremult --colorconvert A B $T/rgba.exr -o $T/x.exr
 --colorconvert is not supported|--oiio --colorconvert sRGB linear $T/rgba.exr -o $T/x.exr
 --shadow is not supported|--shadow $T/rgba.exr -o $T/x.exr
---tile 64 32 is not supported|--tile 64 32 $T/rgba.exr -o $T/x.exr
+--tile '0x32' must be|--tile 0 32 $T/rgba.exr -o $T/x.exr
 --filter catmull-rom is not supported|--filter catmull-rom $T/rgba.exr -o $T/x.exr
 --attrib gain 2: a numeric|--attrib gain 2 $T/rgba.exr -o $T/x.exr
 -d sint16 is not supported|-d sint16 $T/rgba.exr -o $T/x.tx

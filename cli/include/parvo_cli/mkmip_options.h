@@ -19,7 +19,7 @@
 namespace parvo::cli {
 
 struct MkmipFront {
-    std::string input, output, wrap, type, compare, region, full_size, detect, channel_names;
+    std::string input, output, wrap, type, compare, region, full_size, detect, channel_names, tile;
     std::vector<std::string> attributes;  // NAME=VALUE; wrap: "" is clamp (or the lat-long's)
     std::optional<float> coverage;
     ColorChoice color = ColorChoice::auto_;

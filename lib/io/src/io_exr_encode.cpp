@@ -111,7 +111,7 @@ int write_header(CoreWriter& w, const Image& l0, bool rip, Rounding rounding,
                                          : exr_zip(o.compression, kExrZipLevel).first == "zips" ? EXR_COMPRESSION_ZIPS
                                                                    : EXR_COMPRESSION_ZIP),
             "cannot set the header");
-    w.check(exr_set_tile_descriptor(w.ctx, part, o.tile, o.tile, rip ? EXR_TILE_RIPMAP_LEVELS : EXR_TILE_MIPMAP_LEVELS,
+    w.check(exr_set_tile_descriptor(w.ctx, part, o.tile, o.height(), rip ? EXR_TILE_RIPMAP_LEVELS : EXR_TILE_MIPMAP_LEVELS,
                                     rounding == Rounding::down ? EXR_TILE_ROUND_DOWN : EXR_TILE_ROUND_UP),
             "cannot set the tiling");
     for (const auto& n : s.channel_names)
@@ -125,7 +125,7 @@ int write_header(CoreWriter& w, const Image& l0, bool rip, Rounding rounding,
 // parallel, written in chunk order. Buffers are kept across levels.
 struct TileWriter {
     CoreWriter& w;
-    int part, nc, T;
+    int part, nc, T, TH;  // tile width and height
     exr_pixel_type_t pt;
     bool zip;
     std::size_t es;
@@ -135,7 +135,7 @@ struct TileWriter {
     std::vector<Band> slots;
 
     TileWriter(CoreWriter& w, int part, const Image& l0, const TiledOptions& o, exr_pixel_type_t pt, bool zip)
-        : w(w), part(part), nc(l0.channels()), T(o.tile), pt(pt), zip(zip), es(pt == EXR_PIXEL_HALF ? 2 : 4),
+        : w(w), part(part), nc(l0.channels()), T(o.tile), TH(o.height()), pt(pt), zip(zip), es(pt == EXR_PIXEL_HALF ? 2 : 4),
           order(exr_channel_order(l0.spec().channel_names)),
           deflaters(zip ? exr_zip(o.compression, kExrZipLevel).second : kExrZipLevel), slots(band_slots()) {}
 
@@ -159,7 +159,7 @@ struct TileWriter {
     // Band ty of `lv` as its chunks, one per tile, appended to b.
     void encode_band(const Image& lv, int ty, Band& b) {
         const int lw = lv.width(), ntx = (lw + T - 1) / T;
-        const int y0 = ty * T, th = std::min(T, lv.height() - y0);
+        const int y0 = ty * TH, th = std::min(TH, lv.height() - y0);
         Bytes& raw_band = raws.local();
         raw_band.resize(std::size_t(lw) * th * nc * es);
         const unsigned char* raw = raw_band.data();
@@ -179,7 +179,7 @@ struct TileWriter {
         Image conv;
         if (pt == EXR_PIXEL_UINT && lv0.storage() != DataType::uint32) conv = lv0.converted(DataType::uint32);
         const Image& lv = conv.empty() ? lv0 : conv;
-        const int ntx = (lv.width() + T - 1) / T, nty = (lv.height() + T - 1) / T;
+        const int ntx = (lv.width() + T - 1) / T, nty = (lv.height() + TH - 1) / TH;
         run_bands(
             nty, slots, [&](int ty, Band& b) { encode_band(lv, ty, b); },
             [&](int ty, const Band& b) {

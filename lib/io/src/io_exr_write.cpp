@@ -72,7 +72,7 @@ void write_tiled_exr(const std::string& file, const std::string& shown, const st
         const Window disp = s.display_window.width > 0 ? s.display_window : dw;
         Imf::Header h(Imath::Box2i({disp.x, disp.y}, {disp.x + disp.width - 1, disp.y + disp.height - 1}),
                       Imath::Box2i({dw.x, dw.y}, {dw.x + l0.width() - 1, dw.y + l0.height() - 1}));
-        h.setTileDescription(Imf::TileDescription(o.tile, o.tile, rip ? Imf::RIPMAP_LEVELS : Imf::MIPMAP_LEVELS,
+        h.setTileDescription(Imf::TileDescription(o.tile, o.height(), rip ? Imf::RIPMAP_LEVELS : Imf::MIPMAP_LEVELS,
                                                   rounding == Rounding::down ? Imf::ROUND_DOWN : Imf::ROUND_UP));
         set_exr_compression(h, o.compression);
         for (const auto& n : s.channel_names) h.channels().insert(n, Imf::Channel(pt));

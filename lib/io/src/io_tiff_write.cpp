@@ -134,7 +134,7 @@ void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, c
     }
     if (o.tile > 0) {
         TIFFSetField(t, TIFFTAG_TILEWIDTH, uint32_t(o.tile));
-        TIFFSetField(t, TIFFTAG_TILELENGTH, uint32_t(o.tile));
+        TIFFSetField(t, TIFFTAG_TILELENGTH, uint32_t(o.height()));
     } else {
         TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, uint32_t(kStripRows));
     }
@@ -211,11 +211,12 @@ void float_diff(unsigned char* row, std::size_t n, int nc, std::size_t es, unsig
 }
 
 struct TileCoder {
-    int T, nc;
+    int T, nc;  // T: tile width (TH its height)
     std::size_t es;  // bytes per sample
     DataType type;
     Codec codec;
     DataType from;  // the level's storage: rows not in the file's type are converted band by band
+    int TH = 0;
     bool predict() const { return codec.compression == COMPRESSION_ADOBE_DEFLATE; }  // libtiff's own for LZW
 };
 
@@ -237,18 +238,18 @@ const unsigned char* band_rows(const TileCoder& k, const Image& src, int y0, int
     return band.data();
 }
 
-// Tile (tx, ty) of the band `rows` (from band_rows), padded with zeros to T×T, predicted and
+// Tile (tx, ty) of the band `rows` (from band_rows), padded with zeros to T×TH, predicted and
 // deflated when zipping, appended to `out`.
 void encode_tile(const TileCoder& k, const Image& src, const unsigned char* rows, std::size_t stride, int tx, int ty,
                  Deflater* d, Bytes& tile, Bytes& tmp, Bytes& out) {
     const std::size_t px = k.es * k.nc, row = px * k.T, n = std::size_t(k.T) * k.nc;
-    const int x0 = tx * k.T, y0 = ty * k.T, tw = std::min(k.T, src.width() - x0), th = std::min(k.T, src.height() - y0);
+    const int x0 = tx * k.T, y0 = ty * k.TH, tw = std::min(k.T, src.width() - x0), th = std::min(k.TH, src.height() - y0);
     const std::size_t at = out.size();
-    if (!d) out.resize(at + row * k.T);  // uncompressed: packed straight into `out`
-    else tile.resize(row * k.T);
+    if (!d) out.resize(at + row * k.TH);  // uncompressed: packed straight into `out`
+    else tile.resize(row * k.TH);
     unsigned char* base = d ? tile.data() : out.data() + at;
     if (k.predict() && (k.type == DataType::float32 || k.type == DataType::float64)) tmp.resize(row);
-    for (int y = 0; y < k.T; ++y) {
+    for (int y = 0; y < k.TH; ++y) {
         unsigned char* dst = base + y * row;
         const std::size_t have = y < th ? px * tw : 0;
         if (have) std::memcpy(dst, rows + y * stride + px * x0, have);
@@ -276,14 +277,14 @@ struct Buffers {
 // One level's tiles: a band (a row of tiles) per pipeline item, encoded in parallel and written
 // in tile order (TIFF numbers tiles row-major).
 void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& bufs) {
-    const int ntx = (src.width() + k.T - 1) / k.T, nty = (src.height() + k.T - 1) / k.T;
+    const int ntx = (src.width() + k.T - 1) / k.T, nty = (src.height() + k.TH - 1) / k.TH;
     const bool zip = k.codec.compression == COMPRESSION_ADOBE_DEFLATE;
-    const std::size_t tile_bytes = std::size_t(k.T) * k.T * k.nc * k.es;
+    const std::size_t tile_bytes = std::size_t(k.T) * k.TH * k.nc * k.es;
     auto encode = [&](int ty, Band& b) {
         Buffers::Scratch& s = bufs.scratch.local();
         b.data.reserve(std::size_t(ntx) * (tile_bytes + tile_bytes / 64 + 64));  // room for a deflate bound
         std::size_t stride = 0;
-        const unsigned char* rows = band_rows(k, src, ty * k.T, std::min(k.T, src.height() - ty * k.T), s.band, stride);
+        const unsigned char* rows = band_rows(k, src, ty * k.TH, std::min(k.TH, src.height() - ty * k.TH), s.band, stride);
         for (int tx = 0; tx < ntx; ++tx) {
             encode_tile(k, src, rows, stride, tx, ty, zip ? &bufs.deflaters.local() : nullptr, s.tile, s.tmp, b.data);
             b.ends.push_back(b.data.size());
@@ -307,7 +308,7 @@ void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& buf
         Bytes& out = bufs.slots[0].data;
         for (int ty = 0; ty < nty; ++ty) {
             std::size_t stride = 0;
-            const unsigned char* rows = band_rows(k, src, ty * k.T, std::min(k.T, src.height() - ty * k.T), s.band, stride);
+            const unsigned char* rows = band_rows(k, src, ty * k.TH, std::min(k.TH, src.height() - ty * k.TH), s.band, stride);
             for (int tx = 0; tx < ntx; ++tx) {
                 out.clear();
                 encode_tile(k, src, rows, stride, tx, ty, nullptr, s.tile, s.tmp, out);
@@ -437,8 +438,8 @@ bool only_oiio_writes(const ImageSpec& s) {
 void write_tiff_levels(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
                        const Attributes& attrs, const TiledOptions& o, bool first_is_level0, bool tiled) {
     const Codec codec = tiff_codec(o.compression);
-    if (o.tile < (tiled ? 16 : 0) || o.tile % 16 != 0)  // 0: strips, for plain images only
-        throw UsageError(fmt::format("{}: TIFF tiles are a multiple of 16 pixels wide, not {}", shown, o.tile));
+    if (o.tile < (tiled ? 16 : 0) || o.tile % 16 != 0 || (o.tile > 0 && o.height() % 16 != 0))  // 0: strips, plain images
+        throw UsageError(fmt::format("{}: TIFF tiles are multiples of 16 pixels a side, not {}x{}", shown, o.tile, o.height()));
     // Classic TIFF offsets are 32-bit: BigTIFF when the uncompressed pixels come near 4 GiB
     // (OIIO decides by level 0 alone, and a long chain past 4 GiB then fails).
     std::size_t total = 0;
@@ -454,7 +455,7 @@ void write_tiff_levels(const std::string& file, const std::string& shown, const 
         // The directory goes before the pixels, as OIIO's writer puts it: a file cut short then
         // loses pixels, which every reader notices, not the tail of a tag it may shrug off.
         f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(f.tif); });
-        const TileCoder k{o.tile, lv.channels(), type_size(type), type, codec, lv.storage()};
+        const TileCoder k{o.tile, lv.channels(), type_size(type), type, codec, lv.storage(), o.height()};
         if (o.tile > 0) write_tiles(f, k, lv, bufs);
         else write_strips(f, k, lv, bufs);
         f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(f.tif); });
@@ -469,11 +470,11 @@ bool write_tiff(const std::string& file, const std::string& shown, const Image& 
     const std::string& c = opt.compression;
     if (!(c.empty() || c == "none" || c == "zip" || c == "deflate" || c == "lzw" || (c.size() == 5 && c.rfind("zip:", 0) == 0)))
         return false;  // jpeg, packbits, ...: OIIO's
-    if (opt.tile_width > 0 && opt.tile_height > 0 && opt.tile_height != opt.tile_width) return false;
     TiledOptions o;
     o.type = opt.type;
     o.compression = c;
     o.tile = std::max(0, opt.tile_width);
+    o.tile_h = opt.tile_width > 0 ? std::max(0, opt.tile_height) : 0;
     write_tiff_levels(file, shown, {&img}, plain_attributes(img.spec()), o, true, false);
     return true;
 }

@@ -155,7 +155,7 @@ Json shape_source(Image& src, const ShapeOptions& o, int tile_w, int tile_h, std
 
 Json prepare_source(Image& src, const MakeTextureOptions& o) {
     std::vector<double> average, constant;
-    Json j = shape_source(src, o.shape, o.write.tile, o.write.tile, average, constant);
+    Json j = shape_source(src, o.shape, o.write.tile, o.write.tile_h > 0 ? o.write.tile_h : o.write.tile, average, constant);
     auto& md = src.spec().metadata;
     for (const char* k : {"oiio:SHA-1", "oiio:ConstantColor", "oiio:AverageColor", "SHA-1", "ConstantColor", "AverageColor"})
         md.erase(k);  // the source's hints describe other pixels

@@ -100,7 +100,7 @@ TiledOptions tiled(const TextureWriteOptions& o) {
     TiledOptions t;
     t.type = o.type;
     t.compression = o.compression.empty() ? "zip" : o.compression;  // parvo's writers and OIIO's alike
-    t.tile = o.tile;
+    t.tile = o.tile, t.tile_h = o.tile_h;
     return t;
 }
 

@@ -27,7 +27,9 @@ namespace parvo {
 struct TiledOptions {
     std::optional<DataType> type;  // default: each level's original type
     std::string compression;       // "" = zip (EXR, TIFF)
-    int tile = 64;
+    int tile = 64;    // tile width
+    int tile_h = 0;   // tile height; 0: tile (square)
+    int height() const { return tile_h > 0 ? tile_h : tile; }
 };
 
 using Attributes = std::map<std::string, std::string>;

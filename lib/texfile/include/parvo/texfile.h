@@ -34,7 +34,8 @@ struct TextureWriteOptions {
     Layout layout = Layout::mip;
     std::optional<DataType> type;  // default: the levels' original type
     std::string compression;       // "" = zip (EXR, TIFF)
-    int tile = 64;
+    int tile = 64;                 // tile width
+    int tile_h = 0;                // tile height (0: tile)
     std::string format;            // extension for "-" (standard output)
 };
 
