@@ -53,7 +53,8 @@ const std::vector<Row>& rows() {
         {"--noresize", 0, "the default", [](F&, Said&, const Args&) {}},
         {"--filter", 1, "-f NAME for box, triangle, gaussian, lanczos3, mitchell, bspline; other maketx filters are refused",
          [](F&, Said& s, const Args& a) { s.filter = a[0]; }},
-        {"--hicomp", 0, "highlight compensation is not implemented in parvo yet", {}},
+        {"--hicomp", 0, "--highlight-compression with filters other than box (maketx's box ignores it)",
+         [](F&, Said& s, const Args&) { s.hicomp = true; }},
         {"--sharpen", 1, "sharpening is not implemented in parvo yet", {}},
         {"--nomipmap", 0, "--coarsest 0 (TIFF only: parvo's OpenEXR files hold the whole chain)",
          [](F&, Said& s, const Args&) { s.nomipmap = true; }},
@@ -151,7 +152,9 @@ void resolve(const Said& s, cli::MkmipFront& f) {
         throw UsageError("maketx option " + all);
     }
     f.o.pyramid.filter = filter_for(s.filter);
-    f.o.fingerprint_extra = s.filter + " ";  // maketx's words, so equal pixels give maketx's fingerprint
+    // maketx's words, so equal pixels give maketx's fingerprint.
+    f.o.fingerprint_extra = s.filter + " " + (s.hicomp ? "highlightcomp=1 " : "");
+    f.o.pyramid.highlight_compress = s.hicomp && s.filter != "box";
     f.o.software = std::string("maketx-compatible parvo-maketx ") + version_string();
     // maketx's --wrap is what the file records; its filters clamp at the edges, so a black axis
     // is filtered clamped (blending black into the levels would darken the edges twice).

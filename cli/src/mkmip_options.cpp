@@ -55,6 +55,9 @@ void add_io_options(CLI::App& app, MkmipFront& f) {
     add_enum(app, "--construction", o.pyramid.construction,
              "Build each level from the previous one (cascade) or from level 0 (direct); auto cascades box only");
     add_enum(app, "--fixnan", o.pyramid.fix_nan, "Repair non-finite pixels (none: refuse them)");
+    app.add_flag("--highlight-compression", o.pyramid.highlight_compress,
+                 "Filter range-compressed values and expand each level (maketx --hicomp): HDR highlights "
+                 "neither dominate averages nor ring");
     app.add_flag("--allow-negative", o.pyramid.allow_negative,
                  "Keep negative-lobe overshoot (lanczos3, kaiser, mitchell) instead of clamping to the local range");
     app.add_option("--coverage", f.coverage, "Preserve alpha-test coverage at this alpha threshold per level")

@@ -51,20 +51,31 @@ oiiotool --info -v "$T/p_two.exr" | grep -q 'project: "demo"' && ok || fail "--s
 grep -q "^info channels 1" "$T/p_mono.tx.txt" && grep -q "^info channels 3" "$T/p_op.exr.txt" && ok || fail "detections"
 grep -q "^info resolution 64x64" "$T/p_cc.exr.txt" && ok || fail "constant image is not one tile"
 
-# The quoted lanczos3 line (less -u and --colorconvert, below): within both tools' errors
-# against the double-precision reference, as mkmip measures them with the same settings.
-args="--oiio --checknan --filter lanczos3 --unpremult"
-maketx $args "$T/rgba.exr" -o "$T/m_l3.exr" >/dev/null 2>&1
-expect_status 0 mkmip "$T/rgba.exr" -o "$T/q_l3.exr" -f lanczos3 --colorspace raw --wrap clamp \
-  --report "$T/l3.json" --compare "$T/m_l3.exr"
-tol=$(python3 -c "
+# measured NAME IN "MAKETX ARGS" "MKMIP ARGS": other filters agree within both tools' errors
+# against the double-precision reference, as mkmip measures them with the same settings; and
+# parvo-maketx's file is mkmip's.
+measured() {
+  local name=$1 in=$2 margs=$3 qargs=$4 tol
+  maketx $margs "$T/$in" -o "$T/m_$name.exr" >/dev/null 2>&1 || { fail "maketx $margs"; return; }
+  expect_status 0 mkmip "$T/$in" -o "$T/q_$name.exr" $qargs --colorspace raw --report "$T/$name.json" --compare "$T/m_$name.exr"
+  tol=$(python3 -c "
 import json, sys
 L = json.load(open(sys.argv[1]))['levels']
-print(1.5 * max(l['error']['max_abs'] + l['compare_error']['max_abs'] for l in L))" "$T/l3.json")
-expect_status 0 parvo-maketx $args "$T/rgba.exr" -o "$T/p_l3.exr"
-idiff "$T/q_l3.exr" "$T/p_l3.exr" >/dev/null && ok || fail "parvo-maketx's lanczos3 is not mkmip's"
-"$TS" "$T/m_l3.exr" 5 >"$T/m_l3.txt" && "$TS" "$T/p_l3.exr" 5 >"$T/p_l3.txt"
-$CMP "$T/m_l3.txt" "$T/p_l3.txt" "$tol" >"$T/cmp" 2>&1 && ok || fail "lanczos3: $(cat "$T/cmp")"
+print(1.5 * max(l['error']['max_abs'] + l['compare_error']['max_abs'] for l in L))" "$T/$name.json")
+  expect_status 0 parvo-maketx $margs "$T/$in" -o "$T/p_$name.exr"
+  idiff "$T/q_$name.exr" "$T/p_$name.exr" >/dev/null && ok || fail "parvo-maketx $margs is not mkmip $qargs"
+  "$TS" "$T/m_$name.exr" 5 >"$T/m_$name.txt" && "$TS" "$T/p_$name.exr" 5 >"$T/p_$name.txt"
+  $CMP "$T/m_$name.txt" "$T/p_$name.txt" "$tol" >"$T/cmp" 2>&1 && ok || fail "$name: $(cat "$T/cmp")"
+}
+# The quoted lanczos3 line (less -u and --colorconvert, below), and highlight compression on HDR
+# (the fingerprints agree too: same pixels, same words, highlightcomp=1 among them).
+measured l3 rgba.exr "--oiio --checknan --filter lanczos3 --unpremult" "-f lanczos3 --wrap clamp"
+oiiotool --pattern checker:width=8:height=8:color1=0.05,0.1,0.2:color2=40,30,20 128x128 3 -d half -o "$T/hdr.exr"
+measured hc hdr.exr "--filter lanczos3 --hicomp" "-f lanczos3 --wrap clamp --highlight-compression"
+python3 -c "
+import json, sys
+L = json.load(open(sys.argv[1]))['levels']
+assert max(l['error']['max_abs'] for l in L) < 0.05, 'hicomp levels drift from the reference'" "$T/hc.json" && ok || fail "hicomp error"
 
 # What parvo-maketx does not do is one usage error naming the option, before any work.
 while IFS='|' read -r want args; do
@@ -85,6 +96,7 @@ done <<EOF2
 --nomipmap is not supported for OpenEXR|--nomipmap $T/rgba.exr -o $T/x.exr
 --format tiff is not supported|--format tiff $T/rgba.exr -o $T/x.exr
 --sharpen is not supported|--sharpen 0.5 $T/rgba.exr -o $T/x.exr
+--prman is not supported|--prman $T/rgba.exr -o $T/x.tx
 not expected|--no-such-option $T/rgba.exr -o $T/x.exr
 no output file|$T/rgba.exr
 EOF2

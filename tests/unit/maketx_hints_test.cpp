@@ -2,6 +2,7 @@
 // the lat-long row weights, against answers computed apart (Python's hashlib, the integral).
 #include <catch2/catch.hpp>
 
+#include <parvo/color.h>
 #include <parvo/mkmip.h>
 #include <parvo/texfile.h>
 
@@ -157,4 +158,24 @@ TEST_CASE("unequal tiles: every tiled writer keeps width and height apart", "[te
             for (int y = 0; y < p.levels[k].height(); ++y)
                 for (int x = 0; x < p.levels[k].width(); ++x) CHECK(back.levels[k].get(x, y, 1) == p.levels[k].get(x, y, 1));
     }
+}
+
+TEST_CASE("highlight compression: identity to 0.18, continuous, inverted by range_expand", "[color][hicomp]") {
+    CHECK(range_compress(0.1) == 0.1);
+    CHECK(range_compress(-0.18) == -0.18);
+    CHECK(range_compress(0.18 + 1e-9) == Approx(0.18).margin(1e-6));  // continuous at the knee
+    CHECK(range_compress(1000.0) < 2.0);                              // a logarithm beyond
+    for (double x : {-50.0, -1.0, 0.2, 1.0, 7.5, 1e4})
+        CHECK(range_expand(range_compress(x)) == Approx(x).epsilon(1e-9));
+    // A pyramid step on compressed values: a single bright texel no longer rules the average.
+    Image img(4, 4, 1, DataType::float32);
+    img.set(1, 1, 0, 100.f);
+    PyramidOptions o;
+    o.filter = Filter::box;
+    o.highlight_compress = true;
+    const Image half = resample(img, 2, 2, o);
+    CHECK(half.get(0, 0, 0) == Approx(range_expand(range_compress(100.0) / 4)).epsilon(1e-5));
+    CHECK(half.get(0, 0, 0) < 1.0f);  // plain: 25
+    const auto ref = resample_reference(img, 2, 2, o);
+    CHECK(ref[0] == Approx(half.get(0, 0, 0)).epsilon(1e-5));
 }

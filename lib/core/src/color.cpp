@@ -56,4 +56,33 @@ void encode_row(const ImageSpec& spec, float* row, int width, bool unpremultiply
     }
 }
 
+namespace {
+constexpr double kRangeX1 = 0.18, kRangeA = -0.54576885700225830078, kRangeB = 0.18351669609546661377,
+                 kRangeC = 284.3577880859375;
+
+template <class T> void range_row_t(const ImageSpec& spec, T* row, int width, bool expand) {
+    const int nc = spec.channels;
+    for (int x = 0; x < width; ++x)
+        for (int c = 0; c < nc; ++c)
+            if (c != spec.alpha_channel) {
+                T& v = row[std::size_t(x) * nc + c];
+                v = T(expand ? range_expand(double(v)) : range_compress(double(v)));
+            }
+}
+}  // namespace
+
+double range_compress(double x) {
+    const double a = std::abs(x);
+    return a <= kRangeX1 ? x : std::copysign(kRangeA + kRangeB * std::log(kRangeC * a + 1), x);
+}
+
+double range_expand(double y) {
+    const double a = std::abs(y);
+    if (a <= kRangeX1) return y;
+    return std::copysign((std::exp((a - kRangeA) / kRangeB) - 1) / kRangeC, y);  // the branch beyond x1
+}
+
+void range_row(const ImageSpec& spec, float* row, int width, bool expand) { range_row_t(spec, row, width, expand); }
+void range_row(const ImageSpec& spec, double* row, int width, bool expand) { range_row_t(spec, row, width, expand); }
+
 }  // namespace parvo

@@ -300,7 +300,8 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     const PyramidOptions po = level_options(src, output, o);
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
-                       {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)}};
+                       {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)},
+                       {"highlight_compression", po.highlight_compress}};
     if (o.file_wrap) rep["settings"]["file_wrap"] = to_string(*o.file_wrap);
     // A lat-long map is measured as it is built: against the reference of its weighted rows.
     const Image original = !o.measure ? Image() : o.latlong ? latlong_weighted(src) : src;

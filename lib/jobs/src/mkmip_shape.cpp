@@ -162,7 +162,9 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
     md["oiio:AverageColor"] = join(average);
     if (!constant.empty()) md["oiio:ConstantColor"] = join(constant);
     if (o.fingerprint) {
-        const std::string extra = o.fingerprint_extra ? *o.fingerprint_extra : std::string(to_string(o.pyramid.filter)) + " ";
+        const std::string extra = o.fingerprint_extra ? *o.fingerprint_extra
+                                                      : std::string(to_string(o.pyramid.filter)) + " " +
+                                                            (o.pyramid.highlight_compress ? "highlightcomp=1 " : "");
         Stopwatch sw;
         md["oiio:SHA-1"] = pixel_fingerprint(src, extra);
         j["fingerprint_seconds"] = sw.seconds();

@@ -117,6 +117,11 @@ float coverage_scale(const Working& lv, int a, float threshold, double target) {
     return 0.5f * (lo + hi);
 }
 
+// Highlight compression's last step, as maketx's: nothing below 0.
+void clamp_below(float* v, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) v[i] = std::max(v[i], 0.f);
+}
+
 struct Builder {
     const Image& src;
     const PyramidOptions& opt;
@@ -147,19 +152,23 @@ struct Builder {
         Working out{w, h, src.channels(), {}};
         out.px.resize(std::size_t(w) * h * out.nc);
         const int nw = from ? from->w : src.width(), nh = from ? from->h : src.height();
+        const bool hc = opt.highlight_compress;
         auto put = [&](int y, const float* row) {
-            std::copy(row, row + std::size_t(w) * out.nc, out.row(y));
+            float* o = std::copy(row, row + std::size_t(w) * out.nc, out.row(y)) - std::size_t(w) * out.nc;
+            if (hc) range_row(src.spec(), o, w, true), clamp_below(o, std::size_t(w) * out.nc);
         };
         if (wide) {  // double accumulation so sums of ±1e38 don't overflow on the way
             ResampleJob<double> job{nw, nh, out.nc, w, h, kernel(opt.filter), opt.wrap, clamp, {}, {}};
             job.load = [&](int y, double* row) {
                 if (from) std::copy(from->row(y), from->row(y) + std::size_t(nw) * out.nc, row);
                 else load_linear_row(src, y, row);
+                if (hc) range_row(src.spec(), row, nw, false);
             };
             job.store = [&](int y, const double* row) {
                 float* o = out.row(y);
                 for (std::size_t i = 0; i < std::size_t(w) * out.nc; ++i)
                     o[i] = float(std::clamp(row[i], -3.4028234663852886e38, 3.4028234663852886e38));
+                if (hc) range_row(src.spec(), o, w, true), clamp_below(o, std::size_t(w) * out.nc);
             };
             detail::resample(job);
         } else {
@@ -167,6 +176,7 @@ struct Builder {
             job.load = [&](int y, float* row) {
                 if (from) std::copy(from->row(y), from->row(y) + std::size_t(nw) * out.nc, row);
                 else load_linear_row(src, y, row);
+                if (hc) range_row(src.spec(), row, nw, false);
             };
             detail::resample(job);
         }
@@ -288,9 +298,16 @@ std::vector<double> resample_reference(const Image& src, int w, int h, const Pyr
     std::vector<double> out(std::size_t(w) * h * src.channels());
     const bool clamp = detail::has_negative_lobes(opt.filter) && !opt.allow_negative;
     ResampleJob<double> job{src.width(), src.height(), src.channels(), w, h, kernel(opt.filter), opt.wrap, clamp, {}, {}};
-    job.load = [&](int y, double* row) { load_linear_row(src, y, row); };
+    job.load = [&](int y, double* row) {
+        load_linear_row(src, y, row);
+        if (opt.highlight_compress) range_row(src.spec(), row, src.width(), false);
+    };
     job.store = [&](int y, const double* row) {
-        std::copy(row, row + std::size_t(w) * src.channels(), out.data() + std::size_t(y) * w * src.channels());
+        double* o = std::copy(row, row + std::size_t(w) * src.channels(), out.data() + std::size_t(y) * w * src.channels()) -
+                    std::size_t(w) * src.channels();
+        if (!opt.highlight_compress) return;
+        range_row(src.spec(), o, w, true);
+        for (std::size_t i = 0; i < std::size_t(w) * src.channels(); ++i) o[i] = std::max(o[i], 0.0);
     };
     detail::resample(job);
     return out;

@@ -40,4 +40,14 @@ void load_linear_row(const Image& src, int y, double* out);
 // clamped to [0, 1].
 void store_encoded_row(Image& dst, int y, const float* row, float alpha_scale = 1.f);
 
+// Highlight compression (maketx --hicomp, a curve of Sony Pictures Imageworks): identity up to
+// 0.18 in magnitude, sign(x) (a + b ln(c |x| + 1)) beyond, with a = -0.545769, b = 0.183517,
+// c = 284.358 (continuous at 0.18); range_expand is its inverse. A filter run on compressed
+// values lets no bright texel dominate an average or ring its neighbours negative.
+double range_compress(double x);
+double range_expand(double y);
+// In place on the channels of `width` interleaved pixels but the alpha.
+void range_row(const ImageSpec& spec, float* row, int width, bool expand);
+void range_row(const ImageSpec& spec, double* row, int width, bool expand);
+
 }  // namespace parvo

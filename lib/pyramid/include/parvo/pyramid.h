@@ -43,6 +43,9 @@ struct PyramidOptions {
     bool allow_negative = false;    // keep negative-lobe overshoot (no clamping)
     FixNan fix_nan = FixNan::none;  // none: non-finite input is an error
     std::optional<float> coverage_alpha;  // keep alpha-test coverage at this threshold per level
+    // Filter range_compress'ed values (color.h) and range_expand each level, clamped at 0
+    // (maketx --hicomp): a cascade compresses and expands at every step, direct once per level.
+    bool highlight_compress = false;
     int finest = 0, coarsest = -1;  // keep levels [finest, coarsest]; -1 = to 1×1
     std::optional<DataType> storage;  // level storage type; default: the source's
     bool keep_level0 = false;  // level 0 stays the source as stored (for a writer that converts per tile)
