@@ -17,9 +17,10 @@ M=$PARVO_BIN/mkmip
 X=$PARVO_BIN/parvo-maketx
 cases=()
 plain="$M -q rgba4096.exr -o plain.exr"
-for opt in "--detect constant" "--detect opaque" "--detect monochrome" "--channels 3" "--channel-names X,Y,Z,A" \
+for opt in "--highlight-compression -f lanczos3|-f lanczos3" "--tile 64x32|" "--detect constant" "--detect opaque" "--detect monochrome" "--channels 3" "--channel-names X,Y,Z,A" \
   "--attrib project=demo"; do
-  obj=$(bench_pair "maketx: mkmip $opt, cost over plain mkmip" "mkmip" "$M -q rgba4096.exr -o opt.exr $opt" "$plain")
+  IFS='|' read -r opt base <<<"$opt|"
+  obj=$(bench_pair "maketx: mkmip $opt, cost over mkmip $base" "mkmip" "$M -q rgba4096.exr -o opt.exr $opt" "$plain $base")
   echo "bench: $obj" >&2
   cases+=("$obj")
 done
@@ -27,11 +28,18 @@ obj=$(bench_pair "maketx: mkmip --latlong, cost over plain mkmip" "mkmip" "$M -q
   "$M -q env4096.exr -o plain.exr")
 echo "bench: $obj" >&2
 cases+=("$obj")
-# The fingerprint and the statistics are always computed (as maketx does): their share of a run.
+# The fingerprint and the statistics are always computed (as maketx does): against an mkmip
+# without them (PARVO_BASE_MKMIP, e.g. main's before issue 23), and their share of a run.
+if [ -x "${PARVO_BASE_MKMIP:-}" ]; then
+  obj=$(bench_pair "maketx: mkmip with fingerprint and statistics, cost over mkmip without" "mkmip" "$plain" \
+    "$PARVO_BASE_MKMIP -q rgba4096.exr -o base.exr")
+  echo "bench: $obj" >&2
+  cases+=("$obj")
+fi
 $M -q rgba4096.exr -o plain.exr --report rep.json
 share=$(python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(r['source']['seconds'] / r['seconds']['total'])" rep.json)
 echo "bench: fingerprint and statistics: $share of mkmip's run" >&2
-for line in "--oiio --checknan --filter lanczos3 --unpremult|rgba4096.exr|l3.exr" "-d half --compression dwaa|rgba4096.exr|dwaa.exr" \
+for line in "--oiio --checknan --filter lanczos3 --unpremult|rgba4096.exr|l3.exr" "--filter lanczos3 --hicomp|rgba4096.exr|hc.exr" "-d half --compression dwaa|rgba4096.exr|dwaa.exr" \
   "--constant-color-detect --opaque-detect --monochrome-detect|rgba4096.exr|detect.tx" "--envlatl|env4096.exr|env.exr"; do
   IFS='|' read -r args in out <<<"$line"
   obj=$(bench_pair "maketx: parvo-maketx $args -> ${out##*.}" maketx "$X $args $in -o ours_$out" "maketx $args $in -o peer_$out")

@@ -35,10 +35,15 @@ void scale_rows(Image& img, bool divide) {
 }  // namespace
 
 Image latlong_weighted(const Image& src) {
-    Image f = src.converted(DataType::float32);
-    f.spec() = src.spec();
-    f.spec().original_type = src.spec().original_type;
-    scale_rows(f, false);
+    Image f(src.spec(), DataType::float32, Uninitialized{});  // converted and weighted in one pass
+    const auto w = latlong_row_weights(src.height());
+    const std::size_t n = std::size_t(src.width()) * src.channels();
+    tbb::parallel_for(0, src.height(), [&](int y) {
+        float* row = f.row<float>(y);
+        src.get_row(y, row);
+        const double k = w[std::size_t(y)];
+        for (std::size_t i = 0; i < n; ++i) row[i] = float(row[i] * k);
+    });
     return f;
 }
 

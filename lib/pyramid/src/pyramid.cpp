@@ -130,9 +130,19 @@ struct Builder {
     DataType storage;
     double pixels_total = 0, pixels_done = 0;
 
+    Working compressed;  // direct highlight compression: level 0 compressed once, not per level
+
     Builder(const Image& s, const PyramidOptions& o, double max_abs)
         : src(s), opt(o), clamp(detail::has_negative_lobes(o.filter) && !o.allow_negative),
-          wide(max_abs > 1e30), storage(o.storage ? *o.storage : s.storage()) {}
+          wide(max_abs > 1e30), storage(o.storage ? *o.storage : s.storage()) {
+        if (!o.highlight_compress || cascades(o) || wide) return;
+        compressed = Working{s.width(), s.height(), s.channels(), {}};
+        compressed.px.resize(std::size_t(s.width()) * s.height() * s.channels());
+        tbb::parallel_for(0, s.height(), [&](int y) {
+            load_linear_row(s, y, compressed.row(y));
+            range_row(s.spec(), compressed.row(y), s.width(), false);
+        });
+    }
 
     ImageSpec level_spec(int w, int h) const {
         ImageSpec s = src.spec();
@@ -173,10 +183,11 @@ struct Builder {
             detail::resample(job);
         } else {
             ResampleJob<float> job{nw, nh, out.nc, w, h, kernel(opt.filter), opt.wrap, clamp, {}, put};
+            const Working* base = from ? from : compressed.px.empty() ? nullptr : &compressed;
             job.load = [&](int y, float* row) {
-                if (from) std::copy(from->row(y), from->row(y) + std::size_t(nw) * out.nc, row);
+                if (base) std::copy(base->row(y), base->row(y) + std::size_t(nw) * out.nc, row);
                 else load_linear_row(src, y, row);
-                if (hc) range_row(src.spec(), row, nw, false);
+                if (hc && base != &compressed) range_row(src.spec(), row, nw, false);
             };
             detail::resample(job);
         }

@@ -51,18 +51,22 @@ std::map<std::string, std::string> mip_attributes(const Pyramid& p) {
     return a;
 }
 
-// TIFF has no tag for them: the hints and parvo's place in the chain become ImageDescription
-// words, as maketx writes them (OIIO's reader turns the words back into attributes).
-Attributes tiff_attributes(Attributes a, const Pyramid& p) {
+// Formats without arbitrary metadata (TIFF) keep the hints and parvo's place in the chain as
+// ImageDescription words, as maketx writes them (OIIO's reader turns them back into attributes).
+Attributes described(Attributes a, const Pyramid& p) {
     std::string desc;
     for (const char* k : kHints)
-        if (auto it = a.find(k); it != a.end()) {
-            desc += fmt::format("{}{}={}", desc.empty() ? "" : " ", k, it->second);
-            a.erase(it);
-        }
+        if (auto it = a.find(k); it != a.end()) desc += fmt::format("{}{}={}", desc.empty() ? "" : " ", k, it->second);
     if (p.first_level > 0 && p.full_width > 0)
         desc += fmt::format(" parvo:first_level={} parvo:full_size={}x{}", p.first_level, p.full_width, p.full_height);
     a["ImageDescription"] = desc;
+    return a;
+}
+
+// What parvo's TIFF writer gets: the description, no attribute TIFF has no tag for.
+Attributes tiff_attributes(const Attributes& attrs, const Pyramid& p) {
+    Attributes a = described(attrs, p);
+    for (const char* k : kHints) a.erase(k);
     a.erase("parvo:filter");  // as OIIO's TIFF writer: no tag for them
     a.erase("parvo:rounding");
     a["oiio:ColorSpace"] = p.levels[0].spec().colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
@@ -112,8 +116,8 @@ void write_mip_file(const std::string& file, const std::string& shown, const Pyr
     if (ext == "tx" || ext == "tif" || ext == "tiff")  // libtiff directly: no OIIO to load
         return write_tiled_tiff(file, shown, levels, tiff_attributes(attrs, p), tiled(o), p.first_level == 0);
     if (ext != "exr")
-        return write_tiled_oiio(file, shown, levels, p.first_level == 0, p.rounding, attrs, attrs.at("oiio:AverageColor"),
-                                tiled(o));
+        return write_tiled_oiio(file, shown, levels, p.first_level == 0, p.rounding, described(attrs, p),
+                                attrs.at("oiio:AverageColor"), tiled(o));
     // OIIO's own "oiio:" bookkeeping stays out, but for maketx's hints and a lat-long map's sampling.
     auto kept = [](const std::string& k) {
         return k.rfind("oiio:", 0) != 0 || std::find(std::begin(kHints), std::end(kHints), k) != std::end(kHints) ||
