@@ -77,6 +77,15 @@ import json, sys
 L = json.load(open(sys.argv[1]))['levels']
 assert max(l['error']['max_abs'] for l in L) < 0.05, 'hicomp levels drift from the reference'" "$T/hc.json" && ok || fail "hicomp error"
 
+# --checknan: a NaN is an error in both (parvo's without asking), --fixnan repairs it first in both
+# (black; box3 differs where non-finite texels touch: OIIO fills them in place, in scan order).
+oiiotool "$T/rgba.exr" --fill:color=nan,0,0,1 4x4+8+8 -d half -o "$T/nan.exr"
+maketx --checknan "$T/nan.exr" -o "$T/m_nan.exr" >/dev/null 2>&1 && fail "maketx took a NaN" || ok
+expect_status 1 parvo-maketx --checknan "$T/nan.exr" -o "$T/p_nan.exr"
+expect_stderr "non-finite"
+expect_no_file "$T/p_nan.exr"
+same 1e-6 nan.exr fix.exr --checknan --fixnan black
+
 # What parvo-maketx does not do is one usage error naming the option, before any work.
 while IFS='|' read -r want args; do
   [ -z "$args" ] && continue

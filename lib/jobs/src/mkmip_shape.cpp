@@ -9,6 +9,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace parvo {
@@ -18,13 +19,16 @@ namespace {
 // Per-channel min, max and sum of the values as stored (no colour decoding: maketx's stats).
 struct Stats {
     std::vector<double> min, max, sum;
+    std::vector<std::size_t> finite;
     bool monochrome = true;  // channels 0, 1 and 2 equal in every pixel
     explicit Stats(int n = 0)
         : min(std::size_t(n), std::numeric_limits<double>::infinity()),
-          max(std::size_t(n), -std::numeric_limits<double>::infinity()), sum(std::size_t(n), 0.0) {}
+          max(std::size_t(n), -std::numeric_limits<double>::infinity()), sum(std::size_t(n), 0.0),
+          finite(std::size_t(n), 0) {}
     void join(const Stats& o) {
         for (std::size_t c = 0; c < min.size(); ++c)
-            min[c] = std::min(min[c], o.min[c]), max[c] = std::max(max[c], o.max[c]), sum[c] += o.sum[c];
+            min[c] = std::min(min[c], o.min[c]), max[c] = std::max(max[c], o.max[c]), sum[c] += o.sum[c],
+            finite[c] += o.finite[c];
         monochrome = monochrome && o.monochrome;
     }
 };
@@ -38,15 +42,17 @@ Stats pixel_stats(const Image& img) {
             for (int y = r.begin(); y < r.end(); ++y) {
                 img.get_row(y, row.data());
                 for (int c = 0; c < nc; ++c) {  // a channel at a time: float min/max, the sum in double
-                    float lo = row[c], hi = row[c];
+                    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
                     double sum = 0;
-                    for (int x = 0; x < w; ++x) {
+                    std::size_t n = 0;
+                    for (int x = 0; x < w; ++x) {  // finite values only, as OIIO's computePixelStats
                         const float v = row[std::size_t(x) * nc + c];
-                        lo = v < lo ? v : lo, hi = v > hi ? v : hi;
-                        sum += v;
+                        const bool f = std::isfinite(v);
+                        lo = f && v < lo ? v : lo, hi = f && v > hi ? v : hi;
+                        sum += f ? v : 0.0f, n += f;
                     }
                     s.min[c] = std::min(s.min[c], double(lo)), s.max[c] = std::max(s.max[c], double(hi));
-                    s.sum[c] += sum;
+                    s.sum[c] += sum, s.finite[c] += n;
                 }
                 if (nc >= 3 && s.monochrome) {
                     bool same = true;
@@ -108,9 +114,8 @@ Json shape_source(Image& src, const ShapeOptions& o, int tile_w, int tile_h, std
                   std::vector<double>& constant) {
     const Stats st = pixel_stats(src);
     const int nc = src.channels();
-    const double n = double(src.width()) * src.height();
     average.resize(std::size_t(nc));
-    for (int c = 0; c < nc; ++c) average[c] = st.sum[c] / n;
+    for (int c = 0; c < nc; ++c) average[c] = st.finite[c] ? st.sum[c] / double(st.finite[c]) : 0.0;
     Json j = {{"constant", false}, {"opaque", false}, {"monochrome", false}};
     constant.clear();
     if (st.min == st.max && whole_window(src)) {
@@ -161,6 +166,11 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
         md.erase(k);  // the source's hints describe other pixels
     md["oiio:AverageColor"] = join(average);
     if (!constant.empty()) md["oiio:ConstantColor"] = join(constant);
+    if (o.pyramid.fix_nan != FixNan::none) {  // maketx repairs before the fingerprint (its stats skip them)
+        std::size_t fixed = 0;
+        Image repaired = repair_nonfinite(src, o.pyramid.fix_nan, fixed);
+        if (fixed) src = std::move(repaired);
+    }
     if (o.fingerprint) {
         const std::string extra = o.fingerprint_extra ? *o.fingerprint_extra
                                                       : std::string(to_string(o.pyramid.filter)) + " " +
