@@ -14,7 +14,8 @@ mkmip|--round sideways|not one of
 mkmip|--coverage nan|not finite
 mkmip|--coverage inf|not finite
 mkmip|--coverage 2|outside
-mkmip|--tile 3|not in range
+mkmip|--tile 3|--tile '3' must be W or WxH with sides 8..4096
+mkmip|--tile 64x2|--tile '64x2' must be W or WxH
 mkmip|--max-memory 12Q|unknown unit
 mkmip|--max-memory -1G|memory size
 mkmip|--wrap spiral|black, clamp, periodic, mirror
@@ -40,6 +41,17 @@ mknormal|--compression zip:3 --compression-level 3|already in --compression
 mknormal|--compression-level 0|not in range
 mkmip|--compression-level 3 --compression lzw|lzw has no compression level
 mkmip|--bumpslopes --normal-map|not a normal map
+mkmip|--detect shiny|--detect 'shiny' is not one of: constant, opaque, monochrome
+mkmip|--channels 2 --detect opaque|--channels sets the channel count
+mkmip|--channels 0|not in range
+mkmip|--attrib nothing|--attrib 'nothing' is not NAME=VALUE
+mkmip|--latlong --wrap periodic|--latlong wraps periodic
+mkmip|--latlong --layout rip|lat-long environment map is a MIP pyramid
+parvo-maketx|--envlatl --shadow|--shadow is not supported
+parvo-maketx|--filter sinc|--filter sinc is not supported
+parvo-maketx|--colorconvert srgbb ACEScg|no OpenColorIO config names it
+parvo-maketx|-u|-u is not supported
+parvo-maketx|--bogus|bogus
 texrender|--method magic|trilinear
 texrender|--lod-bias nan|not finite
 texrender|--lod-bias 1e9|outside

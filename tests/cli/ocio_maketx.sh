@@ -18,6 +18,12 @@ expect_status 0 mkmip "$T/in.png" -o "$T/parvo.exr" --colorconvert "sRGB - Textu
 "$diff_tool" "$T/parvo.exr" "$T/maketx.exr" >"$T/diff.txt" && ok || fail "TextureSystem could not read both"
 awk '$2 == 0 { found = 1; split($5, u, "="); if (u[2] + 0 > 1) exit 1 } END { exit !found }' "$T/diff.txt" && ok ||
   fail "level 0 differs from maketx's by more than half rounding: $(head -1 "$T/diff.txt")"
+# parvo-maketx takes maketx's own spelling of the same line and writes mkmip's file.
+expect_status 0 parvo-maketx --colorconfig "$cfg" --colorconvert "sRGB - Texture" ACEScg -d half --filter box \
+  "$T/in.png" -o "$T/pm.exr"
+"$diff_tool" "$T/pm.exr" "$T/maketx.exr" >"$T/pdiff.txt" && ok || fail "TextureSystem could not read parvo-maketx's"
+awk '$2 == 0 { found = 1; split($5, u, "="); if (u[2] + 0 > 1) exit 1 } END { exit !found }' "$T/pdiff.txt" && ok ||
+  fail "parvo-maketx level 0 differs from maketx's: $(head -1 "$T/pdiff.txt")"
 python3 - "$T/r.json" <<'PY' && ok || fail "a level's error is worse than maketx's: $(cat "$T/r.json" | head -c 600)"
 import json, sys
 r = json.load(open(sys.argv[1]))

@@ -29,10 +29,20 @@
 #include <parvo/texfile.h>
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 
 namespace parvo {
+
+// maketx's rewrites of the source, before anything else and in its order (prepare_source).
+struct ShapeOptions {
+    bool constant = false;    // a constant image becomes one tile of its colour (maketx --constant-color-detect)
+    bool opaque = false;      // drop a last alpha channel that is 1 everywhere (--opaque-detect)
+    bool monochrome = false;  // RGB with R = G = B everywhere becomes one channel Y (--monochrome-detect)
+    int channels = 0;         // keep the first N channels, new ones 0 (--nchannels); 0: as is; turns the detections off
+    std::vector<std::string> names;  // rename channels in order ("" keeps one); "A"/"alpha" makes it the alpha
+};
 
 struct MakeTextureOptions {
     ReadOptions read;
@@ -52,7 +62,34 @@ struct MakeTextureOptions {
     // records which one (Pyramid::first_level, full size), so lookups measure λ against W×H.
     std::optional<std::array<int, 2>> full_size;
     ColorConversion color;  // none: the read's built-in colour space, as stored
+    ShapeOptions shape;
+    // The hints maketx writes and TextureSystem reads: oiio:AverageColor (always), oiio:ConstantColor
+    // (a constant image), oiio:SHA-1 (with `fingerprint`: pixel_fingerprint of the shaped source
+    // with `fingerprint_extra`, default "<filter> " as maketx; lower levels enter only through it).
+    bool fingerprint = true;
+    std::optional<std::string> fingerprint_extra;
+    std::string software;  // the Software tag; "": "maketx-compatible parvo VERSION" (OIIO trusts the hints then)
+    // The wrap modes the file records, when not the filter's (pyramid.wrap): maketx filters
+    // every level with clamped edges whatever the file says (black by default).
+    std::optional<Wrap> file_wrap;
+    std::map<std::string, std::string> attributes;  // NAME -> string VALUE, written into every level (after everything else)
+    // A lat-long environment map (maketx --envlatl): textureformat "LatLong Environment", wrap
+    // periodic in s and clamped in t, every filter weighted by the solid angle of the rows (the
+    // mean of sin(pi t) over each row: exact under box cascades), an sRGB or unassociated-alpha
+    // source refused. In OpenEXR, as maketx writes it there, oiio:sampleborder = 1 (texels on the
+    // poles and the meridian): each level's pole rows are one value, its first and last columns equal.
+    bool latlong = false;
+    bool latlong_border = false;  // set by run_mkmip from the output format
 };
+
+// Applies o.shape to `src` and sets its hints, Software and attributes in its metadata (the
+// source's own hints dropped). Returns the report's "source" object: what was detected, the
+// channels kept, the fingerprint.
+Json prepare_source(Image& src, const MakeTextureOptions& o);
+// After o.color converts from one space to another, the stored level 0 is not the source:
+// its average and constant colour are taken again from it, and the fingerprint (of its stored
+// values) names the conversion, so that differently converted textures never share one.
+void restate_hints(Image& level0, const MakeTextureOptions& o);
 
 // Zeroes the texels of `img` (one level) outside `region` (see MakeTextureOptions::region).
 void zero_outside(Image& img, const std::array<double, 4>& region, const Wrap& wrap);
