@@ -1,5 +1,7 @@
 // mkmip — build texture pyramids (MIP/RIP maps) from an image.
+#include <parvo/batch_tools.h>
 #include <parvo/mkmip.h>
+#include <parvo_cli/batch_options.h>
 #include <parvo_cli/cli.h>
 #include <parvo_cli/parse.h>
 
@@ -12,7 +14,8 @@
 namespace {
 
 struct Front {
-    std::string input, output, wrap = "clamp", type, compare, region, full_size;
+    parvo::cli::Files files;
+    std::string wrap = "clamp", type, compare, region, full_size;
     std::optional<float> coverage;
     parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
     parvo::MakeTextureOptions o;
@@ -29,12 +32,10 @@ std::array<double, 4> parse_region(const std::string& text) {
 }
 
 void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
-    auto& [input, output, wrap, type, compare, region, full_size, coverage, color, o, layout] = f;
-    app.add_option("input", input, "Input image ('-' for standard input)")->required();
-    app.add_option("-o,--output", output,
-                   "Output: .exr/.tx/.tif (tiled MIP), or a name with %d for one file per level ('-' for "
-                   "standard output, with --format)")
-        ->required();
+    auto& [files, wrap, type, compare, region, full_size, coverage, color, o, layout] = f;
+    parvo::cli::add_file_options(app, files, "Input image ('-' for standard input)",
+                                 "Output: .exr/.tx/.tif (tiled MIP), or a name with %d for one file per level ('-' for "
+                                 "standard output, with --format)");
     parvo::cli::add_enum(app, "-f,--filter", o.pyramid.filter, "Prefilter");
     parvo::cli::add_enum(app, "--round", o.pyramid.rounding, "Level size rounding (OpenEXR's rule)");
     app.add_option("--wrap", wrap, "Wrap mode, one or 's,t': black, clamp, periodic, mirror (default: clamp)")
@@ -90,16 +91,17 @@ void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
 }
 
 int run(Front& f, const parvo::cli::Common& c) {
-    auto& [input, output, wrap, type, compare, region, full_size, coverage, color, o, layout] = f;
+    auto& [files, wrap, type, compare, region, full_size, coverage, color, o, layout] = f;
     o.pyramid.wrap = parvo::parse_wrap(wrap);
     o.pyramid.coverage_alpha = coverage;
     if (!type.empty()) o.write.type = parvo::parse_enum<parvo::DataType>(type);
     if (auto cs = parvo::cli::colorspace(color)) o.read.colorspace = cs;
     if (c.max_memory) o.read.max_memory = *c.max_memory;
-    o.write.layout = layout ? *layout : parvo::layout_for_path(output);
-    if (o.write.layout == parvo::Layout::levels && output.find("%d") == std::string::npos)
+    o.write.layout = layout ? *layout : parvo::layout_for_path(files.output);
+    if (o.write.layout == parvo::Layout::levels && files.output.find("%d") == std::string::npos)
         throw parvo::UsageError("--layout levels needs '%d' in the output name");
     if (!compare.empty() && c.report.empty()) throw parvo::UsageError("--compare needs --report");
+    if (!compare.empty() && files.inputs.size() > 1) throw parvo::UsageError("--compare takes one input");
     if (!region.empty()) {
         if (o.write.layout == parvo::Layout::rip) throw parvo::UsageError("--region applies to MIP layouts");
         o.region = parse_region(region);
@@ -113,14 +115,18 @@ int run(Front& f, const parvo::cli::Common& c) {
     }
     o.measure = !c.report.empty();
     o.compare_with = compare;
-    parvo::cli::Progress progress(c, "building levels");
-    o.pyramid.progress = [&](double f) { progress(f); };
-    const parvo::JobResult r = parvo::run_mkmip(input, output, o);
-    parvo::cli::finish(c, r);
-    if (c.verbose)
-        fmt::print(stderr, "mkmip: {} levels in {:.3f} s\n", r.report["levels"].size(),
-                   r.report["seconds"]["total"].get<double>());
-    return 0;
+    auto single = [&](const std::string& input, const std::string& output) {
+        parvo::cli::Progress progress(c, "building levels");
+        o.pyramid.progress = [&](double f) { progress(f); };
+        const parvo::JobResult r = parvo::run_mkmip(input, output, o);
+        parvo::cli::finish(c, r);
+        if (c.verbose)
+            fmt::print(stderr, "mkmip: {} levels in {:.3f} s\n", r.report["levels"].size(),
+                       r.report["seconds"]["total"].get<double>());
+        return 0;
+    };
+    return parvo::cli::run_files(c, files, o.write.format.empty() ? "exr" : o.write.format, single,
+                                 [&](const auto& jobs, const std::string& key) { return parvo::mkmip_batch(o, key, jobs); });
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // mknormal — tangent-space normal maps (or slope maps) from height maps.
+#include <parvo/batch_tools.h>
 #include <parvo/mknormal.h>
+#include <parvo_cli/batch_options.h>
 #include <parvo_cli/cli.h>
 
 #include <fmt/format.h>
@@ -22,15 +24,15 @@ CLI::Validator wrap_check() {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string input, output, wrap, type;
+    parvo::cli::Files files;
+    std::string wrap, type;
     parvo::MakeNormalOptions o;
     parvo::NormalOptions& n = o.normal;
     return parvo::cli::run(
         "mknormal", "Convert a height map into a tangent-space normal map.", argc, argv,
         [&](CLI::App& app, parvo::cli::Common& c) {
-            app.add_option("input", input, "Height map ('-' for standard input); read as data, never linearized")
-                ->required();
-            app.add_option("-o,--output", output, "Output image ('-' for standard output, with --format)")->required();
+            parvo::cli::add_file_options(app, files, "Height map ('-' for standard input); read as data, never linearized",
+                                         "Output image ('-' for standard output, with --format)");
             parvo::cli::add_enum(app, "-k,--kernel", n.kernel, "Derivative kernel, all with unit gain on a ramp");
             app.add_option("--sigma", n.sigma, "Gaussian kernel's sigma in texels (default: 1)")
                 ->check(parvo::cli::finite_range(0.3, 64));
@@ -74,11 +76,15 @@ int main(int argc, char** argv) {
             if (c.max_memory) o.read.max_memory = *c.max_memory;
             o.measure = !c.report.empty();
             if (o.check_analytic && c.report.empty()) throw parvo::UsageError("--check-analytic needs --report");
-            const parvo::JobResult r = parvo::run_mknormal(input, output, o);
-            parvo::cli::finish(c, r);
-            if (c.verbose)
-                fmt::print(stderr, "mknormal: {:.1f} Mpixel/s, {:.3f} s total\n",
-                           r.report["throughput_mpixel_s"].get<double>(), r.report["seconds"]["total"].get<double>());
-            return 0;
+            auto single = [&](const std::string& input, const std::string& output) {
+                const parvo::JobResult r = parvo::run_mknormal(input, output, o);
+                parvo::cli::finish(c, r);
+                if (c.verbose)
+                    fmt::print(stderr, "mknormal: {:.1f} Mpixel/s, {:.3f} s total\n",
+                               r.report["throughput_mpixel_s"].get<double>(), r.report["seconds"]["total"].get<double>());
+                return 0;
+            };
+            return parvo::cli::run_files(c, files, o.write.format.empty() ? "exr" : o.write.format, single,
+                                         [&](const auto&, const std::string& key) { return parvo::mknormal_batch(o, key); });
         });
 }

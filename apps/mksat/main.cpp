@@ -1,5 +1,7 @@
 // mksat — build a summed-area table (or an order-2/3 repeated-integration table) of an image.
+#include <parvo/batch_tools.h>
 #include <parvo/mksat.h>
+#include <parvo_cli/batch_options.h>
 #include <parvo_cli/cli.h>
 
 #include <fmt/format.h>
@@ -7,14 +9,14 @@
 #include <algorithm>
 
 int main(int argc, char** argv) {
-    std::string input, output;
+    parvo::cli::Files files;
     parvo::MakeSatOptions o;
     parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
     return parvo::cli::run(
         "mksat", "Build a summed-area table that stays exact (or within a stated bound) from an image.", argc, argv,
         [&](CLI::App& app, parvo::cli::Common& c) {
-            app.add_option("input", input, "Input image ('-' for standard input)")->required();
-            app.add_option("-o,--output", output, "Output table, OpenEXR ('-' for standard output)")->required();
+            parvo::cli::add_file_options(app, files, "Input image ('-' for standard input)",
+                                         "Output table, OpenEXR ('-' for standard output)");
             parvo::cli::add_enum(app, "--mode", o.sat.storage,
                                  "Storage: exact integers (modular), float64, or float32 of mean-offset values");
             app.add_option("--order", o.sat.order,
@@ -43,15 +45,19 @@ int main(int argc, char** argv) {
             else o.sat.max_memory = o.read.max_memory;
             o.measure = !c.report.empty();
             o.check.footprints = std::max(10, o.check.boxes / 2);
-            parvo::cli::Progress progress(c, "summing");
-            o.sat.progress = [&](double f) { progress(f); };
-            const parvo::JobResult r = parvo::run_mksat(input, output, o);
-            parvo::cli::finish(c, r);
-            const parvo::Json& rep = r.report;
-            if (c.verbose)
-                fmt::print(stderr, "mksat: {} order {} table in {:.3f} s ({:.2f} Gpixel/s)\n",
-                           rep["storage"].get<std::string>(), rep["order"].get<int>(),
-                           rep["seconds"]["build"].get<double>(), rep["build_gpix_per_s"].get<double>());
-            return 0;
+            auto single = [&](const std::string& input, const std::string& output) {
+                parvo::cli::Progress progress(c, "summing");
+                o.sat.progress = [&](double f) { progress(f); };
+                const parvo::JobResult r = parvo::run_mksat(input, output, o);
+                parvo::cli::finish(c, r);
+                const parvo::Json& rep = r.report;
+                if (c.verbose)
+                    fmt::print(stderr, "mksat: {} order {} table in {:.3f} s ({:.2f} Gpixel/s)\n",
+                               rep["storage"].get<std::string>(), rep["order"].get<int>(),
+                               rep["seconds"]["build"].get<double>(), rep["build_gpix_per_s"].get<double>());
+                return 0;
+            };
+            return parvo::cli::run_files(c, files, "exr", single,
+                                         [&](const auto&, const std::string& key) { return parvo::mksat_batch(o, key); });
         });
 }

@@ -1,3 +1,4 @@
+#include <parvo_cli/batch_options.h>
 #include <parvo_cli/cli.h>
 
 #include <parvo/error.h>
@@ -55,6 +56,8 @@ int run_body(const Common& c, const std::function<int(const Common&)>& body) {
 }  // namespace
 
 const char* tool_name() { return g_tool; }
+
+std::string remedy_hint(const CLI::App& app, Remedy r) { return hint(app, r); }
 
 bool Common::progress_tty() const { return !quiet && ::isatty(2); }
 

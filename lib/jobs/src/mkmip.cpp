@@ -2,6 +2,7 @@
 
 #include <cctype>
 
+#include <parvo/build_key.h>
 #include <parvo/color.h>
 
 #include <fmt/format.h>
@@ -180,6 +181,7 @@ Timed make_rip(const std::string& input, const std::string& output, Image&& src,
     }
     t.build_s = sw.seconds();
     sw.reset();
+    stamp_build_key(r.levels[0].spec(), o.build_key, output);
     write_rip(output, r, o.write);
     t.write_s = sw.seconds();
     rep["levels"] = {{"x", r.nx}, {"y", r.ny}, {"rip", rip_levels_json(r, original, po, o.measure, rep)}};
@@ -201,6 +203,7 @@ Timed make_mip(const std::string& input, const std::string& output, Image&& src,
         for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
     t.build_s = sw.seconds();
     sw.reset();
+    stamp_build_key(p.levels[0].spec(), o.build_key, output);
     write_pyramid(output, p, o.write);
     t.write_s = sw.seconds();
     Json levels = Json::array();
@@ -237,6 +240,7 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     ReadOptions ro = o.read;
     if (o.normal_map || o.bumpslopes) ro.colorspace = ColorSpace::raw;  // normals and heights are data
     Image src = read_image(input, ro);
+    erase_build_key(src.spec());  // the input's record is not the output's
     const double read_s = sw.seconds();
     rep["input"] = input_json(input, src);
     JobResult res;

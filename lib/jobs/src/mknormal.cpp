@@ -1,6 +1,7 @@
 // mknormal's job: read → height_to_normal → write, with times, throughput and the float error.
 #include <parvo/mknormal.h>
 
+#include <parvo/build_key.h>
 #include <parvo/sat.h>  // repair_nonfinite
 
 #include <algorithm>
@@ -161,6 +162,7 @@ JobResult run_mknormal(const std::string& input, const std::string& output, cons
                        {"channel", to_string(no.channel)},       {"output", to_string(no.output)},
                        {"type", to_string(nr.image.storage())}};
     sw.reset();
+    stamp_build_key(nr.image.spec(), o.build_key, output);
     write_image(output, nr.image, o.write);
     const double write_s = sw.seconds();
     const double mpix = double(src.width()) * src.height() / 1e6;

@@ -3,6 +3,7 @@
 
 #include <parvo/mksat.h>
 
+#include <parvo/build_key.h>
 #include <parvo/error.h>
 
 #include <cmath>
@@ -23,7 +24,9 @@ JobResult run_mksat(const std::string& input, const std::string& output, const M
     const Sat sat = detail::naming_file(input, [&] { return build_sat(img, opt.sat); });
     const double t_build = sw.seconds();
     sw.reset();
-    write_sat(output, sat);
+    ImageSpec stamp;
+    stamp_build_key(stamp, opt.build_key, output);
+    write_sat(output, sat, stamp.metadata);
     const double t_write = sw.seconds();
 
     Json r;

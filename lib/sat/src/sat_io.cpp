@@ -68,7 +68,7 @@ std::string word_name(int k, const std::string& ch, int words) {
 
 }  // namespace
 
-void write_sat(const std::string& path, const Sat& sat) {
+void write_sat(const std::string& path, const Sat& sat, const std::map<std::string, std::string>& metadata) {
     const auto& d = detail::SatAccess::data(sat);
     if (path != "-" && file_extension(path) != "exr")
         throw UsageError(path + ": summed-area tables are written as OpenEXR (.exr): other formats drop "
@@ -115,6 +115,7 @@ void write_sat(const std::string& path, const Sat& sat) {
     j["layout"] = "pixel (x,y) = T(x+1,y+1), the order-fold sum over i<=x, j<=y; no zero border row/column";
     j["words"] = words == 1 ? "one 32-bit word per entry"
                             : "w0 = least significant 32 bits; float64 entries are their IEEE-754 bits";
+    s.metadata = metadata;  // the caller's (a build key), then the table's own
     s.metadata["parvo:sat"] = j.dump();
     WriteOptions wo;
     wo.type = img.storage;

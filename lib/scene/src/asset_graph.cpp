@@ -30,6 +30,12 @@ void check_path(const std::string& p) {
         throw Error(p, "texbuild refuses paths with whitespace, quotes or any of $ : # \\ (Ninja and make split on them)");
 }
 
+}  // namespace
+
+void refuse_odd_path(const std::string& p) { check_path(p); }
+
+namespace {
+
 std::string vec(const Vec3& v) { return fmt::format("{},{},{}", v.x, v.y, v.z); }
 
 // "objects[0].material.texture" → "objects0_material_texture"
@@ -236,16 +242,19 @@ std::string AssetGraph::ninja(const std::string& self, const std::string& regene
     s += "rule texbuild\n  command = " + ninja_path(regenerate) + "\n  description = texbuild " + ninja_path(scene_file) +
          "\n  generator = 1\n\n";
     // Ninja matches its manifest by the name it was given: run it in this directory (ninja -C).
-    s += "build " + ninja_path(fs::path(self).filename().string()) + ": texbuild " + ninja_path(scene_file) + " | " + ninja_path(tool_path("texbuild")) +
-         "\n\n";
+    std::string watched;
+    for (const std::string& w : watch) watched += " " + ninja_path(w);
+    s += "build " + ninja_path(fs::path(self).filename().string()) + ": texbuild " + ninja_path(scene_file) + watched +
+         " | " + ninja_path(tool_path("texbuild")) + "\n\n";
     std::string all;
     for (const AssetJob& j : jobs) {
-        std::string ins;
+        std::string ins, outs;
         for (const std::string& in : j.inputs) ins += fmt::format(" {}", ninja_path(in));
-        s += fmt::format("build {}: run{} | {} {}\n  cmd = {}\n  desc = {} {}\n", ninja_path(j.outputs[0]), ins,
+        for (const std::string& out : j.outputs) outs += fmt::format(" {}", ninja_path(out));
+        s += fmt::format("build{}: run{} | {} {}\n  cmd = {}\n  desc = {} {}\n", outs, ins,
                          ninja_path(scene_file), ninja_path(tool_path(j.tool)), ninja_path(command(*this, j)), j.tool,
                          fs::path(j.outputs[0]).filename().string());
-        all += fmt::format(" {}", ninja_path(j.outputs[0]));
+        all += outs;
     }
     s += "\nbuild all: phony" + all + "\ndefault all\n";
     return s;
@@ -259,10 +268,14 @@ std::string AssetGraph::makefile(const std::string& self, const std::string& reg
     };
     std::string s = "# Written by texbuild from " + scene_file + "; `make -C " + fs::path(self).parent_path().string() + " -f " + fs::path(self).filename().string() + " -j` builds what the scene reads.\n";
     s += ".DELETE_ON_ERROR:\n.PHONY: all\nall:";
-    for (const AssetJob& j : jobs) s += " " + j.outputs[0];
-    s += "\n\n" + fs::path(self).filename().string() + ": " + scene_file + " " + tool_path("texbuild") + "\n\t" + esc(regenerate) + "\n\n";
+    for (const AssetJob& j : jobs)
+        for (const std::string& out : j.outputs) s += " " + out;
+    std::string watched;
+    for (const std::string& w : watch) watched += " " + w;
+    s += "\n\n" + fs::path(self).filename().string() + ": " + scene_file + watched + " " + tool_path("texbuild") + "\n\t" + esc(regenerate) + "\n\n";
     for (const AssetJob& j : jobs) {
-        s += j.outputs[0] + ":";
+        for (std::size_t k = 0; k < j.outputs.size(); ++k) s += (k ? " " : "") + j.outputs[k];
+        s += j.outputs.size() > 1 ? " &:" : ":";  // one recipe makes them all (GNU make 4.3)
         for (const std::string& in : j.inputs) s += " " + in;
         s += " " + scene_file + " " + tool_path(j.tool) + "\n\t" + esc(command(*this, j)) + "\n";
     }
@@ -274,7 +287,8 @@ Json AssetGraph::to_json() const {
     j["scene"] = scene_file;
     j["scene_built"] = scene_path;
     std::map<std::string, std::size_t> producer;
-    for (std::size_t i = 0; i < jobs.size(); ++i) producer[jobs[i].outputs[0]] = i;
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+        for (const std::string& out : jobs[i].outputs) producer[out] = i;
     Json list = Json::array();
     for (std::size_t i = 0; i < jobs.size(); ++i) {
         const AssetJob& job = jobs[i];

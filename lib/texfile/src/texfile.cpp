@@ -38,6 +38,7 @@ std::map<std::string, std::string> mip_attributes(const Pyramid& p, const std::s
     a["parvo:filter"] = std::string(to_string(p.filter));
     a["parvo:rounding"] = std::string(to_string(p.rounding));
     a["ImageDescription"] = "oiio:AverageColor=" + avg;  // where maketx puts it in TIFF
+    if (auto k = a.find("parvo:build_key"); k != a.end()) a["ImageDescription"] += " parvo:build_key=" + k->second;
     a.erase("parvo:first_level"), a.erase("parvo:full_size");  // the source's place is not ours
     if (p.first_level > 0 && p.full_width > 0) {
         // Where these levels sit in the full chain, so that lookups measure λ against level 0's

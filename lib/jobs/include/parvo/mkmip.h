@@ -46,6 +46,7 @@ struct MakeTextureOptions {
     // W, H: the input is a level of a W×H texture's chain (texbuild's reduced bakes); the file
     // records which one (Pyramid::first_level, full size), so lookups measure λ against W×H.
     std::optional<std::array<int, 2>> full_size;
+    std::string build_key;  // recorded in the output (parvo/build_key.h); "" records none
 };
 
 // Zeroes the texels of `img` (one level) outside `region` (see MakeTextureOptions::region).

@@ -29,6 +29,7 @@ struct MakeNormalOptions {
     FixNan fix_nan = FixNan::none;  // none: non-finite heights are an error (height_to_normal)
     bool measure = false;
     bool check_analytic = false;  // also run the kernel on analytic fields (check_analytic below)
+    std::string build_key;        // recorded in the output (parvo/build_key.h); "" records none
 };
 
 JobResult run_mknormal(const std::string& input, const std::string& output, const MakeNormalOptions& o);

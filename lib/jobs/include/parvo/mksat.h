@@ -23,6 +23,7 @@ struct MakeSatOptions {
     ReadOptions read = [] { ReadOptions r; r.colorspace = ColorSpace::raw; return r; }();
     bool measure = false;  // brute-force error report (costs about one pass per sampled box)
     SatCheckOptions check;
+    std::string build_key;  // recorded in the output (parvo/build_key.h); "" records none
 };
 
 JobResult run_mksat(const std::string& input, const std::string& output, const MakeSatOptions& opt);

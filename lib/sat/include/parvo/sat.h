@@ -51,6 +51,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -148,7 +149,7 @@ int exact_bits_needed(int width, int height, double max_code, int order, bool is
 // exact32 UINT channels with those names; exact64/float64 (IEEE bits) two UINT words and
 // exact128 four, named "w0.R", "w1.R", ... (w0 least significant). The string attribute
 // "parvo:sat" holds JSON: storage, order, size, channels, input type, unit, offsets, bounds.
-void write_sat(const std::string& path, const Sat& sat);
+void write_sat(const std::string& path, const Sat& sat, const std::map<std::string, std::string>& metadata = {});
 Sat read_sat(const std::string& path, std::size_t max_memory = 0);
 
 }  // namespace parvo

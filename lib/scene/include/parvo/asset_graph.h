@@ -59,6 +59,7 @@ struct AssetGraph {
     std::vector<AssetJob> jobs;
     Json scene;                     // the scene with texture entries pointing at the outputs
     std::string scene_path;         // where texbuild writes it (inside the assets directory)
+    std::vector<std::string> watch;  // more inputs of the graph itself (a library's folders)
 
     // bin/TOOL, or in a build tree (bin = apps/texbuild) the sibling apps/TOOL/TOOL.
     std::string tool_path(const std::string& tool) const;
@@ -69,6 +70,9 @@ struct AssetGraph {
 };
 
 AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptions& o);
+
+// Throws Error for a path Ninja or make would split (whitespace, quotes, $ : # \\).
+void refuse_odd_path(const std::string& p);
 
 // One word for a POSIX shell.
 std::string shell_quote(const std::string& s);

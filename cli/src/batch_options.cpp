@@ -1,0 +1,89 @@
+// Many inputs, output templates and -u for the tools that read images (parvo_cli/batch_options.h).
+#include <parvo_cli/batch_options.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+namespace parvo::cli {
+
+namespace fs = std::filesystem;
+
+void add_file_options(CLI::App& app, Files& f, const std::string& input_desc, const std::string& output_desc) {
+    f.app = &app;
+    app.add_option("input", f.inputs,
+                   input_desc + "; several, or UDIM sets (NAME.<UDIM>.png, <UVTILE>, %(UDIM)d), each to its own output")
+        ->required();
+    app.add_option("-o,--output", f.output,
+                   output_desc + "; for many inputs a folder or a template with {stem}, {name}, {dir} or the UDIM "
+                                 "token")
+        ->required();
+    app.add_flag("-u,--update", f.update,
+                 "Skip inputs whose output is newer and records the same options, version and input checksum");
+}
+
+std::string key_options(const CLI::App& app) {
+    static const std::set<std::string> ignored = {"--output", "--threads", "--quiet",   "--verbose", "--report",
+                                                  "--max-memory", "--update", "--compare", "--help",    "--version"};
+    std::vector<std::string> items;
+    for (const CLI::Option* opt : app.get_options()) {
+        const std::string name = opt->get_name();
+        if (!opt->nonpositional() || opt->count() == 0 || ignored.count(name)) continue;
+        std::string item = name;
+        for (const std::string& v : opt->results()) item += "=" + v;
+        items.push_back(item);
+    }
+    std::sort(items.begin(), items.end());
+    std::string s;
+    for (const std::string& i : items) s += i + "\n";
+    return s;
+}
+
+namespace {
+
+// The batch report and its warnings (each naming its file).
+JobResult batch_result(const BatchResult& b) {
+    JobResult r;
+    r.report = b.to_json();
+    for (const FileOutcome& f : b.files)
+        for (const Warning& w : f.result.warnings)
+            r.warn(w.kind, w.message.rfind(f.job.input, 0) == 0 ? w.message : f.job.input + ": " + w.message);
+    return r;
+}
+
+}  // namespace
+
+int run_files(const Common& c, const Files& f, const std::string& ext,
+              const std::function<int(const std::string& in, const std::string& out)>& single,
+              const std::function<BatchTool(const std::vector<FileJob>& jobs, const std::string& key)>& tool) {
+    const std::vector<FileJob> jobs = plan_files(f.inputs, f.output, ext);
+    if (jobs.size() == 1 && !f.update && !is_output_template(f.output)) return single(jobs[0].input, jobs[0].output);
+    if (!f.output.empty() && f.output.back() == '/') fs::create_directories(f.output);
+    const BatchTool t = tool(jobs, key_options(*f.app));
+    Progress progress(c, fmt::format("{} files", jobs.size()));
+    BatchOptions bo;
+    bo.max_memory = c.max_memory.value_or(0);
+    bo.update = f.update;
+    bo.on_done = [&](const FileOutcome& o, std::size_t done, std::size_t total) {
+        if (o.status == FileStatus::failed) {
+            if (c.progress_tty()) std::fputc('\r', stderr);
+            fmt::print(stderr, "{}: error: {}{}\n", tool_name(), o.error, remedy_hint(*f.app, o.remedy));
+        } else if (c.verbose && o.status == FileStatus::up_to_date) {
+            fmt::print(stderr, "{}: {}: up to date\n", tool_name(), o.job.output);
+        }
+        progress(double(done) / double(total));
+    };
+    const BatchResult b = run_batch(jobs, t, bo);
+    finish(c, batch_result(b));
+    if (c.verbose)
+        fmt::print(stderr, "{}: {} files: {} built, {} up to date, {} failed in {:.3f} s\n", tool_name(), b.files.size(),
+                   b.files.size() - b.failed - b.up_to_date, b.up_to_date, b.failed, b.seconds);
+    if (b.failed == 0) return 0;
+    fmt::print(stderr, "{}: error: {} of {} failed\n", tool_name(), b.failed, b.files.size());
+    return 1;
+}
+
+}  // namespace parvo::cli

@@ -1,0 +1,35 @@
+// parvo/batch_tools.h — mkmip, mknormal and mksat as batch tools (parvo/batch.h). (layer: jobs)
+//
+//   parvo::BatchTool t = parvo::mkmip_batch(options, "--filter=lanczos3");
+//   parvo::BatchResult r = parvo::run_batch(parvo::plan_files(inputs, "out/", "tx"), t, {});
+//
+// Each file runs the tool's job with the same options, without per-file progress, and records
+// its build key in the output. A UDIM set's tiles are built with the same level count (mkmip:
+// the chain of the set's smallest tile, unless the coarsest level is given).
+// Predicted peaks come from the input's header (no pixels are read): the input in its type,
+// plus what the tool holds at once. mkmip: the level chain (4/3 of level 0 in the levels'
+// type, float where levels are built in float) and one float band; --bumpslopes adds the six
+// float channels and their chain; measuring doubles it. mknormal: the float height plane,
+// gradients and the output. mksat: the table (8 bytes per entry and order) and texture values.
+#pragma once
+#include <parvo/batch.h>
+#include <parvo/mkmip.h>
+#include <parvo/mknormal.h>
+#include <parvo/mksat.h>
+
+#include <string>
+#include <vector>
+
+namespace parvo {
+
+// The jobs' predicted peak bytes of one file (Error if its header cannot be read).
+std::size_t predict_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& o);
+std::size_t predict_mknormal(const std::string& input, const MakeNormalOptions& o);
+std::size_t predict_mksat(const std::string& input, const MakeSatOptions& o);
+
+// `options`: the canonical option text for the build key.
+BatchTool mkmip_batch(const MakeTextureOptions& o, const std::string& options, const std::vector<FileJob>& jobs);
+BatchTool mknormal_batch(const MakeNormalOptions& o, const std::string& options);
+BatchTool mksat_batch(const MakeSatOptions& o, const std::string& options);
+
+}  // namespace parvo

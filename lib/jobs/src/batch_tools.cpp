@@ -1,0 +1,119 @@
+// mkmip, mknormal and mksat as batch tools: predicted peaks and one file's run (parvo/batch_tools.h).
+#include <parvo/batch_tools.h>
+
+#include <parvo/levels.h>
+
+#include <algorithm>
+#include <map>
+
+namespace parvo {
+
+namespace {
+
+struct Size {
+    double pixels = 0, channels = 0, in_bytes = 0;
+    DataType type = DataType::float32;
+};
+
+Size header_size(const std::string& input, const ReadOptions& ro) {
+    const ImageInfo info = probe_image(input, ro);
+    Size s;
+    s.pixels = double(info.spec.width) * info.spec.height;
+    s.channels = info.spec.channels;
+    s.type = info.spec.original_type;
+    s.in_bytes = s.pixels * s.channels * double(type_size(s.type));
+    return s;
+}
+
+constexpr double kBand = 16.0 * 1048576;  // writers' and resamplers' band buffers, per file
+
+// A UDIM set's tiles end at the same level: the coarsest the set's smallest tile reaches.
+std::map<std::string, int> set_coarsest(const std::vector<FileJob>& jobs, const MakeTextureOptions& o) {
+    std::map<std::string, int> coarsest;
+    if (o.pyramid.coarsest >= 0) return coarsest;
+    for (const FileJob& j : jobs) {
+        if (j.set.empty()) continue;
+        try {
+            const ImageInfo info = probe_image(j.input, o.read);
+            const int n = int(mip_sizes(info.spec.width, info.spec.height, o.pyramid.rounding).size()) - 1;
+            auto [it, fresh] = coarsest.emplace(j.set, n);
+            if (!fresh) it->second = std::min(it->second, n);
+        } catch (const Error&) {
+            // that tile fails on its own
+        }
+    }
+    return coarsest;
+}
+
+}  // namespace
+
+std::size_t predict_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
+    const Size s = header_size(input, o.read);
+    double level = o.write.type ? double(type_size(*o.write.type)) : double(type_size(s.type));
+    if (s.type == DataType::half && file_extension(output) != "exr") level = 4;
+    double c = s.channels, extra = 0;
+    if (o.bumpslopes) {
+        c = 6, level = 4;
+        extra = s.pixels * 4 * 2;  // the float height plane and a gradient
+    }
+    if (o.normal_map) c = 4, level = std::max(level, 4.0);
+    const double chain = s.pixels * c * level * 4.0 / 3.0;
+    double peak = s.in_bytes + extra + chain + s.pixels * c * 4 / 4 + kBand;
+    if (o.measure) peak += chain + s.pixels * c * 8;  // the other construction, a double reference
+    return std::size_t(peak);
+}
+
+std::size_t predict_mknormal(const std::string& input, const MakeNormalOptions& o) {
+    const Size s = header_size(input, o.read);
+    const double out = s.pixels * (o.normal.output == NormalOutput::bumpslopes ? 6 * 4 : 3 * 4);
+    return std::size_t(s.in_bytes + s.pixels * 4 * 3 + out + kBand);
+}
+
+std::size_t predict_mksat(const std::string& input, const MakeSatOptions& o) {
+    const Size s = header_size(input, o.read);
+    const double table = s.pixels * s.channels * 8 * std::max(1, o.sat.order);
+    const double values = o.sat.texture_values ? s.pixels * 4 * 4 : 0;
+    return std::size_t(s.in_bytes + table + values + kBand);
+}
+
+BatchTool mkmip_batch(const MakeTextureOptions& o, const std::string& options, const std::vector<FileJob>& jobs) {
+    const std::map<std::string, int> coarsest = set_coarsest(jobs, o);
+    BatchTool t;
+    t.tool = "mkmip", t.options = options;
+    t.predict = [o](const FileJob& j) { return predict_mkmip(j.input, j.output, o); };
+    t.run = [o, coarsest](const FileJob& j, const std::string& key) {
+        MakeTextureOptions f = o;
+        f.pyramid.progress = nullptr;
+        f.build_key = key;
+        if (auto it = coarsest.find(j.set); it != coarsest.end()) f.pyramid.coarsest = it->second;
+        return run_mkmip(j.input, j.output, f);
+    };
+    return t;
+}
+
+BatchTool mknormal_batch(const MakeNormalOptions& o, const std::string& options) {
+    BatchTool t;
+    t.tool = "mknormal", t.options = options;
+    t.predict = [o](const FileJob& j) { return predict_mknormal(j.input, o); };
+    t.run = [o](const FileJob& j, const std::string& key) {
+        MakeNormalOptions f = o;
+        f.build_key = key;
+        return run_mknormal(j.input, j.output, f);
+    };
+    return t;
+}
+
+BatchTool mksat_batch(const MakeSatOptions& o, const std::string& options) {
+    BatchTool t;
+    t.tool = "mksat", t.options = options;
+    t.predict = [o](const FileJob& j) { return predict_mksat(j.input, o); };
+    t.run = [o](const FileJob& j, const std::string& key) {
+        MakeSatOptions f = o;
+        f.sat.progress = nullptr;
+        f.build_key = key;
+        return run_mksat(j.input, j.output, f);
+    };
+    return t;
+}
+
+}  // namespace parvo
