@@ -22,6 +22,8 @@ find_package(TIFF REQUIRED)
 # zlib (CMake's FindZLIB): PNG's deflate in bands (libdeflate cannot end a stream on a sync flush).
 find_package(ZLIB REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
+# xxHash (header only, XXH_INLINE_ALL): build keys' input checksums (jobs/src/build_key.cpp).
+find_path(PARVO_XXHASH_INCLUDE xxhash.h REQUIRED)
 
 parvo_layer(core TBB::tbb Imath::Imath fmt::fmt)
 target_include_directories(parvo_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/detail>)
@@ -38,6 +40,7 @@ parvo_layer(sample parvo_texfile parvo_sat)
 parvo_layer(render parvo_sample parvo_normal parvo_solid)
 parvo_layer(scene parvo_render nlohmann_json::nlohmann_json)
 parvo_layer(jobs parvo_scene)
+target_include_directories(parvo_jobs SYSTEM PRIVATE ${PARVO_XXHASH_INCLUDE})
 # sat_io.cpp keeps the table's description as JSON text in the file; nothing public sees it.
 target_link_libraries(parvo_sat PRIVATE nlohmann_json::nlohmann_json OpenEXR::OpenEXR)
 

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <set>
+
+#include <unistd.h>
 
 namespace parvo::cli {
 
@@ -54,6 +57,16 @@ JobResult batch_result(const BatchResult& b) {
     return r;
 }
 
+// stderr as it is before any file is read: while a codec runs, the library points fd 2 at a
+// scratch file (io.cpp), and in a batch other files are being read while one reports.
+std::unique_ptr<FILE, int (*)(FILE*)> console() {
+    const int fd = ::dup(2);
+    FILE* f = fd >= 0 ? ::fdopen(fd, "w") : nullptr;
+    if (!f && fd >= 0) ::close(fd);
+    if (f) std::setvbuf(f, nullptr, _IONBF, 0);
+    return {f, [](FILE* p) { return p ? std::fclose(p) : 0; }};
+}
+
 }  // namespace
 
 int run_files(const Common& c, const Files& f, const std::string& ext,
@@ -61,20 +74,22 @@ int run_files(const Common& c, const Files& f, const std::string& ext,
               const std::function<BatchTool(const std::vector<FileJob>& jobs, const std::string& key)>& tool) {
     const std::vector<FileJob> jobs = plan_files(f.inputs, f.output, ext);
     if (jobs.size() == 1 && !f.update && !is_output_template(f.output)) return single(jobs[0].input, jobs[0].output);
-    if (!f.output.empty() && f.output.back() == '/') fs::create_directories(f.output);
+    for (const FileJob& j : jobs)  // a template's folders are made, as a folder output's is
+        if (const fs::path dir = fs::path(j.output).parent_path(); !dir.empty()) fs::create_directories(dir);
     const BatchTool t = tool(jobs, key_options(*f.app));
-    Progress progress(c, fmt::format("{} files", jobs.size()));
+    const auto con = console();
+    FILE* err = con ? con.get() : stderr;
+    const bool tty = c.progress_tty();
     BatchOptions bo;
     bo.max_memory = c.max_memory.value_or(0);
     bo.update = f.update;
     bo.on_done = [&](const FileOutcome& o, std::size_t done, std::size_t total) {
-        if (o.status == FileStatus::failed) {
-            if (c.progress_tty()) std::fputc('\r', stderr);
-            fmt::print(stderr, "{}: error: {}{}\n", tool_name(), o.error, remedy_hint(*f.app, o.remedy));
-        } else if (c.verbose && o.status == FileStatus::up_to_date) {
-            fmt::print(stderr, "{}: {}: up to date\n", tool_name(), o.job.output);
-        }
-        progress(double(done) / double(total));
+        if (tty) std::fputs("\r\033[K", err);
+        if (o.status == FileStatus::failed)
+            fmt::print(err, "{}: error: {}{}\n", tool_name(), o.error, remedy_hint(*f.app, o.remedy));
+        else if (c.verbose && o.status == FileStatus::up_to_date)
+            fmt::print(err, "{}: {}: up to date\n", tool_name(), o.job.output);
+        if (tty && done < total) fmt::print(err, "{}: {} of {} files\r", tool_name(), done, total);
     };
     const BatchResult b = run_batch(jobs, t, bo);
     finish(c, batch_result(b));
