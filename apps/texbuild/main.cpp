@@ -1,4 +1,5 @@
 // texbuild — a Ninja (or make, or JSON) graph of the tool runs that make exactly what a scene reads.
+#include <parvo/io.h>
 #include <parvo/texbuild.h>
 #include <parvo_cli/cli.h>
 
@@ -6,11 +7,18 @@
 
 int main(int argc, char** argv) {
     parvo::TexbuildOptions o;
+    std::vector<std::string> inputs;
     return parvo::cli::run(
         "texbuild", "write a Ninja/make/JSON build graph that makes exactly the texture assets a scene file reads",
         argc, argv,
         [&](CLI::App& app, parvo::cli::Common& c) {
-            app.add_option("scene", o.scene, "Scene file (JSON, see texrender --scene)")->required();
+            app.add_option("inputs", inputs,
+                           "Scene file (JSON, see texrender --scene); with --rules, or the asset library's folders "
+                           "and files")
+                ->required();
+            app.add_option("--rules", o.rules,
+                           "Rules file (JSON, data/rules.json): which tool and options build each file by name; "
+                           "the first match wins");
             app.add_option("-o,--output", o.output, "Build file to write (build.ninja, Makefile, graph.json)")->required();
             parvo::cli::add_enum(app, "--format", o.format, "Graph form");
             app.add_option("--assets", o.assets, "Directory for the built files (default: OUTPUT's directory/assets)");
@@ -22,9 +30,16 @@ int main(int argc, char** argv) {
             parvo::cli::add_report(app, c, "what texneeds reports, the job count and the built scene");
         },
         [&](const parvo::cli::Common& c) {
+            const bool scene = inputs.size() == 1 && parvo::file_extension(inputs[0]) == "json";
+            if (!scene && o.rules.empty()) throw parvo::UsageError("folders and image files need --rules");
+            if (!scene && (o.full || o.bakes != parvo::BakeReduction::exact))
+                throw parvo::UsageError("--full and --bakes apply to scene builds");
+            if (scene) o.scene = inputs[0];
+            else o.paths = inputs;
             const parvo::TexbuildResult r = parvo::run_texbuild(o);
             parvo::cli::finish(c, r);
-            if (!c.quiet) fmt::print(stderr, "texbuild: {} jobs; the built scene will be {}\n", r.jobs, r.scene_built);
+            if (!c.quiet && scene) fmt::print(stderr, "texbuild: {} jobs; the built scene will be {}\n", r.jobs, r.scene_built);
+            if (!c.quiet && !scene) fmt::print(stderr, "texbuild: {} jobs, {} files skipped\n", r.jobs, r.skipped.size());
             return 0;
         });
 }

@@ -1,6 +1,7 @@
 // The texneeds and texbuild jobs.
 #include <parvo/texbuild.h>
 
+#include <parvo/asset_rules.h>
 #include <parvo/io.h>
 #include <parvo/plot.h>
 #include <parvo/scene_file.h>
@@ -17,8 +18,43 @@ JobResult run_texneeds(const std::string& scene, std::string* summary) {
     return {n.to_json(), {}};
 }
 
+namespace {
+
+void write_graph(const AssetGraph& g, GraphFormat format, const std::string& out, const std::string& regen) {
+    switch (format) {
+        case GraphFormat::ninja: write_text(out, g.ninja(out, regen)); break;
+        case GraphFormat::make: write_text(out, g.makefile(out, regen)); break;
+        case GraphFormat::json: write_text(out, g.to_json().dump(2) + "\n"); break;
+    }
+}
+
+TexbuildResult run_library(const TexbuildOptions& o, const fs::path& out) {
+    AssetOptions ao;
+    ao.assets = fs::absolute(o.assets ? *o.assets : (out.parent_path() / "assets").string()).lexically_normal().string();
+    ao.bin = o.bin.empty() ? fs::read_symlink("/proc/self/exe").parent_path().string() : o.bin;
+    std::vector<std::string> inputs = o.paths;
+    inputs.push_back(o.rules);
+    refuse_overwriting_input(inputs, o.output);
+    const LibraryPlan p = plan_library(load_rules(o.rules), o.rules, o.paths, ao);
+    fs::create_directories(out.parent_path());
+    for (const AssetJob& j : p.graph.jobs)  // make does not create them (ninja does)
+        for (const std::string& f : j.outputs) fs::create_directories(fs::path(f).parent_path());
+    write_graph(p.graph, o.format, out.string(), library_regenerate_command(p.graph, out.string(), std::string(to_string(o.format)), ao.assets, o.paths));
+    TexbuildResult r;
+    Json jobs = Json::array();
+    for (const AssetJob& j : p.graph.jobs) jobs.push_back({{"tool", j.tool}, {"inputs", j.inputs}, {"outputs", j.outputs}});
+    r.report = {{"rules", p.graph.scene_file}, {"jobs", p.graph.jobs.size()}, {"library", jobs}, {"skipped", p.skipped}};
+    r.jobs = p.graph.jobs.size();
+    r.skipped = p.skipped;
+    for (const std::string& s : p.skipped) r.warn(WarningKind::skipped, s + ": no rule matches it");
+    return r;
+}
+
+}  // namespace
+
 TexbuildResult run_texbuild(const TexbuildOptions& o) {
     const fs::path out = fs::absolute(o.output).lexically_normal();
+    if (!o.rules.empty() && o.scene.empty()) return run_library(o, out);
     AssetOptions ao;
     ao.assets = o.assets ? *o.assets : (out.parent_path() / "assets").string();
     ao.bin = o.bin.empty() ? fs::read_symlink("/proc/self/exe").parent_path().string() : o.bin;
@@ -27,15 +63,16 @@ TexbuildResult run_texbuild(const TexbuildOptions& o) {
     const SceneFile f = load_scene_file(o.scene);
     refuse_overwriting_input({o.scene}, o.output);
     const SceneNeeds needs = scene_needs(f);
-    const AssetGraph g = plan_assets(f, needs, ao);
-    const std::string regen = regenerate_command(g, out.string(), std::string(to_string(o.format)), ao.assets, o.full, o.bakes);
+    AssetGraph g = plan_assets(f, needs, ao);
+    if (!o.rules.empty()) {
+        apply_rules(g, load_rules(o.rules));
+        g.watch.push_back(fs::absolute(o.rules).lexically_normal().string());  // edited rules regenerate the graph
+    }
+    const std::string regen = regenerate_command(g, out.string(), std::string(to_string(o.format)), ao.assets, o.full,
+                                                 o.bakes, g.watch.empty() ? "" : g.watch[0]);
     fs::create_directories(fs::path(g.scene_path).parent_path());
     write_text(g.scene_path, g.scene.dump(2) + "\n");
-    switch (o.format) {
-        case GraphFormat::ninja: write_text(out.string(), g.ninja(out.string(), regen)); break;
-        case GraphFormat::make: write_text(out.string(), g.makefile(out.string(), regen)); break;
-        case GraphFormat::json: write_text(out.string(), g.to_json().dump(2) + "\n"); break;
-    }
+    write_graph(g, o.format, out.string(), regen);
     TexbuildResult r;
     r.report = needs.to_json();
     r.report["jobs"] = g.jobs.size();

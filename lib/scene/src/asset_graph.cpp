@@ -87,10 +87,11 @@ std::string command(const AssetGraph& g, const AssetJob& j) {
 }  // namespace
 
 std::string regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
-                               const std::string& assets, bool full, BakeReduction bakes) {
+                               const std::string& assets, bool full, BakeReduction bakes, const std::string& rules) {
     return shell_quote(g.tool_path("texbuild")) + " -q " + shell_quote(g.scene_file) + " -o " + shell_quote(self) +
            " --format " + format + " --assets " + shell_quote(absolute(assets)) + " --bin " + shell_quote(g.bin) +
-           (full ? " --full" : "") + (bakes == BakeReduction::exact ? "" : " --bakes " + std::string(to_string(bakes)));
+           (full ? " --full" : "") + (bakes == BakeReduction::exact ? "" : " --bakes " + std::string(to_string(bakes))) +
+           (rules.empty() ? "" : " --rules " + shell_quote(rules));
 }
 
 std::string shell_quote(const std::string& s) {

@@ -164,7 +164,7 @@ LibraryPlan plan_library(const std::vector<AssetRule>& rules, const std::string&
     LibraryPlan p;
     AssetGraph& g = p.graph;
     g.scene_file = abs_path(rules_path);
-    g.bin = abs_path(o.bin);
+    g.bin = o.bin.empty() ? "" : abs_path(o.bin);
     const std::string assets = abs_path(o.assets);
     std::error_code ec;
     for (const std::string& path : paths)
@@ -186,6 +186,15 @@ LibraryPlan plan_library(const std::vector<AssetRule>& rules, const std::string&
         g.jobs.push_back(std::move(j));
     }
     return p;
+}
+
+std::string library_regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
+                                       const std::string& assets, const std::vector<std::string>& paths) {
+    std::string words;
+    for (const std::string& p : paths) words += " " + shell_quote(abs_path(p));
+    return shell_quote(g.tool_path("texbuild")) + " -q --rules " + shell_quote(g.scene_file) + words + " -o " +
+           shell_quote(self) + " --format " + format + " --assets " + shell_quote(abs_path(assets)) + " --bin " +
+           shell_quote(g.bin);
 }
 
 void apply_rules(AssetGraph& g, const std::vector<AssetRule>& rules) {

@@ -9,6 +9,10 @@
 // rule) with the same settings; it works from its own folder whatever paths were given (all
 // paths in it are absolute). The report is what texneeds reports, the job count and the built
 // scene's path. Pitfall: the output may not be the scene file.
+// With `rules` (asset_rules.h) and `paths` instead of a scene, the graph builds an asset
+// library: each file or UDIM set under the folders and files in `paths` by the first rule
+// that matches it; the report lists the jobs and the files no rule matched ("skipped"). With
+// a scene and rules, a texture's job gets its rule's options that the plan does not set.
 #pragma once
 #include <parvo/asset_graph.h>
 #include <parvo/job.h>
@@ -16,6 +20,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace parvo {
 
@@ -36,11 +41,14 @@ struct TexbuildOptions {
     std::string bin;                    // the tools' directory; default: this program's
     bool full = false;                  // every level, full-size bakes (for comparisons)
     BakeReduction bakes = BakeReduction::exact;  // reduced bakes: exact or band-limited (asset_graph.h)
+    std::string rules;               // a rules file (asset_rules.h); "" = none
+    std::vector<std::string> paths;  // with rules and no scene: the library's folders and files
 };
 
 struct TexbuildResult : JobResult {
     std::size_t jobs = 0;
     std::string scene_built;  // the scene with the built files, written by the graph's last job
+    std::vector<std::string> skipped;  // a library's files no rule matched
 };
 TexbuildResult run_texbuild(const TexbuildOptions& o);
 

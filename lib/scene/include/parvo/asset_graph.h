@@ -80,6 +80,7 @@ std::string shell_quote(const std::string& s);
 // The texbuild command that rewrites the build file `self` (absolute) in `format` with the same
 // assets directory, tools and reduction: what ninja() and makefile() take as `regenerate`.
 std::string regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
-                               const std::string& assets, bool full, BakeReduction bakes = BakeReduction::exact);
+                               const std::string& assets, bool full, BakeReduction bakes = BakeReduction::exact,
+                               const std::string& rules = "");
 
 }  // namespace parvo

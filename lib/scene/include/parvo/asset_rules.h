@@ -49,6 +49,10 @@ struct LibraryPlan {
 LibraryPlan plan_library(const std::vector<AssetRule>& rules, const std::string& rules_path,
                          const std::vector<std::string>& paths, const AssetOptions& o);
 
+// The texbuild command that rewrites the library graph `self` (regenerate_command's twin).
+std::string library_regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
+                                       const std::string& assets, const std::vector<std::string>& paths);
+
 // Scene builds: adds each matching rule's options to the jobs of its tool.
 void apply_rules(AssetGraph& g, const std::vector<AssetRule>& rules);
 
