@@ -29,6 +29,14 @@ run texrender.4 texrender --size 64x48 --strata 2 --sweep-frames 2 --scene vase 
 run texrender.5 texrender --scene "$scene" -o t5.png
 run texneeds.1 texneeds "$scene"
 run texbuild.1 texbuild "$scene" -o build.ninja
+mkdir -p many lib
+cp in.png lib/a_albedo.png && cp in.png lib/b_rough.png && cp in.png c.1001.png && cp in.png c.1002.png
+mkmip -q in.png 'c.<UDIM>.png' missing.png -o many/ --report mkmip.6.json 2>/dev/null  # a failed file's fields too
+[ -s mkmip.6.json ] && ok || fail "no report from a batch with a failed file"
+run mkmip.7 mkmip -u in.png 'c.<UDIM>.png' -o many/
+run mknormal.2 mknormal h.exr -o 'many/{stem}_n.exr'
+run mksat.4 mksat in.png 'c.<UDIM>.png' -o 'many/{stem}.sat.exr'
+run texbuild.2 texbuild --rules "$PARVO_SOURCE_DIR/data/rules.json" lib -o lib.ninja
 for s in sphere_relief vase_marble; do  # relief maps, bakes and per-pixel solids
   run "texneeds.$s" texneeds "$PARVO_SOURCE_DIR/data/scenes/$s.json"
   run "texbuild.$s" texbuild "$PARVO_SOURCE_DIR/data/scenes/$s.json" -o "build_$s.ninja"
@@ -39,8 +47,8 @@ doc = open(sys.argv[1]).read()
 sections = {}  # tool -> documented paths
 for part in re.split(r"^## ", doc, flags=re.M)[1:]:
     head, body = part.split("\n", 1)
-    for tool in re.split(r",\s*", head.strip()):
-        sections[tool] = set(re.findall(r"`([^`]+)`", body))
+    for tool in re.split(r",\s*", head.split(":")[0].strip()):  # "## a, b: topic" adds to a's and b's
+        sections.setdefault(tool, set()).update(re.findall(r"`([^`]+)`", body))
 ERROR = {"rmse", "max_abs", "mean_abs", "psnr_db", "samples", "nonfinite"}
 def paths(v, p=""):
     if isinstance(v, dict):
@@ -62,6 +70,8 @@ for f in sys.argv[2:]:
         bad += 1
         continue
     for p in dict.fromkeys(paths(json.load(open(f)))):
+        if p.startswith("files[].report."):  # a batch's per-file report: the tool's own fields
+            p = p[len("files[].report."):]
         parent, _, leaf = p.rpartition(".")
         if p in ("tool", "version") or p in known or (leaf in ERROR and parent in known):
             continue
