@@ -20,6 +20,7 @@ struct Front {
     parvo::cli::ColorChoice color = parvo::cli::ColorChoice::auto_;
     parvo::MakeTextureOptions o;
     std::optional<parvo::Layout> layout;
+    bool udim_seams = false;
 };
 
 std::array<double, 4> parse_region(const std::string& text) {
@@ -32,7 +33,7 @@ std::array<double, 4> parse_region(const std::string& text) {
 }
 
 void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
-    auto& [files, wrap, type, compare, region, full_size, coverage, color, o, layout] = f;
+    auto& [files, wrap, type, compare, region, full_size, coverage, color, o, layout, udim_seams] = f;
     parvo::cli::add_file_options(app, files, "Input image ('-' for standard input)",
                                  "Output: .exr/.tx/.tif (tiled MIP), or a name with %d for one file per level ('-' for "
                                  "standard output, with --format)");
@@ -87,11 +88,13 @@ void add_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
     app.add_option("--specular-power", o.normal.specular_power,
                    "With --normal-map --roughness toksvig: the specular exponent (default: 32)")
         ->check(parvo::cli::finite_range(1e-6, 1e9));
+    app.add_flag("--udim-seams", udim_seams,
+                 "Filter each UDIM tile's levels with its neighbour tiles' texels beyond its edges, not the wrap mode");
     app.add_option("--compare", compare, "With --report: also measure this pyramid file (e.g. maketx's) against the reference");
 }
 
 int run(Front& f, const parvo::cli::Common& c) {
-    auto& [files, wrap, type, compare, region, full_size, coverage, color, o, layout] = f;
+    auto& [files, wrap, type, compare, region, full_size, coverage, color, o, layout, udim_seams] = f;
     o.pyramid.wrap = parvo::parse_wrap(wrap);
     o.pyramid.coverage_alpha = coverage;
     if (!type.empty()) o.write.type = parvo::parse_enum<parvo::DataType>(type);
@@ -101,6 +104,8 @@ int run(Front& f, const parvo::cli::Common& c) {
     if (o.write.layout == parvo::Layout::levels && files.output.find("%d") == std::string::npos)
         throw parvo::UsageError("--layout levels needs '%d' in the output name");
     if (!compare.empty() && c.report.empty()) throw parvo::UsageError("--compare needs --report");
+    if (udim_seams && files.inputs.size() == 1 && parvo::udim_tiles(files.inputs[0]).empty())
+        throw parvo::UsageError("--udim-seams needs a UDIM set input (NAME.<UDIM>.EXT)");
     if (!compare.empty() && files.inputs.size() > 1) throw parvo::UsageError("--compare takes one input");
     if (!region.empty()) {
         if (o.write.layout == parvo::Layout::rip) throw parvo::UsageError("--region applies to MIP layouts");
@@ -126,7 +131,7 @@ int run(Front& f, const parvo::cli::Common& c) {
         return 0;
     };
     return parvo::cli::run_files(c, files, o.write.format.empty() ? "exr" : o.write.format, single,
-                                 [&](const auto& jobs, const std::string& key) { return parvo::mkmip_batch(o, key, jobs); });
+                                 [&](const auto& jobs, const std::string& key) { return parvo::mkmip_batch(o, key, jobs, udim_seams); });
 }
 
 }  // namespace

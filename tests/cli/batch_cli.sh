@@ -72,6 +72,30 @@ for t in u1_v1 u2_v1 u3_v1 u1_v2; do expect_file "sat/c_$t.exr"; done
 expect_status 0 mksat -u -v 'c.<UDIM>.png' -o 'sat/c_<UVTILE>.exr'
 expect_stderr "4 files: 0 built, 4 up to date"
 
+# --udim-seams: four tiles cut from one image; each tile's levels are the whole image's, cut up.
+mkdir -p seams
+oiiotool --pattern noise 128x128 3 -d uint8 -o whole.png
+oiiotool whole.png --cut 64x64+0+64 -o seams/t.1001.png  # v 0: the bottom half
+oiiotool whole.png --cut 64x64+64+64 -o seams/t.1002.png
+oiiotool whole.png --cut 64x64+0+0 -o seams/t.1011.png
+oiiotool whole.png --cut 64x64+64+0 -o seams/t.1012.png
+expect_status 0 mkmip 'seams/t.<UDIM>.png' -o 'seams/t.<UDIM>.exr' -f lanczos3 --udim-seams --report seams.json
+python3 - seams.json <<'PY' && ok || fail "seam report: $(head -c 600 seams.json)"
+import json, sys
+r = json.load(open(sys.argv[1]))
+lv = r["files"][0]["report"]["udim_seams"]["levels"]
+assert len(lv) == 7 and all(l["max_error_with"] == 0 for l in lv), lv
+assert lv[1]["max_error_without"] > 0.01 and lv[0]["max_error_without"] == 0, lv
+PY
+mkmip -q whole.png -o whole.exr -f lanczos3
+oiiotool whole.exr --selectmip 1 --cut 32x32+0+32 -o w1.exr && oiiotool seams/t.1001.exr --selectmip 1 -o t1.exr &&
+  oiiotool --diff w1.exr t1.exr >/dev/null && ok || fail "tile 1001's level 1 is not the whole image's"
+touch seams/t.1002.png  # a neighbour changed: the whole set is rebuilt
+expect_status 0 mkmip -u -v 'seams/t.<UDIM>.png' -o 'seams/t.<UDIM>.exr' -f lanczos3 --udim-seams
+expect_stderr "4 files: 4 built"
+expect_status 2 mkmip a_albedo.png -o x.tx --udim-seams
+expect_stderr "needs a UDIM set"
+
 # One input with a plain name is today's job: its own report, '-' still works.
 expect_status 0 mkmip a_albedo.png -o plain.tx --report p.json
 python3 -c "import json; r = json.load(open('p.json')); assert 'files' not in r and r['levels']" && ok || fail "single report"

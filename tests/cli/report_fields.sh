@@ -34,6 +34,8 @@ cp in.png lib/a_albedo.png && cp in.png lib/b_rough.png && cp in.png c.1001.png 
 mkmip -q in.png 'c.<UDIM>.png' missing.png -o many/ --report mkmip.6.json 2>/dev/null  # a failed file's fields too
 [ -s mkmip.6.json ] && ok || fail "no report from a batch with a failed file"
 run mkmip.7 mkmip -u in.png 'c.<UDIM>.png' -o many/
+oiiotool --pattern noise 32x32 3 -d uint8 -o s.1001.png && cp s.1001.png s.1002.png
+run mkmip.8 mkmip 's.<UDIM>.png' -o 'many/s.<UDIM>.exr' --udim-seams -f lanczos3
 run mknormal.2 mknormal h.exr -o 'many/{stem}_n.exr'
 run mksat.4 mksat in.png 'c.<UDIM>.png' -o 'many/{stem}.sat.exr'
 run texbuild.2 texbuild --rules "$PARVO_SOURCE_DIR/data/rules.json" lib -o lib.ninja

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <new>
 #include <numeric>
@@ -17,39 +18,75 @@ namespace parvo {
 
 namespace {
 
-// One file: its key, the up-to-date check, the tool's job; every failure becomes the outcome.
-void run_one(const BatchTool& t, const BatchOptions& o, FileOutcome& out) {
+void record_failure(FileOutcome& out, const std::exception_ptr& e) {
+    out.status = FileStatus::failed;
+    try {
+        std::rethrow_exception(e);
+    } catch (const UsageError& u) {
+        out.error = u.what(), out.remedy = u.remedy(), out.usage = true;
+    } catch (const Error& x) {
+        out.error = x.what(), out.remedy = x.remedy();
+    } catch (const std::bad_alloc&) {
+        out.error = out.job.input + ": out of memory", out.remedy = Remedy::memory_cap;
+    } catch (const std::exception& x) {
+        out.error = out.job.input + ": " + x.what();
+    }
+}
+
+// One unit (a file, or a UDIM set run together): keys, the up-to-date check, the tool's job;
+// every failure becomes the outcome of each of its files.
+void run_unit(const BatchTool& t, const BatchOptions& o, std::vector<FileOutcome*>& files) {
     Stopwatch sw;
     try {
-        const std::string key = make_build_key(t.tool, t.options, {out.job.input}).digest();
-        if (o.update && up_to_date(out.job.output, {out.job.input}, key)) {
-            out.status = FileStatus::up_to_date;
-        } else {
-            // Isolated: a thread waiting inside this file's loops takes no other file's start.
-            tbb::this_task_arena::isolate([&] { out.result = t.run(out.job, key); });
-            out.status = FileStatus::built;
+        std::vector<std::string> all, keys;
+        for (const FileOutcome* f : files) all.push_back(f->job.input);
+        bool fresh = o.update;
+        for (std::size_t i = 0; i < files.size(); ++i) {
+            std::vector<std::string> inputs = all;  // its own bytes first, then the set's others
+            std::rotate(inputs.begin(), inputs.begin() + std::ptrdiff_t(i), inputs.begin() + std::ptrdiff_t(i) + 1);
+            keys.push_back(make_build_key(t.tool, t.options, inputs).digest());
+            fresh = fresh && up_to_date(files[i]->job.output, inputs, keys.back());
         }
-    } catch (const UsageError& e) {
-        out.status = FileStatus::failed, out.error = e.what(), out.remedy = e.remedy(), out.usage = true;
-    } catch (const Error& e) {
-        out.status = FileStatus::failed, out.error = e.what(), out.remedy = e.remedy();
-    } catch (const std::bad_alloc&) {
-        out.status = FileStatus::failed, out.error = out.job.input + ": out of memory", out.remedy = Remedy::memory_cap;
-    } catch (const std::exception& e) {
-        out.status = FileStatus::failed, out.error = out.job.input + ": " + e.what();
+        std::vector<JobResult> results(files.size());
+        // Isolated: a thread waiting inside this unit's loops takes no other unit's start.
+        if (!fresh)
+            tbb::this_task_arena::isolate([&] {
+                if (files.size() == 1) return void(results[0] = t.run(files[0]->job, keys[0]));
+                std::vector<FileJob> jobs;
+                for (const FileOutcome* f : files) jobs.push_back(f->job);
+                results = t.run_set(jobs, keys);
+            });
+        for (std::size_t i = 0; i < files.size(); ++i) {
+            files[i]->status = fresh ? FileStatus::up_to_date : FileStatus::built;
+            if (!fresh) files[i]->result = std::move(results[i]);
+        }
+    } catch (...) {
+        for (FileOutcome* f : files) record_failure(*f, std::current_exception());
     }
-    out.seconds = sw.seconds();
+    for (FileOutcome* f : files) f->seconds = sw.seconds();
 }
 
 // Files start biggest first while what runs fits the budget; each one's end starts the next.
 class Admission {
 public:
     Admission(BatchResult& r, const BatchTool& t, const BatchOptions& o) : r_(r), t_(t), o_(o) {
-        order_.resize(r.files.size());
+        std::map<std::string, std::size_t> sets;  // with run_set: a UDIM set's unit
+        for (std::size_t i = 0; i < r.files.size(); ++i) {
+            const std::string& set = r.files[i].job.set;
+            if (t.run_set && !set.empty()) {
+                auto [it, fresh] = sets.emplace(set, units_.size());
+                if (!fresh) {
+                    units_[it->second].files.push_back(i);
+                    units_[it->second].bytes += r.files[i].predicted_bytes;
+                    continue;
+                }
+            }
+            units_.push_back({{i}, r.files[i].predicted_bytes});
+        }
+        order_.resize(units_.size());
         std::iota(order_.begin(), order_.end(), std::size_t(0));
-        std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
-            return r.files[a].predicted_bytes > r.files[b].predicted_bytes;
-        });
+        std::stable_sort(order_.begin(), order_.end(),
+                         [&](std::size_t a, std::size_t b) { return units_[a].bytes > units_[b].bytes; });
     }
     void run() {
         {
@@ -62,7 +99,7 @@ public:
 private:
     void pump() {  // under m_
         for (auto it = order_.begin(); it != order_.end();) {
-            const std::size_t need = r_.files[*it].predicted_bytes;
+            const std::size_t need = units_[*it].bytes;
             if (running_ > 0 && used_ + need > r_.max_memory) {
                 ++it;
                 continue;
@@ -74,19 +111,29 @@ private:
             tg_.run([this, i] { finish(i); });
         }
     }
-    void finish(std::size_t i) {
-        FileOutcome& f = r_.files[i];
-        run_one(t_, o_, f);
+    void finish(std::size_t u) {
+        std::vector<FileOutcome*> files;
+        for (std::size_t i : units_[u].files) files.push_back(&r_.files[i]);
+        run_unit(t_, o_, files);
         std::lock_guard<std::mutex> lock(m_);
-        used_ -= f.predicted_bytes, --running_, ++done_;
-        if (o_.on_done) o_.on_done(f, done_, r_.files.size());
+        used_ -= units_[u].bytes, --running_;
+        for (const FileOutcome* f : files) {
+            ++done_;
+            if (o_.on_done) o_.on_done(*f, done_, r_.files.size());
+        }
         pump();
     }
+
+    struct Unit {
+        std::vector<std::size_t> files;
+        std::size_t bytes = 0;
+    };
+    std::vector<Unit> units_;
 
     BatchResult& r_;
     const BatchTool& t_;
     const BatchOptions& o_;
-    std::vector<std::size_t> order_;  // not yet started, biggest first
+    std::vector<std::size_t> order_;  // units not yet started, biggest first
     std::mutex m_;
     tbb::task_group tg_;
     std::size_t used_ = 0, done_ = 0;

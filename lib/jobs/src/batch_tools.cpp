@@ -76,7 +76,10 @@ std::size_t predict_mksat(const std::string& input, const MakeSatOptions& o) {
     return std::size_t(s.in_bytes + table + values + kBand);
 }
 
-BatchTool mkmip_batch(const MakeTextureOptions& o, const std::string& options, const std::vector<FileJob>& jobs) {
+BatchTool mkmip_batch(const MakeTextureOptions& o, const std::string& options, const std::vector<FileJob>& jobs,
+                      bool udim_seams) {
+    if (udim_seams && std::none_of(jobs.begin(), jobs.end(), [](const FileJob& j) { return !j.set.empty(); }))
+        throw UsageError("filtering across UDIM tiles needs a UDIM set among the inputs");
     const std::map<std::string, int> coarsest = set_coarsest(jobs, o);
     BatchTool t;
     t.tool = "mkmip", t.options = options;
@@ -88,6 +91,10 @@ BatchTool mkmip_batch(const MakeTextureOptions& o, const std::string& options, c
         if (auto it = coarsest.find(j.set); it != coarsest.end()) f.pyramid.coarsest = it->second;
         return run_mkmip(j.input, j.output, f);
     };
+    if (udim_seams)
+        t.run_set = [o](const std::vector<FileJob>& tiles, const std::vector<std::string>& keys) {
+            return run_mkmip_udim(tiles, o, keys);
+        };
     return t;
 }
 

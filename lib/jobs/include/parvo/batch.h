@@ -21,7 +21,9 @@
 // ones fit under max_memory (a file predicted over the whole budget runs alone); each file's
 // kernels share the one TBB arena with the others. A file that throws is recorded as failed
 // and the rest go on. With `update`, a file whose output exists, is newer than its input and
-// records the same build key (build_key.h) is skipped as up to date.
+// records the same build key (build_key.h) is skipped as up to date. A tool with run_set runs
+// each UDIM set as one unit: admitted by the sum of its tiles' predictions, up to date when
+// every tile is, failed as a whole.
 #pragma once
 #include <parvo/build_key.h>
 #include <parvo/error.h>
@@ -75,6 +77,9 @@ struct BatchTool {
     std::function<std::size_t(const FileJob&)> predict;
     // The tool's job for one file; `key` is to be recorded in the output (stamp_build_key).
     std::function<JobResult(const FileJob&, const std::string& key)> run;
+    // Optional: all tiles of a UDIM set in one run (mkmip's seams), one result per tile; a
+    // tile's key then covers every tile of its set (its own bytes first).
+    std::function<std::vector<JobResult>(const std::vector<FileJob>& tiles, const std::vector<std::string>& keys)> run_set;
 };
 
 struct BatchOptions {

@@ -28,7 +28,16 @@ std::size_t predict_mknormal(const std::string& input, const MakeNormalOptions& 
 std::size_t predict_mksat(const std::string& input, const MakeSatOptions& o);
 
 // `options`: the canonical option text for the build key.
-BatchTool mkmip_batch(const MakeTextureOptions& o, const std::string& options, const std::vector<FileJob>& jobs);
+// With `udim_seams`, each UDIM set is one run of run_mkmip_udim (Usage error without a set).
+BatchTool mkmip_batch(const MakeTextureOptions& o, const std::string& options, const std::vector<FileJob>& jobs,
+                      bool udim_seams = false);
+
+// mkmip of a UDIM set's tiles (in tile order, FileJob::udim set) filtered across their borders
+// (udim.h), each written with keys[i]. With `measure`, each report gets `udim_seams`: per level
+// the largest jump across a tile border with seams handled and without (each tile alone), and
+// their largest difference from the jump at the same place in the one image of all tiles.
+std::vector<JobResult> run_mkmip_udim(const std::vector<FileJob>& tiles, const MakeTextureOptions& o,
+                                      const std::vector<std::string>& keys);
 BatchTool mknormal_batch(const MakeNormalOptions& o, const std::string& options);
 BatchTool mksat_batch(const MakeSatOptions& o, const std::string& options);
 
