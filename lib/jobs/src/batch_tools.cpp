@@ -98,29 +98,33 @@ BatchTool mkmip_batch(const MakeTextureOptions& o, const std::string& options, c
     return t;
 }
 
-BatchTool mknormal_batch(const MakeNormalOptions& o, const std::string& options) {
+namespace {
+
+// A tool whose files all run alike: `predict` and `job` with a copy of the options carrying the key.
+template <class Options, class Job>
+BatchTool plain_batch(const char* name, const Options& o, const std::string& options,
+                      std::size_t (*predict)(const std::string&, const Options&), Job job) {
     BatchTool t;
-    t.tool = "mknormal", t.options = options;
-    t.predict = [o](const FileJob& j) { return predict_mknormal(j.input, o); };
-    t.run = [o](const FileJob& j, const std::string& key) {
-        MakeNormalOptions f = o;
+    t.tool = name, t.options = options;
+    t.predict = [o, predict](const FileJob& j) { return predict(j.input, o); };
+    t.run = [o, job](const FileJob& j, const std::string& key) {
+        Options f = o;
         f.build_key = key;
-        return run_mknormal(j.input, j.output, f);
+        return job(j.input, j.output, f);
     };
     return t;
 }
 
+}  // namespace
+
+BatchTool mknormal_batch(const MakeNormalOptions& o, const std::string& options) {
+    return plain_batch("mknormal", o, options, &predict_mknormal, &run_mknormal);
+}
+
 BatchTool mksat_batch(const MakeSatOptions& o, const std::string& options) {
-    BatchTool t;
-    t.tool = "mksat", t.options = options;
-    t.predict = [o](const FileJob& j) { return predict_mksat(j.input, o); };
-    t.run = [o](const FileJob& j, const std::string& key) {
-        MakeSatOptions f = o;
-        f.sat.progress = nullptr;
-        f.build_key = key;
-        return run_mksat(j.input, j.output, f);
-    };
-    return t;
+    MakeSatOptions quiet = o;
+    quiet.sat.progress = nullptr;
+    return plain_batch("mksat", quiet, options, &predict_mksat, &run_mksat);
 }
 
 }  // namespace parvo
