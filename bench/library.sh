@@ -5,11 +5,14 @@
 # maketx once per file, two at a time (xargs -P 2), with the same settings. Each reports wall
 # and CPU seconds, peak memory (GNU time: the largest process) and output bytes; then a second
 # -u run and a second ninja run, which must do nothing. BENCH_LIBRARY_SCALE=N divides every
-# size by N (a quick run: 4); BENCH_RUNS (default 1 here) repeats the timed builds (medians).
+# size by N (a quick run: 4); BENCH_LIBRARY_RUNS (default 1) repeats the timed builds (medians).
+# parvo's bump slopes are rounded to half (-d half; TIFF stores them as float, half-rounded
+# values deflate to half the bytes): maketx keeps the height's 16-bit integers (and clamps
+# negative slopes to 0); parvo's default float slopes would deflate twice the bytes.
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
 S=${BENCH_LIBRARY_SCALE:-1}
-RUNS=${BENCH_RUNS:-1}
+RUNS=${BENCH_LIBRARY_RUNS:-1}
 CAP=${BENCH_LIBRARY_MAX_MEMORY:-4G}
 W=$PARVO_BENCH_WORK/library-$S
 B=$PARVO_BIN
@@ -33,7 +36,7 @@ if [ ! -e lib/.made ]; then
 fi
 cat >rules.json <<J
 {"rules": [
-  {"match": "*_height.*", "tool": "mkmip", "options": ["--bumpslopes"], "output": "{stem}.tx"},
+  {"match": "*_height.*", "tool": "mkmip", "options": ["--bumpslopes", "-d", "half"], "output": "{stem}.tx"},
   {"match": "*.exr", "tool": "mkmip", "options": ["--filter", "lanczos3"], "output": "{stem}.exr"},
   {"match": "*_albedo.*", "tool": "mkmip", "output": "{stem}.tx"}]}
 J
@@ -49,10 +52,10 @@ time_run() {
 }
 bytes() { du -sb "$1" | cut -f1; }
 ours="rm -rf one && $B/mkmip -q lib/*_albedo.png 'lib/terrain_albedo.<UDIM>.png' -o one/ --format tx --max-memory $CAP &&
-  $B/mkmip -q --bumpslopes lib/*_height.tif -o one/ --format tx --max-memory $CAP &&
+  $B/mkmip -q --bumpslopes -d half lib/*_height.tif -o one/ --format tx --max-memory $CAP &&
   $B/mkmip -q -f lanczos3 lib/*.exr -o one/ --max-memory $CAP"
 update="$B/mkmip -q -u lib/*_albedo.png 'lib/terrain_albedo.<UDIM>.png' -o one/ --format tx --max-memory $CAP &&
-  $B/mkmip -q -u --bumpslopes lib/*_height.tif -o one/ --format tx --max-memory $CAP &&
+  $B/mkmip -q -u --bumpslopes -d half lib/*_height.tif -o one/ --format tx --max-memory $CAP &&
   $B/mkmip -q -u -f lanczos3 lib/*.exr -o one/ --max-memory $CAP"
 graph="rm -rf ninja && $B/texbuild -q --rules rules.json lib -o ninja/build.ninja && ninja -C ninja"
 # maketx: the same settings, one file per process, two at a time.

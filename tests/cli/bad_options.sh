@@ -20,12 +20,16 @@ mkmip|--max-memory -1G|memory size
 mkmip|--wrap spiral|black, clamp, periodic, mirror
 mkmip|--compare other.exr|--compare needs --report
 mkmip|--bogus|bogus
+mkmip|in.png|both map to the output
+mkmip|--udim-seams|needs a UDIM set
+mkmip|-|standard input
 mksat|--mode quad|auto, exact32, exact64
 mksat|--fixnan maybe|none, black, box3
 mksat|--samples nan|samples
 mksat|--samples 0|samples
 mksat|--max-memory 0|at least 1 byte
 mksat|--bogus|bogus
+mksat|in.png|both map to the output
 mknormal|--kernel fancy|central, sobel, prewitt
 mknormal|--sigma nan|not finite
 mknormal|--sigma inf|not finite
@@ -35,6 +39,7 @@ mknormal|--type int8|uint8,uint16,half,float
 mknormal|--max-memory lots|memory size
 mknormal|--check-analytic|needs --report
 mknormal|--bogus|bogus
+mknormal|in.png|both map to the output
 mknormal|--compression none --compression-level 3|none has no compression level
 mknormal|--compression zip:3 --compression-level 3|already in --compression
 mknormal|--compression-level 0|not in range
