@@ -237,7 +237,7 @@ AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptio
 }
 
 std::string AssetGraph::ninja(const std::string& self, const std::string& regenerate) const {
-    std::string s = "# Written by texbuild from " + scene_file + "; `ninja -C " + fs::path(self).parent_path().string() + "` builds what the scene reads.\n";
+    std::string s = "# Written by texbuild from " + scene_file + "; `ninja -C " + fs::path(self).parent_path().string() + "` builds " + (scene.is_null() ? "the library" : "what the scene reads") + ".\n";
     s += "ninja_required_version = 1.5\n\n";
     s += "rule run\n  command = $cmd\n  description = $desc\n\n";
     s += "rule texbuild\n  command = " + ninja_path(regenerate) + "\n  description = texbuild " + ninja_path(scene_file) +
@@ -267,7 +267,7 @@ std::string AssetGraph::makefile(const std::string& self, const std::string& reg
         for (char ch : c) r += ch == '$' ? std::string("$$") : std::string(1, ch);
         return r;
     };
-    std::string s = "# Written by texbuild from " + scene_file + "; `make -C " + fs::path(self).parent_path().string() + " -f " + fs::path(self).filename().string() + " -j` builds what the scene reads.\n";
+    std::string s = "# Written by texbuild from " + scene_file + "; `make -C " + fs::path(self).parent_path().string() + " -f " + fs::path(self).filename().string() + " -j` builds " + (scene.is_null() ? "the library" : "what the scene reads") + ".\n";
     s += ".DELETE_ON_ERROR:\n.PHONY: all\nall:";
     for (const AssetJob& j : jobs)
         for (const std::string& out : j.outputs) s += " " + out;
