@@ -17,6 +17,7 @@
 #pragma once
 #include <parvo/pyramid.h>
 
+#include <string>
 #include <vector>
 
 namespace parvo {
