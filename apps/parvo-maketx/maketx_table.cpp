@@ -33,7 +33,7 @@ bool numeric(const std::string& s) {
 const std::vector<Row>& rows() {
     using F = cli::MkmipFront;
     static const std::vector<Row> r = {
-        {"-o", 1, "output file", [](F& f, Said&, const Args& a) { f.output = a[0]; }},
+        {"-o", 1, "output file", [](F& f, Said&, const Args& a) { f.files.output = a[0]; }},
         {"--format", 1, "accepted when it names the output's own format (openexr, tiff)",
          [](F&, Said& s, const Args& a) { s.format = a[0]; }},
         {"--nchannels", 1, "--channels N", [](F& f, Said&, const Args& a) { f.o.shape.channels = std::stoi(a[0]); }},
@@ -99,7 +99,8 @@ const std::vector<Row>& rows() {
         {"--colorconfig", 1, "--ocio-config FILE", [](F& f, Said&, const Args& a) { f.color.config = a[0]; }},
         {"--colorconvert", 2, "--colorconvert FROM TO (filtered in the config's scene_linear: the same as maketx when TO is it)",
          [](F& f, Said&, const Args& a) { f.color.convert = a; }},
-        {"-u", 0, "update mode is not in this build of parvo-maketx", {}},
+        {"-u", 0, "mkmip's -u: skip an input whose output is newer and records the same build key",
+         [](F& f, Said&, const Args&) { f.files.update = true; }},
         {"--unpremult", 0, "nothing: as in maketx it acts only with --colorconvert", [](F&, Said&, const Args&) {}},
         {"--prman", 0, "PRMan tile sizes and planar files are not written by parvo yet", {}},
         {"--oiio", 0, "--tile 64 (contiguous channels are parvo's only layout)", [](F&, Said& s, const Args&) { s.oiio = true; }},
@@ -171,11 +172,11 @@ void resolve(const Said& s, cli::MkmipFront& f) {
     } else if (s.tile_w || s.tile_h) {
         f.tile = std::to_string(s.tile_w) + "x" + std::to_string(s.tile_h);  // checked as mkmip's --tile WxH
     }
-    if (!s.format.empty() && s.format != format_of(f.output))
+    if (!s.format.empty() && s.format != format_of(f.files.output))
         throw UsageError("maketx option --format " + s.format + " is not supported: parvo writes the format the output name says (" +
-                         format_of(f.output) + ")");
+                         format_of(f.files.output) + ")");
     if (s.nomipmap) {
-        if (file_extension(f.output) == "exr")
+        if (file_extension(f.files.output) == "exr")
             throw UsageError("maketx option --nomipmap is not supported for OpenEXR: parvo's OpenEXR textures hold the whole chain");
         f.o.pyramid.coarsest = 0;
     }

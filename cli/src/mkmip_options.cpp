@@ -1,5 +1,6 @@
 // mkmip's options (and parvo-maketx's, which fills the same MkmipFront).
 #include <parvo_cli/mkmip_options.h>
+#include <parvo/batch_tools.h>
 #include <parvo_cli/parse.h>
 
 #include <fmt/format.h>
@@ -31,11 +32,9 @@ std::vector<std::string> split(const std::string& s) {
 
 void add_io_options(CLI::App& app, MkmipFront& f) {
     auto& o = f.o;
-    app.add_option("input", f.input, "Input image ('-' for standard input)")->required();
-    app.add_option("-o,--output", f.output,
-                   "Output: .exr/.tx/.tif (tiled MIP), or a name with %d for one file per level ('-' for "
-                   "standard output, with --format)")
-        ->required();
+    add_file_options(app, f.files, "Input image ('-' for standard input)",
+                     "Output: .exr/.tx/.tif (tiled MIP), or a name with %d for one file per level ('-' for "
+                     "standard output, with --format)");
     add_enum(app, "-f,--filter", o.pyramid.filter, "Prefilter");
     add_enum(app, "--round", o.pyramid.rounding, "Level size rounding (OpenEXR's rule)");
     app.add_option("--wrap", f.wrap, "Wrap mode, one or 's,t': black, clamp, periodic, mirror (default: clamp)")
@@ -137,6 +136,8 @@ void add_mkmip_options(CLI::App& app, Common& c, MkmipFront& f) {
     add_max_memory(app, c, "inputs");
     add_threads(app, c);
     add_report(app, c, "per-level sizes, times and error against a double-precision direct reference");
+    app.add_flag("--udim-seams", f.udim_seams,
+                 "Filter each UDIM tile's levels with its neighbour tiles' texels beyond its edges, not the wrap mode");
     app.add_option("--compare", f.compare, "With --report: also measure this pyramid file (e.g. maketx's) against the reference");
 }
 
@@ -149,10 +150,13 @@ MakeTextureOptions mkmip_job_options(MkmipFront& f, const Common& c) {
     if (auto cs = builtin_colorspace(f.color)) o.read.colorspace = cs;
     o.color = color_conversion(f.color);
     if (c.max_memory) o.read.max_memory = *c.max_memory;
-    o.write.layout = f.layout ? *f.layout : layout_for_path(f.output);
-    if (o.write.layout == Layout::levels && f.output.find("%d") == std::string::npos)
+    o.write.layout = f.layout ? *f.layout : layout_for_path(f.files.output);
+    if (o.write.layout == Layout::levels && f.files.output.find("%d") == std::string::npos)
         throw UsageError("--layout levels needs '%d' in the output name");
     if (!f.compare.empty() && c.report.empty()) throw UsageError("--compare needs --report");
+    if (f.udim_seams && f.files.inputs.size() == 1 && udim_tiles(f.files.inputs[0]).empty())
+        throw UsageError("--udim-seams needs a UDIM set input (NAME.<UDIM>.EXT)");
+    if (!f.compare.empty() && f.files.inputs.size() > 1) throw UsageError("--compare takes one input");
     if (!f.region.empty()) {
         if (o.write.layout == Layout::rip) throw UsageError("--region applies to MIP layouts");
         o.region = parse_region(f.region);
@@ -169,17 +173,21 @@ MakeTextureOptions mkmip_job_options(MkmipFront& f, const Common& c) {
 
 int run_mkmip_front(MkmipFront& f, const Common& c) {
     MakeTextureOptions o = mkmip_job_options(f, c);
-    Progress progress(c, "building levels");
-    o.pyramid.progress = [&](double x) { progress(x); };
-    const JobResult r = run_mkmip(f.input, f.output, o);
-    finish(c, r);
-    const Json& s = r.report["seconds"];
-    if (c.verbose || f.runstats)
-        fmt::print(stderr, "{}: {} levels in {:.3f} s (read {:.3f}, source {:.3f}, build {:.3f}, write {:.3f}), peak {:.0f} MiB\n",
-                   tool_name(), r.report["levels"].size(), s["total"].get<double>(), s["read"].get<double>(),
-                   r.report["source"]["seconds"].get<double>(), s["build"].get<double>(), s["write"].get<double>(),
-                   r.report["peak_mib"].get<double>());
-    return 0;
+    auto single = [&](const std::string& input, const std::string& output) {
+        Progress progress(c, "building levels");
+        o.pyramid.progress = [&](double x) { progress(x); };
+        const JobResult r = run_mkmip(input, output, o);
+        finish(c, r);
+        const Json& s = r.report["seconds"];
+        if (c.verbose || f.runstats)
+            fmt::print(stderr, "{}: {} levels in {:.3f} s (read {:.3f}, source {:.3f}, build {:.3f}, write {:.3f}), peak {:.0f} MiB\n",
+                       tool_name(), r.report["levels"].size(), s["total"].get<double>(), s["read"].get<double>(),
+                       r.report["source"]["seconds"].get<double>(), s["build"].get<double>(), s["write"].get<double>(),
+                       r.report["peak_mib"].get<double>());
+        return 0;
+    };
+    return run_files(c, f.files, o.write.format.empty() ? "exr" : o.write.format, single,
+                     [&](const auto& jobs, const std::string& key) { return mkmip_batch(o, key, jobs, f.udim_seams); });
 }
 
 }  // namespace parvo::cli

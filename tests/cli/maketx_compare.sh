@@ -86,6 +86,15 @@ expect_stderr "non-finite"
 expect_no_file "$T/p_nan.exr"
 same 1e-6 nan.exr fix.exr --checknan --fixnan black
 
+# -u: the second run finds its output up to date (the build key it recorded) and leaves it alone.
+expect_status 0 parvo-maketx -u --oiio --filter lanczos3 "$T/rgba.exr" -o "$T/u.exr"
+before=$(stat -c %Y.%N "$T/u.exr" 2>/dev/null; stat -c %y "$T/u.exr")
+sleep 1
+expect_status 0 parvo-maketx -u --oiio --filter lanczos3 "$T/rgba.exr" -o "$T/u.exr"
+[ "$before" = "$(stat -c %Y.%N "$T/u.exr" 2>/dev/null; stat -c %y "$T/u.exr")" ] && ok || fail "-u rebuilt an up-to-date output"
+expect_status 0 parvo-maketx -u --oiio --filter box "$T/rgba.exr" -o "$T/u.exr"
+[ "$before" != "$(stat -c %Y.%N "$T/u.exr" 2>/dev/null; stat -c %y "$T/u.exr")" ] && ok || fail "-u kept an output of other options"
+
 # What parvo-maketx does not do is one usage error naming the option, before any work.
 while IFS='|' read -r want args; do
   [ -z "$args" ] && continue
@@ -95,7 +104,6 @@ while IFS='|' read -r want args; do
   expect_no_file "$T/x.exr"
   expect_no_file "$T/x.tx"
 done <<EOF2
--u is not supported: update mode|-u --oiio --checknan --filter lanczos3 --unpremult $T/rgba.exr -o $T/x.exr
 no OpenColorIO config names it|--oiio --colorconvert sRGBB linear $T/rgba.exr -o $T/x.exr
 --shadow is not supported|--shadow $T/rgba.exr -o $T/x.exr
 --tile '0x32' must be|--tile 0 32 $T/rgba.exr -o $T/x.exr

@@ -59,6 +59,7 @@ Attributes described(Attributes a, const Pyramid& p) {
         if (auto it = a.find(k); it != a.end()) desc += fmt::format("{}{}={}", desc.empty() ? "" : " ", k, it->second);
     if (p.first_level > 0 && p.full_width > 0)
         desc += fmt::format(" parvo:first_level={} parvo:full_size={}x{}", p.first_level, p.full_width, p.full_height);
+    if (auto k = a.find("parvo:build_key"); k != a.end()) desc += (desc.empty() ? "" : " ") + ("parvo:build_key=" + k->second);
     a["ImageDescription"] = desc;
     return a;
 }

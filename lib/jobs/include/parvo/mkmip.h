@@ -80,6 +80,7 @@ struct MakeTextureOptions {
     // poles and the meridian): each level's pole rows are one value, its first and last columns equal.
     bool latlong = false;
     bool latlong_border = false;  // set by run_mkmip from the output format
+    std::string build_key;  // recorded in the output (parvo/build_key.h); "" records none
 };
 
 // Applies o.shape to `src` and sets its hints, Software and attributes in its metadata (the

@@ -33,6 +33,7 @@ struct MakeNormalOptions {
     // The height image's space in an OpenColorIO config: a colour space (a photo or painting used
     // as heights) is decoded into scene_linear first, what --channel weighs; data spaces as stored.
     ColorConversion color;
+    std::string build_key;        // recorded in the output (parvo/build_key.h); "" records none
 };
 
 JobResult run_mknormal(const std::string& input, const std::string& output, const MakeNormalOptions& o);

@@ -26,6 +26,7 @@ struct MakeSatOptions {
     bool measure = false;  // brute-force error report (costs about one pass per sampled box)
     SatCheckOptions check;
     ColorConversion color;  // with sat.texture_values: the input's space (and the texture's)
+    std::string build_key;  // recorded in the output (parvo/build_key.h); "" records none
 };
 
 JobResult run_mksat(const std::string& input, const std::string& output, const MakeSatOptions& opt);

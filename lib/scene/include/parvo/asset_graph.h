@@ -59,6 +59,7 @@ struct AssetGraph {
     std::vector<AssetJob> jobs;
     Json scene;                     // the scene with texture entries pointing at the outputs
     std::string scene_path;         // where texbuild writes it (inside the assets directory)
+    std::vector<std::string> watch;  // more inputs of the graph itself (a library's folders)
 
     // bin/TOOL, or in a build tree (bin = apps/texbuild) the sibling apps/TOOL/TOOL.
     std::string tool_path(const std::string& tool) const;
@@ -70,12 +71,16 @@ struct AssetGraph {
 
 AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptions& o);
 
+// Throws Error for a path Ninja or make would split (whitespace, quotes, $ : # \\).
+void refuse_odd_path(const std::string& p);
+
 // One word for a POSIX shell.
 std::string shell_quote(const std::string& s);
 
 // The texbuild command that rewrites the build file `self` (absolute) in `format` with the same
 // assets directory, tools and reduction: what ninja() and makefile() take as `regenerate`.
 std::string regenerate_command(const AssetGraph& g, const std::string& self, const std::string& format,
-                               const std::string& assets, bool full, BakeReduction bakes = BakeReduction::exact);
+                               const std::string& assets, bool full, BakeReduction bakes = BakeReduction::exact,
+                               const std::string& rules = "");
 
 }  // namespace parvo
