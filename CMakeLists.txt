@@ -12,9 +12,22 @@ option(PARVO_TESTS "Build the tests" ON)
 option(PARVO_BENCH "Build benchmark programs against peers (needs their -dev packages)" OFF)
 option(PARVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PARVO_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; implies the sanitizers)" OFF)
+# Without OpenImageIO: no plugin (lib/oiio, which also holds OpenVDB), only the formats parvo reads
+# and writes itself (OpenEXR, PNG, TIFF); other formats fail naming the format. Lean installs and
+# the arm64 cross build (scripts/test --cross arm64) use it.
+option(PARVO_OIIO "Build the OpenImageIO plugin (formats beyond OpenEXR, PNG and TIFF; OpenVDB)" ON)
 
-# Noise and filters must give the same bits on every x86-64 build: no FMA contraction.
+# Noise, filters, tables, normals and encoded files give the same bits on every x86-64 and arm64
+# build: no FMA contraction (GCC's default on arm64 is -ffp-contract=fast, which fuses a*b+c).
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# GCC 12 reports -Wrestrict inside libstdc++ for "literal" + std::string&& at -O3 (GCC bug
+# 105329, a false positive fixed in GCC 13). The arm64 build turns it off so that its log shows
+# real warnings only; the native build still shows the one in image.cpp (turning it off there
+# would rebuild every object of every tree).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(PARVO_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
   set(PARVO_SANITIZE ON)
@@ -26,7 +39,9 @@ if(PARVO_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
-find_package(OpenImageIO CONFIG REQUIRED)
+if(PARVO_OIIO)
+  find_package(OpenImageIO CONFIG REQUIRED)
+endif()
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(Imath CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)

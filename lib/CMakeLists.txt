@@ -5,8 +5,24 @@
 # shared upward inside the build (never installed).
 set(PARVO_LAYERS core io pyramid sat normal solid texfile sample render scene jobs)
 set(PARVO_LAYERS ${PARVO_LAYERS} PARENT_SCOPE)
+# Kernels for one architecture are named by it: *_x86.cpp, *_avx2.cpp and *_avx512.cpp hold x86
+# intrinsics and are built only for x86-64; *_neon.cpp only for arm64. Everything else is
+# portable C++ and builds for both (docs/architecture.md, "Portability").
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(PARVO_ARCH x86)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
+  set(PARVO_ARCH neon)
+else()
+  message(FATAL_ERROR "parvo builds for x86-64 and arm64, not ${CMAKE_SYSTEM_PROCESSOR}")
+endif()
 function(parvo_layer name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/src/*.cpp)
+  if(NOT PARVO_ARCH STREQUAL x86)
+    list(FILTER sources EXCLUDE REGEX "_(x86|avx2|avx512)\\.cpp$")
+  endif()
+  if(NOT PARVO_ARCH STREQUAL neon)
+    list(FILTER sources EXCLUDE REGEX "_neon\\.cpp$")
+  endif()
   add_library(parvo_${name} OBJECT ${sources})
   target_include_directories(parvo_${name}
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${name}/include>
@@ -69,26 +85,28 @@ target_link_libraries(parvo PUBLIC TBB::tbb nlohmann_json::nlohmann_json
 # OpenEXR-only runs skip loading OIIO's 260 libraries (src/oiio_plugin.h). It carries its own
 # copy of the core objects it uses; --exclude-libs keeps those from being exported (not
 # -fvisibility=hidden: OpenVDB's templates keep static members that must stay shared).
-find_path(PARVO_OPENVDB_INCLUDE openvdb/openvdb.h REQUIRED)
-find_path(PARVO_BOOST_INCLUDE boost/numeric/conversion/conversion_traits.hpp REQUIRED)
-find_library(PARVO_OPENVDB_LIBRARY openvdb REQUIRED)
-file(GLOB parvo_oiio_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oiio/*.cpp)
-add_library(parvo_oiio MODULE ${parvo_oiio_sources})
-target_compile_options(parvo_oiio PRIVATE -O2)
-target_include_directories(parvo_oiio SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE})
-target_link_libraries(parvo_oiio PRIVATE parvo OpenImageIO::OpenImageIO ${PARVO_OPENVDB_LIBRARY} fmt::fmt)
-target_link_options(parvo_oiio PRIVATE -Wl,--exclude-libs,ALL)
-# Every symbol resolved at link time, except in sanitized builds: clang's sanitizer runtimes
-# live in the executable, and the plugin finds them there when it is loaded.
-if(NOT PARVO_SANITIZE)
-  target_link_options(parvo_oiio PRIVATE -Wl,--no-undefined)
+if(PARVO_OIIO)
+  find_path(PARVO_OPENVDB_INCLUDE openvdb/openvdb.h REQUIRED)
+  find_path(PARVO_BOOST_INCLUDE boost/numeric/conversion/conversion_traits.hpp REQUIRED)
+  find_library(PARVO_OPENVDB_LIBRARY openvdb REQUIRED)
+  file(GLOB parvo_oiio_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oiio/*.cpp)
+  add_library(parvo_oiio MODULE ${parvo_oiio_sources})
+  target_compile_options(parvo_oiio PRIVATE -O2)
+  target_include_directories(parvo_oiio SYSTEM PRIVATE ${PARVO_OPENVDB_INCLUDE} ${PARVO_BOOST_INCLUDE})
+  target_link_libraries(parvo_oiio PRIVATE parvo OpenImageIO::OpenImageIO ${PARVO_OPENVDB_LIBRARY} fmt::fmt)
+  target_link_options(parvo_oiio PRIVATE -Wl,--exclude-libs,ALL)
+  # Every symbol resolved at link time, except in sanitized builds: clang's sanitizer runtimes
+  # live in the executable, and the plugin finds them there when it is loaded.
+  if(NOT PARVO_SANITIZE)
+    target_link_options(parvo_oiio PRIVATE -Wl,--no-undefined)
+  endif()
+  set_target_properties(parvo_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/parvo)
+  install(TARGETS parvo_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/parvo)
 endif()
-set_target_properties(parvo_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/parvo)
-install(TARGETS parvo_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/parvo)
 # Where oiio_load.cpp looks for it: beside installed tools, in this build tree, in the prefix.
 file(RELATIVE_PATH parvo_plugin_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/parvo)
 set_source_files_properties(io/src/oiio_load.cpp PROPERTIES COMPILE_DEFINITIONS
-  "PARVO_PLUGIN_FROM_BINDIR=\"${parvo_plugin_from_bindir}\";PARVO_PLUGIN_BUILD_DIR=\"${PROJECT_BINARY_DIR}/lib/parvo\";PARVO_BUILD_ROOT=\"${PROJECT_BINARY_DIR}\";PARVO_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/parvo\"")
+  "PARVO_OIIO=$<BOOL:${PARVO_OIIO}>;PARVO_PLUGIN_FROM_BINDIR=\"${parvo_plugin_from_bindir}\";PARVO_PLUGIN_BUILD_DIR=\"${PROJECT_BINARY_DIR}/lib/parvo\";PARVO_BUILD_ROOT=\"${PROJECT_BINARY_DIR}\";PARVO_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/parvo\"")
 # A sanitized library needs the sanitizer runtimes wherever it is linked, find_package included.
 if(PARVO_SANITIZE)
   target_link_options(parvo INTERFACE -fsanitize=address,undefined)
@@ -113,7 +131,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parvoConfig.cmake ${CMAKE_CURRENT_BINA
 configure_file(${PROJECT_SOURCE_DIR}/cmake/parvo.pc.in ${CMAKE_CURRENT_BINARY_DIR}/parvo.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parvo.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 # A report inside Debian's oneTBB headers that OpenVDB instantiates (see the file).
-if(PARVO_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+if(PARVO_OIIO AND PARVO_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   set_source_files_properties(oiio/oiio_vdb.cpp PROPERTIES
     COMPILE_OPTIONS -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/sanitize-ignore.txt)
 endif()

@@ -4,12 +4,22 @@ include(Catch)
 
 # Unit tests: one Catch2 executable from every tests/unit/*_test.cpp.
 file(GLOB parvo_unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+# A build without OpenImageIO (PARVO_OIIO=OFF) leaves out the files that compare with OIIO or
+# fabricate inputs through it, and the cases tagged [oiio] (they read or write a format through
+# the plugin); both are listed as skipped by ctest (oiio_tests.absent) so the gap stays visible.
+set(parvo_oiio_unit_files exr_write_test.cpp io_test.cpp tiff_read_test.cpp tiff_write_test.cpp)
+if(NOT PARVO_OIIO)
+  foreach(f ${parvo_oiio_unit_files})
+    list(REMOVE_ITEM parvo_unit_sources ${CMAKE_CURRENT_SOURCE_DIR}/unit/${f})
+  endforeach()
+endif()
 add_executable(parvo_tests unit/main.cpp ${parvo_unit_sources})
 # lib/io/src: unit tests of internal pieces (the PNG reader against OIIO's).
 target_include_directories(parvo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${PROJECT_SOURCE_DIR}/lib/io/src)
 # OIIO only to fabricate inputs parvo cannot write itself (signed TIFFs, deep EXRs); libtiff to
 # write the TIFF variants the reader is checked on.
-target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt OpenImageIO::OpenImageIO TIFF::TIFF)
+target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt TIFF::TIFF
+  $<$<BOOL:${PARVO_OIIO}>:OpenImageIO::OpenImageIO>)
 target_compile_definitions(parvo_tests PRIVATE
   PARVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PARVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
@@ -25,12 +35,19 @@ endif()
 # corpus; without it they exit 77 (test::corpus_path, unit/main.cpp), which ctest reports as
 # Skipped. Any other case exiting 77 fails. PARVO_CORPUS goes in ENVIRONMENT_MODIFICATION: a
 # PROPERTIES value cannot hold a second variable (catch_discover_tests splits it at the ";").
+set(parvo_not_oiio "")
+if(NOT PARVO_OIIO)
+  set(parvo_not_oiio "~[oiio]")
+  add_test(NAME oiio_tests.absent COMMAND ${CMAKE_COMMAND} -E echo
+    "skipped: built with PARVO_OIIO=OFF: unit files ${parvo_oiio_unit_files}, cases [oiio], CLI tests needing OIIO")
+  set_tests_properties(oiio_tests.absent PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+endif()
 foreach(cases IN ITEMS plain corpus)
   if(cases STREQUAL corpus)
-    set(spec "[corpus]")
+    set(spec "[corpus]${parvo_not_oiio}")
     set(skip SKIP_RETURN_CODE 77)
   else()
-    set(spec "~[corpus]")
+    set(spec "~[corpus]${parvo_not_oiio}")
     set(skip "")
   endif()
   catch_discover_tests(parvo_tests TEST_SPEC "${spec}" TEST_LIST parvo_${cases}_cases
@@ -57,16 +74,47 @@ foreach(path NO_AVX512 NO_SIMD)
     ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/solid_kernels.${path}")
 endforeach()
 
+# The fingerprints (known answers for the same bits on every build) hold on the scalar loops too.
+add_test(NAME fingerprint_kernels.NO_SIMD COMMAND parvo_tests "[fingerprint]")
+set_tests_properties(fingerprint_kernels.NO_SIMD PROPERTIES LABELS unit
+  ENVIRONMENT "PARVO_NO_SIMD=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/fingerprint_kernels.NO_SIMD")
+
 # CLI and corpus tests run the installed layout, staged into the build tree first.
 set(PARVO_STAGE ${PROJECT_BINARY_DIR}/stage)
 add_test(NAME stage_install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${PARVO_STAGE})
 set_tests_properties(stage_install PROPERTIES FIXTURES_SETUP staged)
+
+# A cross build (scripts/cross-arm64) runs its programs under CMAKE_CROSSCOMPILING_EMULATOR:
+# ctest does that for the Catch2 cases; the scripts call tools by path, so they get wrappers
+# that run the staged tools (and the test helpers) under the emulator.
+set(parvo_tool_bin ${PARVO_STAGE}/bin)
+set(parvo_helper_bin ${CMAKE_CURRENT_BINARY_DIR}/tools)
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " parvo_emulator)
+  set(parvo_tool_bin ${PROJECT_BINARY_DIR}/emulated/bin)
+  set(parvo_helper_bin ${PROJECT_BINARY_DIR}/emulated/tools)
+  foreach(dir ${parvo_app_dirs})
+    get_filename_component(tool ${dir} NAME)
+    file(CONFIGURE OUTPUT ${parvo_tool_bin}/${tool}
+      CONTENT "#!/bin/sh\nexec ${parvo_emulator} \"${PARVO_STAGE}/bin/${tool}\" \"$@\"\n")
+  endforeach()
+  foreach(tool parvo-read-check)
+    file(CONFIGURE OUTPUT ${parvo_helper_bin}/${tool}
+      CONTENT "#!/bin/sh\nexec ${parvo_emulator} \"${CMAKE_CURRENT_BINARY_DIR}/tools/${tool}\" \"$@\"\n")
+  endforeach()
+  file(GLOB parvo_wrappers ${parvo_tool_bin}/* ${parvo_helper_bin}/*)
+  file(CHMOD ${parvo_wrappers} PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+    WORLD_READ WORLD_EXECUTE)
+endif()
 
 # Sanitized builds run 2-3x slower: the scripts' per-run limits (PARVO_TIME_SCALE) and ctest's
 # scale with them.
 set(parvo_time_scale 1)
 if(PARVO_SANITIZE)
   set(parvo_time_scale 3)
+endif()
+if(CMAKE_CROSSCOMPILING_EMULATOR)  # qemu-user runs parvo 5-20x slower than the host
+  set(parvo_time_scale 10)
 endif()
 math(EXPR parvo_script_timeout "900 * ${parvo_time_scale}")
 math(EXPR parvo_corpus_timeout "2400 * ${parvo_time_scale}")
@@ -81,7 +129,7 @@ foreach(script ${parvo_script_tests})
   add_test(NAME ${kind}.${name} COMMAND bash ${script})
   set_tests_properties(${kind}.${name} PROPERTIES
     FIXTURES_REQUIRED staged SKIP_RETURN_CODE 77 LABELS ${kind} TIMEOUT ${parvo_script_timeout}
-    ENVIRONMENT "PARVO_TIME_SCALE=${parvo_time_scale};PARVO_BIN=${PARVO_STAGE}/bin;PARVO_TEST_BIN=${CMAKE_CURRENT_BINARY_DIR}/tools;PARVO_CORPUS=${PARVO_CORPUS_DIR};PARVO_SOURCE_DIR=${PROJECT_SOURCE_DIR};PARVO_STAGE=${PARVO_STAGE};PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/${kind}.${name}")
+    ENVIRONMENT "PARVO_TIME_SCALE=${parvo_time_scale};PARVO_BIN=${parvo_tool_bin};PARVO_TEST_BIN=${parvo_helper_bin};PARVO_CORPUS=${PARVO_CORPUS_DIR};PARVO_SOURCE_DIR=${PROJECT_SOURCE_DIR};PARVO_STAGE=${PARVO_STAGE};PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/${kind}.${name}")
 endforeach()
 
 # Test helpers: built for the script tests, never installed.

@@ -14,11 +14,30 @@
 
 namespace parvo::detail::simd {
 
+namespace {
+// Imath's float for the NaN half h (its table keeps a signalling NaN signalling).
+float imath_nan(std::uint16_t h) {
+    const std::uint32_t u = (std::uint32_t(h & 0x8000u) << 16) | 0x7f800000u | (std::uint32_t(h & 0x3ffu) << 13);
+    float f;
+    __builtin_memcpy(&f, &u, 4);
+    return f;
+}
+}  // namespace
+
+// F16C quietens signalling NaNs (0x7c01-0x7dff and their negatives), which Imath's table keeps:
+// NaN lanes take Imath's bits, so every build reads the same floats.
 void half_to_float(const std::uint16_t* in, float* out, std::size_t n) {
+    const __m128i abs = _mm_set1_epi16(0x7fff), inf = _mm_set1_epi16(0x7c00);
     std::size_t i = 0;
-    for (; i + 8 <= n; i += 8)
-        _mm256_storeu_ps(out + i, _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i))));
-    for (; i < n; ++i) out[i] = _mm_cvtss_f32(_mm_cvtph_ps(_mm_cvtsi32_si128(in[i])));
+    for (; i + 8 <= n; i += 8) {
+        const __m128i h = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i));
+        _mm256_storeu_ps(out + i, _mm256_cvtph_ps(h));
+        if (_mm_movemask_epi8(_mm_cmpgt_epi16(_mm_and_si128(h, abs), inf)))
+            for (std::size_t k = i; k < i + 8; ++k)
+                if ((in[k] & 0x7fff) > 0x7c00) out[k] = imath_nan(in[k]);
+    }
+    for (; i < n; ++i)
+        out[i] = (in[i] & 0x7fff) > 0x7c00 ? imath_nan(in[i]) : _mm_cvtss_f32(_mm_cvtph_ps(_mm_cvtsi32_si128(in[i])));
 }
 
 namespace {

@@ -143,12 +143,12 @@ void check_readable(const std::string& path, const std::string& shown) {
 
 // The format an extension names. OpenEXR's, PNG's and TIFF's need no OIIO (no plugin load for
 // runs that read only those); TIFF's are OIIO's list for its TIFF reader.
-std::string format_named(const std::string& ext) {
+std::string format_named(const std::string& ext, const std::string& shown) {
     if (ext.empty()) return "";
     if (ext == "exr" || ext == "sxr" || ext == "mxr") return "openexr";
     if (ext == "png") return "png";
     if (ext == "tif" || ext == "tiff" || ext == "tx" || ext == "env" || ext == "sm" || ext == "vsm") return "tiff";
-    return detail::oiio().format_for_extension(ext);
+    return detail::oiio(shown, "." + ext).format_for_extension(ext);
 }
 
 // Every guard that needs no decoder: a readable regular file whose contents and name agree on a
@@ -158,7 +158,7 @@ std::string identify(const std::string& path, const std::string& shown) {
     check_readable(path, shown);
     const std::string format = sniff_format(path);
     const std::string ext = path == shown ? file_extension(path) : "";
-    const std::string named = format_named(ext);
+    const std::string named = format_named(ext, shown);
     if (!format.empty() && !named.empty() && named != format)
         throw Error(shown, fmt::format("the contents are {} but the name ends in .{} ({})", format, ext, named));
     if (format.empty() && named.empty())
@@ -229,7 +229,7 @@ ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
     if (format == "tiff" && own_tiff())
         if (auto info = tiff_call(source.shown(), [&] { return detail::probe_tiff(source.path(), source.shown(), opt); }))
             return *info;
-    return detail::oiio().probe(source.path(), source.shown(), format, opt);
+    return detail::oiio(source.shown(), format).probe(source.path(), source.shown(), format, opt);
 }
 
 Image read_image(const std::string& path, const ReadOptions& opt) {
@@ -246,7 +246,7 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     if (format == "tiff" && own_tiff())
         if (auto img = tiff_call(shown, [&] { return detail::read_tiff(source.path(), shown, opt); }))
             return std::move(*img);
-    return detail::oiio().read(source.path(), shown, format, opt);
+    return detail::oiio(shown, format).read(source.path(), shown, format, opt);
 }
 
 void write_image_into(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
@@ -262,7 +262,7 @@ void write_image_into(const std::string& file, const std::string& shown, const I
 void write_tiled_oiio(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
                       bool first_is_level0, Rounding rounding, const Attributes& attrs, const std::string& avg,
                       const TiledOptions& o) {
-    detail::oiio().write_mip(file, shown, levels, first_is_level0, rounding, attrs, avg, o);
+    detail::oiio(shown, fmt::format(".{}", file_extension(shown))).write_mip(file, shown, levels, first_is_level0, rounding, attrs, avg, o);
 }
 
 std::string output_compression(const std::string& dest, const std::string& ext, const std::string& asked) {

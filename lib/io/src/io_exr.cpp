@@ -1,11 +1,11 @@
 // OpenEXR reading through OpenEXR's C core (openexr.h): it validates headers and chunk tables
 // against the file instead of trusting them (the fuzzer-hardened path, unlike the C++ API
 // Debian's OIIO uses), and decodes chunks in parallel.
+#include "exr_bytes.h"
 #include "io_internal.h"
 
 #include <openexr.h>
 #include <libdeflate.h>
-#include <emmintrin.h>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -28,35 +28,11 @@ void on_error(exr_const_context_t, exr_result_t code, const char* msg) {
 }
 
 // OpenEXR's ZIP predictor undone (s[i] += s[i-1] - 128, a running sum of bytes) and the two
-// byte halves interleaved back, 16 bytes at a time with SSE2 (the byte loop was as slow as the
-// inflate): the sum inside a register by shifted adds, carried from the previous register.
+// byte halves interleaved back; exr_bytes.h does most of it 16 bytes at a time.
 void undo_zip_predictor(unsigned char* s, std::size_t n, unsigned char* out) {
-    std::size_t i = 1;
-    if (n >= 17) {
-        const __m128i bias = _mm_set1_epi8(char(-128));
-        __m128i carry = _mm_set1_epi8(char(s[0]));
-        for (; i + 16 <= n; i += 16) {
-            __m128i x = _mm_add_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i)), bias);
-            x = _mm_add_epi8(x, _mm_slli_si128(x, 1));
-            x = _mm_add_epi8(x, _mm_slli_si128(x, 2));
-            x = _mm_add_epi8(x, _mm_slli_si128(x, 4));
-            x = _mm_add_epi8(x, _mm_slli_si128(x, 8));
-            x = _mm_add_epi8(x, carry);
-            _mm_storeu_si128(reinterpret_cast<__m128i*>(s + i), x);
-            const __m128i last = _mm_srli_si128(x, 15);  // byte 15 to every lane
-            const __m128i l2 = _mm_unpacklo_epi8(last, last);
-            carry = _mm_shuffle_epi32(_mm_unpacklo_epi16(l2, l2), 0);
-        }
-    }
-    for (; i < n; ++i) s[i] = (unsigned char)(int(s[i - 1]) + int(s[i]) - 128);
+    for (std::size_t i = exr_bytes::undo_predictor(s, n); i < n; ++i) s[i] = (unsigned char)(int(s[i - 1]) + int(s[i]) - 128);
     const std::size_t half = (n + 1) / 2;
-    std::size_t k = 0;
-    for (; k + 16 <= n / 2; k += 16) {
-        const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + k));
-        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + half + k));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 2 * k), _mm_unpacklo_epi8(a, b));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 2 * k + 16), _mm_unpackhi_epi8(a, b));
-    }
+    const std::size_t k = exr_bytes::interleave(s, half, n, out);
     for (std::size_t j = 2 * k; j < n; j += 2) {
         out[j] = s[j / 2];
         if (j + 1 < n) out[j + 1] = s[half + j / 2];

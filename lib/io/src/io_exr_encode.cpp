@@ -2,12 +2,12 @@
 // lossless ZIP family: tiles are packed and deflated in parallel (libdeflate, 2–3× zlib's speed
 // at the same level) and written in chunk order. OpenEXR's C++ writer compresses with zlib and
 // is what maketx uses; 80% of a pyramid build's CPU time went into it.
+#include "exr_bytes.h"
 #include "io_exr_chunks.h"
 #include "io_internal.h"
 
 #include <Imath/half.h>
 #include <fmt/format.h>
-#include <emmintrin.h>
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
@@ -46,30 +46,15 @@ int64_t write_fd(exr_const_context_t, void* self, const void* buf, uint64_t size
 }
 
 // Even bytes to the first half of s, odd to the second, then each byte minus the one before
-// plus 128 (mod 256), 32 bytes at a time with SSE2 (the byte loops took as long as packing).
+// plus 128 (mod 256); exr_bytes.h does most of it 16 bytes at a time.
 void split_and_delta(const unsigned char* data, std::size_t n, unsigned char* s) {
     const std::size_t half = (n + 1) / 2;
-    std::size_t k = 0;
-    const __m128i low = _mm_set1_epi16(0x00ff);
-    for (; k + 16 <= n / 2; k += 16) {
-        const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + 2 * k));
-        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + 2 * k + 16));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(s + k), _mm_packus_epi16(_mm_and_si128(a, low), _mm_and_si128(b, low)));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(s + half + k), _mm_packus_epi16(_mm_srli_epi16(a, 8), _mm_srli_epi16(b, 8)));
-    }
-    for (std::size_t j = 2 * k; j < n; j += 2) {
+    for (std::size_t j = 2 * exr_bytes::split(data, half, n, s); j < n; j += 2) {
         s[j / 2] = data[j];
         if (j + 1 < n) s[half + j / 2] = data[j + 1];
     }
     // Backwards, so each byte still sees its unchanged predecessor.
-    std::size_t i = n;
-    const __m128i bias = _mm_set1_epi8(char(-128));
-    for (; i >= 17; i -= 16) {  // bytes i-16 .. i-1, predecessors i-17 .. i-2
-        const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i - 16));
-        const __m128i p = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i - 17));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(s + i - 16), _mm_add_epi8(_mm_sub_epi8(x, p), bias));
-    }
-    for (; i-- > 1;) s[i] = (unsigned char)(int(s[i]) - int(s[i - 1]) + 384);
+    for (std::size_t i = exr_bytes::delta(s, n); i-- > 1;) s[i] = (unsigned char)(int(s[i]) - int(s[i - 1]) + 384);
 }
 
 // Little-endian pixels of one channel span, converted to the file's type.

@@ -14,6 +14,7 @@
 
 namespace parvo::detail {
 
+#if PARVO_OIIO
 namespace {
 
 constexpr const char* plugin_name = "libparvo_oiio.so";
@@ -57,12 +58,19 @@ const OiioPlugin* load() {
 
 }  // namespace
 
-const OiioPlugin& oiio() {
+const OiioPlugin& oiio(const std::string&, const std::string&) {
     static std::mutex m;
     static const OiioPlugin* plugin = nullptr;
     std::lock_guard<std::mutex> lock(m);
     if (!plugin) plugin = load();  // a failure is retried on the next call
     return *plugin;
 }
+#else
+const OiioPlugin& oiio(const std::string& file, const std::string& format) {
+    throw Error(file, fmt::format("{} is read and written through OpenImageIO, which this build of parvo has not "
+                                  "(built with PARVO_OIIO=OFF: it handles OpenEXR, PNG and TIFF itself)",
+                                  format));
+}
+#endif
 
 }  // namespace parvo::detail

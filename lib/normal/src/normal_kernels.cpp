@@ -68,24 +68,31 @@ PARVO_NORMAL_INLINE bool row_body(const NormalRow3& k, const float* __restrict a
                    float* vd, float* p) {                                                                   \
         return k.nc == 3 ? row_body<3>(k, a, b, c, w, vs, vd, p) : row_body<2>(k, a, b, c, w, vs, vd, p); \
     }
+#if defined(__x86_64__)
 PARVO_NORMAL_DISPATCH(row_avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))))
 PARVO_NORMAL_DISPATCH(row_avx2, __attribute__((target("avx2"))))
+#endif
+// Elsewhere (arm64) only the baseline, which the compiler vectorises for NEON.
 PARVO_NORMAL_DISPATCH(row_base, )
 #undef PARVO_NORMAL_DISPATCH
 
+#if defined(__x86_64__)
 bool avx512_available() {
     static const bool yes = simd::available() && __builtin_cpu_supports("avx512f") &&
                             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
                             __builtin_cpu_supports("avx512bw") && !std::getenv("PARVO_NO_AVX512");
     return yes;
 }
+#endif
 
 }  // namespace
 
 bool normal_row3(const NormalRow3& k, const float* a, const float* b, const float* c, int w, float* vs, float* vd,
                  float* p) {
+#if defined(__x86_64__)
     if (avx512_available()) return row_avx512(k, a, b, c, w, vs, vd, p);
     if (simd::available()) return row_avx2(k, a, b, c, w, vs, vd, p);
+#endif
     return row_base(k, a, b, c, w, vs, vd, p);
 }
 

@@ -67,10 +67,12 @@ std::uint64_t SatData::max_exact_area() const {
     return a >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(a);
 }
 
+#if defined(__x86_64__)
 bool kernels::avx2::available() {
     static const bool cpu = __builtin_cpu_supports("avx2");
     return cpu && !std::getenv("PARVO_NO_SIMD");  // the variable forces the scalar twins (tests)
 }
+#endif
 
 i128 binom(std::int64_t x, int k) {
     // x (x-1) ... (x-k+1) / k!, exact: each partial product of j consecutive integers is
@@ -113,7 +115,7 @@ struct IntKernel {
     static constexpr std::uint32_t zero4[4] = {0, 0, 0, 0};
     const In* row(int y, In*) const { return img.row<In>(y); }
     bool strip_totals(int y0, int y1, A* tot) const {  // whole strips in registers where possible
-        if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
+        if constexpr (kernels::x86 && std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
             if (!kernels::avx2::available()) return false;
             kernels::avx2::totals_u8_u32(img.row<In>(y0), img.row_bytes(), y1 - y0, tot, img.row_bytes());
             return true;
@@ -122,7 +124,7 @@ struct IntKernel {
     }
     void totals(const In* in, A* tot, int w, int c) const { kernels::column_totals(in, tot, w, c); }
     void rows(const In* in, const A* prev, A* acc, Word* out, int w, int c, double*, double*) const {
-        if constexpr (std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
+        if constexpr (kernels::x86 && std::is_same_v<In, std::uint8_t> && std::is_same_v<W, std::uint32_t>) {
             if (c == 1 && kernels::avx512::available()) return kernels::avx512::row_u8_u32_c1(in, prev, acc, out, w, 0);
             if (c == 1 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c1(in, prev, acc, out, w, 0);
             if (c == 4 && kernels::avx2::available()) return kernels::avx2::row_u8_u32_c4(in, prev, acc, out, w, zero4);
@@ -179,12 +181,14 @@ struct FloatKernel {
         const int c = img.channels();
         if constexpr (std::is_same_v<In, float>) {  // AVX-512, AVX2 or the scalar twin: the same bits
             const std::size_t n = std::size_t(img.width()) * c;
-            if ((c == 1 || c == 2 || c == 4) && kernels::avx512::available())
-                kernels::avx512::totals_f32(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
-            else if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available())
-                kernels::avx2::totals_f32(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
-            else
-                kernels::float_totals(img.row<float>(y0), n, y1 - y0, tot, n, offset, c);
+            const float* in = img.row<float>(y0);
+            if constexpr (kernels::x86) {
+                if ((c == 1 || c == 2 || c == 4) && kernels::avx512::available())
+                    return kernels::avx512::totals_f32(in, n, y1 - y0, tot, n, offset, c), true;
+                if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available())
+                    return kernels::avx2::totals_f32(in, n, y1 - y0, tot, n, offset, c), true;
+            }
+            kernels::float_totals(in, n, y1 - y0, tot, n, offset, c);
             return true;
         }
         return false;
@@ -194,7 +198,7 @@ struct FloatKernel {
         for (std::size_t i = 0; i < n; ++i) tot[i] += double(in[i]) - offset_row[i];
     }
     void rows(const In* in, const double* prev, double* acc, Word* out, int w, int c, double* mx, double* abs) const {
-        if constexpr (std::is_same_v<In, float>) {
+        if constexpr (kernels::x86 && std::is_same_v<In, float>) {
             if (c == 1 && kernels::avx2::available())
                 return kernels::avx2::row_f32_c1(in, prev, acc, out, w, offset[0], mx, abs);
             if (c == 4 && kernels::avx512::available())

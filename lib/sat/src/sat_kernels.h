@@ -188,6 +188,14 @@ void float_row_any(const In* in, const double* prev, double* acc, Word* out, int
         }
 }
 
+// The AVX2 and AVX-512 twins exist on x86-64 only; elsewhere the scalar twins run (arm64's
+// compiler vectorises them for NEON) and callers drop the calls with if constexpr (x86).
+#if defined(__x86_64__)
+inline constexpr bool x86 = true;
+#else
+inline constexpr bool x86 = false;
+#endif
+
 namespace avx2 {
 bool available();  // the CPU has AVX2 (checked once), and PARVO_NO_SIMD is not set
 void totals_u8_u32(const std::uint8_t* in, std::size_t stride, int rows, std::uint32_t* tot, std::size_t n);

@@ -376,12 +376,16 @@ template <class Cell> double reference(const Lattice& L, double x, double y, dou
             case NoiseType::gradient: return batch<GradientCell>(L, x, y, z, n, out);                \
         }                                                                                            \
     }
+#if defined(__x86_64__)
 PARVO_NOISE_DISPATCH(batch_avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))))
 PARVO_NOISE_DISPATCH(batch_avx2, __attribute__((target("avx2"))))
+#endif
+// Elsewhere (arm64) only the baseline, which the compiler vectorises for NEON.
 PARVO_NOISE_DISPATCH(batch_base, )
 #undef PARVO_NOISE_DISPATCH
 
 // PARVO_NO_SIMD and PARVO_NO_AVX512 force the narrower paths (tests).
+#if defined(__x86_64__)
 bool avx2_available() {
     static const bool yes = __builtin_cpu_supports("avx2") && !std::getenv("PARVO_NO_SIMD");
     return yes;
@@ -393,6 +397,10 @@ bool avx512_available() {
                             __builtin_cpu_supports("avx512bw") && !std::getenv("PARVO_NO_AVX512");
     return yes;
 }
+#else
+bool avx2_available() { return false; }
+bool avx512_available() { return false; }
+#endif
 
 }  // namespace
 
@@ -413,8 +421,10 @@ bool noise_simd(bool allow) {
 void noise(NoiseType type, const Lattice& l, const double* x, const double* y, const double* z, std::size_t n,
            float* out) {
     switch (detail::simd_level()) {
+#if defined(__x86_64__)
         case 2: return detail::batch_avx512(type, l, x, y, z, n, out);
         case 1: return detail::batch_avx2(type, l, x, y, z, n, out);
+#endif
         default: return detail::batch_base(type, l, x, y, z, n, out);
     }
 }

@@ -203,8 +203,10 @@ PARVO_SOLID_INLINE void values_body(const Sums& c, const double* x, const double
                    float* out, const double* fp) {                                                         \
         values_body(c, x, y, z, n, f, out, fp);                                                           \
     }
+#if defined(__x86_64__)
 PARVO_SOLID_DISPATCH(values_avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))))
 PARVO_SOLID_DISPATCH(values_avx2, __attribute__((target("avx2"))))
+#endif
 PARVO_SOLID_DISPATCH(values_base, )
 #undef PARVO_SOLID_DISPATCH
 
@@ -214,8 +216,10 @@ void SolidSampler::values(const double* x, const double* y, const double* z, std
                           float* out, const double* footprints) const {
     const Sums c{&s_, &oct_, norm_, mean_abs_, k_, axis_};
     switch (detail::simd_level()) {
+#if defined(__x86_64__)
         case 2: return values_avx512(c, x, y, z, n, footprint, out, footprints);
         case 1: return values_avx2(c, x, y, z, n, footprint, out, footprints);
+#endif
         default: return values_base(c, x, y, z, n, footprint, out, footprints);
     }
 }

@@ -172,8 +172,10 @@ inline __attribute__((always_inline)) void apply_body(const Prepared& p, const f
             case RampInterp::bspline: return apply_body<RampInterp::bspline>(p, v, n, rgb);           \
         }                                                                                             \
     }
+#if defined(__x86_64__)
 PARVO_RAMP_DISPATCH(apply_avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))))
 PARVO_RAMP_DISPATCH(apply_avx2, __attribute__((target("avx2"))))
+#endif
 PARVO_RAMP_DISPATCH(apply_base, )
 #undef PARVO_RAMP_DISPATCH
 
@@ -192,8 +194,10 @@ void ColorRamp::apply(const float* v, std::size_t n, float* rgb) const {
         return;
     }
     switch (detail::simd_level()) {
+#if defined(__x86_64__)
         case 2: return apply_avx512(p, interp, v, n, rgb);
         case 1: return apply_avx2(p, interp, v, n, rgb);
+#endif
         default: return apply_base(p, interp, v, n, rgb);
     }
 }

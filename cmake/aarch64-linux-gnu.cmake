@@ -1,0 +1,14 @@
+# Cross build for arm64 Linux on a Debian x86-64 host (scripts/test --cross arm64): Debian's
+# g++-aarch64-linux-gnu against the multiarch arm64 -dev packages (headers in /usr/include,
+# libraries and CMake configs in /usr/lib/aarch64-linux-gnu). Programs run under qemu-user with
+# -L / : the multiarch arm64 libc lives in the host root; -L /usr/aarch64-linux-gnu would mix
+# that toolchain's libc with the multiarch libraries and hang.
+set(CMAKE_SYSTEM_NAME Linux)
+set(CMAKE_SYSTEM_PROCESSOR aarch64)
+set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
+set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
+set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64 -L /)
+# Only the arm64 directories for libraries; headers and header-only configs are shared.
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(PKG_CONFIG_EXECUTABLE aarch64-linux-gnu-pkg-config CACHE FILEPATH "")
