@@ -56,20 +56,26 @@ foreach(cases IN ITEMS plain corpus)
 endforeach()
 
 # The summed-area table builder picks AVX-512, AVX2 or scalar kernels at run time: its tests
-# run again on the kernels of a machine without AVX-512 and of one without AVX2.
-foreach(path NO_AVX512 NO_SIMD)
-  add_test(NAME sat_kernels.${path} COMMAND parvo_tests "[sat]")
+# run again on the kernels of a machine without AVX-512 and of one without AVX2. (arm64 has
+# no AVX-512 variant: only NO_SIMD there, which turns NEON off.)
+set(parvo_simd_variants NO_SIMD)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(parvo_simd_variants NO_AVX512 NO_SIMD)
+endif()
+foreach(path ${parvo_simd_variants})
+  add_test(NAME sat_kernels.${path} COMMAND parvo_tests "[sat]${parvo_not_oiio}")
   set_tests_properties(sat_kernels.${path} PROPERTIES LABELS unit
     ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/sat_kernels.${path}")
 endforeach()
 # So does the resampler (AVX2 horizontal taps and half conversion, or scalar loops).
-add_test(NAME pyramid_kernels.NO_SIMD COMMAND parvo_tests "[pyramid]")
+add_test(NAME pyramid_kernels.NO_SIMD COMMAND parvo_tests "[pyramid]${parvo_not_oiio}")
 set_tests_properties(pyramid_kernels.NO_SIMD PROPERTIES LABELS unit
   ENVIRONMENT "PARVO_NO_SIMD=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/pyramid_kernels.NO_SIMD")
 # So do the noise kernels, solid sums and colour ramps (AVX-512, AVX2 or baseline; the known-
 # answer fingerprints pin each) and the fused 3×3 normal rows (checked against the generic loop).
-foreach(path NO_AVX512 NO_SIMD)
-  add_test(NAME solid_kernels.${path} COMMAND parvo_tests "[noise],[solid],[ramp],[normal_kernels]")
+foreach(path ${parvo_simd_variants})
+  add_test(NAME solid_kernels.${path} COMMAND parvo_tests
+    "[noise]${parvo_not_oiio},[solid]${parvo_not_oiio},[ramp]${parvo_not_oiio},[normal_kernels]${parvo_not_oiio}")
   set_tests_properties(solid_kernels.${path} PROPERTIES LABELS unit
     ENVIRONMENT "PARVO_${path}=1;PARVO_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/solid_kernels.${path}")
 endforeach()

@@ -60,7 +60,7 @@ std::vector<std::pair<std::string, std::string>> good_files(const fs::path& dir)
 
 }  // namespace
 
-TEST_CASE("every truncation of a PNG, JPEG, TIFF, OpenEXR or HDR file is an error naming it", "[io][corrupt]") {
+TEST_CASE("every truncation of a PNG, JPEG, TIFF, OpenEXR or HDR file is an error naming it", "[io][corrupt][oiio]") {
     const auto dir = test::temp_dir("corrupt_truncated");
     for (const auto& [path, bytes] : good_files(dir)) {
         const std::string ext = file_extension(path);
@@ -80,7 +80,7 @@ TEST_CASE("every truncation of a PNG, JPEG, TIFF, OpenEXR or HDR file is an erro
     }
 }
 
-TEST_CASE("bit flips anywhere end in an error naming the file or an ordinary image", "[io][corrupt]") {
+TEST_CASE("bit flips anywhere end in an error naming the file or an ordinary image", "[io][corrupt][oiio]") {
     const auto dir = test::temp_dir("corrupt_flipped");
     std::mt19937 rng(12345);
     for (const auto& [path, bytes] : good_files(dir)) {

@@ -133,7 +133,7 @@ void require_same_as_oiio(const std::string& path, bool keep_storage = true) {
 
 }  // namespace
 
-TEST_CASE("PNG: plain files are read without OIIO, exactly as OIIO reads them", "[io][png]") {
+TEST_CASE("PNG: plain files are read without OIIO, exactly as OIIO reads them", "[io][png][oiio]") {
     const auto dir = test::temp_dir("png_read");
     for (int depth : {8, 16})
         for (int channels = 1; channels <= 4; ++channels)
@@ -158,7 +158,7 @@ TEST_CASE("PNG: plain files are read without OIIO, exactly as OIIO reads them", 
             }
 }
 
-TEST_CASE("PNG: sRGB, oFFs and text chunks give OIIO's spec and metadata", "[io][png]") {
+TEST_CASE("PNG: sRGB, oFFs and text chunks give OIIO's spec and metadata", "[io][png][oiio]") {
     const auto dir = test::temp_dir("png_chunks");
     const std::string path = (dir / "c.png").string();
     Png p = random_png(13, 5, 4, 8, 7);
@@ -195,7 +195,7 @@ TEST_CASE("PNG: sRGB, oFFs and text chunks give OIIO's spec and metadata", "[io]
     }
 }
 
-TEST_CASE("PNG: gamma and resolution chunks read as OIIO reads them", "[io][png]") {
+TEST_CASE("PNG: gamma and resolution chunks read as OIIO reads them", "[io][png][oiio]") {
     const auto dir = test::temp_dir("png_gamma");
     const std::string path = (dir / "g.png").string();
     const std::string srgb = chunk("sRGB", std::string(1, '\3')), chrm = chunk("cHRM", std::string(32, '\1'));
@@ -248,7 +248,7 @@ TEST_CASE("PNG: damaged files get OIIO's error", "[io][png]") {
     }
 }
 
-TEST_CASE("PNG: files OIIO writes are read on the fast path", "[io][png]") {
+TEST_CASE("PNG: files OIIO writes are read on the fast path", "[io][png][oiio]") {
     const auto dir = test::temp_dir("png_oiio_written");
     for (int c : {1, 2, 3, 4})
         for (DataType t : {DataType::uint8, DataType::uint16}) {

@@ -136,7 +136,7 @@ float just_below_half(float max) {
 
 }  // namespace
 
-TEST_CASE("png writer: both readers read back the pixels written, from one valid zlib stream", "[io][png_write]") {
+TEST_CASE("png writer: both readers read back the pixels written, from one valid zlib stream", "[io][png_write][oiio]") {
     const auto dir = test::temp_dir("png_write_round");
     const std::string path = (dir / "r.png").string();
     for (DataType t : {DataType::uint8, DataType::uint16})
@@ -156,7 +156,7 @@ TEST_CASE("png writer: both readers read back the pixels written, from one valid
             }
 }
 
-TEST_CASE("png writer: every storage type becomes the samples OIIO's writer makes", "[io][png_write]") {
+TEST_CASE("png writer: every storage type becomes the samples OIIO's writer makes", "[io][png_write][oiio]") {
     const auto dir = test::temp_dir("png_write_convert");
     const std::string ours = (dir / "ours.png").string(), theirs = (dir / "oiio.png").string();
     const float specials[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
@@ -186,7 +186,7 @@ TEST_CASE("png writer: every storage type becomes the samples OIIO's writer make
                 }
 }
 
-TEST_CASE("png writer: the chunks before the pixels are OIIO's, so both readers see its spec", "[io][png_write]") {
+TEST_CASE("png writer: the chunks before the pixels are OIIO's, so both readers see its spec", "[io][png_write][oiio]") {
     const auto dir = test::temp_dir("png_write_chunks");
     const std::string ours = (dir / "ours.png").string(), theirs = (dir / "oiio.png").string();
     const std::vector<std::map<std::string, std::string>> metas = {
@@ -224,7 +224,7 @@ TEST_CASE("png writer: the chunks before the pixels are OIIO's, so both readers 
         }
 }
 
-TEST_CASE("png writer: what only OIIO maps is written by OIIO, byte for byte", "[io][png_write]") {
+TEST_CASE("png writer: what only OIIO maps is written by OIIO, byte for byte", "[io][png_write][oiio]") {
     const auto dir = test::temp_dir("png_write_fallback");
     const std::string ours = (dir / "ours.png").string(), theirs = (dir / "oiio.png").string();
     for (const auto& [k, v] : std::map<std::string, std::string>{{"XResolution", "72"},
@@ -276,7 +276,7 @@ TEST_CASE("png writer: compression levels, stored blocks and unknown names", "[i
     CHECK_THROWS_AS(write_image(path, img, bad), UsageError);
 }
 
-TEST_CASE("png writer: standard output gets the file", "[io][png_write]") {
+TEST_CASE("png writer: standard output gets the file", "[io][png_write][oiio]") {
     const auto dir = test::temp_dir("png_write_stdout");
     const std::string path = (dir / "out.png").string();
     const Image img = plain_image(45, 33, 4, DataType::uint8, 9);

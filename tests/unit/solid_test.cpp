@@ -339,7 +339,7 @@ TEST_CASE("an OBJ mesh carves like its UV layout says - padding and alpha", "[so
     CHECK_THROWS_AS(read_obj((dir / "missing.obj").string()), Error);
 }
 
-TEST_CASE("volumes: OpenVDB written, read back through OpenImageIO - image stacks", "[solid][bake]") {
+TEST_CASE("volumes: OpenVDB written, read back through OpenImageIO - image stacks", "[solid][bake][oiio]") {
     const auto dir = test::temp_dir("solid_volume");
     Solid s;
     s.pattern = Pattern::marble;

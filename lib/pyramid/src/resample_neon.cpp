@@ -50,18 +50,8 @@ void outputs(const float* in, const HorizontalTaps& h, int x, float* out, float*
     }
 }
 
-template <int NC>
-void row(const float* in, const HorizontalTaps& h, int mw, float* out, float* lo, float* hi) {
-    int x = 0;
-    for (; x + 4 <= mw; x += 4) outputs<NC, 4>(in, h, x, out, lo, hi);
-    for (; x < mw; ++x) outputs<NC, 1>(in, h, x, out, lo, hi);
-}
-
 }  // namespace
 
-void filter_row_f32(const float* in, int nc, const HorizontalTaps& h, int mw, float* out, float* lo, float* hi) {
-    if (nc == 3) row<3>(in, h, mw, out, lo, hi);
-    else row<4>(in, h, mw, out, lo, hi);
-}
-
 }  // namespace parvo::detail::simd
+
+#include "resample_row.h"
