@@ -148,7 +148,7 @@ std::string format_named(const std::string& ext, const std::string& shown) {
     if (ext == "exr" || ext == "sxr" || ext == "mxr") return "openexr";
     if (ext == "png") return "png";
     if (ext == "tif" || ext == "tiff" || ext == "tx" || ext == "env" || ext == "sm" || ext == "vsm") return "tiff";
-    return detail::oiio(shown, "." + ext).format_for_extension(ext);
+    return detail::oiio(shown, "the ." + ext + " format").format_for_extension(ext);
 }
 
 // Every guard that needs no decoder: a readable regular file whose contents and name agree on a
@@ -229,7 +229,8 @@ ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
     if (format == "tiff" && own_tiff())
         if (auto info = tiff_call(source.shown(), [&] { return detail::probe_tiff(source.path(), source.shown(), opt); }))
             return *info;
-    return detail::oiio(source.shown(), format).probe(source.path(), source.shown(), format, opt);
+    const auto& plugin = detail::oiio(source.shown(), fmt::format("reading this {} file", format));
+    return plugin.probe(source.path(), source.shown(), format, opt);
 }
 
 Image read_image(const std::string& path, const ReadOptions& opt) {
@@ -246,7 +247,7 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     if (format == "tiff" && own_tiff())
         if (auto img = tiff_call(shown, [&] { return detail::read_tiff(source.path(), shown, opt); }))
             return std::move(*img);
-    return detail::oiio(shown, format).read(source.path(), shown, format, opt);
+    return detail::oiio(shown, fmt::format("reading this {} file", format)).read(source.path(), shown, format, opt);
 }
 
 void write_image_into(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
@@ -262,7 +263,8 @@ void write_image_into(const std::string& file, const std::string& shown, const I
 void write_tiled_oiio(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
                       bool first_is_level0, Rounding rounding, const Attributes& attrs, const std::string& avg,
                       const TiledOptions& o) {
-    detail::oiio(shown, fmt::format(".{}", file_extension(shown))).write_mip(file, shown, levels, first_is_level0, rounding, attrs, avg, o);
+    const auto& plugin = detail::oiio(shown, fmt::format("writing this .{} pyramid", file_extension(shown)));
+    plugin.write_mip(file, shown, levels, first_is_level0, rounding, attrs, avg, o);
 }
 
 std::string output_compression(const std::string& dest, const std::string& ext, const std::string& asked) {

@@ -12,10 +12,10 @@ void write_vdb(const std::string& path, const Volume& v, const std::string& grid
     if (v.channels != 1 && v.channels != 3)
         throw Error(path, fmt::format("OpenVDB output takes 1 or 3 channels, not {}", v.channels));
     AtomicOutput out(path, "vdb");
-    detail::oiio(path, "OpenVDB").write_vdb(out.path(), path, v, grid_name);
+    detail::oiio(path, "writing OpenVDB").write_vdb(out.path(), path, v, grid_name);
     out.commit();
 }
 
-Volume read_vdb(const std::string& path) { return detail::oiio(path, "OpenVDB").read_vdb(path); }
+Volume read_vdb(const std::string& path) { return detail::oiio(path, "reading OpenVDB").read_vdb(path); }
 
 }  // namespace parvo

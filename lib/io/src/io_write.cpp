@@ -89,7 +89,7 @@ bool nearly_full(const std::string& file) {
 void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
     const std::string no_space = std::strerror(ENOSPC);
     try {
-        oiio(shown, fmt::format(".{}", file_extension(shown))).write(file, shown, img, opt);
+        oiio(shown, fmt::format("writing this image as .{}", file_extension(shown))).write(file, shown, img, opt);
         // Writers without the checked proxy may have lost a short write silently: on a nearly
         // full file system, read the result back before trusting it.
         if (nearly_full(file)) {

@@ -66,10 +66,10 @@ const OiioPlugin& oiio(const std::string&, const std::string&) {
     return *plugin;
 }
 #else
-const OiioPlugin& oiio(const std::string& file, const std::string& format) {
-    throw Error(file, fmt::format("{} is read and written through OpenImageIO, which this build of parvo has not "
-                                  "(built with PARVO_OIIO=OFF: it handles OpenEXR, PNG and TIFF itself)",
-                                  format));
+const OiioPlugin& oiio(const std::string& file, const std::string& need) {
+    throw Error(file, fmt::format("{} needs OpenImageIO, which this build of parvo has not (built with "
+                                  "PARVO_OIIO=OFF: its own codecs take the common kinds of OpenEXR, PNG and TIFF)",
+                                  need));
 }
 #endif
 

@@ -40,10 +40,10 @@ struct OiioPlugin {
 
 inline constexpr int oiio_plugin_abi = 2;
 
-// The loaded plugin, to read or write `file` (as shown in messages) in `format` (OIIO's name, or
-// what the file is). Throws Error naming where it looked when it cannot be loaded, and in a build
-// without OpenImageIO (-DPARVO_OIIO=OFF) "FILE: FORMAT needs OpenImageIO, which this build has not".
-const OiioPlugin& oiio(const std::string& file, const std::string& format);
+// The loaded plugin, for `need` on `file` (as shown in messages): "reading this jpeg file",
+// "writing .jpg". Throws Error naming where it looked when it cannot be loaded, and in a build
+// without OpenImageIO (-DPARVO_OIIO=OFF) "FILE: NEED needs OpenImageIO, which this build ...".
+const OiioPlugin& oiio(const std::string& file, const std::string& need);
 
 }  // namespace parvo::detail
 
