@@ -23,10 +23,13 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 # GCC 12 reports -Wrestrict inside libstdc++ for "literal" + std::string&& at -O3 (GCC bug
 # 105329, a false positive fixed in GCC 13). The arm64 build turns it off so that its log shows
 # real warnings only; the native build still shows the one in image.cpp (turning it off there
-# would rebuild every object of every tree).
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
-   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  add_compile_options(-Wno-restrict)
+# would rebuild every object of every tree). -Wno-psabi: GCC's arm64 note that passing
+# std::pair<double, double> changed in GCC 10.1, moot when one compiler builds everything.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-psabi)
+  if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-restrict)
+  endif()
 endif()
 if(PARVO_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
