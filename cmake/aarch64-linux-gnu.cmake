@@ -9,6 +9,5 @@ set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
 set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
 set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
 set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64 -L /)
-# Only the arm64 directories for libraries; headers and header-only configs are shared.
-set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
-set(PKG_CONFIG_EXECUTABLE aarch64-linux-gnu-pkg-config CACHE FILEPATH "")
+# CMAKE_LIBRARY_ARCHITECTURE sends find_package and find_library to lib/aarch64-linux-gnu;
+# headers (/usr/include) and header-only packages' configs (/usr/share) are the host's.
