@@ -14,6 +14,7 @@
 
 namespace parvo::detail {
 
+#if PARVO_OIIO
 namespace {
 
 constexpr const char* plugin_name = "libparvo_oiio.so";
@@ -57,12 +58,19 @@ const OiioPlugin* load() {
 
 }  // namespace
 
-const OiioPlugin& oiio() {
+const OiioPlugin& oiio(const std::string&, const std::string&) {
     static std::mutex m;
     static const OiioPlugin* plugin = nullptr;
     std::lock_guard<std::mutex> lock(m);
     if (!plugin) plugin = load();  // a failure is retried on the next call
     return *plugin;
 }
+#else
+const OiioPlugin& oiio(const std::string& file, const std::string& need) {
+    throw Error(file, fmt::format("{} needs OpenImageIO, which this build of parvo has not (built with "
+                                  "PARVO_OIIO=OFF: its own codecs take the common kinds of OpenEXR, PNG and TIFF)",
+                                  need));
+}
+#endif
 
 }  // namespace parvo::detail
