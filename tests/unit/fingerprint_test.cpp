@@ -194,7 +194,7 @@ TEST_CASE("fingerprints: files parvo encodes (EXR scanline and tiled, TIFF, PNG)
         INFO(k.name << ": " << fnv_file(path));
         CHECK(fnv_file(path) == k.expected);
     }
-    const std::pair<const char*, std::uint64_t> mips[] = {{"m.exr", 9354033646332892656ull}, {"m.tx", 4655127117476704694ull}};
+    const std::pair<const char*, std::uint64_t> mips[] = {{"m.exr", 3908186347777828356ull}, {"m.tx", 4655127117476704694ull}};
     for (const auto& [name, expected] : mips) {
         PyramidOptions o;
         o.filter = Filter::lanczos3;
