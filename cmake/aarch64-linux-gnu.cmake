@@ -11,3 +11,5 @@ set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
 set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64 -L /)
 # CMAKE_LIBRARY_ARCHITECTURE sends find_package and find_library to lib/aarch64-linux-gnu;
 # headers (/usr/include) and header-only packages' configs (/usr/share) are the host's.
+# pkg-config (FindOpenSSL asks it first) would give the host's x86-64 libraries: arm64's .pc files.
+set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig)

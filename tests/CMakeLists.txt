@@ -142,14 +142,15 @@ endforeach()
 add_executable(parvo-read-check tools/parvo-read-check.cpp)
 target_link_libraries(parvo-read-check PRIVATE parvo_cli)
 set_target_properties(parvo-read-check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
-# TextureSystem's view of two texture files' levels (the OCIO comparison with maketx).
-add_executable(parvo-texsys-diff tools/parvo-texsys-diff.cpp)
-target_link_libraries(parvo-texsys-diff PRIVATE OpenImageIO::OpenImageIO)
-set_target_properties(parvo-texsys-diff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
-# OIIO's TextureSystem reading a texture, as renderers do (maketx_compare.sh).
-add_executable(parvo-texsys tools/parvo-texsys.cpp)
-target_link_libraries(parvo-texsys PRIVATE OpenImageIO::OpenImageIO)
-set_target_properties(parvo-texsys PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
+if(PARVO_OIIO)
+  # TextureSystem's view of two texture files' levels (the OCIO comparison with maketx).
+  add_executable(parvo-texsys-diff tools/parvo-texsys-diff.cpp)
+  target_link_libraries(parvo-texsys-diff PRIVATE OpenImageIO::OpenImageIO)
+  # OIIO's TextureSystem reading a texture, as renderers do (maketx_compare.sh).
+  add_executable(parvo-texsys tools/parvo-texsys.cpp)
+  target_link_libraries(parvo-texsys PRIVATE OpenImageIO::OpenImageIO)
+  set_target_properties(parvo-texsys-diff parvo-texsys PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools)
+endif()
 # 186 files x 4 tools, each a process loading ~260 shared libraries: ~150 s on 2 idle cores,
 # much more on a shared machine.
 set_tests_properties(corpus.damaged_corpus PROPERTIES TIMEOUT ${parvo_corpus_timeout})
