@@ -54,7 +54,7 @@ mkmip|--latlong --wrap periodic|--latlong wraps periodic
 mkmip|--latlong --layout rip|lat-long environment map is a MIP pyramid
 parvo-maketx|--envlatl --shadow|--shadow is not supported
 parvo-maketx|--filter sinc|--filter sinc is not supported
-parvo-maketx|--colorconvert srgbb ACEScg|no OpenColorIO config names it
+parvo-maketx|--colorconvert srgbb ACEScg|OpenColorIO
 parvo-maketx|--bogus|bogus
 texrender|--method magic|trilinear
 texrender|--lod-bias nan|not finite

@@ -101,7 +101,8 @@ TEST_CASE("build keys: every field counts, the thread count does not exist", "[b
     CHECK_THROWS_AS(file_checksum((d / "missing").string()), Error);
 }
 
-TEST_CASE("build keys: recorded in EXR, PNG and TIFF outputs, not passed on", "[batch]") {
+// [oiio]: parvo's own PNG reader leaves a PNG with text chunks to OpenImageIO.
+TEST_CASE("build keys: recorded in EXR, PNG and TIFF outputs, not passed on", "[batch][oiio]") {
     const fs::path d = test::temp_dir("batch_stamp");
     Image img(4, 3, 3, DataType::uint8);
     img.spec().metadata["ImageDescription"] = "hello parvo:build_key=old";
