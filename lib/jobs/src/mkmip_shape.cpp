@@ -31,6 +31,11 @@ struct Stats {
             finite[c] += o.finite[c];
         monochrome = monochrome && o.monochrome;
     }
+    std::vector<double> mean() const {  // of the finite values; 0 for a channel without one
+        std::vector<double> m(sum.size(), 0.0);
+        for (std::size_t c = 0; c < m.size(); ++c) m[c] = finite[c] ? sum[c] / double(finite[c]) : 0.0;
+        return m;
+    }
 };
 
 Stats pixel_stats(const Image& img) {
@@ -114,8 +119,7 @@ Json shape_source(Image& src, const ShapeOptions& o, int tile_w, int tile_h, std
                   std::vector<double>& constant) {
     const Stats st = pixel_stats(src);
     const int nc = src.channels();
-    average.resize(std::size_t(nc));
-    for (int c = 0; c < nc; ++c) average[c] = st.finite[c] ? st.sum[c] / double(st.finite[c]) : 0.0;
+    average = st.mean();
     Json j = {{"constant", false}, {"opaque", false}, {"monochrome", false}};
     constant.clear();
     if (st.min == st.max && whole_window(src)) {
@@ -156,6 +160,12 @@ Json shape_source(Image& src, const ShapeOptions& o, int tile_w, int tile_h, std
     return j;
 }
 
+// What maketx hashes after the pixels: the filter's name and a space, then its other words.
+std::string fingerprint_words(const MakeTextureOptions& o) {
+    if (o.fingerprint_extra) return *o.fingerprint_extra;
+    return std::string(to_string(o.pyramid.filter)) + " " + (o.pyramid.highlight_compress ? "highlightcomp=1 " : "");
+}
+
 }  // namespace
 
 Json prepare_source(Image& src, const MakeTextureOptions& o) {
@@ -172,11 +182,8 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
         if (fixed) src = std::move(repaired);
     }
     if (o.fingerprint) {
-        const std::string extra = o.fingerprint_extra ? *o.fingerprint_extra
-                                                      : std::string(to_string(o.pyramid.filter)) + " " +
-                                                            (o.pyramid.highlight_compress ? "highlightcomp=1 " : "");
         Stopwatch sw;
-        md["oiio:SHA-1"] = pixel_fingerprint(src, extra);
+        md["oiio:SHA-1"] = pixel_fingerprint(src, fingerprint_words(o));
         j["fingerprint_seconds"] = sw.seconds();
         j["fingerprint"] = md["oiio:SHA-1"];
     }
@@ -192,19 +199,14 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
 void restate_hints(Image& level0, const MakeTextureOptions& o) {
     if (!o.color || o.color.data() || o.color.from == o.color.to) return;
     const Stats st = pixel_stats(level0);
-    std::vector<double> average(st.sum.size(), 0.0);
-    bool constant = true;
-    for (std::size_t c = 0; c < average.size(); ++c) {
-        if (st.finite[c]) average[c] = st.sum[c] / double(st.finite[c]);
-        constant = constant && st.min[c] == st.max[c];
-    }
+    const bool constant = st.min == st.max;
     auto& md = level0.spec().metadata;
-    md["oiio:AverageColor"] = join(average);
+    md["oiio:AverageColor"] = join(st.mean());
     if (md.count("oiio:ConstantColor")) md["oiio:ConstantColor"] = join(st.min);
     if (!constant) md.erase("oiio:ConstantColor");
     if (md.count("oiio:SHA-1"))
-        md["oiio:SHA-1"] = pixel_fingerprint(level0, std::string(to_string(o.pyramid.filter)) + " colorconvert " +
-                                                         o.color.from + " " + o.color.to + " ");
+        md["oiio:SHA-1"] = pixel_fingerprint(level0, fingerprint_words(o) + "colorconvert " + o.color.from + " " +
+                                                         o.color.to + " ");
 }
 
 }  // namespace parvo
