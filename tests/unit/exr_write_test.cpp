@@ -268,8 +268,7 @@ TEST_CASE("exr writer: the header attributes OIIO writes from the metadata", "[i
             write_with(theirs, img, true);
             check_same_files(ours, theirs, !dated);
             const auto back = read_image(ours).spec().metadata;
-            REQUIRE(back.count("capDate"));
-            if (!dated) CHECK(back.at("capDate").size() == 19);  // "YYYY:MM:DD HH:MM:SS", now
+            CHECK(back.count("capDate") == (dated ? 1u : 0u));  // no stamp of now: same input, same bytes
         }
 }
 

@@ -40,18 +40,15 @@ std::uint64_t fnv_pyramid(const Pyramid& p) {
     return h;
 }
 
-// A file's bytes, with the time in an EXR capDate attribute (summed-area tables carry one) zeroed.
+// A file's bytes (parvo's writers stamp no time, so they are the same every run).
 std::uint64_t fnv_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     REQUIRE(!bytes.empty());
-    const std::string tag("capDate\0string\0", 15);
-    if (const std::size_t at = bytes.find(tag); at != std::string::npos && at + 15 + 4 + 19 <= bytes.size())
-        std::fill_n(bytes.begin() + std::ptrdiff_t(at + 15 + 4), 19, '\0');
     return fnv(bytes.data(), bytes.size());
 }
 
-// A random image with a fixed DateTime (TIFF writers stamp the time when none is given).
+// A random image with a DateTime, as users' files often carry one (it is written through).
 Image stamped(int w, int h, int c, DataType t, unsigned seed) {
     Image img = test::random_image(w, h, c, t, seed);
     img.spec().metadata["DateTime"] = "2026:12:24 12:00:00";
@@ -111,9 +108,9 @@ TEST_CASE("fingerprints: summed-area tables (8-bit exact, float, order 2)", "[fi
         DataType t;
         int order;
         std::uint64_t expected;
-    } cases[] = {{1, DataType::uint8, 1, 16636098401145992070ull},   {4, DataType::uint8, 1, 11138034480361007330ull},
-                 {1, DataType::float32, 1, 7677691585772765819ull}, {4, DataType::float32, 1, 8866733751652990568ull},
-                 {2, DataType::float32, 1, 3646555902024124906ull}, {3, DataType::half, 2, 3033671787361410162ull}};
+    } cases[] = {{1, DataType::uint8, 1, 15349282943214459546ull},   {4, DataType::uint8, 1, 5659677649867679062ull},
+                 {1, DataType::float32, 1, 472800794000895411ull}, {4, DataType::float32, 1, 3197794063585619028ull},
+                 {2, DataType::float32, 1, 18202725247192866322ull}, {3, DataType::half, 2, 8921095253202431466ull}};
     int i = 0;
     for (const Case& k : cases) {
         SatOptions o;
@@ -178,9 +175,9 @@ TEST_CASE("fingerprints: files parvo encodes (EXR scanline and tiled, TIFF, PNG)
         DataType t;
         const char* compression;
         std::uint64_t expected;
-    } cases[] = {{"a.exr", 4, DataType::half, "zip", 13831752215026003849ull},
-                 {"b.exr", 3, DataType::float32, "zips", 16863266269716544726ull},
-                 {"c.exr", 1, DataType::float32, "zip:9", 902836141855434686ull},
+    } cases[] = {{"a.exr", 4, DataType::half, "zip", 17377551663204863361ull},
+                 {"b.exr", 3, DataType::float32, "zips", 183596147990828926ull},
+                 {"c.exr", 1, DataType::float32, "zip:9", 8834947364188668882ull},
                  {"d.tif", 3, DataType::uint8, "zip", 1677913156073040471ull},
                  {"e.tif", 4, DataType::uint16, "zip", 1125706149393744844ull},
                  {"f.tif", 1, DataType::float32, "zip", 8072681883646350393ull},

@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
-#include <ctime>
 #include <optional>
 #include <set>
 
@@ -73,31 +72,20 @@ std::optional<std::string> exr_name_for(const std::string& k) {
     return std::nullopt;  // a prefix OIIO drops only if it names one of its plugins
 }
 
-// "YYYY:MM:DD HH:MM:SS" local time, the capDate OIIO adds when there is no DateTime.
-std::string now_stamp() {
-    const std::time_t t = std::time(nullptr);
-    std::tm tm{};
-    localtime_r(&t, &tm);
-    return fmt::format("{:4d}:{:02d}:{:02d} {:02d}:{:02d}:{:02d}", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
-                       tm.tm_hour, tm.tm_min, tm.tm_sec);
-}
-
 // The string attributes OIIO's EXR writer puts in the header for write_oiio's spec of `s`
 // (which leaves out "compression" and "oiio:*" and adds colour space and alpha flags OIIO then
 // drops); a later key mapping to the same name wins, as in its header. nullopt: OIIO decides.
+// Unlike OIIO, no capDate of now when there is no DateTime: the same input gives the same bytes.
 std::optional<std::map<std::string, std::string>> header_attributes(const ImageSpec& s) {
     std::map<std::string, std::string> out;
     std::set<std::string> seen;
-    bool dated = false;
     for (const auto& [k, v] : s.metadata) {
         if (k == "compression" || k.rfind("oiio:", 0) == 0 || k.empty()) continue;
         if (!seen.insert(lower(k)).second) return std::nullopt;  // OIIO's spec keeps one of "Key", "key"
         const auto name = exr_name_for(k);
         if (!name) return std::nullopt;
-        dated |= lower(k) == "datetime";
         if (!name->empty()) out[*name] = v.c_str();  // a C string there too
     }
-    if (!dated) out["capDate"] = now_stamp();
     return out;
 }
 

@@ -23,7 +23,6 @@
 #include <cerrno>
 #include <cstdarg>
 #include <cstring>
-#include <ctime>
 #include <memory>
 
 namespace parvo::detail {
@@ -96,14 +95,6 @@ ttag_t string_tag(const std::string& k) {
     return 0;
 }
 
-std::string local_datetime() {  // what OIIO stamps when no DateTime is given
-    const std::time_t now = std::time(nullptr);
-    std::tm t{};
-    localtime_r(&now, &t);
-    return fmt::format("{:04}:{:02}:{:02} {:02}:{:02}:{:02}", t.tm_year + 1900, t.tm_mon + 1, t.tm_mday, t.tm_hour,
-                       t.tm_min, t.tm_sec);
-}
-
 // Rows per strip of a plain (untiled) file: OIIO's, so the file is the one its writer makes.
 constexpr int kStripRows = 32;
 
@@ -156,7 +147,6 @@ void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, c
         TIFFSetField(t, TIFFTAG_EXTRASAMPLES, uint16_t(extra.size()), extra.data());
     }
     TIFFSetField(t, TIFFTAG_PLANARCONFIG, uint16_t(PLANARCONFIG_CONTIG));
-    if (!attrs.count("DateTime")) TIFFSetField(t, TIFFTAG_DATETIME, local_datetime().c_str());
     for (const auto& [k, v] : attrs) {
         if (const ttag_t tag = string_tag(k)) {
             TIFFSetField(t, tag, v.c_str());
