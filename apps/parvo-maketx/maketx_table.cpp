@@ -55,7 +55,8 @@ const std::vector<Row>& rows() {
          [](F&, Said& s, const Args& a) { s.filter = a[0]; }},
         {"--hicomp", 0, "--highlight-compression with filters other than box (maketx's box ignores it)",
          [](F&, Said& s, const Args&) { s.hicomp = true; }},
-        {"--sharpen", 1, "sharpening is not implemented in parvo yet", {}},
+        {"--sharpen", 1, "--sharpen A: parvo's mask of each level at its own scale (maketx's sharpens each step's input)",
+         [](F&, Said& s, const Args& a) { s.sharpen = a[0]; }},
         {"--nomipmap", 0, "--coarsest 0 (TIFF only: parvo's OpenEXR files hold the whole chain)",
          [](F&, Said& s, const Args&) { s.nomipmap = true; }},
         {"--checknan", 0, "the default: mkmip refuses non-finite pixels unless --fixnan repairs them first",
@@ -154,7 +155,14 @@ void resolve(const Said& s, cli::MkmipFront& f) {
         throw UsageError("maketx option " + all);
     }
     f.o.pyramid.filter = filter_for(s.filter);
-    // maketx's words, so equal pixels give maketx's fingerprint.
+    if (!s.sharpen.empty()) {  // checked as mkmip's --sharpen
+        char* end = nullptr;
+        const float a = std::strtof(s.sharpen.c_str(), &end);
+        if (end == s.sharpen.c_str() || *end || !(a >= 0 && a <= 100))
+            throw UsageError("maketx option --sharpen " + s.sharpen + ": parvo sharpens by an amount in [0, 100]");
+        f.o.pyramid.sharpen = a;
+    }
+    // maketx's words, so equal pixels give maketx's fingerprint (run_mkmip adds parvo's sharpening).
     f.o.fingerprint_extra = s.filter + " " + (s.hicomp ? "highlightcomp=1 " : "");
     f.o.pyramid.highlight_compress = s.hicomp && s.filter != "box";
     f.o.software = std::string("maketx-compatible parvo-maketx ") + version_string();

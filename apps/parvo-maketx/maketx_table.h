@@ -11,7 +11,7 @@ namespace parvo::maketx {
 // What the maketx command line said, as maketx resolves it after parsing (--swrap after --wrap,
 // --oiio over --tile, and so on).
 struct Said {
-    std::string wrap = "black", swrap, twrap, filter = "box", type, format;
+    std::string wrap = "black", swrap, twrap, filter = "box", type, format, sharpen;
     int tile_w = 0, tile_h = 0;
     bool oiio = false, nomipmap = false, hicomp = false;
     std::vector<std::string> refused;  // "OPTION is not supported: why"

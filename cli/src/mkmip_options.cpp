@@ -57,6 +57,11 @@ void add_io_options(CLI::App& app, MkmipFront& f) {
     app.add_flag("--highlight-compression", o.pyramid.highlight_compress,
                  "Filter range-compressed values and expand each level (maketx --hicomp): HDR highlights "
                  "neither dominate averages nor ring");
+    app.add_option("--sharpen", o.pyramid.sharpen,
+                   "Unsharp-mask each level after filtering, at its own texel scale: v + A (v - G*v), G a 3x3 "
+                   "Gaussian (0: none)")
+        ->type_name("A")
+        ->check(finite_range(0, 100));
     app.add_flag("--allow-negative", o.pyramid.allow_negative,
                  "Keep negative-lobe overshoot (lanczos3, kaiser, mitchell) instead of clamping to the local range");
     app.add_option("--coverage", f.coverage, "Preserve alpha-test coverage at this alpha threshold per level")

@@ -85,7 +85,9 @@ Json rip_levels_json(const RipMap& r, const Image& source, const PyramidOptions&
             Json j = {{"lx", lx}, {"ly", ly}, {"width", lv.width()}, {"height", lv.height()},
                       {"seconds", r.seconds[std::size_t(ly) * r.nx + lx]}};
             if (measure) {
-                const auto ref = resample_reference(source, lv.width(), lv.height(), po);
+                PyramidOptions ro = po;
+                if (lx == 0 && ly == 0) ro.sharpen = 0;  // the source
+                const auto ref = resample_reference(source, lv.width(), lv.height(), ro);
                 j["error"] = to_json(color_level_error(o.color, lv, ref));
                 Image ol = other.at(lx, ly);
                 if (o.color) from_working(o.color, ol, lv.storage());  // stored as the output is
@@ -125,6 +127,7 @@ PyramidOptions level_options(const Image& src, const std::string& output, const 
 Pyramid build_latlong(Image&& src, const PyramidOptions& po, bool border) {
     PyramidOptions q = po;
     q.storage = DataType::float32, q.keep_level0 = false;
+    q.sharpen = 0;  // the mask works on the unweighted level
     Pyramid p = build_mip(latlong_weighted(src), q);
     const DataType st = po.storage ? *po.storage : src.storage();
     for (std::size_t k = 0; k < p.levels.size(); ++k) {
@@ -133,6 +136,11 @@ Pyramid build_latlong(Image&& src, const PyramidOptions& po, bool border) {
             continue;
         }
         latlong_unweight(p.levels[k]);
+        if (po.sharpen > 0) {
+            Stopwatch sw;
+            sharpen_level(p.levels[k].row<float>(0), p.levels[k].width(), p.levels[k].height(), p.levels[k].spec(), po);
+            p.sharpen_seconds += sw.seconds();
+        }
         if (border) latlong_border(p.levels[k]);
         if (st != DataType::float32) p.levels[k] = p.levels[k].converted(st);
     }
@@ -155,20 +163,31 @@ Pyramid build_levels(Image&& src, const PyramidOptions& po, const MakeTextureOpt
 // other construction timed and measured the same way, and o.compare_with's levels too.
 void measure_levels(const Pyramid& p, const Image& original, const PyramidOptions& po, const MakeTextureOptions& o,
                     Json& levels, Json& rep) {
-    PyramidOptions other = po;
+    PyramidOptions other = po, plain = po;
+    plain.sharpen = 0;  // level 0, and a lat-long map's levels before they are sharpened
     other.construction = cascades(po) ? Construction::direct : Construction::cascade;
     other.progress = nullptr;
+    if (o.latlong) other.sharpen = 0;  // sharpened once unweighted, as built
     Stopwatch so;
     Pyramid q = build_mip(original, other);
     const double other_s = so.seconds();
+    auto finish = [&](auto* px, int w, int h) { sharpen_level(px, w, h, original.spec(), po); };
     if (o.latlong)
-        for (Image& lv : q.levels) lv = lv.converted(DataType::float32), latlong_unweight(lv);
+        for (std::size_t k = 0; k < q.levels.size(); ++k) {
+            Image& lv = q.levels[k] = q.levels[k].converted(DataType::float32);
+            latlong_unweight(lv);
+            if (k > 0 || p.first_level > 0) finish(lv.row<float>(0), lv.width(), lv.height());
+        }
     Pyramid cmp;
     if (!o.compare_with.empty()) cmp = read_pyramid(o.compare_with);
     for (std::size_t k = 0; k < p.levels.size(); ++k) {
         const Image& lv = p.levels[k];
-        auto ref = resample_reference(original, lv.width(), lv.height(), po);
-        if (o.latlong) latlong_unweight(ref, lv.width(), lv.height(), lv.channels());
+        const bool source = k == 0 && p.first_level == 0;
+        auto ref = resample_reference(original, lv.width(), lv.height(), o.latlong || source ? plain : po);
+        if (o.latlong) {
+            latlong_unweight(ref, lv.width(), lv.height(), lv.channels());
+            if (!source) finish(ref.data(), lv.width(), lv.height());
+        }
         levels[k]["error"] = to_json(color_level_error(o.color, lv, ref));
         Image other_level = q.levels[k];
         if (o.color) from_working(o.color, other_level, lv.storage());  // stored as the output is
@@ -218,7 +237,7 @@ void place_in_chain(Pyramid& p, const std::array<int, 2>& full, const std::strin
 }
 
 struct Timed {
-    double build_s = 0, write_s = 0;
+    double build_s = 0, write_s = 0, sharpen_s = 0;  // sharpen_s: part of build_s
 };
 
 Timed make_rip(const std::string& input, const std::string& output, Image&& src, const Image& original,
@@ -236,6 +255,7 @@ Timed make_rip(const std::string& input, const std::string& output, Image&& src,
         restate_hints(r.levels[0], o);
     }
     t.build_s = sw.seconds();
+    t.sharpen_s = r.sharpen_seconds;
     sw.reset();
     if (o.file_wrap) r.wrap = *o.file_wrap;
     stamp_build_key(r.levels[0].spec(), o.build_key, output);
@@ -266,6 +286,7 @@ Timed make_mip(const std::string& input, const std::string& output, Image&& src,
     if (o.region)
         for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
     t.build_s = sw.seconds();
+    t.sharpen_s = p.sharpen_seconds;
     sw.reset();
     stamp_build_key(p.levels[0].spec(), o.build_key, output);
     write_pyramid(output, p, o.write);
@@ -324,6 +345,8 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("a normal map makes MIP pyramids, not RIP maps");
     Json rep;
     Stopwatch total, sw;
+    if (o.normal_map && o.pyramid.sharpen > 0)
+        throw UsageError("a normal map's levels are renormalized, not sharpened");
     if (o.normal_map && o.bumpslopes) throw UsageError("a height map for bump slopes is not a normal map");
     ReadOptions ro = o.read;
     if (o.normal_map || o.bumpslopes) ro.colorspace = ColorSpace::raw;  // normals and heights are data
@@ -346,7 +369,7 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)},
-                       {"highlight_compression", po.highlight_compress}};
+                       {"highlight_compression", po.highlight_compress}, {"sharpen", po.sharpen}};
     if (o.file_wrap) rep["settings"]["file_wrap"] = to_string(*o.file_wrap);
     DataType stored = *po.storage;
     if (o.color && !o.color.data() && !o.write.type && is_integer(stored) &&
@@ -360,6 +383,7 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
                         : make_mip(input, output, std::move(src), original, po, stored, o, rep);
     rep["output"] = output;
     rep["seconds"] = {{"read", read_s}, {"build", t.build_s}, {"write", t.write_s}, {"total", total.seconds()}};
+    if (po.sharpen > 0) rep["seconds"]["sharpen"] = t.sharpen_s;
     rep["peak_mib"] = peak_memory_mib();
     res.report = std::move(rep);
     return res;

@@ -162,8 +162,10 @@ Json shape_source(Image& src, const ShapeOptions& o, int tile_w, int tile_h, std
 
 // What maketx hashes after the pixels: the filter's name and a space, then its other words.
 std::string fingerprint_words(const MakeTextureOptions& o) {
-    if (o.fingerprint_extra) return *o.fingerprint_extra;
-    return std::string(to_string(o.pyramid.filter)) + " " + (o.pyramid.highlight_compress ? "highlightcomp=1 " : "");
+    // parvo's own word for its sharpening, after maketx's (whose sharpen_A is another algorithm).
+    const std::string sharpen = o.pyramid.sharpen > 0 ? fmt::format("parvo_sharpen={:g} ", o.pyramid.sharpen) : "";
+    if (o.fingerprint_extra) return *o.fingerprint_extra + sharpen;
+    return std::string(to_string(o.pyramid.filter)) + " " + (o.pyramid.highlight_compress ? "highlightcomp=1 " : "") + sharpen;
 }
 
 }  // namespace

@@ -191,9 +191,25 @@ struct Builder {
             };
             detail::resample(job);
         }
-        if (encoded) *encoded = encode(out);
+        if (encoded) *encoded = opt.sharpen > 0 ? encode(sharpened(out)) : encode(out);
         return out;
     }
+
+    // The level as stored: out sharpened (a copy: the cascade goes on from the unsharpened level).
+    Working sharpened(const Working& out) const {
+        Stopwatch sw;
+        Working s = out;
+        if (wide) {  // values near float's range: the differences in double, as the filter's sums
+            std::vector<double> d(s.px.begin(), s.px.end());
+            sharpen_level(d.data(), s.w, s.h, src.spec(), opt);
+            std::copy(d.begin(), d.end(), s.px.begin());  // within ±FLT_MAX already
+        } else {
+            sharpen_level(s.px.data(), s.w, s.h, src.spec(), opt);
+        }
+        sharpen_seconds += sw.seconds();
+        return s;
+    }
+    mutable double sharpen_seconds = 0;
 
     Image encode(const Working& lv) const {
         Image img(level_spec(lv.w, lv.h), storage, Uninitialized{});
@@ -220,6 +236,7 @@ void check_options(const PyramidOptions& opt) {
     if (opt.coarsest >= 0 && opt.coarsest < opt.finest) throw UsageError("coarsest level is finer than the finest");
     if (opt.coverage_alpha && !(*opt.coverage_alpha > 0.f && *opt.coverage_alpha < 1.f))
         throw UsageError("alpha coverage threshold must be in (0, 1)");
+    if (!(opt.sharpen >= 0.f && opt.sharpen <= 100.f)) throw UsageError("sharpening amount must be in [0, 100]");
 }
 
 }  // namespace
@@ -255,6 +272,7 @@ Pyramid build_mip(Image source, const PyramidOptions& opt) {
         prev = std::move(cur);
         b.tick(sizes[k].first, sizes[k].second);
     }
+    p.sharpen_seconds = b.sharpen_seconds;
     if (opt.finest == 0) {
         if (b.storage != src.storage() && !opt.keep_level0) src = src.converted(b.storage);
         p.levels.insert(p.levels.begin(), std::move(src));
@@ -294,6 +312,7 @@ RipMap build_rip(Image source, const PyramidOptions& opt) {
             b.tick(xs[lx].first, h);
         }
     }
+    r.sharpen_seconds = b.sharpen_seconds;
     r.at(0, 0) = b.storage != src.storage() ? src.converted(b.storage) : std::move(src);
     return r;
 }
@@ -321,6 +340,7 @@ std::vector<double> resample_reference(const Image& src, int w, int h, const Pyr
         for (std::size_t i = 0; i < std::size_t(w) * src.channels(); ++i) o[i] = std::max(o[i], 0.0);
     };
     detail::resample(job);
+    sharpen_level(out.data(), w, h, src.spec(), opt);
     return out;
 }
 

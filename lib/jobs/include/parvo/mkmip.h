@@ -65,7 +65,8 @@ struct MakeTextureOptions {
     ShapeOptions shape;
     // The hints maketx writes and TextureSystem reads: oiio:AverageColor (always), oiio:ConstantColor
     // (a constant image), oiio:SHA-1 (with `fingerprint`: pixel_fingerprint of the shaped source
-    // with `fingerprint_extra`, default "<filter> " as maketx; lower levels enter only through it).
+    // with `fingerprint_extra`, default "<filter> " as maketx, then "parvo_sharpen=A " when
+    // sharpened; lower levels enter only through these words).
     bool fingerprint = true;
     std::optional<std::string> fingerprint_extra;
     std::string software;  // the Software tag; "": "maketx-compatible parvo VERSION" (OIIO trusts the hints then)

@@ -46,6 +46,9 @@ struct PyramidOptions {
     // Filter range_compress'ed values (color.h) and range_expand each level, clamped at 0
     // (maketx --hicomp): a cascade compresses and expands at every step, direct once per level.
     bool highlight_compress = false;
+    // Unsharp mask of each level after it is filtered, at its own texel scale (sharpen_level):
+    // 0 leaves every level as it was; the mask never feeds the next level (cascades drift only).
+    float sharpen = 0;
     int finest = 0, coarsest = -1;  // keep levels [finest, coarsest]; -1 = to 1×1
     std::optional<DataType> storage;  // level storage type; default: the source's
     bool keep_level0 = false;  // level 0 stays the source as stored (for a writer that converts per tile)
@@ -66,12 +69,14 @@ struct Pyramid {
     Rounding rounding = Rounding::down;
     Wrap wrap;
     std::vector<double> seconds;  // build time per entry of `levels` (0 for the source)
+    double sharpen_seconds = 0;   // of those, spent in sharpen_level
 };
 
 struct RipMap {
     int nx = 0, ny = 0;         // level counts along x and y
     std::vector<Image> levels;  // row-major: levels[ly * nx + lx]
     std::vector<double> seconds;  // filtering time of each level (0 for level (0, 0))
+    double sharpen_seconds = 0;   // of those, spent in sharpen_level
     Rounding rounding = Rounding::down;
     Wrap wrap;
     Image& at(int lx, int ly) { return levels[std::size_t(ly) * nx + lx]; }
@@ -85,5 +90,15 @@ RipMap build_rip(Image src, const PyramidOptions& opt = {});
 // pyramid step does); `ref` variants accumulate in double from the source, for error reports.
 Image resample(const Image& src, int w, int h, const PyramidOptions& opt);
 std::vector<double> resample_reference(const Image& src, int w, int h, const PyramidOptions& opt);
+
+// The unsharp mask of opt.sharpen = a on one filtered level (w×h texels of spec.channels, row-major,
+// interleaved, linear premultiplied): v + a·(v − G∗v), G the 3×3 Gaussian [k, 1−2k, k]² with
+// k = e^(−8/9)/(1 + 2e^(−8/9)) ≈ 0.2256 (OIIO's "gaussian" of width 3, maketx's mask), its edges
+// by opt.wrap (black reads as clamp: the mask sharpens the texels, not the edge against black).
+// A step from 0 to 1 gets −a·k and 1 + a·k beside it; constant images and 1×1 levels are unchanged.
+// With highlight_compress the mask works on the compressed values, expanded and clamped at 0 after.
+// Results stay within ±FLT_MAX; negative values (overshoot below 0) stay, as in maketx.
+void sharpen_level(float* px, int w, int h, const ImageSpec& spec, const PyramidOptions& opt);
+void sharpen_level(double* px, int w, int h, const ImageSpec& spec, const PyramidOptions& opt);
 
 }  // namespace parvo
