@@ -369,7 +369,7 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)},
-                       {"highlight_compression", po.highlight_compress}, {"sharpen", po.sharpen}};
+                       {"highlight_compression", po.highlight_compress}, {"sharpen", std::stod(fmt::format("{:g}", po.sharpen))}};
     if (o.file_wrap) rep["settings"]["file_wrap"] = to_string(*o.file_wrap);
     DataType stored = *po.storage;
     if (o.color && !o.color.data() && !o.write.type && is_integer(stored) &&
