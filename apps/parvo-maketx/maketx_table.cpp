@@ -68,7 +68,8 @@ const std::vector<Row>& rows() {
         {"--Mcamera", 16, "parvo writes no camera matrices", {}},
         {"--Mscreen", 16, "parvo writes no camera matrices", {}},
         {"--MNDC", 16, "parvo writes no camera matrices", {}},
-        {"--prman-metadata", 0, "PRMan metadata is not written by parvo yet", {}},
+        {"--prman-metadata", 0, "--prman-metadata (PixarTextureFormat; no Exif directory in TIFF)",
+         [](F& f, Said&, const Args&) { f.o.prman_metadata = true; }},
         {"--attrib", 2, "--attrib NAME=VALUE for a text VALUE (maketx types a numeric one: use --sattrib for text)",
          [](F& f, Said&, const Args& a) {
              if (numeric(a[1]))
@@ -103,7 +104,8 @@ const std::vector<Row>& rows() {
         {"-u", 0, "mkmip's -u: skip an input whose output is newer and records the same build key",
          [](F& f, Said&, const Args&) { f.files.update = true; }},
         {"--unpremult", 0, "nothing: as in maketx it acts only with --colorconvert", [](F&, Said&, const Args&) {}},
-        {"--prman", 0, "PRMan tile sizes and planar files are not written by parvo yet", {}},
+        {"--prman", 0, "--prman (after any --tile, as maketx; 16-bit output refused: PRMan's is signed)",
+         [](F&, Said& s, const Args&) { s.prman = true; }},
         {"--oiio", 0, "--tile 64 (contiguous channels are parvo's only layout)", [](F&, Said& s, const Args&) { s.oiio = true; }},
         {"--hash", 0, "nothing: the fingerprint is always written, as by maketx", [](F&, Said&, const Args&) {}},
     };
@@ -175,7 +177,11 @@ void resolve(const Said& s, cli::MkmipFront& f) {
     if (s.type == "sint8" || s.type == "sint16" || s.type == "double")
         throw UsageError("maketx option -d " + s.type + " is not supported: parvo writes uint8, uint16, half and float");
     f.type = s.type;
-    if (s.oiio) {
+    if (s.prman && s.oiio)
+        throw UsageError("maketx options --prman and --oiio are mutually exclusive (as in maketx)");
+    if (s.prman) {
+        f.o.prman = true;  // its tiles win over --tile, as maketx applies the preset after it
+    } else if (s.oiio) {
         f.o.write.tile = 64;  // maketx applies the preset after --tile
     } else if (s.tile_w || s.tile_h) {
         f.tile = std::to_string(s.tile_w) + "x" + std::to_string(s.tile_h);  // checked as mkmip's --tile WxH

@@ -13,7 +13,7 @@ namespace parvo::maketx {
 struct Said {
     std::string wrap = "black", swrap, twrap, filter = "box", type, format, sharpen;
     int tile_w = 0, tile_h = 0;
-    bool oiio = false, nomipmap = false, hicomp = false;
+    bool oiio = false, prman = false, nomipmap = false, hicomp = false;
     std::vector<std::string> refused;  // "OPTION is not supported: why"
 };
 

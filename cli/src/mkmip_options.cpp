@@ -70,6 +70,11 @@ void add_io_options(CLI::App& app, MkmipFront& f) {
         ->check(CLI::IsMember({"uint8", "uint16", "uint32", "half", "float"}));
     add_compression(app, o.write.compression);
     app.add_option("--tile", f.tile, "Tile size in texels, N or WxH (default: 64)")->type_name("N|WxH");
+    app.add_flag("--prman", o.prman,
+                 "PRMan's files (maketx --prman): tiles by type (8-bit 64x64, half/float 32x32), separate TIFF "
+                 "planes (through OpenImageIO), --prman-metadata");
+    app.add_flag("--prman-metadata", o.prman_metadata,
+                 "Write PixarTextureFormat and, in TIFF, no Exif directory (maketx --prman-metadata)");
     app.add_option("--finest", o.pyramid.finest, "Finest level to keep (default: 0)")->check(CLI::Range(0, 30));
     app.add_option("--coarsest", o.pyramid.coarsest, "Coarsest level to keep (default: down to 1x1)")
         ->check(CLI::Range(0, 30));
@@ -166,6 +171,9 @@ MakeTextureOptions mkmip_job_options(MkmipFront& f, const Common& c) {
         if (o.write.layout == Layout::rip) throw UsageError("--region applies to MIP layouts");
         o.region = parse_region(f.region);
     }
+    if (o.prman && !f.tile.empty()) throw UsageError("--prman sets the tile size by type: no --tile");
+    if (o.prman && f.type == "uint16" && file_extension(f.files.output) != "exr")
+        throw UsageError("--prman: PRMan's 16-bit textures are signed (maketx writes int16), a type parvo does not store");
     if (!f.tile.empty()) {
         const auto t = parse_dims("--tile", f.tile, 2, 8, 4096);
         o.write.tile = t[0], o.write.tile_h = t.size() > 1 ? t[1] : 0;

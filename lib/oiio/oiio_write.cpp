@@ -147,7 +147,9 @@ OIIO::ImageSpec level_spec(const Image& lv, bool level0, Rounding rounding, Data
     spec.attribute("oiio:AverageColor", avg);
     spec.attribute("oiio:ColorSpace", s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear");
     if (s.alpha_channel >= 0 && !s.alpha_premultiplied) spec.attribute("oiio:UnassociatedAlpha", 1);
-    spec.attribute("planarconfig", "contig");
+    // Separate planes when asked (PRMan's files), and then PRMan's metadata without Exif.
+    if (!attrs.count("planarconfig")) spec.attribute("planarconfig", "contig");
+    if (attrs.count("PixarTextureFormat")) spec.attribute("tiff:write_exif", 0);
     return spec;
 }
 

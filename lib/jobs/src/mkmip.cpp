@@ -337,10 +337,22 @@ void check_latlong(const std::string& input, const Image& src) {
         throw Error(input, "a lat-long map is filtered by solid angle: its alpha must be associated");
 }
 
+// --prman's tiles for the levels' type, before OpenEXR stores 8 and 16 bits as half (maketx's
+// set_prman_options); a 16-bit TIFF would have to be signed.
+void prman_tiles(TextureWriteOptions& w, DataType stored, const std::string& output) {
+    const bool exr = (output == "-" ? w.format : file_extension(output)) == "exr";
+    if (stored == DataType::uint16 && !exr)
+        throw UsageError("--prman: PRMan's 16-bit textures are signed (maketx writes int16), a type parvo does not store");
+    if (stored == DataType::uint8) w.tile = 64, w.tile_h = 64;
+    if (stored == DataType::uint16) w.tile = 64, w.tile_h = 32;
+    if (stored == DataType::half || stored == DataType::float32) w.tile = 32, w.tile_h = 32;
+}
+
 }  // namespace
 
 JobResult run_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& given) {
-    const MakeTextureOptions o = latlong_options(given, output);
+    MakeTextureOptions o = latlong_options(given, output);
+    if (o.prman && o.write.layout != Layout::mip) throw UsageError("PRMan's textures are MIP files (no other layout)");
     refuse_overwriting_input({input}, output);
     if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("a normal map makes MIP pyramids, not RIP maps");
     Json rep;
@@ -372,9 +384,14 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
                        {"highlight_compression", po.highlight_compress}, {"sharpen", std::stod(fmt::format("{:g}", po.sharpen))}};
     if (o.file_wrap) rep["settings"]["file_wrap"] = to_string(*o.file_wrap);
     DataType stored = *po.storage;
+    if (o.prman) prman_tiles(o.write, stored, output);  // by the type asked for, as maketx
     if (o.color && !o.color.data() && !o.write.type && is_integer(stored) &&
         (output == "-" ? o.write.format : file_extension(output)) == "exr")
         po.storage = stored = DataType::half;  // as maketx: OpenEXR holds no 8/16-bit levels; no rounding to them first
+    if (o.prman || o.prman_metadata)
+        rep["settings"]["prman"] = {{"tile", {o.write.tile, o.write.tile_h > 0 ? o.write.tile_h : o.write.tile}},
+                                    {"planar", o.prman && file_extension(output) != "exr" ? "separate" : "contig"},
+                                    {"metadata", true}};
     if (o.color) to_working_levels(o.color, src, po, rep);
     // A lat-long map is measured as it is built: against the reference of its weighted rows.
     const Image original = !o.measure ? Image() : o.latlong ? latlong_weighted(src) : src;

@@ -193,6 +193,9 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
     md["Software"] = o.software.empty() ? std::string("maketx-compatible parvo ") + version_string() : o.software;
     md["textureformat"] = o.latlong ? "LatLong Environment" : "Plain Texture";
     md.erase("oiio:sampleborder"), md.erase("oiio:updirection");
+    md.erase("planarconfig"), md.erase("PixarTextureFormat");  // the input's layout is not the output's
+    if (o.prman || o.prman_metadata) md["PixarTextureFormat"] = md["textureformat"];
+    if (o.prman) md["planarconfig"] = "separate";  // texfile: TIFF through OIIO's writer; OpenEXR ignores it
     if (o.latlong_border) md["oiio:sampleborder"] = "1", md["oiio:updirection"] = "y";
     for (const auto& [k, v] : o.attributes) md[k] = v;
     return j;

@@ -72,6 +72,10 @@ Attributes tiff_attributes(const Attributes& attrs, const Pyramid& p) {
     a.erase("parvo:rounding");
     a.erase("parvo:colorspace");  // TIFF holds no colour space name (Exif: sRGB or not)
     a["oiio:ColorSpace"] = p.levels[0].spec().colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
+    if (a.count("PixarTextureFormat")) {  // PRMan's metadata: no Exif directory (maketx's tiff:write_exif 0)
+        a.erase("oiio:ColorSpace");
+        std::erase_if(a, [](const auto& kv) { return kv.first.rfind("Exif:", 0) == 0; });
+    }
     return a;
 }
 
@@ -115,9 +119,11 @@ void write_mip_file(const std::string& file, const std::string& shown, const Pyr
     std::vector<const Image*> levels;
     for (const Image& lv : p.levels) levels.push_back(&lv);
     const std::string ext = file_extension(file);
-    if (ext == "tx" || ext == "tif" || ext == "tiff")  // libtiff directly: no OIIO to load
+    const auto planar = attrs.find("planarconfig");
+    const bool separate = planar != attrs.end() && planar->second == "separate";  // PRMan's: OIIO writes those
+    if ((ext == "tx" || ext == "tif" || ext == "tiff") && !separate)  // libtiff directly: no OIIO to load
         return write_tiled_tiff(file, shown, levels, tiff_attributes(attrs, p), tiled(o), p.first_level == 0);
-    if (ext != "exr")
+    if (ext != "exr")  // (OIIO's writer keeps the Exif directory out when PixarTextureFormat is there)
         return write_tiled_oiio(file, shown, levels, p.first_level == 0, p.rounding, described(attrs, p),
                                 attrs.at("oiio:AverageColor"), tiled(o));
     // OIIO's own "oiio:" bookkeeping stays out, but for maketx's hints and a lat-long map's sampling.

@@ -81,6 +81,13 @@ struct MakeTextureOptions {
     // poles and the meridian): each level's pole rows are one value, its first and last columns equal.
     bool latlong = false;
     bool latlong_border = false;  // set by run_mkmip from the output format
+    // PRMan's files (maketx --prman): tiles by the file's type (8-bit 64x64, half and float 32x32,
+    // 32-bit integers as given; 16-bit refused: PRMan's are signed), separate planes in TIFF
+    // (written through OIIO), and prman_metadata. MIP layout only.
+    bool prman = false;
+    // PixarTextureFormat (the textureformat again) and, in TIFF, no Exif directory (maketx
+    // --prman-metadata: PRMan's older libtiff is confused by one).
+    bool prman_metadata = false;
     std::string build_key;  // recorded in the output (parvo/build_key.h); "" records none
 };
 
