@@ -35,6 +35,10 @@ same 1e-6 rgba.exr oiio.exr --oiio --checknan --unpremult
 same 1e-6 rgb.png rgb.tx --wrap periodic
 same 1e-6 rgb.png st.tx --swrap clamp --twrap mirror --tile 64 32
 same 1e-6 rgba.exr tile.exr --tile 16 64
+# PRMan's settings: separate planes and tiles by type, PixarTextureFormat (tags: mkmip_prman.sh).
+same 1e-6 rgb.png prman.tx --prman
+same 1e-6 rgba.exr prman.exr --prman -d half
+same 1e-6 rgb.png prmeta.tx --prman-metadata
 # Lat-long maps (environment() lookups): OpenEXR's border-sampled poles, TIFF's plain rows.
 same 1e-6 env.exr env.exr --envlatl
 same 1e-6 env.exr env.tx --envlatl --wrap black
@@ -112,8 +116,9 @@ no OpenColorIO config names it|--oiio --colorconvert sRGBB linear $T/rgba.exr -o
 -d sint16 is not supported|-d sint16 $T/rgba.exr -o $T/x.tx
 --nomipmap is not supported for OpenEXR|--nomipmap $T/rgba.exr -o $T/x.exr
 --format tiff is not supported|--format tiff $T/rgba.exr -o $T/x.exr
---sharpen is not supported|--sharpen 0.5 $T/rgba.exr -o $T/x.exr
---prman is not supported|--prman $T/rgba.exr -o $T/x.tx
+--sharpen -1: parvo sharpens|--sharpen -1 $T/rgba.exr -o $T/x.exr
+--prman and --oiio are mutually exclusive|--prman --oiio $T/rgba.exr -o $T/x.tx
+PRMan's 16-bit textures are signed|--prman -d uint16 $T/rgba.exr -o $T/x.tx
 not expected|--no-such-option $T/rgba.exr -o $T/x.exr
 no output file|$T/rgba.exr
 EOF2
