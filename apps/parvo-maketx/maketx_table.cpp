@@ -43,7 +43,7 @@ const std::vector<Row>& rows() {
         {"--tile", 2, "--tile WxH", [](F&, Said& s, const Args& a) {
              s.tile_w = std::stoi(a[0]), s.tile_h = std::stoi(a[1]);
          }},
-        {"--separate", 0, "planar TIFF channels are not written by parvo", {}},
+        {"--separate", 0, "parvo writes separate planes only as PRMan's files (--prman)", {}},
         {"--compression", 1, "--compression NAME", [](F& f, Said&, const Args& a) { f.o.write.compression = a[0]; }},
         {"--fovcot", 1, "parvo writes no fovcot attribute", {}},
         {"--wrap", 1, "--wrap MODE", [](F&, Said& s, const Args& a) { s.wrap = a[0]; }},
@@ -104,9 +104,8 @@ const std::vector<Row>& rows() {
         {"-u", 0, "mkmip's -u: skip an input whose output is newer and records the same build key",
          [](F& f, Said&, const Args&) { f.files.update = true; }},
         {"--unpremult", 0, "nothing: as in maketx it acts only with --colorconvert", [](F&, Said&, const Args&) {}},
-        {"--prman", 0, "--prman (after any --tile, as maketx; 16-bit output refused: PRMan's is signed)",
-         [](F&, Said& s, const Args&) { s.prman = true; }},
-        {"--oiio", 0, "--tile 64 (contiguous channels are parvo's only layout)", [](F&, Said& s, const Args&) { s.oiio = true; }},
+        {"--prman", 0, "--prman (over --tile, as maketx; 16-bit TIFF refused)", [](F&, Said& s, const Args&) { s.prman = true; }},
+        {"--oiio", 0, "--tile 64 (contiguous channels, parvo's default)", [](F&, Said& s, const Args&) { s.oiio = true; }},
         {"--hash", 0, "nothing: the fingerprint is always written, as by maketx", [](F&, Said&, const Args&) {}},
     };
     return r;

@@ -122,27 +122,23 @@ PyramidOptions level_options(const Image& src, const std::string& output, const 
     return po;
 }
 
-// A lat-long map's pyramid: built from rows weighted by their solid angle, then unweighted, so
-// each texel is the solid-angle mean of what it covers; level 0 stays the source.
+// A lat-long map's pyramid (po.solid_angle_rows: each texel the solid-angle mean of what it
+// covers). With OpenEXR's border-sampled edges, the levels stay float until the border is set,
+// so that they are rounded to the file's type once; level 0 stays the source.
 Pyramid build_latlong(Image&& src, const PyramidOptions& po, bool border) {
+    if (!border) return build_mip(std::move(src), po);
     PyramidOptions q = po;
-    q.storage = DataType::float32, q.keep_level0 = false;
-    q.sharpen = 0;  // the mask works on the unweighted level
-    Pyramid p = build_mip(latlong_weighted(src), q);
-    const DataType st = po.storage ? *po.storage : src.storage();
+    q.storage = DataType::float32, q.keep_level0 = true;
+    Pyramid p = build_mip(std::move(src), q);
+    const DataType st = po.storage ? *po.storage : p.levels[0].storage();
     for (std::size_t k = 0; k < p.levels.size(); ++k) {
+        Image& lv = p.levels[k];
         if (k == 0 && p.first_level == 0) {
-            p.levels[0] = src.storage() == st ? std::move(src) : src.converted(st);
+            if (lv.storage() != st && !po.keep_level0) lv = lv.converted(st);
             continue;
         }
-        latlong_unweight(p.levels[k]);
-        if (po.sharpen > 0) {
-            Stopwatch sw;
-            sharpen_level(p.levels[k].row<float>(0), p.levels[k].width(), p.levels[k].height(), p.levels[k].spec(), po);
-            p.sharpen_seconds += sw.seconds();
-        }
-        if (border) latlong_border(p.levels[k]);
-        if (st != DataType::float32) p.levels[k] = p.levels[k].converted(st);
+        latlong_border(lv);
+        if (st != DataType::float32) lv = lv.converted(st);
     }
     return p;
 }
@@ -164,30 +160,18 @@ Pyramid build_levels(Image&& src, const PyramidOptions& po, const MakeTextureOpt
 void measure_levels(const Pyramid& p, const Image& original, const PyramidOptions& po, const MakeTextureOptions& o,
                     Json& levels, Json& rep) {
     PyramidOptions other = po, plain = po;
-    plain.sharpen = 0;  // level 0, and a lat-long map's levels before they are sharpened
+    plain.sharpen = 0;  // level 0 is the source
     other.construction = cascades(po) ? Construction::direct : Construction::cascade;
     other.progress = nullptr;
-    if (o.latlong) other.sharpen = 0;  // sharpened once unweighted, as built
     Stopwatch so;
     Pyramid q = build_mip(original, other);
     const double other_s = so.seconds();
-    auto finish = [&](auto* px, int w, int h) { sharpen_level(px, w, h, original.spec(), po); };
-    if (o.latlong)
-        for (std::size_t k = 0; k < q.levels.size(); ++k) {
-            Image& lv = q.levels[k] = q.levels[k].converted(DataType::float32);
-            latlong_unweight(lv);
-            if (k > 0 || p.first_level > 0) finish(lv.row<float>(0), lv.width(), lv.height());
-        }
     Pyramid cmp;
     if (!o.compare_with.empty()) cmp = read_pyramid(o.compare_with);
     for (std::size_t k = 0; k < p.levels.size(); ++k) {
         const Image& lv = p.levels[k];
         const bool source = k == 0 && p.first_level == 0;
-        auto ref = resample_reference(original, lv.width(), lv.height(), o.latlong || source ? plain : po);
-        if (o.latlong) {
-            latlong_unweight(ref, lv.width(), lv.height(), lv.channels());
-            if (!source) finish(ref.data(), lv.width(), lv.height());
-        }
+        const auto ref = resample_reference(original, lv.width(), lv.height(), source ? plain : po);
         levels[k]["error"] = to_json(color_level_error(o.color, lv, ref));
         Image other_level = q.levels[k];
         if (o.color) from_working(o.color, other_level, lv.storage());  // stored as the output is
@@ -393,8 +377,8 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
                                     {"planar", o.prman && file_extension(output) != "exr" ? "separate" : "contig"},
                                     {"metadata", true}};
     if (o.color) to_working_levels(o.color, src, po, rep);
-    // A lat-long map is measured as it is built: against the reference of its weighted rows.
-    const Image original = !o.measure ? Image() : o.latlong ? latlong_weighted(src) : src;
+    po.solid_angle_rows = o.latlong;  // and the reference weights its rows the same way
+    const Image original = !o.measure ? Image() : src;
     const Timed t = o.write.layout == Layout::rip
                         ? make_rip(input, output, std::move(src), original, po, stored, o, rep)
                         : make_mip(input, output, std::move(src), original, po, stored, o, rep);

@@ -10,9 +10,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <fmt/format.h>
 
 namespace parvo {
+
+std::vector<double> latlong_row_weights(int h) {
+    // The band's mean of sin(pi t): these cascade exactly (a band's weight is the mean of its halves').
+    std::vector<double> w(static_cast<std::size_t>(h));
+    for (int j = 0; j < h; ++j)
+        w[std::size_t(j)] = h / std::numbers::pi * (std::cos(std::numbers::pi * j / h) - std::cos(std::numbers::pi * (j + 1) / h));
+    return w;
+}
 
 bool cascades(const PyramidOptions& o) {
     return o.construction == Construction::cascade ||
@@ -122,6 +131,25 @@ void clamp_below(float* v, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) v[i] = std::max(v[i], 0.f);
 }
 
+// PyramidOptions::solid_angle_rows: the weights of a level's rows, or nothing to do.
+struct Rows {
+    std::vector<double> w;
+    std::size_t n = 0;  // values per row
+    Rows(const PyramidOptions& o, int h, std::size_t per_row) : n(per_row) {
+        if (o.solid_angle_rows) w = latlong_row_weights(h);
+    }
+    template <class T> void weight(int y, T* row) const {
+        if (w.empty()) return;
+        const double k = w[std::size_t(y)];
+        for (std::size_t i = 0; i < n; ++i) row[i] = T(row[i] * k);
+    }
+    template <class T> void unweight(int y, T* row) const {
+        if (w.empty()) return;
+        const double k = 1.0 / w[std::size_t(y)];
+        for (std::size_t i = 0; i < n; ++i) row[i] = T(row[i] * k);
+    }
+};
+
 struct Builder {
     const Image& src;
     const PyramidOptions& opt;
@@ -163,8 +191,10 @@ struct Builder {
         out.px.resize(std::size_t(w) * h * out.nc);
         const int nw = from ? from->w : src.width(), nh = from ? from->h : src.height();
         const bool hc = opt.highlight_compress;
+        const Rows rows_in(opt, nh, std::size_t(nw) * out.nc), rows_out(opt, h, std::size_t(w) * out.nc);
         auto put = [&](int y, const float* row) {
             float* o = std::copy(row, row + std::size_t(w) * out.nc, out.row(y)) - std::size_t(w) * out.nc;
+            rows_out.unweight(y, o);
             if (hc) range_row(src.spec(), o, w, true), clamp_below(o, std::size_t(w) * out.nc);
         };
         if (wide) {  // double accumulation so sums of ±1e38 don't overflow on the way
@@ -173,11 +203,13 @@ struct Builder {
                 if (from) std::copy(from->row(y), from->row(y) + std::size_t(nw) * out.nc, row);
                 else load_linear_row(src, y, row);
                 if (hc) range_row(src.spec(), row, nw, false);
+                rows_in.weight(y, row);
             };
             job.store = [&](int y, const double* row) {
                 float* o = out.row(y);
                 for (std::size_t i = 0; i < std::size_t(w) * out.nc; ++i)
                     o[i] = float(std::clamp(row[i], -3.4028234663852886e38, 3.4028234663852886e38));
+                rows_out.unweight(y, o);
                 if (hc) range_row(src.spec(), o, w, true), clamp_below(o, std::size_t(w) * out.nc);
             };
             detail::resample(job);
@@ -188,6 +220,7 @@ struct Builder {
                 if (base) std::copy(base->row(y), base->row(y) + std::size_t(nw) * out.nc, row);
                 else load_linear_row(src, y, row);
                 if (hc && base != &compressed) range_row(src.spec(), row, nw, false);
+                rows_in.weight(y, row);
             };
             detail::resample(job);
         }
@@ -328,13 +361,17 @@ std::vector<double> resample_reference(const Image& src, int w, int h, const Pyr
     std::vector<double> out(std::size_t(w) * h * src.channels());
     const bool clamp = detail::has_negative_lobes(opt.filter) && !opt.allow_negative;
     ResampleJob<double> job{src.width(), src.height(), src.channels(), w, h, kernel(opt.filter), opt.wrap, clamp, {}, {}};
+    const Rows rows_in(opt, src.height(), std::size_t(src.width()) * src.channels()),
+        rows_out(opt, h, std::size_t(w) * src.channels());
     job.load = [&](int y, double* row) {
         load_linear_row(src, y, row);
         if (opt.highlight_compress) range_row(src.spec(), row, src.width(), false);
+        rows_in.weight(y, row);
     };
     job.store = [&](int y, const double* row) {
         double* o = std::copy(row, row + std::size_t(w) * src.channels(), out.data() + std::size_t(y) * w * src.channels()) -
                     std::size_t(w) * src.channels();
+        rows_out.unweight(y, o);
         if (!opt.highlight_compress) return;
         range_row(src.spec(), o, w, true);
         for (std::size_t i = 0; i < std::size_t(w) * src.channels(); ++i) o[i] = std::max(o[i], 0.0);

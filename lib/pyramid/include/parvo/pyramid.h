@@ -49,6 +49,10 @@ struct PyramidOptions {
     // Unsharp mask of each level after it is filtered, at its own texel scale (sharpen_level):
     // 0 leaves every level as it was; the mask never feeds the next level (cascades drift only).
     float sharpen = 0;
+    // A lat-long map's rows: filtered weighted by the solid angle of their band (latlong_row_weights)
+    // and each level divided by its own rows' weights, so a texel is the solid-angle mean of what it
+    // covers (exact under box cascades, whose weights halve exactly).
+    bool solid_angle_rows = false;
     int finest = 0, coarsest = -1;  // keep levels [finest, coarsest]; -1 = to 1×1
     std::optional<DataType> storage;  // level storage type; default: the source's
     bool keep_level0 = false;  // level 0 stays the source as stored (for a writer that converts per tile)
@@ -90,6 +94,9 @@ RipMap build_rip(Image src, const PyramidOptions& opt = {});
 // pyramid step does); `ref` variants accumulate in double from the source, for error reports.
 Image resample(const Image& src, int w, int h, const PyramidOptions& opt);
 std::vector<double> resample_reference(const Image& src, int w, int h, const PyramidOptions& opt);
+
+// Lat-long rows of a level of height h: the mean of sin(pi t) over each row's band [j/h, (j+1)/h].
+std::vector<double> latlong_row_weights(int h);
 
 // The unsharp mask of opt.sharpen = a on one filtered level (w×h texels of spec.channels, row-major,
 // interleaved, linear premultiplied): v + a·(v − G∗v), G the 3×3 Gaussian [k, 1−2k, k]² with
