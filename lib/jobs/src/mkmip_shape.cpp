@@ -38,26 +38,50 @@ struct Stats {
     }
 };
 
+// One row's min, max, sum and count of the finite values (as OIIO's computePixelStats) of NC
+// channels `stride` floats apart: NC independent chains, each summed in x order (in double) as
+// one channel at a time would be, so the results do not depend on NC.
+template <int NC>
+void row_stats(const float* row, int w, int stride, float* lo_out, float* hi_out, double* sum_out, std::size_t* n_out) {
+    float lo[NC], hi[NC];
+    double sum[NC];
+    std::size_t n[NC];
+    for (int c = 0; c < NC; ++c) lo[c] = std::numeric_limits<float>::infinity(), hi[c] = -lo[c], sum[c] = 0, n[c] = 0;
+    for (int x = 0; x < w; ++x) {
+        const float* p = row + std::size_t(x) * stride;
+        for (int c = 0; c < NC; ++c) {
+            const float v = p[c];
+            const bool f = std::isfinite(v);
+            lo[c] = f && v < lo[c] ? v : lo[c], hi[c] = f && v > hi[c] ? v : hi[c];
+            sum[c] += f ? v : 0.0f, n[c] += f;
+        }
+    }
+    for (int c = 0; c < NC; ++c) lo_out[c] = lo[c], hi_out[c] = hi[c], sum_out[c] = sum[c], n_out[c] = n[c];
+}
+
 Stats pixel_stats(const Image& img) {
     const int nc = img.channels(), w = img.width();
     return tbb::parallel_reduce(
         tbb::blocked_range<int>(0, img.height(), 16), Stats(nc),
         [&](const tbb::blocked_range<int>& r, Stats s) {
             std::vector<float> row(std::size_t(w) * nc);
+            const std::size_t k = static_cast<std::size_t>(nc);
+            std::vector<float> lo(k), hi(k);
+            std::vector<double> sum(k);
+            std::vector<std::size_t> n(k);
             for (int y = r.begin(); y < r.end(); ++y) {
                 img.get_row(y, row.data());
-                for (int c = 0; c < nc; ++c) {  // a channel at a time: float min/max, the sum in double
-                    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-                    double sum = 0;
-                    std::size_t n = 0;
-                    for (int x = 0; x < w; ++x) {  // finite values only, as OIIO's computePixelStats
-                        const float v = row[std::size_t(x) * nc + c];
-                        const bool f = std::isfinite(v);
-                        lo = f && v < lo ? v : lo, hi = f && v > hi ? v : hi;
-                        sum += f ? v : 0.0f, n += f;
-                    }
-                    s.min[c] = std::min(s.min[c], double(lo)), s.max[c] = std::max(s.max[c], double(hi));
-                    s.sum[c] += sum, s.finite[c] += n;
+                switch (nc) {
+                    case 1: row_stats<1>(row.data(), w, 1, lo.data(), hi.data(), sum.data(), n.data()); break;
+                    case 2: row_stats<2>(row.data(), w, 2, lo.data(), hi.data(), sum.data(), n.data()); break;
+                    case 3: row_stats<3>(row.data(), w, 3, lo.data(), hi.data(), sum.data(), n.data()); break;
+                    case 4: row_stats<4>(row.data(), w, 4, lo.data(), hi.data(), sum.data(), n.data()); break;
+                    default:
+                        for (int c = 0; c < nc; ++c) row_stats<1>(row.data() + c, w, nc, &lo[c], &hi[c], &sum[c], &n[c]);
+                }
+                for (int c = 0; c < nc; ++c) {
+                    s.min[c] = std::min(s.min[c], double(lo[c])), s.max[c] = std::max(s.max[c], double(hi[c]));
+                    s.sum[c] += sum[c], s.finite[c] += n[c];
                 }
                 if (nc >= 3 && s.monochrome) {
                     bool same = true;
