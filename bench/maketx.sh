@@ -18,12 +18,16 @@ X=$PARVO_BIN/parvo-maketx
 cases=()
 plain="$M -q rgba4096.exr -o plain.exr"
 for opt in "--highlight-compression -f lanczos3|-f lanczos3" "--tile 64x32|" "--detect constant" "--detect opaque" "--detect monochrome" "--channels 3" "--channel-names X,Y,Z,A" \
-  "--attrib project=demo"; do
+  "--attrib project=demo" "--sharpen 0.5 -f lanczos3|-f lanczos3"; do
   IFS='|' read -r opt base <<<"$opt|"
   obj=$(bench_pair "maketx: mkmip $opt, cost over mkmip $base" "mkmip" "$M -q rgba4096.exr -o opt.exr $opt" "$plain $base")
   echo "bench: $obj" >&2
   cases+=("$obj")
 done
+obj=$(bench_pair "maketx: mkmip --prman to TIFF, cost over plain mkmip to TIFF" "mkmip" "$M -q rgba4096.exr -o opt.tx --prman" \
+  "$M -q rgba4096.exr -o plain.tx")
+echo "bench: $obj" >&2
+cases+=("$obj")
 obj=$(bench_pair "maketx: mkmip --latlong, cost over plain mkmip" "mkmip" "$M -q env4096.exr -o opt.exr --latlong" \
   "$M -q env4096.exr -o plain.exr")
 echo "bench: $obj" >&2
@@ -40,7 +44,7 @@ $M -q rgba4096.exr -o plain.exr --report rep.json
 share=$(python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(r['source']['seconds'] / r['seconds']['total'])" rep.json)
 echo "bench: fingerprint and statistics: $share of mkmip's run" >&2
 for line in "--oiio --checknan --filter lanczos3 --unpremult|rgba4096.exr|l3.exr" "--filter lanczos3 --hicomp|rgba4096.exr|hc.exr" "-d half --compression dwaa|rgba4096.exr|dwaa.exr" \
-  "--constant-color-detect --opaque-detect --monochrome-detect|rgba4096.exr|detect.tx" "--envlatl|env4096.exr|env.exr"; do
+  "--constant-color-detect --opaque-detect --monochrome-detect|rgba4096.exr|detect.tx" "--envlatl|env4096.exr|env.exr" "--prman|rgba4096.exr|prman.tx"; do
   IFS='|' read -r args in out <<<"$line"
   obj=$(bench_pair "maketx: parvo-maketx $args -> ${out##*.}" maketx "$X $args $in -o ours_$out" "maketx $args $in -o peer_$out")
   echo "bench: $obj" >&2

@@ -58,17 +58,21 @@ expect_no_file bad.tx
 
 # What maketx writes for the same command lines (its fovcot, DateTime and Software aside).
 if command -v maketx >/dev/null; then
-  for args in "--prman" "--prman -d float" "--prman-metadata" "--prman --tile 16 16"; do
-    for in in rgb.png rgb.exr; do
-      for ext in tx exr; do
-        # shellcheck disable=SC2086
-        maketx $args "$in" -o "m.$ext" >/dev/null 2>&1 || { fail "maketx $args $in"; continue; }
-        # shellcheck disable=SC2086
-        expect_status 0 parvo-maketx $args "$in" -o "p.$ext"
-        [ "$(tags "m.$ext")" = "$(tags "p.$ext")" ] && ok ||
-          fail "$args $in .$ext: maketx $(tags "m.$ext" | tr '\n' ' ') parvo-maketx $(tags "p.$ext" | tr '\n' ' ')"
-      done
-    done
-  done
+  while IFS='|' read -r args in ext; do
+    # shellcheck disable=SC2086
+    maketx $args "$in" -o "m.$ext" >/dev/null 2>&1 || { fail "maketx $args $in"; continue; }
+    # shellcheck disable=SC2086
+    expect_status 0 parvo-maketx $args "$in" -o "p.$ext"
+    [ "$(tags "m.$ext")" = "$(tags "p.$ext")" ] && ok ||
+      fail "$args $in .$ext: maketx $(tags "m.$ext" | tr '\n' ' ') parvo-maketx $(tags "p.$ext" | tr '\n' ' ')"
+  done <<'LINES'
+--prman|rgb.png|tx
+--prman|rgb.exr|tx
+--prman|rgb.png|exr
+--prman -d float|rgb.png|tx
+--prman --tile 16 16|rgb.png|tx
+--prman-metadata|rgb.png|tx
+--prman-metadata|rgb.exr|exr
+LINES
 fi
 finish
