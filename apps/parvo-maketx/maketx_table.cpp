@@ -43,7 +43,7 @@ const std::vector<Row>& rows() {
         {"--tile", 2, "--tile WxH", [](F&, Said& s, const Args& a) {
              s.tile_w = std::stoi(a[0]), s.tile_h = std::stoi(a[1]);
          }},
-        {"--separate", 0, "planar TIFF channels are not written by parvo", {}},
+        {"--separate", 0, "parvo writes separate planes only as PRMan's files (--prman)", {}},
         {"--compression", 1, "--compression NAME", [](F& f, Said&, const Args& a) { f.o.write.compression = a[0]; }},
         {"--fovcot", 1, "parvo writes no fovcot attribute", {}},
         {"--wrap", 1, "--wrap MODE", [](F&, Said& s, const Args& a) { s.wrap = a[0]; }},
@@ -55,7 +55,8 @@ const std::vector<Row>& rows() {
          [](F&, Said& s, const Args& a) { s.filter = a[0]; }},
         {"--hicomp", 0, "--highlight-compression with filters other than box (maketx's box ignores it)",
          [](F&, Said& s, const Args&) { s.hicomp = true; }},
-        {"--sharpen", 1, "sharpening is not implemented in parvo yet", {}},
+        {"--sharpen", 1, "--sharpen A: parvo's mask of each level at its own scale (maketx's sharpens each step's input)",
+         [](F&, Said& s, const Args& a) { s.sharpen = a[0]; }},
         {"--nomipmap", 0, "--coarsest 0 (TIFF only: parvo's OpenEXR files hold the whole chain)",
          [](F&, Said& s, const Args&) { s.nomipmap = true; }},
         {"--checknan", 0, "the default: mkmip refuses non-finite pixels unless --fixnan repairs them first",
@@ -67,7 +68,8 @@ const std::vector<Row>& rows() {
         {"--Mcamera", 16, "parvo writes no camera matrices", {}},
         {"--Mscreen", 16, "parvo writes no camera matrices", {}},
         {"--MNDC", 16, "parvo writes no camera matrices", {}},
-        {"--prman-metadata", 0, "PRMan metadata is not written by parvo yet", {}},
+        {"--prman-metadata", 0, "--prman-metadata (PixarTextureFormat; no Exif directory in TIFF)",
+         [](F& f, Said&, const Args&) { f.o.prman_metadata = true; }},
         {"--attrib", 2, "--attrib NAME=VALUE for a text VALUE (maketx types a numeric one: use --sattrib for text)",
          [](F& f, Said&, const Args& a) {
              if (numeric(a[1]))
@@ -102,8 +104,8 @@ const std::vector<Row>& rows() {
         {"-u", 0, "mkmip's -u: skip an input whose output is newer and records the same build key",
          [](F& f, Said&, const Args&) { f.files.update = true; }},
         {"--unpremult", 0, "nothing: as in maketx it acts only with --colorconvert", [](F&, Said&, const Args&) {}},
-        {"--prman", 0, "PRMan tile sizes and planar files are not written by parvo yet", {}},
-        {"--oiio", 0, "--tile 64 (contiguous channels are parvo's only layout)", [](F&, Said& s, const Args&) { s.oiio = true; }},
+        {"--prman", 0, "--prman (over --tile, as maketx; 16-bit TIFF refused)", [](F&, Said& s, const Args&) { s.prman = true; }},
+        {"--oiio", 0, "--tile 64 (contiguous channels, parvo's default)", [](F&, Said& s, const Args&) { s.oiio = true; }},
         {"--hash", 0, "nothing: the fingerprint is always written, as by maketx", [](F&, Said&, const Args&) {}},
     };
     return r;
@@ -154,7 +156,14 @@ void resolve(const Said& s, cli::MkmipFront& f) {
         throw UsageError("maketx option " + all);
     }
     f.o.pyramid.filter = filter_for(s.filter);
-    // maketx's words, so equal pixels give maketx's fingerprint.
+    if (!s.sharpen.empty()) {  // checked as mkmip's --sharpen
+        char* end = nullptr;
+        const float a = std::strtof(s.sharpen.c_str(), &end);
+        if (end == s.sharpen.c_str() || *end || !(a >= 0 && a <= 100))
+            throw UsageError("maketx option --sharpen " + s.sharpen + ": parvo sharpens by an amount in [0, 100]");
+        f.o.pyramid.sharpen = a;
+    }
+    // maketx's words, so equal pixels give maketx's fingerprint (run_mkmip adds parvo's sharpening).
     f.o.fingerprint_extra = s.filter + " " + (s.hicomp ? "highlightcomp=1 " : "");
     f.o.pyramid.highlight_compress = s.hicomp && s.filter != "box";
     f.o.software = std::string("maketx-compatible parvo-maketx ") + version_string();
@@ -167,7 +176,11 @@ void resolve(const Said& s, cli::MkmipFront& f) {
     if (s.type == "sint8" || s.type == "sint16" || s.type == "double")
         throw UsageError("maketx option -d " + s.type + " is not supported: parvo writes uint8, uint16, half and float");
     f.type = s.type;
-    if (s.oiio) {
+    if (s.prman && s.oiio)
+        throw UsageError("maketx options --prman and --oiio are mutually exclusive (as in maketx)");
+    if (s.prman) {
+        f.o.prman = true;  // its tiles win over --tile, as maketx applies the preset after it
+    } else if (s.oiio) {
         f.o.write.tile = 64;  // maketx applies the preset after --tile
     } else if (s.tile_w || s.tile_h) {
         f.tile = std::to_string(s.tile_w) + "x" + std::to_string(s.tile_h);  // checked as mkmip's --tile WxH

@@ -85,7 +85,9 @@ Json rip_levels_json(const RipMap& r, const Image& source, const PyramidOptions&
             Json j = {{"lx", lx}, {"ly", ly}, {"width", lv.width()}, {"height", lv.height()},
                       {"seconds", r.seconds[std::size_t(ly) * r.nx + lx]}};
             if (measure) {
-                const auto ref = resample_reference(source, lv.width(), lv.height(), po);
+                PyramidOptions ro = po;
+                if (lx == 0 && ly == 0) ro.sharpen = 0;  // the source
+                const auto ref = resample_reference(source, lv.width(), lv.height(), ro);
                 j["error"] = to_json(color_level_error(o.color, lv, ref));
                 Image ol = other.at(lx, ly);
                 if (o.color) from_working(o.color, ol, lv.storage());  // stored as the output is
@@ -120,21 +122,23 @@ PyramidOptions level_options(const Image& src, const std::string& output, const 
     return po;
 }
 
-// A lat-long map's pyramid: built from rows weighted by their solid angle, then unweighted, so
-// each texel is the solid-angle mean of what it covers; level 0 stays the source.
+// A lat-long map's pyramid (po.solid_angle_rows: each texel the solid-angle mean of what it
+// covers). With OpenEXR's border-sampled edges, the levels stay float until the border is set,
+// so that they are rounded to the file's type once; level 0 stays the source.
 Pyramid build_latlong(Image&& src, const PyramidOptions& po, bool border) {
+    if (!border) return build_mip(std::move(src), po);
     PyramidOptions q = po;
-    q.storage = DataType::float32, q.keep_level0 = false;
-    Pyramid p = build_mip(latlong_weighted(src), q);
-    const DataType st = po.storage ? *po.storage : src.storage();
+    q.storage = DataType::float32, q.keep_level0 = true;
+    Pyramid p = build_mip(std::move(src), q);
+    const DataType st = po.storage ? *po.storage : p.levels[0].storage();
     for (std::size_t k = 0; k < p.levels.size(); ++k) {
+        Image& lv = p.levels[k];
         if (k == 0 && p.first_level == 0) {
-            p.levels[0] = src.storage() == st ? std::move(src) : src.converted(st);
+            if (lv.storage() != st && !po.keep_level0) lv = lv.converted(st);
             continue;
         }
-        latlong_unweight(p.levels[k]);
-        if (border) latlong_border(p.levels[k]);
-        if (st != DataType::float32) p.levels[k] = p.levels[k].converted(st);
+        latlong_border(lv);
+        if (st != DataType::float32) lv = lv.converted(st);
     }
     return p;
 }
@@ -155,20 +159,19 @@ Pyramid build_levels(Image&& src, const PyramidOptions& po, const MakeTextureOpt
 // other construction timed and measured the same way, and o.compare_with's levels too.
 void measure_levels(const Pyramid& p, const Image& original, const PyramidOptions& po, const MakeTextureOptions& o,
                     Json& levels, Json& rep) {
-    PyramidOptions other = po;
+    PyramidOptions other = po, plain = po;
+    plain.sharpen = 0;  // level 0 is the source
     other.construction = cascades(po) ? Construction::direct : Construction::cascade;
     other.progress = nullptr;
     Stopwatch so;
     Pyramid q = build_mip(original, other);
     const double other_s = so.seconds();
-    if (o.latlong)
-        for (Image& lv : q.levels) lv = lv.converted(DataType::float32), latlong_unweight(lv);
     Pyramid cmp;
     if (!o.compare_with.empty()) cmp = read_pyramid(o.compare_with);
     for (std::size_t k = 0; k < p.levels.size(); ++k) {
         const Image& lv = p.levels[k];
-        auto ref = resample_reference(original, lv.width(), lv.height(), po);
-        if (o.latlong) latlong_unweight(ref, lv.width(), lv.height(), lv.channels());
+        const bool source = k == 0 && p.first_level == 0;
+        const auto ref = resample_reference(original, lv.width(), lv.height(), source ? plain : po);
         levels[k]["error"] = to_json(color_level_error(o.color, lv, ref));
         Image other_level = q.levels[k];
         if (o.color) from_working(o.color, other_level, lv.storage());  // stored as the output is
@@ -218,7 +221,7 @@ void place_in_chain(Pyramid& p, const std::array<int, 2>& full, const std::strin
 }
 
 struct Timed {
-    double build_s = 0, write_s = 0;
+    double build_s = 0, write_s = 0, sharpen_s = 0;  // sharpen_s: part of build_s
 };
 
 Timed make_rip(const std::string& input, const std::string& output, Image&& src, const Image& original,
@@ -236,6 +239,7 @@ Timed make_rip(const std::string& input, const std::string& output, Image&& src,
         restate_hints(r.levels[0], o);
     }
     t.build_s = sw.seconds();
+    t.sharpen_s = r.sharpen_seconds;
     sw.reset();
     if (o.file_wrap) r.wrap = *o.file_wrap;
     stamp_build_key(r.levels[0].spec(), o.build_key, output);
@@ -266,6 +270,7 @@ Timed make_mip(const std::string& input, const std::string& output, Image&& src,
     if (o.region)
         for (Image& level : p.levels) zero_outside(level, *o.region, po.wrap);
     t.build_s = sw.seconds();
+    t.sharpen_s = p.sharpen_seconds;
     sw.reset();
     stamp_build_key(p.levels[0].spec(), o.build_key, output);
     write_pyramid(output, p, o.write);
@@ -316,14 +321,28 @@ void check_latlong(const std::string& input, const Image& src) {
         throw Error(input, "a lat-long map is filtered by solid angle: its alpha must be associated");
 }
 
+// --prman's tiles for the levels' type, before OpenEXR stores 8 and 16 bits as half (maketx's
+// set_prman_options); a 16-bit TIFF would have to be signed.
+void prman_tiles(TextureWriteOptions& w, DataType stored, const std::string& output) {
+    const bool exr = (output == "-" ? w.format : file_extension(output)) == "exr";
+    if (stored == DataType::uint16 && !exr)
+        throw UsageError("--prman: PRMan's 16-bit textures are signed (maketx writes int16), a type parvo does not store");
+    if (stored == DataType::uint8) w.tile = 64, w.tile_h = 64;
+    if (stored == DataType::uint16) w.tile = 64, w.tile_h = 32;
+    if (stored == DataType::half || stored == DataType::float32) w.tile = 32, w.tile_h = 32;
+}
+
 }  // namespace
 
 JobResult run_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& given) {
-    const MakeTextureOptions o = latlong_options(given, output);
+    MakeTextureOptions o = latlong_options(given, output);
+    if (o.prman && o.write.layout != Layout::mip) throw UsageError("PRMan's textures are MIP files (no other layout)");
     refuse_overwriting_input({input}, output);
     if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("a normal map makes MIP pyramids, not RIP maps");
     Json rep;
     Stopwatch total, sw;
+    if (o.normal_map && o.pyramid.sharpen > 0)
+        throw UsageError("a normal map's levels are renormalized, not sharpened");
     if (o.normal_map && o.bumpslopes) throw UsageError("a height map for bump slopes is not a normal map");
     ReadOptions ro = o.read;
     if (o.normal_map || o.bumpslopes) ro.colorspace = ColorSpace::raw;  // normals and heights are data
@@ -346,20 +365,26 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
                        {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
                        {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)},
-                       {"highlight_compression", po.highlight_compress}};
+                       {"highlight_compression", po.highlight_compress}, {"sharpen", std::stod(fmt::format("{:g}", po.sharpen))}};
     if (o.file_wrap) rep["settings"]["file_wrap"] = to_string(*o.file_wrap);
     DataType stored = *po.storage;
+    if (o.prman) prman_tiles(o.write, stored, output);  // by the type asked for, as maketx
     if (o.color && !o.color.data() && !o.write.type && is_integer(stored) &&
         (output == "-" ? o.write.format : file_extension(output)) == "exr")
         po.storage = stored = DataType::half;  // as maketx: OpenEXR holds no 8/16-bit levels; no rounding to them first
+    if (o.prman || o.prman_metadata)
+        rep["settings"]["prman"] = {{"tile", {o.write.tile, o.write.tile_h > 0 ? o.write.tile_h : o.write.tile}},
+                                    {"planar", o.prman && file_extension(output) != "exr" ? "separate" : "contig"},
+                                    {"metadata", true}};
     if (o.color) to_working_levels(o.color, src, po, rep);
-    // A lat-long map is measured as it is built: against the reference of its weighted rows.
-    const Image original = !o.measure ? Image() : o.latlong ? latlong_weighted(src) : src;
+    po.solid_angle_rows = o.latlong;  // and the reference weights its rows the same way
+    const Image original = !o.measure ? Image() : src;
     const Timed t = o.write.layout == Layout::rip
                         ? make_rip(input, output, std::move(src), original, po, stored, o, rep)
                         : make_mip(input, output, std::move(src), original, po, stored, o, rep);
     rep["output"] = output;
     rep["seconds"] = {{"read", read_s}, {"build", t.build_s}, {"write", t.write_s}, {"total", total.seconds()}};
+    if (po.sharpen > 0) rep["seconds"]["sharpen"] = t.sharpen_s;
     rep["peak_mib"] = peak_memory_mib();
     res.report = std::move(rep);
     return res;

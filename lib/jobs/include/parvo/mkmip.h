@@ -65,7 +65,8 @@ struct MakeTextureOptions {
     ShapeOptions shape;
     // The hints maketx writes and TextureSystem reads: oiio:AverageColor (always), oiio:ConstantColor
     // (a constant image), oiio:SHA-1 (with `fingerprint`: pixel_fingerprint of the shaped source
-    // with `fingerprint_extra`, default "<filter> " as maketx; lower levels enter only through it).
+    // with `fingerprint_extra`, default "<filter> " as maketx, then "parvo_sharpen=A " when
+    // sharpened; lower levels enter only through these words).
     bool fingerprint = true;
     std::optional<std::string> fingerprint_extra;
     std::string software;  // the Software tag; "": "maketx-compatible parvo VERSION" (OIIO trusts the hints then)
@@ -80,6 +81,13 @@ struct MakeTextureOptions {
     // poles and the meridian): each level's pole rows are one value, its first and last columns equal.
     bool latlong = false;
     bool latlong_border = false;  // set by run_mkmip from the output format
+    // PRMan's files (maketx --prman): tiles by the file's type (8-bit 64x64, half and float 32x32,
+    // 32-bit integers as given; 16-bit refused: PRMan's are signed), separate planes in TIFF
+    // (written through OIIO), and prman_metadata. MIP layout only.
+    bool prman = false;
+    // PixarTextureFormat (the textureformat again) and, in TIFF, no Exif directory (maketx
+    // --prman-metadata: PRMan's older libtiff is confused by one).
+    bool prman_metadata = false;
     std::string build_key;  // recorded in the output (parvo/build_key.h); "" records none
 };
 
