@@ -18,7 +18,7 @@ add_executable(parvo_tests unit/main.cpp ${parvo_unit_sources})
 target_include_directories(parvo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${PROJECT_SOURCE_DIR}/lib/io/src)
 # OIIO only to fabricate inputs parvo cannot write itself (signed TIFFs, deep EXRs); libtiff to
 # write the TIFF variants the reader is checked on.
-target_link_libraries(parvo_tests PRIVATE parvo::parvo Catch2::Catch2 fmt::fmt TIFF::TIFF
+target_link_libraries(parvo_tests PRIVATE parvo::parvo parvo_cli Catch2::Catch2 fmt::fmt TIFF::TIFF
   $<$<BOOL:${PARVO_OIIO}>:OpenImageIO::OpenImageIO>)
 target_compile_definitions(parvo_tests PRIVATE
   PARVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PARVO_BINARY_DIR="${PROJECT_BINARY_DIR}")

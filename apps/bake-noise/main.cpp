@@ -13,12 +13,14 @@ int main(int argc, char** argv) {
         [&](CLI::App& app, parvo::cli::Common& c) { add_bake_options(app, c, f, parvo::cli::BakeTool::noise); },
         [&](const parvo::cli::Common& c) {
             parvo::BakeJobOptions o = parvo::cli::bake_job_options(f, c);
-            parvo::cli::Progress progress(c, o.depth > 0 ? "baking voxels" : "baking texels");
-            o.bake.progress = [&](double x) { progress(x); };
-            const parvo::JobResult r = parvo::run_bake(o);
-            progress(1.0);
-            parvo::cli::finish(c, r);
-            if (c.verbose) fmt::print(stderr, "bake-noise: {}\n", parvo::cli::bake_summary(r));
-            return 0;
+            return parvo::cli::cached(c, parvo::cli::bake_files(o), [&] {
+                parvo::cli::Progress progress(c, o.depth > 0 ? "baking voxels" : "baking texels");
+                o.bake.progress = [&](double x) { progress(x); };
+                const parvo::JobResult r = parvo::run_bake(o);
+                progress(1.0);
+                parvo::cli::finish(c, r);
+                if (c.verbose) fmt::print(stderr, "bake-noise: {}\n", parvo::cli::bake_summary(r));
+                return 0;
+            });
         });
 }

@@ -2,6 +2,7 @@
 #include <parvo/batch_tools.h>
 #include <parvo/mknormal.h>
 #include <parvo_cli/batch_options.h>
+#include <parvo_cli/cache_options.h>
 #include <parvo_cli/cli.h>
 #include <parvo_cli/color_options.h>
 
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
             parvo::cli::add_enum(app, "--fixnan", o.fix_nan, "Repair non-finite heights (none: refuse them)");
             parvo::cli::add_max_memory(app, c, "inputs");
             parvo::cli::add_threads(app, c);
+            parvo::cli::add_cache(app, c);
             app.add_flag("--check-analytic", o.check_analytic,
                          "With --report: also measure the kernel on analytic plane waves and a Gaussian bump "
                          "(max angle to the exact normals)");

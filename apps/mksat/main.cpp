@@ -2,6 +2,7 @@
 #include <parvo/batch_tools.h>
 #include <parvo/mksat.h>
 #include <parvo_cli/batch_options.h>
+#include <parvo_cli/cache_options.h>
 #include <parvo_cli/cli.h>
 #include <parvo_cli/color_options.h>
 
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
             parvo::cli::add_color(app, color, "With --texture: the input's colour space")->needs(tex);
             parvo::cli::add_max_memory(app, c, "inputs or tables");
             parvo::cli::add_threads(app, c);
+            parvo::cli::add_cache(app, c);
             parvo::cli::add_report(app, c, "storage, bounds, times and the error measured against brute-force sums on "
                                            "sample boxes");
             app.add_option("--samples", o.check.boxes, "Random boxes per size in the report (default: 200)")

@@ -1,6 +1,7 @@
 // texbuild — a Ninja (or make, or JSON) graph of the tool runs that make exactly what a scene reads.
 #include <parvo/io.h>
 #include <parvo/texbuild.h>
+#include <parvo_cli/cache_options.h>
 #include <parvo_cli/cli.h>
 
 #include <fmt/format.h>
@@ -28,12 +29,15 @@ int main(int argc, char** argv) {
                                  "Reduced bakes: exact (level F of the full bake, its CPU time; no pixel changes) or "
                                  "band-limited (baked at level F's size: cheaper, pixels change)");
             parvo::cli::add_report(app, c, "what texneeds reports, the job count and the built scene");
+            parvo::cli::add_cache(app, c);  // passed to every job
         },
         [&](const parvo::cli::Common& c) {
             const bool scene = inputs.size() == 1 && parvo::file_extension(inputs[0]) == "json";
             if (!scene && o.rules.empty()) throw parvo::UsageError("folders and image files need --rules");
             if (!scene && (o.full || o.bakes != parvo::BakeReduction::exact))
                 throw parvo::UsageError("--full and --bakes apply to scene builds");
+            if (!c.cache.empty()) o.job_args = {"--cache", c.cache};
+            if (c.cache_max) o.job_args.insert(o.job_args.end(), {"--cache-max", std::to_string(c.cache_max)});
             if (scene) o.scene = inputs[0];
             else o.paths = inputs;
             const parvo::TexbuildResult r = parvo::run_texbuild(o);

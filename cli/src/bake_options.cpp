@@ -4,6 +4,7 @@
 #include <parvo_cli/parse.h>
 
 #include <parvo/error.h>
+#include <parvo/volume.h>
 
 #include <fmt/format.h>
 
@@ -127,6 +128,7 @@ void add_bake_options(CLI::App& app, Common& c, BakeFront& f, BakeTool tool) {
     add_color(app, f.color, "The output's colour space, which the ramp's linear colours are taken to be in", false);
     add_max_memory(app, c, "resolutions");
     add_threads(app, c);
+    add_cache(app, c);
     add_report(app, c, "octaves used, time, samples/s, error against the double-precision reference");
 }
 
@@ -156,6 +158,14 @@ BakeJobOptions bake_job_options(const BakeFront& f, const Common& c) {
         throw UsageError("automatic octaves need band-limiting (drop --no-clamp or give a count)");
     if (c.max_memory) o.max_memory = *c.max_memory;
     return o;
+}
+
+CacheFiles bake_files(const BakeJobOptions& o) {
+    CacheFiles f;
+    if (o.depth > 0 && o.output.find('%') != std::string::npos)
+        for (int z = 0; z < o.depth; ++z) f.outputs.push_back(slice_path(o.output, z));
+    else f.outputs.push_back(o.output);
+    return f;
 }
 
 std::string bake_summary(const JobResult& r) {

@@ -1,5 +1,6 @@
 // Many inputs, output templates and -u for the tools that read images (parvo_cli/batch_options.h).
 #include <parvo_cli/batch_options.h>
+#include <parvo_cli/cache_options.h>
 
 #include <fmt/format.h>
 
@@ -67,15 +68,9 @@ std::unique_ptr<FILE, int (*)(FILE*)> console() {
     return {f, [](FILE* p) { return p ? std::fclose(p) : 0; }};
 }
 
-}  // namespace
-
-int run_files(const Common& c, const Files& f, const std::string& ext,
-              const std::function<int(const std::string& in, const std::string& out)>& single,
-              const std::function<BatchTool(const std::vector<FileJob>& jobs, const std::string& key)>& tool) {
-    const std::vector<FileJob> jobs = plan_files(f.inputs, f.output, ext);
-    if (jobs.size() == 1 && !f.update && !is_output_template(f.output)) return single(jobs[0].input, jobs[0].output);
-    for (const FileJob& j : jobs)  // a template's folders are made, as a folder output's is
-        if (const fs::path dir = fs::path(j.output).parent_path(); !dir.empty()) fs::create_directories(dir);
+// Several files (or -u): every one through run_batch.
+int run_many(const Common& c, const Files& f, const std::vector<FileJob>& jobs,
+             const std::function<BatchTool(const std::vector<FileJob>& jobs, const std::string& key)>& tool) {
     const BatchTool t = tool(jobs, key_options(*f.app));
     const auto con = console();
     FILE* err = con ? con.get() : stderr;
@@ -99,6 +94,21 @@ int run_files(const Common& c, const Files& f, const std::string& ext,
     if (b.failed == 0) return 0;
     fmt::print(stderr, "{}: error: {} of {} failed\n", tool_name(), b.failed, b.files.size());
     return 1;
+}
+
+}  // namespace
+
+int run_files(const Common& c, const Files& f, const std::string& ext,
+              const std::function<int(const std::string& in, const std::string& out)>& single,
+              const std::function<BatchTool(const std::vector<FileJob>& jobs, const std::string& key)>& tool) {
+    const std::vector<FileJob> jobs = plan_files(f.inputs, f.output, ext);
+    CacheFiles files;  // with --cache, all the command's outputs are one entry
+    for (const FileJob& j : jobs) files.inputs.push_back(j.input), files.outputs.push_back(j.output);
+    if (jobs.size() == 1 && !f.update && !is_output_template(f.output))
+        return cached(c, files, [&] { return single(jobs[0].input, jobs[0].output); });
+    for (const FileJob& j : jobs)  // a template's folders are made, as a folder output's is
+        if (const fs::path dir = fs::path(j.output).parent_path(); !dir.empty()) fs::create_directories(dir);
+    return cached(c, files, [&] { return run_many(c, f, jobs, tool); });
 }
 
 }  // namespace parvo::cli

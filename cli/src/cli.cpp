@@ -1,4 +1,5 @@
 #include <parvo_cli/batch_options.h>
+#include <parvo_cli/cache_options.h>
 #include <parvo_cli/cli.h>
 
 #include <parvo/error.h>
@@ -70,6 +71,7 @@ int run(const char* tool, const char* description, int argc, char** argv,
     g_tool = tool;
     CLI::App app(description, tool);
     Common common;
+    common.app = &app;
     app.set_version_flag("--version", std::string(tool) + " (parvo) " + version_string());
     app.add_flag("-q,--quiet", common.quiet, "No progress and no warnings on stderr");
     app.add_flag("-v,--verbose", common.verbose, "More detail on stderr (repeat for more)");
@@ -153,7 +155,11 @@ void add_compression(CLI::App& app, std::string& out) {
 
 void finish(const Common& c, const JobResult& r) {
     for (const Warning& w : r.warnings) warn(c, w.message);
-    if (!c.report.empty()) write_report(g_tool, r, c.report);
+    if (c.report.empty()) return;
+    if (cache_report().is_null()) return write_report(g_tool, r, c.report);
+    JobResult with = r;
+    with.report["cache"] = cache_report();
+    write_report(g_tool, with, c.report);
 }
 
 Progress::Progress(const Common& c, std::string what) : on_(c.progress_tty()), what_(std::move(what)) {}

@@ -1,6 +1,7 @@
 // mkmip's options (and parvo-maketx's, which fills the same MkmipFront).
 #include <parvo_cli/mkmip_options.h>
 #include <parvo/batch_tools.h>
+#include <parvo_cli/cache_options.h>
 #include <parvo_cli/parse.h>
 
 #include <fmt/format.h>
@@ -135,6 +136,7 @@ void add_mkmip_options(CLI::App& app, Common& c, MkmipFront& f) {
     add_format(app, f.o.write.format, "exr");
     add_max_memory(app, c, "inputs");
     add_threads(app, c);
+    add_cache(app, c);
     add_report(app, c, "per-level sizes, times and error against a double-precision direct reference");
     app.add_flag("--udim-seams", f.udim_seams,
                  "Filter each UDIM tile's levels with its neighbour tiles' texels beyond its edges, not the wrap mode");

@@ -12,6 +12,7 @@
 // the library refuse the same with neutral words.
 #pragma once
 #include <parvo/bake_job.h>
+#include <parvo_cli/cache_options.h>
 #include <parvo_cli/cli.h>
 #include <parvo_cli/color_options.h>
 
@@ -34,6 +35,9 @@ void add_bake_options(CLI::App& app, Common& c, BakeFront& f, BakeTool tool);
 
 // The job the parsed options ask for (throws UsageError for bad or conflicting values).
 BakeJobOptions bake_job_options(const BakeFront& f, const Common& c);
+
+// What the job writes (a stack's slices, else the output), for --cache.
+CacheFiles bake_files(const BakeJobOptions& o);
 
 // The -v line: "N octaves of M (K below Nyquist), T s, R M samples/s".
 std::string bake_summary(const JobResult& r);

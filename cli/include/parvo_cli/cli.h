@@ -12,8 +12,9 @@
 // when the tool has that option.
 //
 // Options several tools share are added here, so they have one spelling and one meaning:
-// -q/-v (every tool), add_threads, add_max_memory, add_report, add_format, add_compression. Their values land in
-// Common; run() applies --threads to the whole body.
+// -q/-v (every tool), add_threads, add_max_memory, add_report, add_format, add_compression,
+// add_cache (cache_options.h). Their values land in Common; run() applies --threads to the
+// whole body.
 #pragma once
 #include <parvo/enums.h>
 #include <parvo/image.h>
@@ -21,6 +22,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -40,6 +42,9 @@ struct Common {
     std::string report;                     // --report FILE.json ("" = none)
     int threads = 0;                        // -j,--threads (0: all cores)
     std::optional<std::size_t> max_memory;  // --max-memory (none: the library's default)
+    std::string cache;                      // --cache DIR, absolute ("" = none; cache_options.h)
+    std::uint64_t cache_max = 0;            // --cache-max SIZE in bytes (0: no limit)
+    const CLI::App* app = nullptr;          // the parsed command line (set by run())
     bool progress_tty() const;              // stderr is a terminal and not --quiet
 };
 

@@ -20,6 +20,14 @@ JobResult run_texneeds(const std::string& scene, std::string* summary) {
 
 namespace {
 
+// Every job, and the command that rewrites the graph, get the options the caller passes through.
+std::string pass_through(AssetGraph& g, const std::vector<std::string>& args) {
+    std::string words;
+    for (AssetJob& j : g.jobs) j.args.insert(j.args.end(), args.begin(), args.end());
+    for (const std::string& a : args) words += " " + shell_quote(a);
+    return words;
+}
+
 void write_graph(const AssetGraph& g, GraphFormat format, const std::string& out, const std::string& regen) {
     switch (format) {
         case GraphFormat::ninja: write_text(out, g.ninja(out, regen)); break;
@@ -35,11 +43,13 @@ TexbuildResult run_library(const TexbuildOptions& o, const fs::path& out) {
     std::vector<std::string> inputs = o.paths;
     inputs.push_back(o.rules);
     refuse_overwriting_input(inputs, o.output);
-    const LibraryPlan p = plan_library(load_rules(o.rules), o.rules, o.paths, ao);
+    LibraryPlan p = plan_library(load_rules(o.rules), o.rules, o.paths, ao);
     fs::create_directories(out.parent_path());
     for (const AssetJob& j : p.graph.jobs)  // make does not create them (ninja does)
         for (const std::string& f : j.outputs) fs::create_directories(fs::path(f).parent_path());
-    write_graph(p.graph, o.format, out.string(), library_regenerate_command(p.graph, out.string(), std::string(to_string(o.format)), ao.assets, o.paths));
+    const std::string extra = pass_through(p.graph, o.job_args);
+    write_graph(p.graph, o.format, out.string(),
+                library_regenerate_command(p.graph, out.string(), std::string(to_string(o.format)), ao.assets, o.paths) + extra);
     TexbuildResult r;
     Json jobs = Json::array();
     for (const AssetJob& j : p.graph.jobs) jobs.push_back({{"tool", j.tool}, {"inputs", j.inputs}, {"outputs", j.outputs}});
@@ -69,7 +79,8 @@ TexbuildResult run_texbuild(const TexbuildOptions& o) {
         g.watch.push_back(fs::absolute(o.rules).lexically_normal().string());  // edited rules regenerate the graph
     }
     const std::string regen = regenerate_command(g, out.string(), std::string(to_string(o.format)), ao.assets, o.full,
-                                                 o.bakes, g.watch.empty() ? "" : g.watch[0]);
+                                                 o.bakes, g.watch.empty() ? "" : g.watch[0]) +
+                            pass_through(g, o.job_args);
     fs::create_directories(fs::path(g.scene_path).parent_path());
     write_text(g.scene_path, g.scene.dump(2) + "\n");
     write_graph(g, o.format, out.string(), regen);

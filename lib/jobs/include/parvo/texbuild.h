@@ -43,6 +43,7 @@ struct TexbuildOptions {
     BakeReduction bakes = BakeReduction::exact;  // reduced bakes: exact or band-limited (asset_graph.h)
     std::string rules;               // a rules file (asset_rules.h); "" = none
     std::vector<std::string> paths;  // with rules and no scene: the library's folders and files
+    std::vector<std::string> job_args;  // appended to every job's command and to the regeneration (--cache DIR)
 };
 
 struct TexbuildResult : JobResult {
