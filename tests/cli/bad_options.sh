@@ -18,6 +18,9 @@ mkmip|--tile 3|--tile '3' must be W or WxH with sides 8..4096
 mkmip|--tile 64x2|--tile '64x2' must be W or WxH
 mkmip|--max-memory 12Q|unknown unit
 mkmip|--max-memory -1G|memory size
+mkmip|--cache-max 1G|--cache
+mksat|--cache c --cache-max 12Q|unknown unit
+bake-noise|--cache c --cache-max -1G|memory size
 mkmip|--wrap spiral|black, clamp, periodic, mirror
 mkmip|--compare other.exr|--compare needs --report
 mkmip|--bogus|bogus

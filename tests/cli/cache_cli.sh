@@ -7,8 +7,9 @@ cd "$T"
 if ! command -v oiiotool >/dev/null; then echo "SKIPPED: oiiotool not found"; exit 77; fi
 oiiotool --pattern noise 200x150 3 -d uint8 -o in.png
 oiiotool --pattern noise 120x90 1 -d float -o h.exr
-status() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["cache"]["status"])' "$1" 2>/dev/null; }
-key() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["cache"]["key"])' "$1" 2>/dev/null; }
+# The report's cache.status and cache.key (the only "status" and "key" fields of these reports).
+status() { sed -n 's/^ *"status": "\([a-z]*\)".*/\1/p' "$1" 2>/dev/null | tail -1; }
+key() { sed -n 's/^ *"key": "\([0-9a-f]*\)".*/\1/p' "$1" 2>/dev/null | tail -1; }
 # twice NAME EXT TOOL ARGS...: a miss into ref, then a hit into NAME.hit.EXT with other threads; same bytes.
 twice() {
   local name=$1 ext=$2; shift 2

@@ -43,6 +43,14 @@ oiiotool --pattern noise 32x32 3 -d uint8 -o s.1001.png && cp s.1001.png s.1002.
 run mkmip.8 mkmip 's.<UDIM>.png' -o 'many/s.<UDIM>.exr' --udim-seams -f lanczos3
 run mknormal.2 mknormal h.exr -o 'many/{stem}_n.exr'
 run mksat.4 mksat in.png 'c.<UDIM>.png' -o 'many/{stem}.sat.exr'
+for c in 1 2; do  # a miss then a hit of the shared cache
+  run "mkmip.c$c" mkmip in.png -o "c$c.tx" --cache cache
+  run "mksat.c$c" mksat in.png -o "c$c.sat.exr" --cache cache
+  run "mknormal.c$c" mknormal h.exr -o "c$c.n.png" --cache cache
+  run "bake-noise.c$c" bake-noise -r 16 -o "c$c.b.png" --cache cache
+  run "bake-marble.c$c" bake-marble -r 16 -o "c$c.m.png" --cache cache
+done
+run mknormal.c3 mknormal h.exr -o - --format exr --cache cache
 run texbuild.2 texbuild --rules "$PARVO_SOURCE_DIR/data/rules.json" lib -o lib.ninja
 for s in sphere_relief vase_marble; do  # relief maps, bakes and per-pixel solids
   run "texneeds.$s" texneeds "$PARVO_SOURCE_DIR/data/scenes/$s.json"
