@@ -4,8 +4,10 @@
 # of file (the files of each run concurrently), and with texbuild --rules + ninja; the peer is
 # maketx once per file, two at a time (xargs -P 2), with the same settings. Each reports wall
 # and CPU seconds, peak memory (GNU time: the largest process) and output bytes; then a second
-# -u run and a second ninja run, which must do nothing. BENCH_LIBRARY_SCALE=N divides every
-# size by N (a quick run: 4); BENCH_LIBRARY_RUNS (default 1) repeats the timed builds (medians).
+# -u run and a second ninja run, which must do nothing; then a ninja build through --cache and a
+# warm one from that cache into an empty assets folder (warm_of_cold: its wall over the cold
+# ninja build's). BENCH_LIBRARY_SCALE=N divides every size by N (a quick run: 4);
+# BENCH_LIBRARY_RUNS (default 1) repeats the timed builds (medians).
 # parvo's bump slopes are rounded to half (-d half; TIFF stores them as float, half-rounded
 # values deflate to half the bytes): maketx keeps the height's 16-bit integers (and clamps
 # negative slopes to 0); parvo's default float slopes would deflate twice the bytes.
@@ -72,13 +74,22 @@ o=$(best one "$ours")
 u=$(time_run update "$update")
 g=$(best graph "$graph")
 n=$(time_run noop "ninja -C ninja")
+# The shared cache (--cache): a cold ninja build that fills it, then a fresh graph into an empty
+# assets folder served from it (the issue's target: at most 5% of the cold wall), whose assets
+# must be the uncached build's bytes.
+cold="rm -rf cached cache && $B/texbuild -q --rules rules.json lib -o cached/build.ninja --cache cache && ninja -C cached"
+warm="rm -rf warm && $B/texbuild -q --rules rules.json lib -o warm/build.ninja --cache cache && ninja -C warm"
+c=$(time_run cold_cache "$cold")
+w=$(time_run warm "$warm")
+same=$(diff -rq ninja/assets warm/assets >/dev/null && echo true || echo false)
 p=$(best peer "$peer")
 ns=$(ninja -C ninja -n | tail -1)
 files=$(find lib -type f ! -name .made | wc -l)
 obj="{\"case\": \"library $files files (scale 1/$S): mkmip, one command per kind\", \"peer\": \"maketx per file, xargs -P 2\""
 obj="$obj, $o, $u, $g, $n, $p, \"ours_bytes\": $(bytes one), \"graph_bytes\": $(bytes ninja/assets), \"peer_bytes\": $(bytes peer)"
 obj="$obj, \"ours_s\": $(echo "$o" | sed 's/.*"one_s": \([0-9.]*\).*/\1/'), \"peer_s\": $(echo "$p" | sed 's/.*"peer_s": \([0-9.]*\).*/\1/')"
+obj="$obj, $c, $w, \"warm_identical\": $same, \"cache_bytes\": $(bytes cache)"
 obj="$obj, \"max_memory\": \"$CAP\", \"ninja_second_run\": \"$ns\"}"
-obj=$(python3 -c "import json,sys; c=json.loads(sys.argv[1]); c['ratio']=round(c['peer_s']/c['ours_s'],3); print(json.dumps(c))" "$obj")
+obj=$(python3 -c "import json,sys; c=json.loads(sys.argv[1]); c['ratio']=round(c['peer_s']/c['ours_s'],3); c['warm_of_cold']=round(c['warm_s']/c['graph_s'],4); print(json.dumps(c))" "$obj")
 echo "bench: $obj" >&2
 json_list "$obj"

@@ -29,13 +29,18 @@ void add_file_options(CLI::App& app, Files& f, const std::string& input_desc, co
                  "Skip inputs whose output is newer and records the same options, version and input checksum");
 }
 
+bool changes_no_output(const std::string& option) {
+    static const std::set<std::string> names = {"--output", "--threads", "--quiet",   "--verbose", "--report",
+                                                "--max-memory", "--update", "--compare", "--help",    "--version",
+                                                "--cache", "--cache-max"};
+    return names.count(option) > 0;
+}
+
 std::string key_options(const CLI::App& app) {
-    static const std::set<std::string> ignored = {"--output", "--threads", "--quiet",   "--verbose", "--report",
-                                                  "--max-memory", "--update", "--compare", "--help",    "--version"};
     std::vector<std::string> items;
     for (const CLI::Option* opt : app.get_options()) {
         const std::string name = opt->get_name();
-        if (!opt->nonpositional() || opt->count() == 0 || ignored.count(name)) continue;
+        if (!opt->nonpositional() || opt->count() == 0 || changes_no_output(name)) continue;
         std::string item = name;
         for (const std::string& v : opt->results()) item += "=" + v;
         items.push_back(item);

@@ -1,6 +1,8 @@
 // --cache and --cache-max (parvo_cli/cache_options.h).
 #include <parvo_cli/cache_options.h>
 
+#include <parvo_cli/batch_options.h>
+
 #include <parvo/build_key.h>
 #include <parvo/cache.h>
 #include <parvo/error.h>
@@ -12,7 +14,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <set>
 
 namespace parvo::cli {
 
@@ -45,13 +46,10 @@ void add_cache(CLI::App& app, Common& c) {
 }
 
 std::string cache_key(const CLI::App& app, const CacheFiles& f) {
-    static const std::set<std::string> ignored = {"--output",  "--threads", "--quiet", "--verbose",
-                                                  "--report",  "--max-memory", "--update", "--compare",
-                                                  "--help",    "--version", "--cache", "--cache-max"};
     std::vector<std::string> items;
     for (const CLI::Option* opt : app.get_options()) {
         const std::string name = opt->get_name();
-        if (opt->count() == 0 || ignored.count(name)) continue;
+        if (opt->count() == 0 || changes_no_output(name)) continue;
         std::string item = name;
         for (const std::string& v : opt->results()) item += "=" + (names_file(v) ? "@" + file_checksum(v) : v);
         items.push_back(item);

@@ -101,6 +101,7 @@ done
 if command -v ninja >/dev/null; then
   mkdir -p lib
   cp in.png lib/a_albedo.png && cp d.png lib/b_rough.png && cp h.exr lib/c.exr
+  cp d.png lib/t.1001.png && cp in.png lib/t.1002.png  # a UDIM set: one job, one entry
   for g in 0 1 2; do
     texbuild -q --rules "$PARVO_SOURCE_DIR/data/rules.json" lib -o "g$g/build.ninja" $([ $g = 0 ] || echo --cache N) ||
       fail "texbuild g$g"

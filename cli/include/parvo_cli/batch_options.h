@@ -11,7 +11,7 @@
 // -u) runs every file through parvo::run_batch: one error line per failed file as it fails,
 // a progress line on a terminal, "N of M failed" and exit 1 if any failed, the batch report.
 // The build key's option text is every option given but those that change no output bit
-// (-j, -q, -v, --report, --max-memory, -u, --compare, the files), sorted by name.
+// (changes_no_output, and the files), sorted by name.
 #pragma once
 #include <parvo/batch.h>
 #include <parvo_cli/cli.h>
@@ -30,6 +30,10 @@ struct Files {
 };
 
 void add_file_options(CLI::App& app, Files& f, const std::string& input_desc, const std::string& output_desc);
+
+// True for the options that change no output bit (-o, -j, -q, -v, --report, --max-memory, -u,
+// --compare, --cache, --cache-max): left out of build keys and cache keys.
+bool changes_no_output(const std::string& option);
 
 // The options that change outputs, canonical: "--filter=lanczos3\n--wrap=periodic\n...".
 std::string key_options(const CLI::App& app);
