@@ -109,6 +109,8 @@ int run_files(const Common& c, const Files& f, const std::string& ext,
     const std::vector<FileJob> jobs = plan_files(f.inputs, f.output, ext);
     CacheFiles files;  // with --cache, all the command's outputs are one entry
     for (const FileJob& j : jobs) files.inputs.push_back(j.input), files.outputs.push_back(j.output);
+    for (const FileJob& j : jobs)  // mkmip --layout levels: one file per level, not known before the build
+        if (j.output.find('%') != std::string::npos) files.outputs.clear();
     if (jobs.size() == 1 && !f.update && !is_output_template(f.output))
         return cached(c, files, [&] { return single(jobs[0].input, jobs[0].output); });
     for (const FileJob& j : jobs)  // a template's folders are made, as a folder output's is

@@ -28,6 +28,16 @@ bool names_file(const std::string& v) {
     return !v.empty() && v != "-" && fs::is_regular_file(v, ec);
 }
 
+// Values of the options that change the output which name files: the inputs the command line names.
+std::vector<std::string> named_inputs(const CLI::App& app) {
+    std::vector<std::string> out;
+    for (const CLI::Option* opt : app.get_options())
+        if (opt->count() > 0 && !changes_no_output(opt->get_name()))
+            for (const std::string& v : opt->results())
+                if (names_file(v)) out.push_back(v);
+    return out;
+}
+
 }  // namespace
 
 const Json& cache_report() { return g_report; }
@@ -72,6 +82,9 @@ int cached(const Common& c, const CacheFiles& f, const std::function<int()>& bui
         g_report = {{"status", "bypassed"}, {"dir", c.cache}};  // a pipe has no bytes to key or serve
         return build();
     }
+    std::vector<std::string> inputs = named_inputs(*c.app);
+    inputs.insert(inputs.end(), f.inputs.begin(), f.inputs.end());
+    for (const std::string& o : f.outputs) refuse_overwriting_input(inputs, o);  // as the build would, before a hit
     const std::string key = cache_key(*c.app, f);
     const BuildCache cache(c.cache, c.cache_max);
     if (cache.fetch(key, f.outputs)) {

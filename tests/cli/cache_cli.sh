@@ -29,6 +29,11 @@ twice mksat exr mksat in.png
 twice mknormal png mknormal h.exr
 twice noise png bake-noise -r 64
 twice marble exr bake-marble -r 48
+# A stack of slices is one entry of three files.
+bake-noise -q --cache C -r 16x16x3 -o 'sl%d.png' --report sl1.json
+mkdir -p sl && bake-noise -q --cache C -r 16x16x3 -o 'sl/%d.png' --report sl2.json
+[ "$(status sl1.json)/$(status sl2.json)" = miss/hit ] && ok || fail "slices: $(status sl1.json)/$(status sl2.json)"
+for z in 0 1 2; do cmp -s "sl$z.png" "sl/$z.png" && ok || fail "slice $z differs"; done
 # The hit computed nothing: its report has only the cache fields, the tool, the version, the outputs.
 python3 - mkmip.hit.json <<'PY' && ok || fail "a hit's report has computed fields"
 import json, sys
@@ -43,6 +48,14 @@ mkmip -q --cache C renamed.png -o r.tx --report r.json; [ "$(status r.json)" = h
 # Standard output bypasses the cache.
 mknormal -q --cache C h.exr -o - --format exr --report b.json >/dev/null
 [ "$(status b.json)" = bypassed ] && ok || fail "standard output was not bypassed: $(cat b.json)"
+# A hit still refuses to write over an input; per-level files (not known before the build) bypass.
+cp mkmip.ref.tx src.tx
+mkmip -q --cache C src.tx -o lv.tx  # the entry for src.tx's bytes, which victim.tx has too
+cp src.tx victim.tx
+expect_status 2 mkmip --cache C victim.tx -o victim.tx
+cmp -s src.tx victim.tx && ok || fail "a hit wrote over its input"
+mkmip -q --cache C in.png --layout levels -o 'lv%d.exr' --report lv.json
+[ "$(status lv.json)" = bypassed ] && [ -s lv0.exr ] && ok || fail "--layout levels: $(status lv.json)"
 # Many files: one entry.
 cp in.png in2.png
 mkmip -q --cache C in.png in2.png -o many1/ --report m1.json
@@ -107,6 +120,12 @@ if command -v ninja >/dev/null; then
       fail "texbuild g$g"
   done
   grep -q -- "--cache $T/N" g1/build.ninja && ok || fail "the graph does not pass --cache to its jobs"
+  texbuild -q --rules "$PARVO_SOURCE_DIR/data/rules.json" lib -o gj/graph.json --format json --cache N --cache-max 1G
+  python3 - gj/graph.json "$T/N" <<'PY' && ok || fail "the JSON graph's jobs lack --cache"
+import json, sys
+jobs = json.load(open(sys.argv[1]))["jobs"]
+assert jobs and all(j["argv"][-4:] == ["--cache", sys.argv[2], "--cache-max", str(1 << 30)] for j in jobs), jobs[0]["argv"]
+PY
   ninja -C g0 >/dev/null || fail "ninja without a cache"
   ninja -C g1 >g1.log 2>&1 & p1=$!
   ninja -C g2 >g2.log 2>&1 & p2=$!

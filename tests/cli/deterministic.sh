@@ -23,7 +23,8 @@ same mkmip.tx tx mkmip in.png
 same mkmip.exr exr mkmip in.exr -f lanczos3
 same mkmip.tif tif mkmip in.png --layout rip
 same mkmip.nrm exr mkmip h.exr --bumpslopes
-same mkmip.rep exr mkmip in.exr --report mkmip.json  # what --report measures stays out of the file
+same mkmip.rep exr mkmip in.exr -f lanczos3 --report mkmip.json --compare mkmip.exr.1.exr
+cmp -s mkmip.exr.1.exr mkmip.rep.1.exr && ok || fail "--report and --compare change mkmip's output"  # measures stay out of the file
 same mksat exr mksat in.png
 same mksat.tex exr mksat in.exr --texture --report mksat.json
 same mksat.o2 exr mksat in.png --order 2

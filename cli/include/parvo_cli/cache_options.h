@@ -3,15 +3,18 @@
 //   setup:  parvo::cli::add_cache(app, c);
 //   body:   return parvo::cli::cached(c, {inputs, outputs}, [&] { ...build outputs...; return 0; });
 //
-// The key (make_build_key, XXH3-128) covers the tool, parvo's version, every option given but
-// those that change no output bit (-o, -j, -q, -v, --report, --max-memory, -u, --compare,
-// --cache, --cache-max), each option or positional value that names a file replaced by the
-// checksum of its bytes (so the same input under another path hits), the declared inputs'
-// bytes (UDIM tiles), the outputs' extensions and the file $OCIO names. A hit serves the
-// entry onto the outputs (parvo/cache.h) and skips `build`; a miss runs `build` and, when it
-// returns 0, inserts the outputs and evicts down to --cache-max. Standard input or output
-// ("-") bypasses the cache. The report (--report) gains "cache": {"status", "key", "dir"}; a
-// hit's report has only that, the tool, the version and "outputs".
+// The key (make_build_key, XXH3-128) covers the tool, parvo's version, the checksum of the
+// tool's executable, every option given but those that change no output bit
+// (changes_no_output: -o, -j, -q, -v, --report, --max-memory, -u, --compare, --cache,
+// --cache-max), each option or positional value that names a file replaced by the checksum of
+// its bytes (so the same input under another path hits), the declared inputs' bytes (UDIM
+// tiles), the outputs' extensions and the file $OCIO names. A hit serves the entry onto the
+// outputs (parvo/cache.h) and skips `build`; a miss runs `build` and, when it returns 0,
+// inserts the outputs and evicts down to --cache-max (a cache that cannot take them is a
+// warning). Standard input or output ("-") and outputs not known before the build (none
+// declared: mkmip --layout levels) bypass the cache. An output that is also an input is
+// refused (UsageError) before a hit, as the build would. The report (--report) gains
+// "cache": {"status", "key", "dir"}; a hit's report has only that, tool, version and "outputs".
 #pragma once
 #include <parvo_cli/cli.h>
 

@@ -133,9 +133,11 @@ bool BuildCache::fetch(const std::string& key, const std::vector<std::string>& o
             remove_entry(entry);
             return false;
         }
-        if (!touch(t)) {  // someone else's inode: serve a copy of our own
-            fs::copy_file(fmt::format("{}/{}", entry, i), t + ".c", fs::copy_options::overwrite_existing);
-            fs::rename(t + ".c", t);
+        if (!touch(t)) {  // someone else's inode: serve a copy of our own (never written through the link)
+            std::error_code e2;
+            fs::copy_file(t, t + ".c", fs::copy_options::overwrite_existing, e2);
+            if (!e2) fs::rename(t + ".c", t, e2);
+            if (e2) return fs::remove(t + ".c", e2), false;
         }
     }
     for (auto& t : temps) t->commit();
