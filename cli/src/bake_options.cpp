@@ -168,6 +168,19 @@ CacheFiles bake_files(const BakeJobOptions& o) {
     return f;
 }
 
+int run_bake_front(const BakeFront& f, const Common& c) {
+    BakeJobOptions o = bake_job_options(f, c);
+    return cached(c, bake_files(o), [&] {
+        Progress progress(c, o.depth > 0 ? "baking voxels" : "baking texels");
+        o.bake.progress = [&](double x) { progress(x); };
+        const JobResult r = run_bake(o);
+        progress(1.0);
+        finish(c, r);
+        if (c.verbose) fmt::print(stderr, "{}: {}\n", tool_name(), bake_summary(r));
+        return 0;
+    });
+}
+
 std::string bake_summary(const JobResult& r) {
     const Json& j = r.report;
     const Json& requested = j["octaves_requested"];

@@ -3,7 +3,7 @@
 //   parvo::cli::BakeFront f;
 //   parvo::cli::run("bake-noise", "...", argc, argv,
 //       [&](CLI::App& app, parvo::cli::Common& c) { add_bake_options(app, c, f, parvo::cli::BakeTool::noise); },
-//       [&](const parvo::cli::Common& c) { auto r = parvo::run_bake(bake_job_options(f, c)); ... });
+//       [&](const parvo::cli::Common& c) { return run_bake_front(f, c); });
 //
 // Typed values (enums, numbers, flags) land in `job` as CLI11 parses them; list-valued options
 // stay text until bake_job_options() parses them (parse.h), so their errors quote the option.
@@ -38,6 +38,9 @@ BakeJobOptions bake_job_options(const BakeFront& f, const Common& c);
 
 // What the job writes (a stack's slices, else the output), for --cache.
 CacheFiles bake_files(const BakeJobOptions& o);
+
+// The whole run: the job, through --cache, with progress, warnings, report and the -v line.
+int run_bake_front(const BakeFront& f, const Common& c);
 
 // The -v line: "N octaves of M (K below Nyquist), T s, R M samples/s".
 std::string bake_summary(const JobResult& r);
