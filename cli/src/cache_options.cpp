@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 namespace parvo::cli {
 
@@ -56,12 +57,18 @@ void add_cache(CLI::App& app, Common& c) {
 }
 
 std::string cache_key(const CLI::App& app, const CacheFiles& f) {
+    std::map<std::string, std::string> known;  // each file read once: a positional input is also a declared one
+    auto checksum = [&known](const std::string& path) -> const std::string& {
+        auto [it, fresh] = known.try_emplace(path);
+        if (fresh) it->second = file_checksum(path);
+        return it->second;
+    };
     std::vector<std::string> items;
     for (const CLI::Option* opt : app.get_options()) {
         const std::string name = opt->get_name();
         if (opt->count() == 0 || changes_no_output(name)) continue;
         std::string item = name;
-        for (const std::string& v : opt->results()) item += "=" + (names_file(v) ? "@" + file_checksum(v) : v);
+        for (const std::string& v : opt->results()) item += "=" + (names_file(v) ? "@" + checksum(v) : v);
         items.push_back(item);
     }
     std::sort(items.begin(), items.end());
@@ -70,8 +77,10 @@ std::string cache_key(const CLI::App& app, const CacheFiles& f) {
     for (const std::string& o : f.outputs) text += "output ." + file_extension(o) + "\n";
     static const std::string build = file_checksum("/proc/self/exe");  // a rebuilt tool of the same version
     text += "build=" + build + "\n";
-    if (const char* ocio = std::getenv("OCIO"); ocio && names_file(ocio)) text += "$OCIO=@" + file_checksum(ocio) + "\n";
-    return make_build_key(tool_name(), text, f.inputs).digest();
+    if (const char* ocio = std::getenv("OCIO"); ocio && names_file(ocio)) text += "$OCIO=@" + checksum(ocio) + "\n";
+    BuildKey k{tool_name(), version_string(), text, {}};
+    for (const std::string& in : f.inputs) k.input_checksums.push_back(checksum(in));
+    return k.digest();
 }
 
 int cached(const Common& c, const CacheFiles& f, const std::function<int()>& build) {

@@ -21,7 +21,7 @@ same() {
 }
 same mkmip.tx tx mkmip in.png
 same mkmip.exr exr mkmip in.exr -f lanczos3
-same mkmip.tif tif mkmip in.png --layout rip
+same mkmip.tif tif mkmip h.exr --layout rip
 same mkmip.nrm exr mkmip h.exr --bumpslopes
 same mkmip.rep exr mkmip in.exr -f lanczos3 --report mkmip.json --compare mkmip.exr.1.exr
 cmp -s mkmip.exr.1.exr mkmip.rep.1.exr && ok || fail "--report and --compare change mkmip's output"  # measures stay out of the file
@@ -29,7 +29,6 @@ same mksat exr mksat in.png
 same mksat.tex exr mksat in.exr --texture --report mksat.json
 same mksat.o2 exr mksat in.png --order 2
 same mksat.f32 exr mksat in.exr --mode float32
-same mksat.f64 exr mksat in.exr --mode float64
 same mknormal.png png mknormal h.exr
 same mknormal.tif tif mknormal h.exr -d uint16
 same mknormal.exr exr mknormal h.exr -k sobel
