@@ -112,7 +112,7 @@ int cached(const Common& c, const CacheFiles& f, const std::function<int()>& bui
     try {
         cache.insert(key, f.outputs);
         if (c.verbose) fmt::print(stderr, "{}: cache miss {}: stored\n", tool_name(), key);
-    } catch (const Error& e) {  // the outputs are built: a cache that cannot take them is a warning
+    } catch (const std::exception& e) {  // the outputs are built: a cache that cannot take them is a warning
         warn(c, std::string("cache: ") + e.what());
     }
     return rc;

@@ -46,7 +46,7 @@ const std::string kA = "0123456789abcdef0123456789abcdef", kB = "fedcba987654321
 
 }  // namespace
 
-TEST_CASE("cache key: input bytes and options count; -o, threads and the report do not", "[cache]") {
+TEST_CASE("cache key: input bytes and options count, not -o, threads or the report", "[cache]") {
     const fs::path d = test::temp_dir("cache_key");
     put(d / "a.png", "abc"), put(d / "b.png", "abd"), put(d / "c.png", "abc");
     const std::string a = (d / "a.png").string(), b = (d / "b.png").string(), c = (d / "c.png").string();
