@@ -86,9 +86,11 @@ std::string cache_key(const CLI::App& app, const CacheFiles& f) {
 int cached(const Common& c, const CacheFiles& f, const std::function<int()>& build) {
     if (c.cache.empty() || !c.app) return build();
     const auto stdio = [](const std::string& s) { return s == "-"; };
+    const auto unreadable = [](const std::string& s) { return !names_file(s); };
+    // A pipe has no bytes to key or serve; a missing input gets the build's own error for that file.
     if (f.outputs.empty() || std::any_of(f.outputs.begin(), f.outputs.end(), stdio) ||
-        std::any_of(f.inputs.begin(), f.inputs.end(), stdio)) {
-        g_report = {{"status", "bypassed"}, {"dir", c.cache}};  // a pipe has no bytes to key or serve
+        std::any_of(f.inputs.begin(), f.inputs.end(), unreadable)) {
+        g_report = {{"status", "bypassed"}, {"dir", c.cache}};
         return build();
     }
     std::vector<std::string> inputs = named_inputs(*c.app);

@@ -56,6 +56,10 @@ expect_status 2 mkmip --cache C victim.tx -o victim.tx
 cmp -s src.tx victim.tx && ok || fail "a hit wrote over its input"
 mkmip -q --cache C in.png --layout levels -o 'lv%d.exr' --report lv.json
 [ "$(status lv.json)" = bypassed ] && [ -s lv0.exr ] && ok || fail "--layout levels: $(status lv.json)"
+# A missing file among many: the others are built and the one is reported, as without a cache.
+mkmip -q --cache C in.png missing.png -o miss/ --report mf.json 2>"$T/stderr"
+[ $? = 1 ] && [ -s miss/in.exr ] && [ "$(status mf.json)" = bypassed ] && ok || fail "a missing input failed the batch"
+expect_stderr "missing.png"
 # Many files: one entry.
 cp in.png in2.png
 mkmip -q --cache C in.png in2.png -o many1/ --report m1.json

@@ -11,8 +11,9 @@
 // tiles), the outputs' extensions and the file $OCIO names. A hit serves the entry onto the
 // outputs (parvo/cache.h) and skips `build`; a miss runs `build` and, when it returns 0,
 // inserts the outputs and evicts down to --cache-max (a cache that cannot take them is a
-// warning). Standard input or output ("-") and outputs not known before the build (none
-// declared: mkmip --layout levels) bypass the cache. An output that is also an input is
+// warning). Standard input or output ("-"), a declared input that is not a file (the build
+// reports it as without a cache) and outputs not known before the build (none declared:
+// mkmip --layout levels) bypass the cache. An output that is also an input is
 // refused (UsageError) before a hit, as the build would. The report (--report) gains
 // "cache": {"status", "key", "dir"}; a hit's report has only that, tool, version and "outputs".
 #pragma once
