@@ -1,6 +1,8 @@
 // texrender — renders the seed scenes with a texture and compares the sampling methods.
 #include "options.h"
 
+#include <parvo_cli/cache_options.h>
+
 int main(int argc, char** argv) {
     texrender::Front f;
     parvo::TexrenderOptions& o = f.o;
@@ -11,9 +13,17 @@ int main(int argc, char** argv) {
             if (f.write_bricks) return parvo::write_bricks(o.output, o.brick_size), 0;
             if (c.max_memory) o.max_memory = *c.max_memory;
             o.measure = !c.report.empty();
-            parvo::cli::Progress progress(c, "rendering");
-            o.progress = [&](double x) { progress(x); };
-            parvo::cli::finish(c, parvo::run_texrender(o));
-            return 0;
+            // Cached: the render alone. Tables and plots hold measured times, a scene file reads
+            // textures no option names: those runs bypass the cache (no outputs declared).
+            const bool image_only = o.scene_file.empty() && o.markdown.empty() && o.csv.empty() && o.plot.empty() &&
+                                    o.each.empty() && o.save_reference.empty();
+            parvo::cli::CacheFiles files;
+            if (image_only) files.outputs = {o.output};
+            return parvo::cli::cached(c, files, [&] {
+                parvo::cli::Progress progress(c, "rendering");
+                o.progress = [&](double x) { progress(x); };
+                parvo::cli::finish(c, parvo::run_texrender(o));
+                return 0;
+            });
         });
 }

@@ -1,6 +1,7 @@
 // texrender's options: the table CLI11 parses, and the texts parsed after it.
 #include "options.h"
 
+#include <parvo_cli/cache_options.h>
 #include <parvo_cli/parse.h>
 
 #include <algorithm>
@@ -135,6 +136,7 @@ void add_render_options(CLI::App& app, parvo::cli::Common& c, Front& f) {
     count(app, "--sweep-strata", cmp.sweep_strata, "Popping: reference strata per frame", 1, 256);
     count(app, "--repeat", cmp.repeat, "Timings: median of N runs", 1, 1000);
     cli::add_threads(app, c);
+    cli::add_cache(app, c);
     cli::add_report(app, c, "the settings and, per method, render time, lookups/s and error against the reference");
     app.add_option("--markdown", o.markdown, "Write the comparison table as Markdown");
     app.add_option("--csv", o.csv, "Write the comparison table as CSV");

@@ -29,6 +29,9 @@ twice mksat exr mksat in.png
 twice mknormal png mknormal h.exr
 twice noise png bake-noise -r 64
 twice marble exr bake-marble -r 48
+twice texrender png texrender --size 64x48 --strata 2 --compare nearest,trilinear
+texrender -q --cache C --size 64x48 --strata 2 -o t.png --csv t.csv --report tb.json
+[ "$(status tb.json)" = bypassed ] && ok || fail "texrender with a timing table was not bypassed"
 # A stack of slices is one entry of three files.
 bake-noise -q --cache C -r 16x16x3 -o 'sl%d.png' --report sl1.json
 mkdir -p sl && bake-noise -q --cache C -r 16x16x3 -o 'sl/%d.png' --report sl2.json

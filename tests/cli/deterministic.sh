@@ -37,6 +37,7 @@ same noise.exr exr bake-noise -r 64 --octaves 6 -d float
 same noise.tif tif bake-noise -r 64
 same marble.png png bake-marble -r 600x400 --report marble.json
 same texrender.png png texrender --size 96x64 --strata 2
+same texrender.cmp png texrender --size 96x64 --strata 2 --compare nearest,trilinear
 same texrender.exr exr texrender --size 96x64 --strata 2 --scene sphere
 # Many files and -u: the build key recorded in each output holds no time or temporary path.
 for j in 1 4; do mkmip -q -j "$j" -u in.png in.exr -o "batch$j/{name}.tx" || fail "mkmip batch -j $j"; done

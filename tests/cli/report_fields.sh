@@ -49,6 +49,7 @@ for c in 1 2; do  # a miss then a hit of the shared cache
   run "mknormal.c$c" mknormal h.exr -o "c$c.n.png" --cache cache
   run "bake-noise.c$c" bake-noise -r 16 -o "c$c.b.png" --cache cache
   run "bake-marble.c$c" bake-marble -r 16 -o "c$c.m.png" --cache cache
+  run "texrender.c$c" texrender --size 32x24 --strata 1 -o "c$c.t.png" --cache cache
 done
 run mknormal.c3 mknormal h.exr -o - --format exr --cache cache
 run texbuild.2 texbuild --rules "$PARVO_SOURCE_DIR/data/rules.json" lib -o lib.ninja
