@@ -1,5 +1,6 @@
 // Many inputs, output templates and -u for the tools that read images (parvo_cli/batch_options.h).
 #include <parvo_cli/batch_options.h>
+#include <parvo_cli/cache_options.h>
 
 #include <fmt/format.h>
 
@@ -28,13 +29,18 @@ void add_file_options(CLI::App& app, Files& f, const std::string& input_desc, co
                  "Skip inputs whose output is newer and records the same options, version and input checksum");
 }
 
+bool changes_no_output(const std::string& option) {
+    static const std::set<std::string> names = {"--output", "--threads", "--quiet",   "--verbose", "--report",
+                                                "--max-memory", "--update", "--compare", "--help",    "--version",
+                                                "--cache", "--cache-max"};
+    return names.count(option) > 0;
+}
+
 std::string key_options(const CLI::App& app) {
-    static const std::set<std::string> ignored = {"--output", "--threads", "--quiet",   "--verbose", "--report",
-                                                  "--max-memory", "--update", "--compare", "--help",    "--version"};
     std::vector<std::string> items;
     for (const CLI::Option* opt : app.get_options()) {
         const std::string name = opt->get_name();
-        if (!opt->nonpositional() || opt->count() == 0 || ignored.count(name)) continue;
+        if (!opt->nonpositional() || opt->count() == 0 || changes_no_output(name)) continue;
         std::string item = name;
         for (const std::string& v : opt->results()) item += "=" + v;
         items.push_back(item);
@@ -67,15 +73,9 @@ std::unique_ptr<FILE, int (*)(FILE*)> console() {
     return {f, [](FILE* p) { return p ? std::fclose(p) : 0; }};
 }
 
-}  // namespace
-
-int run_files(const Common& c, const Files& f, const std::string& ext,
-              const std::function<int(const std::string& in, const std::string& out)>& single,
-              const std::function<BatchTool(const std::vector<FileJob>& jobs, const std::string& key)>& tool) {
-    const std::vector<FileJob> jobs = plan_files(f.inputs, f.output, ext);
-    if (jobs.size() == 1 && !f.update && !is_output_template(f.output)) return single(jobs[0].input, jobs[0].output);
-    for (const FileJob& j : jobs)  // a template's folders are made, as a folder output's is
-        if (const fs::path dir = fs::path(j.output).parent_path(); !dir.empty()) fs::create_directories(dir);
+// Several files (or -u): every one through run_batch.
+int run_many(const Common& c, const Files& f, const std::vector<FileJob>& jobs,
+             const std::function<BatchTool(const std::vector<FileJob>& jobs, const std::string& key)>& tool) {
     const BatchTool t = tool(jobs, key_options(*f.app));
     const auto con = console();
     FILE* err = con ? con.get() : stderr;
@@ -99,6 +99,23 @@ int run_files(const Common& c, const Files& f, const std::string& ext,
     if (b.failed == 0) return 0;
     fmt::print(stderr, "{}: error: {} of {} failed\n", tool_name(), b.failed, b.files.size());
     return 1;
+}
+
+}  // namespace
+
+int run_files(const Common& c, const Files& f, const std::string& ext,
+              const std::function<int(const std::string& in, const std::string& out)>& single,
+              const std::function<BatchTool(const std::vector<FileJob>& jobs, const std::string& key)>& tool) {
+    const std::vector<FileJob> jobs = plan_files(f.inputs, f.output, ext);
+    CacheFiles files;  // with --cache, all the command's outputs are one entry
+    for (const FileJob& j : jobs) files.inputs.push_back(j.input), files.outputs.push_back(j.output);
+    for (const FileJob& j : jobs)  // mkmip --layout levels: one file per level, not known before the build
+        if (j.output.find('%') != std::string::npos) files.outputs.clear();
+    if (jobs.size() == 1 && !f.update && !is_output_template(f.output))
+        return cached(c, files, [&] { return single(jobs[0].input, jobs[0].output); });
+    for (const FileJob& j : jobs)  // a template's folders are made, as a folder output's is
+        if (const fs::path dir = fs::path(j.output).parent_path(); !dir.empty()) fs::create_directories(dir);
+    return cached(c, files, [&] { return run_many(c, f, jobs, tool); });
 }
 
 }  // namespace parvo::cli
