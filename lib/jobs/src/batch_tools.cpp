@@ -15,17 +15,16 @@ struct Size {
     DataType type = DataType::float32;
 };
 
-Size header_size(const std::string& input, const ReadOptions& ro) {
-    const ImageInfo info = probe_image(input, ro);
+Size header_size(const ImageSpec& spec) {
     Size s;
-    s.pixels = double(info.spec.width) * info.spec.height;
-    s.channels = info.spec.channels;
-    s.type = info.spec.original_type;
+    s.pixels = double(spec.width) * spec.height;
+    s.channels = spec.channels;
+    s.type = spec.original_type;
     s.in_bytes = s.pixels * s.channels * double(type_size(s.type));
     return s;
 }
 
-constexpr double kBand = 16.0 * 1048576;  // writers' and resamplers' band buffers, per file
+constexpr double kFile = 2.0 * 1048576;  // one file's own buffers: its reader's and writer's bands
 
 // A UDIM set's tiles end at the same level: the coarsest the set's smallest tile reaches.
 std::map<std::string, int> set_coarsest(const std::vector<FileJob>& jobs, const MakeTextureOptions& o) {
@@ -48,32 +47,49 @@ std::map<std::string, int> set_coarsest(const std::vector<FileJob>& jobs, const 
 }  // namespace
 
 std::size_t predict_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& o) {
-    const Size s = header_size(input, o.read);
-    double level = o.write.type ? double(type_size(*o.write.type)) : double(type_size(s.type));
+    return predict_mkmip(probe_image(input, o.read).spec, output, o);
+}
+
+std::size_t predict_mkmip(const ImageSpec& input, const std::string& output, const MakeTextureOptions& o) {
+    const Size s = header_size(input);
+    const double in = double(type_size(s.type));
+    double level = o.write.type ? double(type_size(*o.write.type)) : in;
     if (s.type == DataType::half && file_extension(output) != "exr") level = 4;
-    double c = s.channels, extra = 0;
-    if (o.bumpslopes) {
-        c = 6, level = 4;
-        extra = s.pixels * 4 * 2;  // the float height plane and a gradient
-    }
+    double c = s.channels, extra = 0, band = 1.5 * c;  // band: the resampler's rows, per pixel
+    if (o.bumpslopes) c = 6, level = 4, extra = 8, band = 0;  // float heights and a gradient
     if (o.normal_map) c = 4, level = std::max(level, 4.0);
-    const double chain = s.pixels * c * level * 4.0 / 3.0;
-    double peak = s.in_bytes + extra + chain + s.pixels * c * 4 / 4 + kBand;
-    if (o.measure) peak += chain + s.pixels * c * 8;  // the other construction, a double reference
+    // An input in the levels' type becomes level 0; a converted one is held beside the chain.
+    const bool converted = o.bumpslopes || o.normal_map || level != in;
+    const double chain = c * level * (o.write.layout == Layout::rip ? 4.0 : 4.0 / 3.0);
+    double peak = s.pixels * ((converted ? s.in_bytes / s.pixels : 0) + extra + chain + band) + kFile;
+    if (o.measure) peak += s.pixels * (c * level * 4.0 / 3.0 + c * 8);  // the other construction, a double reference
     return std::size_t(peak);
 }
 
 std::size_t predict_mknormal(const std::string& input, const MakeNormalOptions& o) {
-    const Size s = header_size(input, o.read);
-    const double out = s.pixels * (o.normal.output == NormalOutput::bumpslopes ? 6 * 4 : 3 * 4);
-    return std::size_t(s.in_bytes + s.pixels * 4 * 3 + out + kBand);
+    return predict_mknormal(probe_image(input, o.read).spec, o);
+}
+
+std::size_t predict_mknormal(const ImageSpec& input, const MakeNormalOptions& o) {
+    const Size s = header_size(input);
+    const double out = o.normal.output == NormalOutput::bumpslopes ? 6 * 2 : 3 * 2;  // written in half-size bands
+    return std::size_t(s.in_bytes + s.pixels * (4 + out) + kFile);  // + the float heights
 }
 
 std::size_t predict_mksat(const std::string& input, const MakeSatOptions& o) {
-    const Size s = header_size(input, o.read);
-    const double table = s.pixels * s.channels * 8 * std::max(1, o.sat.order);
+    return predict_mksat(probe_image(input, o.read).spec, o);
+}
+
+std::size_t predict_mksat(const ImageSpec& input, const MakeSatOptions& o) {
+    const Size s = header_size(input);
+    // Order 1 of 8-bit or float input (or texture values) fits 4-byte entries (exact32, float32);
+    // half, 16-bit and higher orders take 8.
+    const bool wide = s.type == DataType::half || s.type == DataType::float64 ||
+                      (s.type == DataType::uint16 && !o.sat.texture_values);
+    const double entry = o.sat.order > 1 || wide ? 8 : 4;
+    const double table = s.pixels * s.channels * entry * std::max(1, o.sat.order);
     const double values = o.sat.texture_values ? s.pixels * 4 * 4 : 0;
-    return std::size_t(s.in_bytes + table + values + kBand);
+    return std::size_t(s.in_bytes + table + values + kFile);
 }
 
 BatchTool mkmip_batch(const MakeTextureOptions& o, const std::string& options, const std::vector<FileJob>& jobs,

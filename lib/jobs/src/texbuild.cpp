@@ -2,9 +2,13 @@
 #include <parvo/texbuild.h>
 
 #include <parvo/asset_rules.h>
+#include <parvo/asset_schedule.h>
 #include <parvo/io.h>
+#include <parvo/job_memory.h>
 #include <parvo/plot.h>
 #include <parvo/scene_file.h>
+
+#include <fmt/format.h>
 
 #include <filesystem>
 
@@ -20,11 +24,32 @@ JobResult run_texneeds(const std::string& scene, std::string* summary) {
 
 namespace {
 
-void write_graph(const AssetGraph& g, GraphFormat format, const std::string& out, const std::string& regen) {
-    switch (format) {
+// Predicted peaks and, for Ninja with a budget, the pools; the regenerate command keeps the budget.
+void schedule(AssetGraph& g, const TexbuildOptions& o, std::string& regen, JobResult& r) {
+    for (const std::string& m : predict_job_memory(g, o.format == GraphFormat::slurm ? o.cpus : 0))
+        r.warn(WarningKind::skipped, m + ": its job's memory is not predicted");
+    if (o.max_memory == 0) return;
+    for (std::size_t i : assign_pools(g, o.max_memory))
+        r.warn(WarningKind::skipped, fmt::format("{}: predicted {} MiB, over --max-memory; it runs alone in its pool",
+                                                 g.jobs[i].outputs.at(0), g.jobs[i].peak >> 20));
+    regen += " --max-memory " + std::to_string(o.max_memory);
+}
+
+void write_graph(const AssetGraph& g, const TexbuildOptions& o, const std::string& out, const std::string& regen) {
+    switch (o.format) {
         case GraphFormat::ninja: write_text(out, g.ninja(out, regen)); break;
         case GraphFormat::make: write_text(out, g.makefile(out, regen)); break;
         case GraphFormat::json: write_text(out, g.to_json().dump(2) + "\n"); break;
+        case GraphFormat::slurm: {
+            const fs::path p(out);
+            SlurmOptions so;
+            so.logs = (p.parent_path() / (p.stem().string() + ".logs")).string();
+            so.cpus = o.cpus;
+            write_text(out, slurm_script(g, so));
+            fs::permissions(out, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                            fs::perm_options::add);
+            break;
+        }
     }
 }
 
@@ -35,12 +60,14 @@ TexbuildResult run_library(const TexbuildOptions& o, const fs::path& out) {
     std::vector<std::string> inputs = o.paths;
     inputs.push_back(o.rules);
     refuse_overwriting_input(inputs, o.output);
-    const LibraryPlan p = plan_library(load_rules(o.rules), o.rules, o.paths, ao);
+    LibraryPlan p = plan_library(load_rules(o.rules), o.rules, o.paths, ao);
     fs::create_directories(out.parent_path());
     for (const AssetJob& j : p.graph.jobs)  // make does not create them (ninja does)
         for (const std::string& f : j.outputs) fs::create_directories(fs::path(f).parent_path());
-    write_graph(p.graph, o.format, out.string(), library_regenerate_command(p.graph, out.string(), std::string(to_string(o.format)), ao.assets, o.paths));
     TexbuildResult r;
+    std::string regen = library_regenerate_command(p.graph, out.string(), std::string(to_string(o.format)), ao.assets, o.paths);
+    schedule(p.graph, o, regen, r);
+    write_graph(p.graph, o, out.string(), regen);
     Json jobs = Json::array();
     for (const AssetJob& j : p.graph.jobs) jobs.push_back({{"tool", j.tool}, {"inputs", j.inputs}, {"outputs", j.outputs}});
     r.report = {{"rules", p.graph.scene_file}, {"jobs", p.graph.jobs.size()}, {"library", jobs}, {"skipped", p.skipped}};
@@ -68,12 +95,13 @@ TexbuildResult run_texbuild(const TexbuildOptions& o) {
         apply_rules(g, load_rules(o.rules));
         g.watch.push_back(fs::absolute(o.rules).lexically_normal().string());  // edited rules regenerate the graph
     }
-    const std::string regen = regenerate_command(g, out.string(), std::string(to_string(o.format)), ao.assets, o.full,
-                                                 o.bakes, g.watch.empty() ? "" : g.watch[0]);
+    std::string regen = regenerate_command(g, out.string(), std::string(to_string(o.format)), ao.assets, o.full,
+                                           o.bakes, g.watch.empty() ? "" : g.watch[0]);
     fs::create_directories(fs::path(g.scene_path).parent_path());
     write_text(g.scene_path, g.scene.dump(2) + "\n");
-    write_graph(g, o.format, out.string(), regen);
     TexbuildResult r;
+    schedule(g, o, regen, r);
+    write_graph(g, o, out.string(), regen);
     r.report = needs.to_json();
     r.report["jobs"] = g.jobs.size();
     r.report["scene_built"] = g.scene_path;

@@ -247,6 +247,7 @@ std::string AssetGraph::ninja(const std::string& self, const std::string& regene
     for (const std::string& w : watch) watched += " " + ninja_path(w);
     s += "build " + ninja_path(fs::path(self).filename().string()) + ": texbuild " + ninja_path(scene_file) + watched +
          " | " + ninja_path(tool_path("texbuild")) + "\n\n";
+    for (const auto& [name, depth] : pools) s += fmt::format("pool {}\n  depth = {}\n\n", name, depth);
     std::string all;
     for (const AssetJob& j : jobs) {
         std::string ins, outs;
@@ -255,6 +256,7 @@ std::string AssetGraph::ninja(const std::string& self, const std::string& regene
         s += fmt::format("build{}: run{} | {} {}\n  cmd = {}\n  desc = {} {}\n", outs, ins,
                          ninja_path(scene_file), ninja_path(tool_path(j.tool)), ninja_path(command(*this, j)), j.tool,
                          fs::path(j.outputs[0]).filename().string());
+        if (!j.pool.empty()) s += "  pool = " + j.pool + "\n";
         all += outs;
     }
     s += "\nbuild all: phony" + all + "\ndefault all\n";
@@ -283,23 +285,32 @@ std::string AssetGraph::makefile(const std::string& self, const std::string& reg
     return s;
 }
 
+std::string AssetGraph::command_line(const AssetJob& j) const { return command(*this, j); }
+
+std::vector<std::vector<std::size_t>> AssetGraph::waits() const {
+    std::map<std::string, std::size_t> producer;
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+        for (const std::string& out : jobs[i].outputs) producer[out] = i;
+    std::vector<std::vector<std::size_t>> after(jobs.size());
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+        for (const std::string& in : jobs[i].inputs)
+            if (auto it = producer.find(in); it != producer.end()) after[i].push_back(it->second);
+    return after;
+}
+
 Json AssetGraph::to_json() const {
     Json j;
     j["scene"] = scene_file;
     j["scene_built"] = scene_path;
-    std::map<std::string, std::size_t> producer;
-    for (std::size_t i = 0; i < jobs.size(); ++i)
-        for (const std::string& out : jobs[i].outputs) producer[out] = i;
+    const std::vector<std::vector<std::size_t>> after = waits();
     Json list = Json::array();
     for (std::size_t i = 0; i < jobs.size(); ++i) {
         const AssetJob& job = jobs[i];
         Json argv = Json::array({tool_path(job.tool), "-q"});
         for (const std::string& a : job.args) argv.push_back(a);
-        Json after = Json::array();
-        for (const std::string& in : job.inputs)
-            if (producer.count(in)) after.push_back(producer[in]);
         list.push_back({{"id", i}, {"texture", job.texture}, {"argv", argv}, {"inputs", job.inputs},
-                        {"implicit", {scene_file, tool_path(job.tool)}}, {"outputs", job.outputs}, {"after", after}});
+                        {"implicit", {scene_file, tool_path(job.tool)}}, {"outputs", job.outputs}, {"after", after[i]},
+                        {"peak_bytes", job.peak}});
     }
     j["jobs"] = list;
     return j;

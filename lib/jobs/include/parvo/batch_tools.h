@@ -6,11 +6,16 @@
 // Each file runs the tool's job with the same options, without per-file progress, and records
 // its build key in the output. A UDIM set's tiles are built with the same level count (mkmip:
 // the chain of the set's smallest tile, unless the coarsest level is given).
-// Predicted peaks come from the input's header (no pixels are read): the input in its type,
-// plus what the tool holds at once. mkmip: the level chain (4/3 of level 0 in the levels'
-// type, float where levels are built in float) and one float band; --bumpslopes adds the six
-// float channels and their chain; measuring doubles it. mknormal: the float height plane,
-// gradients and the output. mksat: the table (8 bytes per entry and order) and texture values.
+// Predicted peaks come from the input's header (no pixels are read), fitted to GNU time's
+// maximum resident set (scripts/job-peaks; docs/pipelines.md "On a cluster"): per file, 2 MiB
+// of buffers plus, per pixel, mkmip: the level chain (4/3 of level 0 in the levels' type, 4×
+// for RIP; float where levels are built in float), 1.5 bytes per channel of resampler rows,
+// and the input in its type when it is converted rather than becoming level 0; --bumpslopes:
+// six float channels, the float heights and a gradient; --normal-map four float channels;
+// measuring adds the other construction and a double reference. mknormal: the input, the
+// float heights and the output in half. mksat: the input, the table (4 bytes per entry and
+// channel for 8-bit, float or texture values at order 1, else 8, times the order) and the
+// texture values (4 floats). The process's own size is not included (job_memory.h adds it).
 #pragma once
 #include <parvo/batch.h>
 #include <parvo/mkmip.h>
@@ -26,6 +31,10 @@ namespace parvo {
 std::size_t predict_mkmip(const std::string& input, const std::string& output, const MakeTextureOptions& o);
 std::size_t predict_mknormal(const std::string& input, const MakeNormalOptions& o);
 std::size_t predict_mksat(const std::string& input, const MakeSatOptions& o);
+// The same from a header already read (or the shape a job will give a file).
+std::size_t predict_mkmip(const ImageSpec& input, const std::string& output, const MakeTextureOptions& o);
+std::size_t predict_mknormal(const ImageSpec& input, const MakeNormalOptions& o);
+std::size_t predict_mksat(const ImageSpec& input, const MakeSatOptions& o);
 
 // `options`: the canonical option text for the build key.
 // With `udim_seams`, each UDIM set is one run of run_mkmip_udim (Usage error without a set).

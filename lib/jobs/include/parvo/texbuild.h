@@ -13,6 +13,10 @@
 // library: each file or UDIM set under the folders and files in `paths` by the first rule
 // that matches it; the report lists the jobs and the files no rule matched ("skipped"). With
 // a scene and rules, a texture's job gets its rule's options that the plan does not set.
+// Every job's peak memory is predicted (job_memory.h; the JSON graph's peak_bytes); with
+// `max_memory`, a Ninja graph puts the jobs in pools that keep them within it, and slurm
+// writes a submit script (asset_schedule.h) whose logs go to OUTPUT's folder/STEM.logs. A job
+// whose input header cannot be read gets no prediction (a warning; it fails when it runs).
 #pragma once
 #include <parvo/asset_graph.h>
 #include <parvo/job.h>
@@ -24,11 +28,12 @@
 
 namespace parvo {
 
-enum class GraphFormat { ninja, make, json };
+enum class GraphFormat { ninja, make, json, slurm };
 template <> struct EnumNames<GraphFormat> {
     static constexpr std::string_view what = "graph format";
     static constexpr std::pair<GraphFormat, std::string_view> names[] = {
-        {GraphFormat::ninja, "ninja"}, {GraphFormat::make, "make"}, {GraphFormat::json, "json"}};
+        {GraphFormat::ninja, "ninja"}, {GraphFormat::make, "make"}, {GraphFormat::json, "json"},
+        {GraphFormat::slurm, "slurm"}};
 };
 
 // The needs as the report; `summary` gets the human-readable lines when not null.
@@ -43,6 +48,8 @@ struct TexbuildOptions {
     BakeReduction bakes = BakeReduction::exact;  // reduced bakes: exact or band-limited (asset_graph.h)
     std::string rules;               // a rules file (asset_rules.h); "" = none
     std::vector<std::string> paths;  // with rules and no scene: the library's folders and files
+    std::size_t max_memory = 0;      // ninja: pools so the jobs running at once fit (0 = no pools)
+    int cpus = 1;                    // slurm: each job's --cpus-per-task and -j
 };
 
 struct TexbuildResult : JobResult {

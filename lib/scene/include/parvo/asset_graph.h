@@ -51,6 +51,8 @@ struct AssetJob {
     std::vector<std::string> args;  // after the tool
     std::vector<std::string> inputs, outputs;
     std::string texture;            // the scene key it serves
+    std::size_t peak = 0;           // predicted peak bytes (predict_asset_job; 0 = unknown)
+    std::string pool{};             // its Ninja pool ("" = none; asset_schedule.h)
 };
 
 struct AssetGraph {
@@ -60,6 +62,7 @@ struct AssetGraph {
     Json scene;                     // the scene with texture entries pointing at the outputs
     std::string scene_path;         // where texbuild writes it (inside the assets directory)
     std::vector<std::string> watch;  // more inputs of the graph itself (a library's folders)
+    std::vector<std::pair<std::string, int>> pools;  // Ninja pools (name, depth); asset_schedule.h
 
     // bin/TOOL, or in a build tree (bin = apps/texbuild) the sibling apps/TOOL/TOOL.
     std::string tool_path(const std::string& tool) const;
@@ -67,6 +70,9 @@ struct AssetGraph {
     std::string ninja(const std::string& self, const std::string& regenerate) const;
     std::string makefile(const std::string& self, const std::string& regenerate) const;
     Json to_json() const;           // jobs with argv, inputs, outputs and the jobs they wait for
+    // Job i's command line for a POSIX shell (what ninja and make run); and the jobs making its inputs.
+    std::string command_line(const AssetJob& j) const;
+    std::vector<std::vector<std::size_t>> waits() const;
 };
 
 AssetGraph plan_assets(const SceneFile& f, const SceneNeeds& n, const AssetOptions& o);
