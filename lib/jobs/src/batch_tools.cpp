@@ -4,6 +4,7 @@
 #include <parvo/levels.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace parvo {
@@ -60,7 +61,15 @@ std::size_t predict_mkmip(const ImageSpec& input, const std::string& output, con
     if (o.normal_map) c = 4, level = std::max(level, 4.0);
     // An input in the levels' type becomes level 0; a converted one is held beside the chain.
     const bool converted = o.bumpslopes || o.normal_map || level != in;
-    const double chain = c * level * (o.write.layout == Layout::rip ? 4.0 : 4.0 / 3.0);
+    // The chain: 4/3 of level 0 (4× for RIP), less when it stops at a coarsest level; level 0
+    // alone needs no resampler rows, only the writer's.
+    double levels = 4.0 / 3.0;
+    if (o.pyramid.coarsest >= 0) {
+        levels = 0;
+        for (int l = 0; l <= o.pyramid.coarsest; ++l) levels += std::pow(0.25, l);
+        if (o.pyramid.coarsest == 0) band /= 2;
+    }
+    const double chain = c * level * (o.write.layout == Layout::rip ? 4.0 : levels);
     double peak = s.pixels * ((converted ? s.in_bytes / s.pixels : 0) + extra + chain + band) + kFile;
     if (o.measure) peak += s.pixels * (c * level * 4.0 / 3.0 + c * 8);  // the other construction, a double reference
     return std::size_t(peak);

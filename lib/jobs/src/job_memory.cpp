@@ -66,6 +66,7 @@ std::size_t predict_mkmip_job(const AssetJob& j, const Shapes& shape, int thread
     o.bumpslopes = has(j.args, "--bumpslopes"), o.normal_map = has(j.args, "--normal-map");
     if (auto t = enum_word<DataType>(value(j.args, {"-d", "--type"}))) o.write.type = *t;
     if (auto l = enum_word<Layout>(value(j.args, {"--layout"}))) o.write.layout = *l;
+    if (const std::string c = value(j.args, {"--coarsest"}); !c.empty()) o.pyramid.coarsest = std::atoi(c.c_str());
     const std::string out = value(j.args, {"-o", "--output"});
     std::vector<std::size_t> tiles;
     for (const std::string& in : j.inputs) tiles.push_back(predict_mkmip(shape(in), out, o));

@@ -9,7 +9,8 @@
 // Predicted peaks come from the input's header (no pixels are read), fitted to GNU time's
 // maximum resident set (scripts/job-peaks; docs/pipelines.md "On a cluster"): per file, 2 MiB
 // of buffers plus, per pixel, mkmip: the level chain (4/3 of level 0 in the levels' type, 4×
-// for RIP; float where levels are built in float), 1.5 bytes per channel of resampler rows,
+// for RIP, less when it stops at a coarsest level; float where levels are built in float),
+// 1.5 bytes per channel of resampler rows (half that for level 0 alone),
 // and the input in its type when it is converted rather than becoming level 0; --bumpslopes:
 // six float channels, the float heights and a gradient; --normal-map four float channels;
 // measuring adds the other construction and a double reference. mknormal: the input, the

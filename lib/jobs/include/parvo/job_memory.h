@@ -7,7 +7,7 @@
 // A job's peak is the tool process's own size (kProcessBytes: code, libraries, thread stacks)
 // plus what its files hold (batch_tools.h: predict_mkmip, predict_mknormal, predict_mksat),
 // from each input's header and the job's options as words: mkmip's --bumpslopes,
-// --normal-map, -d/--type, --layout and -o; mknormal's --output-kind; mksat's --order and
+// --normal-map, -d/--type, --layout, --coarsest and -o; mknormal's --output-kind; mksat's --order and
 // --texture; bake-noise's --resolution, --box-level, --ramp and -o (the baked image in its
 // type). An input the graph makes itself has the shape its job gives it (a bake's size,
 // channels and type; mknormal's normals in 8 bits), so a chain is predicted before it runs.
