@@ -45,3 +45,33 @@ json_list() {
   done
   echo "]"
 }
+
+# make_library DIR S: the asset library of issue 20 in DIR (once; DIR/.made marks it), every
+# size divided by S: 16 sRGB PNG albedos (2048²), 8 16-bit height TIFFs and 8 half EXRs
+# (4096²) and a 10-tile UDIM set (2048² PNGs), deterministic. library_rules: its rules file.
+make_library() {
+  local d=$1 a=$((2048 / $2)) b=$((4096 / $2)) i t
+  [ -e "$d/.made" ] && return 0
+  mkdir -p "$d"
+  for i in $(seq -w 1 16); do
+    oiiotool --pattern "noise:type=uniform:seed=$i" "${a}x${a}" 3 --blur 3x3 -d uint8 -o "$d/rock${i}_albedo.png"
+  done
+  for i in $(seq 1 8); do
+    oiiotool --pattern "noise:type=gaussian:mean=0.5:stddev=0.1:seed=$((100 + i))" "${b}x${b}" 1 --blur 9x9 -d uint16 \
+      -o "$d/cliff${i}_height.tif"
+    oiiotool --pattern "noise:type=uniform:seed=$((200 + i))" "${b}x${b}" 3 -d half -o "$d/sky${i}.exr"
+  done
+  for t in $(seq 1001 1010); do
+    oiiotool --pattern "noise:type=uniform:seed=$t" "${a}x${a}" 3 --blur 3x3 -d uint8 -o "$d/terrain_albedo.$t.png"
+  done
+  touch "$d/.made"
+}
+
+library_rules() {
+  cat <<'J'
+{"rules": [
+  {"match": "*_height.*", "tool": "mkmip", "options": ["--bumpslopes", "-d", "half"], "output": "{stem}.tx"},
+  {"match": "*.exr", "tool": "mkmip", "options": ["--filter", "lanczos3"], "output": "{stem}.exr"},
+  {"match": "*_albedo.*", "tool": "mkmip", "output": "{stem}.tx"}]}
+J
+}

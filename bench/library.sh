@@ -17,29 +17,10 @@ CAP=${BENCH_LIBRARY_MAX_MEMORY:-4G}
 W=$PARVO_BENCH_WORK/library-$S
 B=$PARVO_BIN
 root=$(cd "$(dirname "$0")/.." && pwd)
-mkdir -p "$W/lib"
+mkdir -p "$W"
 cd "$W"
-a=$((2048 / S)) b=$((4096 / S))
-if [ ! -e lib/.made ]; then
-  for i in $(seq -w 1 16); do
-    oiiotool --pattern "noise:type=uniform:seed=$i" "${a}x${a}" 3 --blur 3x3 -d uint8 -o "lib/rock${i}_albedo.png"
-  done
-  for i in $(seq 1 8); do
-    oiiotool --pattern "noise:type=gaussian:mean=0.5:stddev=0.1:seed=$((100 + i))" "${b}x${b}" 1 --blur 9x9 -d uint16 \
-      -o "lib/cliff${i}_height.tif"
-    oiiotool --pattern "noise:type=uniform:seed=$((200 + i))" "${b}x${b}" 3 -d half -o "lib/sky${i}.exr"
-  done
-  for t in $(seq 1001 1010); do
-    oiiotool --pattern "noise:type=uniform:seed=$t" "${a}x${a}" 3 --blur 3x3 -d uint8 -o "lib/terrain_albedo.$t.png"
-  done
-  touch lib/.made
-fi
-cat >rules.json <<J
-{"rules": [
-  {"match": "*_height.*", "tool": "mkmip", "options": ["--bumpslopes", "-d", "half"], "output": "{stem}.tx"},
-  {"match": "*.exr", "tool": "mkmip", "options": ["--filter", "lanczos3"], "output": "{stem}.exr"},
-  {"match": "*_albedo.*", "tool": "mkmip", "output": "{stem}.tx"}]}
-J
+make_library lib "$S"
+library_rules >rules.json
 # time_run NAME CMD: wall, user+sys CPU and peak MiB of one run, as JSON fields.
 time_run() {
   local name=$1

@@ -38,6 +38,7 @@ same_files() {
 # The library: the same graph through SLURM and through ninja.
 expect_status 0 texbuild --rules "$rules" "$T/lib" -o "$T/slurm/submit.sh" --format slurm
 expect_status 0 texbuild --rules "$rules" "$T/lib" -o "$T/ninja/build.ninja"
+rm -rf "$T/slurm/assets"  # the script makes the folders it writes to
 (cd / && "$T/slurm/submit.sh" --wait >"$T/submit.out" 2>"$T/submit.err") && ok ||
   fail "submit.sh --wait: $(cat "$T/submit.out" "$T/submit.err" | tail -5)"
 grep -q "^4 jobs: 4 completed, 0 failed, 0 cancelled$" "$T/submit.out" && ok || fail "summary: $(cat "$T/submit.out")"

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 
 namespace parvo {
 
@@ -138,7 +139,12 @@ std::string slurm_script(const AssetGraph& g, const SlurmOptions& o) {
     s += kHead;
     std::string extra;
     for (const std::string& w : o.sbatch) extra += " " + shell_quote(w);
-    s += "mkdir -p " + shell_quote(o.logs) + "\n";
+    std::set<std::string> dirs = {o.logs};  // the outputs' folders too: the tools make none
+    for (const AssetJob& j : g.jobs)
+        for (const std::string& out : j.outputs) dirs.insert(fs::path(out).parent_path().string());
+    s += "mkdir -p";
+    for (const std::string& d : dirs) s += " " + shell_quote(d);
+    s += "\n";
     const std::vector<std::vector<std::size_t>> after = g.waits();
     for (std::size_t i = 0; i < g.jobs.size(); ++i) {
         const AssetJob& j = g.jobs[i];
