@@ -138,18 +138,18 @@ std::string slurm_script(const AssetGraph& g, const SlurmOptions& o) {
          "jobs and the ones cancelled after them (exit 1 if any).\n";
     s += kHead;
     std::string extra;
-    for (const std::string& w : o.sbatch) extra += " " + shell_quote(w);
+    for (const std::string& w : o.sbatch) extra.append(" ").append(shell_quote(w));
     std::set<std::string> dirs = {o.logs};  // the outputs' folders too: the tools make none
     for (const AssetJob& j : g.jobs)
         for (const std::string& out : j.outputs) dirs.insert(fs::path(out).parent_path().string());
     s += "mkdir -p";
-    for (const std::string& d : dirs) s += " " + shell_quote(d);
+    for (const std::string& d : dirs) s.append(" ").append(shell_quote(d));
     s += "\n";
     const std::vector<std::vector<std::size_t>> after = g.waits();
     for (std::size_t i = 0; i < g.jobs.size(); ++i) {
         const AssetJob& j = g.jobs[i];
         std::string deps;
-        for (std::size_t d : after[i]) deps += (deps.empty() ? "" : " ") + std::to_string(d);
+        for (std::size_t d : after[i]) deps.append(deps.empty() ? "" : " ").append(std::to_string(d));
         const std::size_t mib = j.peak ? std::size_t(std::ceil(double(j.peak) * o.mem_margin / 1048576)) : 0;
         const std::string log = (fs::path(o.logs) / fmt::format("{}-{}.log", i, job_name(j))).string();
         s += fmt::format("job {} {} {} {} {} {} {}{}\n", i, shell_quote(job_name(j)), shell_quote(log), o.cpus, mib,
