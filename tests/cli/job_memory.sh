@@ -56,7 +56,7 @@ done
 (cd / && ninja -C "$T/pools_200M" >"$T/ninja.log" 2>&1) && ok || fail "ninja with pools: $(tail -3 "$T/ninja.log")"
 grep -q -- "--max-memory 209715200" "$T/pools_200M/build.ninja" && ok || fail "the regenerate rule drops --max-memory"
 expect_status 0 texbuild --rules "$T/rules.json" "$T/lib" -o "$T/tiny/build.ninja" --max-memory 20M
-expect_stderr "cliff_height.tx: predicted [0-9]+ MiB, over --max-memory"
+expect_stderr "cliff_height.tx: predicted [0-9]+ MiB, over the whole memory budget"
 # Usage errors, before any work.
 expect_status 2 texbuild --rules "$T/rules.json" "$T/lib" -o "$T/x/submit.sh" --format slurm --max-memory 1G
 expect_stderr "max-memory sets Ninja pools"

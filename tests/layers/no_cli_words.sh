@@ -2,7 +2,8 @@
 # No command line below cli: no string literal in the library names an option ("--max-memory",
 # "use --fixnan"). The library says what would help as an error's Remedy; cli/ names the option.
 # The one exception is the asset graph, whose job is to write tool command lines
-# (lib/scene/src/asset_graph.cpp, and asset_rules.cpp for libraries). Comments may name options.
+# (lib/scene/src/asset_graph.cpp, asset_rules.cpp for libraries, asset_schedule.cpp for sbatch
+# and the budget the graph regenerates with). Comments may name options.
 set -u
 root=$1
 # Literals of FILE...: the text between quotes on each line once // comments are gone.
@@ -17,7 +18,7 @@ printf 'x = "a-b c--d"; // see --fixnan\n' >"$probe"
 [ -z "$(scan "$probe")" ] || { echo "the scan flags a literal without an option"; echo "0 passed, 1 failed"; exit 1; }
 bad=0
 while IFS= read -r f; do
-  case "$f" in */lib/scene/src/asset_graph.cpp|*/lib/scene/src/asset_rules.cpp) continue ;; esac
+  case "$f" in */lib/scene/src/asset_graph.cpp|*/lib/scene/src/asset_rules.cpp|*/lib/scene/src/asset_schedule.cpp) continue ;; esac
   hits=$(scan "$f")
   [ -n "$hits" ] && { echo "$f:"; echo "$hits"; bad=$((bad + 1)); }
 done < <(find "$root/lib" -name '*.cpp' -o -name '*.h' | sort)

@@ -30,9 +30,9 @@ void schedule(AssetGraph& g, const TexbuildOptions& o, std::string& regen, JobRe
         r.warn(WarningKind::skipped, m + ": its job's memory is not predicted");
     if (o.max_memory == 0) return;
     for (std::size_t i : assign_pools(g, o.max_memory))
-        r.warn(WarningKind::skipped, fmt::format("{}: predicted {} MiB, over --max-memory; it runs alone in its pool",
+        r.warn(WarningKind::skipped, fmt::format("{}: predicted {} MiB, over the whole memory budget; it runs alone in its pool",
                                                  g.jobs[i].outputs.at(0), g.jobs[i].peak >> 20));
-    regen += " --max-memory " + std::to_string(o.max_memory);
+    regen += budget_words(o.max_memory);
 }
 
 void write_graph(const AssetGraph& g, const TexbuildOptions& o, const std::string& out, const std::string& regen) {

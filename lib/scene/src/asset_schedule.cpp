@@ -58,6 +58,8 @@ std::vector<std::size_t> assign_pools(AssetGraph& g, std::size_t budget) {
     return over;
 }
 
+std::string budget_words(std::size_t budget) { return budget ? " --max-memory " + std::to_string(budget) : ""; }
+
 namespace {
 
 // The script's fixed parts; job lines go between them.

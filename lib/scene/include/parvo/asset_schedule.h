@@ -40,6 +40,8 @@ namespace parvo {
 // Sets g.pools and each job's pool for `budget` bytes (see above); returns the jobs predicted
 // over the whole budget (indices).
 std::vector<std::size_t> assign_pools(AssetGraph& g, std::size_t budget);
+// The texbuild words that keep `budget` when the graph regenerates itself ("" for 0).
+std::string budget_words(std::size_t budget);
 
 struct SlurmOptions {
     std::string logs;                 // absolute folder of the jobs' logs
