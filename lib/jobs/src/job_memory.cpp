@@ -74,6 +74,9 @@ std::size_t predict_mkmip_job(const AssetJob& j, const Shapes& shape, int thread
     const std::size_t at_once = std::min(tiles.size(), std::size_t(std::max(threads, 1)));
     std::size_t sum = 0;
     for (std::size_t i = 0; i < at_once; ++i) sum += tiles[i];
+    // A set's run keeps more (fitted): 4 MiB per further thread (its allocator's arena) and
+    // 1 MiB per tile beyond those built at once.
+    if (tiles.size() > 1) sum += ((at_once - 1) * 4 + (tiles.size() - at_once)) * (std::size_t(1) << 20);
     return kProcessBytes + sum;
 }
 

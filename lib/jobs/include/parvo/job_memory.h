@@ -7,12 +7,14 @@
 // A job's peak is the tool process's own size (kProcessBytes: code, libraries, thread stacks)
 // plus what its files hold (batch_tools.h: predict_mkmip, predict_mknormal, predict_mksat),
 // from each input's header and the job's options as words: mkmip's --bumpslopes,
-// --normal-map, -d/--type, --layout, --coarsest and -o; mknormal's --output-kind; mksat's --order and
-// --texture; bake-noise's --resolution, --box-level, --ramp and -o (the baked image in its
-// type). An input the graph makes itself has the shape its job gives it (a bake's size,
-// channels and type; mknormal's normals in 8 bits), so a chain is predicted before it runs.
+// --normal-map, -d/--type, --layout, --coarsest and -o; mknormal's --output-kind; mksat's
+// --order and --texture; bake-noise's --resolution, --box-level, --ramp and -o (the baked
+// image in its type). An input the graph makes itself has the shape its job gives it (a
+// bake's size, channels and type; mknormal's normals in 8 bits for PNG, half for EXR), so a
+// chain is predicted before it runs.
 // A UDIM set's job builds min(tiles, threads) tiles at once: the sum of its largest tiles
-// that many. `threads` is each job's -j (0: this machine's cores, what the tools use then).
+// that many, 4 MiB per thread beyond the first and 1 MiB per further tile. `threads` is each
+// job's -j (0: this machine's cores, what the tools use then).
 // Measured within ±25% of /usr/bin/time's maximum resident set for the tools' inputs from
 // 512² to 4096² (tests/cli/job_memory.sh; scripts/bench cluster lists every job); options
 // outside those words (filters, colour conversions) are not modelled. An input
