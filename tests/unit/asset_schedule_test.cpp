@@ -57,7 +57,7 @@ TEST_CASE("pools: classes by power of two, depths within the budget", "[asset_sc
     CHECK(at_once(g) == 2 * 100 * MiB + 6 * 20 * MiB);
 }
 
-TEST_CASE("pools: classes merge until one of each fits; a job over the budget is named", "[asset_schedule]") {
+TEST_CASE("pools: classes merge until one of each fits, a job over the budget is named", "[asset_schedule]") {
     AssetGraph g = graph({100 * MiB, 40 * MiB, 10 * MiB});
     assign_pools(g, 120 * MiB);  // 100 + 40 + 10 > 120: the two largest merge, then 100 + 10 fits
     REQUIRE(g.pools.size() == 2);

@@ -90,6 +90,7 @@ job() {
 )SH";
 
 constexpr const char* kWait = R"SH([ "$wait" = 1 ] || exit 0
+[ ${#ids[@]} -gt 0 ] || { echo "0 jobs: 0 completed, 0 failed, 0 cancelled"; exit 0; }
 all=$(IFS=,; echo "${ids[*]}")
 while :; do
   left=$(squeue -h -j "$all" -t PENDING,CONFIGURING,RUNNING,COMPLETING,SUSPENDED -o %i) ||
