@@ -1,9 +1,10 @@
 # The asset library of issue 20 (bench/lib.sh make_library) built on a one-node SLURM cluster
 # (scripts/slurm-cluster, started and stopped here) against the same graph through Ninja (issue
 # 21's target: SLURM's wall within 1.25x Ninja's plus the per-job submit cost, stated here).
-# Ninja runs at its default -j with each tool on all cores; SLURM gets one job per core
-# (--cpus-per-job 1). The submit cost is submit.sh without --wait (every sbatch, nothing run
-# yet: the jobs are held, then released) divided by the job count. Both builds must give
+# Ninja runs at its default -j (cores + 2) with each tool on all cores; SLURM runs jobs of one
+# CPU (--cpus-per-job 1), two a core (the test cluster's OverSubscribe=FORCE:2). The submit
+# cost is submit.sh without --wait with every job held (SBATCH_HOLD: all the sbatch calls,
+# nothing run; then cancelled), divided by the job count. Both builds must give
 # byte-identical files. Then scripts/job-peaks runs every job alone under GNU time: predicted
 # against measured peak per job, and the largest error. The machine's load average before each
 # build is recorded. BENCH_LIBRARY_SCALE=N divides every size by N (4: a quick run).
