@@ -22,7 +22,8 @@ OIIO::TypeDesc oiio_of(DataType t) {
         case DataType::uint16: return OIIO::TypeDesc::UINT16;
         case DataType::uint32: return OIIO::TypeDesc::UINT32;
         case DataType::float64: return OIIO::TypeDesc::DOUBLE;
-        default: return OIIO::TypeDesc::FLOAT;  // half is written as float, as OIIO does
+        case DataType::half: return OIIO::TypeDesc::HALF;  // 16-bit IEEE floats (OIIO's "tiff:half")
+        default: return OIIO::TypeDesc::FLOAT;
     }
 }
 
@@ -34,7 +35,6 @@ void check_with_oiio(const std::string& path, const Pyramid& p, DataType type, i
     auto in = OIIO::ImageInput::open(path, &config);
     REQUIRE(in);
     CHECK(!in->seek_subimage(1, 0));  // one subimage, its MIP levels
-    const DataType stored = type == DataType::half ? DataType::float32 : type;
     for (std::size_t k = 0; k < p.levels.size(); ++k) {
         INFO("level " << k);
         REQUIRE(in->seek_subimage(0, int(k)));
@@ -45,7 +45,7 @@ void check_with_oiio(const std::string& path, const Pyramid& p, DataType type, i
         CHECK(s.nchannels == lv.channels());
         CHECK(s.tile_width == tile);
         CHECK(s.tile_height == tile);
-        CHECK(s.format == oiio_of(stored));
+        CHECK(s.format == oiio_of(type));
         CHECK(s.channelnames == lv.spec().channel_names);
         CHECK(s.alpha_channel == lv.spec().alpha_channel);
         const bool unassociated = lv.spec().alpha_channel >= 0 && !lv.spec().alpha_premultiplied;
@@ -57,8 +57,8 @@ void check_with_oiio(const std::string& path, const Pyramid& p, DataType type, i
         CHECK(std::count(s.get_string_attribute("oiio:AverageColor").begin(),
                          s.get_string_attribute("oiio:AverageColor").end(), ',') == lv.channels() - 1);
         // OIIO 2.4.7 reads tiled double TIFFs as zeros, its own included (libtiff decodes them right).
-        if (stored == DataType::float64) continue;
-        const Image want = lv.converted(stored);
+        if (type == DataType::float64) continue;
+        const Image want = lv.converted(type);
         std::vector<unsigned char> got(want.bytes());
         REQUIRE(in->read_image(0, int(k), 0, s.nchannels, s.format, got.data()));
         CHECK(std::memcmp(got.data(), want.raw(), got.size()) == 0);
@@ -258,4 +258,34 @@ TEST_CASE("plain TIFFs: what only OIIO writes goes to OIIO", "[tiff]") {
     in = OIIO::ImageInput::open(path);
     REQUIRE(in);
     CHECK(in->spec().get_string_attribute("compression") == "packbits");
+}
+
+TEST_CASE("half TIFFs keep all 65536 half values, as OIIO reads them and as OIIO's tiff:half files", "[tiff]") {
+    const auto dir = test::temp_dir("tiff-half");
+    Image img(256, 256, 1, DataType::half);  // every bit pattern once: NaNs, infinities, subnormals, -0
+    auto* bits = static_cast<uint16_t*>(img.raw());
+    for (uint32_t i = 0; i < 65536; ++i) bits[i] = uint16_t(i * 40503u);  // odd: a permutation, neighbours differ
+    img.spec().original_type = DataType::half;
+    img.spec().colorspace = ColorSpace::raw;
+    int n = 0;
+    for (const std::string comp : {"", "zip:6", "none", "lzw"})
+        for (int tile : {0, 32}) {
+            INFO("'" << comp << "' tile " << tile);
+            WriteOptions wo;
+            wo.compression = comp;
+            wo.tile_width = wo.tile_height = tile;
+            const std::string path = (dir / ("h" + std::to_string(n++) + ".tif")).string();
+            write_both(path, img, wo);
+            check_same_as_oiio(path, path + ".oiio.tif");
+            auto in = OIIO::ImageInput::open(path);
+            REQUIRE(in);
+            CHECK(in->spec().format == OIIO::TypeDesc::HALF);
+            CHECK(in->spec().get_int_attribute("oiio:BitsPerSample") == 16);
+            std::vector<uint16_t> got(65536);
+            REQUIRE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::HALF, got.data()));
+            CHECK(std::memcmp(got.data(), bits, got.size() * 2) == 0);
+            const Image back = read_image(path);
+            REQUIRE(back.storage() == DataType::half);
+            CHECK(std::memcmp(back.raw(), bits, img.bytes()) == 0);
+        }
 }

@@ -30,9 +30,14 @@ namespace parvo::detail {
 
 namespace {
 
+// libdeflate's level 1, not OIIO's 6 (zlib), as the scanline EXR writer: 3-5x the speed of
+// level 6; 16-bit normals +0.9 % against OIIO's file, 16-bit marble +9 %, 8-bit normals +27 %,
+// an 8192² RGB pyramid 3 % smaller (docs/pipelines.md has the table). zip:6 for archives.
+constexpr int kTiffZipLevel = 1;
+
 struct Codec {
     uint16_t compression = COMPRESSION_NONE;
-    int zip_level = 6;  // OIIO's default zip quality
+    int zip_level = kTiffZipLevel;
 };
 
 // "" is zip, as maketx's .tx: 157 MB instead of 269 MB for an 8192² RGB pyramid, in parallel.
@@ -107,10 +112,11 @@ std::string local_datetime() {  // what OIIO stamps when no DateTime is given
 // Rows per strip of a plain (untiled) file: OIIO's, so the file is the one its writer makes.
 constexpr int kStripRows = 32;
 
-DataType file_type(const Image& lv, const TiledOptions& o) {
-    const DataType t = o.type ? *o.type : lv.spec().original_type;
-    return t == DataType::half ? DataType::float32 : t;  // OIIO writes half as float unless "tiff:half"
-}
+bool floating(DataType t) { return t == DataType::half || t == DataType::float32 || t == DataType::float64; }
+
+// Half is stored as half (16-bit IEEE floats, what OIIO writes when asked with "tiff:half"; its
+// default widens to float): half the bytes to deflate and keep.
+DataType file_type(const Image& lv, const TiledOptions& o) { return o.type ? *o.type : lv.spec().original_type; }
 
 void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, const TiledOptions& o,
               const std::map<std::string, std::string>& attrs, bool windows) {
@@ -140,7 +146,7 @@ void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, c
     }
     TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, uint16_t(nc));
     TIFFSetField(t, TIFFTAG_ORIENTATION, uint16_t(ORIENTATION_TOPLEFT));
-    const bool fp = type == DataType::float32 || type == DataType::float64;
+    const bool fp = floating(type);
     TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, uint16_t(8 * type_size(type)));
     TIFFSetField(t, TIFFTAG_SAMPLEFORMAT, uint16_t(fp ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT));
     TIFFSetField(t, TIFFTAG_COMPRESSION, codec.compression);
@@ -248,7 +254,7 @@ void encode_tile(const TileCoder& k, const Image& src, const unsigned char* rows
     if (!d) out.resize(at + row * k.TH);  // uncompressed: packed straight into `out`
     else tile.resize(row * k.TH);
     unsigned char* base = d ? tile.data() : out.data() + at;
-    if (k.predict() && (k.type == DataType::float32 || k.type == DataType::float64)) tmp.resize(row);
+    if (k.predict() && floating(k.type)) tmp.resize(row);
     for (int y = 0; y < k.TH; ++y) {
         unsigned char* dst = base + y * row;
         const std::size_t have = y < th ? px * tw : 0;
@@ -324,7 +330,7 @@ void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& buf
 // Predicts the `th` rows at `rows` (a strip's, packed) in place, as libtiff would per row.
 void predict_rows(const TileCoder& k, unsigned char* rows, int w, int th, Bytes& tmp) {
     const std::size_t n = std::size_t(w) * k.nc, row = n * k.es;
-    if (k.type == DataType::float32 || k.type == DataType::float64) tmp.resize(row);
+    if (floating(k.type)) tmp.resize(row);
     for (int y = 0; y < th; ++y) {
         unsigned char* r = rows + y * row;
         if (k.type == DataType::uint8) horizontal_diff<uint8_t>(r, n, k.nc);
