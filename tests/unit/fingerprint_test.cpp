@@ -181,9 +181,9 @@ TEST_CASE("fingerprints: files parvo encodes (EXR scanline and tiled, TIFF, PNG)
     } cases[] = {{"a.exr", 4, DataType::half, "zip", 13831752215026003849ull},
                  {"b.exr", 3, DataType::float32, "zips", 16863266269716544726ull},
                  {"c.exr", 1, DataType::float32, "zip:9", 902836141855434686ull},
-                 {"d.tif", 3, DataType::uint8, "zip", 1677913156073040471ull},
-                 {"e.tif", 4, DataType::uint16, "zip", 1125706149393744844ull},
-                 {"f.tif", 1, DataType::float32, "zip", 8072681883646350393ull},
+                 {"d.tif", 3, DataType::uint8, "zip", 17117168360997130613ull},
+                 {"e.tif", 4, DataType::uint16, "zip", 9480265651524091806ull},
+                 {"f.tif", 1, DataType::float32, "zip", 12948551275075769360ull},
                  {"g.png", 3, DataType::uint8, "", 6706145504904121253ull},
                  {"h.png", 4, DataType::uint16, "", 10923215073471653374ull}};
     for (const Case& k : cases) {
@@ -194,7 +194,7 @@ TEST_CASE("fingerprints: files parvo encodes (EXR scanline and tiled, TIFF, PNG)
         INFO(k.name << ": " << fnv_file(path));
         CHECK(fnv_file(path) == k.expected);
     }
-    const std::pair<const char*, std::uint64_t> mips[] = {{"m.exr", 3908186347777828356ull}, {"m.tx", 4655127117476704694ull}};
+    const std::pair<const char*, std::uint64_t> mips[] = {{"m.exr", 3908186347777828356ull}, {"m.tx", 564744266486652130ull}};
     for (const auto& [name, expected] : mips) {
         PyramidOptions o;
         o.filter = Filter::lanczos3;

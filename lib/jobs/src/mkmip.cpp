@@ -49,8 +49,8 @@ Json level_json(const Image& lv, int level, double seconds) {
 }
 
 // Levels are filtered into the type the file will hold, so nothing is rounded twice: -d's type,
-// or float where the source is half but the format is not EXR (TIFF writes half as float, and
-// half-rounded levels in a float file would lose 13 bits for nothing).
+// or float where the source is half but the format is not EXR (as maketx's .tx: OIIO's TIFF
+// writer widens half to float unless asked; `-d half` stores half TIFFs).
 DataType level_storage(DataType source, const std::string& output, const TextureWriteOptions& w) {
     if (w.type) return *w.type == DataType::float64 ? DataType::float32 : *w.type;
     std::string ext = output.substr(std::min(output.size(), output.rfind('.') + 1));
