@@ -6,9 +6,8 @@
 # and CPU seconds, peak memory (GNU time: the largest process) and output bytes; then a second
 # -u run and a second ninja run, which must do nothing. BENCH_LIBRARY_SCALE=N divides every
 # size by N (a quick run: 4); BENCH_LIBRARY_RUNS (default 1) repeats the timed builds (medians).
-# parvo's bump slopes are rounded to half (-d half; TIFF stores them as float, half-rounded
-# values deflate to half the bytes): maketx keeps the height's 16-bit integers (and clamps
-# negative slopes to 0); parvo's default float slopes would deflate twice the bytes.
+# parvo's bump slopes are rounded to half (-d half: 16-bit IEEE floats in the TIFF, half the
+# bytes of float): maketx keeps the height's 16-bit integers (and clamps negative slopes to 0).
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
 S=${BENCH_LIBRARY_SCALE:-1}

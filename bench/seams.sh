@@ -58,10 +58,14 @@ add_codec "seams mksat 4096² RGBA half -> exr" s.exr mksat rgba.exr
 
 # Height -> bumpslopes MIP: mkmip --bumpslopes (one command), and a pipe of two parvo tools
 # (uncompressed between them), against maketx's one command. maketx keeps the input's uint16
-# (negative slopes clamp to 0); parvo writes float, so its file is larger for correct values
-# and its zip has 4x the bytes to deflate: the last case compares both uncompressed.
+# (negative slopes clamp to 0); parvo writes float by default, so its file is larger for correct
+# values and its zip has 2x the bytes to deflate; -d half (16-bit IEEE floats in the TIFF) has
+# maketx's byte count to deflate. The last case compares both uncompressed.
 obj=$(bench_pair "seams bumpslopes 4096² uint16: mkmip --bumpslopes -> tx (zip)" "maketx --bumpslopes" \
   "$B/mkmip -q --bumpslopes h16.tif -o ours.tx" "maketx --bumpslopes h16.tif -o peer.tx")
+add "$obj" ours.tx peer.tx
+obj=$(bench_pair "seams bumpslopes 4096² uint16: mkmip --bumpslopes -d half -> tx (zip)" "maketx --bumpslopes" \
+  "$B/mkmip -q --bumpslopes -d half h16.tif -o ours.tx" "maketx --bumpslopes h16.tif -o peer.tx")
 add "$obj" ours.tx peer.tx
 obj=$(bench_pair "seams bumpslopes 4096² uint16: mknormal piped into mkmip -> tx (zip)" "maketx --bumpslopes" \
   "$B/mknormal -q h16.tif --output-kind bumpslopes -o - | $B/mkmip -q - --colorspace raw -o ours.tx" \

@@ -145,7 +145,7 @@ void add_compression(CLI::App& app, std::string& out) {
         ->type_name("NAME");
     app.add_option_function<int>(
            "--compression-level", [ch, combine](int v) { ch->level = v, combine(); },
-           "Compression level where the codec has one (zip: 1 fastest ... 9 smallest; default: TIFF 6, EXR 4 (1 plain), "
+           "Compression level where the codec has one (zip: 1 fastest ... 9 smallest; default: TIFF 1, EXR 4 (1 plain), "
            "PNG run-length)")
         ->type_name("N")
         ->check(CLI::Range(1, 100));
