@@ -116,7 +116,7 @@ void write_oiio_unguarded(const std::string& file, const std::string& shown, con
     spec.attribute("oiio:ColorSpace", s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear");
     if (s.alpha_channel >= 0 && !s.alpha_premultiplied) spec.attribute("oiio:UnassociatedAlpha", 1);
     if (!opt.compression.empty()) spec.attribute("compression", opt.compression);
-    if (type == DataType::half) spec.attribute("tiff:half", 1);  // as parvo's TIFF writer stores half
+    if (opt.type == DataType::half) spec.attribute("tiff:half", 1);  // asked for: as parvo's TIFF writer
     if (opt.tile_width > 0) {
         spec.tile_width = opt.tile_width;
         spec.tile_height = opt.tile_height > 0 ? opt.tile_height : opt.tile_width;
@@ -172,7 +172,7 @@ void write_mip_oiio(const std::string& file, const std::string& shown, const std
         if (exr && type == DataType::float64) type = DataType::float32;
         OIIO::ImageSpec spec = level_spec(lv, k == 0 && first_is_level0, rounding, type, o, attrs, avg);
         spec.attribute("compression", !o.compression.empty() ? o.compression : exr ? "zip" : "none");
-        if (type == DataType::half) spec.attribute("tiff:half", 1);
+        if (o.type == DataType::half) spec.attribute("tiff:half", 1);
         if (!out->open(file, spec, k == 0 ? OIIO::ImageOutput::Create : append))
             throw Error(shown, out->geterror());
         if (!out->write_image(oiio_type(lv.storage()), lv.raw())) throw Error(shown, out->geterror());

@@ -22,7 +22,7 @@ OIIO::TypeDesc oiio_of(DataType t) {
         case DataType::uint16: return OIIO::TypeDesc::UINT16;
         case DataType::uint32: return OIIO::TypeDesc::UINT32;
         case DataType::float64: return OIIO::TypeDesc::DOUBLE;
-        case DataType::half: return OIIO::TypeDesc::HALF;  // 16-bit IEEE floats (OIIO's "tiff:half")
+        case DataType::half: return OIIO::TypeDesc::HALF;  // asked for: 16-bit IEEE floats
         default: return OIIO::TypeDesc::FLOAT;
     }
 }
@@ -124,7 +124,7 @@ TEST_CASE("MIP TIFFs read back through OIIO as OIIO writes them", "[tiff]") {
         o.tile = n % 2 ? 16 : 64;
         const std::string path = (dir / ("t" + std::to_string(n++) + ".tx")).string();
         write_pyramid(path, p, o);
-        check_with_oiio(path, p, c.t, o.tile);
+        check_with_oiio(path, p, c.t == DataType::half ? DataType::float32 : c.t, o.tile);  // half widens unless asked
         write_pyramid(path + ".sm", p, o);
         check_same_as_oiio(path, path + ".sm");
         const Pyramid back = read_pyramid(path);
@@ -260,7 +260,7 @@ TEST_CASE("plain TIFFs: what only OIIO writes goes to OIIO", "[tiff]") {
     CHECK(in->spec().get_string_attribute("compression") == "packbits");
 }
 
-TEST_CASE("half TIFFs keep all 65536 half values, as OIIO reads them and as OIIO's tiff:half files", "[tiff]") {
+TEST_CASE("half TIFFs (-d half) keep all 65536 half values, as OIIO reads them and as OIIO's tiff:half files", "[tiff]") {
     const auto dir = test::temp_dir("tiff-half");
     Image img(256, 256, 1, DataType::half);  // every bit pattern once: NaNs, infinities, subnormals, -0
     auto* bits = static_cast<uint16_t*>(img.raw());
@@ -272,6 +272,7 @@ TEST_CASE("half TIFFs keep all 65536 half values, as OIIO reads them and as OIIO
         for (int tile : {0, 32}) {
             INFO("'" << comp << "' tile " << tile);
             WriteOptions wo;
+            wo.type = DataType::half;  // asked for (-d half); inherited, half widens to float as in OIIO
             wo.compression = comp;
             wo.tile_width = wo.tile_height = tile;
             const std::string path = (dir / ("h" + std::to_string(n++) + ".tif")).string();
@@ -288,4 +289,17 @@ TEST_CASE("half TIFFs keep all 65536 half values, as OIIO reads them and as OIIO
             REQUIRE(back.storage() == DataType::half);
             CHECK(std::memcmp(back.raw(), bits, img.bytes()) == 0);
         }
+    // A pyramid of half levels with -d half: half tiles OIIO reads bit for bit, and as OIIO writes them.
+    Image src = test::random_image(70, 45, 3, DataType::float32, 9).converted(DataType::half);
+    src.spec().original_type = DataType::half;
+    src.spec().colorspace = ColorSpace::raw;
+    const Pyramid p = build_mip(src, {});
+    TextureWriteOptions o;
+    o.type = DataType::half;
+    o.tile = 32;
+    const std::string path = (dir / "m.tx").string();
+    write_pyramid(path, p, o);
+    check_with_oiio(path, p, DataType::half, o.tile);
+    write_pyramid(path + ".sm", p, o);
+    check_same_as_oiio(path, path + ".sm");
 }

@@ -114,9 +114,14 @@ constexpr int kStripRows = 32;
 
 bool floating(DataType t) { return t == DataType::half || t == DataType::float32 || t == DataType::float64; }
 
-// Half is stored as half (16-bit IEEE floats, what OIIO writes when asked with "tiff:half"; its
-// default widens to float): half the bytes to deflate and keep.
-DataType file_type(const Image& lv, const TiledOptions& o) { return o.type ? *o.type : lv.spec().original_type; }
+// Half asked for (-d half) is stored as half: 16-bit IEEE floats, what OIIO writes when asked
+// with "tiff:half", half the bytes of float. A type only inherited from the source widens to
+// float, as OIIO's writer and maketx do by default.
+DataType file_type(const Image& lv, const TiledOptions& o) {
+    if (o.type) return *o.type;
+    const DataType t = lv.spec().original_type;
+    return t == DataType::half ? DataType::float32 : t;
+}
 
 void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, const TiledOptions& o,
               const std::map<std::string, std::string>& attrs, bool windows) {
