@@ -263,6 +263,21 @@ TEST_CASE("standard input and named pipes are read through a capped temporary co
     const Image back = read_image(fifo);
     writer.join();
     REQUIRE(same_pixels(img, back));
+    // The cap holds on a pipe too (spliced, not read through a buffer).
+    std::thread again([&] {
+        std::ofstream w(fifo, std::ios::binary);
+        w.write(bytes.data(), std::streamsize(bytes.size()));
+    });
+    ReadOptions capped;
+    capped.max_memory = 100;
+    std::string pipe_error;
+    try {
+        read_image(fifo, capped);
+    } catch (const Error& e) {
+        pipe_error = e.what();
+    }
+    again.join();
+    REQUIRE(pipe_error.find("input is larger than the memory cap") != std::string::npos);
 
     // Standard input: point fd 0 at the file for the call.
     const int saved = ::dup(0);
