@@ -12,7 +12,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
-#include <sys/sendfile.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -26,44 +25,11 @@ std::string temp_dir() {
     return t && *t ? t : "/tmp";
 }
 
-void too_large(const std::string& what, std::size_t limit) {
-    throw Error(what, fmt::format("input is larger than the memory cap of {} MiB", limit >> 20), Remedy::memory_cap);
-}
-
-// The kernel's copy: splice where one end is a pipe, else sendfile (file to file or pipe). A
-// 400 MB uncompressed stream between two tools took 1.3-1.6 s of system time through 64 KiB
-// reads and writes at a 64 KiB pipe; with 1 MiB pipes and no copy through user space, a fraction.
-// False when neither call applies to these descriptors (then nothing was copied).
-bool kernel_copy(int from, int to, const std::string& what, std::size_t limit, std::size_t& total) {
-    for (int fd : {from, to}) {
-        struct stat st{};
-        if (::fstat(fd, &st) == 0 && S_ISFIFO(st.st_mode)) ::fcntl(fd, F_SETPIPE_SZ, 1 << 20);  // best effort
-    }
-    bool use_splice = true;
-    for (;;) {
-        const std::size_t room = limit - std::min(limit, total);  // one byte past it shows the excess
-        const std::size_t chunk = room >= (std::size_t(1) << 20) ? std::size_t(1) << 20 : room + 1;
-        ssize_t n = use_splice ? ::splice(from, nullptr, to, nullptr, chunk, SPLICE_F_MOVE | SPLICE_F_MORE)
-                               : ::sendfile(to, from, nullptr, chunk);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0 && total == 0 && (errno == EINVAL || errno == ENOSYS)) {
-            if (!use_splice) return false;
-            use_splice = false;
-            continue;
-        }
-        if (n < 0) throw Error(what, std::strerror(errno));
-        if (n == 0) return true;
-        total += std::size_t(n);
-        if (total > limit) too_large(what, limit);
-    }
-}
-
 // Copies until end of input; more than `limit` bytes is refused (an endless pipe must not fill
 // the temporary folder).
 void copy_fd(int from, int to, const std::string& what, std::size_t limit = SIZE_MAX) {
-    std::size_t total = 0;
-    if (kernel_copy(from, to, what, limit, total)) return;
     char buf[1 << 16];
+    std::size_t total = 0;
     for (;;) {
         ssize_t n = ::read(from, buf, sizeof buf);
         if (n == 0) return;
@@ -72,7 +38,8 @@ void copy_fd(int from, int to, const std::string& what, std::size_t limit = SIZE
             throw Error(what, std::strerror(errno));
         }
         total += std::size_t(n);
-        if (total > limit) too_large(what, limit);
+        if (total > limit)
+            throw Error(what, fmt::format("input is larger than the memory cap of {} MiB", limit >> 20), Remedy::memory_cap);
         for (ssize_t off = 0; off < n;) {
             ssize_t w = ::write(to, buf + off, size_t(n - off));
             if (w < 0) {
