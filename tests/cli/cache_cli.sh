@@ -30,6 +30,10 @@ twice mknormal png mknormal h.exr
 twice noise png bake-noise -r 64
 twice marble exr bake-marble -r 48
 twice texrender png texrender --size 64x48 --strata 2 --compare nearest,trilinear
+# parvo-maketx spells -o, -u and -v as maketx does: they change no output, so another name hits.
+parvo-maketx in.png --cache C -o pm1.tx -v 2>"$T/stderr"; expect_stderr "cache (miss|hit) [0-9a-f]{32}"
+parvo-maketx in.png --cache C -o sub/pm2.tx -v 2>"$T/stderr"; expect_stderr "cache hit [0-9a-f]{32}"
+cmp -s pm1.tx sub/pm2.tx && ok || fail "parvo-maketx: the hit's output differs"
 texrender -q --cache C --size 64x48 --strata 2 -o t.png --csv t.csv --report tb.json
 [ "$(status tb.json)" = bypassed ] && ok || fail "texrender with a timing table was not bypassed"
 # A stack of slices is one entry of three files.
