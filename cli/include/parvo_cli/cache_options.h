@@ -8,8 +8,8 @@
 // (changes_no_output: -o, -j, -q, -v, --report, --max-memory, -u, --compare, --cache,
 // --cache-max; parvo-maketx's -o, -u, -v, --runstats), each option or positional value that
 // names a file replaced by the checksum of its bytes (so the same input under another path
-// hits), the declared inputs' bytes (UDIM
-// tiles), the outputs' extensions and the file $OCIO names. A hit serves the entry onto the
+// hits), the declared inputs' bytes (UDIM tiles), the outputs' extensions and the file $OCIO
+// names. A hit serves the entry onto the
 // outputs (parvo/cache.h) and skips `build`; a miss runs `build` and, when it returns 0,
 // inserts the outputs and evicts down to --cache-max (a cache that cannot take them is a
 // warning). Standard input or output ("-"), a declared input that is not a file (the build
