@@ -151,10 +151,12 @@ std::string format_named(const std::string& ext, const std::string& shown) {
     return detail::oiio(shown, "the ." + ext + " format").format_for_extension(ext);
 }
 
+}  // namespace
+
 // Every guard that needs no decoder: a readable regular file whose contents and name agree on a
 // format. Returns the OIIO format name. (PNG's chunk list is checked before OIIO sees the file;
 // parvo's own PNG reader checks it itself.)
-std::string identify(const std::string& path, const std::string& shown) {
+std::string detail::identify(const std::string& path, const std::string& shown) {
     check_readable(path, shown);
     const std::string format = sniff_format(path);
     const std::string ext = path == shown ? file_extension(path) : "";
@@ -168,10 +170,10 @@ std::string identify(const std::string& path, const std::string& shown) {
     return format.empty() ? named : format;
 }
 
-// Plain PNGs are read by io_png.cpp and written by io_png_write.cpp; PARVO_PNG_OIIO forces OIIO's
-// reader and writer (tests compare the two).
-bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
-bool own_tiff() { return !std::getenv("PARVO_TIFF_OIIO"); }  // likewise for TIFF (io_tiff_write.cpp)
+namespace {
+
+using detail::own_png;
+using detail::own_tiff;
 
 // Plain scanline EXRs are written by io_exr_scanline.cpp; PARVO_EXR_OIIO forces OIIO's writer
 // (tests compare the two; EXR is always read by io_exr.cpp).
@@ -218,7 +220,7 @@ auto tiff_call(const std::string& shown, F f) -> decltype(f()) {
 ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
     const detail::StdinFile source(path, opt.max_memory);
     const QuietStderr quiet;
-    const std::string format = identify(source.path(), source.shown());
+    const std::string format = detail::identify(source.path(), source.shown());
     if (format == "openexr")
         return exr_call(source.path(), source.shown(), [&] { return detail::probe_exr(source.path(), opt); });
     if (format == "png") {
@@ -237,7 +239,7 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     const detail::StdinFile source(path, opt.max_memory);
     const std::string& shown = source.shown();
     const QuietStderr quiet;
-    const std::string format = identify(source.path(), shown);
+    const std::string format = detail::identify(source.path(), shown);
     if (format == "openexr") return exr_call(source.path(), shown, [&] { return detail::read_exr(source.path(), opt); });
     if (format == "png") {
         if (own_png())

@@ -9,6 +9,10 @@
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <climits>
+#include <cstdint>
 
 #include <algorithm>
 #include <cstring>
@@ -266,12 +270,15 @@ struct ChunkDecoder {
     uint16_t user_type;
     std::vector<int> file_to_ours;
 
-    ChunkDecoder(const Context& f, const Layout& L, const Chunks& chunks, exr_compression_t comp, Image& img)
-        : f(f), L(L), chunks(chunks), comp(comp), base(static_cast<unsigned char*>(img.raw())),
-          row_bytes(img.row_bytes()), nc(img.channels()), esize(int(type_size(img.storage()))),
-          user_type(img.storage() == DataType::half     ? EXR_PIXEL_HALF
-                    : img.storage() == DataType::uint32 ? EXR_PIXEL_UINT
-                                                        : EXR_PIXEL_FLOAT),
+    int ybase = 0;  // level row that `base` holds (a band's first row when streaming)
+
+    ChunkDecoder(const Context& f, const Layout& L, const Chunks& chunks, exr_compression_t comp, unsigned char* base,
+                 int nc, DataType st)
+        : f(f), L(L), chunks(chunks), comp(comp), base(base),
+          row_bytes(std::size_t(L.width) * nc * type_size(st)), nc(nc), esize(int(type_size(st))),
+          user_type(st == DataType::half     ? EXR_PIXEL_HALF
+                    : st == DataType::uint32 ? EXR_PIXEL_UINT
+                                             : EXR_PIXEL_FLOAT),
           file_to_ours(L.names.size()) {
         for (int c = 0; c < nc; ++c) file_to_ours[L.order[c]] = c;
     }
@@ -305,7 +312,7 @@ struct ChunkDecoder {
                 oc.decode_to_ptr = nullptr;
                 continue;
             }
-            oc.decode_to_ptr = base + std::size_t(y0) * row_bytes + (std::size_t(x0) * nc + ours) * esize;
+            oc.decode_to_ptr = base + std::size_t(y0 - ybase) * row_bytes + (std::size_t(x0) * nc + ours) * esize;
             oc.user_pixel_stride = nc * esize;
             oc.user_line_stride = int32_t(row_bytes);
             oc.user_bytes_per_element = int16_t(esize);
@@ -389,9 +396,61 @@ Image read_exr(const std::string& path, const ReadOptions& opt) {
     const exr_compression_t comp = check_file_holds(f, L, spec, path);
     Image img(spec, st, Uninitialized{});  // every chunk's block is checked below
     const Chunks chunks = level_chunks(f, L, path);
-    const std::string failure = ChunkDecoder(f, L, chunks, comp, img).run();
+    const std::string failure =
+        ChunkDecoder(f, L, chunks, comp, static_cast<unsigned char*>(img.raw()), img.channels(), st).run();
     if (!failure.empty()) throw Error(path, "corrupt pixel data (" + failure + ")");
     return img;
+}
+
+namespace {
+
+// A level decoded a band at a time (RowReader): scanline bands are whole chunks (several, so
+// the chunks of a band decode in parallel), tiled bands one row of tiles.
+class ExrBands : public BandSource {
+public:
+    ExrBands(const std::string& path, const ReadOptions& opt) : f_(path) {
+        ReadOptions whole = opt;
+        whole.max_memory = SIZE_MAX;  // the image is never held: the band is checked below
+        L_ = describe(f_, whole);
+        spec = spec_of(f_, L_, opt);
+        type = opt.keep_storage ? L_.type : DataType::float32;
+        comp_ = check_file_holds(f_, L_, spec, path);
+        all_ = level_chunks(f_, L_, path);
+        const int lines = L_.storage == EXR_STORAGE_TILED ? all_.th : all_.lines;
+        band_rows = L_.storage == EXR_STORAGE_TILED ? lines : lines * std::max(4, (64 + lines - 1) / lines);
+        band_rows = std::min(band_rows, L_.height);
+        // The core's buffers per decoding thread: a packed and an unpacked chunk.
+        const double chunk = double(L_.storage == EXR_STORAGE_TILED ? all_.tw : L_.width) * lines * spec.channels * 4;
+        codec_bytes = std::size_t(2 * chunk * tbb::this_task_arena::max_concurrency());
+        require_memory(path, double(codec_bytes) + double(band_rows) * L_.width * spec.channels * type_size(type) * 2,
+                       opt.max_memory, fmt::format("streaming {}x{} with {} channels", L_.width, L_.height, spec.channels));
+    }
+
+    void decode(int y0, int rows, unsigned char* dst) override {
+        Chunks band{{}, all_.tw, all_.th, all_.lines};
+        if (L_.storage == EXR_STORAGE_TILED) {
+            for (int tx = 0; tx < (L_.width + all_.tw - 1) / all_.tw; ++tx) band.list.push_back({tx, y0 / all_.th});
+        } else {
+            for (long long y = L_.dw.min.y + y0; y < (long long)L_.dw.min.y + y0 + rows; y += all_.lines)
+                band.list.push_back({int(y), 0});
+        }
+        ChunkDecoder d(f_, L_, band, comp_, dst, spec.channels, type);
+        d.ybase = y0;
+        const std::string failure = d.run();
+        if (!failure.empty()) throw Error(f_.path, "corrupt pixel data (" + failure + ")");
+    }
+
+private:
+    Context f_;
+    Layout L_;
+    exr_compression_t comp_ = EXR_COMPRESSION_NONE;
+    Chunks all_;
+};
+
+}  // namespace
+
+std::unique_ptr<BandSource> exr_bands(const std::string& path, const ReadOptions& opt) {
+    return std::make_unique<ExrBands>(path, opt);
 }
 
 }  // namespace parvo::detail

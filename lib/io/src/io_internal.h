@@ -4,11 +4,15 @@
 #include <parvo/io.h>
 #include <parvo/tiled.h>
 
+#include <cstdlib>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include <string>
 
+
+struct tiff;  // libtiff's TIFF
 
 namespace parvo::detail {
 
@@ -55,6 +59,13 @@ Image read_exr(const std::string& path, const ReadOptions& opt);
 std::optional<ImageInfo> probe_tiff(const std::string& path, const std::string& shown, const ReadOptions& opt);
 std::optional<Image> read_tiff(const std::string& path, const std::string& shown, const ReadOptions& opt);
 
+// A TIFF directory's data and display windows as OIIO's readspec sets them; false where this
+// reader declines (io_tiff_hints.cpp).
+bool tiff_windows(::tiff* t, ImageSpec& s);
+// The hints maketx and OIIO hide in a TIFF's ImageDescription made attributes of their own
+// (io_tiff_hints.cpp); oiio:SHA-1 dropped from files that are not maketx textures.
+void description_hints(std::map<std::string, std::string>& md, bool tiled);
+
 // What a file's "oiio:ColorSpace" name means; without a known name, 8-bit PNG, JPEG, BMP, Targa
 // and GIF are sRGB and everything else linear.
 ColorSpace colorspace_from_name(std::string cs, DataType original, const std::string& format);
@@ -82,5 +93,31 @@ void write_exr_tiled_core(const std::string& file, const std::string& shown, con
 // where OIIO must decide (other compressions, tiles, metadata it rewrites, uint32 from others).
 bool write_exr_scanline(const std::string& file, const std::string& shown, const ImageRows& img,
                         const WriteOptions& opt);
+
+// One file's rows a band at a time, for RowReader (stream_read.cpp): band k is rows
+// [k * band_rows, ...), decoded in `type` (the file's, or float32 where the codec converts).
+class BandSource {
+public:
+    virtual ~BandSource() = default;
+    ImageSpec spec;  // as read_image gives it
+    DataType type = DataType::float32;
+    int band_rows = 1;
+    std::size_t codec_bytes = 0;  // what decoding holds besides the band
+    // Rows [y0, y0 + rows) of a band, in order, into dst (width × channels samples of `type`).
+    virtual void decode(int y0, int rows, unsigned char* dst) = 0;
+};
+// The readers above, band by band; the TIFF and PNG ones return null where their whole-image
+// reader declines (OIIO's to read). Every size check is against the band, not the image.
+std::unique_ptr<BandSource> exr_bands(const std::string& path, const ReadOptions& opt);
+std::unique_ptr<BandSource> tiff_bands(const std::string& path, const std::string& shown, const ReadOptions& opt);
+std::unique_ptr<BandSource> png_bands(const std::string& path, const std::string& shown, const ReadOptions& opt);
+
+// Plain PNGs are read by io_png.cpp and written by io_png_write.cpp; PARVO_PNG_OIIO forces OIIO's
+// reader and writer (tests compare the two); PARVO_TIFF_OIIO likewise for TIFF.
+inline bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
+inline bool own_tiff() { return !std::getenv("PARVO_TIFF_OIIO"); }
+
+// The format read_image takes a file for (its contents, agreeing with its name), as in io.cpp.
+std::string identify(const std::string& path, const std::string& shown);
 
 }  // namespace parvo::detail

@@ -10,14 +10,17 @@
 
 #include <fmt/format.h>
 #include <libdeflate.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <memory>
 #include <strings.h>
 #include <unistd.h>
+#include <utility>
 
 namespace parvo::detail {
 
@@ -259,6 +262,167 @@ std::optional<Image> read_png(const std::string& path, const std::string& shown,
     }
     if (st != spec.original_type) return img.converted(st);
     return img;
+}
+
+namespace {
+
+// A plain PNG's rows through one zlib inflate stream fed from its IDAT chunks (libdeflate only
+// inflates whole buffers), unfiltered row by row against the row above. The chunk list is
+// walked at open (what read_png would send to OIIO is declined); CRCs of the IDAT chunks are
+// checked as their bytes stream in.
+class PngBands : public BandSource {
+public:
+    PngBands(int fd, std::vector<std::pair<uint64_t, uint32_t>> idat, std::string shown)
+        : fd_(fd), idat_(std::move(idat)), shown_(std::move(shown)) {}
+    ~PngBands() override {
+        if (live_) inflateEnd(&z_);
+        ::close(fd_);
+    }
+    PngBands(const PngBands&) = delete;
+    PngBands& operator=(const PngBands&) = delete;
+
+    void start() {
+        bps_ = int(type_size(spec.original_type));
+        rowbytes_ = std::size_t(spec.width) * spec.channels * bps_;
+        type = spec.original_type;
+        band_rows = std::min(spec.height, int(std::max<std::size_t>(1, (std::size_t(1) << 16) / rowbytes_)));
+        prev_.assign(rowbytes_ + 1, 0);
+        cur_.resize(rowbytes_ + 1);
+        in_.resize(std::size_t(1) << 17);
+        codec_bytes = 2 * (rowbytes_ + 1) + in_.size() + (std::size_t(48) << 10);  // + zlib's window and tables
+        z_ = z_stream{};
+        if (inflateInit(&z_) != Z_OK) throw Error(shown_, "corrupt PNG data (zlib would not start)");
+        live_ = true;
+    }
+
+    void decode(int y0, int rows, unsigned char* dst) override {
+        const Unfilter f = unfilter_for(int(spec.channels) * bps_);
+        for (int y = y0; y < y0 + rows; ++y) {
+            inflate_row();
+            if (cur_[0] > 4) fail(fmt::format("bad filter type {} on row {}", int(cur_[0]), y));
+            f(cur_[0], cur_.data() + 1, prev_.data() + 1, rowbytes_);
+            unsigned char* out = dst + std::size_t(y - y0) * rowbytes_;
+            std::memcpy(out, cur_.data() + 1, rowbytes_);
+            if (bps_ == 2)
+                for (std::size_t i = 0; i < rowbytes_; i += 2) std::swap(out[i], out[i + 1]);
+            std::swap(prev_, cur_);
+        }
+        if (y0 + rows == spec.height) finish();
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& why) const { throw Error(shown_, "corrupt PNG data (" + why + ")"); }
+
+    // Past every IDAT chunk read to its end, its CRC checked; false when none is left.
+    bool advance() {
+        while (chunk_ < idat_.size() && at_ == idat_[chunk_].second) {
+            unsigned char c[4];
+            if (::pread(fd_, c, 4, off_t(idat_[chunk_].first + at_)) != 4 || be32(c) != crc_)
+                fail(fmt::format("CRC error in the IDAT chunk at byte {}", idat_[chunk_].first - 8));
+            ++chunk_, at_ = 0, crc_ = libdeflate_crc32(0, "IDAT", 4);
+        }
+        return chunk_ < idat_.size();
+    }
+
+    // More IDAT bytes into in_.
+    void refill() {
+        if (!advance()) fail("the zlib stream ends early");
+        const std::size_t n = std::min<std::size_t>(in_.size(), idat_[chunk_].second - at_);
+        if (::pread(fd_, in_.data(), n, off_t(idat_[chunk_].first + at_)) != ssize_t(n)) fail("cannot read the file");
+        crc_ = libdeflate_crc32(crc_, in_.data(), n);
+        at_ += uint32_t(n);
+        z_.next_in = in_.data();
+        z_.avail_in = uInt(n);
+    }
+
+    void inflate_row() {
+        z_.next_out = cur_.data();
+        z_.avail_out = uInt(cur_.size());
+        while (z_.avail_out > 0) {
+            if (z_.avail_in == 0) refill();
+            const int r = ::inflate(&z_, Z_NO_FLUSH);
+            if (r == Z_STREAM_END && z_.avail_out > 0) fail("the zlib stream ends early");
+            if (r != Z_OK && r != Z_STREAM_END && r != Z_BUF_ERROR) fail(z_.msg ? z_.msg : "bad zlib stream");
+        }
+    }
+
+    // After the last row the stream must end there (read_png inflates exactly the rows' bytes).
+    void finish() {
+        unsigned char extra;
+        for (;;) {
+            z_.next_out = &extra;
+            z_.avail_out = 1;
+            const int r = ::inflate(&z_, Z_NO_FLUSH);
+            if (z_.avail_out == 0) fail("more data than the rows need");
+            if (r == Z_STREAM_END) break;
+            if (r != Z_OK && r != Z_BUF_ERROR) fail(z_.msg ? z_.msg : "bad zlib stream");
+            if (z_.avail_in == 0) refill();
+        }
+        advance();
+    }
+
+    int fd_;
+    std::vector<std::pair<uint64_t, uint32_t>> idat_;  // each IDAT's data: where, how long
+    std::string shown_;
+    int bps_ = 1;
+    std::size_t rowbytes_ = 0, chunk_ = 0;
+    uint32_t at_ = 0, crc_ = libdeflate_crc32(0, "IDAT", 4);
+    Bytes in_;
+    std::vector<unsigned char> prev_, cur_;
+    z_stream z_{};
+    bool live_ = false;
+};
+
+// The chunks from the first IDAT to IEND: consecutive IDATs, then only what read_png takes
+// after them (text and time, their CRCs checked), then IEND. False: read_png would decline.
+bool idat_chunks(int fd, std::vector<std::pair<uint64_t, uint32_t>>& idat) {
+    struct stat st{};
+    if (::fstat(fd, &st) != 0) return false;
+    const uint64_t size = uint64_t(st.st_size);
+    bool after = false;
+    for (uint64_t at = 8;;) {
+        unsigned char h[8];
+        if (at + 12 > size || ::pread(fd, h, 8, off_t(at)) != 8) return false;
+        const uint32_t len = be32(h);
+        if (len > size - at - 12) return false;
+        if (is(h + 4, "IDAT")) {
+            if (after) return false;
+            idat.emplace_back(at + 8, len);
+        } else if (!idat.empty()) {
+            if (is(h + 4, "IEND")) return true;
+            if (!is(h + 4, "tEXt") && !is(h + 4, "zTXt") && !is(h + 4, "iTXt") && !is(h + 4, "tIME")) return false;
+            after = true;
+            std::vector<unsigned char> c(std::size_t(len) + 8);
+            if (::pread(fd, c.data(), c.size(), off_t(at + 4)) != ssize_t(c.size()) ||
+                libdeflate_crc32(0, c.data(), len + 4) != be32(c.data() + len + 4))
+                return false;
+        }
+        at += 12 + uint64_t(len);
+    }
+}
+
+}  // namespace
+
+std::unique_ptr<BandSource> png_bands(const std::string& path, const std::string& shown, const ReadOptions& opt) {
+    if (opt.subimage > 0 || opt.miplevel > 0) return nullptr;
+    Bytes head;
+    ImageSpec s;
+    if (!slurp(path, head, true) || !parse(head, s, nullptr)) return nullptr;
+    if (opt.colorspace) s.colorspace = *opt.colorspace;
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return nullptr;
+    std::vector<std::pair<uint64_t, uint32_t>> idat;
+    if (!idat_chunks(fd, idat)) {
+        ::close(fd);
+        return nullptr;
+    }
+    auto bands = std::make_unique<PngBands>(fd, std::move(idat), shown);
+    bands->spec = s;
+    bands->start();
+    const double band = double(bands->band_rows) * s.width * s.channels * type_size(s.original_type);
+    require_memory(shown, double(bands->codec_bytes) + band * (opt.keep_storage ? 1 : 5), opt.max_memory,
+                   fmt::format("streaming {}x{} with {} channels", s.width, s.height, s.channels));
+    return bands;
 }
 
 }  // namespace parvo::detail

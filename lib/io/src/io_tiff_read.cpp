@@ -260,92 +260,6 @@ void name_channels(const Layout& L, ImageSpec& s) {
     s.alpha_premultiplied = !unassociated;
 }
 
-// "OpenImageIO X.Y.Z ..." before 1.8.3 wrote positions in pixels; OIIO then ignores the
-// resolution. False when the field may say so (declined: not worth reproducing).
-bool position_units_known(TIFF* t) {
-    const char* sw = nullptr;
-    if (!TIFFGetField(t, TIFFTAG_SOFTWARE, &sw) || !sw) return true;
-    std::string_view s(sw);
-    while (!s.empty() && (s[0] == ' ' || s[0] == '\t' || s[0] == '\n' || s[0] == '\r')) s.remove_prefix(1);
-    if (s.rfind("OpenImageIO", 0) != 0) return true;
-    int major = 0, minor = 0, patch = 0;
-    return std::sscanf(s.data() + 11, "%d.%d.%d", &major, &minor, &patch) == 3 && major >= 0 &&
-           minor >= 0 && patch >= 0 && major * 10000 + minor * 100 + patch >= 10803;
-}
-
-// Data and display windows as OIIO's readspec sets them: XPOSITION/YPOSITION times the resolution,
-// the Pixar full size at origin 0 (TIFF has no tag for a full-window origin).
-bool set_windows(TIFF* t, ImageSpec& s) {
-    float xpos = 0, ypos = 0;
-    TIFFGetField(t, TIFFTAG_XPOSITION, &xpos);
-    TIFFGetField(t, TIFFTAG_YPOSITION, &ypos);
-    s.data_window = Window{0, 0, s.width, s.height};
-    if (xpos != 0 || ypos != 0) {
-        float xres = 1, yres = 1;
-        TIFFGetField(t, TIFFTAG_XRESOLUTION, &xres);
-        TIFFGetField(t, TIFFTAG_YRESOLUTION, &yres);
-        const float x = xpos * xres, y = ypos * yres;
-        if (!position_units_known(t) || !(std::fabs(x) < 2e9f) || !(std::fabs(y) < 2e9f)) return false;
-        s.data_window.x = int(x), s.data_window.y = int(y);
-    }
-    s.display_window = s.data_window;
-    uint32_t fw = 0, fh = 0;
-    if (TIFFGetField(t, TIFFTAG_PIXAR_IMAGEFULLWIDTH, &fw) == 1 && TIFFGetField(t, TIFFTAG_PIXAR_IMAGEFULLLENGTH, &fh) == 1 &&
-        fw > 0 && fh > 0) {
-        if (fw > INT32_MAX || fh > INT32_MAX) return false;
-        s.display_window = Window{0, 0, int(fw), int(fh)};
-    }
-    return true;
-}
-
-bool space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
-
-// OIIO's Strutil::excise_string_after_head: the word after `head`, cut out of `str` with the
-// blanks after it.
-std::string excise(std::string& str, std::string_view head) {
-    const std::size_t at = str.find(head);
-    if (at == std::string::npos) return "";
-    std::string_view s(str);
-    s.remove_prefix(at + head.size());
-    std::size_t n = 0;
-    while (n < s.size() && !space(s[n])) ++n;
-    std::string word(s.substr(0, n));
-    s.remove_prefix(n);
-    while (!s.empty() && space(s.front())) s.remove_prefix(1);
-    str = str.substr(0, at) + std::string(s);
-    return word;
-}
-
-// The hints maketx and OIIO hide in ImageDescription become attributes of their own, and
-// oiio:SHA-1 is dropped from files that are not maketx textures (readspec and
-// check_texture_metadata_sanity; the ConstantColor/AverageColor erase there misspells the names).
-void description_hints(std::map<std::string, std::string>& md, bool tiled) {
-    const auto get = [&](const char* k) { auto it = md.find(k); return it == md.end() ? std::string() : it->second; };
-    std::string desc = get("ImageDescription");
-    bool updated = false;
-    const auto take = [&](const std::string& v, const char* key) {
-        if (v.empty()) return;
-        md[key] = v;
-        updated = true;
-    };
-    take(excise(desc, "oiio:ConstantColor="), "oiio:ConstantColor");
-    take(excise(desc, "oiio:AverageColor="), "oiio:AverageColor");
-    std::string sha = excise(desc, "oiio:SHA-1=");
-    if (sha.empty()) sha = excise(desc, "SHA-1=");
-    take(sha, "oiio:SHA-1");
-    const std::string handed = excise(desc, "oiio:handed=");
-    if (handed == "left" || handed == "right") take(handed, "handed");
-    if (updated) {
-        const auto first = desc.find_first_not_of(" \t\n\r");
-        if (first != std::string::npos) md["ImageDescription"] = desc;
-        else md.erase("ImageDescription");
-    }
-    const std::string sw = get("Software");
-    if (get("textureformat").empty() || !tiled ||
-        (strncasecmp(sw.c_str(), "OpenImageIO", 11) != 0 && strncasecmp(sw.c_str(), "maketx", 6) != 0))
-        md.erase("oiio:SHA-1");
-}
-
 // The Exif IFD's meaning for OIIO: "oiio:ColorSpace" sRGB unless its ColorSpace is 0xffff.
 // Only an IFD holding ColorSpace alone (what OIIO and parvo write) is taken: other Exif entries
 // become metadata in OIIO.
@@ -363,7 +277,7 @@ bool describe(const Handle& h, const Layout& L, ImageSpec& s) {
     s.width = L.width, s.height = L.height, s.channels = L.nc;
     s.original_type = L.type;
     name_channels(L, s);
-    if (!set_windows(t, s)) return false;
+    if (!tiff_windows(t, s)) return false;
     static const std::pair<ttag_t, const char*> strings[] = {
         {TIFFTAG_IMAGEDESCRIPTION, "ImageDescription"}, {TIFFTAG_MAKE, "Make"}, {TIFFTAG_MODEL, "Model"},
         {TIFFTAG_SOFTWARE, "Software"}, {TIFFTAG_ARTIST, "Artist"}, {TIFFTAG_COPYRIGHT, "Copyright"},
@@ -420,7 +334,7 @@ std::optional<Selected> select(Handle& h, const ReadOptions& opt) {
         return describe(h, *L, s.spec) ? std::optional<Selected>(s) : std::nullopt;
     }
     s.spec.width = L->width, s.spec.height = L->height;
-    return set_windows(h.tif, s.spec) ? std::optional<Selected>(s) : std::nullopt;
+    return tiff_windows(h.tif, s.spec) ? std::optional<Selected>(s) : std::nullopt;
 }
 
 // An open file: its descriptor and size, and a libtiff handle on its first directory.
@@ -483,12 +397,20 @@ void scatter(std::size_t es, const unsigned char* in, std::size_t n, int c, int 
     }
 }
 
-// Strip `i` (each plane's, for separate planes) into its rows of `img`.
-void decode_strip(Handle& h, const Layout& L, uint32_t i, Image& img, const std::string& shown) {
+// Rows of the image being decoded: `base` holds rows from `ybase` on (a band when streaming).
+struct Rows {
+    unsigned char* base;
+    std::size_t bytes;  // per row
+    int ybase = 0;
+    unsigned char* row(int y) const { return base + std::size_t(y - ybase) * bytes; }
+};
+
+// Strip `i` (each plane's, for separate planes) into its rows.
+void decode_strip(Handle& h, const Layout& L, uint32_t i, const Rows& img, const std::string& shown) {
     const int y0 = int(i * L.rows), rows = std::min<int>(int(L.rows), L.height - y0);
-    unsigned char* dst = img.row<unsigned char>(y0);
+    unsigned char* dst = img.row(y0);
     if (!L.separate) {
-        const tmsize_t n = tmsize_t(img.row_bytes() * rows);
+        const tmsize_t n = tmsize_t(img.bytes * rows);
         if (TIFFReadEncodedStrip(h.tif, i, dst, n) != n) undecodable(h, L, i, shown);
         return;
     }
@@ -504,7 +426,7 @@ void decode_strip(Handle& h, const Layout& L, uint32_t i, Image& img, const std:
 }
 
 // Tile `i` (each plane's, for separate planes) into its part of `img`; edge tiles are cropped.
-void decode_tile(Handle& h, const Layout& L, uint32_t i, Image& img, const std::string& shown) {
+void decode_tile(Handle& h, const Layout& L, uint32_t i, const Rows& img, const std::string& shown) {
     const uint32_t across = (uint32_t(L.width) + L.tw - 1) / L.tw;
     const uint32_t per_plane = across * ((uint32_t(L.height) + L.th - 1) / L.th);
     const int x0 = int(i % across * L.tw), y0 = int(i / across * L.th);
@@ -517,31 +439,74 @@ void decode_tile(Handle& h, const Layout& L, uint32_t i, Image& img, const std::
         if (TIFFReadEncodedTile(h.tif, t, h.scratch.data(), tmsize_t(tile)) != tmsize_t(tile)) undecodable(h, L, t, shown);
         for (int y = 0; y < rows; ++y) {
             const unsigned char* in = h.scratch.data() + std::size_t(y) * L.tw * in_px;
-            unsigned char* out = img.row<unsigned char>(y0 + y) + std::size_t(x0) * px;
+            unsigned char* out = img.row(y0 + y) + std::size_t(x0) * px;
             if (L.separate) scatter(es, in, std::size_t(w), c, L.nc, out);
             else std::memcpy(out, in, std::size_t(w) * px);
         }
     }
 }
 
-// Every chunk, in parallel: one libtiff handle per worker thread (the caller's is `src.first`).
-void decode_all(Source& src, const Selected& sel, Image& img, const std::string& shown, std::size_t cap) {
+using Handles = tbb::enumerable_thread_specific<std::unique_ptr<Handle>>;
+
+// Chunks [first, last) in parallel: one libtiff handle per worker thread, kept in `handles`.
+void decode_chunks(const Source& src, const Selected& sel, Handles& handles, uint32_t first, uint32_t last,
+                   const Rows& img, const std::string& shown, std::size_t cap) {
     const Layout& L = sel.L;
-    const uint32_t n = L.tiled ? uint32_t((uint64_t(L.width) + L.tw - 1) / L.tw * ((uint64_t(L.height) + L.th - 1) / L.th))
-                               : (uint32_t(L.height) + L.rows - 1) / L.rows;
     const auto decode = [&](Handle& h, uint32_t i) {
         if (L.tiled) decode_tile(h, L, i, img, shown);
         else decode_strip(h, L, i, img, shown);
     };
-    tbb::enumerable_thread_specific<std::unique_ptr<Handle>> handles;
-    handles.local() = std::move(src.first);
-    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n), [&](const tbb::blocked_range<uint32_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(first, last), [&](const tbb::blocked_range<uint32_t>& r) {
         std::unique_ptr<Handle>& h = handles.local();
         if (!h) h = open_handle(src.fd, src.size, shown, sel.dir, cap);
         if (!h) throw Error(shown, "libtiff could not open it a second time");
         for (uint32_t i = r.begin(); i != r.end(); ++i) decode(*h, i);
     });
 }
+
+uint32_t tiles_across(const Layout& L) { return uint32_t((uint64_t(L.width) + L.tw - 1) / L.tw); }
+
+// Every chunk, in parallel (the caller's handle, `src.first`, serves one thread).
+void decode_all(Source& src, const Selected& sel, Image& img, const std::string& shown, std::size_t cap) {
+    const Layout& L = sel.L;
+    const uint32_t n = L.tiled ? tiles_across(L) * uint32_t((uint64_t(L.height) + L.th - 1) / L.th)
+                               : (uint32_t(L.height) + L.rows - 1) / L.rows;
+    Handles handles;
+    handles.local() = std::move(src.first);
+    decode_chunks(src, sel, handles, 0, n, Rows{static_cast<unsigned char*>(img.raw()), img.row_bytes()}, shown, cap);
+}
+
+// The file a band at a time (RowReader): several strips a band, so they decode in parallel, or
+// one row of tiles.
+class TiffBands : public BandSource {
+public:
+    TiffBands(std::unique_ptr<Source> src, Selected sel, std::string shown, std::size_t cap)
+        : src_(std::move(src)), sel_(std::move(sel)), shown_(std::move(shown)), cap_(cap) {
+        const Layout& L = sel_.L;
+        spec = sel_.spec;
+        type = L.type;
+        const int threads = tbb::this_task_arena::max_concurrency();
+        band_rows = std::min<int>(L.height, L.tiled ? int(L.th) : int(L.rows) * std::max(1, 2 * threads));
+        const double scratch = L.tiled ? double(L.tw) * L.th * (L.separate ? 1 : L.nc)
+                               : L.separate ? double(L.rows) * L.width : 0;
+        codec_bytes = std::size_t(threads * (scratch * type_size(L.type) + double(L.rows) * L.width * L.nc * 4));
+        handles_.local() = std::move(src_->first);
+    }
+    void decode(int y0, int rows, unsigned char* dst) override {
+        const Layout& L = sel_.L;
+        const Rows band{dst, std::size_t(L.width) * L.nc * type_size(L.type), y0};
+        const uint32_t first = L.tiled ? uint32_t(y0) / L.th * tiles_across(L) : uint32_t(y0) / L.rows;
+        const uint32_t last = L.tiled ? first + tiles_across(L) : (uint32_t(y0 + rows) + L.rows - 1) / L.rows;
+        decode_chunks(*src_, sel_, handles_, first, last, band, shown_, cap_);
+    }
+
+private:
+    std::unique_ptr<Source> src_;
+    Selected sel_;
+    std::string shown_;
+    std::size_t cap_;
+    Handles handles_;
+};
 
 }  // namespace
 
@@ -595,6 +560,26 @@ std::optional<Image> read_tiff(const std::string& path, const std::string& shown
     decode_all(src, *sel, img, shown, opt.max_memory);
     if (st != sel->L.type) return img.converted(st);
     return img;
+}
+
+std::unique_ptr<BandSource> tiff_bands(const std::string& path, const std::string& shown, const ReadOptions& opt) {
+    // libtiff's own allocations (a strip, a tile, directory tables) stay capped, but not below
+    // 16 MiB: a small cap is for the streaming set, checked below with its own message.
+    const std::size_t cap = std::max<std::size_t>(opt.max_memory, std::size_t(16) << 20);
+    auto src = std::make_unique<Source>(path, shown, cap);
+    if (!src->first) return nullptr;
+    auto sel = select(*src->first, opt);
+    if (!sel) return nullptr;
+    if (opt.colorspace) sel->spec.colorspace = *opt.colorspace;
+    // read_tiff's declines: OIIO's uint32 to float scaling, sparse or unlisted chunks.
+    if (!opt.keep_storage && sel->L.type == DataType::uint32) return nullptr;
+    if (!chunks_in_file(src->first->tif, sel->L, src->size, shown)) return nullptr;
+    auto bands = std::make_unique<TiffBands>(std::move(src), std::move(*sel), shown, cap);
+    const double band = double(bands->band_rows) * bands->spec.width * bands->spec.channels * type_size(bands->type);
+    require_memory(shown, double(bands->codec_bytes) + band * (opt.keep_storage ? 1 : 5), opt.max_memory,
+                   fmt::format("streaming {}x{} with {} channels", bands->spec.width, bands->spec.height,
+                               bands->spec.channels));
+    return bands;
 }
 
 }  // namespace parvo::detail

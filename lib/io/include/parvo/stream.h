@@ -1,0 +1,57 @@
+// parvo/stream.h — images read row by row, top to bottom, without holding them. (layer: io)
+//
+//   auto in = parvo::RowReader::open("big.exr");           // header only; no pixels yet
+//   std::vector<unsigned char> band(in->spec().width * in->spec().channels * type_size(in->storage()) * 64);
+//   while (in->next_row() < in->spec().height) {
+//       const int n = std::min(64, in->spec().height - in->next_row());
+//       in->read(n, band.data());                            // rows [next_row, next_row + n)
+//   }
+//
+// The rows are bit for bit those of read_image(path, ro): same spec, metadata, colour space,
+// storage type (ReadOptions::keep_storage false gives float32 as read_image does) and, for
+// files read_image refuses outright, the same error at open(). Streamed without the image:
+// - OpenEXR scanline (the chunks covering a band, a few chunks at a time, decoded in parallel)
+//   and tiled (one row of tiles at a time), through OpenEXR's C core;
+// - TIFF strips (several strips a band, in parallel) and tiles (one row of tiles), libtiff;
+// - PNG that parvo's own reader takes (8/16-bit grey, grey+alpha, RGB, RGBA, not interlaced):
+//   one zlib inflate stream over the IDAT chunks, rows unfiltered one at a time.
+// Anything else (palette or interlaced PNG, the TIFF kinds parvo leaves to OIIO, other formats,
+// standard input and pipes) is read whole by read_image at open(): working_bytes() then counts
+// the whole image, so a caller with a memory budget can tell.
+//
+// Bounds: working_bytes() is the band (EXR: max(chunk lines × 4, 64) rows or one tile row;
+// TIFF: rows per strip × 2 × threads or one tile row; PNG: 64 KiB of rows, two more and 128 KiB of input) plus
+// codec state. ReadOptions::max_memory caps that working set, not the image.
+//
+// Pitfalls:
+// - Damage inside the pixel data shows up in read(), not open(), as parvo::Error "FILE: ...";
+//   for PNG that error is parvo's ("corrupt PNG data (...)") where read_image would have passed
+//   the damaged file to OIIO and quoted libpng. A failed read leaves the reader unusable.
+// - read(n) past the last row is std::logic_error (a caller's bug, not the file's).
+#pragma once
+#include <parvo/io.h>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+namespace parvo {
+
+// Rows of one image, top to bottom, read in bands without holding the image.
+class RowReader {
+public:
+    static std::unique_ptr<RowReader> open(const std::string& path, const ReadOptions& ro = {});
+    virtual ~RowReader() = default;
+    virtual const ImageSpec& spec() const = 0;
+    virtual DataType storage() const = 0;  // the type rows come in (what read_image keeps)
+    virtual int next_row() const = 0;       // rows [0, next_row) delivered so far
+    // The next n rows, interleaved, width × channels samples of storage() each, into dst.
+    virtual void read(int n, void* dst) = 0;
+    virtual std::size_t working_bytes() const = 0;  // memory it holds besides dst
+    virtual bool streamed() const = 0;              // false: read whole at open()
+    std::size_t row_bytes() const {
+        return std::size_t(spec().width) * std::size_t(spec().channels) * type_size(storage());
+    }
+};
+
+}  // namespace parvo

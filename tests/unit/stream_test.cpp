@@ -1,0 +1,221 @@
+// RowReader (parvo/stream.h): rows bit-identical to read_image's over every type, channel
+// count, compression and strip/tile layout parvo writes, over the corpus, and errors (never
+// crashes) over the Damaged corpus and cut files.
+#include "test_util.h"
+
+#include <parvo/io.h>
+#include <parvo/stream.h>
+
+#include <catch2/catch.hpp>
+#include <fmt/format.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+using namespace parvo;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Every row through RowReader, in reads of 1, 2, 3, ... rows (crossing band edges anywhere).
+Image read_streamed(const std::string& path, const ReadOptions& ro = {}) {
+    auto r = RowReader::open(path, ro);
+    Image out(r->spec(), r->storage(), Uninitialized{});
+    for (int n = 1; r->next_row() < out.height(); ++n) {
+        const int k = std::min(n % 7 + 1, out.height() - r->next_row());
+        r->read(k, out.row<unsigned char>(r->next_row()));
+    }
+    return out;
+}
+
+void require_same(const std::string& path, const ReadOptions& ro = {}) {
+    INFO(path << (ro.keep_storage ? "" : " (as float)"));
+    const Image a = read_image(path, ro), b = read_streamed(path, ro);
+    REQUIRE(b.spec().width == a.spec().width);
+    REQUIRE(b.spec().channel_names == a.spec().channel_names);
+    REQUIRE(b.spec().metadata == a.spec().metadata);
+    REQUIRE(b.spec().colorspace == a.spec().colorspace);
+    REQUIRE(b.spec().alpha_channel == a.spec().alpha_channel);
+    REQUIRE(b.spec().data_window.x == a.spec().data_window.x);
+    REQUIRE(b.spec().display_window.height == a.spec().display_window.height);
+    REQUIRE(b.spec().original_type == a.spec().original_type);
+    REQUIRE(test::same_pixels(a, b));
+}
+
+ReadOptions as_float() {
+    ReadOptions ro;
+    ro.keep_storage = false;
+    return ro;
+}
+
+bool streams(const std::string& path) { return RowReader::open(path)->streamed(); }
+
+// Outcome of reading a file both ways: "" for success, else parvo::Error (anything else fails).
+std::string streamed_error(const std::string& path) {
+    try {
+        read_streamed(path);
+        return "";
+    } catch (const Error& e) {
+        return e.what();
+    }
+}
+
+}  // namespace
+
+TEST_CASE("RowReader gives read_image's rows for every EXR layout parvo writes", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_exr");
+    for (DataType t : {DataType::half, DataType::float32, DataType::uint32})
+        for (int c : {1, 2, 3, 4})
+            for (const char* comp : {"zip", "zips", "none"})
+                for (int tile : {0, 16})
+                    for (auto [w, h] : {std::pair{37, 150}, {1, 1}, {1, 70}, {90, 1}}) {
+                        const Image img = test::random_image(w, h, c, t, unsigned(w * h + c));
+                        const std::string p = (dir / fmt::format("{}_{}_{}_{}_{}x{}.exr", int(t), c, comp, tile, w, h)).string();
+                        WriteOptions wo;
+                        wo.compression = comp;
+                        wo.tile_width = wo.tile_height = tile;
+                        write_image(p, img, wo);
+                        require_same(p);
+                        if (t == DataType::half) require_same(p, as_float());
+                        REQUIRE(streams(p));
+                    }
+}
+
+TEST_CASE("RowReader gives read_image's rows for TIFF strips and tiles", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_tiff");
+    for (DataType t : {DataType::uint8, DataType::uint16, DataType::float32})
+        for (int c : {1, 2, 3, 4})
+            for (const char* comp : {"zip", "lzw", "none"})
+                for (int tile : {0, 16})
+                    for (auto [w, h] : {std::pair{41, 300}, {1, 1}, {1, 33}, {50, 1}}) {
+                        const Image img = test::random_image(w, h, c, t, unsigned(w + h * c));
+                        const std::string p = (dir / fmt::format("{}_{}_{}_{}_{}x{}.tif", int(t), c, comp, tile, w, h)).string();
+                        WriteOptions wo;
+                        wo.compression = comp;
+                        wo.tile_width = wo.tile_height = tile;
+                        write_image(p, img, wo);
+                        require_same(p);
+                        require_same(p, as_float());
+                        REQUIRE(streams(p));
+                    }
+}
+
+TEST_CASE("RowReader gives read_image's rows for 8- and 16-bit PNG", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_png");
+    for (DataType t : {DataType::uint8, DataType::uint16})
+        for (int c : {1, 2, 3, 4})
+            for (auto [w, h] : {std::pair{300, 260}, {1, 1}, {1, 40}, {40, 1}, {17, 33}}) {
+                const Image img = test::random_image(w, h, c, t, unsigned(w * 3 + h + c));
+                const std::string p = (dir / fmt::format("{}_{}_{}x{}.png", int(t), c, w, h)).string();
+                write_image(p, img);
+                require_same(p);
+                require_same(p, as_float());
+                REQUIRE(streams(p));
+            }
+}
+
+TEST_CASE("RowReader holds a band, not the image, and caps that band", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_band");
+    const Image img = test::random_image(64, 4096, 4, DataType::half);
+    for (const char* ext : {"exr", "tif", "png"}) {
+        const std::string p = (dir / fmt::format("tall.{}", ext)).string();
+        write_image(p, ext == std::string("png") ? img.converted(DataType::uint16) : img);
+        auto r = RowReader::open(p);
+        INFO(p);
+        REQUIRE(r->streamed());
+        REQUIRE(r->working_bytes() < img.bytes() / 4);
+        REQUIRE_THROWS_AS(r->read(4097, nullptr), std::logic_error);
+        // A cap below the whole image but above the band streams; read_image refuses.
+        ReadOptions ro;
+        ro.max_memory = img.bytes() / 2;
+        REQUIRE_THROWS_AS(read_image(p, ro), Error);
+        REQUIRE(RowReader::open(p, ro)->streamed());
+        ro.max_memory = 1000;
+        REQUIRE_THROWS_WITH(RowReader::open(p, ro), Catch::Contains("streaming 64x4096 with 4 channels needs"));
+    }
+}
+
+TEST_CASE("RowReader falls back to read_image for what it does not stream", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_fallback");
+    const std::string p = (dir / "a.exr").string();
+    write_image(p, test::random_image(5, 7, 3, DataType::half));
+    {
+        test::ScopedEnv oiio("PARVO_PNG_OIIO", "1");  // not parvo's own PNG reader: read whole
+        const std::string png = (dir / "a.png").string();
+        write_image(png, test::random_image(5, 7, 3, DataType::uint8));
+        REQUIRE_FALSE(streams(png));
+        require_same(png);
+    }
+    REQUIRE_THROWS_AS(RowReader::open((dir / "missing.exr").string()), Error);
+}
+
+TEST_CASE("RowReader reports damage as parvo::Error: cut and flipped files", "[stream][io][corrupt]") {
+    const fs::path dir = test::temp_dir("stream_cut");
+    const Image img = test::random_image(40, 200, 3, DataType::uint16, 7);
+    for (const char* ext : {"exr", "tif", "png"}) {
+        const std::string p = (dir / fmt::format("whole.{}", ext)).string();
+        write_image(p, img);
+        std::ifstream f(p, std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(f)), {});
+        for (double keep : {0.3, 0.6, 0.95}) {
+            const std::string cut = (dir / fmt::format("cut{}.{}", int(keep * 100), ext)).string();
+            std::ofstream(cut, std::ios::binary).write(bytes.data(), std::streamsize(double(bytes.size()) * keep));
+            INFO(cut);
+            REQUIRE_THAT(streamed_error(cut), Catch::StartsWith(cut + ": "));
+        }
+        for (std::size_t at : {bytes.size() / 2, bytes.size() * 3 / 4}) {
+            std::string flipped = bytes;
+            flipped[at] = char(flipped[at] ^ 0x5a);
+            const std::string q = (dir / fmt::format("flip{}.{}", at, ext)).string();
+            std::ofstream(q, std::ios::binary).write(flipped.data(), std::streamsize(flipped.size()));
+            INFO(q);
+            const std::string msg = streamed_error(q);
+            // Undetectable in uncompressed data; otherwise an error naming the file.
+            if (!msg.empty()) REQUIRE_THAT(msg, Catch::StartsWith(q + ": "));
+            else require_same(q);
+        }
+    }
+}
+
+TEST_CASE("RowReader gives read_image's rows for every corpus EXR", "[stream][io][corpus]") {
+    const std::string root = test::corpus_path("openexr-images");
+    if (root.empty()) return;  // skipped: the process exits 77
+    int n = 0;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+        const std::string p = e.path().string();
+        if (!e.is_regular_file() || e.path().extension() != ".exr" || p.find("/Damaged/") != std::string::npos) continue;
+        bool readable = true;
+        try {
+            probe_image(p);
+            read_image(p);
+        } catch (const Error&) {
+            readable = false;  // multi-part or deep files read_image refuses: RowReader too
+        }
+        if (readable) require_same(p);
+        else REQUIRE_FALSE(streamed_error(p).empty());
+        ++n;
+    }
+    REQUIRE(n >= 30);
+}
+
+TEST_CASE("RowReader over the Damaged corpus: parvo::Error naming the file, never a crash", "[stream][io][corrupt][corpus]") {
+    const std::string damaged = test::corpus_path("openexr-images/Damaged");
+    if (damaged.empty()) return;  // skipped: the process exits 77
+    int n = 0, errors = 0;
+    for (const auto& e : fs::directory_iterator(damaged)) {
+        const std::string p = e.path().string();
+        const std::string msg = streamed_error(p);
+        INFO(p << ": " << msg);
+        if (msg.empty()) {
+            require_same(p);  // what read_image decodes, RowReader decodes the same
+        } else {
+            REQUIRE_THAT(msg, Catch::StartsWith(p + ": "));
+            ++errors;
+        }
+        ++n;
+    }
+    REQUIRE(n >= 186);
+    REQUIRE(errors >= 185);
+}
