@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include <cstring>
 #include <filesystem>
@@ -218,4 +219,81 @@ TEST_CASE("RowReader over the Damaged corpus: parvo::Error naming the file, neve
     }
     REQUIRE(n >= 186);
     REQUIRE(errors >= 185);
+}
+
+namespace {
+
+std::string file_bytes(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), {});
+}
+
+// img through a RowWriter in pushes of 1, 2, 3, ... rows.
+void write_streamed(const std::string& path, const Image& img, const WriteOptions& wo, bool expect_streamed) {
+    auto w = RowWriter::create(path, img.spec(), img.storage(), wo);
+    REQUIRE(w->streamed() == expect_streamed);
+    REQUIRE(row_writer_streams(path, img.spec(), img.storage(), wo) == expect_streamed);
+    for (int n = 1; w->next_row() < img.height(); ++n) {
+        const int k = std::min(n % 5 + 1, img.height() - w->next_row());
+        w->write(k, img.row<unsigned char>(w->next_row()));
+    }
+    REQUIRE_FALSE(fs::exists(path));  // nothing before close()
+    w->close();
+}
+
+}  // namespace
+
+TEST_CASE("RowWriter writes write_image's bytes: scanline EXR streamed, the rest whole", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_writer");
+    for (DataType t : {DataType::half, DataType::float32, DataType::uint32, DataType::uint16})
+        for (int c : {1, 3, 4})
+            for (const char* comp : {"zip", "zips", "none"})
+                for (auto [w, h] : {std::pair{17, 33}, {1, 1}, {1, 40}, {40, 1}, {300, 700}}) {
+                    Image img = test::random_image(w, h, c, t, unsigned(w * h * c));
+                    img.spec().metadata["DateTime"] = "2026:12:24 20:00:00";  // no capDate of now
+                    WriteOptions wo;
+                    wo.compression = comp;
+                    if (t == DataType::uint16) wo.type = DataType::half;
+                    const std::string a = (dir / "whole.exr").string(), b = (dir / "rows.exr").string();
+                    write_image(a, img, wo);
+                    write_streamed(b, img, wo, true);
+                    INFO(int(t) << " " << c << " " << comp << " " << w << "x" << h);
+                    REQUIRE(file_bytes(a) == file_bytes(b));
+                    fs::remove(b);
+                }
+    for (const char* ext : {"tif", "png"}) {
+        const Image img = test::random_image(19, 23, 3, DataType::uint8);
+        const std::string a = (dir / fmt::format("whole.{}", ext)).string(), b = (dir / fmt::format("rows.{}", ext)).string();
+        write_image(a, img);
+        write_streamed(b, img, {}, false);
+        REQUIRE(file_bytes(a) == file_bytes(b));
+    }
+}
+
+TEST_CASE("RowWriter streams on one thread as on many", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_writer_one");
+    Image img = test::random_image(70, 900, 4, DataType::half, 3);
+    img.spec().metadata["DateTime"] = "2026:12:24 20:00:00";
+    const std::string a = (dir / "whole.exr").string(), b = (dir / "rows.exr").string();
+    write_image(a, img);
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    write_streamed(b, img, {}, true);
+    REQUIRE(file_bytes(a) == file_bytes(b));
+    REQUIRE(test::same_pixels(read_streamed(b), img));
+}
+
+TEST_CASE("RowWriter destroyed before close() leaves no output", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_writer_abort");
+    const Image img = test::random_image(64, 400, 4, DataType::half);
+    for (const char* ext : {"exr", "tif"}) {
+        const std::string p = (dir / fmt::format("out.{}", ext)).string();
+        {
+            auto w = RowWriter::create(p, img.spec(), img.storage());
+            w->write(300, img.raw());
+            REQUIRE_THROWS_AS(w->write(101, img.raw()), std::logic_error);
+            REQUIRE_THROWS_AS(w->close(), std::logic_error);
+        }
+        REQUIRE_FALSE(fs::exists(p));
+        REQUIRE(fs::is_empty(dir));
+    }
 }

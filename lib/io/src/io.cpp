@@ -175,9 +175,7 @@ namespace {
 using detail::own_png;
 using detail::own_tiff;
 
-// Plain scanline EXRs are written by io_exr_scanline.cpp; PARVO_EXR_OIIO forces OIIO's writer
-// (tests compare the two; EXR is always read by io_exr.cpp).
-bool own_exr() { return !std::getenv("PARVO_EXR_OIIO"); }
+using detail::own_exr;
 
 // An Image as rows (its spec's size taken from the pixels, whatever the spec says).
 ImageRows rows_of(const Image& img) {

@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 #include <parvo/detail/simd.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cctype>
@@ -192,17 +194,20 @@ struct ScanlineWriter {
         }
     }
 
+    void write_band(int i, const Band& b) {
+        for (std::size_t j = 0; j < b.ends.size(); ++j) {
+            const std::size_t from = j ? b.ends[j - 1] : 0;
+            const int y = y0 + (i * per_band + int(j)) * L.lines;
+            w.check(exr_write_scanline_chunk(w.ctx, part, y, b.data.data() + from, b.ends[j] - from),
+                    "cannot write a scanline chunk");
+        }
+    }
+    int bands() const { return (chunks + per_band - 1) / per_band; }
+
     void run() {
         std::vector<Band> slots(band_slots());
-        run_bands((chunks + per_band - 1) / per_band, slots, [&](int i, Band& b) { encode_band(i, b); },
-                  [&](int i, const Band& b) {
-                      for (std::size_t j = 0; j < b.ends.size(); ++j) {
-                          const std::size_t from = j ? b.ends[j - 1] : 0;
-                          const int y = y0 + (i * per_band + int(j)) * L.lines;
-                          w.check(exr_write_scanline_chunk(w.ctx, part, y, b.data.data() + from, b.ends[j] - from),
-                                  "cannot write a scanline chunk");
-                      }
-                  });
+        run_bands(bands(), slots, [&](int i, Band& b) { encode_band(i, b); },
+                  [&](int i, const Band& b) { write_band(i, b); });
     }
 };
 
@@ -243,35 +248,44 @@ bool plain_names(const ImageSpec& s) {
 
 }  // namespace
 
-bool write_exr_scanline(const std::string& file, const std::string& shown, const ImageRows& img,
-                        const WriteOptions& opt) {
-    const ImageSpec& s = img.spec;
+namespace {
+
+// How write_exr_scanline writes an image; nullopt where OIIO must decide.
+struct Plan {
+    Layout L{};
+    exr_compression_t comp = EXR_COMPRESSION_NONE;
+    std::map<std::string, std::string> attrs;
+};
+
+std::optional<Plan> plan(const std::string& file, const ImageSpec& s, DataType storage, const WriteOptions& opt) {
     const std::string ext = file_extension(file);
     if ((ext != "exr" && ext != "sxr" && ext != "mxr") || s.width <= 0 || s.height <= 0 || s.channels <= 0 ||
         opt.tile_width > 0 || !core_encodes(opt.compression) || !plain_names(s))
-        return false;
+        return std::nullopt;
     // OIIO's EXR types: uint32 stays, float and double become float, the rest half.
     const DataType type = opt.type ? *opt.type : s.original_type;
-    Layout L{};
+    Plan p;
+    Layout& L = p.L;
     L.pt = type == DataType::uint32 ? EXR_PIXEL_UINT
            : type == DataType::float32 || type == DataType::float64 ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
-    if (L.pt == EXR_PIXEL_UINT && img.storage != DataType::uint32) return false;  // OIIO's rounding via double
+    if (L.pt == EXR_PIXEL_UINT && storage != DataType::uint32) return std::nullopt;  // OIIO's rounding via double
     L.es = L.pt == EXR_PIXEL_HALF ? 2 : 4;
-    L.direct = img.storage == (L.pt == EXR_PIXEL_HALF ? DataType::half
-                               : L.pt == EXR_PIXEL_UINT ? DataType::uint32 : DataType::float32);
+    L.direct = storage == (L.pt == EXR_PIXEL_HALF ? DataType::half
+                           : L.pt == EXR_PIXEL_UINT ? DataType::uint32 : DataType::float32);
     L.zip = opt.compression != "none";
     const auto [zip_name, level] = exr_zip(opt.compression, kScanlineZipLevel);
     L.level = L.zip ? level : kScanlineZipLevel;
     L.lines = zip_name == "zip" ? 16 : 1;
-    const exr_compression_t comp = !L.zip ? EXR_COMPRESSION_NONE : L.lines == 16 ? EXR_COMPRESSION_ZIP
-                                                                                 : EXR_COMPRESSION_ZIPS;
-    const auto attrs = header_attributes(s);
-    if (!attrs) return false;
+    p.comp = !L.zip ? EXR_COMPRESSION_NONE : L.lines == 16 ? EXR_COMPRESSION_ZIP : EXR_COMPRESSION_ZIPS;
+    auto attrs = header_attributes(s);
+    if (!attrs) return std::nullopt;
+    p.attrs = std::move(*attrs);
+    return p;
+}
+
+template <class F> void writing(const std::string& file, const std::string& shown, F f) {
     try {
-        CoreWriter w(file, shown);
-        const int part = write_header(w, s, L, comp, *attrs);
-        ScanlineWriter(w, img, L, part).run();
-        w.finish();
+        f();
     } catch (const Error&) {
         throw;
     } catch (const std::bad_alloc&) {
@@ -279,6 +293,107 @@ bool write_exr_scanline(const std::string& file, const std::string& shown, const
     } catch (const std::exception& e) {
         throw Error(shown, one_line(e.what(), file, shown));
     }
+}
+
+// The same chunks as write_exr_scanline, from rows pushed in order: each band's rows copied into
+// one of K slots and encoded on the TBB pool; when K are in flight they are waited for and
+// written in order (a task_group, so a single-threaded arena still runs them).
+class ExrRowSink final : public RowSink {
+public:
+    ExrRowSink(const std::string& file, const std::string& shown, const ImageSpec& s, DataType storage, Plan p)
+        : file_(file), w_(file, shown), rows_{s, storage, [this](int y) { return row(y); }},
+          rb_(std::size_t(s.width) * s.channels * type_size(storage)) {
+        part_ = write_header(w_, s, p.L, p.comp, p.attrs);
+        sw_.emplace(w_, rows_, p.L, part_);
+        lines_ = sw_->per_band * p.L.lines;
+        slots_.resize(band_slots());
+        band_rows_.resize(slots_.size());
+        for (auto& r : band_rows_) r.resize(rb_ * std::size_t(std::min(lines_, s.height)));
+        working = slots_.size() * (band_rows_[0].size() * 2) + sw_->chunk_raw * 2 * std::size_t(tbb::this_task_arena::max_concurrency());
+    }
+    ~ExrRowSink() override {
+        try {
+            tg_->wait();
+        } catch (...) {  // already failed: the file is discarded
+        }
+    }
+
+    void write(int n, const void* src) override {
+        const auto* in = static_cast<const unsigned char*>(src);
+        const int height = rows_.spec.height;
+        while (n > 0) {
+            const int band_end = std::min(height, (submitted_ + 1) * lines_);
+            const int k = std::min(n, band_end - next_);
+            std::memcpy(row(next_), in, rb_ * std::size_t(k));
+            in += rb_ * std::size_t(k), next_ += k, n -= k;
+            if (next_ == band_end) submit();
+        }
+    }
+
+    void finish() override {
+        writing(file_, w_.shown, [&] {
+            drain();
+            w_.finish();
+        });
+    }
+
+private:
+    unsigned char* row(int y) {
+        return band_rows_[std::size_t(y / lines_) % slots_.size()].data() + std::size_t(y % lines_) * rb_;
+    }
+    void submit() {
+        if (submitted_ - written_ == int(slots_.size())) drain();
+        const int i = submitted_++;
+        tg_->run([this, i] {
+            Band& b = slots_[std::size_t(i) % slots_.size()];
+            b.data.clear();
+            b.ends.clear();
+            sw_->encode_band(i, b);
+        });
+    }
+    void drain() {
+        writing(file_, w_.shown, [&] {
+            tg_->wait();
+            for (; written_ < submitted_; ++written_) sw_->write_band(written_, slots_[std::size_t(written_) % slots_.size()]);
+        });
+    }
+
+    std::string file_;
+    CoreWriter w_;
+    ImageRows rows_;
+    std::size_t rb_;
+    int part_ = 0, lines_ = 1, next_ = 0, submitted_ = 0, written_ = 0;
+    std::optional<ScanlineWriter> sw_;
+    std::vector<Band> slots_;
+    std::vector<Bytes> band_rows_;
+    std::unique_ptr<tbb::task_group> tg_ = std::make_unique<tbb::task_group>();  // its destructor may throw
+};
+
+}  // namespace
+
+std::unique_ptr<RowSink> exr_row_sink(const std::string& file, const std::string& shown, const ImageSpec& s,
+                                      DataType storage, const WriteOptions& opt) {
+    auto p = plan(file, s, storage, opt);
+    if (!p) return nullptr;
+    std::unique_ptr<RowSink> sink;
+    writing(file, shown, [&] { sink = std::make_unique<ExrRowSink>(file, shown, s, storage, std::move(*p)); });
+    return sink;
+}
+
+bool exr_scanline_plannable(const std::string& file, const ImageSpec& s, DataType storage, const WriteOptions& opt) {
+    return plan(file, s, storage, opt).has_value();
+}
+
+bool write_exr_scanline(const std::string& file, const std::string& shown, const ImageRows& img,
+                        const WriteOptions& opt) {
+    const auto p = plan(file, img.spec, img.storage, opt);
+    if (!p) return false;
+    writing(file, shown, [&] {
+        CoreWriter w(file, shown);
+        const int part = write_header(w, img.spec, p->L, p->comp, p->attrs);
+        ScanlineWriter(w, img, p->L, part).run();
+        w.finish();
+    });
     return true;
 }
 

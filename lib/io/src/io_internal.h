@@ -112,10 +112,27 @@ std::unique_ptr<BandSource> exr_bands(const std::string& path, const ReadOptions
 std::unique_ptr<BandSource> tiff_bands(const std::string& path, const std::string& shown, const ReadOptions& opt);
 std::unique_ptr<BandSource> png_bands(const std::string& path, const std::string& shown, const ReadOptions& opt);
 
+// An output file's rows pushed in order (RowWriter, stream_write.cpp); finish() completes the file.
+class RowSink {
+public:
+    virtual ~RowSink() = default;
+    virtual void write(int n, const void* src) = 0;  // n rows, width × channels samples each
+    virtual void finish() = 0;
+    std::size_t working = 0;  // bytes it holds
+};
+// The file write_exr_scanline makes of the same rows, from rows as they come; null where it
+// would decline (io_exr_scanline.cpp).
+std::unique_ptr<RowSink> exr_row_sink(const std::string& file, const std::string& shown, const ImageSpec& s,
+                                      DataType storage, const WriteOptions& opt);
+bool exr_scanline_plannable(const std::string& file, const ImageSpec& s, DataType storage, const WriteOptions& opt);
+
 // Plain PNGs are read by io_png.cpp and written by io_png_write.cpp; PARVO_PNG_OIIO forces OIIO's
 // reader and writer (tests compare the two); PARVO_TIFF_OIIO likewise for TIFF.
 inline bool own_png() { return !std::getenv("PARVO_PNG_OIIO"); }
 inline bool own_tiff() { return !std::getenv("PARVO_TIFF_OIIO"); }
+// Plain scanline EXRs are written by io_exr_scanline.cpp; PARVO_EXR_OIIO forces OIIO's writer
+// (EXR is always read by io_exr.cpp).
+inline bool own_exr() { return !std::getenv("PARVO_EXR_OIIO"); }
 
 // The format read_image takes a file for (its contents, agreeing with its name), as in io.cpp.
 std::string identify(const std::string& path, const std::string& shown);

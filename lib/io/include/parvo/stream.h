@@ -1,4 +1,4 @@
-// parvo/stream.h — images read row by row, top to bottom, without holding them. (layer: io)
+// parvo/stream.h — images read and written row by row, top to bottom, without holding them. (layer: io)
 //
 //   auto in = parvo::RowReader::open("big.exr");           // header only; no pixels yet
 //   std::vector<unsigned char> band(in->spec().width * in->spec().channels * type_size(in->storage()) * 64);
@@ -53,5 +53,33 @@ public:
         return std::size_t(spec().width) * std::size_t(spec().channels) * type_size(storage());
     }
 };
+
+// An image written row by row, top to bottom, atomically: nothing appears at `path` until
+// close() (temporary + rename, AtomicOutput); destroyed without close() (an exception, a
+// producer's error), it leaves no output. The bytes are write_image's for the same image and
+// options. Streamed: plain scanline OpenEXR in zip, zips or none (the chunks of a band encoded
+// in parallel as rows arrive, at most 2 × threads + 1 bands in flight). Every other output (TIFF,
+// PNG, tiles, what OIIO writes) is collected whole and written by write_image at close():
+// streamed() false, working_bytes() the image.
+//
+//   auto out = parvo::RowWriter::create("out.exr", spec, parvo::DataType::half);
+//   for (...) out->write(n, rows);                           // width × channels samples each
+//   out->close();
+class RowWriter {
+public:
+    // `spec` as write_image's image would carry it (size, channels, names, windows, metadata,
+    // original_type); rows come in `storage`.
+    static std::unique_ptr<RowWriter> create(const std::string& path, const ImageSpec& spec, DataType storage,
+                                             const WriteOptions& wo = {});
+    virtual ~RowWriter() = default;
+    virtual void write(int n, const void* src) = 0;  // the next n rows (std::logic_error past the end)
+    virtual void close() = 0;                        // every row written: the file appears
+    virtual int next_row() const = 0;
+    virtual std::size_t working_bytes() const = 0;
+    virtual bool streamed() const = 0;
+};
+
+// Whether RowWriter::create(path, spec, storage, wo) would stream (no file is touched).
+bool row_writer_streams(const std::string& path, const ImageSpec& spec, DataType storage, const WriteOptions& wo = {});
 
 }  // namespace parvo
