@@ -1,5 +1,6 @@
 // The command line of bake-noise and bake-marble (bake_options.h).
 #include <parvo_cli/bake_options.h>
+#include <parvo_cli/streaming_options.h>
 
 #include <parvo_cli/parse.h>
 
@@ -126,6 +127,7 @@ void add_bake_options(CLI::App& app, Common& c, BakeFront& f, BakeTool tool) {
     add_compression(app, f.job.compression);
     add_format(app, f.job.format, "png");
     add_color(app, f.color, "The output's colour space, which the ramp's linear colours are taken to be in", false);
+    add_streaming(app, f.job.streaming);
     add_max_memory(app, c, "resolutions");
     add_threads(app, c);
     add_cache(app, c);
@@ -156,6 +158,11 @@ BakeJobOptions bake_job_options(const BakeFront& f, const Common& c) {
     // The solid refuses this too, but without naming the option that turned clamping off.
     if (o.solid.octaves == 0 && !o.solid.clamp)
         throw UsageError("automatic octaves need band-limiting (drop --no-clamp or give a count)");
+    if (o.streaming == Streaming::on) {  // the job refuses these too, without the options' names
+        const char* what = volume ? "a volume" : !o.mesh.empty() ? "--mesh" : o.box_level > 0 ? "--box-level"
+                           : o.color ? "--colorspace" : nullptr;
+        if (what) throw UsageError(fmt::format("--streaming on bakes a plain image: it takes no {}", what));
+    }
     if (c.max_memory) o.max_memory = *c.max_memory;
     return o;
 }

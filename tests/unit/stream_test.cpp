@@ -232,7 +232,9 @@ std::string file_bytes(const std::string& path) {
 void write_streamed(const std::string& path, const Image& img, const WriteOptions& wo, bool expect_streamed) {
     auto w = RowWriter::create(path, img.spec(), img.storage(), wo);
     REQUIRE(w->streamed() == expect_streamed);
-    REQUIRE(row_writer_streams(path, img.spec(), img.storage(), wo) == expect_streamed);
+    const auto predicted = row_writer_bytes(path, img.spec(), img.storage(), wo);
+    REQUIRE(predicted.has_value() == expect_streamed);
+    if (predicted) REQUIRE(*predicted == w->working_bytes());
     for (int n = 1; w->next_row() < img.height(); ++n) {
         const int k = std::min(n % 5 + 1, img.height() - w->next_row());
         w->write(k, img.row<unsigned char>(w->next_row()));

@@ -295,6 +295,13 @@ template <class F> void writing(const std::string& file, const std::string& show
     }
 }
 
+// A row sink's memory: K slots of a band's rows and its encoded chunks (at most about as
+// large), and each thread's packing and deflate buffers.
+std::size_t sink_bytes(std::size_t row_bytes, int band_lines, std::size_t chunk_raw) {
+    return band_slots() * row_bytes * std::size_t(band_lines) * 2 +
+           chunk_raw * 3 * std::size_t(tbb::this_task_arena::max_concurrency());
+}
+
 // The same chunks as write_exr_scanline, from rows pushed in order: each band's rows copied into
 // one of K slots and encoded on the TBB pool; when K are in flight they are waited for and
 // written in order (a task_group, so a single-threaded arena still runs them).
@@ -309,7 +316,7 @@ public:
         slots_.resize(band_slots());
         band_rows_.resize(slots_.size());
         for (auto& r : band_rows_) r.resize(rb_ * std::size_t(std::min(lines_, s.height)));
-        working = slots_.size() * (band_rows_[0].size() * 2) + sw_->chunk_raw * 2 * std::size_t(tbb::this_task_arena::max_concurrency());
+        working = sink_bytes(rb_, std::min(lines_, s.height), sw_->chunk_raw);
     }
     ~ExrRowSink() override {
         try {
@@ -380,8 +387,14 @@ std::unique_ptr<RowSink> exr_row_sink(const std::string& file, const std::string
     return sink;
 }
 
-bool exr_scanline_plannable(const std::string& file, const ImageSpec& s, DataType storage, const WriteOptions& opt) {
-    return plan(file, s, storage, opt).has_value();
+std::optional<std::size_t> exr_sink_bytes(const std::string& file, const ImageSpec& s, DataType storage,
+                                          const WriteOptions& opt) {
+    const auto p = plan(file, s, storage, opt);
+    if (!p) return std::nullopt;
+    const std::size_t rb = std::size_t(s.width) * s.channels * type_size(storage);
+    const std::size_t chunk_raw = std::size_t(s.width) * s.channels * p->L.es * p->L.lines;
+    const int per_band = int(std::clamp<std::size_t>((std::size_t(1) << 20) / chunk_raw, 1, 256));
+    return sink_bytes(rb, std::min(per_band * p->L.lines, s.height), chunk_raw);
 }
 
 bool write_exr_scanline(const std::string& file, const std::string& shown, const ImageRows& img,

@@ -124,7 +124,8 @@ public:
 // would decline (io_exr_scanline.cpp).
 std::unique_ptr<RowSink> exr_row_sink(const std::string& file, const std::string& shown, const ImageSpec& s,
                                       DataType storage, const WriteOptions& opt);
-bool exr_scanline_plannable(const std::string& file, const ImageSpec& s, DataType storage, const WriteOptions& opt);
+std::optional<std::size_t> exr_sink_bytes(const std::string& file, const ImageSpec& s, DataType storage,
+                                          const WriteOptions& opt);  // its working set; nullopt: declined
 
 // Plain PNGs are read by io_png.cpp and written by io_png_write.cpp; PARVO_PNG_OIIO forces OIIO's
 // reader and writer (tests compare the two); PARVO_TIFF_OIIO likewise for TIFF.

@@ -99,9 +99,11 @@ std::unique_ptr<RowWriter> RowWriter::create(const std::string& path, const Imag
     return std::make_unique<WholeWriter>(path, spec, storage, wo);
 }
 
-bool row_writer_streams(const std::string& path, const ImageSpec& spec, DataType storage, const WriteOptions& wo) {
+std::optional<std::size_t> row_writer_bytes(const std::string& path, const ImageSpec& spec, DataType storage,
+                                            const WriteOptions& wo) {
     const Target t = target(path, wo);
-    return exr_streams(path, t) && detail::exr_scanline_plannable(path == "-" ? "x." + t.ext : path, spec, storage, t.wo);
+    if (!exr_streams(path, t)) return std::nullopt;
+    return detail::exr_sink_bytes(path == "-" ? "x." + t.ext : path, spec, storage, t.wo);
 }
 
 }  // namespace parvo

@@ -20,6 +20,12 @@
 // cascade run as mkmip runs it on the whole bake. So the (width/2^k)² file holds bit for bit
 // what mkmip's level k (and, built on, every coarser level) of the full bake holds; the cost is
 // the full bake's CPU time, not its bytes (texbuild's exact reduced bakes). Report: `box_level`.
+// Streaming (parvo/stream.h): a plain image bake (no mesh, box level or colour conversion) into
+// scanline OpenEXR (zip, zips, none) may go strip by strip (about 1 MiB of float texels, at least
+// 16 rows) into a RowWriter: the same file. auto does so when the image would exceed max_memory;
+// on always (other bakes and outputs are then a UsageError); the cap then applies to the strip
+// and the writer ("streaming needs N MiB"). Report: `streamed`, `working_set_bytes` (the chosen
+// path's predicted set); a streamed bake's `error` checks the first strip's texels.
 // Pitfalls: `type` unset picks one by extension (half for EXR, float for HDR/PFM/VDB, uint16
 // for TIFF, else uint8); `format` only matters when the output is "-".
 #pragma once
@@ -27,6 +33,7 @@
 #include <parvo/io.h>
 #include <parvo/job.h>
 #include <parvo/ocio.h>
+#include <parvo/stream.h>
 
 #include <cstddef>
 #include <optional>
@@ -48,6 +55,7 @@ struct BakeJobOptions {
     std::size_t max_memory = default_memory_cap();
     std::string resolution_text;  // how messages name the resolution ("" = WxH or WxHxD)
     int box_level = 0;            // > 0: write level k of the bake's box pyramid (see above)
+    Streaming streaming = Streaming::auto_;  // strips into a RowWriter (see above)
     // An OpenColorIO config's spaces (images only): a ramp's linear colours, taken as color.from,
     // are converted to color.to in float, then stored in the output type and named; a bake
     // without a ramp is data and takes only a data space (named, untouched).
