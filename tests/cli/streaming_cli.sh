@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# --streaming auto|on|off: the streamed path writes the in-memory path's bytes on odd sizes
+# (1x1, 1xN, Nx1, 17x33, several strips), reports which path ran, a small --max-memory makes
+# auto stream and pass, one below the streaming set refuses with "streaming needs N MiB", and
+# what the streamed path cannot do is a usage error naming the option.
+. "$(dirname "$0")/../lib/common.sh"
+cd "$T"
+json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$1" "$2"; }
+
+# TOOL | resolution | options (the output is always OpenEXR)
+cases=$(cat <<'EOF'
+bake-noise|1x1|
+bake-noise|1x37|
+bake-noise|37x1|
+bake-noise|17x33|
+bake-noise|4096x70|--pattern fbm --octaves 3
+bake-noise|300x200|--compression none -d float
+bake-marble|17x33|
+bake-marble|2000x100|--compression zips
+bake-marble|1x300|-d float
+EOF
+)
+while IFS='|' read -r tool res opts; do
+  name=$tool.$res
+  # shellcheck disable=SC2086
+  for mode in on off; do
+    expect_status 0 "$tool" -q -r "$res" $opts --streaming "$mode" -o "$name.$mode.exr" --report "$name.$mode.json"
+  done
+  cmp -s "$name.on.exr" "$name.off.exr" && ok || fail "$tool -r $res $opts: streamed and in-memory files differ"
+  [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
+  [ "$(json "$name.off.json" 'd["streamed"]')" = False ] && ok || fail "$name: --streaming off streamed"
+  [ "$(json "$name.off.json" 'd["working_set_bytes"] > 0')" = True ] && ok || fail "$name: no working set"
+done <<<"$cases"
+
+# 4096² half: 32 MiB in memory, about 20 MiB streamed. auto under a 26 MiB cap streams, within
+# its prediction, and writes what the unconstrained run writes.
+expect_status 0 bake-noise -q -r 4096 -o big.off.exr --streaming off
+expect_status 0 /usr/bin/time -f %M -o big.kib bake-noise -q -r 4096 -o big.auto.exr --max-memory 26M --report big.json
+cmp -s big.auto.exr big.off.exr && ok || fail "auto under --max-memory 26M: different bytes"
+[ "$(json big.json 'd["streamed"]')" = True ] && ok || fail "--max-memory 26M should stream"
+[ "$(json big.json 'd["working_set_bytes"] <= 26 * 2**20')" = True ] && ok || fail "streamed set over the cap"
+peak=$(tail -1 big.kib)
+[ "$peak" -lt $((64 * 1024)) ] && ok || fail "streamed 4096² bake peaked at $peak KiB (in memory ~45 MiB)"
+# Below the streamed set: refused before any work, naming it; no output.
+expect_status 1 bake-noise -q -r 4096 -o small.exr --max-memory 4M
+expect_stderr "small.exr: streaming needs [0-9]+ MiB, over the memory cap of 4 MiB"
+expect_no_file small.exr
+expect_status 1 bake-noise -q -r 4096 -o small.exr --max-memory 4M --streaming off
+expect_stderr "needs [0-9]+ MiB, over the memory cap of 4 MiB"
+expect_no_file small.exr
+
+# What the streamed path lacks: usage errors (exit 2) naming it, nothing written.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n' >tri.obj
+expect_status 2 bake-noise -r 16 -o u.exr --streaming on --mesh tri.obj
+expect_stderr "--streaming on.*--mesh"
+expect_status 2 bake-noise -r 16 -o u.exr --streaming on --box-level 1 -d float
+expect_stderr "--streaming on.*--box-level"
+expect_status 2 bake-noise -r 8x8x8 -o u.vdb --streaming on
+expect_stderr "--streaming on.*volume"
+expect_status 2 bake-noise -r 16 -o u.png --streaming on
+expect_stderr "scanline OpenEXR"
+expect_status 2 bake-noise -r 16 -o u.exr --streaming maybe
+expect_stderr "auto, on, off"
+expect_no_file u.exr
+expect_no_file u.png
+finish
