@@ -5,6 +5,7 @@
 #include <parvo_cli/cache_options.h>
 #include <parvo_cli/cli.h>
 #include <parvo_cli/color_options.h>
+#include <parvo_cli/streaming_options.h>
 
 #include <fmt/format.h>
 
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
             parvo::cli::add_compression(app, o.write.compression);
             parvo::cli::add_format(app, o.write.format, "exr");
             parvo::cli::add_enum(app, "--fixnan", o.fix_nan, "Repair non-finite heights (none: refuse them)");
+            parvo::cli::add_streaming(app, o.streaming);
             parvo::cli::add_max_memory(app, c, "inputs");
             parvo::cli::add_threads(app, c);
             parvo::cli::add_cache(app, c);
@@ -84,6 +86,9 @@ int main(int argc, char** argv) {
                 throw parvo::UsageError("--colorspace " + color.space + ": heights are data; name a config's space");
             o.color = parvo::cli::color_conversion(color);
             o.measure = !c.report.empty();
+            if (o.streaming == parvo::Streaming::on && (o.fix_nan != parvo::FixNan::none || o.color))
+                throw parvo::UsageError(fmt::format("--streaming on reads heights as they come: it takes no {}",
+                                                    o.color ? "--colorspace" : "--fixnan"));
             if (o.check_analytic && c.report.empty()) throw parvo::UsageError("--check-analytic needs --report");
             auto single = [&](const std::string& input, const std::string& output) {
                 const parvo::JobResult r = parvo::run_mknormal(input, output, o);

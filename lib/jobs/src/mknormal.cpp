@@ -3,9 +3,15 @@
 
 #include <parvo/build_key.h>
 #include <parvo/sat.h>  // repair_nonfinite
+#include <parvo/report.h>
+#include <parvo/stream.h>
+
+#include "mknormal_stream.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 
 namespace parvo {
 
@@ -129,8 +135,90 @@ Json check_analytic(const NormalOptions& o) {
             {"bump_sigma5", {{"max_normal_deg", b.normal_deg}, {"max_direction_deg", b.direction_deg}}}};
 }
 
+namespace {
+
+Json input_json(const std::string& input, const ImageSpec& s) {
+    return {{"path", input}, {"width", s.width}, {"height", s.height}, {"channels", s.channels},
+            {"type", to_string(s.original_type)}};
+}
+
+Json settings_json(const NormalOptions& no, double strength, Wrap wrap, DataType type) {
+    return {{"kernel", to_string(no.kernel)},         {"sigma", no.sigma},
+            {"strength", strength},                   {"wrap", to_string(wrap)},
+            {"convention", to_string(no.convention)}, {"encoding", to_string(no.encoding)},
+            {"channel", to_string(no.channel)},       {"output", to_string(no.output)},
+            {"type", to_string(type)}};
+}
+
+// The report's end, both paths: throughput, quantization, warnings, the analytic check, peak.
+void finish_report(Json& rep, const MakeNormalOptions& o, const ImageSpec& in, double conv_s,
+                   const std::vector<std::string>& warnings) {
+    const NormalOptions& no = o.normal;
+    rep["throughput_mpixel_s"] = conv_s > 0 ? double(in.width) * in.height / 1e6 / conv_s : 0.0;
+    rep["quantization_tilt_deg"] = quantization_tilt_degrees(no, in.width, in.original_type);
+    rep["warnings"] = warnings;
+    if (o.check_analytic) {
+        if (no.output == NormalOutput::normal)
+            rep["analytic"] = check_analytic(no);
+        else
+            rep["analytic"] = "not applicable: the output is not a normal map";
+    }
+}
+
+// The streamed run, or nullopt for the in-memory one (MakeNormalOptions::streaming).
+std::optional<JobResult> run_streamed(const std::string& input, const std::string& output, const MakeNormalOptions& o) {
+    if (o.streaming == Streaming::off) return std::nullopt;
+    const bool can = o.fix_nan == FixNan::none && !o.color;
+    if (o.streaming == Streaming::on && !can)
+        throw UsageError("a streamed mknormal repairs no non-finite heights and converts no colour space");
+    if (!can || (o.streaming == Streaming::auto_ && input == "-")) return std::nullopt;
+    ReadOptions ro = o.read;
+    ro.colorspace = ColorSpace::raw;
+    double whole = 0;
+    if (o.streaming == Streaming::auto_) {  // the in-memory set: heights as read, as floats, the output
+        ReadOptions probe = ro;
+        probe.max_memory = SIZE_MAX;
+        const ImageSpec s = probe_image(input, probe).spec;
+        const NormalPlan p = plan_normals(s, s.original_type, o.normal);
+        whole = double(s.width) * s.height * (s.channels * type_size(s.original_type) + 4.0 + p.spec.channels * type_size(p.type));
+        if (!streams(o.streaming, whole, o.read.max_memory)) return std::nullopt;
+    }
+    Stopwatch total;
+    auto in = RowReader::open(input, ro);
+    NormalPlan plan = plan_normals(in->spec(), in->storage(), o.normal);
+    stamp_build_key(plan.spec, o.build_key, output);
+    const auto writer = row_writer_bytes(output, plan.spec, plan.type, o.write);
+    if (!writer && o.streaming == Streaming::on)
+        throw UsageError("a streamed mknormal writes scanline OpenEXR (zip, zips or none), not '" + output + "'");
+    if (!writer || (!in->streamed() && o.streaming == Streaming::auto_)) return std::nullopt;
+    const std::size_t set = detail::streamed_normal_bytes(*in, plan, *writer);
+    require_memory(input, double(set), o.read.max_memory, "streaming");
+    auto out = RowWriter::create(output, plan.spec, plan.type, o.write);
+    Stopwatch sw;
+    detail::write_normals_streamed(input, o, *in, plan, *out);
+    const double conv_s = sw.seconds();
+    JobResult res;
+    for (const std::string& w : plan.warnings) res.warn(WarningKind::quantization, w);
+    Json& rep = res.report;
+    rep["input"] = input_json(input, in->spec());
+    rep["repaired_nonfinite"] = 0;
+    rep["settings"] = settings_json(o.normal, plan.strength, plan.wrap, plan.type);
+    rep["output"] = output;
+    rep["seconds"] = {{"read", 0.0}, {"convert", conv_s}, {"write", 0.0}, {"total", total.seconds()}};
+    finish_report(rep, o, in->spec(), conv_s, plan.warnings);
+    if (o.measure && o.normal.output == NormalOutput::normal)
+        rep["error_vs_double"] = "not measured: the image was streamed (it needs the whole height map)";
+    rep["streamed"] = true;
+    rep["working_set_bytes"] = set;
+    rep["peak_mib"] = peak_memory_mib();
+    return res;
+}
+
+}  // namespace
+
 JobResult run_mknormal(const std::string& input, const std::string& output, const MakeNormalOptions& o) {
     refuse_overwriting_input({input}, output);
+    if (auto r = run_streamed(input, output, o)) return std::move(*r);
     JobResult res;
     Json& rep = res.report;
     Stopwatch total, sw;
@@ -144,11 +232,7 @@ JobResult run_mknormal(const std::string& input, const std::string& output, cons
     std::size_t repaired = 0;
     if (o.fix_nan != FixNan::none) src = repair_nonfinite(src, o.fix_nan, repaired);
     const double read_s = sw.seconds();
-    rep["input"] = {{"path", input},
-                    {"width", src.width()},
-                    {"height", src.height()},
-                    {"channels", src.channels()},
-                    {"type", to_string(src.spec().original_type)}};
+    rep["input"] = input_json(input, src.spec());
     rep["repaired_nonfinite"] = repaired;
     sw.reset();
     NormalResult nr;
@@ -159,30 +243,18 @@ JobResult run_mknormal(const std::string& input, const std::string& output, cons
     }
     const double conv_s = sw.seconds();
     for (const std::string& w : nr.warnings) res.warn(WarningKind::quantization, w);  // the kernel's only kind
-    const NormalOptions& no = o.normal;
-    rep["settings"] = {{"kernel", to_string(no.kernel)},         {"sigma", no.sigma},
-                       {"strength", nr.strength},                {"wrap", to_string(nr.wrap)},
-                       {"convention", to_string(no.convention)}, {"encoding", to_string(no.encoding)},
-                       {"channel", to_string(no.channel)},       {"output", to_string(no.output)},
-                       {"type", to_string(nr.image.storage())}};
+    rep["settings"] = settings_json(o.normal, nr.strength, nr.wrap, nr.image.storage());
     sw.reset();
     stamp_build_key(nr.image.spec(), o.build_key, output);
     write_image(output, nr.image, o.write);
     const double write_s = sw.seconds();
-    const double mpix = double(src.width()) * src.height() / 1e6;
     rep["output"] = output;
     rep["seconds"] = {{"read", read_s}, {"convert", conv_s}, {"write", write_s}, {"total", total.seconds()}};
-    rep["throughput_mpixel_s"] = conv_s > 0 ? mpix / conv_s : 0.0;
-    rep["quantization_tilt_deg"] = quantization_tilt_degrees(no, src.width(), src.spec().original_type);
-    rep["warnings"] = nr.warnings;
-    if (o.measure && no.output == NormalOutput::normal)
-        rep["error_vs_double"] = normal_angle_error(nr.image, src, no, nr.wrap);
-    if (o.check_analytic) {
-        if (no.output == NormalOutput::normal)
-            rep["analytic"] = check_analytic(no);
-        else
-            rep["analytic"] = "not applicable: the output is not a normal map";
-    }
+    finish_report(rep, o, src.spec(), conv_s, nr.warnings);
+    if (o.measure && o.normal.output == NormalOutput::normal)
+        rep["error_vs_double"] = normal_angle_error(nr.image, src, o.normal, nr.wrap);
+    rep["streamed"] = false;
+    rep["working_set_bytes"] = double(src.bytes()) + double(nr.image.bytes()) + double(src.width()) * src.height() * 4.0;
     rep["peak_mib"] = peak_memory_mib();
     return res;
 }

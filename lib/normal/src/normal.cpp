@@ -1,5 +1,6 @@
 // Height → normal: separable derivative kernels with unit ramp gain, edges per axis, encodings.
 #include <parvo/normal.h>
+#include <parvo/normal_stream.h>
 
 #include "normal_internal.h"
 
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace parvo {
 
@@ -94,8 +96,18 @@ std::vector<float> height_plane(const Image& img, HeightChannel c) {
 
 namespace {
 
+// Height row yy of a whole plane (the in-memory path); a streamed plane's rows come from a
+// window (height_to_normal_rows).
+struct Plane {
+    const float* h;
+    int w;
+    const float* operator()(int yy) const { return h + std::size_t(yy) * w; }
+};
+using RowFn = std::function<const float*(int)>;
+
 // One output row of both slopes. `vs`/`vd` are scratch rows of w + 2r floats.
-void gradient_row(const float* h, int w, int hgt, int y, const DerivativeTaps& k, const std::vector<float>& d,
+template <class Rows>
+void gradient_row(const Rows& h, int w, int hgt, int y, const DerivativeTaps& k, const std::vector<float>& d,
                   const std::vector<float>& s, Wrap wrap, const float* zero, float* __restrict vs, float* __restrict vd,
                   float* __restrict gx, float* __restrict gy) {
     const int r = k.radius, n = 2 * r + 1;
@@ -111,7 +123,7 @@ void gradient_row(const float* h, int w, int hgt, int y, const DerivativeTaps& k
     if (r == 1) {  // the 3×3 kernels: one pass each way, same sums in the same order as below
         auto row = [&](int i) {
             const int yy = wrap_index(y + i - 1, hgt, wrap.t);
-            return yy < 0 ? zero : h + std::size_t(yy) * w;
+            return yy < 0 ? zero : h(yy);
         };
         const float* __restrict a = row(0);
         const float* __restrict b = row(1);
@@ -135,7 +147,7 @@ void gradient_row(const float* h, int w, int hgt, int y, const DerivativeTaps& k
     for (int i = 0; i < n; ++i) {  // vertical pass: smoothing for ∂x, derivative for ∂y
         const int yy = wrap_index(y + i - r, hgt, wrap.t);
         if (yy < 0) continue;  // black: zero height beyond the edge
-        const float* src = h + std::size_t(yy) * w;
+        const float* src = h(yy);
         const float a = s[i], b = d[i];
         for (int x = 0; x < w; ++x) {
             ps[x] += a * src[x];
@@ -158,10 +170,10 @@ void gradient_row(const float* h, int w, int hgt, int y, const DerivativeTaps& k
 
 std::vector<float> to_float(const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); }
 
-template <class Fn>
-void for_rows(const float* h, int w, int hgt, const DerivativeTaps& k, Wrap wrap, Fn&& fn) {
+template <class Rows, class Fn>
+void for_rows(const Rows& h, int w, int hgt, int y0, int y1, const DerivativeTaps& k, Wrap wrap, Fn&& fn) {
     const auto d = to_float(k.d), s = to_float(k.s);
-    tbb::parallel_for(tbb::blocked_range<int>(0, hgt, 8), [&](const tbb::blocked_range<int>& rr) {
+    tbb::parallel_for(tbb::blocked_range<int>(y0, y1, 8), [&](const tbb::blocked_range<int>& rr) {
         std::vector<float> vs(w + 2 * k.radius), vd(w + 2 * k.radius), gx(w), gy(w), zero(w);
         for (int y = rr.begin(); y < rr.end(); ++y) {
             gradient_row(h, w, hgt, y, k, d, s, wrap, zero.data(), vs.data(), vd.data(), gx.data(), gy.data());
@@ -170,10 +182,10 @@ void for_rows(const float* h, int w, int hgt, const DerivativeTaps& k, Wrap wrap
     });
 }
 
-Wrap wrap_of(const Image& img, const NormalOptions& o) {
+Wrap wrap_of(const ImageSpec& spec, const NormalOptions& o) {
     if (o.wrap) return *o.wrap;
-    auto it = img.spec().metadata.find("wrapmodes");
-    if (it != img.spec().metadata.end()) {
+    auto it = spec.metadata.find("wrapmodes");
+    if (it != spec.metadata.end()) {
         try {
             return parse_wrap(it->second);
         } catch (const UsageError&) {  // unknown names in a file: fall back, don't fail
@@ -185,7 +197,7 @@ Wrap wrap_of(const Image& img, const NormalOptions& o) {
 }  // namespace
 
 void height_gradient(const float* h, int w, int hgt, const DerivativeTaps& k, Wrap wrap, float* gx, float* gy) {
-    for_rows(h, w, hgt, k, wrap, [&](int y, const float* rx, const float* ry) {
+    for_rows(Plane{h, w}, w, hgt, 0, hgt, k, wrap, [&](int y, const float* rx, const float* ry) {
         std::copy(rx, rx + w, gx + std::size_t(y) * w);
         std::copy(ry, ry + w, gy + std::size_t(y) * w);
     });
@@ -205,7 +217,6 @@ bool unsigned_encoding(const NormalOptions& o) {
 
 // Slopes of a row into output values: bump slopes, derivatives or encoded normals.
 struct SlopeEncoder {
-    const float* h;
     int w, nc;
     NormalOutput output;
     float st, vsign, off, mul;  // strength, v sign (rows run down; gl's v runs up), encoding
@@ -244,11 +255,10 @@ struct SlopeEncoder {
             for (int x = 0; x < w; ++x) p[2 * x] = tx[x], p[2 * x + 1] = ty[x];
     }
 
-    // Row y's slopes into p (w·nc floats).
-    void operator()(int y, const float* __restrict gx, const float* __restrict gy, float* __restrict p) const {
+    // Row y's slopes into p (w·nc floats); hr is its heights.
+    void operator()(const float* hr, const float* __restrict gx, const float* __restrict gy, float* __restrict p) const {
         const float st = this->st, vsign = this->vsign;
         const int w = this->w;
-        const float* hr = h + std::size_t(y) * w;
         if (output == NormalOutput::bumpslopes) {
             for (int x = 0; x < w; ++x) {
                 const float a = st * gx[x], b = st * gy[x];
@@ -263,9 +273,9 @@ struct SlopeEncoder {
     }
 };
 
-SlopeEncoder slope_encoder(const float* h, int w, int nc, const NormalOptions& o) {
+SlopeEncoder slope_encoder(int w, int nc, const NormalOptions& o) {
     const bool unsig = unsigned_encoding(o);
-    return {h, w, nc, o.output, float(strength(o, w)), o.convention == NormalConvention::gl ? 1.f : -1.f,
+    return {w, nc, o.output, float(strength(o, w)), o.convention == NormalConvention::gl ? 1.f : -1.f,
             unsig ? 0.5f : 0.f, unsig ? 0.5f : 1.f};
 }
 
@@ -274,99 +284,121 @@ template <class T> void quantize(const float* __restrict p, std::size_t m, T* __
     for (std::size_t i = 0; i < m; ++i) q[i] = decltype(+q[0])(std::min(std::max(p[i], 0.f), 1.f) * scale + 0.5f);
 }
 
-// Output rows: float ones written in place, others through a row buffer per thread.
+// Output rows: float ones written in place, others through a row buffer per thread. `out`
+// holds rows from y0 on (a band when streaming).
 struct RowStore {
     Image& out;
     std::size_t m;  // floats per row
+    int y0 = 0;
     bool direct = out.storage() == DataType::float32;
     float* row(int y) const {
         thread_local std::vector<float> buf;
         if (!direct) buf.resize(m);
-        return direct ? out.row<float>(y) : buf.data();
+        return direct ? out.row<float>(y - y0) : buf.data();
     }
     void operator()(int y, const float* __restrict p) const {
         if (out.storage() == DataType::uint8)
-            quantize(p, m, out.row<uint8_t>(y), 255.f);
+            quantize(p, m, out.row<uint8_t>(y - y0), 255.f);
         else if (out.storage() == DataType::uint16)
-            quantize(p, m, out.row<uint16_t>(y), 65535.f);
+            quantize(p, m, out.row<uint16_t>(y - y0), 65535.f);
         else if (!direct)
-            out.set_row(y, p);
+            out.set_row(y - y0, p);
     }
 };
 
 // 3×3 normals: the fused row kernel, or the generic path for rows with huge slopes.
-void fused_normals(const float* h, int w, int hgt, const DerivativeTaps& k, Wrap wrap, const SlopeEncoder& encode,
-                   const RowStore& store) {
+template <class Rows>
+void fused_normals(const Rows& h, int w, int hgt, int y0, int y1, const DerivativeTaps& k, Wrap wrap,
+                   const SlopeEncoder& encode, const RowStore& store) {
     const auto d = to_float(k.d), s = to_float(k.s);
     const detail::NormalRow3 kr{s[0], s[1], s[2], d[0], d[1], d[2], encode.st, encode.vsign, encode.off, encode.mul,
                                 wrap_index(-1, w, wrap.s), wrap_index(w, w, wrap.s), encode.nc};
-    tbb::parallel_for(tbb::blocked_range<int>(0, hgt, 8), [&](const tbb::blocked_range<int>& rr) {
+    tbb::parallel_for(tbb::blocked_range<int>(y0, y1, 8), [&](const tbb::blocked_range<int>& rr) {
         std::vector<float> vs(w + 2), vd(w + 2), gx, gy, zero(w);
         for (int y = rr.begin(); y < rr.end(); ++y) {
             auto row = [&](int i) {
                 const int yy = wrap_index(y + i, hgt, wrap.t);
-                return yy < 0 ? zero.data() : h + std::size_t(yy) * w;
+                return yy < 0 ? zero.data() : h(yy);
             };
             float* p = store.row(y);
             if (!detail::normal_row3(kr, row(-1), row(0), row(1), w, vs.data(), vd.data(), p)) {
                 gx.resize(w), gy.resize(w);
                 gradient_row(h, w, hgt, y, k, d, s, wrap, zero.data(), vs.data(), vd.data(), gx.data(), gy.data());
-                encode(y, gx.data(), gy.data(), p);
+                encode(h(y), gx.data(), gy.data(), p);
             }
             store(y, p);
         }
     });
 }
 
-}  // namespace
-
-void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wrap wrap, Image& out) {
+// Output rows [y0, y1) into `out` (which holds rows from y0 on).
+template <class Rows>
+void normal_rows(const Rows& h, int w, int hgt, int y0, int y1, const NormalOptions& o, Wrap wrap, Image& out) {
     const int nc = output_channels(o);
-    if (out.width() != w || out.height() != hgt || out.channels() != nc)
+    if (out.width() != w || out.height() < y1 - y0 || out.channels() != nc)
         throw Error("height_to_normal: output image has the wrong shape");
     const DerivativeTaps k = derivative_taps(o.kernel, o.sigma);
-    const SlopeEncoder encode = slope_encoder(h, w, nc, o);
-    const RowStore store{out, std::size_t(w) * nc};
-    if (k.radius == 1 && o.output == NormalOutput::normal) return fused_normals(h, w, hgt, k, wrap, encode, store);
-    for_rows(h, w, hgt, k, wrap, [&](int y, const float* gx, const float* gy) {
+    const SlopeEncoder encode = slope_encoder(w, nc, o);
+    const RowStore store{out, std::size_t(w) * nc, y0};
+    if (k.radius == 1 && o.output == NormalOutput::normal)
+        return fused_normals(h, w, hgt, y0, y1, k, wrap, encode, store);
+    for_rows(h, w, hgt, y0, y1, k, wrap, [&](int y, const float* gx, const float* gy) {
         float* p = store.row(y);
-        encode(y, gx, gy, p);
+        encode(h(y), gx, gy, p);
         store(y, p);
     });
 }
 
-void check_finite_heights(const float* h, int w, int hgt) {
+}  // namespace
+
+void height_to_normal(const float* h, int w, int hgt, const NormalOptions& o, Wrap wrap, Image& out) {
+    if (out.height() != hgt) throw Error("height_to_normal: output image has the wrong shape");
+    normal_rows(Plane{h, w}, w, hgt, 0, hgt, o, wrap, out);
+}
+
+void height_to_normal_rows(const std::function<const float*(int)>& rows, int w, int hgt, int y0, int y1,
+                           const NormalOptions& o, Wrap wrap, Image& out) {
+    normal_rows(rows, w, hgt, y0, y1, o, wrap, out);
+}
+
+NonfiniteHeights count_nonfinite_heights(const float* h, int w, int hgt, int y0) {
     const std::size_t n = std::size_t(w) * hgt;
-    std::size_t bad = 0, first = n;
+    NonfiniteHeights r;
+    std::size_t first = n;
     for (std::size_t i = 0; i < n; ++i)
-        if (!std::isfinite(h[i])) bad++, first = std::min(first, i);
-    if (bad)
+        if (!std::isfinite(h[i])) r.count++, first = std::min(first, i);
+    if (r.count) r.x = int(first % std::size_t(w)), r.y = y0 + int(first / std::size_t(w));
+    return r;
+}
+
+void NonfiniteHeights::add(const NonfiniteHeights& later) {
+    if (later.count && !count) x = later.x, y = later.y;
+    count += later.count;
+}
+
+void NonfiniteHeights::check() const {
+    if (count)
         throw Error(fmt::format("{} non-finite height value{} (first at x={}, y={}); a repair mode (black or box3) "
                                 "would replace them",
-                                bad, bad == 1 ? "" : "s", first % std::size_t(w), first / std::size_t(w)),
+                                count, count == 1 ? "" : "s", x, y),
                     Remedy::repair_nonfinite);
 }
 
-NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
-    if (height.empty()) throw Error("empty height image");
+void check_finite_heights(const float* h, int w, int hgt) { count_nonfinite_heights(h, w, hgt, 0).check(); }
+
+NormalPlan plan_normals(const ImageSpec& height, DataType storage, const NormalOptions& o) {
+    if (height.width <= 0 || height.height <= 0) throw Error("empty height image");
     for (double v : {o.height_range, o.scale, o.texel_size, o.tile_size})
         if (!std::isfinite(v)) throw UsageError("height range, scale, texel and tile size must be finite");
     if (o.texel_size < 0 || o.tile_size < 0) throw UsageError("texel and tile size must be positive");
     if (o.texel_size > 0 && o.tile_size > 0) throw UsageError("give a texel size or a tile size, not both");
-    const int w = height.width(), hgt = height.height();
-    NormalResult res;
+    const int w = height.width;
+    NormalPlan res;
     res.wrap = wrap_of(height, o);
     res.strength = strength(o, w);
-    derivative_taps(o.kernel, o.sigma);  // validates sigma before any work
-    // A one-channel float image is its own height plane (no copy).
-    std::vector<float> plane;
-    const bool in_place = height.storage() == DataType::float32 && height.channels() == 1 &&
-                          o.channel != HeightChannel::g && o.channel != HeightChannel::b && o.channel != HeightChannel::a;
-    if (!in_place) plane = height_plane(height, o.channel);
-    const float* h = in_place ? height.row<float>(0) : plane.data();
-    check_finite_heights(h, w, hgt);
+    res.radius = derivative_taps(o.kernel, o.sigma).radius;  // validates sigma before any work
     // Quantization: the storage if integer, else the file's type (read as float).
-    const DataType in_type = is_integer(height.storage()) ? height.storage() : height.spec().original_type;
+    const DataType in_type = is_integer(storage) ? storage : height.original_type;
     const double tilt = quantization_tilt_degrees(o, w, in_type);
     if (tilt > o.facet_warning_degrees)
         res.warnings.push_back(fmt::format(
@@ -374,20 +406,19 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
             "expect visible facets; use 16-bit or float heights, a gaussian kernel, or a lower strength",
             in_type == DataType::uint8 ? 8 : in_type == DataType::uint16 ? 16 : 32, res.strength, tilt,
             o.facet_warning_degrees));
-
     const bool normal = o.output == NormalOutput::normal;
-    DataType type = DataType::float32;
-    if (unsigned_encoding(o)) type = in_type == DataType::uint8 ? DataType::uint8 : DataType::uint16;
-    if (normal && o.encoding == NormalEncoding::snorm) type = DataType::half;
-    if (o.type) type = *o.type;
-    ImageSpec spec;
+    res.type = DataType::float32;
+    if (unsigned_encoding(o)) res.type = in_type == DataType::uint8 ? DataType::uint8 : DataType::uint16;
+    if (normal && o.encoding == NormalEncoding::snorm) res.type = DataType::half;
+    if (o.type) res.type = *o.type;
+    ImageSpec& spec = res.spec;
     spec.width = w;
-    spec.height = hgt;
+    spec.height = height.height;
     spec.channels = output_channels(o);
     spec.colorspace = ColorSpace::raw;
-    spec.original_type = type;
-    spec.data_window = height.spec().data_window;
-    spec.display_window = height.spec().display_window;
+    spec.original_type = res.type;
+    spec.data_window = height.data_window;
+    spec.display_window = height.display_window;
     if (o.output == NormalOutput::bumpslopes)
         spec.channel_names = {"b0_h", "b1_dhds", "b2_dhdt", "b3_dhds2", "b4_dhdt2", "b5_dh2dsdt"};
     else if (o.output == NormalOutput::derivative)
@@ -400,7 +431,26 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
         spec.metadata["parvo:normal_encoding"] = std::string(to_string(o.encoding));
         spec.metadata["parvo:normal_convention"] = std::string(to_string(o.convention));
     }
-    res.image = Image(spec, type);
+    spec.alpha_channel = -1;
+    return res;
+}
+
+NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
+    if (height.empty()) throw Error("empty height image");
+    NormalPlan plan = plan_normals(height.spec(), height.storage(), o);
+    const int w = height.width(), hgt = height.height();
+    // A one-channel float image is its own height plane (no copy).
+    std::vector<float> plane;
+    const bool in_place = height.storage() == DataType::float32 && height.channels() == 1 &&
+                          o.channel != HeightChannel::g && o.channel != HeightChannel::b && o.channel != HeightChannel::a;
+    if (!in_place) plane = height_plane(height, o.channel);
+    const float* h = in_place ? height.row<float>(0) : plane.data();
+    check_finite_heights(h, w, hgt);
+    NormalResult res;
+    res.wrap = plan.wrap;
+    res.strength = plan.strength;
+    res.warnings = std::move(plan.warnings);
+    res.image = Image(plan.spec, plan.type);
     res.image.spec().alpha_channel = -1;
     height_to_normal(h, w, hgt, o, res.wrap, res.image);
     return res;

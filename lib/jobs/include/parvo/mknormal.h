@@ -5,6 +5,7 @@
 //   for (auto& w : r.warnings) ...print...;   r.report["seconds"]["convert"]
 //
 // Warnings: quantization (one height step tilts the normal past facet_warning_degrees).
+// Report: also `streamed` and `working_set_bytes` (the chosen path's predicted memory).
 //
 // With `check_analytic` (normal output only) the report also has the kernel's accuracy on
 // analytic fields with exact normals (check_analytic). The report always has the times and the conversion throughput (Mpixel/s). With `measure`, a
@@ -17,6 +18,7 @@
 #include <parvo/ocio.h>
 #include <parvo/normal.h>
 #include <parvo/repair.h>
+#include <parvo/stream.h>
 
 #include <string>
 #include <vector>
@@ -34,6 +36,12 @@ struct MakeNormalOptions {
     // as heights) is decoded into scene_linear first, what --channel weighs; data spaces as stored.
     ColorConversion color;
     std::string build_key;        // recorded in the output (parvo/build_key.h); "" records none
+    // Streamed (parvo/stream.h): heights read band by band (RowReader) through a window of
+    // rows, normals written as they complete into scanline OpenEXR (RowWriter): the same file.
+    // auto streams when the in-memory set (heights as read, as floats, the output) exceeds
+    // read.max_memory; on always (fix_nan, color or another output format are then a UsageError).
+    // A streamed report's error_vs_double says it was not measured (it needs the whole map).
+    Streaming streaming = Streaming::auto_;
 };
 
 JobResult run_mknormal(const std::string& input, const std::string& output, const MakeNormalOptions& o);
