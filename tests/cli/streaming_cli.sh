@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# --streaming auto|on|off: the streamed path writes the in-memory path's bytes on odd sizes
+# --streaming auto|on|off (bake-noise, bake-marble, mknormal): the streamed path writes the
+# in-memory path's bytes on odd sizes
 # (1x1, 1xN, Nx1, 17x33, several strips), reports which path ran, a small --max-memory makes
 # auto stream and pass, one below the streaming set refuses with "streaming needs N MiB", and
 # what the streamed path cannot do is a usage error naming the option.
@@ -31,6 +32,47 @@ while IFS='|' read -r tool res opts; do
   [ "$(json "$name.off.json" 'd["streamed"]')" = False ] && ok || fail "$name: --streaming off streamed"
   [ "$(json "$name.off.json" 'd["working_set_bytes"] > 0')" = True ] && ok || fail "$name: no working set"
 done <<<"$cases"
+
+# mknormal: heights of each odd size as float EXR and 8-bit PNG; kernels, wraps, output kinds.
+# SIZE | mknormal options
+normal_cases=$(cat <<'EOF'
+1x1|
+1x37|--wrap periodic -k gaussian --sigma 3
+37x1|--wrap mirror
+17x33|
+17x33|--wrap periodic
+300x200|-k sobel --output-kind bumpslopes
+300x200|-k gaussian --sigma 2 --wrap black -e signed
+5x300|--output-kind derivative -e xy --compression zips
+EOF
+)
+while IFS='|' read -r res opts; do
+  bake-noise -q -r "$res" -d float -o "h.$res.exr" && bake-noise -q -r "$res" -o "h.$res.png" || fail "heights $res"
+  for ext in exr png; do
+    name=mknormal.$res.$ext.$(echo "$opts" | tr -cd 'a-z0-9')
+    # shellcheck disable=SC2086
+    for mode in on off; do
+      expect_status 0 mknormal -q "h.$res.$ext" $opts --streaming "$mode" -o "$name.$mode.exr" --report "$name.$mode.json"
+    done
+    cmp -s "$name.on.exr" "$name.off.exr" && ok || fail "mknormal h.$res.$ext $opts: streamed and in-memory files differ"
+    [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
+    [ "$(json "$name.off.json" 'd["streamed"]')" = False ] && ok || fail "$name: --streaming off streamed"
+  done
+done <<<"$normal_cases"
+# 2048² float heights: 48 MiB in memory; auto under 24 MiB streams; 2 MiB is below the stream.
+bake-noise -q -r 2048 -d float -o h2k.exr
+expect_status 0 mknormal -q h2k.exr -o n2k.off.exr --streaming off
+expect_status 0 mknormal -q h2k.exr -o n2k.auto.exr --max-memory 24M --report n2k.json
+cmp -s n2k.auto.exr n2k.off.exr && ok || fail "mknormal auto under --max-memory 24M: different bytes"
+[ "$(json n2k.json 'd["streamed"]')" = True ] && ok || fail "mknormal --max-memory 24M should stream"
+expect_status 1 mknormal -q h2k.exr -o n2k.small.exr --max-memory 2M
+expect_stderr "h2k.exr: streaming needs [0-9]+ MiB, over the memory cap of 2 MiB"
+expect_no_file n2k.small.exr
+expect_status 2 mknormal h2k.exr -o u.exr --streaming on --fixnan black
+expect_stderr "--streaming on.*--fixnan"
+expect_status 2 mknormal h2k.exr -o u.png --streaming on
+expect_stderr "scanline OpenEXR"
+expect_no_file u.png
 
 # 4096² half: 32 MiB in memory, about 20 MiB streamed. auto under a 26 MiB cap streams, within
 # its prediction, and writes what the unconstrained run writes.
