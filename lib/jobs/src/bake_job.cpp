@@ -284,10 +284,10 @@ JobResult run_bake(const BakeJobOptions& o) {
     j["kind"] = p.volume ? (p.stack ? "slices" : "vdb") : std::string(to_string(surface.kind));
     j["clamp"] = o.solid.clamp;
     j["threads"] = threads_in_use();
-    j["streamed"] = how.streamed;
-    j["working_set_bytes"] = how.working_set;
     merge_json(j, to_json(rep));
     j["write_seconds"] = write_s;
+    j["streamed"] = how.streamed;
+    j["working_set_bytes"] = how.working_set;
     j["seconds_total"] = total.seconds();
     j["outputs"] = files;
     return res;
