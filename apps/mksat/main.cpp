@@ -5,6 +5,7 @@
 #include <parvo_cli/cache_options.h>
 #include <parvo_cli/cli.h>
 #include <parvo_cli/color_options.h>
+#include <parvo_cli/streaming_options.h>
 
 #include <fmt/format.h>
 
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
                                      "premultiplied; float32 or exact fixed point) so texrender --sat and scene "
                                      "files can use the table; without it the stored values are summed");
             parvo::cli::add_color(app, color, "With --texture: the input's colour space")->needs(tex);
+            parvo::cli::add_streaming(app, o.streaming);
             parvo::cli::add_max_memory(app, c, "inputs or tables");
             parvo::cli::add_threads(app, c);
             parvo::cli::add_cache(app, c);
@@ -46,6 +48,9 @@ int main(int argc, char** argv) {
             if (c.max_memory) o.read.max_memory = o.sat.max_memory = *c.max_memory;
             else o.sat.max_memory = o.read.max_memory;
             o.measure = !c.report.empty();
+            if (o.streaming == parvo::Streaming::on && (o.sat.order > 1 || o.sat.texture_values))
+                throw parvo::UsageError(fmt::format("--streaming on sums stored values in order 1: it takes no {}",
+                                                    o.sat.order > 1 ? "--order 2 or 3" : "--texture"));
             o.check.footprints = std::max(10, o.check.boxes / 2);
             auto single = [&](const std::string& input, const std::string& output) {
                 parvo::cli::Progress progress(c, "summing");

@@ -5,14 +5,24 @@
 
 #include <parvo/build_key.h>
 #include <parvo/error.h>
+#include <parvo/report.h>
+#include <parvo/sat_stream.h>
+#include <parvo/stream.h>
 
 #include <cmath>
+#include <cstdint>
+#include <optional>
+#include <vector>
 
 #include <fmt/format.h>
 
 namespace parvo {
 
 namespace {
+
+constexpr const char* kBoundsMeaning =
+    "entry_error: largest error of any table entry (value units); an integer box sum is off by at most 4x that. "
+    "max_exact_area: texels a box may cover and stay exact (exact storage; 0 for float)";
 
 // With a config, the texture values mkmip stores for the same options, read as linear light:
 // color.to's values when it is a linear space, else the scene_linear role's.
@@ -25,12 +35,71 @@ Image linear_texture(const std::string& input, const MakeSatOptions& opt) {
     return img;
 }
 
+// The streamed run (MakeSatOptions::streaming, parvo/sat_stream.h), or nullopt for the in-memory one.
+std::optional<JobResult> run_streamed(const std::string& input, const std::string& output, const MakeSatOptions& opt) {
+    if (opt.streaming == Streaming::off) return std::nullopt;
+    const bool can = opt.sat.order == 1 && !opt.sat.texture_values && !opt.color;
+    const char* what = "a streamed table is order 1 of the stored values, in exact storage (integer input, or float "
+                       "input in fixed point, every value finite)";
+    if (opt.streaming == Streaming::on && !can) throw UsageError(what);
+    if (!can || (opt.streaming == Streaming::auto_ && input == "-")) return std::nullopt;
+    if (opt.streaming == Streaming::auto_) {  // in memory: the image and its table
+        ReadOptions probe = opt.read;
+        probe.max_memory = SIZE_MAX;
+        const ImageSpec s = probe_image(input, probe).spec;
+        const SatStorage st = opt.sat.storage == SatStorage::automatic ? default_storage(s, s.original_type, 1)
+                                                                       : opt.sat.storage;
+        const double words = st == SatStorage::exact32 || st == SatStorage::float32 ? 4 : st == SatStorage::exact128 ? 16 : 8;
+        const double whole = double(s.width) * s.height * s.channels * type_size(s.original_type) +
+                             double(s.width + 1) * (s.height + 1) * s.channels * words;
+        if (!streams(opt.streaming, whole, opt.read.max_memory)) return std::nullopt;
+    }
+    Stopwatch total;
+    const auto plan = plan_streamed_sat(input, opt.read, opt.sat, output);
+    if (!plan) {
+        if (opt.streaming == Streaming::on) throw UsageError(input + ": " + what);
+        return std::nullopt;
+    }
+    require_memory(input, double(plan->working_bytes), opt.read.max_memory, "streaming");
+    ImageSpec stamp;
+    stamp_build_key(stamp, opt.build_key, output);
+    Stopwatch sw;
+    write_streamed_sat(input, opt.read, *plan, output, stamp.metadata);
+    const double t_build = sw.seconds();
+    Json r;
+    r["input"] = {{"path", input}, {"width", plan->width}, {"height", plan->height}, {"channels", plan->channels},
+                  {"type", to_string(plan->input)}, {"channel_names", plan->channel_names}};
+    r["output"] = output;
+    r["storage"] = to_string(plan->storage);
+    r["storage_note"] = plan->note;
+    r["order"] = 1;
+    r["values"] = "stored";
+    r["repaired_nonfinite"] = 0;
+    r["table_mib"] = double(plan->table_bytes) / 1048576.0;
+    r["table_nonfinite_entries"] = 0;
+    r["unit"] = plan->unit;
+    r["offset"] = std::vector<double>(std::size_t(plan->channels), 0.0);
+    r["bounds"] = {{"entry_error", std::vector<double>(std::size_t(plan->channels), plan->entry_error)},
+                   {"max_exact_area", plan->max_exact_area},
+                   {"meaning", kBoundsMeaning}};
+    if (opt.measure) r["error"] = "not measured: the table was streamed (the check needs the whole table)";
+    r["seconds"] = {{"read", 0.0}, {"build", t_build}, {"write", 0.0}, {"total", total.seconds()}};
+    r["build_gpix_per_s"] = double(plan->width) * plan->height / std::max(t_build, 1e-9) / 1e9;
+    r["streamed"] = true;
+    r["working_set_bytes"] = plan->working_bytes;
+    r["peak_mib"] = peak_memory_mib();
+    JobResult res{std::move(r), {}};
+    if (plan->wraps) res.warn(WarningKind::wrap, plan->note);
+    return res;
+}
+
 }  // namespace
 
 JobResult run_mksat(const std::string& input, const std::string& output, const MakeSatOptions& opt) {
     refuse_overwriting_input({input}, output);
     if (output != "-" && file_extension(output) != "exr")
         throw UsageError(output + ": summed-area tables are written as OpenEXR (.exr)");
+    if (auto streamed = run_streamed(input, output, opt)) return std::move(*streamed);
     Stopwatch total;
     Stopwatch sw;
     const Image img = opt.color && opt.sat.texture_values ? linear_texture(input, opt) : read_image(input, opt.read);
@@ -65,9 +134,7 @@ JobResult run_mksat(const std::string& input, const std::string& output, const M
     r["offset"] = offsets;
     r["bounds"] = {{"entry_error", bounds},
                    {"max_exact_area", sat.max_exact_area()},
-                   {"meaning", "entry_error: largest error of any table entry (value units); an integer box sum is off "
-                               "by at most 4x that. max_exact_area: texels a box may cover and stay exact (exact "
-                               "storage; 0 for float)"}};
+                   {"meaning", kBoundsMeaning}};
     Json sec = {{"read", t_read}, {"build", t_build}, {"write", t_write}};
     r["build_gpix_per_s"] = double(img.width()) * img.height() / std::max(t_build, 1e-9) / 1e9;
     if (opt.measure) {
@@ -82,6 +149,8 @@ JobResult run_mksat(const std::string& input, const std::string& output, const M
     }
     sec["total"] = total.seconds();
     r["seconds"] = sec;
+    r["streamed"] = false;
+    r["working_set_bytes"] = double(img.bytes()) + double(sat.table_bytes());
     r["peak_mib"] = peak_memory_mib();
     JobResult res{std::move(r), {}};
     if (sat.widened()) res.warn(WarningKind::overflow, sat.note());

@@ -95,6 +95,8 @@ bool last_entry_finite(const SatData& d) {
     });
 }
 
+}  // namespace
+
 double integer_max_code(DataType t) {
     switch (t) {
         case DataType::uint8: return 255.0;
@@ -102,6 +104,8 @@ double integer_max_code(DataType t) {
         default: return 4294967295.0;
     }
 }
+
+namespace {
 
 // Integer codes (uint8/16/32 input, or fixed-point quantised float) into modular words.
 template <class InT, class W>

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -74,6 +75,14 @@ struct SatAccess {
     static bool sole_handle(const Sat& s) { return s.d_ && s.d_.use_count() == 1; }
     static Sat make(std::shared_ptr<SatData> d) { return Sat(std::move(d)); }
 };
+
+double integer_max_code(DataType t);  // 255, 65535 or 2^32 - 1
+// The largest e such that codes round(v * 2^e) of |v| <= vmax keep every sum within `bits`.
+int fixed_exponent(int w, int h, double vmax, int order, int bits);
+double max_abs_value(const Image& img);
+// The file write_sat writes for a table: its spec (uint32 words, the description attribute).
+ImageSpec sat_file_spec(const SatData& d, const std::map<std::string, std::string>& metadata);
+int words_per_entry(SatStorage s);
 
 std::size_t word_size(SatStorage s);
 bool is_exact(SatStorage s);

@@ -58,9 +58,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-int words_per_entry(SatStorage s) {
-    return s == SatStorage::exact32 || s == SatStorage::float32 ? 1 : int(detail::word_size(s) / 4);
-}
 
 std::string word_name(int k, const std::string& ch, int words) {
     return words == 1 ? ch : fmt::format("w{}.{}", k, ch);
@@ -68,20 +65,13 @@ std::string word_name(int k, const std::string& ch, int words) {
 
 }  // namespace
 
-void write_sat(const std::string& path, const Sat& sat, const std::map<std::string, std::string>& metadata) {
-    const auto& d = detail::SatAccess::data(sat);
-    if (path != "-" && file_extension(path) != "exr")
-        throw UsageError(path + ": summed-area tables are written as OpenEXR (.exr): other formats drop "
-                                "the channel names and the layout attribute");
+int detail::words_per_entry(SatStorage s) {
+    return s == SatStorage::exact32 || s == SatStorage::float32 ? 1 : int(detail::word_size(s) / 4);
+}
+
+ImageSpec detail::sat_file_spec(const SatData& d, const std::map<std::string, std::string>& metadata) {
     const int words = words_per_entry(d.storage);
-    const bool as_float = d.storage == SatStorage::float32;
-    // The table's rows inside its zero border, written as they are (little-endian words): no copy.
-    ImageRows img;
-    img.storage = as_float ? DataType::float32 : DataType::uint32;
-    const std::size_t bytes = d.word(), stride = d.row_words() * bytes;
-    const unsigned char* first = d.table.data() + (d.row_words() + std::size_t(d.c)) * bytes;
-    img.row = [first, stride](int y) { return first + std::size_t(y) * stride; };
-    ImageSpec& s = img.spec;
+    ImageSpec s;
     s.width = d.w;
     s.height = d.h;
     s.channels = d.c * words;
@@ -90,7 +80,7 @@ void write_sat(const std::string& path, const Sat& sat, const std::map<std::stri
         for (int k = 0; k < words; ++k) s.channel_names.push_back(word_name(k, d.names[std::size_t(ch)], words));
     s.alpha_channel = -1;
     s.colorspace = ColorSpace::raw;
-    s.original_type = img.storage;
+    s.original_type = d.storage == SatStorage::float32 ? DataType::float32 : DataType::uint32;
     Json j;
     j["format"] = "parvo summed-area table";
     j["version"] = 1;
@@ -117,6 +107,21 @@ void write_sat(const std::string& path, const Sat& sat, const std::map<std::stri
                             : "w0 = least significant 32 bits; float64 entries are their IEEE-754 bits";
     s.metadata = metadata;  // the caller's (a build key), then the table's own
     s.metadata["parvo:sat"] = j.dump();
+    return s;
+}
+
+void write_sat(const std::string& path, const Sat& sat, const std::map<std::string, std::string>& metadata) {
+    const auto& d = detail::SatAccess::data(sat);
+    if (path != "-" && file_extension(path) != "exr")
+        throw UsageError(path + ": summed-area tables are written as OpenEXR (.exr): other formats drop "
+                                "the channel names and the layout attribute");
+    // The table's rows inside its zero border, written as they are (little-endian words): no copy.
+    ImageRows img;
+    img.spec = detail::sat_file_spec(d, metadata);
+    img.storage = img.spec.original_type;
+    const std::size_t bytes = d.word(), stride = d.row_words() * bytes;
+    const unsigned char* first = d.table.data() + (d.row_words() + std::size_t(d.c)) * bytes;
+    img.row = [first, stride](int y) { return first + std::size_t(y) * stride; };
     WriteOptions wo;
     wo.type = img.storage;
     wo.format = "exr";  // zip, the EXR default; none to a pipe
@@ -158,7 +163,7 @@ Sat read_sat(const std::string& path, std::size_t max_memory) {
     } catch (const std::exception& e) {
         throw Error(path, std::string("bad parvo:sat attribute: ") + e.what());
     }
-    const int words = words_per_entry(d->storage);
+    const int words = detail::words_per_entry(d->storage);
     const DataType want = d->storage == SatStorage::float32 ? DataType::float32 : DataType::uint32;
     if (d->storage == SatStorage::automatic || d->w != img.width() || d->h != img.height() ||
         img.channels() != d->c * words || img.storage() != want || d->order < 1 || d->order > 3 ||
