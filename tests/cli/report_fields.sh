@@ -30,6 +30,7 @@ run bake-noise.1 bake-noise -r 32 -o b.png
 run bake-marble.1 bake-marble -r 32 -o m.png
 run bake-noise.2 bake-noise -r 32 -o b2.exr --streaming on
 run mknormal.3 mknormal h.exr -o n3.exr --streaming on
+run mksat.5 mksat in.png -o o5.sat.exr --streaming on
 run texrender.1 texrender --size 64x48 --strata 2 --sweep-frames 2 --compare nearest,trilinear -o t.png
 run texrender.2 texrender --size 64x48 --strata 2 --sweep-frames 2 --bump h.exr -o t2.png
 run texrender.3 texrender --size 64x48 --strata 2 --sweep-frames 2 --scene sphere --displace h.exr --normal-map n.png -o t3.png

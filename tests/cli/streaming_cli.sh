@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# --streaming auto|on|off (bake-noise, bake-marble, mknormal): the streamed path writes the
+# --streaming auto|on|off (bake-noise, bake-marble, mknormal, mksat): the streamed path writes the
 # in-memory path's bytes on odd sizes
 # (1x1, 1xN, Nx1, 17x33, several strips), reports which path ran, a small --max-memory makes
 # auto stream and pass, one below the streaming set refuses with "streaming needs N MiB", and
@@ -73,6 +73,47 @@ expect_stderr "--streaming on.*--fixnan"
 expect_status 2 mknormal h2k.exr -o u.png --streaming on
 expect_stderr "scanline OpenEXR"
 expect_no_file u.png
+
+# mksat: exact order-1 tables of integer input and of half/float input in fixed point.
+# INPUT (bake: -r SIZE -d TYPE EXT) | mksat options
+sat_cases=$(cat <<'EOF'
+1x1 uint8 png|
+1x37 half exr|
+37x1 uint16 tif|
+17x33 uint8 png|--mode exact64
+300x200 half exr|
+300x200 float exr|--mode exact64
+120x90 uint16 tif|--mode exact128
+EOF
+)
+while IFS='|' read -r input opts; do
+  read -r res type ext <<<"$input"
+  src=sat.$res.$type.$ext
+  bake-marble -q -r "$res" -d "$type" -o "$src" || fail "input $src"
+  name=mksat.$res.$type.$(echo "$opts" | tr -cd 'a-z0-9')
+  # shellcheck disable=SC2086
+  for mode in on off; do
+    expect_status 0 mksat -q "$src" $opts --streaming "$mode" -o "$name.$mode.exr" --report "$name.$mode.json"
+  done
+  cmp -s "$name.on.exr" "$name.off.exr" && ok || fail "mksat $src $opts: streamed and in-memory tables differ"
+  [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
+  [ "$(json "$name.on.json" 'd["storage"]')" = "$(json "$name.off.json" 'd["storage"]')" ] && ok || fail "$name: storage differs"
+done <<<"$sat_cases"
+# 1024² RGB half: 6 MiB of pixels, a 24 MiB table; auto under 16 MiB streams, 1 MiB refuses.
+bake-marble -q -r 1024 -d half -o s1k.exr
+expect_status 0 mksat -q s1k.exr -o s1k.off.exr --streaming off
+expect_status 0 mksat -q s1k.exr -o s1k.auto.exr --max-memory 16M --report s1k.json
+cmp -s s1k.auto.exr s1k.off.exr && ok || fail "mksat auto under --max-memory 16M: different bytes"
+[ "$(json s1k.json 'd["streamed"]')" = True ] && ok || fail "mksat --max-memory 16M should stream"
+expect_status 1 mksat -q s1k.exr -o s1k.small.exr --max-memory 1M
+expect_stderr "s1k.exr: streaming( [0-9x]+ with [0-9] channels)? needs [0-9]+ MiB, over the memory cap of 1 MiB"
+expect_no_file s1k.small.exr
+expect_status 2 mksat s1k.exr -o u.exr --streaming on --order 2
+expect_stderr "--streaming on.*--order"
+bake-noise -q -r 16 -d float -o f16.exr
+expect_status 2 mksat f16.exr -o u.exr --streaming on  # float input: a float32 table
+expect_stderr "a streamed table is order 1"
+expect_no_file u.exr
 
 # 4096² half: 32 MiB in memory, about 20 MiB streamed. auto under a 26 MiB cap streams, within
 # its prediction, and writes what the unconstrained run writes.

@@ -284,6 +284,23 @@ TEST_CASE("RowWriter streams on one thread as on many", "[stream][io]") {
     REQUIRE(test::same_pixels(read_streamed(b), img));
 }
 
+TEST_CASE("RowWriter keeps a band's slot until the band is written (more bands than slots)", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_writer_slots");
+    Image img = test::random_image(4096, 300, 4, DataType::half, 5);  // zips: 32-row bands, 10 of them
+    img.spec().metadata["DateTime"] = "2026:12:24 20:00:00";
+    WriteOptions wo;
+    wo.compression = "zips";
+    const std::string a = (dir / "whole.exr").string();
+    write_image(a, img, wo);
+    for (int run = 0; run < 3; ++run) {
+        const std::string b = (dir / fmt::format("rows{}.exr", run)).string();
+        auto w = RowWriter::create(b, img.spec(), img.storage(), wo);
+        w->write(img.height(), img.raw());  // as fast as a producer can: every slot reused
+        w->close();
+        REQUIRE(file_bytes(a) == file_bytes(b));
+    }
+}
+
 TEST_CASE("RowWriter destroyed before close() leaves no output", "[stream][io]") {
     const fs::path dir = test::temp_dir("stream_writer_abort");
     const Image img = test::random_image(64, 400, 4, DataType::half);

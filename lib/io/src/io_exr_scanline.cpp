@@ -329,6 +329,8 @@ public:
         const auto* in = static_cast<const unsigned char*>(src);
         const int height = rows_.spec.height;
         while (n > 0) {
+            // A new band's slot is free only once the band K before it is written.
+            if (next_ == submitted_ * lines_ && submitted_ - written_ == int(slots_.size())) drain();
             const int band_end = std::min(height, (submitted_ + 1) * lines_);
             const int k = std::min(n, band_end - next_);
             std::memcpy(row(next_), in, rb_ * std::size_t(k));
@@ -349,7 +351,6 @@ private:
         return band_rows_[std::size_t(y / lines_) % slots_.size()].data() + std::size_t(y % lines_) * rb_;
     }
     void submit() {
-        if (submitted_ - written_ == int(slots_.size())) drain();
         const int i = submitted_++;
         tg_->run([this, i] {
             Band& b = slots_[std::size_t(i) % slots_.size()];
