@@ -54,11 +54,13 @@ rate_8192() {
   echo "$(printf '%s\n' "${ts[@]}" | median) / (8192 * 8192 / 1000000000)" | bc -l
 }
 
-# bake-marble, mknormal (streamio's): the bench's 32768² half RGB input made by a streaming
-# bake (6 GiB of pixels; bake-noise bakes one channel, the marble ramp three), then mknormal
-# streaming it into a half normal map, each within 1 GiB, and their 8192² rates for comparison;
-# at 8192² the streamed and in-memory mknormal side by side (the same bytes). mksat is not
-# streamed (its storage choice and bounds need the whole table): no case.
+# bake-marble, mknormal, mksat (streamio's): the bench's 32768² half RGB input made by a
+# streaming bake (6 GiB of pixels; bake-noise bakes one channel, the marble ramp three), then
+# mknormal streaming it into a half normal map, each within 1 GiB, and their 8192² rates for
+# comparison; at 8192² the streamed and in-memory mknormal side by side (the same bytes).
+# mksat streams its exact64 fixed-point table of a one-channel 16384² half bake: the table of
+# the 32768² RGB file is 24 GiB of entries (8 GiB for one channel), more disk than the bench
+# machine has, however little memory the build takes.
 stream_io_cases() {
   local bake="$B/bake-marble -q -d half --streaming on"
   local normal="$B/mknormal -q --streaming on -e signed"
@@ -71,6 +73,12 @@ stream_io_cases() {
   cases+=("$(stream_rate "stream mknormal 32768² half RGB exr -> signed half exr (streamed)" \
     "$normal m32768.exr -o n32768.exr" $((32768 * 32768)) "$rn")")
   rm -f m32768.exr n32768.exr
+  local sat="$B/mksat -q --streaming on"
+  [ -s g8192.exr ] || $B/bake-noise -q -d half -r 8192 -o g8192.exr
+  $B/bake-noise -q -d half --streaming on -r 16384 -o g16384.exr
+  cases+=("$(stream_rate "stream mksat 16384² half Y exr -> exact64 table (streamed)" "$sat g16384.exr -o s16384.exr" \
+    $((16384 * 16384)) "$(rate_8192 "$sat g8192.exr -o s8192.exr")")")
+  rm -f g16384.exr s16384.exr s8192.exr
   cases+=("$(bench_pair "stream mknormal 8192² half RGB exr: streamed vs in memory" "mknormal --streaming off" \
     "$normal m8192.exr -o on.exr" "$B/mknormal -q --streaming off -e signed m8192.exr -o off.exr")")
   cmp -s on.exr off.exr || { echo "bench: streamed and in-memory normals differ" >&2; return 1; }
