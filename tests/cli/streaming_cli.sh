@@ -8,6 +8,35 @@
 cd "$T"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$1" "$2"; }
 
+# both_ways NAME CMD...: CMD --streaming on and off (-o NAME.MODE.exr, --report NAME.MODE.json)
+# write the same bytes, and the reports say which path ran and what it predicted.
+both_ways() {
+  local name=$1 mode
+  shift
+  for mode in on off; do
+    expect_status 0 "$@" --streaming "$mode" -o "$name.$mode.exr" --report "$name.$mode.json"
+  done
+  cmp -s "$name.on.exr" "$name.off.exr" && ok || fail "$*: streamed and in-memory files differ"
+  [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
+  [ "$(json "$name.off.json" 'd["streamed"]')" = False ] && ok || fail "$name: --streaming off streamed"
+  [ "$(json "$name.on.json" 'd["working_set_bytes"] > 0')" = True ] && ok || fail "$name: no working set"
+}
+
+# capped TOOL INPUT FITS BELOW: under --max-memory FITS (below the in-memory set) auto streams
+# and writes the in-memory bytes; under BELOW (below the streaming set) it refuses, naming
+# that set ("streaming needs N MiB"; the reader's own check says "streaming WxH with C
+# channels needs"), and writes nothing.
+capped() {
+  local tool=$1 in=$2 fits=$3 below=$4
+  expect_status 0 "$tool" -q "$in" -o "$in.off.exr" --streaming off
+  expect_status 0 "$tool" -q "$in" -o "$in.auto.exr" --max-memory "$fits" --report "$in.json"
+  cmp -s "$in.auto.exr" "$in.off.exr" && ok || fail "$tool auto under --max-memory $fits: different bytes"
+  [ "$(json "$in.json" 'd["streamed"]')" = True ] && ok || fail "$tool --max-memory $fits should stream"
+  expect_status 1 "$tool" -q "$in" -o "$in.small.exr" --max-memory "$below"
+  expect_stderr "$in: streaming( [0-9x]+ with [0-9] channels)? needs [0-9]+ MiB, over the memory cap of ${below%M} MiB"
+  expect_no_file "$in.small.exr"
+}
+
 # TOOL | resolution | options (the output is always OpenEXR)
 cases=$(cat <<'EOF'
 bake-noise|1x1|
@@ -22,15 +51,8 @@ bake-marble|1x300|-d float
 EOF
 )
 while IFS='|' read -r tool res opts; do
-  name=$tool.$res
   # shellcheck disable=SC2086
-  for mode in on off; do
-    expect_status 0 "$tool" -q -r "$res" $opts --streaming "$mode" -o "$name.$mode.exr" --report "$name.$mode.json"
-  done
-  cmp -s "$name.on.exr" "$name.off.exr" && ok || fail "$tool -r $res $opts: streamed and in-memory files differ"
-  [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
-  [ "$(json "$name.off.json" 'd["streamed"]')" = False ] && ok || fail "$name: --streaming off streamed"
-  [ "$(json "$name.off.json" 'd["working_set_bytes"] > 0')" = True ] && ok || fail "$name: no working set"
+  both_ways "$tool.$res" "$tool" -q -r "$res" $opts
 done <<<"$cases"
 
 # mknormal: heights of each odd size as float EXR and 8-bit PNG; kernels, wraps, output kinds.
@@ -49,25 +71,13 @@ EOF
 while IFS='|' read -r res opts; do
   bake-noise -q -r "$res" -d float -o "h.$res.exr" && bake-noise -q -r "$res" -o "h.$res.png" || fail "heights $res"
   for ext in exr png; do
-    name=mknormal.$res.$ext.$(echo "$opts" | tr -cd 'a-z0-9')
     # shellcheck disable=SC2086
-    for mode in on off; do
-      expect_status 0 mknormal -q "h.$res.$ext" $opts --streaming "$mode" -o "$name.$mode.exr" --report "$name.$mode.json"
-    done
-    cmp -s "$name.on.exr" "$name.off.exr" && ok || fail "mknormal h.$res.$ext $opts: streamed and in-memory files differ"
-    [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
-    [ "$(json "$name.off.json" 'd["streamed"]')" = False ] && ok || fail "$name: --streaming off streamed"
+    both_ways "mknormal.$res.$ext.$(echo "$opts" | tr -cd 'a-z0-9')" mknormal -q "h.$res.$ext" $opts
   done
 done <<<"$normal_cases"
 # 2048² float heights: 48 MiB in memory; auto under 24 MiB streams; 2 MiB is below the stream.
 bake-noise -q -r 2048 -d float -o h2k.exr
-expect_status 0 mknormal -q h2k.exr -o n2k.off.exr --streaming off
-expect_status 0 mknormal -q h2k.exr -o n2k.auto.exr --max-memory 24M --report n2k.json
-cmp -s n2k.auto.exr n2k.off.exr && ok || fail "mknormal auto under --max-memory 24M: different bytes"
-[ "$(json n2k.json 'd["streamed"]')" = True ] && ok || fail "mknormal --max-memory 24M should stream"
-expect_status 1 mknormal -q h2k.exr -o n2k.small.exr --max-memory 2M
-expect_stderr "h2k.exr: streaming needs [0-9]+ MiB, over the memory cap of 2 MiB"
-expect_no_file n2k.small.exr
+capped mknormal h2k.exr 24M 2M
 expect_status 2 mknormal h2k.exr -o u.exr --streaming on --fixnan black
 expect_stderr "--streaming on.*--fixnan"
 expect_status 2 mknormal h2k.exr -o u.png --streaming on
@@ -92,22 +102,12 @@ while IFS='|' read -r input opts; do
   bake-marble -q -r "$res" -d "$type" -o "$src" || fail "input $src"
   name=mksat.$res.$type.$(echo "$opts" | tr -cd 'a-z0-9')
   # shellcheck disable=SC2086
-  for mode in on off; do
-    expect_status 0 mksat -q "$src" $opts --streaming "$mode" -o "$name.$mode.exr" --report "$name.$mode.json"
-  done
-  cmp -s "$name.on.exr" "$name.off.exr" && ok || fail "mksat $src $opts: streamed and in-memory tables differ"
-  [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
+  both_ways "$name" mksat -q "$src" $opts
   [ "$(json "$name.on.json" 'd["storage"]')" = "$(json "$name.off.json" 'd["storage"]')" ] && ok || fail "$name: storage differs"
 done <<<"$sat_cases"
 # 1024² RGB half: 6 MiB of pixels, a 24 MiB table; auto under 16 MiB streams, 1 MiB refuses.
 bake-marble -q -r 1024 -d half -o s1k.exr
-expect_status 0 mksat -q s1k.exr -o s1k.off.exr --streaming off
-expect_status 0 mksat -q s1k.exr -o s1k.auto.exr --max-memory 16M --report s1k.json
-cmp -s s1k.auto.exr s1k.off.exr && ok || fail "mksat auto under --max-memory 16M: different bytes"
-[ "$(json s1k.json 'd["streamed"]')" = True ] && ok || fail "mksat --max-memory 16M should stream"
-expect_status 1 mksat -q s1k.exr -o s1k.small.exr --max-memory 1M
-expect_stderr "s1k.exr: streaming( [0-9x]+ with [0-9] channels)? needs [0-9]+ MiB, over the memory cap of 1 MiB"
-expect_no_file s1k.small.exr
+capped mksat s1k.exr 16M 1M
 expect_status 2 mksat s1k.exr -o u.exr --streaming on --order 2
 expect_stderr "--streaming on.*--order"
 bake-noise -q -r 16 -d float -o f16.exr
