@@ -4,7 +4,7 @@
 # with exit status 1, exactly one stderr line "TOOL: error: FILE: reason", and no output file
 # (nor temporary) left behind.
 # The library itself is checked first, all files in one process of the test helper
-# parvo-read-check. Prints how many files got which kind of reason.
+# parvo-read-check, through read_image and then through RowReader. Prints how many files got which kind of reason.
 set -uo pipefail
 damaged=${PARVO_CORPUS:-}/openexr-images/Damaged
 if [ -z "${PARVO_CORPUS:-}" ] || [ ! -d "$damaged" ]; then
@@ -74,6 +74,19 @@ echo "library (read_image): $(grep -vc '^ok ' "$tmp/library.txt") of ${#files[@]
 [ "$(grep -c '^ok ' "$tmp/library.txt")" -le 1 ] || { echo "FAIL: more than one Damaged file decodes"; status=1; }
 sed -e "s|^$damaged/[^:]*: ||" -e 's/[0-9]\+/N/g' -e "s/'[^']*'/'X'/g" "$tmp/library.txt" | cut -c1-70 |
   sort | uniq -c | sort -rn | sed 's/^/    /'
+
+# The same through RowReader (parvo/stream.h), rows a few at a time: the same verdicts (an error
+# naming the file, or the one file that decodes into NaNs), never a crash or a hang.
+timeout -s KILL $((300 * ${PARVO_TIME_SCALE:-1})) "$helper" --stream --each "${files[@]}" >"$tmp/stream.txt" 2>"$tmp/stream.err" || {
+  echo "FAIL: parvo-read-check --stream --each crashed or hung (exit $?): $(head -5 "$tmp/stream.err")"; exit 1; }
+for f in "${files[@]}"; do
+  if grep -q -F -e "ok $f nonfinite=" "$tmp/stream.txt"; then
+    grep -q -F -e "ok $f nonfinite=" "$tmp/library.txt" || { echo "  FAIL stream: $f decodes, read_image refuses it"; status=1; }
+    grep -qxF -e "ok $f nonfinite=0" "$tmp/stream.txt" && { echo "  FAIL stream: $f read as a clean image"; status=1; }
+  else grep -q -F -e "$f: " "$tmp/stream.txt" || { echo "  FAIL stream: no error naming $f"; status=1; }; fi
+done
+[ "$(wc -l <"$tmp/stream.txt")" -eq "${#files[@]}" ] || { echo "FAIL: RowReader verdicts missing"; status=1; }
+echo "library (RowReader): $(grep -vc '^ok ' "$tmp/stream.txt") of ${#files[@]} files refused with an error naming them"
 
 jobs=2  # the suite runs beside other tests on small machines
 table=$(dirname "$tmp")/reliability/damaged_corpus.tsv

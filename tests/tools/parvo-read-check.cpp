@@ -7,21 +7,39 @@
 //                                             to be killed mid-write by the atomic-output test)
 //   parvo-read-check --each FILE...           read each in this one process; print one line per
 //                                             file on stdout: "ok FILE nonfinite=N" or the error
+//   parvo-read-check --stream --each FILE...  the same through RowReader (parvo/stream.h)
 // Exit status and messages are the tools' own (parvo::cli::run).
 #include <parvo/repair.h>
 #include <parvo/io.h>
+#include <parvo/stream.h>
 #include <parvo_cli/cli.h>
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <vector>
 
+namespace {
+
+// Every row of `path` through RowReader, 7 rows a read (crossing its bands anywhere).
+parvo::Image read_streamed(const std::string& path) {
+    auto r = parvo::RowReader::open(path);
+    parvo::Image img(r->spec(), r->storage(), parvo::Uninitialized{});
+    while (r->next_row() < img.height()) {
+        const int n = std::min(7, img.height() - r->next_row());
+        r->read(n, img.row<unsigned char>(r->next_row()));
+    }
+    return img;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     std::string input, output, generate, max_memory, type = "half", compression;
     std::vector<std::string> each;
-    bool probe = false;
+    bool probe = false, stream = false;
     return parvo::cli::run(
         "parvo-read-check", "read (and optionally rewrite) one image through parvo's I/O", argc, argv,
         [&](CLI::App& app, parvo::cli::Common&) {
@@ -33,6 +51,7 @@ int main(int argc, char** argv) {
             app.add_option("--type", type, "Data type for --generate");
             app.add_option("--compression", compression, "Output compression");
             app.add_option("--each", each, "Read every one of these files, reporting each");
+            app.add_flag("--stream", stream, "With --each: read through RowReader (parvo/stream.h), a few rows at a time");
         },
         [&](const parvo::cli::Common&) {
             parvo::WriteOptions wo;
@@ -58,7 +77,7 @@ int main(int argc, char** argv) {
             }
             if (!each.empty()) {
                 for (const auto& f : each) try {
-                        const parvo::Image img = parvo::read_image(f);
+                        const parvo::Image img = stream ? read_streamed(f) : parvo::read_image(f);
                         fmt::print("ok {} nonfinite={}\n", f, parvo::find_nonfinite(img).count);
                     } catch (const parvo::Error& e) {
                         fmt::print("{}\n", e.what());
