@@ -1,12 +1,13 @@
-// --streaming (streaming_options.h).
-#include <parvo_cli/cli.h>
 #include <parvo_cli/streaming_options.h>
 
 namespace parvo::cli {
 
 CLI::Option* add_streaming(CLI::App& app, Streaming& mode) {
-    return add_enum(app, "--streaming", mode,
-                    "Stream the image in bands instead of holding it: auto when it would not fit --max-memory");
+    auto* opt = app.add_option_function<std::string>(
+        "--streaming", [&mode](const std::string& s) { mode = parse_enum<Streaming>(s); },
+        "Stream the image in bands: auto (when the in-memory working set exceeds --max-memory), on, off (default: auto)");
+    opt->type_name("MODE");
+    return opt;
 }
 
 }  // namespace parvo::cli

@@ -1,14 +1,14 @@
-// parvo_cli/streaming_options.h — --streaming auto|on|off, one meaning in every tool that has it.
+// parvo_cli/streaming_options.h — --streaming auto|on|off, the one option every streaming tool shares.
 //
-//   setup:  parvo::cli::add_streaming(app, o.streaming);      // a parvo::Streaming (parvo/stream.h)
-//   body:   the job picks its path: parvo::streams(o.streaming, in_memory_bytes, cap)
+//   parvo::Streaming mode = parvo::Streaming::auto_;
+//   parvo::cli::add_streaming(app, mode);
 //
-// auto (the default) keeps the in-memory path unless its working set would exceed --max-memory;
-// on streams always (an option the streamed path lacks is a usage error naming it); off never
-// streams (and --max-memory then refuses what does not fit). The output bytes are the same.
-// --streaming changes no output bit: the build cache's key leaves it out (batch_options.cpp).
+// auto (default): streamed in bands when the in-memory working set would exceed --max-memory,
+// else in memory; on: streamed, and an option that needs the whole image is a usage error
+// naming it; off: in memory. The bytes written are the same; the option changes no output
+// (changes_no_output: not in build or cache keys).
 #pragma once
-#include <parvo/stream.h>
+#include <parvo/streaming.h>
 
 #include <CLI/CLI.hpp>
 

@@ -29,7 +29,6 @@
 //   the damaged file to OIIO and quoted libpng. A failed read leaves the reader unusable.
 // - read(n) past the last row is std::logic_error (a caller's bug, not the file's).
 #pragma once
-#include <parvo/enums.h>
 #include <parvo/io.h>
 
 #include <cstddef>
@@ -81,23 +80,9 @@ public:
     virtual bool streamed() const = 0;
 };
 
-// A tool's choice between its in-memory path and its streamed one (--streaming): auto streams
-// when the in-memory working set would exceed the memory cap, on always (an option the streamed
-// path lacks is then a usage error), off never. Either gives the same bytes.
-enum class Streaming { auto_, on, off };
-inline bool streams(Streaming mode, double in_memory_bytes, std::size_t cap) {
-    return mode == Streaming::on || (mode == Streaming::auto_ && in_memory_bytes > double(cap));
-}
-
 // The working set of RowWriter::create(path, spec, storage, wo) when it would stream, else
 // nullopt (it would hold the image); no file is touched.
 std::optional<std::size_t> row_writer_bytes(const std::string& path, const ImageSpec& spec, DataType storage,
                                             const WriteOptions& wo = {});
 
 }  // namespace parvo
-
-template <> struct parvo::EnumNames<parvo::Streaming> {
-    static constexpr std::string_view what = "streaming mode";
-    static constexpr std::pair<parvo::Streaming, std::string_view> names[] = {
-        {parvo::Streaming::auto_, "auto"}, {parvo::Streaming::on, "on"}, {parvo::Streaming::off, "off"}};
-};

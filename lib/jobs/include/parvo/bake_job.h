@@ -33,7 +33,7 @@
 #include <parvo/io.h>
 #include <parvo/job.h>
 #include <parvo/ocio.h>
-#include <parvo/stream.h>
+#include <parvo/streaming.h>
 
 #include <cstddef>
 #include <optional>

@@ -18,7 +18,7 @@
 #include <parvo/ocio.h>
 #include <parvo/normal.h>
 #include <parvo/repair.h>
-#include <parvo/stream.h>
+#include <parvo/streaming.h>
 
 #include <string>
 #include <vector>

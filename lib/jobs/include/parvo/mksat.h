@@ -15,7 +15,7 @@
 #include <parvo/ocio.h>
 #include <parvo/sat.h>
 #include <parvo/sat_check.h>
-#include <parvo/stream.h>
+#include <parvo/streaming.h>
 
 #include <string>
 
