@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdint>
 #include <optional>
 
@@ -171,7 +172,7 @@ std::optional<JobResult> run_streamed(const std::string& input, const std::strin
     const bool can = o.fix_nan == FixNan::none && !o.color;
     if (o.streaming == Streaming::on && !can)
         throw UsageError("a streamed mknormal repairs no non-finite heights and converts no colour space");
-    if (!can || (o.streaming == Streaming::auto_ && input == "-")) return std::nullopt;
+    if (!can || (o.streaming == Streaming::auto_ && !std::filesystem::is_regular_file(input))) return std::nullopt;  // pipes: read once, whole
     ReadOptions ro = o.read;
     ro.colorspace = ColorSpace::raw;
     double whole = 0;
