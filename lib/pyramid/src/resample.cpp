@@ -153,6 +153,36 @@ template <class T, int NC>
     }
 }
 
+// Output row y of the vertical pass from its filtered input rows (slot(iy) gives the row, and
+// its range in lo/hi when clamping; iy < 0 is the black row); one implementation for the
+// whole-image pass and the streaming one, so both give the same bits.
+template <class T, class Slot>
+inline void combine_row(const Weights& wy, int y, std::size_t out_row, bool clamp, Slot&& slot, Acc* out, T* res,
+                        T* olo, T* ohi) {
+    std::fill(out, out + out_row, Acc(0));
+    if (clamp) {
+        std::fill(olo, olo + out_row, std::numeric_limits<T>::max());
+        std::fill(ohi, ohi + out_row, std::numeric_limits<T>::lowest());
+    }
+    const Acc* wt = weights_of(wy);
+    for (int t = 0; t < wy.taps; ++t) {
+        const int iy = wy.index[std::size_t(y) * wy.taps + t];
+        const Acc w = wt[std::size_t(y) * wy.taps + t];
+        if (w == 0) continue;
+        const T *src, *l, *h;
+        slot(iy, src, l, h);
+        for (std::size_t i = 0; i < out_row; ++i) out[i] += w * src[i];
+        if (clamp)
+            for (std::size_t i = 0; i < out_row; ++i) {
+                olo[i] = std::min(olo[i], l[i]);
+                ohi[i] = std::max(ohi[i], h[i]);
+            }
+    }
+    for (std::size_t i = 0; i < out_row; ++i) res[i] = T(out[i]);
+    if (clamp)
+        for (std::size_t i = 0; i < out_row; ++i) res[i] = std::clamp(res[i], olo[i], ohi[i]);
+}
+
 // Vertical pass: output rows y0 .. y1 - 1 combined from the filtered rows (clamped to their
 // footprint's range when asked) and stored.
 template <class T>
@@ -160,45 +190,20 @@ template <class T>
     const std::size_t out_row = std::size_t(job.mw) * job.nc;
     const bool clamp = job.clamp_to_range;
     const std::vector<int>& need = sc.need;
-    const auto& rows = sc.rows;
-    const auto& lo = sc.lo;
-    const auto& hi = sc.hi;
-    auto& out = sc.out;
-    auto& res = sc.res;
-    auto& olo = sc.olo;
-    auto& ohi = sc.ohi;
-    out.resize(out_row);
-    res.resize(out_row);
-    olo.resize(clamp ? out_row : 0);
-    ohi.resize(clamp ? out_row : 0);
-    const Acc* wt = weights_of(wy);
+    sc.out.resize(out_row);
+    sc.res.resize(out_row);
+    sc.olo.resize(clamp ? out_row : 0);
+    sc.ohi.resize(clamp ? out_row : 0);
+    auto slot = [&](int iy, const T*& src, const T*& l, const T*& h) {
+        const std::size_t s =
+            iy < 0 ? need.size() : std::size_t(std::lower_bound(need.begin(), need.end(), iy) - need.begin());
+        src = sc.rows.data() + s * out_row;
+        l = clamp ? sc.lo.data() + s * out_row : nullptr;
+        h = clamp ? sc.hi.data() + s * out_row : nullptr;
+    };
     for (int y = y0; y < y1; ++y) {
-        std::fill(out.begin(), out.end(), Acc(0));
-        if (clamp) {
-            std::fill(olo.begin(), olo.end(), std::numeric_limits<T>::max());
-            std::fill(ohi.begin(), ohi.end(), std::numeric_limits<T>::lowest());
-        }
-        for (int t = 0; t < wy.taps; ++t) {
-            const int iy = wy.index[std::size_t(y) * wy.taps + t];
-            const Acc w = wt[std::size_t(y) * wy.taps + t];
-            if (w == 0) continue;
-            const std::size_t slot =
-                iy < 0 ? need.size() : std::size_t(std::lower_bound(need.begin(), need.end(), iy) - need.begin());
-            const T* src = rows.data() + slot * out_row;
-            for (std::size_t i = 0; i < out_row; ++i) out[i] += w * src[i];
-            if (clamp) {
-                const T* l = lo.data() + slot * out_row;
-                const T* h = hi.data() + slot * out_row;
-                for (std::size_t i = 0; i < out_row; ++i) {
-                    olo[i] = std::min(olo[i], l[i]);
-                    ohi[i] = std::max(ohi[i], h[i]);
-                }
-            }
-        }
-        for (std::size_t i = 0; i < out_row; ++i) res[i] = T(out[i]);
-        if (clamp)
-            for (std::size_t i = 0; i < out_row; ++i) res[i] = std::clamp(res[i], olo[i], ohi[i]);
-        job.store(y, res.data());
+        combine_row<T>(wy, y, out_row, clamp, slot, sc.out.data(), sc.res.data(), sc.olo.data(), sc.ohi.data());
+        job.store(y, sc.res.data());
     }
 }
 
@@ -207,7 +212,7 @@ void run(const ResampleJob<T>& job) {
     const Weights wx = resample_weights(job.nw, job.mw, job.kernel, job.wrap.s);
     const Weights wy = resample_weights(job.nh, job.mh, job.kernel, job.wrap.t);
     std::optional<simd::HorizontalTaps> fast;
-    if (std::is_same_v<T, float> && (NC == 3 || NC == 4) && wx.taps > 1 && simd::available()) fast.emplace(wx, job.nw);
+    if (std::is_same_v<T, float>) fast = fast_taps(wx, job.nw, job.nc);
     const std::size_t out_row = std::size_t(job.mw) * job.nc;
     // Blocks of output rows sized so one block's input rows are a few MiB.
     const int block = std::max(1, std::min(64, int((8u << 20) / (sizeof(T) * (out_row + 1) * std::max(1, wy.taps)))));
@@ -235,5 +240,30 @@ void resample(const ResampleJob<T>& job) {
 }
 template void resample<float>(const ResampleJob<float>&);
 template void resample<double>(const ResampleJob<double>&);
+
+template <class T>
+void filter_row_any(const T* in, int nc, const Weights& wx, const simd::HorizontalTaps* fast, int nw, int mw, T* out,
+                    T* lo, T* hi) {
+    switch (nc) {
+        case 1: return filter_row<T, 1>(in, nc, wx, fast, nw, mw, out, lo, hi);
+        case 2: return filter_row<T, 2>(in, nc, wx, fast, nw, mw, out, lo, hi);
+        case 3: return filter_row<T, 3>(in, nc, wx, fast, nw, mw, out, lo, hi);
+        case 4: return filter_row<T, 4>(in, nc, wx, fast, nw, mw, out, lo, hi);
+        default: return filter_row<T, 0>(in, nc, wx, fast, nw, mw, out, lo, hi);
+    }
+}
+template void filter_row_any<float>(const float*, int, const Weights&, const simd::HorizontalTaps*, int, int, float*,
+                                    float*, float*);
+
+void combine_row_f32(const Weights& wy, int y, std::size_t out_row, bool clamp, const RowOf& row, double* acc,
+                     float* res, float* olo, float* ohi) {
+    combine_row<float>(wy, y, out_row, clamp, row, acc, res, olo, ohi);
+}
+
+std::optional<simd::HorizontalTaps> fast_taps(const Weights& wx, int nw, int nc) {
+    std::optional<simd::HorizontalTaps> fast;
+    if ((nc == 3 || nc == 4) && wx.taps > 1 && simd::available()) fast.emplace(wx, nw);
+    return fast;
+}
 
 }  // namespace parvo::detail

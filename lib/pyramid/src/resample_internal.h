@@ -7,6 +7,7 @@
 #include <parvo/detail/simd.h>
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace parvo::detail {
@@ -48,5 +49,20 @@ struct HorizontalTaps {
 // holds nw + 1 pixels (the last black) and one more float of padding.
 void filter_row_f32(const float* in, int nc, const HorizontalTaps& h, int mw, float* out, float* lo, float* hi);
 }  // namespace simd
+
+// Row primitives of the resampler, for the streaming builder (pyramid_stream.cpp), the same
+// code as resample's passes. filter_row_any: one horizontal pass (`in` as filter_row_f32's);
+// fast_taps: the SIMD taps resample uses for float rows of nc channels, or none.
+template <class T>
+void filter_row_any(const T* in, int nc, const Weights& wx, const simd::HorizontalTaps* fast, int nw, int mw, T* out,
+                    T* lo, T* hi);
+extern template void filter_row_any<float>(const float*, int, const Weights&, const simd::HorizontalTaps*, int, int,
+                                           float*, float*, float*);
+std::optional<simd::HorizontalTaps> fast_taps(const Weights& wx, int nw, int nc);
+// Output row y of the vertical pass: row(iy, row, lo, hi) names filtered input row iy's values
+// and range (iy < 0: the black row); acc, res (and olo/ohi when clamping) hold out_row values.
+using RowOf = std::function<void(int, const float*&, const float*&, const float*&)>;
+void combine_row_f32(const Weights& wy, int y, std::size_t out_row, bool clamp, const RowOf& row, double* acc,
+                     float* res, float* olo, float* ohi);
 
 }  // namespace parvo::detail

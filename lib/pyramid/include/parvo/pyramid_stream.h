@@ -1,0 +1,46 @@
+// parvo/pyramid_stream.h — MIP levels built from level 0 streamed in bands of rows, each level's
+// rows handed on as they complete, so no level is held whole (layer: pyramid).
+//
+//   parvo::stream_mip(w, h, nc, opt,
+//       [&](int y0, int n, float* rows) { ...level-0 rows y0 .. y0+n-1, linear premultiplied... },
+//       [&](int level, int y0, int n, const float* rows) { ...encode, tile, write... });
+//
+// The rows are what build_mip filters: float, linear, premultiplied, width × nc values each (the
+// caller decodes sRGB and associates alpha, as load_linear_row). The sink gets every row of levels
+// max(1, finest) .. coarsest in those same float values, bit-identical to build_mip's levels
+// before store_encoded_row (encode them with it to get build_mip's images): the box cascade
+// filters level k+1 from level k's rows through a window of rows, the direct filters every level
+// from level 0's rows, each level keeping only the horizontally filtered rows that its vertical
+// taps still need (a few rows per level; mip_stream_bytes predicts them).
+//
+// Order: a level's rows come in increasing runs; under periodic wrap along t the first rows
+// of a level read its last ones, so they (and, in a cascade, the first rows of every coarser
+// level) arrive after the last. Sink calls are serial, from the calling thread.
+//
+// Pitfalls: options that need the whole image (mip_stream_blocker) are refused; non-finite
+// values and magnitudes above 1e30 (where build_mip accumulates in double) throw an Error at the
+// band that holds them, so a caller keeps its output atomic.
+#pragma once
+#include <parvo/pyramid.h>
+
+#include <cstddef>
+#include <functional>
+#include <string>
+
+namespace parvo {
+
+using MipRowSource = std::function<void(int y0, int n, float* rows)>;
+using MipRowSink = std::function<void(int level, int y0, int n, const float* rows)>;
+
+// What in the options needs the whole image ("" when stream_mip builds them): a repair of
+// non-finite values, highlight compression, sharpening, alpha coverage, lat-long rows.
+std::string mip_stream_blocker(const PyramidOptions& opt);
+
+// Builds levels 1 .. of a w×h image of nc channels; level 0 is read in bands of `band` rows.
+void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSource& source, const MipRowSink& sink,
+                int band = 32);
+
+// The bytes stream_mip holds at most (kept filtered rows of every level, the bands in flight).
+std::size_t mip_stream_bytes(int w, int h, int nc, const PyramidOptions& opt, int band = 32);
+
+}  // namespace parvo
