@@ -7,11 +7,13 @@
 // sRGB; attributes without a TIFF tag are dropped, as OIIO drops them.
 #include "band_pipeline.h"
 #include "io_internal.h"
+#include "io_tiff_stream.h"
 
 #include <fmt/format.h>
 #include <libdeflate.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 #include <tiffio.h>
 
@@ -24,6 +26,7 @@
 #include <cstdarg>
 #include <cstring>
 #include <memory>
+#include <optional>
 
 namespace parvo::detail {
 
@@ -108,17 +111,16 @@ bool floating(DataType t) { return t == DataType::half || t == DataType::float32
 // Half asked for (-d half) is stored as half: 16-bit IEEE floats, what OIIO writes when asked
 // with "tiff:half", half the bytes of float. A type only inherited from the source widens to
 // float, as OIIO's writer and maketx do by default.
-DataType file_type(const Image& lv, const TiledOptions& o) {
+DataType file_type(const ImageSpec& s, const TiledOptions& o) {
     if (o.type) return *o.type;
-    const DataType t = lv.spec().original_type;
+    const DataType t = s.original_type;
     return t == DataType::half ? DataType::float32 : t;
 }
 
-void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, const TiledOptions& o,
+void set_tags(TiffFile& f, const ImageSpec& s, DataType type, const Codec& codec, const TiledOptions& o,
               const std::map<std::string, std::string>& attrs, bool windows) {
     TIFF* t = f.tif;
-    const ImageSpec& s = lv.spec();
-    const int w = lv.width(), h = lv.height(), nc = lv.channels();
+    const int w = s.width, h = s.height, nc = s.channels;
     TIFFSetField(t, TIFFTAG_IMAGEWIDTH, uint32_t(w));
     TIFFSetField(t, TIFFTAG_IMAGELENGTH, uint32_t(h));
     if (windows) {  // level 0: TIFF has no full-window origin, so the full size grows to cover it
@@ -444,15 +446,15 @@ void write_tiff_levels(const std::string& file, const std::string& shown, const 
     // Classic TIFF offsets are 32-bit: BigTIFF when the uncompressed pixels come near 4 GiB
     // (OIIO decides by level 0 alone, and a long chain past 4 GiB then fails).
     std::size_t total = 0;
-    for (const Image* lv : levels) total += std::size_t(lv->width()) * lv->height() * lv->channels() * type_size(file_type(*lv, o));
+    for (const Image* lv : levels) total += std::size_t(lv->width()) * lv->height() * lv->channels() * type_size(file_type(lv->spec(), o));
     TiffFile f;
     f.shown = shown;
-    open_tiff(f, file, total > (4000ull << 20));
+    open_tiff(f, file, tiff_big(total));
     Buffers bufs(codec.zip_level);
     for (std::size_t i = 0; i < levels.size(); ++i) {
         const Image& lv = *levels[i];
-        const DataType type = file_type(lv, o);
-        set_tags(f, lv, type, codec, o, attrs, i == 0 && first_is_level0);
+        const DataType type = file_type(lv.spec(), o);
+        set_tags(f, lv.spec(), type, codec, o, attrs, i == 0 && first_is_level0);
         // The directory goes before the pixels, as OIIO's writer puts it: a file cut short then
         // loses pixels, which every reader notices, not the tail of a tag it may shrug off.
         f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(f.tif); });
@@ -480,6 +482,70 @@ bool write_tiff(const std::string& file, const std::string& shown, const Image& 
     return true;
 }
 
+
+// TiffLevels: the steps of write_tiff_levels, one call each, for the streamed MIP writer.
+struct TiffLevels::Impl {
+    TiffFile f;
+    Codec codec;
+    TiledOptions o;
+    std::optional<TileCoder> k;
+    Buffers bufs;
+    Impl(const TiledOptions& opt) : codec(tiff_codec(opt.compression)), o(opt), bufs(codec.zip_level) {}
+};
+
+TiffLevels::TiffLevels(const std::string& file, const std::string& shown, const TiledOptions& o, bool big)
+    : impl_(std::make_unique<Impl>(o)) {
+    if (o.tile < 16 || o.tile % 16 != 0 || o.height() % 16 != 0)
+        throw UsageError(fmt::format("{}: TIFF tiles are multiples of 16 pixels a side, not {}x{}", shown, o.tile, o.height()));
+    if (impl_->codec.compression == COMPRESSION_LZW) throw UsageError(shown + ": LZW tiles are coded by libtiff in order");
+    impl_->f.shown = shown;
+    open_tiff(impl_->f, file, big);
+}
+TiffLevels::~TiffLevels() = default;
+
+DataType TiffLevels::type_of(const ImageSpec& s, const TiledOptions& o) { return file_type(s, o); }
+
+void TiffLevels::begin(const ImageSpec& s, DataType storage, const Attributes& attrs, bool windows) {
+    Impl& m = *impl_;
+    const DataType type = file_type(s, m.o);
+    set_tags(m.f, s, type, m.codec, m.o, attrs, windows);
+    m.f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(m.f.tif); });
+    m.k = TileCoder{m.o.tile, s.channels, type_size(type), type, m.codec, storage, m.o.height()};
+}
+
+void TiffLevels::encode_row(const Image& band, Band& out) {
+    Impl& m = *impl_;
+    const int ntx = (band.width() + m.k->T - 1) / m.k->T;
+    const bool zip = m.codec.compression == COMPRESSION_ADOBE_DEFLATE;
+    std::vector<Bytes> tiles(static_cast<std::size_t>(ntx));
+    Bytes converted;
+    std::size_t stride = 0;
+    const unsigned char* rows = band_rows(*m.k, band, 0, band.height(), converted, stride);
+    tbb::parallel_for(0, ntx, [&](int tx) {
+        Buffers::Scratch& s = m.bufs.scratch.local();
+        encode_tile(*m.k, band, rows, stride, tx, 0, zip ? &m.bufs.deflaters.local() : nullptr, s.tile, s.tmp,
+                    tiles[std::size_t(tx)]);
+    });
+    for (const Bytes& t : tiles) {
+        out.data.insert(out.data.end(), t.begin(), t.end());
+        out.ends.push_back(out.data.size());
+    }
+}
+
+void TiffLevels::write_tile(uint32_t index, unsigned char* data, std::size_t n) {
+    impl_->f.run("cannot write a tile", [&] { return TIFFWriteRawTile(impl_->f.tif, index, data, tmsize_t(n)) >= 0; });
+}
+
+void TiffLevels::end_level() {
+    impl_->f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(impl_->f.tif); });
+}
+
+void TiffLevels::finish(const Attributes& attrs) {
+    write_exif(impl_->f, attrs);
+    close_tiff(impl_->f);
+}
+
+bool tiff_big(std::size_t file_bytes) { return file_bytes > (4000ull << 20); }
 }  // namespace parvo::detail
 
 namespace parvo {

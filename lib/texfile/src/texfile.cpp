@@ -305,3 +305,11 @@ Pyramid read_pyramid(const std::string& path, const ReadOptions& ro) {
 }
 
 }  // namespace parvo
+
+namespace parvo::detail {
+
+// For the streamed writer (texfile_stream.cpp): what write_mip_file gives parvo's TIFF writer.
+Attributes tiff_mip_attributes(const Pyramid& p) { return tiff_attributes(mip_attributes(p), p); }
+TiledOptions tiled_options(const TextureWriteOptions& o) { return tiled(o); }
+
+}  // namespace parvo::detail

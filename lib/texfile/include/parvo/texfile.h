@@ -18,6 +18,8 @@
 #include <parvo/io.h>
 #include <parvo/pyramid.h>
 
+#include <functional>
+
 namespace parvo {
 
 enum class Layout { mip, rip, williams, levels };
@@ -41,6 +43,19 @@ struct TextureWriteOptions {
 
 void write_pyramid(const std::string& path, const Pyramid& p, const TextureWriteOptions& o = {});
 void write_rip(const std::string& path, const RipMap& r, const TextureWriteOptions& o = {});
+
+// A MIP .tx/.tif built and written in bands (stream_mip, TiledMipStream): the bytes that
+// write_pyramid writes for build_mip's levels of the same image and options, holding a few tile
+// rows per level. `rows(y0, band)` fills band.height() rows of level 0 from y0, as stored (`spec`,
+// `storage`: the source's); `file_wrap` is recorded. mip_file_stream_blocker says what of the
+// path and options is not streamed ("" when all is); mip_file_stream_bytes is the memory it holds.
+using StoredRows = std::function<void(int y0, Image& band)>;
+std::string mip_file_stream_blocker(const std::string& path, const ImageSpec& spec, const PyramidOptions& po,
+                                    const TextureWriteOptions& o);
+void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType storage, const StoredRows& rows,
+                     const PyramidOptions& po, const Wrap& file_wrap, const TextureWriteOptions& o);
+std::size_t mip_file_stream_bytes(const ImageSpec& spec, DataType storage, const PyramidOptions& po,
+                                  const TextureWriteOptions& o);
 
 // Reads a MIP file (levels of subimage 0), a Williams image (by its metadata), a RIP EXR's
 // diagonal, or a plain image (one level). Levels keep the file's storage type.

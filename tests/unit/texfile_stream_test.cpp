@@ -1,0 +1,85 @@
+#include <parvo/pyramid_stream.h>
+#include <parvo/texfile.h>
+
+#include "craft.h"
+#include "test_util.h"
+
+#include <catch2/catch.hpp>
+
+#include <random>
+
+using namespace parvo;
+
+namespace {
+
+Image source(int w, int h, int nc, DataType t, unsigned seed) {
+    Image img(w, h, nc, DataType::float32);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < nc; ++c) img.set(x, y, c, (x / 7 + y / 5) % 3 * 0.3f + 0.1f * u(rng));
+    if (nc == 4) img.spec().alpha_channel = 3;
+    img.spec().metadata["oiio:AverageColor"] = "0.5,0.5,0.5";
+    img.spec().metadata["Software"] = "parvo test";
+    Image out = t == DataType::float32 ? img : img.converted(t);
+    out.spec().original_type = t;
+    return out;
+}
+
+// The file write_pyramid writes for build_mip's levels, and the one stream_mip_file writes.
+void same_file(const Image& src, const PyramidOptions& po, const TextureWriteOptions& o, const std::string& name) {
+    const auto dir = test::temp_dir("texfile_stream");
+    const std::string a = (dir / (name + "_memory.tx")).string(), b = (dir / (name + "_stream.tx")).string();
+    write_pyramid(a, build_mip(src, po), o);
+    REQUIRE(mip_file_stream_blocker(b, src.spec(), po, o).empty());
+    stream_mip_file(
+        b, src.spec(), src.storage(),
+        [&](int y0, Image& band) {
+            std::memcpy(band.raw(), src.row<unsigned char>(y0), band.bytes());
+        },
+        po, po.wrap, o);
+    const std::string x = test::slurp(a), y = test::slurp(b);
+    CHECK(x.size() > 500);
+    CHECK(x.size() == y.size());
+    CHECK(x == y);
+}
+
+}  // namespace
+
+TEST_CASE("stream_mip_file writes write_pyramid's bytes", "[texfile][stream]") {
+    PyramidOptions po;
+    TextureWriteOptions o;
+    po.storage = DataType::uint8;
+    same_file(source(300, 200, 3, DataType::uint8, 1), po, o, "box");
+    Image srgb = source(129, 77, 4, DataType::uint8, 2);
+    srgb.spec().colorspace = ColorSpace::srgb;
+    po.filter = Filter::lanczos3;
+    po.wrap = {WrapMode::periodic, WrapMode::periodic};
+    o.tile = 32, o.tile_h = 16;
+    same_file(srgb, po, o, "lanczos_periodic");
+    po.storage = DataType::float32;  // a half source in a float TIFF: level 0 widened tile by tile
+    po.keep_level0 = true;
+    po.wrap = {WrapMode::mirror, WrapMode::black};
+    po.rounding = Rounding::up;
+    o.compression = "none";
+    same_file(source(70, 90, 1, DataType::half, 3), po, o, "half");
+    po = {};
+    po.storage = DataType::uint16;  // -d uint16 from float
+    o = {};
+    o.type = DataType::uint16;
+    same_file(source(65, 33, 2, DataType::float32, 4), po, o, "uint16");
+}
+
+TEST_CASE("stream_mip_file refuses what it does not stream", "[texfile][stream]") {
+    const Image src = source(16, 16, 3, DataType::uint8, 5);
+    PyramidOptions po;
+    TextureWriteOptions o;
+    CHECK(mip_file_stream_blocker("a.exr", src.spec(), po, o) == "an output other than a .tx/.tif file");
+    o.compression = "lzw";
+    CHECK(mip_file_stream_blocker("a.tx", src.spec(), po, o) == "LZW compression");
+    o.compression = "";
+    po.highlight_compress = true;
+    CHECK(mip_file_stream_blocker("a.tx", src.spec(), po, o) == "highlight compression");
+    CHECK(mip_file_stream_bytes(src.spec(), DataType::uint8, PyramidOptions{}, o) > 0);
+}
