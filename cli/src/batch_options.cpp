@@ -32,7 +32,7 @@ void add_file_options(CLI::App& app, Files& f, const std::string& input_desc, co
 bool changes_no_output(const std::string& option) {
     static const std::set<std::string> names = {"--output",  "--threads", "--quiet",   "--verbose", "--report",
                                                 "--max-memory", "--update", "--compare", "--help",    "--version",
-                                                "--cache",   "--cache-max",
+                                                "--cache",   "--cache-max", "--streaming",
                                                 // parvo-maketx's spellings (maketx's command line)
                                                 "-o", "-u", "-v", "--runstats"};
     return names.count(option) > 0;

@@ -1,5 +1,6 @@
 // mkmip's options (and parvo-maketx's, which fills the same MkmipFront).
 #include <parvo_cli/mkmip_options.h>
+#include <parvo_cli/streaming_options.h>
 #include <parvo/batch_tools.h>
 #include <parvo_cli/cache_options.h>
 #include <parvo_cli/parse.h>
@@ -145,6 +146,7 @@ void add_mkmip_options(CLI::App& app, Common& c, MkmipFront& f) {
     add_source_options(app, f);
     add_format(app, f.o.write.format, "exr");
     add_max_memory(app, c, "inputs");
+    add_streaming(app, f.o.streaming);
     add_threads(app, c);
     add_cache(app, c);
     add_report(app, c, "per-level sizes, times and error against a double-precision direct reference");

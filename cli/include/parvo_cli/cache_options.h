@@ -5,7 +5,7 @@
 //
 // The key (make_build_key, XXH3-128) covers the tool, parvo's version, the checksum of the
 // tool's executable, every option given but those that change no output bit
-// (changes_no_output: -o, -j, -q, -v, --report, --max-memory, -u, --compare, --cache,
+// (changes_no_output: -o, -j, -q, -v, --report, --max-memory, --streaming, -u, --compare, --cache,
 // --cache-max; parvo-maketx's -o, -u, -v, --runstats), each option or positional value that
 // names a file replaced by the checksum of its bytes (so the same input under another path
 // hits), the declared inputs' bytes (UDIM tiles), the outputs' extensions and the file $OCIO

@@ -4,6 +4,7 @@
 
 #include <cctype>
 
+#include <parvo/batch_tools.h>
 #include <parvo/build_key.h>
 #include <parvo/color.h>
 
@@ -100,27 +101,36 @@ Json rip_levels_json(const RipMap& r, const Image& source, const PyramidOptions&
 
 }  // namespace
 
-namespace {
-
-Json input_json(const std::string& input, const Image& src) {
+Json input_json(const std::string& input, const ImageSpec& spec) {
     return {{"path", input},
-            {"width", src.width()},
-            {"height", src.height()},
-            {"channels", src.channels()},
-            {"type", to_string(src.spec().original_type)},
-            {"colorspace", to_string(src.spec().colorspace)}};
+            {"width", spec.width},
+            {"height", spec.height},
+            {"channels", spec.channels},
+            {"type", to_string(spec.original_type)},
+            {"colorspace", to_string(spec.colorspace)}};
 }
 
 // The pyramid options as built: level storage from the output, level 0 kept where it can be.
-PyramidOptions level_options(const Image& src, const std::string& output, const MakeTextureOptions& o) {
+PyramidOptions level_options(DataType source, const std::string& output, const MakeTextureOptions& o) {
     PyramidOptions po = o.pyramid;
-    if (!po.storage) po.storage = level_storage(src.storage(), output, o.write);
+    if (!po.storage) po.storage = level_storage(source, output, o.write);
     // A half source in a float TIFF: the TIFF writer widens level 0 tile by tile, to the same
     // values, without a full-size float copy (201 MiB for 4096² RGB).
-    po.keep_level0 = o.write.layout == Layout::mip && src.storage() == DataType::half &&
+    po.keep_level0 = o.write.layout == Layout::mip && source == DataType::half &&
                      po.storage == DataType::float32 && file_extension(output) != "exr" && output != "-";
     return po;
 }
+
+Json settings_json(const PyramidOptions& po, const MakeTextureOptions& o) {
+    Json j = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
+              {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
+              {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)},
+              {"highlight_compression", po.highlight_compress}, {"sharpen", std::stod(fmt::format("{:g}", po.sharpen))}};
+    if (o.file_wrap) j["file_wrap"] = to_string(*o.file_wrap);
+    return j;
+}
+
+namespace {
 
 // A lat-long map's pyramid (po.solid_angle_rows: each texel the solid-angle mean of what it
 // covers). With OpenEXR's border-sampled edges, the levels stay float until the border is set,
@@ -339,6 +349,7 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     if (o.prman && o.write.layout != Layout::mip) throw UsageError("PRMan's textures are MIP files (no other layout)");
     refuse_overwriting_input({input}, output);
     if (o.normal_map && o.write.layout == Layout::rip) throw UsageError("a normal map makes MIP pyramids, not RIP maps");
+    if (auto streamed = run_mkmip_streamed(input, output, o)) return std::move(*streamed);
     Json rep;
     Stopwatch total, sw;
     if (o.normal_map && o.pyramid.sharpen > 0)
@@ -353,7 +364,8 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     src.spec().metadata.erase("parvo:colorspace");  // the input's own name is not the output's
     erase_build_key(src.spec());  // the input's record is not the output's
     const double read_s = sw.seconds();
-    rep["input"] = input_json(input, src);
+    rep["input"] = input_json(input, src.spec());
+    const std::size_t working_set = predict_mkmip(src.spec(), output, o);
     JobResult res;
     if (o.bumpslopes) src = bump_slopes(input, src, o.bump, res, rep);
     sw.reset();
@@ -361,12 +373,8 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     rep["source"]["seconds"] = sw.seconds();
     if (o.latlong) check_latlong(input, src);
     if (o.latlong_border) latlong_border(src);  // after the fingerprint, as maketx
-    PyramidOptions po = level_options(src, output, o);
-    rep["settings"] = {{"filter", to_string(po.filter)},  {"rounding", to_string(po.rounding)},
-                       {"wrap", to_string(po.wrap)},      {"construction", cascades(po) ? "cascade" : "direct"},
-                       {"layout", to_string(o.write.layout)}, {"fixnan", to_string(po.fix_nan)},
-                       {"highlight_compression", po.highlight_compress}, {"sharpen", std::stod(fmt::format("{:g}", po.sharpen))}};
-    if (o.file_wrap) rep["settings"]["file_wrap"] = to_string(*o.file_wrap);
+    PyramidOptions po = level_options(src.storage(), output, o);
+    rep["settings"] = settings_json(po, o);
     DataType stored = *po.storage;
     if (o.prman) prman_tiles(o.write, stored, output);  // by the type asked for, as maketx
     if (o.color && !o.color.data() && !o.write.type && is_integer(stored) &&
@@ -386,6 +394,8 @@ JobResult run_mkmip(const std::string& input, const std::string& output, const M
     rep["seconds"] = {{"read", read_s}, {"build", t.build_s}, {"write", t.write_s}, {"total", total.seconds()}};
     if (po.sharpen > 0) rep["seconds"]["sharpen"] = t.sharpen_s;
     rep["peak_mib"] = peak_memory_mib();
+    rep["streamed"] = false;
+    rep["working_set_bytes"] = working_set;
     res.report = std::move(rep);
     return res;
 }

@@ -1,12 +1,41 @@
 // What mkmip's sources share inside jobs (mkmip.cpp, mkmip_shape.cpp, mkmip_latlong.cpp).
 #pragma once
 #include <parvo/image.h>
+#include <parvo/mkmip.h>
 
+#include <memory>
+#include <optional>
 #include <vector>
 
 namespace parvo {
 
 // maketx's border-sampled lat-long edges: pole rows one value each, first and last columns equal.
 void latlong_border(Image& level);
+
+// prepare_source for a source read in bands (mkmip_shape.cpp): band() for each band of 256 rows in
+// order (last_of_one: the image is that one band), then finish() stamps the spec as
+// prepare_source stamps the image and returns the report's "source" object. The options must
+// not reshape the source (detections, channels, names) nor repair it.
+class SourceScan {
+public:
+    explicit SourceScan(int channels);
+    ~SourceScan();
+    void band(const Image& rows, bool fingerprint, bool last_of_one);
+    Json finish(ImageSpec& spec, const MakeTextureOptions& o);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// mkmip.cpp's pieces that the streamed path shares.
+Json input_json(const std::string& input, const ImageSpec& spec);
+PyramidOptions level_options(DataType source, const std::string& output, const MakeTextureOptions& o);
+Json settings_json(const PyramidOptions& po, const MakeTextureOptions& o);
+
+// mkmip streamed (mkmip_stream.cpp): the job's result when the options and the memory cap choose
+// the streamed path, nothing when the in-memory path is to run.
+std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std::string& output,
+                                            const MakeTextureOptions& o);
 
 }  // namespace parvo

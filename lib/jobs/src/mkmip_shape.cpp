@@ -2,6 +2,8 @@
 // channel count and names) and the hints it records (average and constant colour, fingerprint).
 #include <parvo/mkmip.h>
 
+#include "mkmip_internal.h"
+
 #include <parvo/stopwatch.h>
 
 #include <fmt/format.h>
@@ -122,8 +124,7 @@ Image first_channels(const Image& img, int n) {
     return out;
 }
 
-bool whole_window(const Image& img) {
-    const ImageSpec& s = img.spec();
+bool whole_window(const ImageSpec& s) {
     return (s.data_window.width == 0 || (s.data_window.x == 0 && s.data_window.y == 0)) &&
            (s.display_window.width == 0 || s.display_window == s.data_window || s.data_window.width == 0);
 }
@@ -146,7 +147,7 @@ Json shape_source(Image& src, const ShapeOptions& o, int tile_w, int tile_h, std
     average = st.mean();
     Json j = {{"constant", false}, {"opaque", false}, {"monochrome", false}};
     constant.clear();
-    if (st.min == st.max && whole_window(src)) {
+    if (st.min == st.max && whole_window(src.spec())) {
         constant = st.min;
         j["constant"] = true;
         if (o.constant && (src.width() > tile_w || src.height() > tile_h)) {
@@ -194,25 +195,17 @@ std::string fingerprint_words(const MakeTextureOptions& o) {
 
 }  // namespace
 
-Json prepare_source(Image& src, const MakeTextureOptions& o) {
-    std::vector<double> average, constant;
-    Json j = shape_source(src, o.shape, o.write.tile, o.write.tile_h > 0 ? o.write.tile_h : o.write.tile, average, constant);
-    auto& md = src.spec().metadata;
+namespace {
+
+// The hints and words prepare_source writes into the metadata (the shaped source's).
+void stamp_source(ImageSpec& spec, const std::vector<double>& average, const std::vector<double>& constant,
+                  const std::string& sha1, const MakeTextureOptions& o) {
+    auto& md = spec.metadata;
     for (const char* k : {"oiio:SHA-1", "oiio:ConstantColor", "oiio:AverageColor", "SHA-1", "ConstantColor", "AverageColor"})
         md.erase(k);  // the source's hints describe other pixels
     md["oiio:AverageColor"] = join(average);
     if (!constant.empty()) md["oiio:ConstantColor"] = join(constant);
-    if (o.pyramid.fix_nan != FixNan::none) {  // maketx repairs before the fingerprint (its stats skip them)
-        std::size_t fixed = 0;
-        Image repaired = repair_nonfinite(src, o.pyramid.fix_nan, fixed);
-        if (fixed) src = std::move(repaired);
-    }
-    if (o.fingerprint) {
-        Stopwatch sw;
-        md["oiio:SHA-1"] = pixel_fingerprint(src, fingerprint_words(o));
-        j["fingerprint_seconds"] = sw.seconds();
-        j["fingerprint"] = md["oiio:SHA-1"];
-    }
+    if (!sha1.empty()) md["oiio:SHA-1"] = sha1;
     // OIIO trusts the hints only in files whose Software names OpenImageIO or maketx.
     md["Software"] = o.software.empty() ? std::string("maketx-compatible parvo ") + version_string() : o.software;
     md["textureformat"] = o.latlong ? "LatLong Environment" : "Plain Texture";
@@ -222,6 +215,65 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
     if (o.prman) md["planarconfig"] = "separate";  // texfile: TIFF through OIIO's writer; OpenEXR ignores it
     if (o.latlong_border) md["oiio:sampleborder"] = "1", md["oiio:updirection"] = "y";
     for (const auto& [k, v] : o.attributes) md[k] = v;
+}
+
+}  // namespace
+
+Json prepare_source(Image& src, const MakeTextureOptions& o) {
+    std::vector<double> average, constant;
+    Json j = shape_source(src, o.shape, o.write.tile, o.write.tile_h > 0 ? o.write.tile_h : o.write.tile, average, constant);
+    if (o.pyramid.fix_nan != FixNan::none) {  // maketx repairs before the fingerprint (its stats skip them)
+        std::size_t fixed = 0;
+        Image repaired = repair_nonfinite(src, o.pyramid.fix_nan, fixed);
+        if (fixed) src = std::move(repaired);
+    }
+    std::string sha1;
+    if (o.fingerprint) {
+        Stopwatch sw;
+        sha1 = pixel_fingerprint(src, fingerprint_words(o));
+        j["fingerprint_seconds"] = sw.seconds();
+        j["fingerprint"] = sha1;
+    }
+    stamp_source(src.spec(), average, constant, sha1, o);
+    return j;
+}
+
+// prepare_source over bands of rows, for a source the options do not reshape (no detection,
+// channel count or names, repair): the same stats, in the same per-row sums, and the fingerprint
+// of blocks of 256 rows (pixel_fingerprint's).
+struct SourceScan::Impl {
+    Stats st;
+    std::vector<std::string> blocks;
+    Image whole;  // a source of at most one block: fingerprinted whole
+    double fingerprint_s = 0;
+};
+
+SourceScan::SourceScan(int channels) : impl_(std::make_unique<Impl>()) { impl_->st = Stats(channels); }
+SourceScan::~SourceScan() = default;
+
+void SourceScan::band(const Image& rows, bool fingerprint, bool last_of_one) {
+    impl_->st.join(pixel_stats(rows));
+    if (!fingerprint) return;
+    Stopwatch sw;
+    if (last_of_one) impl_->whole = rows;
+    else impl_->blocks.push_back(pixel_fingerprint(rows, ""));
+    impl_->fingerprint_s += sw.seconds();
+}
+
+Json SourceScan::finish(ImageSpec& spec, const MakeTextureOptions& o) {
+    Impl& m = *impl_;
+    const std::vector<double> constant = m.st.min == m.st.max && whole_window(spec) ? m.st.min : std::vector<double>{};
+    Json j = {{"constant", !constant.empty()}, {"opaque", false}, {"monochrome", false},
+              {"channels", spec.channels}, {"channel_names", spec.channel_names}};
+    std::string sha1;
+    if (o.fingerprint) {
+        Stopwatch sw;
+        sha1 = m.whole.empty() ? fingerprint_of_blocks(m.blocks, fingerprint_words(o))
+                               : pixel_fingerprint(m.whole, fingerprint_words(o));
+        j["fingerprint_seconds"] = m.fingerprint_s + sw.seconds();
+        j["fingerprint"] = sha1;
+    }
+    stamp_source(spec, m.st.mean(), constant, sha1, o);
     return j;
 }
 

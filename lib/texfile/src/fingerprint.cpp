@@ -96,4 +96,11 @@ std::string pixel_fingerprint(const Image& top, const std::string& extra) {
     return sha.hex();
 }
 
+std::string fingerprint_of_blocks(const std::vector<std::string>& digests, const std::string& extra) {
+    Sha1 sha;
+    for (const std::string& d : digests) sha.update(d.data(), d.size());
+    sha.update(extra.data(), extra.size());
+    return sha.hex();
+}
+
 }  // namespace parvo

@@ -26,6 +26,7 @@
 #include <parvo/normal.h>
 #include <parvo/ocio.h>
 #include <parvo/pyramid.h>
+#include <parvo/streaming.h>
 #include <parvo/texfile.h>
 
 #include <array>
@@ -89,6 +90,10 @@ struct MakeTextureOptions {
     // --prman-metadata: PRMan's older libtiff is confused by one).
     bool prman_metadata = false;
     std::string build_key;  // recorded in the output (parvo/build_key.h); "" records none
+    // Streamed in bands (parvo/streaming.h): a MIP .tx/.tif of the plain options (filters, wrap,
+    // rounding, type, compression, tiles, sRGB or linear, fingerprint) read twice in bands (the
+    // hints, then the levels) and written as tile rows complete; the rest needs the whole image.
+    Streaming streaming = Streaming::auto_;
 };
 
 // Applies o.shape to `src` and sets its hints, Software and attributes in its metadata (the

@@ -67,6 +67,8 @@ RipMap read_rip(const std::string& path, const ReadOptions& ro = {});
 // rows whose hex digests are hashed again, then `extra` (maketx: the filter name and a space).
 // Equal to maketx's for the same top level and extra.
 std::string pixel_fingerprint(const Image& top, const std::string& extra);
+// The same of an image taller than one block from its blocks' pixel_fingerprint(block, ""), in order.
+std::string fingerprint_of_blocks(const std::vector<std::string>& digests, const std::string& extra);
 
 // Williams layout in memory (exposed for tests): pack the first 3 channels of every level.
 Image williams_pack(const Pyramid& p);

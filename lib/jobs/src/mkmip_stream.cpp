@@ -1,0 +1,125 @@
+// mkmip streamed: the input read twice in bands (RowReader): first for the hints the file's
+// directories carry before any pixel (average and constant colour, fingerprint), then for the
+// levels, built by stream_mip and written by stream_mip_file as their tile rows complete.
+#include "mkmip_internal.h"
+
+#include <parvo/batch_tools.h>
+#include <parvo/build_key.h>
+#include <parvo/pyramid_stream.h>
+#include <parvo/report.h>
+#include <parvo/stopwatch.h>
+#include <parvo/stream.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdint>
+
+namespace parvo {
+
+namespace {
+
+// What of the job needs the whole image ("" when nothing does), in the words of the feature.
+std::string job_blocker(const std::string& input, const MakeTextureOptions& o) {
+    if (input == "-") return "standard input (read twice when streamed)";
+    if (o.write.layout != Layout::mip) return std::string("the ") + std::string(to_string(o.write.layout)) + " layout";
+    if (o.normal_map) return "a normal map";
+    if (o.bumpslopes) return "bump slopes";
+    if (o.latlong) return "a lat-long map";
+    if (o.color) return "a colour conversion through a config";
+    if (o.shape.constant || o.shape.opaque || o.shape.monochrome) return "constant, opaque or monochrome detection";
+    if (o.shape.channels > 0 || !o.shape.names.empty()) return "a channel count or names";
+    if (o.region) return "a region";
+    if (o.full_size) return "a place in a larger chain";
+    if (o.prman || o.prman_metadata) return "PRMan's layout";
+    if (!o.compare_with.empty()) return "a comparison with another pyramid";
+    return "";
+}
+
+Image band_of(const ImageSpec& spec, DataType storage, int n) {
+    ImageSpec s = spec;
+    s.height = n;
+    return Image(s, storage, Uninitialized{});
+}
+
+// The first pass: the hints, stamped into `spec` as prepare_source stamps the image.
+Json scan_source(const std::string& input, const ReadOptions& ro, const MakeTextureOptions& o, ImageSpec& spec) {
+    constexpr int kBlock = 256;  // pixel_fingerprint's block
+    auto in = RowReader::open(input, ro);
+    const int h = in->spec().height;
+    SourceScan scan(in->spec().channels);
+    while (in->next_row() < h) {
+        Image band = band_of(in->spec(), in->storage(), std::min(kBlock, h - in->next_row()));
+        in->read(band.height(), band.raw());
+        scan.band(band, o.fingerprint, h <= kBlock);
+    }
+    return scan.finish(spec, o);
+}
+
+}  // namespace
+
+std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std::string& output,
+                                            const MakeTextureOptions& o) {
+    if (o.streaming == Streaming::off) return {};
+    const bool on = o.streaming == Streaming::on;
+    auto refuse = [&](const std::string& why) -> std::optional<JobResult> {
+        if (on) throw UsageError(input + ": " + why + " needs the whole image, which streaming does not hold");
+        return {};
+    };
+    if (const std::string b = job_blocker(input, o); !b.empty()) return refuse(b);
+    ReadOptions ro = o.read;
+    ro.max_memory = SIZE_MAX;  // the readers hold bands: the streamed working set is checked below
+    ImageSpec spec = probe_image(input, ro).spec;
+    const DataType storage = o.read.keep_storage ? spec.original_type : DataType::float32;
+    PyramidOptions po = level_options(storage, output, o);
+    ImageSpec hinted = spec;
+    hinted.metadata["oiio:AverageColor"] = "";  // what the first pass adds
+    if (const std::string b = mip_file_stream_blocker(output, hinted, po, o.write); !b.empty()) return refuse(b);
+    const std::size_t memory = predict_mkmip(spec, output, o);
+    const std::size_t cap = o.read.max_memory;
+    if (!on && memory <= cap) return {};
+    Stopwatch total, sw;
+    auto in = RowReader::open(input, ro);
+    po = level_options(in->storage(), output, o);  // the type rows come in, as read_image keeps it
+    // pass 2's reader and pipeline; pass 1's band of 256 rows (and its reader, as big as pass 2's)
+    const std::size_t streamed = 2 * in->working_bytes() + mip_file_stream_bytes(spec, in->storage(), po, o.write) +
+                                 std::size_t(std::min(256, spec.height)) * in->row_bytes();
+    require_memory(input, double(streamed), cap, "streaming");
+    Json rep;
+    rep["input"] = input_json(input, spec);
+    spec.metadata.erase("parvo:colorspace");  // as the in-memory path: the input's records are not the output's
+    erase_build_key(spec);
+    rep["source"] = scan_source(input, ro, o, spec);
+    rep["source"]["seconds"] = sw.seconds();
+    const double read_s = sw.seconds();
+    rep["settings"] = settings_json(po, o);
+    stamp_build_key(spec, o.build_key, output);
+    sw.reset();
+    try {
+        stream_mip_file(output, spec, in->storage(),
+                        [&](int, Image& band) { in->read(band.height(), band.raw()); },
+                        po, o.file_wrap ? *o.file_wrap : po.wrap, o.write);
+    } catch (const UsageError&) {
+        throw;
+    } catch (const Error& e) {
+        throw Error(input, e);
+    }
+    const double build_s = sw.seconds();
+    Json levels = Json::array();
+    const auto sizes = mip_sizes(spec.width, spec.height, po.rounding);
+    const int last = po.coarsest < 0 ? int(sizes.size()) - 1 : std::min(po.coarsest, int(sizes.size()) - 1);
+    for (int k = 0; k <= last; ++k)
+        levels.push_back({{"level", k}, {"width", sizes[std::size_t(k)].first}, {"height", sizes[std::size_t(k)].second},
+                          {"seconds", 0.0}});
+    rep["levels"] = levels;
+    rep["output"] = output;
+    rep["seconds"] = {{"read", read_s}, {"build", build_s}, {"write", 0.0}, {"total", total.seconds()}};
+    rep["peak_mib"] = peak_memory_mib();
+    rep["streamed"] = true;
+    rep["working_set_bytes"] = streamed;
+    JobResult res;
+    res.report = std::move(rep);
+    return res;
+}
+
+}  // namespace parvo

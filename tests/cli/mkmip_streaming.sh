@@ -1,0 +1,68 @@
+# mkmip --streaming: the streamed path writes the in-memory path's bytes for the options it
+# takes, --max-memory chooses it on a small file, and what needs the whole image is refused.
+. "$(dirname "$0")/../lib/common.sh"
+
+oiiotool --pattern checker:width=8:height=8 517x300 3 -d uint8 --addc 0.1 -o "$T/rgb.png"
+oiiotool --pattern fill:topleft=0,0,0,1:topright=1,0,0,0.5:bottomleft=0,1,0,0:bottomright=0,0,1,1 301x77 4 \
+  -d uint8 -o "$T/rgba.png"
+oiiotool --pattern noise:type=uniform:min=0:max=4 190x260 3 -d half -o "$T/hdr.exr"
+oiiotool --pattern noise:type=uniform 333x129 1 -d float -tile 64 64 -o "$T/grey.tif"
+
+# Same bytes, streamed and in memory: filters, wraps, rounding, types, compression, tiles, colour.
+while IFS='|' read -r name input args; do
+  [ -z "$name" ] && continue
+  expect_status 0 mkmip "$T/$input" -o "$T/$name.mem.tx" --streaming off $args
+  expect_status 0 mkmip "$T/$input" -o "$T/$name.str.tx" --streaming on --report "$T/$name.json" $args
+  cmp -s "$T/$name.mem.tx" "$T/$name.str.tx" && ok || fail "$name: streamed bytes differ"
+  python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['streamed'] is True and r['working_set_bytes'] > 0" \
+    "$T/$name.json" && ok || fail "$name: report lacks streamed/working_set_bytes"
+done <<'CASES'
+box|rgb.png|
+lanczos|rgb.png|--filter lanczos3 --wrap periodic
+mitchell|rgba.png|--filter mitchell --wrap mirror,black --round up --tile 32x16
+srgb|rgba.png|--colorspace srgb --filter kaiser
+float|rgb.png|-d float --compression none
+half|hdr.exr|--filter gaussian --coarsest 3
+halfd|hdr.exr|-d half --filter triangle --compression zip:6
+grey|grey.tif|--filter bspline --wrap clamp,periodic -d uint16
+CASES
+
+# --max-memory between the streamed and the in-memory working set (as the reports predict them):
+# streamed, same bytes; by default a small file stays in memory.
+oiiotool --pattern checker:width=16:height=16 512x3000 3 -d uint8 -o "$T/tall.png"
+expect_status 0 mkmip "$T/tall.png" -o "$T/auto.tx" --report "$T/auto.json"
+expect_status 0 mkmip "$T/tall.png" -o "$T/on.tx" --streaming on --report "$T/on.json"
+cap=$(python3 -c "import json,sys; a, b = (json.load(open(f)) for f in sys.argv[1:]); \
+assert a['streamed'] is False and b['streamed'] is True; m, s = a['working_set_bytes'], b['working_set_bytes']; \
+assert s < m / 2, (s, m); print((s + m) // 2 // 1024)" "$T/auto.json" "$T/on.json") && ok || fail "working sets: $cap"
+expect_status 0 mkmip "$T/tall.png" -o "$T/cap.tx" --max-memory "${cap}K" --report "$T/cap.json"
+cmp -s "$T/auto.tx" "$T/cap.tx" && ok || fail "--max-memory streamed file differs"
+python3 -c "import json,sys; assert json.load(open(sys.argv[1]))['streamed'] is True" "$T/cap.json" && ok || fail "--max-memory ${cap}K did not stream"
+# Even streaming over the cap: refused with both sizes, no output.
+expect_status 1 mkmip "$T/rgb.png" -o "$T/tiny.tx" --max-memory 64K
+expect_stderr "streaming needs [0-9]+ MiB, over the memory cap of 0 MiB"
+expect_no_file "$T/tiny.tx"
+
+# What the streamed path does not hold is a usage error with --streaming on, before any output.
+while IFS='|' read -r args words; do
+  [ -z "$args" ] && continue
+  expect_status 2 mkmip "$T/rgb.png" -o "$T/no.tx" --streaming on $args
+  expect_stderr "$words"
+done <<'CASES'
+--sharpen 0.5|sharpening
+--highlight-compression|highlight compression
+--fixnan box3|repair of non-finite values
+--detect constant|constant, opaque or monochrome detection
+--layout rip|the rip layout
+--compression lzw|LZW compression
+--latlong|a lat-long map
+--region 0,0,0.5,0.5|a region
+CASES
+expect_status 2 mkmip "$T/rgb.png" -o "$T/no.exr" --streaming on
+expect_stderr "an output other than a .tx/.tif file"
+expect_no_file "$T/no.tx"
+expect_status 2 mkmip "$T/rgb.png" -o "$T/no.tx" --streaming sometimes
+# --streaming off keeps the in-memory path whatever the cap says (then the reader's own cap).
+expect_status 0 mkmip "$T/tall.png" -o "$T/off.tx" --streaming off --max-memory "${cap}K" --report "$T/off.json"
+python3 -c "import json,sys; assert json.load(open(sys.argv[1]))['streamed'] is False" "$T/off.json" && ok || fail "--streaming off streamed"
+finish
