@@ -13,12 +13,7 @@ using namespace parvo;
 namespace {
 
 Image noise(int w, int h, int nc, DataType t, unsigned seed) {
-    Image img(w, h, nc, DataType::float32);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.f, 1.f);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < nc; ++c) img.set(x, y, c, u(rng));
+    Image img = test::uniform_noise(w, h, nc, seed);
     if (nc == 4) img.spec().alpha_channel = 3;
     return t == DataType::float32 ? img : img.converted(t);
 }

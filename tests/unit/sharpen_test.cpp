@@ -22,15 +22,7 @@ Image step(int w, int h, int edge) {
     return img;
 }
 
-Image noise(int w, int h, int nc, unsigned seed) {
-    Image img(w, h, nc, DataType::float32);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.f, 1.f);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < nc; ++c) img.set(x, y, c, u(rng));
-    return img;
-}
+Image noise(int w, int h, int nc, unsigned seed) { return test::uniform_noise(w, h, nc, seed); }
 
 }  // namespace
 

@@ -33,6 +33,17 @@ private:
     bool had_ = false;
 };
 
+// A w×h float image of nc channels, each value uniform in [0, 1) from `seed`.
+inline Image uniform_noise(int w, int h, int nc, unsigned seed) {
+    Image img(w, h, nc, DataType::float32);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < nc; ++c) img.set(x, y, c, u(rng));
+    return img;
+}
+
 // The same storage and the same bytes.
 inline bool same_pixels(const Image& a, const Image& b) {
     return a.storage() == b.storage() && a.bytes() == b.bytes() && std::memcmp(a.raw(), b.raw(), a.bytes()) == 0;

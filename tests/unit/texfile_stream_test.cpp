@@ -13,12 +13,10 @@ using namespace parvo;
 namespace {
 
 Image source(int w, int h, int nc, DataType t, unsigned seed) {
-    Image img(w, h, nc, DataType::float32);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.f, 1.f);
-    for (int y = 0; y < h; ++y)
+    Image img = test::uniform_noise(w, h, nc, seed);
+    for (int y = 0; y < h; ++y)  // blocks under the noise, so the tiles compress
         for (int x = 0; x < w; ++x)
-            for (int c = 0; c < nc; ++c) img.set(x, y, c, (x / 7 + y / 5) % 3 * 0.3f + 0.1f * u(rng));
+            for (int c = 0; c < nc; ++c) img.set(x, y, c, (x / 7 + y / 5) % 3 * 0.3f + 0.1f * img.get(x, y, c));
     if (nc == 4) img.spec().alpha_channel = 3;
     img.spec().metadata["oiio:AverageColor"] = "0.5,0.5,0.5";
     img.spec().metadata["Software"] = "parvo test";
