@@ -12,15 +12,15 @@ namespace parvo {
 // maketx's border-sampled lat-long edges: pole rows one value each, first and last columns equal.
 void latlong_border(Image& level);
 
-// prepare_source for a source read in bands (mkmip_shape.cpp): band() for each band of 256 rows in
-// order (last_of_one: the image is that one band), then finish() stamps the spec as
+// prepare_source for a source read in `bands` bands of 256 rows (mkmip_shape.cpp): band(i, ...)
+// for each, concurrently for different i, then finish() joins them in order, stamps the spec as
 // prepare_source stamps the image and returns the report's "source" object. The options must
 // not reshape the source (detections, channels, names) nor repair it.
 class SourceScan {
 public:
-    explicit SourceScan(int channels);
+    SourceScan(int channels, int bands);
     ~SourceScan();
-    void band(const Image& rows, bool fingerprint, bool last_of_one);
+    void band(int i, const Image& rows, bool fingerprint);
     Json finish(ImageSpec& spec, const MakeTextureOptions& o);
 
 private:

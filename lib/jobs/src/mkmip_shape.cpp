@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace parvo {
 
@@ -242,27 +243,34 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
 // channel count or names, repair): the same stats, in the same per-row sums, and the fingerprint
 // of blocks of 256 rows (pixel_fingerprint's).
 struct SourceScan::Impl {
-    Stats st;
-    std::vector<std::string> blocks;
+    std::vector<Stats> st;            // per band, joined in order at the end
+    std::vector<std::string> blocks;  // per band's fingerprint
     Image whole;  // a source of at most one block: fingerprinted whole
-    double fingerprint_s = 0;
+    std::vector<double> fingerprint_s;
 };
 
-SourceScan::SourceScan(int channels) : impl_(std::make_unique<Impl>()) { impl_->st = Stats(channels); }
+SourceScan::SourceScan(int channels, int bands) : impl_(std::make_unique<Impl>()) {
+    impl_->st.assign(std::size_t(bands), Stats(channels));
+    impl_->blocks.resize(std::size_t(bands));
+    impl_->fingerprint_s.assign(std::size_t(bands), 0.0);
+}
 SourceScan::~SourceScan() = default;
 
-void SourceScan::band(const Image& rows, bool fingerprint, bool last_of_one) {
-    impl_->st.join(pixel_stats(rows));
+void SourceScan::band(int i, const Image& rows, bool fingerprint) {
+    Impl& m = *impl_;
+    m.st[std::size_t(i)] = pixel_stats(rows);
     if (!fingerprint) return;
     Stopwatch sw;
-    if (last_of_one) impl_->whole = rows;
-    else impl_->blocks.push_back(pixel_fingerprint(rows, ""));
-    impl_->fingerprint_s += sw.seconds();
+    if (m.blocks.size() == 1) m.whole = rows;
+    else m.blocks[std::size_t(i)] = pixel_fingerprint(rows, "");
+    m.fingerprint_s[std::size_t(i)] = sw.seconds();
 }
 
 Json SourceScan::finish(ImageSpec& spec, const MakeTextureOptions& o) {
     Impl& m = *impl_;
-    const std::vector<double> constant = m.st.min == m.st.max && whole_window(spec) ? m.st.min : std::vector<double>{};
+    Stats st = m.st[0];
+    for (std::size_t i = 1; i < m.st.size(); ++i) st.join(m.st[i]);
+    const std::vector<double> constant = st.min == st.max && whole_window(spec) ? st.min : std::vector<double>{};
     Json j = {{"constant", !constant.empty()}, {"opaque", false}, {"monochrome", false},
               {"channels", spec.channels}, {"channel_names", spec.channel_names}};
     std::string sha1;
@@ -270,10 +278,10 @@ Json SourceScan::finish(ImageSpec& spec, const MakeTextureOptions& o) {
         Stopwatch sw;
         sha1 = m.whole.empty() ? fingerprint_of_blocks(m.blocks, fingerprint_words(o))
                                : pixel_fingerprint(m.whole, fingerprint_words(o));
-        j["fingerprint_seconds"] = m.fingerprint_s + sw.seconds();
+        j["fingerprint_seconds"] = std::accumulate(m.fingerprint_s.begin(), m.fingerprint_s.end(), sw.seconds());
         j["fingerprint"] = sha1;
     }
-    stamp_source(spec, m.st.mean(), constant, sha1, o);
+    stamp_source(spec, st.mean(), constant, sha1, o);
     return j;
 }
 

@@ -11,8 +11,10 @@
 #include <parvo/stream.h>
 
 #include <fmt/format.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
+#include <memory>
 #include <cstdint>
 
 namespace parvo {
@@ -42,17 +44,35 @@ Image band_of(const ImageSpec& spec, DataType storage, int n) {
     return Image(s, storage, Uninitialized{});
 }
 
-// The first pass: the hints, stamped into `spec` as prepare_source stamps the image.
+// The first pass: the hints, stamped into `spec` as prepare_source stamps the image. Bands are
+// read in order and measured on other threads, kInFlight at most.
+constexpr int kBlock = 256, kInFlight = 3;  // pixel_fingerprint's block
+
 Json scan_source(const std::string& input, const ReadOptions& ro, const MakeTextureOptions& o, ImageSpec& spec) {
-    constexpr int kBlock = 256;  // pixel_fingerprint's block
     auto in = RowReader::open(input, ro);
-    const int h = in->spec().height;
-    SourceScan scan(in->spec().channels);
-    while (in->next_row() < h) {
-        Image band = band_of(in->spec(), in->storage(), std::min(kBlock, h - in->next_row()));
-        in->read(band.height(), band.raw());
-        scan.band(band, o.fingerprint, h <= kBlock);
+    const int h = in->spec().height, n = (h + kBlock - 1) / kBlock;
+    SourceScan scan(in->spec().channels, n);
+    std::vector<Image> bands(kInFlight);
+    std::unique_ptr<tbb::task_group[]> busy(new tbb::task_group[kInFlight]);  // one per band buffer
+    auto wait_all = [&] {
+        for (int k = 0; k < kInFlight; ++k) busy[k].wait();
+    };
+    try {
+        for (int i = 0; i < n; ++i) {
+            const int k = i % kInFlight;
+            busy[k].wait();  // the buffer's last band is measured
+            bands[std::size_t(k)] = band_of(in->spec(), in->storage(), std::min(kBlock, h - in->next_row()));
+            in->read(bands[std::size_t(k)].height(), bands[std::size_t(k)].raw());
+            busy[k].run([&scan, &bands, &o, i, k] { scan.band(i, bands[std::size_t(k)], o.fingerprint); });
+        }
+    } catch (...) {
+        try {
+            wait_all();
+        } catch (...) {
+        }
+        throw;
     }
+    wait_all();
     return scan.finish(spec, o);
 }
 
@@ -83,7 +103,7 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
     po = level_options(in->storage(), output, o);  // the type rows come in, as read_image keeps it
     // pass 2's reader and pipeline; pass 1's band of 256 rows (and its reader, as big as pass 2's)
     const std::size_t streamed = 2 * in->working_bytes() + mip_file_stream_bytes(spec, in->storage(), po, o.write) +
-                                 std::size_t(std::min(256, spec.height)) * in->row_bytes();
+                                 std::size_t(kInFlight) * std::size_t(std::min(kBlock, spec.height)) * in->row_bytes();
     require_memory(input, double(streamed), cap, "streaming");
     Json rep;
     rep["input"] = input_json(input, spec);
