@@ -171,6 +171,8 @@ MakeTextureOptions mkmip_job_options(MkmipFront& f, const Common& c) {
     if (f.udim_seams && f.files.inputs.size() == 1 && udim_tiles(f.files.inputs[0]).empty())
         throw UsageError("--udim-seams needs a UDIM set input (NAME.<UDIM>.EXT)");
     if (!f.compare.empty() && f.files.inputs.size() > 1) throw UsageError("--compare takes one input");
+    if (f.udim_seams && o.streaming == Streaming::on)
+        throw UsageError("--udim-seams filters a UDIM set whole in memory: not with --streaming on");
     if (!f.region.empty()) {
         if (o.write.layout == Layout::rip) throw UsageError("--region applies to MIP layouts");
         o.region = parse_region(f.region);

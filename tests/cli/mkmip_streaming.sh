@@ -58,6 +58,9 @@ done <<'CASES'
 --latlong|a lat-long map
 --region 0,0,0.5,0.5|a region
 CASES
+oiiotool --pattern checker 64x64 3 -d uint8 -o "$T/udim.1001.png"
+expect_status 2 mkmip "$T/udim.<UDIM>.png" -o "$T/udim.<UDIM>.tx" --udim-seams --streaming on
+expect_stderr "--udim-seams"
 expect_status 2 mkmip "$T/rgb.png" -o "$T/no.exr" --streaming on
 expect_stderr "an output other than a .tx/.tif file"
 expect_no_file "$T/no.tx"
@@ -65,4 +68,10 @@ expect_status 2 mkmip "$T/rgb.png" -o "$T/no.tx" --streaming sometimes
 # --streaming off keeps the in-memory path whatever the cap says (then the reader's own cap).
 expect_status 0 mkmip "$T/tall.png" -o "$T/off.tx" --streaming off --max-memory "${cap}K" --report "$T/off.json"
 python3 -c "import json,sys; assert json.load(open(sys.argv[1]))['streamed'] is False" "$T/off.json" && ok || fail "--streaming off streamed"
+# A file cut short fails with one error line and leaves no output, temporary or spool.
+head -c "$(( $(stat -c %s "$T/tall.png") / 2 ))" "$T/tall.png" > "$T/cut.png"
+expect_status 1 mkmip "$T/cut.png" -o "$T/cut.tx" --streaming on
+expect_stderr "cut.png"
+expect_no_file "$T/cut.tx"
+[ -z "$(ls "$T" | grep -E 'cut\.tx.+')" ] && ok || fail "temporaries left: $(ls "$T" | grep cut)"
 finish

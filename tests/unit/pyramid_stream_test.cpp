@@ -119,7 +119,7 @@ TEST_CASE("stream_mip: cascades of other filters, channels, bands, level ranges"
     check_same(srgb, PyramidOptions{}, 3);
 }
 
-TEST_CASE("stream_mip: rows arrive in order but for periodic tops; memory stays a band", "[pyramid][stream]") {
+TEST_CASE("stream_mip: rows arrive in order but for periodic tops, and memory stays a band", "[pyramid][stream]") {
     const Image src = noise(64, 256, 3, DataType::uint8, 5);
     PyramidOptions o;
     o.filter = Filter::lanczos3;
