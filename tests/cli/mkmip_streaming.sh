@@ -26,6 +26,17 @@ half|hdr.exr|--filter gaussian --coarsest 3
 halfd|hdr.exr|-d half --filter triangle --compression zip:6
 grey|grey.tif|--filter bspline --wrap clamp,periodic -d uint16
 CASES
+while IFS='|' read -r name input args; do  # the same into OpenEXR MIP files
+  [ -z "$name" ] && continue
+  expect_status 0 mkmip "$T/$input" -o "$T/$name.mem.exr" --streaming off $args
+  expect_status 0 mkmip "$T/$input" -o "$T/$name.str.exr" --streaming on $args
+  cmp -s "$T/$name.mem.exr" "$T/$name.str.exr" && ok || fail "$name: streamed OpenEXR bytes differ"
+done <<'CASES'
+ebox|hdr.exr|
+elanczos|hdr.exr|--filter lanczos3 --wrap periodic,mirror --round up --tile 32x16 --compression zips
+e8|rgba.png|--colorspace srgb --compression none
+efloat|grey.tif|-d float --filter mitchell
+CASES
 
 # --max-memory between the streamed and the in-memory working set (as the reports predict them):
 # streamed, same bytes; by default a small file stays in memory.
@@ -61,8 +72,11 @@ CASES
 oiiotool --pattern checker 64x64 3 -d uint8 -o "$T/udim.1001.png"
 expect_status 2 mkmip "$T/udim.<UDIM>.png" -o "$T/udim.<UDIM>.tx" --udim-seams --streaming on
 expect_stderr "--udim-seams"
-expect_status 2 mkmip "$T/rgb.png" -o "$T/no.exr" --streaming on
-expect_stderr "an output other than a .tx/.tif file"
+expect_status 2 mkmip "$T/rgb.png" -o "$T/no.exr" --streaming on --compression piz
+expect_stderr "OpenEXR compression other than zip, zips or none"
+expect_status 2 mkmip "$T/rgb.png" -o "$T/no.exr" --streaming on --coarsest 2
+expect_stderr "stopping before 1x1|every level down to 1x1"
+expect_no_file "$T/no.exr"
 expect_no_file "$T/no.tx"
 expect_status 2 mkmip "$T/rgb.png" -o "$T/no.tx" --streaming sometimes
 # --streaming off keeps the in-memory path whatever the cap says (then the reader's own cap).

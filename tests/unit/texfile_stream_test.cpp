@@ -26,9 +26,10 @@ Image source(int w, int h, int nc, DataType t, unsigned seed) {
 }
 
 // The file write_pyramid writes for build_mip's levels, and the one stream_mip_file writes.
-void same_file(const Image& src, const PyramidOptions& po, const TextureWriteOptions& o, const std::string& name) {
-    const auto dir = test::temp_dir("texfile_stream");
-    const std::string a = (dir / (name + "_memory.tx")).string(), b = (dir / (name + "_stream.tx")).string();
+void same_file(const Image& src, const PyramidOptions& po, const TextureWriteOptions& o, const std::string& name,
+               const std::string& ext = "tx") {
+    const auto dir = test::temp_dir("texfile_stream_" + name);
+    const std::string a = (dir / (name + "_memory." + ext)).string(), b = (dir / (name + "_stream." + ext)).string();
     write_pyramid(a, build_mip(src, po), o);
     REQUIRE(mip_file_stream_blocker(b, src.spec(), po, o).empty());
     stream_mip_file(
@@ -69,11 +70,39 @@ TEST_CASE("stream_mip_file writes write_pyramid's bytes", "[texfile][stream]") {
     same_file(source(65, 33, 2, DataType::float32, 4), po, o, "uint16");
 }
 
+TEST_CASE("stream_mip_file writes write_pyramid's OpenEXR bytes", "[texfile][stream]") {
+    PyramidOptions po;
+    TextureWriteOptions o;
+    po.storage = DataType::half;
+    same_file(source(300, 200, 4, DataType::half, 6), po, o, "exr_box", "exr");
+    po.filter = Filter::lanczos3;
+    po.wrap = {WrapMode::periodic, WrapMode::mirror};
+    po.rounding = Rounding::up;
+    o.tile = 32, o.tile_h = 16;
+    o.compression = "zips";
+    same_file(source(129, 77, 3, DataType::half, 7), po, o, "exr_lanczos", "exr");
+    po = {};
+    po.storage = DataType::uint8;  // 8-bit levels stored as half
+    o = {};
+    o.compression = "none";
+    same_file(source(70, 90, 1, DataType::uint8, 8), po, o, "exr_uint8", "exr");
+    po.storage = DataType::float32;
+    o.type = DataType::float32;
+    o.compression = "zip";
+    same_file(source(65, 33, 2, DataType::float32, 9), po, o, "exr_float", "exr");
+}
+
 TEST_CASE("stream_mip_file refuses what it does not stream", "[texfile][stream]") {
     const Image src = source(16, 16, 3, DataType::uint8, 5);
     PyramidOptions po;
     TextureWriteOptions o;
-    CHECK(mip_file_stream_blocker("a.exr", src.spec(), po, o) == "an output other than a .tx/.tif file");
+    CHECK(mip_file_stream_blocker("a.png", src.spec(), po, o) == "an output other than a .tx/.tif/.exr file");
+    o.compression = "piz";
+    CHECK(mip_file_stream_blocker("a.exr", src.spec(), po, o) == "OpenEXR compression other than zip, zips or none");
+    po.coarsest = 2;
+    o.compression = "";
+    CHECK(mip_file_stream_blocker("a.exr", src.spec(), po, o) == "an OpenEXR MIP file stopping before 1x1");
+    po.coarsest = -1;
     o.compression = "lzw";
     CHECK(mip_file_stream_blocker("a.tx", src.spec(), po, o) == "LZW compression");
     o.compression = "";

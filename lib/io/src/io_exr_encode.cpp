@@ -5,6 +5,7 @@
 #include "exr_bytes.h"
 #include "io_exr_chunks.h"
 #include "io_internal.h"
+#include "io_tiff_stream.h"
 
 #include <Imath/half.h>
 #include <fmt/format.h>
@@ -15,6 +16,8 @@
 #include <cstring>
 #include <fcntl.h>
 #include <numeric>
+#include <optional>
+#include <tbb/parallel_for.h>
 #include <set>
 #include <unistd.h>
 
@@ -81,14 +84,13 @@ void put_span(unsigned char* dst, const Image& src, const std::vector<float>& ro
 
 // The part's header: windows, compression, tiling, channels (in the image's order; the core
 // sorts them) and the string attributes. Returns the part.
-int write_header(CoreWriter& w, const Image& l0, bool rip, Rounding rounding,
+int write_header(CoreWriter& w, const ImageSpec& s, bool rip, Rounding rounding,
                  const std::map<std::string, std::string>& attrs, const TiledOptions& o, exr_pixel_type_t pt, bool zip) {
-    const ImageSpec& s = l0.spec();
     int part = 0;
     w.check(exr_add_part(w.ctx, nullptr, EXR_STORAGE_TILED, &part), "cannot add the image part");
-    const Window dw = s.data_window.width > 0 ? s.data_window : Window{0, 0, l0.width(), l0.height()};
+    const Window dw = s.data_window.width > 0 ? s.data_window : Window{0, 0, s.width, s.height};
     const Window disp = s.display_window.width > 0 ? s.display_window : dw;
-    const exr_attr_box2i_t edw{{dw.x, dw.y}, {dw.x + l0.width() - 1, dw.y + l0.height() - 1}};
+    const exr_attr_box2i_t edw{{dw.x, dw.y}, {dw.x + s.width - 1, dw.y + s.height - 1}};
     const exr_attr_box2i_t edisp{{disp.x, disp.y}, {disp.x + disp.width - 1, disp.y + disp.height - 1}};
     const exr_attr_v2f_t centre{0.f, 0.f};
     w.check(exr_initialize_required_attr(w.ctx, part, &edisp, &edw, 1.f, &centre, 1.f, EXR_LINEORDER_INCREASING_Y,
@@ -119,9 +121,9 @@ struct TileWriter {
     tbb::enumerable_thread_specific<Bytes> raws;  // a band's packed tiles, per thread
     std::vector<Band> slots;
 
-    TileWriter(CoreWriter& w, int part, const Image& l0, const TiledOptions& o, exr_pixel_type_t pt, bool zip)
-        : w(w), part(part), nc(l0.channels()), T(o.tile), TH(o.height()), pt(pt), zip(zip), es(pt == EXR_PIXEL_HALF ? 2 : 4),
-          order(exr_channel_order(l0.spec().channel_names)),
+    TileWriter(CoreWriter& w, int part, const ImageSpec& l0, const TiledOptions& o, exr_pixel_type_t pt, bool zip)
+        : w(w), part(part), nc(l0.channels), T(o.tile), TH(o.height()), pt(pt), zip(zip), es(pt == EXR_PIXEL_HALF ? 2 : 4),
+          order(exr_channel_order(l0.channel_names)),
           deflaters(zip ? exr_zip(o.compression, kExrZipLevel).second : kExrZipLevel), slots(band_slots()) {}
 
     // Rows y0 .. y0 + th - 1 of `lv` into `raw` as the band's tiles side by side in the file's
@@ -262,16 +264,71 @@ void write_exr_tiled_core(const std::string& file, const std::string& shown, con
         type == DataType::half ? EXR_PIXEL_HALF : type == DataType::uint32 ? EXR_PIXEL_UINT : EXR_PIXEL_FLOAT;
     const bool zip = o.compression != "none";
     CoreWriter w(file, shown);
-    const int part = write_header(w, l0, rip, rounding, attrs, o, pt, zip);
+    const int part = write_header(w, l0.spec(), rip, rounding, attrs, o, pt, zip);
     int fx = 0, fy = 0;
     w.check(exr_get_tile_levels(w.ctx, part, &fx, &fy), "no tile levels");
     if (rip ? (fx != nx || fy != ny) : (fx != nx))
         throw Error(shown, fmt::format("{} levels do not match OpenEXR's count for this size", levels.size()));
-    TileWriter tiles(w, part, l0, o, pt, zip);
+    TileWriter tiles(w, part, l0.spec(), o, pt, zip);
     for (int ly = 0; ly < ny; ++ly)
         for (int lx = 0; lx < nx; ++lx)
             if (rip || lx == ly) tiles.write_level(*levels[rip ? std::size_t(ly) * nx + lx : std::size_t(lx)], lx, ly);
     w.finish();
 }
+
+// ExrLevels: write_exr_tiled_core's steps for the streamed writer (a MIP, chunks in file order).
+struct ExrLevels::Impl {
+    CoreWriter w;
+    int part = 0;
+    exr_pixel_type_t pt;
+    std::optional<TileWriter> tiles;
+    Impl(const std::string& file, const std::string& shown, exr_pixel_type_t p) : w(file, shown), pt(p) {}
+};
+
+ExrLevels::ExrLevels(const std::string& file, const std::string& shown, const ImageSpec& l0, int levels,
+                     Rounding rounding, const Attributes& attrs, const TiledOptions& o, DataType type)
+    : impl_(std::make_unique<Impl>(file, shown, type == DataType::half     ? EXR_PIXEL_HALF
+                                                : type == DataType::uint32 ? EXR_PIXEL_UINT
+                                                                           : EXR_PIXEL_FLOAT)) {
+    Impl& m = *impl_;
+    const bool zip = o.compression != "none";
+    m.part = write_header(m.w, l0, false, rounding, metadata_attributes(attrs), o, m.pt, zip);
+    int fx = 0, fy = 0;
+    m.w.check(exr_get_tile_levels(m.w.ctx, m.part, &fx, &fy), "no tile levels");
+    if (fx != levels) throw Error(shown, fmt::format("{} levels do not match OpenEXR's count for this size", levels));
+    m.tiles.emplace(m.w, m.part, l0, o, m.pt, zip);
+}
+ExrLevels::~ExrLevels() = default;
+
+void ExrLevels::encode_row(const Image& band0, Band& out) {
+    TileWriter& t = *impl_->tiles;
+    Image conv;
+    if (impl_->pt == EXR_PIXEL_UINT && band0.storage() != DataType::uint32) conv = band0.converted(DataType::uint32);
+    const Image& band = conv.empty() ? band0 : conv;
+    const int lw = band.width(), th = band.height(), ntx = (lw + t.T - 1) / t.T;
+    Bytes raw(std::size_t(lw) * th * t.nc * t.es);
+    t.pack_band(band, 0, th, raw.data());
+    std::vector<Bytes> chunks(static_cast<std::size_t>(ntx));
+    tbb::parallel_for(0, ntx, [&](int tx) {
+        const int x0 = tx * t.T, tw = std::min(t.T, lw - x0);
+        const unsigned char* p = raw.data() + std::size_t(x0) * th * t.nc * t.es;
+        const std::size_t n = std::size_t(tw) * th * t.nc * t.es;
+        Bytes& c = chunks[std::size_t(tx)];
+        if (t.zip) zip_chunk(t.deflaters.local(), p, n, c);
+        else c.assign(p, p + n);
+    });
+    for (const Bytes& c : chunks) {
+        out.data.insert(out.data.end(), c.begin(), c.end());
+        out.ends.push_back(out.data.size());
+    }
+}
+
+void ExrLevels::write_tile(int tx, int ty, int level, const unsigned char* data, std::size_t n) {
+    impl_->w.check(exr_write_tile_chunk(impl_->w.ctx, impl_->part, tx, ty, level, level, data, n), "cannot write a tile");
+}
+
+void ExrLevels::finish() { impl_->w.finish(); }
+
+bool ExrLevels::encodes(const TiledOptions& o) { return core_encodes(o.compression.empty() ? "zip" : o.compression); }
 
 }  // namespace parvo::detail

@@ -1,5 +1,6 @@
-// The MIP TIFF writer's steps, one call each (io_tiff_write.cpp), for the streamed writer
-// (io_tiled_stream.cpp): the same tags, directories and tile bytes as write_tiled_tiff.
+// The MIP writers' steps, one call each, for the streamed writer (io_tiled_stream.cpp): TIFF
+// (io_tiff_write.cpp) with write_tiled_tiff's tags, directories and tiles, OpenEXR
+// (io_exr_encode.cpp) with write_exr_tiled_core's header and chunks.
 #pragma once
 #include <parvo/tiled.h>
 
@@ -25,6 +26,24 @@ public:
     void write_tile(uint32_t index, unsigned char* data, std::size_t n);
     void end_level();
     void finish(const Attributes& attrs);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// A MIP OpenEXR through the C core: the header at construction (`type`: the file's, as
+// write_tiled_exr decides it), then every chunk in chunk order (level 0's tiles row-major, then
+// level 1's, ...), which the core requires unless the line order is RANDOM_Y.
+class ExrLevels {
+public:
+    ExrLevels(const std::string& file, const std::string& shown, const ImageSpec& l0, int levels, Rounding rounding,
+              const Attributes& attrs, const TiledOptions& o, DataType type);
+    ~ExrLevels();
+    void encode_row(const Image& band, Band& out);  // as TiffLevels::encode_row, any level
+    void write_tile(int tx, int ty, int level, const unsigned char* data, std::size_t n);
+    void finish();
+    static bool encodes(const TiledOptions& o);  // the core writes this compression (else OpenEXR's C++ writer)
 
 private:
     struct Impl;

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstring>
 #include <map>
+#include <utility>
 
 namespace parvo {
 
@@ -33,13 +34,63 @@ struct Level {
 
 }  // namespace
 
+namespace {
+
+// The file format under the spool: TIFF's directories (one per level, in order) or OpenEXR's
+// one header and chunk table.
+struct Sink {
+    virtual ~Sink() = default;
+    virtual void begin(int) {}  // level k's tiles follow
+    virtual void encode_row(const Image& band, detail::Band& out) = 0;
+    virtual void write_tile(int k, int tx, int ty, int ntx, unsigned char* data, std::size_t n) = 0;
+    virtual void end(int) {}
+    virtual void finish() = 0;
+};
+
+struct TiffSink : Sink {
+    detail::TiffLevels tiff;
+    const std::vector<Level>& levels;
+    Attributes attrs;
+    bool first_is_level0;
+    TiffSink(const std::string& file, const std::string& shown, const TiledOptions& o, bool big,
+             const std::vector<Level>& lv, const Attributes& a, bool first)
+        : tiff(file, shown, o, big), levels(lv), attrs(a), first_is_level0(first) {}
+    void begin(int k) override {
+        const Level& L = levels[std::size_t(k)];
+        tiff.begin(L.spec, L.storage, attrs, k == 0 && first_is_level0);
+    }
+    void encode_row(const Image& band, detail::Band& out) override { tiff.encode_row(band, out); }
+    void write_tile(int, int tx, int ty, int ntx, unsigned char* d, std::size_t n) override {
+        tiff.write_tile(uint32_t(ty) * ntx + tx, d, n);
+    }
+    void end(int) override { tiff.end_level(); }
+    void finish() override { tiff.finish(attrs); }
+};
+
+struct ExrSink : Sink {
+    detail::ExrLevels exr;
+    template <class... A> explicit ExrSink(A&&... a) : exr(std::forward<A>(a)...) {}
+    void encode_row(const Image& band, detail::Band& out) override { exr.encode_row(band, out); }
+    void write_tile(int k, int tx, int ty, int, unsigned char* d, std::size_t n) override { exr.write_tile(tx, ty, k, d, n); }
+    void finish() override { exr.finish(); }
+};
+
+// OpenEXR's type for levels of this spec (write_tiled_exr's rule: no 8/16-bit integers, no doubles).
+DataType exr_type(const ImageSpec& s, const TiledOptions& o) {
+    DataType t = o.type ? *o.type : s.original_type;
+    if (t == DataType::uint8 || t == DataType::uint16) t = DataType::half;
+    return t == DataType::float64 ? DataType::float32 : t;
+}
+
+}  // namespace
+
 struct TiledMipStream::Impl {
     std::string file, shown;
     Attributes attrs;
     TiledOptions o;
     bool first_is_level0;
     std::vector<Level> levels;
-    std::unique_ptr<detail::TiffLevels> tiff;
+    std::unique_ptr<Sink> sink;
     int spool = -1;
     uint64_t spool_end = 0;
     detail::Band band;
@@ -54,9 +105,9 @@ struct TiledMipStream::Impl {
     void spool_row(Level& L, int ty);
 };
 
-TiledMipStream::TiledMipStream(const std::string& file, const std::string& shown, std::vector<ImageSpec> specs,
+TiledMipStream::TiledMipStream(const std::string& file, const std::string& shown, bool exr, std::vector<ImageSpec> specs,
                                DataType first, DataType rest, const Attributes& attrs, const TiledOptions& o,
-                               bool first_is_level0)
+                               bool first_is_level0, Rounding rounding)
     : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.file = file, m.shown = shown, m.attrs = attrs, m.o = o, m.first_is_level0 = first_is_level0;
@@ -69,12 +120,18 @@ TiledMipStream::TiledMipStream(const std::string& file, const std::string& shown
         total += std::size_t(s.width) * s.height * s.channels * type_size(detail::TiffLevels::type_of(s, o));
         m.levels.push_back(std::move(L));
     }
-    m.tiff = std::make_unique<detail::TiffLevels>(file, shown, o, detail::tiff_big(total));
+    if (exr) {
+        if (specs.size() != mip_sizes(specs[0].width, specs[0].height, rounding).size())
+            throw Error(shown, "an OpenEXR MIP file holds every level down to 1x1");
+        m.sink = std::make_unique<ExrSink>(file, shown, specs[0], int(specs.size()), rounding, attrs, o, exr_type(specs[0], o));
+    } else {
+        m.sink = std::make_unique<TiffSink>(file, shown, o, detail::tiff_big(total), m.levels, attrs, first_is_level0);
+    }
     const std::string spool = file + ".levels";
     m.spool = ::open(spool.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
     if (m.spool < 0) m.fail("cannot create the spool of coarser levels");
     ::unlink(spool.c_str());  // gone when closed, whatever happens
-    m.tiff->begin(m.levels[0].spec, m.levels[0].storage, attrs, first_is_level0);
+    m.sink->begin(0);
 }
 
 TiledMipStream::~TiledMipStream() = default;
@@ -109,7 +166,7 @@ void TiledMipStream::Impl::complete(int k, int ty, Image& rows) {
     Level& L = levels[std::size_t(k)];
     if (k > 0) {
         band.data.clear(), band.ends.clear();
-        tiff->encode_row(rows, band);
+        sink->encode_row(rows, band);
         for (int tx = 0; tx < L.ntx; ++tx) {
             const std::size_t from = tx ? band.ends[std::size_t(tx) - 1] : 0;
             L.spooled[std::size_t(ty) * L.ntx + tx] = {spool_end + from, band.ends[std::size_t(tx)] - from};
@@ -130,10 +187,10 @@ void TiledMipStream::Impl::complete(int k, int ty, Image& rows) {
     }
     for (;;) {
         band.data.clear(), band.ends.clear();
-        tiff->encode_row(rows, band);
+        sink->encode_row(rows, band);
         for (int tx = 0; tx < L.ntx; ++tx) {
             const std::size_t from = tx ? band.ends[std::size_t(tx) - 1] : 0;
-            tiff->write_tile(uint32_t(ty) * L.ntx + tx, band.data.data() + from, band.ends[std::size_t(tx)] - from);
+            sink->write_tile(0, tx, ty, L.ntx, band.data.data() + from, band.ends[std::size_t(tx)] - from);
         }
         ty = ++L.next;
         auto it = L.open.find(ty);
@@ -147,12 +204,12 @@ void TiledMipStream::finish() {
     Impl& m = *impl_;
     if (m.levels[0].next != m.levels[0].nty || !m.levels[0].open.empty())
         throw Error(m.shown, "level 0 is incomplete");
-    m.tiff->end_level();
+    m.sink->end(0);
     detail::Bytes buf;
     for (std::size_t k = 1; k < m.levels.size(); ++k) {
         Level& L = m.levels[k];
         if (!L.open.empty()) throw Error(m.shown, "level " + std::to_string(k) + " is incomplete");
-        m.tiff->begin(L.spec, L.storage, m.attrs, false);
+        m.sink->begin(int(k));
         for (std::size_t i = 0; i < L.spooled.size(); ++i) {
             const auto [at, n] = L.spooled[i];
             buf.resize(n);
@@ -162,14 +219,15 @@ void TiledMipStream::finish() {
                 if (r <= 0) m.fail("cannot read the spool of coarser levels");
                 got += std::size_t(r);
             }
-            m.tiff->write_tile(uint32_t(i), buf.data(), n);
+            m.sink->write_tile(int(k), int(i) % L.ntx, int(i) / L.ntx, L.ntx, buf.data(), n);
         }
-        m.tiff->end_level();
+        m.sink->end(int(k));
     }
-    m.tiff->finish(m.attrs);
+    m.sink->finish();
 }
 
-std::string TiledMipStream::blocker(const TiledOptions& o) {
+std::string TiledMipStream::blocker(bool exr, const TiledOptions& o) {
+    if (exr) return detail::ExrLevels::encodes(o) ? "" : "OpenEXR compression other than zip, zips or none";
     return o.compression == "lzw" ? "LZW compression" : "";
 }
 

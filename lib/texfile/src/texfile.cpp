@@ -114,6 +114,21 @@ TiledOptions tiled(const TextureWriteOptions& o) {
     return t;
 }
 
+// What parvo's OpenEXR writer gets: OIIO's own "oiio:" bookkeeping stays out, but for maketx's
+// hints and a lat-long map's sampling.
+Attributes exr_attributes(const Attributes& attrs, const Pyramid& p) {
+    auto kept = [](const std::string& k) {
+        return k.rfind("oiio:", 0) != 0 || std::find(std::begin(kHints), std::end(kHints), k) != std::end(kHints) ||
+               k == "oiio:sampleborder" || k == "oiio:updirection";
+    };
+    Attributes exr_attrs;
+    for (const auto& [k, v] : attrs)
+        if (kept(k) && k != "planarconfig") exr_attrs[k] = v;
+    exr_attrs["parvo:first_level"] = std::to_string(p.first_level);
+    if (const auto cs = attrs.find("parvo:colorspace"); cs != attrs.end()) exr_attrs["oiio:ColorSpace"] = cs->second;
+    return exr_attrs;
+}
+
 void write_mip_file(const std::string& file, const std::string& shown, const Pyramid& p, const TextureWriteOptions& o) {
     const auto attrs = mip_attributes(p);
     std::vector<const Image*> levels;
@@ -126,17 +141,7 @@ void write_mip_file(const std::string& file, const std::string& shown, const Pyr
     if (ext != "exr")  // (OIIO's writer keeps the Exif directory out when PixarTextureFormat is there)
         return write_tiled_oiio(file, shown, levels, p.first_level == 0, p.rounding, described(attrs, p),
                                 attrs.at("oiio:AverageColor"), tiled(o));
-    // OIIO's own "oiio:" bookkeeping stays out, but for maketx's hints and a lat-long map's sampling.
-    auto kept = [](const std::string& k) {
-        return k.rfind("oiio:", 0) != 0 || std::find(std::begin(kHints), std::end(kHints), k) != std::end(kHints) ||
-               k == "oiio:sampleborder" || k == "oiio:updirection";
-    };
-    std::map<std::string, std::string> exr_attrs;
-    for (const auto& [k, v] : attrs)
-        if (kept(k) && k != "planarconfig")
-            exr_attrs[k] = v;
-    exr_attrs["parvo:first_level"] = std::to_string(p.first_level);
-    if (const auto cs = attrs.find("parvo:colorspace"); cs != attrs.end()) exr_attrs["oiio:ColorSpace"] = cs->second;
+    const Attributes exr_attrs = exr_attributes(attrs, p);
     const int n = int(p.levels.size());
     const auto chain = mip_sizes(p.levels[0].width(), p.levels[0].height(), p.rounding);
     if (n != int(chain.size()))
@@ -310,6 +315,7 @@ namespace parvo::detail {
 
 // For the streamed writer (texfile_stream.cpp): what write_mip_file gives parvo's TIFF writer.
 Attributes tiff_mip_attributes(const Pyramid& p) { return tiff_attributes(mip_attributes(p), p); }
+Attributes exr_mip_attributes(const Pyramid& p) { return exr_attributes(mip_attributes(p), p); }
 TiledOptions tiled_options(const TextureWriteOptions& o) { return tiled(o); }
 
 }  // namespace parvo::detail

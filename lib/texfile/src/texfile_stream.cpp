@@ -34,13 +34,15 @@ std::string mip_file_stream_blocker(const std::string& path, const ImageSpec& sp
                                     const TextureWriteOptions& o) {
     if (o.layout != Layout::mip) return "a layout other than MIP";
     const std::string ext = file_extension(path);
-    if (path == "-" || (ext != "tx" && ext != "tif" && ext != "tiff")) return "an output other than a .tx/.tif file";
+    if (path == "-" || (ext != "tx" && ext != "tif" && ext != "tiff" && ext != "exr"))
+        return "an output other than a .tx/.tif/.exr file";
     if (const std::string b = mip_stream_blocker(po); !b.empty()) return b;
     if (po.finest > 0) return "a partial chain";
+    if (ext == "exr" && po.coarsest >= 0) return "an OpenEXR MIP file stopping before 1x1";
     const auto& md = spec.metadata;
     if (auto p = md.find("planarconfig"); p != md.end() && p->second == "separate") return "separate planes";
     if (!md.count("oiio:AverageColor")) return "an average colour measured on the coarsest level";
-    return TiledMipStream::blocker(detail::tiled_options(o));
+    return TiledMipStream::blocker(ext == "exr", detail::tiled_options(o));
 }
 
 void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType storage, const StoredRows& rows,
@@ -56,11 +58,13 @@ void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType st
     shell.levels.emplace_back(one, storage);
     shell.full_width = spec.width, shell.full_height = spec.height;
     shell.filter = po.filter, shell.rounding = po.rounding, shell.wrap = file_wrap;
-    AtomicOutput out(path, "tx");
+    const bool exr = file_extension(path) == "exr";
+    AtomicOutput out(path, exr ? "exr" : "tx");
     TextureWriteOptions piped = o;
-    piped.compression = output_compression(path, "tx", o.compression);
+    piped.compression = output_compression(path, exr ? "exr" : "tx", o.compression);
     const TiledOptions t = detail::tiled_options(piped);
-    TiledMipStream file(out.path(), path, specs, first, st, detail::tiff_mip_attributes(shell), t, true);
+    TiledMipStream file(out.path(), path, exr, specs, first, st,
+                        exr ? detail::exr_mip_attributes(shell) : detail::tiff_mip_attributes(shell), t, true, po.rounding);
     const int nc = spec.channels;
     stream_mip(
         spec.width, spec.height, nc, po,
