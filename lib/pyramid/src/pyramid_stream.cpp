@@ -210,12 +210,18 @@ void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSou
     }
     double total = 0, done = 0;
     for (int k = 1; k <= ch.last; ++k) total += double(ch.sizes[std::size_t(k)].first) * ch.sizes[std::size_t(k)].second;
-    // Feeds level k (1-based) the rows, hands what completes to the sink and, cascading, on to k + 1.
-    std::function<void(int, const std::vector<InRow>&)> feed = [&](int k, const std::vector<InRow>& rows) {
+    std::vector<std::vector<int>> ys_of(lv.size());
+    std::vector<std::vector<float>> out_of(lv.size());
+    // Hands level k's completed rows to the sink and, cascading, on to k + 1.
+    std::function<void(int)> emit;
+    auto feed = [&](int k, const std::vector<InRow>& rows) {
+        lv[std::size_t(k) - 1].push(rows, ys_of[std::size_t(k) - 1], out_of[std::size_t(k) - 1]);
+        emit(k);
+    };
+    emit = [&](int k) {
         LevelStream& L = lv[std::size_t(k) - 1];
-        std::vector<int> ys;
-        std::vector<float> out;
-        L.push(rows, ys, out);
+        const std::vector<int>& ys = ys_of[std::size_t(k) - 1];
+        const std::vector<float>& out = out_of[std::size_t(k) - 1];
         for (std::size_t i = 0; i < ys.size();) {  // runs of consecutive rows
             std::size_t j = i + 1;
             while (j < ys.size() && ys[j] == ys[j - 1] + 1) ++j;
@@ -236,9 +242,16 @@ void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSou
         check_band(buf.data(), y0, n, w, nc);
         std::vector<InRow> rows(static_cast<std::size_t>(n));
         for (int i = 0; i < n; ++i) rows[std::size_t(i)] = {y0 + i, buf.data() + std::size_t(i) * w * nc};
-        if (cascade) feed(1, rows);
-        else
-            for (int k = 1; k <= ch.last; ++k) feed(k, rows);
+        if (cascade) {
+            feed(1, rows);
+            continue;
+        }
+        // Direct: every level from the same band, the levels at once (a coarse level alone has
+        // few rows to spread), then their rows to the sink in level order.
+        tbb::parallel_for(1, ch.last + 1, [&](int k) {
+            lv[std::size_t(k) - 1].push(rows, ys_of[std::size_t(k) - 1], out_of[std::size_t(k) - 1]);
+        });
+        for (int k = 1; k <= ch.last; ++k) emit(k);
     }
 }
 

@@ -69,8 +69,9 @@ void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType st
     stream_mip(
         spec.width, spec.height, nc, po,
         [&](int y0, int n, float* px) {
-            Image band(level_spec(spec, spec.width, n), storage, Uninitialized{});
-            band.spec() = spec, band.spec().height = n;
+            ImageSpec s = spec;  // the source's rows y0 .. y0 + n - 1
+            s.height = n;
+            Image band(s, storage, Uninitialized{});
             rows(y0, band);
             file.rows(0, y0, first == storage ? band : band.converted(first));
             for (int i = 0; i < n; ++i) load_linear_row(band, i, px + std::size_t(i) * spec.width * nc);
