@@ -272,6 +272,11 @@ std::size_t mip_stream_bytes(int w, int h, int nc, const PyramidOptions& opt, in
         bytes += std::min<std::size_t>(kept, std::size_t(nh)) * mw * nc * sizeof(float) * planes;
         bytes += std::size_t(std::ceil(band / scale) + 1) * mw * nc * sizeof(float);
         bytes += std::size_t(wy.taps) * mh * sizeof(int) * 2;  // the dependency tables
+        // the weight tables (index, float and double weights; the SIMD taps' two indices), which
+        // for direct filters grow with the level's scale: tens of MiB over an 8192² chain
+        const int nw = cascade ? ch.sizes[std::size_t(k) - 1].first : w;
+        const std::size_t tx = std::size_t(std::ceil(2 * kr.radius * std::max(1.0, double(nw) / mw))) + 2;
+        bytes += (tx * mw * 24 + std::size_t(wy.taps) * mh * 16);
     }
     return bytes;
 }
