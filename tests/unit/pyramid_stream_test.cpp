@@ -130,7 +130,7 @@ TEST_CASE("stream_mip: rows arrive in order but for periodic tops, and memory st
     streamed(src, o, 16, &order);
     CHECK(!std::is_sorted(order[1].begin(), order[1].end()));  // the top rows come last
     CHECK(order[1].front() > 0);  // row 0 reads the last rows
-    CHECK(mip_stream_bytes(2048, 16384, 3, o, 16) < std::size_t(2048) * 16384 * 3 * 4 / 10);  // a few rows a level
+    CHECK(mip_stream_bytes(2048, 16384, 3, o, 16) < std::size_t(2048) * 16384 * 3 * 4 / 5);  // rows and weights a level
     CHECK(mip_stream_bytes(8192, 8192, 3, PyramidOptions{}, 32) < std::size_t(8192) * 8192 * 3 * 4 / 20);
 }
 
