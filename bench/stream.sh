@@ -1,6 +1,6 @@
 # Bounded memory (issue 19): tools streamed in bands against the same tool in memory and
 # against a streaming peer. Alternating runs, medians of BENCH_RUNS; peak memory by GNU time.
-# Each helper's cases are one function (mkmip_cases: streammip; stream_io_cases: streamio).
+# Each tool family's cases are one function: mkmip_cases, stream_io_cases (bakes, mknormal, mksat).
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
 W=$PARVO_BENCH_WORK/stream

@@ -1,5 +1,6 @@
 // mkmip's options (and parvo-maketx's, which fills the same MkmipFront).
 #include <parvo_cli/mkmip_options.h>
+#include <parvo_cli/streaming_options.h>
 #include <parvo/batch_tools.h>
 #include <parvo_cli/cache_options.h>
 #include <parvo_cli/parse.h>
@@ -145,6 +146,7 @@ void add_mkmip_options(CLI::App& app, Common& c, MkmipFront& f) {
     add_source_options(app, f);
     add_format(app, f.o.write.format, "exr");
     add_max_memory(app, c, "inputs");
+    add_streaming(app, f.o.streaming);
     add_threads(app, c);
     add_cache(app, c);
     add_report(app, c, "per-level sizes, times and error against a double-precision direct reference");
@@ -169,6 +171,8 @@ MakeTextureOptions mkmip_job_options(MkmipFront& f, const Common& c) {
     if (f.udim_seams && f.files.inputs.size() == 1 && udim_tiles(f.files.inputs[0]).empty())
         throw UsageError("--udim-seams needs a UDIM set input (NAME.<UDIM>.EXT)");
     if (!f.compare.empty() && f.files.inputs.size() > 1) throw UsageError("--compare takes one input");
+    if (f.udim_seams && o.streaming == Streaming::on)
+        throw UsageError("--udim-seams filters a UDIM set whole in memory: not with --streaming on");
     if (!f.region.empty()) {
         if (o.write.layout == Layout::rip) throw UsageError("--region applies to MIP layouts");
         o.region = parse_region(f.region);
