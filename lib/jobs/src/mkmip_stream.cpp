@@ -97,7 +97,7 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
     if (const std::string b = mip_file_stream_blocker(output, hinted, po, o.write); !b.empty()) return refuse(b);
     const std::size_t memory = predict_mkmip(spec, output, o);
     const std::size_t cap = o.read.max_memory;
-    if (!on && memory <= cap) return {};
+    if (!streams(o.streaming, double(memory), cap)) return {};
     Stopwatch total, sw;
     auto in = RowReader::open(input, ro);
     po = level_options(in->storage(), output, o);  // the type rows come in, as read_image keeps it
