@@ -7,7 +7,8 @@ file(GLOB parvo_unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/
 # A build without OpenImageIO (PARVO_OIIO=OFF) leaves out the files that compare with OIIO or
 # fabricate inputs through it, and the cases tagged [oiio] (they read or write a format through
 # the plugin); both are listed as skipped by ctest (oiio_tests.absent) so the gap stays visible.
-set(parvo_oiio_unit_files exr_write_test.cpp io_test.cpp tiff_read_test.cpp tiff_write_test.cpp tiles_oiio_test.cpp)
+set(parvo_oiio_unit_files exr_write_test.cpp io_test.cpp tiff_read_test.cpp tiff_write_test.cpp tiles_oiio_test.cpp
+  exr_tiled_codecs_test.cpp)
 if(NOT PARVO_OIIO)
   foreach(f ${parvo_oiio_unit_files})
     list(REMOVE_ITEM parvo_unit_sources ${CMAKE_CURRENT_SOURCE_DIR}/unit/${f})

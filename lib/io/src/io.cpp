@@ -238,7 +238,8 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     const std::string& shown = source.shown();
     const QuietStderr quiet;
     const std::string format = identify(source.path(), shown);
-    if (format == "openexr") return exr_call(source.path(), shown, [&] { return detail::read_exr(source.path(), opt); });
+    if (format == "openexr" && detail::exr_core_decodes(source.path(), opt))
+        return exr_call(source.path(), shown, [&] { return detail::read_exr(source.path(), opt); });
     if (format == "png") {
         if (own_png())
             if (auto img = detail::read_png(source.path(), shown, opt)) return std::move(*img);

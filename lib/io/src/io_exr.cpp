@@ -65,6 +65,15 @@ exr_result_t inflate_zip(exr_decode_pipeline_t* d) {
     return EXR_ERR_SUCCESS;
 }
 
+// A chunk whose coded bytes would not have been fewer than its texels is stored raw (OpenEXR's
+// writers do so for every codec, and its C++ reader decodes by that size). OpenEXR 3.1's core
+// sends such B44 chunks (a 2x1 or 1x1 tile) to the B44 decoder, which refuses them.
+exr_result_t copy_stored(exr_decode_pipeline_t* d) {
+    if (d->unpacked_buffer != d->packed_buffer && d->chunk.packed_size)
+        std::memcpy(d->unpacked_buffer, d->packed_buffer, d->chunk.unpacked_size);
+    return EXR_ERR_SUCCESS;
+}
+
 struct Context {
     exr_context_t ctx = nullptr;
     std::string path;
@@ -333,6 +342,7 @@ struct ChunkDecoder {
         rv = exr_decoding_choose_default_routines(f.ctx, L.part, &dec);
         if (dec.decompress_fn && (comp == EXR_COMPRESSION_ZIP || comp == EXR_COMPRESSION_ZIPS))
             dec.decompress_fn = inflate_zip;
+        else if (dec.decompress_fn && ci.packed_size == ci.unpacked_size) dec.decompress_fn = copy_stored;
         if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(f.ctx, L.part, &dec);
         return rv;
     }
@@ -379,6 +389,23 @@ ImageInfo probe_exr(const std::string& path, const ReadOptions& opt) {
     info.levels = L.level_sizes;
     info.tiled = L.storage == EXR_STORAGE_TILED;
     return info;
+}
+
+bool exr_core_decodes(const std::string& path, const ReadOptions& opt) {
+    // OpenEXR 3.1's core has no DWA decoder (internal_dwa.c: "not yet implemented"): OIIO's
+    // plugin reads those parts through OpenEXR's C++ library. Unreadable headers stay ours.
+    int major = 0, minor = 0, patch = 0;
+    exr_get_library_version(&major, &minor, &patch, nullptr);
+    if (major > 3 || (major == 3 && minor >= 2)) return true;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = on_error;
+    exr_context_t ctx = nullptr;
+    exr_compression_t c = EXR_COMPRESSION_NONE;
+    const bool read = exr_start_read(&ctx, path.c_str(), &init) == EXR_ERR_SUCCESS &&
+                      exr_get_compression(ctx, opt.subimage, &c) == EXR_ERR_SUCCESS;
+    if (ctx) exr_finish(&ctx);
+    g_exr_message.clear();
+    return !read || (c != EXR_COMPRESSION_DWAA && c != EXR_COMPRESSION_DWAB);
 }
 
 Image read_exr(const std::string& path, const ReadOptions& opt) {

@@ -49,6 +49,7 @@ std::vector<int> standard_channel_order(const std::vector<std::string>& names);
 // OpenEXR through OpenEXR's C core (io_exr.cpp): validated headers, parallel chunk decoding.
 ImageInfo probe_exr(const std::string& path, const ReadOptions& opt);
 Image read_exr(const std::string& path, const ReadOptions& opt);
+bool exr_core_decodes(const std::string& path, const ReadOptions& opt);  // false: OIIO reads it
 
 // TIFF through libtiff, strips or tiles decoded in parallel (io_tiff_read.cpp); nullopt: a kind
 // only OIIO reads as parvo expects (palette, CMYK, signed, odd depths, unknown tags, ...).
