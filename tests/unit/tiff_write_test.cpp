@@ -137,6 +137,43 @@ TEST_CASE("MIP TIFFs read back through OIIO as OIIO writes them", "[tiff]") {
     }
 }
 
+TEST_CASE("MIP TIFFs in separate planes (PRMan's): OIIO's tags and pixels, a tile per channel", "[tiff]") {
+    const auto dir = test::temp_dir("tiff-separate");
+    const Case cases[] = {{100, 70, 4, DataType::uint8, "zip", true}, {64, 64, 3, DataType::uint16, "zip"},
+                          {37, 20, 4, DataType::float32, ""},          {33, 50, 2, DataType::half, "zip"},
+                          {40, 40, 3, DataType::uint16, "lzw"},        {9, 5, 4, DataType::uint8, "none"}};
+    int n = 0;
+    for (const Case& c : cases) {
+        INFO(c.w << "x" << c.h << "x" << c.c << " " << to_string(c.t) << " '" << c.compression << "'");
+        Image img = test::random_image(c.w, c.h, c.c, c.t == DataType::half ? DataType::float32 : c.t, 40 + n);
+        img.spec().original_type = c.t;
+        img.spec().colorspace = ColorSpace::raw;
+        if (c.c == 4) {
+            img.spec().alpha_channel = 3;
+            img.spec().alpha_premultiplied = !c.unassociated;
+        }
+        img.spec().metadata["planarconfig"] = "separate";  // what mkmip --prman sets
+        const Pyramid p = build_mip(img, {});
+        TextureWriteOptions o;
+        o.compression = c.compression;
+        o.type = c.t;
+        o.tile = n % 2 ? 16 : 32, o.tile_h = n % 3 ? 32 : 16;  // PRMan's tiles are often unequal
+        const std::string path = (dir / ("s" + std::to_string(n++) + ".tx")).string();
+        write_pyramid(path, p, o);
+        auto in = OIIO::ImageInput::open(path);
+        REQUIRE(in);
+        CHECK(in->spec().get_string_attribute("planarconfig") == "separate");
+        write_pyramid(path + ".sm", p, o);  // OIIO's writer, as --prman files were written before
+        check_same_as_oiio(path, path + ".sm");
+        const Pyramid back = read_pyramid(path);
+        REQUIRE(back.levels.size() == p.levels.size());
+        for (std::size_t k = 0; k < p.levels.size(); ++k) {
+            const Image want = p.levels[k].converted(back.levels[k].storage());
+            CHECK(std::memcmp(want.raw(), back.levels[k].raw(), want.bytes()) == 0);
+        }
+    }
+}
+
 TEST_CASE("MIP TIFFs: doubles, partial chains, windows and refusals", "[tiff]") {
     const auto dir = test::temp_dir("tiff-write-more");
     Image img = test::random_image(50, 30, 3, DataType::float32, 3);

@@ -24,6 +24,7 @@
 #include <cstdarg>
 #include <cstring>
 #include <memory>
+#include <type_traits>
 
 namespace parvo::detail {
 
@@ -115,7 +116,7 @@ DataType file_type(const Image& lv, const TiledOptions& o) {
 }
 
 void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, const TiledOptions& o,
-              const std::map<std::string, std::string>& attrs, bool windows) {
+              const std::map<std::string, std::string>& attrs, bool windows, bool separate) {
     TIFF* t = f.tif;
     const ImageSpec& s = lv.spec();
     const int w = lv.width(), h = lv.height(), nc = lv.channels();
@@ -157,7 +158,7 @@ void set_tags(TiffFile& f, const Image& lv, DataType type, const Codec& codec, c
                 extra[c - base] = s.alpha_premultiplied ? EXTRASAMPLE_ASSOCALPHA : EXTRASAMPLE_UNASSALPHA;
         TIFFSetField(t, TIFFTAG_EXTRASAMPLES, uint16_t(extra.size()), extra.data());
     }
-    TIFFSetField(t, TIFFTAG_PLANARCONFIG, uint16_t(PLANARCONFIG_CONTIG));
+    TIFFSetField(t, TIFFTAG_PLANARCONFIG, uint16_t(separate ? PLANARCONFIG_SEPARATE : PLANARCONFIG_CONTIG));
     for (const auto& [k, v] : attrs) {
         if (const ttag_t tag = string_tag(k)) {
             TIFFSetField(t, tag, v.c_str());
@@ -218,8 +219,23 @@ struct TileCoder {
     Codec codec;
     DataType from;  // the level's storage: rows not in the file's type are converted band by band
     int TH = 0;
+    bool separate = false;  // PlanarConfig 2: a tile per channel (PRMan's textures)
     bool predict() const { return codec.compression == COMPRESSION_ADOBE_DEFLATE; }  // libtiff's own for LZW
+    int planes() const { return separate ? nc : 1; }
+    int spp() const { return separate ? 1 : nc; }  // samples per pixel within a tile
 };
+
+// Channel `plane` of `w` interleaved pixels (nc samples of es bytes each) into dst, packed.
+void gather_plane(unsigned char* dst, const unsigned char* src, int w, int nc, std::size_t es) {
+    const std::size_t step = es * nc;
+    auto copy = [&](auto size) {
+        for (int x = 0; x < w; ++x) std::memcpy(dst + x * size, src + x * step, size);
+    };
+    if (es == 1) copy(std::integral_constant<std::size_t, 1>());
+    else if (es == 2) copy(std::integral_constant<std::size_t, 2>());
+    else if (es == 4) copy(std::integral_constant<std::size_t, 4>());
+    else copy(es);
+}
 
 // Rows y0 .. y0 + th - 1 of `src` in the file type, `stride` bytes apart: the level's own
 // rows, or those rows converted into `band` (half widened to float directly; other types as
@@ -239,11 +255,12 @@ const unsigned char* band_rows(const TileCoder& k, const Image& src, int y0, int
     return band.data();
 }
 
-// Tile (tx, ty) of the band `rows` (from band_rows), padded with zeros to T×TH, predicted and
-// deflated when zipping, appended to `out`.
+// Tile (tx, ty) of the band `rows` (from band_rows), channel `plane` alone if separate, padded
+// with zeros to T×TH, predicted and deflated when zipping, appended to `out`.
 void encode_tile(const TileCoder& k, const Image& src, const unsigned char* rows, std::size_t stride, int tx, int ty,
-                 Deflater* d, Bytes& tile, Bytes& tmp, Bytes& out) {
-    const std::size_t px = k.es * k.nc, row = px * k.T, n = std::size_t(k.T) * k.nc;
+                 int plane, Deflater* d, Bytes& tile, Bytes& tmp, Bytes& out) {
+    const int spp = k.spp();
+    const std::size_t px = k.es * spp, row = px * k.T, n = std::size_t(k.T) * spp;
     const int x0 = tx * k.T, y0 = ty * k.TH, tw = std::min(k.T, src.width() - x0), th = std::min(k.TH, src.height() - y0);
     const std::size_t at = out.size();
     if (!d) out.resize(at + row * k.TH);  // uncompressed: packed straight into `out`
@@ -253,12 +270,14 @@ void encode_tile(const TileCoder& k, const Image& src, const unsigned char* rows
     for (int y = 0; y < k.TH; ++y) {
         unsigned char* dst = base + y * row;
         const std::size_t have = y < th ? px * tw : 0;
-        if (have) std::memcpy(dst, rows + y * stride + px * x0, have);
+        const unsigned char* from = rows + y * stride + k.es * k.nc * x0;
+        if (have && k.separate) gather_plane(dst, from + k.es * plane, tw, k.nc, k.es);
+        else if (have) std::memcpy(dst, from, have);
         std::memset(dst + have, 0, row - have);
         if (!k.predict()) continue;
-        if (k.type == DataType::uint8) horizontal_diff<uint8_t>(dst, n, k.nc);
-        else if (k.type == DataType::uint16) horizontal_diff<uint16_t>(dst, n, k.nc);
-        else if (k.type != DataType::uint32) float_diff(dst, n, k.nc, k.es, tmp.data());
+        if (k.type == DataType::uint8) horizontal_diff<uint8_t>(dst, n, spp);
+        else if (k.type == DataType::uint16) horizontal_diff<uint16_t>(dst, n, spp);
+        else if (k.type != DataType::uint32) float_diff(dst, n, spp, k.es, tmp.data());
     }
     if (d) d->zlib_append(tile.data(), tile.size(), out);
 }
@@ -275,19 +294,21 @@ struct Buffers {
         : slots(band_slots()), deflaters(zip_level) {}
 };
 
-// One level's tiles: a band (a row of tiles) per pipeline item, encoded in parallel and written
-// in tile order (TIFF numbers tiles row-major).
+// One level's tiles: a band (a row of tiles, each tile's planes in turn) per pipeline item,
+// encoded in parallel and written in that order (TIFF numbers tiles row-major, plane by plane).
 void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& bufs) {
-    const int ntx = (src.width() + k.T - 1) / k.T, nty = (src.height() + k.TH - 1) / k.TH;
+    const int ntx = (src.width() + k.T - 1) / k.T, nty = (src.height() + k.TH - 1) / k.TH, np = k.planes();
     const bool zip = k.codec.compression == COMPRESSION_ADOBE_DEFLATE;
-    const std::size_t tile_bytes = std::size_t(k.T) * k.TH * k.nc * k.es;
+    const std::size_t tile_bytes = std::size_t(k.T) * k.TH * k.nc * k.es;  // all planes of a tile
+    auto number = [&](int ty, int i) { return uint32_t(i % np) * ntx * nty + uint32_t(ty) * ntx + uint32_t(i / np); };
     auto encode = [&](int ty, Band& b) {
         Buffers::Scratch& s = bufs.scratch.local();
         b.data.reserve(std::size_t(ntx) * (tile_bytes + tile_bytes / 64 + 64));  // room for a deflate bound
         std::size_t stride = 0;
         const unsigned char* rows = band_rows(k, src, ty * k.TH, std::min(k.TH, src.height() - ty * k.TH), s.band, stride);
-        for (int tx = 0; tx < ntx; ++tx) {
-            encode_tile(k, src, rows, stride, tx, ty, zip ? &bufs.deflaters.local() : nullptr, s.tile, s.tmp, b.data);
+        for (int i = 0; i < ntx * np; ++i) {
+            encode_tile(k, src, rows, stride, i / np, ty, i % np, zip ? &bufs.deflaters.local() : nullptr, s.tile, s.tmp,
+                        b.data);
             b.ends.push_back(b.data.size());
         }
     };
@@ -299,9 +320,9 @@ void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& buf
         });
     };
     auto write = [&](int ty, Band& b) {  // libtiff may transform an LZW tile in place
-        for (int tx = 0; tx < ntx; ++tx) {
-            const std::size_t from = tx ? b.ends[tx - 1] : 0;
-            put(uint32_t(ty) * ntx + tx, b.data.data() + from, b.ends[tx] - from);
+        for (int i = 0; i < ntx * np; ++i) {
+            const std::size_t from = i ? b.ends[i - 1] : 0;
+            put(number(ty, i), b.data.data() + from, b.ends[i] - from);
         }
     };
     if (!zip) {  // packing is a copy: tile by tile in cache beats a pipeline's spinning threads
@@ -310,10 +331,10 @@ void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& buf
         for (int ty = 0; ty < nty; ++ty) {
             std::size_t stride = 0;
             const unsigned char* rows = band_rows(k, src, ty * k.TH, std::min(k.TH, src.height() - ty * k.TH), s.band, stride);
-            for (int tx = 0; tx < ntx; ++tx) {
+            for (int i = 0; i < ntx * np; ++i) {
                 out.clear();
-                encode_tile(k, src, rows, stride, tx, ty, nullptr, s.tile, s.tmp, out);
-                put(uint32_t(ty) * ntx + tx, out.data(), out.size());
+                encode_tile(k, src, rows, stride, i / np, ty, i % np, nullptr, s.tile, s.tmp, out);
+                put(number(ty, i), out.data(), out.size());
             }
         }
         return;
@@ -449,14 +470,16 @@ void write_tiff_levels(const std::string& file, const std::string& shown, const 
     f.shown = shown;
     open_tiff(f, file, total > (4000ull << 20));
     Buffers bufs(codec.zip_level);
+    const auto planar = attrs.find("planarconfig");  // "separate": PRMan's (mkmip --prman)
+    const bool separate = tiled && planar != attrs.end() && iequals(planar->second, "separate");
     for (std::size_t i = 0; i < levels.size(); ++i) {
         const Image& lv = *levels[i];
         const DataType type = file_type(lv, o);
-        set_tags(f, lv, type, codec, o, attrs, i == 0 && first_is_level0);
+        set_tags(f, lv, type, codec, o, attrs, i == 0 && first_is_level0, separate);
         // The directory goes before the pixels, as OIIO's writer puts it: a file cut short then
         // loses pixels, which every reader notices, not the tail of a tag it may shrug off.
         f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(f.tif); });
-        const TileCoder k{o.tile, lv.channels(), type_size(type), type, codec, lv.storage(), o.height()};
+        const TileCoder k{o.tile, lv.channels(), type_size(type), type, codec, lv.storage(), o.height(), separate};
         if (o.tile > 0) write_tiles(f, k, lv, bufs);
         else write_strips(f, k, lv, bufs);
         f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(f.tif); });

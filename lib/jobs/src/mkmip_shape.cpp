@@ -219,7 +219,7 @@ Json prepare_source(Image& src, const MakeTextureOptions& o) {
     md.erase("oiio:sampleborder"), md.erase("oiio:updirection");
     md.erase("planarconfig"), md.erase("PixarTextureFormat");  // the input's layout is not the output's
     if (o.prman || o.prman_metadata) md["PixarTextureFormat"] = md["textureformat"];
-    if (o.prman) md["planarconfig"] = "separate";  // texfile: TIFF through OIIO's writer; OpenEXR ignores it
+    if (o.prman) md["planarconfig"] = "separate";  // TIFF's PlanarConfig 2; OpenEXR ignores it
     if (o.latlong_border) md["oiio:sampleborder"] = "1", md["oiio:updirection"] = "y";
     for (const auto& [k, v] : o.attributes) md[k] = v;
     return j;

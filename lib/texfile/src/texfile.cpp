@@ -119,9 +119,8 @@ void write_mip_file(const std::string& file, const std::string& shown, const Pyr
     std::vector<const Image*> levels;
     for (const Image& lv : p.levels) levels.push_back(&lv);
     const std::string ext = file_extension(file);
-    const auto planar = attrs.find("planarconfig");
-    const bool separate = planar != attrs.end() && planar->second == "separate";  // PRMan's: OIIO writes those
-    if ((ext == "tx" || ext == "tif" || ext == "tiff") && !separate)  // libtiff directly: no OIIO to load
+    // libtiff directly, no OIIO to load; PRMan's separate planes too ("planarconfig" in attrs).
+    if (ext == "tx" || ext == "tif" || ext == "tiff")
         return write_tiled_tiff(file, shown, levels, tiff_attributes(attrs, p), tiled(o), p.first_level == 0);
     if (ext != "exr")  // (OIIO's writer keeps the Exif directory out when PixarTextureFormat is there)
         return write_tiled_oiio(file, shown, levels, p.first_level == 0, p.rounding, described(attrs, p),
