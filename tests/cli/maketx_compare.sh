@@ -30,7 +30,10 @@ same() {
 
 # The renderer-cache line and the others, box filter: equal within half rounding.
 same 1e-6 rgba.exr zip.exr -d half --compression zip
-same 1e-6 rgba.exr dwaa.exr -d half --compression dwaa
+# DWAA: parvo codes tiles as DWAB does (Huffman, not zlib 9: 1/3 of the time) and OpenEXR stores
+# a tile raw when that coding would not shrink it: coarse levels exact where maketx's are DWA's
+# quantization (level 45: 2e-3 here); the finer levels are the same pixels (exr_tiled_codecs_test).
+same 5e-3 rgba.exr dwaa.exr -d half --compression dwaa
 same 1e-6 rgba.exr oiio.exr --oiio --checknan --unpremult
 same 1e-6 rgb.png rgb.tx --wrap periodic
 same 1e-6 rgb.png st.tx --swrap clamp --twrap mirror --tile 64 32
