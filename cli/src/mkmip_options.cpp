@@ -73,7 +73,7 @@ void add_io_options(CLI::App& app, MkmipFront& f) {
     app.add_option("--tile", f.tile, "Tile size in texels, N or WxH (default: 64)")->type_name("N|WxH");
     app.add_flag("--prman", o.prman,
                  "PRMan's files (maketx --prman): tiles by type (8-bit 64x64, half/float 32x32), separate TIFF "
-                 "planes (through OpenImageIO), --prman-metadata");
+                 "planes, --prman-metadata");
     app.add_flag("--prman-metadata", o.prman_metadata,
                  "Write PixarTextureFormat and, in TIFF, no Exif directory (maketx --prman-metadata)");
     app.add_option("--finest", o.pyramid.finest, "Finest level to keep (default: 0)")->check(CLI::Range(0, 30));
