@@ -9,6 +9,7 @@
 #include "../../lib/jobs/src/mkmip_internal.h"
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <numbers>
 #include <vector>
@@ -150,4 +151,39 @@ TEST_CASE("highlight compression: identity to 0.18, continuous, inverted by rang
     CHECK(half.get(0, 0, 0) < 1.0f);  // plain: 25
     const auto ref = resample_reference(img, 2, 2, o);
     CHECK(ref[0] == Approx(half.get(0, 0, 0)).epsilon(1e-5));
+}
+
+TEST_CASE("highlight compression: a half source's table gives range_row's floats, direct and cascade", "[pyramid][hicomp]") {
+    // Every half value class (negatives, denormals, the knee at 0.18, infinities' neighbours) in
+    // RGB, an alpha left as it is: the builds from half and from the same values in float (which
+    // compresses row by row) must match bit for bit.
+    Image h(61, 37, 4, DataType::half);
+    uint32_t bits = 12345;
+    for (int y = 0; y < 37; ++y)
+        for (int x = 0; x < 61; ++x) {
+            uint16_t* p = h.row<uint16_t>(y) + std::size_t(x) * 4;
+            for (int c = 0; c < 3; ++c) {
+                bits = bits * 1103515245u + 12345u;
+                const uint16_t v = uint16_t(bits >> 16);
+                p[c] = (v & 0x7c00) == 0x7c00 ? uint16_t(v & 0x83ff) : v;  // finite: no Inf/NaN
+            }
+            p[3] = 0x3c00;  // alpha 1
+        }
+    h.spec().alpha_channel = 3;
+    h.spec().alpha_premultiplied = true;
+    h.spec().original_type = DataType::half;
+    Image f = h.converted(DataType::float32);
+    for (const Filter filter : {Filter::lanczos3, Filter::box}) {
+        PyramidOptions o;
+        o.filter = filter;
+        o.highlight_compress = true;
+        o.allow_negative = true;
+        o.storage = DataType::float32;
+        const Pyramid a = build_mip(h, o), b = build_mip(f, o);
+        REQUIRE(a.levels.size() == b.levels.size());
+        for (std::size_t k = 1; k < a.levels.size(); ++k) {
+            CAPTURE(to_string(filter), k);
+            CHECK(std::memcmp(a.levels[k].raw(), b.levels[k].raw(), a.levels[k].bytes()) == 0);
+        }
+    }
 }

@@ -159,17 +159,42 @@ struct Builder {
     double pixels_total = 0, pixels_done = 0;
 
     Working compressed;  // direct highlight compression: level 0 compressed once, not per level
+    std::vector<float> compress_lut;  // a half source's colour samples compressed, by their bits
 
     Builder(const Image& s, const PyramidOptions& o, double max_abs)
         : src(s), opt(o), clamp(detail::has_negative_lobes(o.filter) && !o.allow_negative),
           wide(max_abs > 1e30), storage(o.storage ? *o.storage : s.storage()) {
-        if (!o.highlight_compress || cascades(o) || wide) return;
+        if (!o.highlight_compress || wide) return;
+        make_compress_lut();
+        if (cascades(o)) return;
         compressed = Working{s.width(), s.height(), s.channels(), {}};
         compressed.px.resize(std::size_t(s.width()) * s.height() * s.channels());
-        tbb::parallel_for(0, s.height(), [&](int y) {
-            load_linear_row(s, y, compressed.row(y));
-            range_row(s.spec(), compressed.row(y), s.width(), false);
-        });
+        tbb::parallel_for(0, s.height(), [&](int y) { load_compressed_row(y, compressed.row(y)); });
+    }
+
+    // A half source loads as its samples widened (load_linear_row: linear, premultiplied), so
+    // range_compress of each of the 65536 values once gives the very floats range_row would:
+    // the log was a third of --highlight-compression's cost at 4096² RGBA.
+    void make_compress_lut() {
+        const ImageSpec& s = src.spec();
+        if (src.storage() != DataType::half || s.colorspace != ColorSpace::linear ||
+            (s.alpha_channel >= 0 && !s.alpha_premultiplied))
+            return;
+        Image all(65536, 1, 1, DataType::half);
+        for (int i = 0; i < 65536; ++i) all.row<uint16_t>(0)[i] = uint16_t(i);
+        compress_lut.resize(65536);
+        all.get_row(0, compress_lut.data());  // the source's own conversion
+        for (float& v : compress_lut) v = float(range_compress(double(v)));
+    }
+
+    // Source row y in linear light, its colour channels range-compressed (as range_row).
+    void load_compressed_row(int y, float* row) const {
+        load_linear_row(src, y, row);
+        if (compress_lut.empty()) return range_row(src.spec(), row, src.width(), false);
+        const uint16_t* bits = src.row<uint16_t>(y);
+        const int nc = src.channels(), a = src.spec().alpha_channel;
+        for (std::size_t i = 0; i < std::size_t(src.width()) * nc; ++i)
+            if (int(i % nc) != a) row[i] = compress_lut[bits[i]];
     }
 
     ImageSpec level_spec(int w, int h) const {
@@ -218,8 +243,9 @@ struct Builder {
             const Working* base = from ? from : compressed.px.empty() ? nullptr : &compressed;
             job.load = [&](int y, float* row) {
                 if (base) std::copy(base->row(y), base->row(y) + std::size_t(nw) * out.nc, row);
+                else if (hc) load_compressed_row(y, row);
                 else load_linear_row(src, y, row);
-                if (hc && base != &compressed) range_row(src.spec(), row, nw, false);
+                if (hc && from) range_row(src.spec(), row, nw, false);
                 rows_in.weight(y, row);
             };
             detail::resample(job);
