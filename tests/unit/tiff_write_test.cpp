@@ -98,6 +98,18 @@ struct Case {
     bool unassociated = false;
 };
 
+// The case's random source: raw values, alpha (associated unless asked) when it has 4 channels.
+Image case_image(const Case& c, unsigned seed) {
+    Image img = test::random_image(c.w, c.h, c.c, c.t == DataType::half ? DataType::float32 : c.t, seed);
+    img.spec().original_type = c.t;
+    img.spec().colorspace = ColorSpace::raw;
+    if (c.c == 4) {
+        img.spec().alpha_channel = 3;
+        img.spec().alpha_premultiplied = !c.unassociated;
+    }
+    return img;
+}
+
 }  // namespace
 
 TEST_CASE("MIP TIFFs read back through OIIO as OIIO writes them", "[tiff]") {
@@ -111,13 +123,7 @@ TEST_CASE("MIP TIFFs read back through OIIO as OIIO writes them", "[tiff]") {
     int n = 0;
     for (const Case& c : cases) {
         INFO(c.w << "x" << c.h << "x" << c.c << " " << to_string(c.t) << " '" << c.compression << "'");
-        Image img = test::random_image(c.w, c.h, c.c, c.t == DataType::half ? DataType::float32 : c.t, 7 + n);
-        img.spec().original_type = c.t;
-        img.spec().colorspace = ColorSpace::raw;
-        if (c.c == 4) {
-            img.spec().alpha_channel = 3;
-            img.spec().alpha_premultiplied = !c.unassociated;
-        }
+        Image img = case_image(c, 7 + n);
         const Pyramid p = build_mip(img, {});
         TextureWriteOptions o;
         o.compression = c.compression;
@@ -145,13 +151,7 @@ TEST_CASE("MIP TIFFs in separate planes (PRMan's): OIIO's tags and pixels, a til
     int n = 0;
     for (const Case& c : cases) {
         INFO(c.w << "x" << c.h << "x" << c.c << " " << to_string(c.t) << " '" << c.compression << "'");
-        Image img = test::random_image(c.w, c.h, c.c, c.t == DataType::half ? DataType::float32 : c.t, 40 + n);
-        img.spec().original_type = c.t;
-        img.spec().colorspace = ColorSpace::raw;
-        if (c.c == 4) {
-            img.spec().alpha_channel = 3;
-            img.spec().alpha_premultiplied = !c.unassociated;
-        }
+        Image img = case_image(c, 40 + n);
         img.spec().metadata["planarconfig"] = "separate";  // what mkmip --prman sets
         const Pyramid p = build_mip(img, {});
         TextureWriteOptions o;
