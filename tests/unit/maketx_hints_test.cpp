@@ -154,36 +154,34 @@ TEST_CASE("highlight compression: identity to 0.18, continuous, inverted by rang
 }
 
 TEST_CASE("highlight compression: a half source's table gives range_row's floats, direct and cascade", "[pyramid][hicomp]") {
-    // Every half value class (negatives, denormals, the knee at 0.18, infinities' neighbours) in
-    // RGB, an alpha left as it is: the builds from half and from the same values in float (which
-    // compresses row by row) must match bit for bit.
-    Image h(61, 37, 4, DataType::half);
-    uint32_t bits = 12345;
-    for (int y = 0; y < 37; ++y)
-        for (int x = 0; x < 61; ++x) {
-            uint16_t* p = h.row<uint16_t>(y) + std::size_t(x) * 4;
-            for (int c = 0; c < 3; ++c) {
+    // Every half value class (negatives, denormals, the knee at 0.18) in the colour channels, an
+    // alpha of 1 left as it is: the builds from half and from the same values in float (which
+    // compresses row by row) must match bit for bit, for each channel layout.
+    for (const auto& [nc, alpha] : std::vector<std::pair<int, int>>{{4, 3}, {1, -1}, {2, 0}, {3, -1}, {5, 4}}) {
+        Image h(61, 37, nc, DataType::half);
+        uint32_t bits = 12345;
+        for (int y = 0; y < 37; ++y)
+            for (int i = 0; i < 61 * nc; ++i) {
                 bits = bits * 1103515245u + 12345u;
                 const uint16_t v = uint16_t(bits >> 16);
-                p[c] = (v & 0x7c00) == 0x7c00 ? uint16_t(v & 0x83ff) : v;  // finite: no Inf/NaN
+                h.row<uint16_t>(y)[i] = i % nc == alpha ? uint16_t(0x3c00) : (v & 0x7c00) == 0x7c00 ? uint16_t(v & 0x83ff) : v;
             }
-            p[3] = 0x3c00;  // alpha 1
-        }
-    h.spec().alpha_channel = 3;
-    h.spec().alpha_premultiplied = true;
-    h.spec().original_type = DataType::half;
-    Image f = h.converted(DataType::float32);
-    for (const Filter filter : {Filter::lanczos3, Filter::box}) {
-        PyramidOptions o;
-        o.filter = filter;
-        o.highlight_compress = true;
-        o.allow_negative = true;
-        o.storage = DataType::float32;
-        const Pyramid a = build_mip(h, o), b = build_mip(f, o);
-        REQUIRE(a.levels.size() == b.levels.size());
-        for (std::size_t k = 1; k < a.levels.size(); ++k) {
-            CAPTURE(to_string(filter), k);
-            CHECK(std::memcmp(a.levels[k].raw(), b.levels[k].raw(), a.levels[k].bytes()) == 0);
+        h.spec().alpha_channel = alpha;
+        h.spec().alpha_premultiplied = true;
+        h.spec().original_type = DataType::half;
+        Image f = h.converted(DataType::float32);
+        for (const Filter filter : {Filter::lanczos3, Filter::box}) {
+            PyramidOptions o;
+            o.filter = filter;
+            o.highlight_compress = true;
+            o.allow_negative = true;
+            o.storage = DataType::float32;
+            const Pyramid a = build_mip(h, o), b = build_mip(f, o);
+            REQUIRE(a.levels.size() == b.levels.size());
+            for (std::size_t k = 1; k < a.levels.size(); ++k) {
+                CAPTURE(nc, alpha, to_string(filter), k);
+                CHECK(std::memcmp(a.levels[k].raw(), b.levels[k].raw(), a.levels[k].bytes()) == 0);
+            }
         }
     }
 }

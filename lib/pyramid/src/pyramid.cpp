@@ -158,23 +158,26 @@ struct Builder {
     DataType storage;
     double pixels_total = 0, pixels_done = 0;
 
-    Working compressed;  // direct highlight compression: level 0 compressed once, not per level
-    std::vector<float> compress_lut;  // a half source's colour samples compressed, by their bits
+    // Direct highlight compression: level 0 compressed once, not per level; a half source needs
+    // no copy (compress_lut: its colour samples compressed, by their bits, as cheap as widening).
+    Working compressed;
+    std::vector<float> compress_lut;
 
     Builder(const Image& s, const PyramidOptions& o, double max_abs)
         : src(s), opt(o), clamp(detail::has_negative_lobes(o.filter) && !o.allow_negative),
           wide(max_abs > 1e30), storage(o.storage ? *o.storage : s.storage()) {
         if (!o.highlight_compress || wide) return;
         make_compress_lut();
-        if (cascades(o)) return;
+        if (cascades(o) || !compress_lut.empty()) return;
         compressed = Working{s.width(), s.height(), s.channels(), {}};
         compressed.px.resize(std::size_t(s.width()) * s.height() * s.channels());
         tbb::parallel_for(0, s.height(), [&](int y) { load_compressed_row(y, compressed.row(y)); });
     }
 
     // A half source loads as its samples widened (load_linear_row: linear, premultiplied), so
-    // range_compress of each of the 65536 values once gives the very floats range_row would:
-    // the log was a third of --highlight-compression's cost at 4096² RGBA.
+    // range_compress of each of the 65536 values once gives the very floats range_row would.
+    // At 4096² RGBA the log was a third of --highlight-compression's extra CPU time, and the
+    // 256 MiB float copy the rest and +1 s of the kernel's page clearing.
     void make_compress_lut() {
         const ImageSpec& s = src.spec();
         if (src.storage() != DataType::half || s.colorspace != ColorSpace::linear ||
@@ -182,19 +185,30 @@ struct Builder {
             return;
         Image all(65536, 1, 1, DataType::half);
         for (int i = 0; i < 65536; ++i) all.row<uint16_t>(0)[i] = uint16_t(i);
+        widen_lut.resize(65536);
+        all.get_row(0, widen_lut.data());  // the source's own conversion
         compress_lut.resize(65536);
-        all.get_row(0, compress_lut.data());  // the source's own conversion
-        for (float& v : compress_lut) v = float(range_compress(double(v)));
+        for (int i = 0; i < 65536; ++i) compress_lut[std::size_t(i)] = float(range_compress(double(widen_lut[std::size_t(i)])));
     }
+    std::vector<float> widen_lut;  // the alpha channel's: each half value widened
 
     // Source row y in linear light, its colour channels range-compressed (as range_row).
     void load_compressed_row(int y, float* row) const {
-        load_linear_row(src, y, row);
-        if (compress_lut.empty()) return range_row(src.spec(), row, src.width(), false);
+        if (compress_lut.empty()) {
+            load_linear_row(src, y, row);
+            return range_row(src.spec(), row, src.width(), false);
+        }
         const uint16_t* bits = src.row<uint16_t>(y);
         const int nc = src.channels(), a = src.spec().alpha_channel;
-        for (std::size_t i = 0; i < std::size_t(src.width()) * nc; ++i)
-            if (int(i % nc) != a) row[i] = compress_lut[bits[i]];
+        const float* lut[4] = {compress_lut.data(), compress_lut.data(), compress_lut.data(), compress_lut.data()};
+        if (nc <= 4 && a >= 0) lut[a] = widen_lut.data();
+        if (nc > 4) {
+            for (std::size_t i = 0; i < std::size_t(src.width()) * nc; ++i)
+                row[i] = (int(i % nc) == a ? widen_lut : compress_lut)[bits[i]];
+            return;
+        }
+        for (std::size_t i = 0; i < std::size_t(src.width()) * nc; i += nc)
+            for (int c = 0; c < nc; ++c) row[i + c] = lut[c][bits[i + c]];
     }
 
     ImageSpec level_spec(int w, int h) const {
