@@ -157,7 +157,8 @@ TEST_CASE("highlight compression: a half source's table gives range_row's floats
     // Every half value class (negatives, denormals, the knee at 0.18) in the colour channels, an
     // alpha of 1 left as it is: the builds from half and from the same values in float (which
     // compresses row by row) must match bit for bit, for each channel layout.
-    for (const auto& [nc, alpha] : std::vector<std::pair<int, int>>{{4, 3}, {1, -1}, {2, 0}, {3, -1}, {5, 4}}) {
+    for (const auto& [nc, alpha] : std::vector<std::pair<int, int>>{{4, 3}, {1, -1}, {2, 0}, {3, -1}, {5, 4}})
+    for (const ColorSpace cs : {ColorSpace::linear, ColorSpace::raw}) {  // raw: alpha unassociated, as stored
         Image h(61, 37, nc, DataType::half);
         uint32_t bits = 12345;
         for (int y = 0; y < 37; ++y)
@@ -167,7 +168,8 @@ TEST_CASE("highlight compression: a half source's table gives range_row's floats
                 h.row<uint16_t>(y)[i] = i % nc == alpha ? uint16_t(0x3c00) : (v & 0x7c00) == 0x7c00 ? uint16_t(v & 0x83ff) : v;
             }
         h.spec().alpha_channel = alpha;
-        h.spec().alpha_premultiplied = true;
+        h.spec().alpha_premultiplied = cs == ColorSpace::linear;
+        h.spec().colorspace = cs;
         h.spec().original_type = DataType::half;
         Image f = h.converted(DataType::float32);
         for (const Filter filter : {Filter::lanczos3, Filter::box}) {
@@ -179,7 +181,7 @@ TEST_CASE("highlight compression: a half source's table gives range_row's floats
             const Pyramid a = build_mip(h, o), b = build_mip(f, o);
             REQUIRE(a.levels.size() == b.levels.size());
             for (std::size_t k = 1; k < a.levels.size(); ++k) {
-                CAPTURE(nc, alpha, to_string(filter), k);
+                CAPTURE(nc, alpha, to_string(cs), to_string(filter), k);
                 CHECK(std::memcmp(a.levels[k].raw(), b.levels[k].raw(), a.levels[k].bytes()) == 0);
             }
         }

@@ -174,14 +174,15 @@ struct Builder {
         tbb::parallel_for(0, s.height(), [&](int y) { load_compressed_row(y, compressed.row(y)); });
     }
 
-    // A half source loads as its samples widened (load_linear_row: linear, premultiplied), so
+    // A half source loads as its samples widened (load_linear_row: linear or raw, premultiplied), so
     // range_compress of each of the 65536 values once gives the very floats range_row would.
     // At 4096² RGBA the log was a third of --highlight-compression's extra CPU time, and the
     // 256 MiB float copy the rest and +1 s of the kernel's page clearing.
     void make_compress_lut() {
         const ImageSpec& s = src.spec();
-        if (src.storage() != DataType::half || s.colorspace != ColorSpace::linear ||
-            (s.alpha_channel >= 0 && !s.alpha_premultiplied))
+        // load_linear_row's decode is the identity unless sRGB or premultiplying (decode_row).
+        if (src.storage() != DataType::half || s.colorspace == ColorSpace::srgb ||
+            (s.alpha_channel >= 0 && !s.alpha_premultiplied && s.colorspace != ColorSpace::raw))
             return;
         Image all(65536, 1, 1, DataType::half);
         for (int i = 0; i < 65536; ++i) all.row<uint16_t>(0)[i] = uint16_t(i);
