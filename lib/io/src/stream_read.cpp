@@ -102,7 +102,7 @@ std::unique_ptr<detail::BandSource> band_source(const std::string& path, const R
     struct stat st{};
     if (path == "-" || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return nullptr;  // spooled whole
     const std::string format = detail::identify(path, path);
-    if (format == "openexr") {
+    if (format == "openexr" && detail::exr_core_decodes(path, ro)) {  // DWA: OIIO reads it whole
         try {
             return detail::exr_bands(path, ro);
         } catch (const std::bad_alloc&) {

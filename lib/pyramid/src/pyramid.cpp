@@ -158,18 +158,58 @@ struct Builder {
     DataType storage;
     double pixels_total = 0, pixels_done = 0;
 
-    Working compressed;  // direct highlight compression: level 0 compressed once, not per level
+    // Direct highlight compression: level 0 compressed once, not per level; a half source needs
+    // no copy (compress_lut: its colour samples compressed, by their bits, as cheap as widening).
+    Working compressed;
+    std::vector<float> compress_lut;
 
     Builder(const Image& s, const PyramidOptions& o, double max_abs)
         : src(s), opt(o), clamp(detail::has_negative_lobes(o.filter) && !o.allow_negative),
           wide(max_abs > 1e30), storage(o.storage ? *o.storage : s.storage()) {
-        if (!o.highlight_compress || cascades(o) || wide) return;
+        if (!o.highlight_compress || wide) return;
+        make_compress_lut();
+        if (cascades(o) || !compress_lut.empty()) return;
         compressed = Working{s.width(), s.height(), s.channels(), {}};
         compressed.px.resize(std::size_t(s.width()) * s.height() * s.channels());
-        tbb::parallel_for(0, s.height(), [&](int y) {
-            load_linear_row(s, y, compressed.row(y));
-            range_row(s.spec(), compressed.row(y), s.width(), false);
-        });
+        tbb::parallel_for(0, s.height(), [&](int y) { load_compressed_row(y, compressed.row(y)); });
+    }
+
+    // A half source loads as its samples widened (load_linear_row: linear or raw, premultiplied), so
+    // range_compress of each of the 65536 values once gives the very floats range_row would.
+    // At 4096² RGBA the log was a third of --highlight-compression's extra CPU time, and the
+    // 256 MiB float copy the rest and +1 s of the kernel's page clearing.
+    void make_compress_lut() {
+        const ImageSpec& s = src.spec();
+        // load_linear_row's decode is the identity unless sRGB or premultiplying (decode_row).
+        if (src.storage() != DataType::half || s.colorspace == ColorSpace::srgb ||
+            (s.alpha_channel >= 0 && !s.alpha_premultiplied && s.colorspace != ColorSpace::raw))
+            return;
+        Image all(65536, 1, 1, DataType::half);
+        for (int i = 0; i < 65536; ++i) all.row<uint16_t>(0)[i] = uint16_t(i);
+        widen_lut.resize(65536);
+        all.get_row(0, widen_lut.data());  // the source's own conversion
+        compress_lut.resize(65536);
+        for (int i = 0; i < 65536; ++i) compress_lut[std::size_t(i)] = float(range_compress(double(widen_lut[std::size_t(i)])));
+    }
+    std::vector<float> widen_lut;  // the alpha channel's: each half value widened
+
+    // Source row y in linear light, its colour channels range-compressed (as range_row).
+    void load_compressed_row(int y, float* row) const {
+        if (compress_lut.empty()) {
+            load_linear_row(src, y, row);
+            return range_row(src.spec(), row, src.width(), false);
+        }
+        const uint16_t* bits = src.row<uint16_t>(y);
+        const int nc = src.channels(), a = src.spec().alpha_channel;
+        const float* lut[4] = {compress_lut.data(), compress_lut.data(), compress_lut.data(), compress_lut.data()};
+        if (nc <= 4 && a >= 0) lut[a] = widen_lut.data();
+        if (nc > 4) {
+            for (std::size_t i = 0; i < std::size_t(src.width()) * nc; ++i)
+                row[i] = (int(i % nc) == a ? widen_lut : compress_lut)[bits[i]];
+            return;
+        }
+        for (std::size_t i = 0; i < std::size_t(src.width()) * nc; i += nc)
+            for (int c = 0; c < nc; ++c) row[i + c] = lut[c][bits[i + c]];
     }
 
     ImageSpec level_spec(int w, int h) const {
@@ -218,8 +258,9 @@ struct Builder {
             const Working* base = from ? from : compressed.px.empty() ? nullptr : &compressed;
             job.load = [&](int y, float* row) {
                 if (base) std::copy(base->row(y), base->row(y) + std::size_t(nw) * out.nc, row);
+                else if (hc) load_compressed_row(y, row);
                 else load_linear_row(src, y, row);
-                if (hc && base != &compressed) range_row(src.spec(), row, nw, false);
+                if (hc && from) range_row(src.spec(), row, nw, false);
                 rows_in.weight(y, row);
             };
             detail::resample(job);
