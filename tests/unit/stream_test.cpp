@@ -65,23 +65,31 @@ std::string streamed_error(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("RowReader gives read_image's rows for every EXR layout parvo writes", "[stream][io]") {
-    const fs::path dir = test::temp_dir("stream_exr");
+// Every type, channel count, codec and odd size of one EXR layout (tile 0: scanline).
+static void require_exr_layouts(const fs::path& dir, int tile) {
     for (DataType t : {DataType::half, DataType::float32, DataType::uint32})
         for (int c : {1, 2, 3, 4})
             for (const char* comp : {"zip", "zips", "none"})
-                for (int tile : {0, 16})
-                    for (auto [w, h] : {std::pair{37, 150}, {1, 1}, {1, 70}, {90, 1}}) {
-                        const Image img = test::random_image(w, h, c, t, unsigned(w * h + c));
-                        const std::string p = (dir / fmt::format("{}_{}_{}_{}_{}x{}.exr", int(t), c, comp, tile, w, h)).string();
-                        WriteOptions wo;
-                        wo.compression = comp;
-                        wo.tile_width = wo.tile_height = tile;
-                        write_image(p, img, wo);
-                        require_same(p);
-                        if (t == DataType::half) require_same(p, as_float());
-                        REQUIRE(streams(p));
-                    }
+                for (auto [w, h] : {std::pair{37, 150}, {1, 1}, {1, 70}, {90, 1}}) {
+                    const Image img = test::random_image(w, h, c, t, unsigned(w * h + c));
+                    const std::string p = (dir / fmt::format("{}_{}_{}_{}_{}x{}.exr", int(t), c, comp, tile, w, h)).string();
+                    WriteOptions wo;
+                    wo.compression = comp;
+                    wo.tile_width = wo.tile_height = tile;
+                    write_image(p, img, wo);
+                    require_same(p);
+                    if (t == DataType::half) require_same(p, as_float());
+                    REQUIRE(streams(p));
+                }
+}
+
+TEST_CASE("RowReader gives read_image's rows for every scanline EXR layout parvo writes", "[stream][io]") {
+    require_exr_layouts(test::temp_dir("stream_exr"), 0);
+}
+
+// Plain tiled EXR files are written through OIIO's plugin.
+TEST_CASE("RowReader gives read_image's rows for every tiled EXR layout", "[stream][io][oiio]") {
+    require_exr_layouts(test::temp_dir("stream_exr_tiled"), 16);
 }
 
 TEST_CASE("RowReader gives read_image's rows for TIFF strips and tiles", "[stream][io]") {
@@ -138,7 +146,7 @@ TEST_CASE("RowReader holds a band, not the image, and caps that band", "[stream]
     }
 }
 
-TEST_CASE("RowReader falls back to read_image for what it does not stream", "[stream][io]") {
+TEST_CASE("RowReader falls back to read_image for what it does not stream", "[stream][io][oiio]") {
     const fs::path dir = test::temp_dir("stream_fallback");
     const std::string p = (dir / "a.exr").string();
     write_image(p, test::random_image(5, 7, 3, DataType::half));
