@@ -100,6 +100,11 @@ expect_status 2 texrender --solid marble --compare ewa -o "$T/x.png"     # a bak
 expect_status 1 texrender "$T/missing.exr" -o "$T/x.png"
 expect_stderr "missing.exr"
 expect_no_file "$T/x.png"
+# Random access keeps the texture in memory (issue 19): over --max-memory is one clear refusal,
+# with the set it needs, not swapping.
+expect_status 1 texrender "$T/check.exr" --max-memory 1K -o "$T/x.png"
+expect_stderr "check.exr: .* needs [0-9]+ MiB, over the memory cap of 0 MiB \(--max-memory\)"
+expect_no_file "$T/x.png"
 expect_status 2 texrender --method sharpest -o "$T/x.png"
 expect_stderr "ewa"
 for bad in "--compare trilinear,bogus" "--size 0x10" "--angle nan" "--light 1,2" "--max-aniso 0"; do
