@@ -36,15 +36,15 @@ run_once() {
   echo "$(echo "$t1 - $t0" | bc -l) $(echo "$kib / 1024" | bc -l)"
 }
 
-# stream_rate CASE CMD PIXELS REF_S_PER_GPIX: one run of CMD (a 32768² case: minutes, so one),
-# its peak and seconds per gigapixel against the 8192² rate REF (ratio = this rate / REF's;
-# the issue asks for <= 1.5) and the 1 GiB target.
+# stream_rate CASE CMD PIXELS REF_S_PER_GPIX [TARGET_MIB]: one run of CMD (a 32768² case:
+# minutes, so one), its peak and seconds per gigapixel against the 8192² rate REF (ratio = this
+# rate / REF's; the issue asks for <= 1.5) and the peak target (1 GiB unless given).
 stream_rate() {
-  local name=$1 cmd=$2 px=$3 ref=$4 s m rate
+  local name=$1 cmd=$2 px=$3 ref=$4 target=${5:-1024} s m rate
   read -r s m < <(run_once "$cmd")
   rate=$(echo "$s / ($px / 1000000000)" | bc -l)
-  printf '{"case": "%s", "ours_s": %.3f, "ours_peak_mib": %.1f, "s_per_gpix": %.3f, "s_per_gpix_8192": %.3f, "rate_ratio": %.3f, "peak_target_mib": 1024}' \
-    "$name" "$s" "$m" "$rate" "$ref" "$(echo "$rate / $ref" | bc -l)"
+  printf '{"case": "%s", "ours_s": %.3f, "ours_peak_mib": %.1f, "s_per_gpix": %.3f, "s_per_gpix_8192": %.3f, "rate_ratio": %.3f, "peak_target_mib": %d}' \
+    "$name" "$s" "$m" "$rate" "$ref" "$(echo "$rate / $ref" | bc -l)" "$target"
 }
 
 # Seconds per gigapixel of CMD on an 8192² image: the median of BENCH_RUNS runs.
@@ -58,9 +58,8 @@ rate_8192() {
 # streaming bake (6 GiB of pixels; bake-noise bakes one channel, the marble ramp three), then
 # mknormal streaming it into a half normal map, each within 1 GiB, and their 8192² rates for
 # comparison; at 8192² the streamed and in-memory mknormal side by side (the same bytes).
-# mksat streams its exact64 fixed-point table of a one-channel 16384² half bake: the table of
-# the 32768² RGB file is 24 GiB of entries (8 GiB for one channel), more disk than the bench
-# machine has, however little memory the build takes.
+# mksat streams its exact64 fixed-point table of a one-channel 16384² half bake (large_cases
+# has the 32768² RGBA one).
 stream_io_cases() {
   local bake="$B/bake-marble -q -d half --streaming on"
   local normal="$B/mknormal -q --streaming on -e signed"
@@ -84,6 +83,37 @@ stream_io_cases() {
   cmp -s on.exr off.exr || { echo "bench: streamed and in-memory normals differ" >&2; return 1; }
 }
 
+# The issue's largest files, made by a streaming writer (bench/stream_gen, RowWriter in bands):
+# a 32768² RGBA half EXR (8 GiB of pixels) into MIP .exr and .tx, mknormal and mksat (its exact64
+# table: 32 GiB of entries, about 22 GB zipped: the disk must have room), and a 65536²
+# one-channel 8-bit TIFF (4 GiB) into .tx within 512 MiB. One run each, against the same
+# command's 8192² rate on the generator's 8192² file.
+large_cases() {
+  local gen=$PARVO_BENCH_BIN/stream_gen px=$((32768 * 32768))
+  [ -s g8192.rgba.exr ] || $gen 8192 8192 4 half g8192.rgba.exr >/dev/null
+  cases+=("$(stream_rate "stream stream_gen 32768² RGBA half exr (RowWriter)" "$gen 32768 32768 4 half g32768.exr" \
+    $px "$(rate_8192 "$gen 8192 8192 4 half gen8192.exr")")")
+  local mip="$B/mkmip -q --streaming on" normal="$B/mknormal -q --streaming on -e signed" sat="$B/mksat -q --streaming on"
+  local out
+  for out in exr tx; do
+    cases+=("$(stream_rate "stream mkmip 32768² RGBA half exr -> MIP $out (streamed)" "$mip g32768.exr -o big.$out" \
+      $px "$(rate_8192 "$mip g8192.rgba.exr -o small.$out")")")
+    rm -f big.$out
+  done
+  cases+=("$(stream_rate "stream mknormal 32768² RGBA half exr -> signed half exr (streamed)" \
+    "$normal g32768.exr -o big.exr" $px "$(rate_8192 "$normal g8192.rgba.exr -o small.exr")")")
+  rm -f big.exr
+  cases+=("$(stream_rate "stream mksat 32768² RGBA half exr -> exact64 table (streamed)" "$sat g32768.exr -o big.exr" \
+    $px "$(rate_8192 "$sat g8192.rgba.exr -o small.exr")")")
+  rm -f big.exr g32768.exr
+  [ -s y8192.tif ] || $gen 8192 8192 1 uint8 y8192.tif >/dev/null
+  $gen 65536 65536 1 uint8 y65536.tif >/dev/null
+  cases+=("$(stream_rate "stream mkmip 65536² Y 8-bit tif -> tx (streamed)" "$mip y65536.tif -o big.tx" \
+    $((65536 * 65536)) "$(rate_8192 "$mip y8192.tif -o small.tx")" 512)")
+  rm -f big.tx y65536.tif small.*
+}
+
 mkmip_cases
 stream_io_cases
+large_cases
 json_list "${cases[@]}"
