@@ -142,7 +142,7 @@ TEST_CASE("RowReader holds a band, not the image, and caps that band", "[stream]
         REQUIRE_THROWS_AS(read_image(p, ro), Error);
         REQUIRE(RowReader::open(p, ro)->streamed());
         ro.max_memory = 1000;
-        REQUIRE_THROWS_WITH(RowReader::open(p, ro), Catch::Contains("streaming 64x4096 with 4 channels needs"));
+        REQUIRE_THROWS_WITH(RowReader::open(p, ro), Catch::Contains(": streaming needs"));
     }
 }
 

@@ -188,20 +188,6 @@ ImageRows rows_of(const Image& img) {
     return r;
 }
 
-// OpenEXR goes through OpenEXR's core (io_exr.cpp); its messages name the real path.
-template <class F>
-auto exr_call(const std::string& path, const std::string& shown, F f) -> decltype(f()) {
-    try {
-        return f();
-    } catch (const Error& e) {
-        const std::string what = e.what();
-        const std::string reason = what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
-        throw Error(shown, detail::one_line(reason, path, shown), e.remedy());
-    } catch (const std::bad_alloc&) {
-        throw Error(shown, "out of memory while reading it");
-    }
-}
-
 // TIFF is read by io_tiff_read.cpp unless PARVO_TIFF_OIIO (own_tiff) or it declines. Its errors
 // name `shown` already; only an allocation failure needs wording.
 template <class F>
@@ -220,7 +206,7 @@ ImageInfo probe_image(const std::string& path, const ReadOptions& opt) {
     const QuietStderr quiet;
     const std::string format = detail::identify(source.path(), source.shown());
     if (format == "openexr")
-        return exr_call(source.path(), source.shown(), [&] { return detail::probe_exr(source.path(), opt); });
+        return detail::named_call(source.path(), source.shown(), [&] { return detail::probe_exr(source.path(), opt); });
     if (format == "png") {
         check_png_chunks(source.path(), source.shown());  // a probe reads only the header
         if (own_png())
@@ -239,7 +225,7 @@ Image read_image(const std::string& path, const ReadOptions& opt) {
     const QuietStderr quiet;
     const std::string format = detail::identify(source.path(), shown);
     if (format == "openexr" && detail::exr_core_decodes(source.path(), opt))
-        return exr_call(source.path(), shown, [&] { return detail::read_exr(source.path(), opt); });
+        return detail::named_call(source.path(), shown, [&] { return detail::read_exr(source.path(), opt); });
     if (format == "png") {
         if (own_png())
             if (auto img = detail::read_png(source.path(), shown, opt)) return std::move(*img);

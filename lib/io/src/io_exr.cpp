@@ -450,7 +450,7 @@ public:
         const double chunk = double(L_.storage == EXR_STORAGE_TILED ? all_.tw : L_.width) * lines * spec.channels * 4;
         codec_bytes = std::size_t(2 * chunk * tbb::this_task_arena::max_concurrency());
         require_memory(path, double(codec_bytes) + double(band_rows) * L_.width * spec.channels * type_size(type) * 2,
-                       opt.max_memory, fmt::format("streaming {}x{} with {} channels", L_.width, L_.height, spec.channels));
+                       opt.max_memory, "streaming");
     }
 
     void decode(int y0, int rows, unsigned char* dst) override {

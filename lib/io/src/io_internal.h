@@ -16,29 +16,46 @@ struct tiff;  // libtiff's TIFF
 
 namespace parvo::detail {
 
-// For "-" (standard input) and named pipes, copies the stream to a temporary file (removed on
-// destruction; readers need to seek), refusing more than `max_bytes`; otherwise a pass-through.
+// An OIIO/codec message as one printable line, naming `shown` instead of the `real` temporary.
+std::string one_line(std::string msg, const std::string& real, const std::string& shown);
+
+// For "-" (standard input) and named pipes: the stream copied, once per process, to an unlinked
+// temporary file in $TMPDIR (or /tmp), which every later StdinFile of the same name reuses (a
+// probe, then the pixels; a streamed tool's second pass). path() is "/proc/self/fd/N", a
+// seekable view of it, so the copy vanishes with the process however it ends. The first copy
+// refuses more than `max_bytes` (a memory cap: a read holding the image) or, with SIZE_MAX (a
+// reader in bands), more than the temporary folder's free space less 64 MiB; a later one with a
+// smaller cap than the copy's size refuses too. Other paths pass through.
 class StdinFile {
 public:
     StdinFile(const std::string& path, std::size_t max_bytes);
-    ~StdinFile();
-    StdinFile(const StdinFile&) = delete;
-    StdinFile& operator=(const StdinFile&) = delete;
     const std::string& path() const { return path_; }    // what to open
     const std::string& shown() const { return shown_; }  // what to name in messages
 
 private:
     std::string path_, shown_;
-    bool temp_ = false;
-    int slot_ = -1;
 };
+
+// f(), its errors naming `shown` instead of `path` (a spooled stream's /proc/self/fd/N) and an
+// allocation failure worded.
+template <class F>
+auto named_call(const std::string& path, const std::string& shown, F f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const Error& e) {
+        if (path == shown) throw;
+        const std::string what = e.what();
+        const std::string reason = what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
+        throw Error(shown, one_line(reason, path, shown), e.remedy());
+    } catch (const std::bad_alloc&) {
+        throw Error(shown, "out of memory while reading it");
+    }
+}
 
 // Writes one image with OIIO (the plugin) to `file` (a temporary path), checking for a full
 // disk; errors name `shown` (the destination).
 void write_oiio(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt);
 
-// An OIIO/codec message as one printable line, naming `shown` instead of the `real` temporary.
-std::string one_line(std::string msg, const std::string& real, const std::string& shown);
 
 // A new empty file "<dir>/.<base>.parvo-tmp-<random>.<ext>" (mode 0666 less the umask; O_EXCL, so
 // parallel runs never share a name), registered so SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE

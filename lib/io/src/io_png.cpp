@@ -420,8 +420,7 @@ std::unique_ptr<BandSource> png_bands(const std::string& path, const std::string
     bands->spec = s;
     bands->start();
     const double band = double(bands->band_rows) * s.width * s.channels * type_size(s.original_type);
-    require_memory(shown, double(bands->codec_bytes) + band * (opt.keep_storage ? 1 : 5), opt.max_memory,
-                   fmt::format("streaming {}x{} with {} channels", s.width, s.height, s.channels));
+    require_memory(shown, double(bands->codec_bytes) + band * (opt.keep_storage ? 1 : 5), opt.max_memory, "streaming");
     return bands;
 }
 

@@ -576,9 +576,7 @@ std::unique_ptr<BandSource> tiff_bands(const std::string& path, const std::strin
     if (!chunks_in_file(src->first->tif, sel->L, src->size, shown)) return nullptr;
     auto bands = std::make_unique<TiffBands>(std::move(src), std::move(*sel), shown, cap);
     const double band = double(bands->band_rows) * bands->spec.width * bands->spec.channels * type_size(bands->type);
-    require_memory(shown, double(bands->codec_bytes) + band * (opt.keep_storage ? 1 : 5), opt.max_memory,
-                   fmt::format("streaming {}x{} with {} channels", bands->spec.width, bands->spec.height,
-                               bands->spec.channels));
+    require_memory(shown, double(bands->codec_bytes) + band * (opt.keep_storage ? 1 : 5), opt.max_memory, "streaming");
     return bands;
 }
 

@@ -12,6 +12,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -26,20 +29,19 @@ std::string temp_dir() {
 }
 
 // Copies until end of input; more than `limit` bytes is refused (an endless pipe must not fill
-// the temporary folder).
-void copy_fd(int from, int to, const std::string& what, std::size_t limit = SIZE_MAX) {
+// the temporary folder), in the words `over` gives.
+std::size_t copy_fd(int from, int to, const std::string& what, std::size_t limit, const std::string& over) {
     char buf[1 << 16];
     std::size_t total = 0;
     for (;;) {
         ssize_t n = ::read(from, buf, sizeof buf);
-        if (n == 0) return;
+        if (n == 0) return total;
         if (n < 0) {
             if (errno == EINTR) continue;
             throw Error(what, std::strerror(errno));
         }
         total += std::size_t(n);
-        if (total > limit)
-            throw Error(what, fmt::format("input is larger than the memory cap of {} MiB", limit >> 20), Remedy::memory_cap);
+        if (total > limit) throw Error(what, over, Remedy::memory_cap);
         for (ssize_t off = 0; off < n;) {
             ssize_t w = ::write(to, buf + off, size_t(n - off));
             if (w < 0) {
@@ -50,6 +52,49 @@ void copy_fd(int from, int to, const std::string& what, std::size_t limit = SIZE
         }
     }
 }
+
+std::string over_cap(std::size_t cap) { return fmt::format("input is larger than the memory cap of {} MiB", cap >> 20); }
+
+// One stream's copy: its descriptor (kept open until exit), size, and the error that ended it.
+struct Spool {
+    int fd = -1;
+    std::size_t bytes = 0;
+    std::size_t cap = 0;  // the limit it was copied under
+    std::optional<Error> failed;
+};
+
+Spool copy_stream(const std::string& path, const std::string& shown, std::size_t max_bytes) {
+    Spool s;
+    const std::string dir = temp_dir();
+    std::string over = over_cap(max_bytes);
+    if (max_bytes == SIZE_MAX) {
+        struct statvfs fs{};
+        const double free = ::statvfs(dir.c_str(), &fs) == 0 ? double(fs.f_bavail) * double(fs.f_frsize) : 0;
+        max_bytes = std::size_t(std::max(0.0, free - 67108864.0));
+        over = fmt::format("input is larger than the {} MiB free in the temporary folder {} (TMPDIR chooses it)",
+                           max_bytes >> 20, dir);
+    }
+    s.cap = max_bytes;
+    int slot = -1;
+    const std::string temp = make_temp_path(dir, "stdin", "", &slot);
+    s.fd = ::open(temp.c_str(), O_RDWR | O_CLOEXEC);
+    const int err = errno;
+    remove_temp(temp, slot);  // unlinked at once: the descriptor keeps the bytes
+    if (s.fd < 0) throw Error(shown, std::strerror(err));
+    const int in = path == "-" ? 0 : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (in < 0) throw Error(shown, std::strerror(errno));
+    try {
+        s.bytes = copy_fd(in, s.fd, shown, max_bytes, over);
+    } catch (const Error& e) {
+        s.failed = e;
+    }
+    if (in != 0) ::close(in);
+    return s;
+}
+
+std::mutex spool_mutex;
+std::map<std::string, Spool> spools;  // by name: "-" or the pipe's path; the descriptors live until exit
+
 }  // namespace
 
 StdinFile::StdinFile(const std::string& path, std::size_t max_bytes) : path_(path), shown_(path) {
@@ -57,26 +102,13 @@ StdinFile::StdinFile(const std::string& path, std::size_t max_bytes) : path_(pat
     const bool pipe = path != "-" && ::stat(path.c_str(), &st) == 0 && S_ISFIFO(st.st_mode);
     if (path != "-" && !pipe) return;
     if (path == "-") shown_ = "<stdin>";
-    const int in = path == "-" ? 0 : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (in < 0) throw Error(shown_, std::strerror(errno));
-    path_ = make_temp_path(temp_dir(), "stdin", "", &slot_);
-    temp_ = true;
-    const int fd = ::open(path_.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
-    try {
-        if (fd < 0) throw Error(shown_, std::strerror(errno));
-        copy_fd(in, fd, shown_, max_bytes);
-    } catch (...) {
-        if (fd >= 0) ::close(fd);
-        if (in != 0) ::close(in);
-        remove_temp(path_, slot_);
-        throw;
-    }
-    ::close(fd);
-    if (in != 0) ::close(in);
-}
-
-StdinFile::~StdinFile() {
-    if (temp_) remove_temp(path_, slot_);
+    std::lock_guard<std::mutex> lock(spool_mutex);
+    auto it = spools.find(path);
+    if (it == spools.end()) it = spools.emplace(path, copy_stream(path, shown_, max_bytes)).first;
+    const Spool& s = it->second;
+    if (s.failed) throw *s.failed;
+    if (s.bytes > max_bytes) throw Error(shown_, over_cap(max_bytes), Remedy::memory_cap);
+    path_ = "/proc/self/fd/" + std::to_string(s.fd);
 }
 
 namespace {
@@ -178,7 +210,7 @@ void AtomicOutput::commit() {
         const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
         if (fd < 0) throw Error(shown, std::strerror(errno));
         try {
-            detail::copy_fd(fd, 1, shown);
+            detail::copy_fd(fd, 1, shown, SIZE_MAX, "");
         } catch (...) {
             ::close(fd);
             throw;

@@ -25,8 +25,8 @@ void check_count(int n, int next, int height) {
 // Image::converted's rows, so the bits are read_image's).
 class BandReader final : public RowReader {
 public:
-    BandReader(std::unique_ptr<detail::BandSource> src, DataType storage, std::string shown)
-        : src_(std::move(src)), storage_(storage), shown_(std::move(shown)) {
+    BandReader(std::unique_ptr<detail::BandSource> src, DataType storage, std::string path, std::string shown)
+        : src_(std::move(src)), storage_(storage), path_(std::move(path)), shown_(std::move(shown)) {
         ImageSpec band = src_->spec;
         band.height = src_->band_rows;
         band_ = Image(band, src_->type, Uninitialized{});
@@ -59,11 +59,7 @@ private:
         failed_ = true;
         band_start_ = band_end_;
         const int rows = std::min(src_->band_rows, spec().height - band_start_);
-        try {
-            src_->decode(band_start_, rows, static_cast<unsigned char*>(band_.raw()));
-        } catch (const std::bad_alloc&) {
-            throw Error(shown_, "out of memory while reading it");
-        }
+        detail::named_call(path_, shown_, [&] { src_->decode(band_start_, rows, static_cast<unsigned char*>(band_.raw())); });
         if (storage_ != src_->type) converted_ = band_.converted(storage_);
         band_end_ = band_start_ + rows;
         failed_ = false;
@@ -71,7 +67,7 @@ private:
 
     std::unique_ptr<detail::BandSource> src_;
     DataType storage_;
-    std::string shown_;
+    std::string path_, shown_;
     Image band_, converted_;
     int next_ = 0, band_start_ = 0, band_end_ = 0;
     bool failed_ = false;
@@ -97,29 +93,26 @@ private:
     int next_ = 0;
 };
 
-// The band source parvo's own reader of this file's format gives, or null.
-std::unique_ptr<detail::BandSource> band_source(const std::string& path, const ReadOptions& ro) {
+// The band source parvo's own reader of this file's format gives, or null. Standard input and
+// pipes are read from their spool (StdinFile: on disk, not in memory).
+std::unique_ptr<detail::BandSource> band_source(const std::string& path, const std::string& shown, const ReadOptions& ro) {
     struct stat st{};
-    if (path == "-" || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return nullptr;  // spooled whole
-    const std::string format = detail::identify(path, path);
-    if (format == "openexr" && detail::exr_core_decodes(path, ro)) {  // DWA: OIIO reads it whole
-        try {
-            return detail::exr_bands(path, ro);
-        } catch (const std::bad_alloc&) {
-            throw Error(path, "out of memory while reading it");
-        }
-    }
-    if (format == "png" && detail::own_png()) return detail::png_bands(path, path, ro);
-    if (format == "tiff" && detail::own_tiff()) return detail::tiff_bands(path, path, ro);
+    if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return nullptr;  // read_image's error
+    const std::string format = detail::identify(path, shown);
+    if (format == "openexr" && detail::exr_core_decodes(path, ro))  // DWA: OIIO reads it whole
+        return detail::named_call(path, shown, [&] { return detail::exr_bands(path, ro); });
+    if (format == "png" && detail::own_png()) return detail::png_bands(path, shown, ro);
+    if (format == "tiff" && detail::own_tiff()) return detail::tiff_bands(path, shown, ro);
     return nullptr;
 }
 
 }  // namespace
 
 std::unique_ptr<RowReader> RowReader::open(const std::string& path, const ReadOptions& ro) {
-    if (auto src = band_source(path, ro)) {
+    const detail::StdinFile source(path, SIZE_MAX);  // a pipe's spool is shared by every reader of it
+    if (auto src = band_source(source.path(), source.shown(), ro)) {
         const DataType st = ro.keep_storage ? src->spec.original_type : DataType::float32;
-        return std::make_unique<BandReader>(std::move(src), st, path);
+        return std::make_unique<BandReader>(std::move(src), st, source.path(), source.shown());
     }
     return std::make_unique<WholeReader>(read_image(path, ro));
 }

@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <cstdint>
 #include <optional>
 
@@ -172,7 +171,7 @@ std::optional<JobResult> run_streamed(const std::string& input, const std::strin
     const bool can = o.fix_nan == FixNan::none && !o.color;
     if (o.streaming == Streaming::on && !can)
         throw UsageError("a streamed mknormal repairs no non-finite heights and converts no colour space");
-    if (!can || (o.streaming == Streaming::auto_ && !std::filesystem::is_regular_file(input))) return std::nullopt;  // pipes: read once, whole
+    if (!can) return std::nullopt;  // a pipe is spooled to disk once (RowReader): it streams too
     ReadOptions ro = o.read;
     ro.colorspace = ColorSpace::raw;
     double whole = 0;

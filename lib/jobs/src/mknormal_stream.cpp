@@ -13,7 +13,6 @@
 #include <functional>
 #include <stdexcept>
 #include <cstring>
-#include <filesystem>
 #include <vector>
 
 namespace parvo::detail {
@@ -90,11 +89,7 @@ void write_normals_streamed(const std::string& input, const MakeNormalOptions& o
     Window win(w, h, r);
     ReadOptions ro = o.read;
     ro.colorspace = ColorSpace::raw;
-    if (plan.wrap.t == WrapMode::periodic) {
-        if (!std::filesystem::is_regular_file(input))
-            throw UsageError(input + ": streamed periodic rows read the input twice, which a pipe cannot give");
-        read_bottom(input, ro, o.normal.channel, r, win);
-    }
+    if (plan.wrap.t == WrapMode::periodic) read_bottom(input, ro, o.normal.channel, r, win);  // a pipe: its spool
     NonfiniteHeights bad;
     ImageSpec bs = plan.spec;
     bs.height = std::min(kBand, h);

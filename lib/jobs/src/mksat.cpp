@@ -10,7 +10,6 @@
 #include <parvo/stream.h>
 
 #include <cmath>
-#include <filesystem>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -43,9 +42,7 @@ std::optional<JobResult> run_streamed(const std::string& input, const std::strin
     const char* what = "a streamed table is order 1 of the stored values, in exact storage (integer input, or float "
                        "input in fixed point, every value finite)";
     if (opt.streaming == Streaming::on && !can) throw UsageError(what);
-    if (opt.streaming == Streaming::on && !std::filesystem::is_regular_file(input))
-        throw UsageError(input + ": a streamed table reads its input twice, which a pipe cannot give");
-    if (!can || (opt.streaming == Streaming::auto_ && !std::filesystem::is_regular_file(input))) return std::nullopt;  // pipes: read once, whole
+    if (!can) return std::nullopt;  // a pipe is spooled to disk once (RowReader): it streams too
     if (opt.streaming == Streaming::auto_) {  // in memory: the image and its table
         ReadOptions probe = opt.read;
         probe.max_memory = SIZE_MAX;

@@ -15,9 +15,12 @@
 // - TIFF strips (several strips a band, in parallel) and tiles (one row of tiles), libtiff;
 // - PNG that parvo's own reader takes (8/16-bit grey, grey+alpha, RGB, RGBA, not interlaced):
 //   one zlib inflate stream over the IDAT chunks, rows unfiltered one at a time.
-// Anything else (palette or interlaced PNG, the TIFF kinds parvo leaves to OIIO, other formats,
-// standard input and pipes) is read whole by read_image at open(): working_bytes() then counts
-// the whole image, so a caller with a memory budget can tell.
+// Standard input ("-") and named pipes are copied once per process to an unlinked file in
+// $TMPDIR (disk, not memory; refused beyond its free space less 64 MiB) that every later open
+// of the same name reads, so a second pass over a pipe works. Anything else (palette or
+// interlaced PNG, the TIFF kinds parvo leaves to OIIO, other formats) is read whole by
+// read_image at open(): working_bytes() then counts the whole image, so a caller with a
+// memory budget can tell.
 //
 // Bounds: working_bytes() is the band (EXR: max(chunk lines × 4, 64) rows or one tile row;
 // TIFF: rows per strip × 2 × threads or one tile row; PNG: 64 KiB of rows, two more and 128 KiB of input) plus
