@@ -247,7 +247,7 @@ TEST_CASE("unreadable files are refused with the system's reason", "[io]") {
     REQUIRE(WEXITSTATUS(status) == 0);
 }
 
-TEST_CASE("standard input and named pipes are read through a capped temporary copy", "[io]") {
+TEST_CASE("standard input and named pipes are read through a capped temporary copy, once per process", "[io]") {
     const auto dir = test::temp_dir("io_stream");
     const std::string png = (dir / "good.png").string();
     const Image img = test::random_image(7, 3, 4, DataType::uint8);
@@ -263,16 +263,20 @@ TEST_CASE("standard input and named pipes are read through a capped temporary co
     const Image back = read_image(fifo);
     writer.join();
     REQUIRE(same_pixels(img, back));
+    // A second read of the same pipe reads the process's copy (a probe, then the pixels).
+    REQUIRE(same_pixels(img, read_image(fifo)));
     // The cap holds on a pipe too (spliced, not read through a buffer).
+    const std::string fifo2 = (dir / "pipe2").string();
+    REQUIRE(::mkfifo(fifo2.c_str(), 0600) == 0);
     std::thread again([&] {
-        std::ofstream w(fifo, std::ios::binary);
+        std::ofstream w(fifo2, std::ios::binary);
         w.write(bytes.data(), std::streamsize(bytes.size()));
     });
     ReadOptions capped;
     capped.max_memory = 100;
     std::string pipe_error;
     try {
-        read_image(fifo, capped);
+        read_image(fifo2, capped);
     } catch (const Error& e) {
         pipe_error = e.what();
     }
