@@ -1,6 +1,6 @@
 # Standard input and named pipes stream too (issue 19): the stream is copied once to an unlinked
 # file in $TMPDIR, and every pass reads that copy in bands (a probe, the pixels, periodic rows'
-# second pass). Streamed from a pipe gives the bytes streamed from the file; a damaged or cut
+# second pass, mkmip's two passes). Streamed from a pipe gives the bytes streamed from the file; a damaged or cut
 # stream is one error and no output; no copy is left behind.
 . "$(dirname "$0")/../lib/common.sh"
 cd "$T" || exit 1
@@ -18,6 +18,8 @@ mknormal --wrap periodic|h.exr
 mknormal --wrap mirror|h.png
 mksat|h.tif
 mksat|h.exr
+mkmip|h.png
+mkmip --filter lanczos3|h.exr
 EOF
 )
 while IFS='|' read -r cmd src; do

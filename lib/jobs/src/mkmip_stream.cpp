@@ -22,8 +22,7 @@ namespace parvo {
 namespace {
 
 // What of the job needs the whole image ("" when nothing does), in the words of the feature.
-std::string job_blocker(const std::string& input, const MakeTextureOptions& o) {
-    if (input == "-") return "standard input (read twice when streamed)";
+std::string job_blocker(const MakeTextureOptions& o) {
     if (o.write.layout != Layout::mip) return std::string("the ") + std::string(to_string(o.write.layout)) + " layout";
     if (o.normal_map) return "a normal map";
     if (o.bumpslopes) return "bump slopes";
@@ -86,7 +85,7 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
         if (on) throw UsageError(input + ": " + why + " needs the whole image, which streaming does not hold");
         return {};
     };
-    if (const std::string b = job_blocker(input, o); !b.empty()) return refuse(b);
+    if (const std::string b = job_blocker(o); !b.empty()) return refuse(b);
     ReadOptions ro = o.read;
     ro.max_memory = SIZE_MAX;  // the readers hold bands: the streamed working set is checked below
     ImageSpec spec = probe_image(input, ro).spec;
