@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # --streaming auto|on|off (bake-noise, bake-marble, mknormal, mksat): the streamed path writes the
-# in-memory path's bytes on odd sizes
+# in-memory path's bytes (OpenEXR; PNG too from the bakes and mknormal) on odd sizes
 # (1x1, 1xN, Nx1, 17x33, several strips), reports which path ran, a small --max-memory makes
 # auto stream and pass, one below the streaming set refuses with "streaming needs N MiB", and
 # what the streamed path cannot do is a usage error naming the option.
@@ -8,15 +8,15 @@
 cd "$T"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$1" "$2"; }
 
-# both_ways NAME CMD...: CMD --streaming on and off (-o NAME.MODE.exr, --report NAME.MODE.json)
-# write the same bytes, and the reports say which path ran and what it predicted.
+# both_ways NAME CMD...: CMD --streaming on and off (-o NAME.MODE.$EXT, --report NAME.MODE.json;
+# EXT exr unless set) write the same bytes, and the reports say which path ran and what it predicted.
 both_ways() {
-  local name=$1 mode
+  local name=$1 mode ext=${EXT:-exr}
   shift
   for mode in on off; do
-    expect_status 0 "$@" --streaming "$mode" -o "$name.$mode.exr" --report "$name.$mode.json"
+    expect_status 0 "$@" --streaming "$mode" -o "$name.$mode.$ext" --report "$name.$mode.json"
   done
-  cmp -s "$name.on.exr" "$name.off.exr" && ok || fail "$*: streamed and in-memory files differ"
+  cmp -s "$name.on.$ext" "$name.off.$ext" && ok || fail "$* (.$ext): streamed and in-memory files differ"
   [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
   [ "$(json "$name.off.json" 'd["streamed"]')" = False ] && ok || fail "$name: --streaming off streamed"
   [ "$(json "$name.on.json" 'd["working_set_bytes"] > 0')" = True ] && ok || fail "$name: no working set"
@@ -37,22 +37,30 @@ capped() {
   expect_no_file "$in.small.exr"
 }
 
-# TOOL | resolution | options (the output is always OpenEXR)
+# TOOL | resolution | output extension | options
 cases=$(cat <<'EOF'
-bake-noise|1x1|
-bake-noise|1x37|
-bake-noise|37x1|
-bake-noise|17x33|
-bake-noise|4096x70|--pattern fbm --octaves 3
-bake-noise|300x200|--compression none -d float
-bake-marble|17x33|
-bake-marble|2000x100|--compression zips
-bake-marble|1x300|-d float
+bake-noise|1x1|exr|
+bake-noise|1x37|exr|
+bake-noise|37x1|exr|
+bake-noise|17x33|exr|
+bake-noise|4096x70|exr|--pattern fbm --octaves 3
+bake-noise|300x200|exr|--compression none -d float
+bake-marble|17x33|exr|
+bake-marble|2000x100|exr|--compression zips
+bake-marble|1x300|exr|-d float
+bake-noise|1x1|png|
+bake-noise|37x1|png|-d uint16
+bake-noise|17x33|png|--compression zip:9
+bake-noise|6000x90|png|--pattern fbm --octaves 3 -d uint16
+bake-marble|1x37|png|
+bake-marble|17x33|png|--compression none
+bake-marble|3000x120|png|
+bake-marble|50000x5|png|-d uint16 --compression huffman
 EOF
 )
-while IFS='|' read -r tool res opts; do
+while IFS='|' read -r tool res ext opts; do
   # shellcheck disable=SC2086
-  both_ways "$tool.$res" "$tool" -q -r "$res" $opts
+  EXT=$ext both_ways "$tool.$res.$ext$(echo "$opts" | tr -cd 'a-z0-9')" "$tool" -q -r "$res" $opts
 done <<<"$cases"
 
 # mknormal: heights of each odd size as float EXR and 8-bit PNG; kernels, wraps, output kinds.
@@ -71,8 +79,10 @@ EOF
 while IFS='|' read -r res opts; do
   bake-noise -q -r "$res" -d float -o "h.$res.exr" && bake-noise -q -r "$res" -o "h.$res.png" || fail "heights $res"
   for ext in exr png; do
-    # shellcheck disable=SC2086
-    both_ways "mknormal.$res.$ext.$(echo "$opts" | tr -cd 'a-z0-9')" mknormal -q "h.$res.$ext" $opts
+    for out in exr png; do
+      # shellcheck disable=SC2086
+      EXT=$out both_ways "mknormal.$res.$ext.$(echo "$opts" | tr -cd 'a-z0-9')" mknormal -q "h.$res.$ext" $opts
+    done
   done
 done <<<"$normal_cases"
 # 2048² float heights: 48 MiB in memory; auto under 24 MiB streams; 2 MiB is below the stream.
@@ -80,9 +90,11 @@ bake-noise -q -r 2048 -d float -o h2k.exr
 capped mknormal h2k.exr 24M 2M
 expect_status 2 mknormal h2k.exr -o u.exr --streaming on --fixnan black
 expect_stderr "--streaming on.*--fixnan"
-expect_status 2 mknormal h2k.exr -o u.png --streaming on
-expect_stderr "scanline OpenEXR"
-expect_no_file u.png
+expect_status 2 mknormal h2k.exr -o u.jpg --streaming on
+expect_stderr "scanline OpenEXR .* or PNG"
+expect_no_file u.jpg
+# An 8-bit normal map PNG of 2048² heights, streamed: the in-memory bytes.
+EXT=png both_ways mknormal.2k mknormal -q h2k.exr
 
 # mksat: exact order-1 tables of integer input and of half/float input in fixed point.
 # INPUT (bake: -r SIZE -d TYPE EXT) | mksat options
@@ -140,10 +152,10 @@ expect_status 2 bake-noise -r 16 -o u.exr --streaming on --box-level 1 -d float
 expect_stderr "--streaming on.*--box-level"
 expect_status 2 bake-noise -r 8x8x8 -o u.vdb --streaming on
 expect_stderr "--streaming on.*volume"
-expect_status 2 bake-noise -r 16 -o u.png --streaming on
-expect_stderr "scanline OpenEXR"
+expect_status 2 bake-noise -r 16 -o u.jpg --streaming on
+expect_stderr "scanline OpenEXR .* or PNG"
 expect_status 2 bake-noise -r 16 -o u.exr --streaming maybe
 expect_stderr "auto, on, off"
 expect_no_file u.exr
-expect_no_file u.png
+expect_no_file u.jpg
 finish

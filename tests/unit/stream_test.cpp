@@ -271,7 +271,7 @@ TEST_CASE("RowWriter writes write_image's bytes: scanline EXR streamed, the rest
                     REQUIRE(file_bytes(a) == file_bytes(b));
                     fs::remove(b);
                 }
-    for (const char* ext : {"tif", "png"}) {
+    for (const char* ext : {"tif"}) {  // PNG: png_stream_test.cpp
         const Image img = test::random_image(19, 23, 3, DataType::uint8);
         const std::string a = (dir / fmt::format("whole.{}", ext)).string(), b = (dir / fmt::format("rows.{}", ext)).string();
         write_image(a, img);

@@ -255,7 +255,7 @@ void write_image_into(const std::string& file, const std::string& shown, const I
     const QuietStderr quiet;
     // .png, .tif and plain .exr: parvo's parallel writers unless PARVO_PNG_OIIO / PARVO_TIFF_OIIO /
     // PARVO_EXR_OIIO or they decline (io_png_write.h, io_internal.h).
-    if (own_png() && detail::write_png(file, shown, img, opt)) return;
+    if (own_png() && detail::write_png(file, shown, rows_of(img), opt)) return;
     if (own_tiff() && detail::write_tiff(file, shown, img, opt)) return;
     if (own_exr() && detail::write_exr_scanline(file, shown, rows_of(img), opt)) return;
     detail::write_oiio(file, shown, img, opt);
@@ -290,7 +290,8 @@ void write_image(const std::string& path, const ImageRows& rows, const WriteOpti
     const std::string shown = path == "-" ? "<stdout>" : path;
     WriteOptions o = opt;
     o.compression = output_compression(path, ext, opt.compression);
-    if (!own_exr() || !detail::write_exr_scanline(out.path(), shown, rows, o)) {
+    if (!(own_png() && detail::write_png(out.path(), shown, rows, o)) &&
+        !(own_exr() && detail::write_exr_scanline(out.path(), shown, rows, o))) {
         Image img(rows.spec, rows.storage, Uninitialized{});
         for (int y = 0; y < img.height(); ++y) std::memcpy(img.row<unsigned char>(y), rows.row(y), img.row_bytes());
         write_image_into(out.path(), shown, img, o);

@@ -1,8 +1,10 @@
 // parvo's PNG writer (io_png_write.h). libpng deflates one zlib stream on one thread (12 s for a
 // 4096² 16-bit normal map whose compute takes 0.2 s); here bands of rows are converted,
-// filtered and deflated in parallel (band_pipeline.h), each band a raw deflate stream that a
-// sync flush ends on a byte boundary (the last one Z_FINISH), so the bands concatenate into one
-// zlib stream whose Adler-32 is combined from theirs, as pigz does.
+// filtered and deflated in parallel, each band a raw deflate stream that a sync flush ends on a
+// byte boundary (the last one Z_FINISH), so the bands concatenate into one zlib stream whose
+// Adler-32 is combined from theirs, as pigz does. One encoder takes the bands of both paths:
+// write_png's (pointers into the image) and a RowWriter's (rows copied as they come), so the
+// bytes are the same by construction.
 //
 // Library: zlib. ISA-L's igzip (Debian's libisal-dev 2.30) deflated filtered rows 3x faster than
 // zlib's run-length strategy but, at its best level, 7% (detailed 16-bit normals) to 50% (smooth
@@ -13,24 +15,22 @@
 #include "band_pipeline.h"
 #include "io_internal.h"
 
+#include <Imath/half.h>
 #include <libdeflate.h>
+#include <parvo/detail/simd.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 #include <zlib.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
-#include <climits>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <limits>
 #include <new>
 #include <optional>
-#include <set>
-#include <string_view>
-#include <strings.h>
-#include <thread>
 #include <unistd.h>
 
 namespace parvo::detail {
@@ -71,159 +71,7 @@ unsigned zlib_header(const Codec& c) {
     return h + 31 - h % 31;
 }
 
-// ---- The chunks before the pixels, as libpng writes what OIIO's PNGOutput gives it.
-
-void put32(std::string& s, uint32_t v) {
-    for (int i = 24; i >= 0; i -= 8) s += char(v >> i);
-}
-
-void add_chunk(std::string& out, const char* type, const std::string& data) {
-    put32(out, uint32_t(data.size()));
-    const std::size_t at = out.size();
-    out += type;
-    out += data;
-    put32(out, libdeflate_crc32(0, out.data() + at, out.size() - at));
-}
-
-bool ieq(const std::string& a, const char* b) { return strcasecmp(a.c_str(), b) == 0; }
-
-// libpng's keyword rules (png_check_keyword): 1-79 printable Latin-1 bytes, single inner spaces.
-bool plain_keyword(const std::string& k) {
-    if (k.empty() || k.size() > 79 || k.front() == ' ' || k.back() == ' ') return false;
-    for (std::size_t i = 0; i < k.size(); ++i) {
-        const auto c = u8(k[i]);
-        if (c == ' ' ? k[i - 1] == ' ' : !((c > 32 && c <= 126) || c >= 161)) return false;
-    }
-    return true;
-}
-
-// OIIO 2.4's Strutil::parse_int: blanks, a sign, decimal digits saturating at int's range.
-bool parse_int(std::string_view& s, int& v) {
-    std::size_t i = 0;
-    while (i < s.size() && std::isspace(u8(s[i]))) ++i;
-    const bool neg = i < s.size() && s[i] == '-';
-    if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
-    const int64_t limit = neg ? -int64_t(INT_MIN) : INT_MAX;
-    int64_t acc = 0;
-    const std::size_t first = i;
-    for (; i < s.size() && std::isdigit(u8(s[i])); ++i) acc = std::min(acc * 10 + (s[i] - '0'), limit + 1);
-    if (i == first) return false;
-    v = acc > limit ? (neg ? INT_MIN : INT_MAX) : int(neg ? -acc : acc);
-    s.remove_prefix(i);
-    return true;
-}
-
-// A tIME chunk's data from a DateTime as OIIO's Strutil::scan_datetime reads it; none if it
-// does not parse (OIIO then drops the attribute).
-std::optional<std::string> png_time(const std::string& text) {
-    std::string_view s = text;
-    int t[6];
-    auto sep = [&](bool date) {
-        if (s.empty() || !(s[0] == ':' || (date && (s[0] == '-' || s[0] == '/')))) return false;
-        s.remove_prefix(1);
-        return true;
-    };
-    if (!(parse_int(s, t[0]) && sep(true) && parse_int(s, t[1]) && sep(true) && parse_int(s, t[2]) &&
-          parse_int(s, t[3]) && sep(false) && parse_int(s, t[4]) && sep(false) && parse_int(s, t[5])))
-        return std::nullopt;
-    if (t[1] < 1 || t[1] > 12 || t[2] < 1 || t[2] > 31 || t[3] < 0 || t[3] > 23 || t[4] < 0 || t[4] > 59 || t[5] < 0 ||
-        t[5] > 59)
-        return std::nullopt;
-    std::string d{char(t[0] >> 8), char(t[0])};
-    for (int i = 1; i < 6; ++i) d += char(t[i]);
-    return d;
-}
-
-// pHYs for a ResolutionUnit alone (OIIO's write_info: 100 pixels per unit, in metres).
-std::string png_phys(const std::string& unit) {
-    int type = 0;
-    float scale = 1;
-    if (ieq(unit, "meter") || ieq(unit, "m")) type = 1;
-    else if (ieq(unit, "cm")) type = 1, scale = 100;
-    else if (ieq(unit, "inch") || ieq(unit, "in")) type = 1, scale = float(100.0 / 2.54);
-    const auto n = uint32_t(100.0f * scale);
-    std::string d;
-    put32(d, n);
-    put32(d, n);
-    return d + char(type);
-}
-
-// The metadata's pHYs, tIME and tEXt chunks, in libpng's order; none where OIIO must decide.
-std::optional<std::string> metadata_chunks(const ImageSpec& s) {
-    std::string phys, time, text;
-    std::set<std::string> seen;
-    for (const auto& [k, v] : s.metadata) {
-        if (k == "compression" || k.rfind("oiio:", 0) == 0) continue;  // write_oiio leaves these out
-        std::string lower(k);
-        for (char& c : lower) c = char(std::tolower(u8(c)));
-        if (k.empty() || !seen.insert(lower).second) return std::nullopt;  // OIIO merges keys equal but for case
-        if (lower.rfind("oiio:", 0) == 0 || lower.rfind("png:", 0) == 0 || lower == "xresolution" ||
-            lower == "yresolution" || lower == "pixelaspectratio" || lower == "iccprofile")
-            return std::nullopt;
-        if (lower == "compression" || lower == "planarconfig") continue;
-        if (lower == "resolutionunit") {
-            if (!v.empty()) add_chunk(phys, "pHYs", png_phys(v));
-            continue;
-        }
-        if (lower == "datetime") {
-            if (auto t = png_time(v)) add_chunk(time, "tIME", *t);
-            continue;
-        }
-        const std::string key = lower == "artist" ? "Author"
-                                : lower == "name" || lower == "documentname" ? "Title"
-                                : lower == "description" || lower == "imagedescription" ? "Description"
-                                                                                       : k;
-        if (!plain_keyword(key)) return std::nullopt;
-        add_chunk(text, "tEXt", key + '\0' + std::string(v.c_str()));  // libpng stops at a NUL
-    }
-    const auto named = s.metadata.find("parvo:colorspace");  // an OpenColorIO config's name (parvo/ocio.h)
-    const std::string cs = named != s.metadata.end() ? named->second : s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
-    add_chunk(text, "tEXt", std::string("oiio:ColorSpace") + '\0' + cs);
-    return phys + time + text;
-}
-
-// Signature and every chunk before IDAT.
-std::optional<std::string> png_head(const Image& img, DataType type) {
-    const ImageSpec& s = img.spec();
-    std::optional<std::string> meta = metadata_chunks(s);
-    if (!meta) return std::nullopt;
-    std::string out("\x89PNG\r\n\x1a\n", 8), d;
-    put32(d, uint32_t(img.width()));
-    put32(d, uint32_t(img.height()));
-    static const char colour[] = {0, 4, 2, 6};  // Y, YA, RGB, RGBA
-    d += {char(type == DataType::uint16 ? 16 : 8), colour[img.channels() - 1], 0, 0, 0};
-    add_chunk(out, "IHDR", d);
-    d.clear();
-    if (s.colorspace == ColorSpace::srgb) {  // png_set_sRGB_gAMA_and_cHRM, absolute intent
-        put32(d, 45455);
-        add_chunk(out, "gAMA", d);
-        add_chunk(out, "sRGB", std::string(1, '\3'));
-        d.clear();
-        for (uint32_t v : {31270u, 32900u, 64000u, 33000u, 30000u, 60000u, 15000u, 6000u}) put32(d, v);
-        add_chunk(out, "cHRM", d);
-    } else {  // OIIO's "Linear": gamma 1
-        put32(d, 100000);
-        add_chunk(out, "gAMA", d);
-    }
-    d.clear();
-    put32(d, uint32_t(s.data_window.x));
-    put32(d, uint32_t(s.data_window.y));
-    add_chunk(out, "oFFs", d + '\0');  // OIIO always writes it, in pixels
-    return out + *meta;
-}
-
 // ---- Rows in the file's type, as OIIO 2.4's writer converts them.
-
-// OIIO's parallel_convert_from_float splits a row into tasks of max(1, n / (2 × threads))
-// values; its threads: $OPENIMAGEIO_THREADS, else $CUE_THREADS, else the hardware's, at least 2.
-int oiio_threads() {
-    const char* e = std::getenv("OPENIMAGEIO_THREADS");
-    if (!e) e = std::getenv("CUE_THREADS");
-    std::string_view s = e ? e : "";
-    int n = 0;
-    if (!parse_int(s, n) || n < 1) n = int(std::thread::hardware_concurrency());
-    return std::max(2, n);
-}
 
 // Within a task, convert_type<float, T> (Debian's SSE2 build) rounds runs of four values half
 // away from zero and clamps (NaN -> 0); the rest it converts as clamp(v × max ± 0.5). The two
@@ -251,21 +99,23 @@ template <class T> void quantize(const float* f, T* out, std::size_t n, int thre
 }
 
 // convert_to_float: integers scaled by a float 1/max, half and double as their float values.
-void row_as_float(const Image& img, int y, float* out) {
-    const std::size_t n = std::size_t(img.width()) * img.channels();
+void row_as_float(const u8* src, DataType t, std::size_t n, float* out) {
     auto scaled = [&](auto* p, float scale) {
         for (std::size_t i = 0; i < n; ++i) out[i] = float(p[i]) * scale;
     };
-    switch (img.storage()) {
-        case DataType::uint8: return scaled(img.row<uint8_t>(y), 1.0f / 255.0f);
-        case DataType::uint16: return scaled(img.row<uint16_t>(y), 1.0f / 65535.0f);
-        case DataType::uint32: return scaled(img.row<uint32_t>(y), 1.0f / float(4294967295u));
-        case DataType::float64: {
-            const double* p = img.row<double>(y);
-            for (std::size_t i = 0; i < n; ++i) out[i] = float(p[i]);
-            return;
+    switch (t) {
+        case DataType::uint8: return scaled(src, 1.0f / 255.0f);
+        case DataType::uint16: return scaled(reinterpret_cast<const uint16_t*>(src), 1.0f / 65535.0f);
+        case DataType::uint32: return scaled(reinterpret_cast<const uint32_t*>(src), 1.0f / float(4294967295u));
+        case DataType::float64: return scaled(reinterpret_cast<const double*>(src), 1.0f);
+        case DataType::float32: std::memcpy(out, src, n * 4); return;
+        case DataType::half: {  // exact either way
+            const auto* p = reinterpret_cast<const uint16_t*>(src);
+            static const bool fast = simd::available();
+            if (fast) simd::half_to_float(p, out, n);
+            else
+                for (std::size_t i = 0; i < n; ++i) out[i] = imath_half_to_float(p[i]);
         }
-        default: img.get_row(y, out);  // half (exact), float
     }
 }
 
@@ -278,28 +128,30 @@ template <class T> void divide_by_alpha(T* p, int width, int nc) {
 }
 
 struct RowCoder {
-    const Image& img;
+    int width, channels;
+    DataType storage;  // of the rows given
     DataType type;     // uint8 or uint16
     bool deassociate;  // OIIO divides by alpha unless the spec says it is unassociated
     int threads;       // OIIO's (which values round which way)
-    std::size_t row_bytes() const { return std::size_t(img.width()) * img.channels() * type_size(type); }
+    std::size_t row_bytes() const { return std::size_t(width) * channels * type_size(type); }
+    std::size_t source_bytes() const { return std::size_t(width) * channels * type_size(storage); }
 
-    void row(int y, u8* out, std::vector<float>& tmp) const {
-        const std::size_t n = std::size_t(img.width()) * img.channels();
-        if (img.storage() == type) {
-            std::memcpy(out, img.row<u8>(y), row_bytes());
+    void row(const u8* src, u8* out, std::vector<float>& tmp) const {
+        const std::size_t n = std::size_t(width) * channels;
+        if (storage == type) {
+            std::memcpy(out, src, row_bytes());
         } else {
             tmp.resize(n);
-            row_as_float(img, y, tmp.data());
+            row_as_float(src, storage, n, tmp.data());
             if (type == DataType::uint8) quantize(tmp.data(), out, n, threads);
             else quantize(tmp.data(), reinterpret_cast<uint16_t*>(out), n, threads);
         }
         if (type == DataType::uint8) {
-            if (deassociate) divide_by_alpha(out, img.width(), img.channels());
+            if (deassociate) divide_by_alpha(out, width, channels);
             return;
         }
         auto* p = reinterpret_cast<uint16_t*>(out);
-        if (deassociate) divide_by_alpha(p, img.width(), img.channels());
+        if (deassociate) divide_by_alpha(p, width, channels);
         for (std::size_t i = 0; i < n; ++i) p[i] = uint16_t(p[i] << 8 | p[i] >> 8);  // big-endian
     }
 };
@@ -368,8 +220,34 @@ void filter_row(const u8* row, const u8* prev, std::size_t n, std::size_t bpp, u
 struct Plan {
     RowCoder coder;
     Codec codec;
+    std::string head;  // the signature and every chunk before IDAT
     int height, rows_per_band, bands, dict_rows;
+    // Band i reads rows [first_row(i), end_row(i)): its own, the previous band's last dict_rows
+    // (a deflate dictionary) and the row above those (the filters' previous row).
+    int first_row(int i) const { return std::max(0, std::max(0, i * rows_per_band - dict_rows) - 1); }
+    int end_row(int i) const { return std::min(height, (i + 1) * rows_per_band); }
 };
+
+// How write_png writes rows of `spec`; nullopt where OIIO must decide.
+std::optional<Plan> png_plan(const std::string& file, const ImageSpec& s, DataType storage, const WriteOptions& opt) {
+    const int nc = s.channels;
+    if (file_extension(file) != "png" || s.width <= 0 || s.height <= 0 || nc < 1 || nc > 4 || opt.tile_width > 0)
+        return std::nullopt;
+    const Codec codec = png_codec(opt.compression);
+    DataType type = opt.type ? *opt.type : s.original_type;
+    if (type != DataType::uint8 && type != DataType::uint16) type = DataType::uint8;  // PNGOutput::open
+    // OIIO's writer makes the alpha channel the last of 2 or 4 and divides by it unless the
+    // spec says the alpha is unassociated (write_oiio's oiio:UnassociatedAlpha).
+    const bool deassociate = (nc == 2 || nc == 4) && !(s.alpha_channel >= 0 && !s.alpha_premultiplied);
+    const RowCoder coder{s.width, nc, storage, type, deassociate, oiio_threads()};
+    const std::size_t fb = coder.row_bytes() + 1;
+    if (fb > kMaxRow) return std::nullopt;
+    std::optional<std::string> head = png_head(s, type, nc);
+    if (!head) return std::nullopt;
+    const int rows = int(std::max<std::size_t>(1, std::min<std::size_t>(kBandBytes / fb, std::size_t(s.height))));
+    return Plan{coder, codec, std::move(*head), s.height, rows, (s.height + rows - 1) / rows,
+                codec.wants_dictionary() ? int((32768 + fb - 1) / fb) : 0};
+}
 
 struct Scratch {
     Bytes rows, filtered, zeros;
@@ -390,16 +268,16 @@ struct BandSum {
     std::size_t length = 0;       // filtered bytes
 };
 
-// Band i's rows filtered into s.filtered, the previous band's last dict_rows first.
-// Returns where band i's own rows start.
-std::size_t filter_band(const Plan& p, int i, Scratch& s) {
-    const int y0 = i * p.rows_per_band, y1 = std::min(p.height, y0 + p.rows_per_band);
-    const int d0 = std::max(0, y0 - p.dict_rows), c0 = std::max(0, d0 - 1);  // c0: the row above d0
+// Band i's rows (src[k]: row first_row(i) + k) filtered into s.filtered, the dictionary rows
+// first. Returns where band i's own rows start.
+std::size_t filter_band(const Plan& p, int i, const u8* const* src, Scratch& s) {
+    const int y0 = i * p.rows_per_band, y1 = p.end_row(i);
+    const int d0 = std::max(0, y0 - p.dict_rows), c0 = p.first_row(i);
     const std::size_t rb = p.coder.row_bytes(), fb = rb + 1;
-    const std::size_t bpp = std::size_t(p.coder.img.channels()) * type_size(p.coder.type);
+    const std::size_t bpp = std::size_t(p.coder.channels) * type_size(p.coder.type);
     s.rows.resize(std::size_t(y1 - c0) * rb);
     s.filtered.resize(std::size_t(y1 - d0) * fb);
-    for (int y = c0; y < y1; ++y) p.coder.row(y, s.rows.data() + std::size_t(y - c0) * rb, s.tmp);
+    for (int y = c0; y < y1; ++y) p.coder.row(src[y - c0], s.rows.data() + std::size_t(y - c0) * rb, s.tmp);
     if (d0 == 0 && s.zeros.size() != rb) s.zeros.assign(rb, 0);
     for (int y = d0; y < y1; ++y) {
         const u8* row = s.rows.data() + std::size_t(y - c0) * rb;
@@ -410,8 +288,8 @@ std::size_t filter_band(const Plan& p, int i, Scratch& s) {
 
 // Band i as one IDAT chunk in b.data, less its CRC (the write stage may append the stream's
 // Adler-32 to the last one): length (patched later), type, zlib header on band 0, deflate data.
-void encode_band(const Plan& p, int i, Band& b, Scratch& s, z_stream& z, BandSum& sum) {
-    const std::size_t from = filter_band(p, i, s), len = s.filtered.size() - from;
+void encode_band(const Plan& p, int i, const u8* const* src, Band& b, Scratch& s, z_stream& z, BandSum& sum) {
+    const std::size_t from = filter_band(p, i, src, s), len = s.filtered.size() - from;
     const u8* data = s.filtered.data() + from;
     sum.adler = uint32_t(libdeflate_adler32(1, data, len));
     sum.length = len;
@@ -480,60 +358,95 @@ void put32(u8* p, uint32_t v) {
     for (int i = 0; i < 4; ++i) p[i] = u8(v >> (24 - 8 * i));
 }
 
-void write_bands(const Plan& p, OutFile& out) {
-    std::vector<Band> slots(band_slots());
-    std::vector<BandSum> sums(slots.size());
-    tbb::enumerable_thread_specific<Scratch> scratch;
-    tbb::enumerable_thread_specific<Zlib> zlib(p.codec);
-    uint32_t adler = 1;
-    auto encode = [&](int i, Band& b) {
-        encode_band(p, i, b, scratch.local(), zlib.local().z, sums[std::size_t(i) % slots.size()]);
+// The one encoder of both paths: bands given in order as pointers to their rows, each encoded on
+// the TBB pool in one of K slots (a task_group each, so reusing a slot waits for its own band
+// alone), written in order by the caller's thread as slots are reused and at finish().
+class PngEncoder {
+public:
+    struct Slot {
+        std::vector<const u8*> rows;  // rows [first_row(i), end_row(i)) of its band i
+        Bytes copy;                   // a row sink's copy of them
+        Band band;
+        BandSum sum;
+        std::unique_ptr<tbb::task_group> tasks = std::make_unique<tbb::task_group>();
     };
-    auto write = [&](int i, Band& b) {
-        const BandSum& s = sums[std::size_t(i) % slots.size()];
-        adler = i == 0 ? s.adler : uint32_t(adler32_combine(adler, s.adler, z_off_t(s.length)));
+
+    PngEncoder(const std::string& file, const std::string& shown, Plan p)
+        : p_(std::move(p)), out_(file, shown), zlib_(p_.codec), slots_(band_slots()) {
+        out_.write(p_.head.data(), p_.head.size());
+    }
+    ~PngEncoder() {
+        for (Slot& s : slots_) try {
+                s.tasks->wait();
+            } catch (...) {  // already failed: the file is discarded
+            }
+    }
+    PngEncoder(const PngEncoder&) = delete;
+    const Plan& plan() const { return p_; }
+
+    // Band i's slot, once the band K before it is written, its rows sized for the caller to point.
+    Slot& reserve(int i) {
+        if (i >= int(slots_.size())) write_through(i - int(slots_.size()) + 1);
+        Slot& s = slot(i);
+        s.rows.resize(std::size_t(p_.end_row(i) - p_.first_row(i)));
+        return s;
+    }
+    void submit(int i) {
+        Slot& s = slot(i);
+        s.tasks->run([this, i, &s] {
+            s.band.data.clear();
+            encode_band(p_, i, s.rows.data(), s.band, scratch_.local(), zlib_.local().z, s.sum);
+        });
+    }
+    // Row y as given, while its band's slot is not yet reused (y in one of the last K bands).
+    const u8* row(int y) {
+        const int i = y / p_.rows_per_band;
+        return slot(i).rows[std::size_t(y - p_.first_row(i))];
+    }
+    void finish() {
+        write_through(p_.bands);
+        static const u8 iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+        out_.write(iend, sizeof iend);
+        out_.close();
+    }
+
+    Slot& slot(int i) { return slots_[std::size_t(i) % slots_.size()]; }
+
+private:
+    void write_through(int end) {
+        for (; written_ < end; ++written_) {
+            Slot& s = slot(written_);
+            s.tasks->wait();
+            write_band(written_, s.band.data, s.sum);
+        }
+    }
+    void write_band(int i, Bytes& b, const BandSum& s) {
+        adler_ = i == 0 ? s.adler : uint32_t(adler32_combine(adler_, s.adler, z_off_t(s.length)));
         uint32_t crc = s.crc;
         u8 tail[4];
-        if (i + 1 == p.bands) {  // the stream's Adler-32 ends the last chunk
-            put32(tail, adler);
-            b.data.insert(b.data.end(), tail, tail + 4);
+        if (i + 1 == p_.bands) {  // the stream's Adler-32 ends the last chunk
+            put32(tail, adler_);
+            b.insert(b.end(), tail, tail + 4);
             crc = uint32_t(libdeflate_crc32(crc, tail, 4));
         }
-        put32(b.data.data(), uint32_t(b.data.size() - 8));
+        put32(b.data(), uint32_t(b.size() - 8));
         put32(tail, crc);
-        b.data.insert(b.data.end(), tail, tail + 4);
-        out.write(b.data.data(), b.data.size());
-    };
-    run_bands(p.bands, slots, encode, write);
-}
+        b.insert(b.end(), tail, tail + 4);
+        out_.write(b.data(), b.size());
+    }
 
-}  // namespace
+    Plan p_;
+    OutFile out_;
+    tbb::enumerable_thread_specific<Scratch> scratch_;
+    tbb::enumerable_thread_specific<Zlib> zlib_;
+    std::vector<Slot> slots_;
+    uint32_t adler_ = 1;
+    int written_ = 0;
+};
 
-bool write_png(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
-    const int nc = img.channels();
-    if (file_extension(file) != "png" || img.empty() || nc < 1 || nc > 4 || opt.tile_width > 0) return false;
-    const Codec codec = png_codec(opt.compression);
-    DataType type = opt.type ? *opt.type : img.spec().original_type;
-    if (type != DataType::uint8 && type != DataType::uint16) type = DataType::uint8;  // PNGOutput::open
-    const ImageSpec& s = img.spec();
-    // OIIO's writer makes the alpha channel the last of 2 or 4 and divides by it unless the
-    // spec says the alpha is unassociated (write_oiio's oiio:UnassociatedAlpha).
-    const bool deassociate = (nc == 2 || nc == 4) && !(s.alpha_channel >= 0 && !s.alpha_premultiplied);
-    const RowCoder coder{img, type, deassociate, oiio_threads()};
-    const std::size_t fb = coder.row_bytes() + 1;
-    if (fb > kMaxRow) return false;
-    const std::optional<std::string> head = png_head(img, type);
-    if (!head) return false;
-    const int rows = int(std::max<std::size_t>(1, std::min<std::size_t>(kBandBytes / fb, std::size_t(img.height()))));
-    const Plan plan{coder, codec, img.height(), rows, (img.height() + rows - 1) / rows,
-                    codec.wants_dictionary() ? int((32768 + fb - 1) / fb) : 0};
+template <class F> void writing(const std::string& shown, F f) {
     try {
-        OutFile out(file, shown);
-        out.write(head->data(), head->size());
-        write_bands(plan, out);
-        static const u8 iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
-        out.write(iend, sizeof iend);
-        out.close();
+        f();
     } catch (const Error&) {
         throw;
     } catch (const std::bad_alloc&) {
@@ -541,7 +454,92 @@ bool write_png(const std::string& file, const std::string& shown, const Image& i
     } catch (const std::exception& e) {
         throw Error(shown, e.what());
     }
+}
+
+// Rows pushed in order, copied into their band's slot with the rows above it that the band
+// reads (still in the slots of the bands before it), the band submitted once complete.
+class PngRowSink final : public RowSink {
+public:
+    PngRowSink(const std::string& file, const std::string& shown, Plan p) : shown_(shown) {
+        working = sink_bytes(p);
+        writing(shown_, [&] { enc_.emplace(file, shown, std::move(p)); });
+    }
+    void write(int n, const void* src) override {
+        writing(shown_, [&] { push(n, static_cast<const u8*>(src)); });
+    }
+    void finish() override {
+        writing(shown_, [&] { enc_->finish(); });
+    }
+    // K slots of a band's rows (with those above it) and its IDAT; per thread, the band
+    // converted and filtered, a converted row in floats and zlib's state.
+    static std::size_t sink_bytes(const Plan& p) {
+        const std::size_t rows = std::size_t(std::min(p.height, p.rows_per_band + p.dict_rows + 1));
+        const std::size_t rb = p.coder.row_bytes(), idat = std::size_t(p.rows_per_band) * (rb + 1);
+        const std::size_t slot = rows * (p.coder.source_bytes() + sizeof(u8*)) + idat + idat / 8 + idat / 256 + 1024;
+        const std::size_t thread = rows * (2 * rb + 1) + std::size_t(p.coder.width) * p.coder.channels * 4 + (300 << 10);
+        return band_slots() * slot + std::size_t(tbb::this_task_arena::max_concurrency()) * thread;
+    }
+
+private:
+    void push(int n, const u8* in) {
+        const Plan& p = enc_->plan();
+        const std::size_t sb = p.coder.source_bytes();
+        while (n > 0) {
+            const int i = next_ / p.rows_per_band, c0 = p.first_row(i), y1 = p.end_row(i);
+            if (next_ == i * p.rows_per_band) start(i);
+            PngEncoder::Slot& s = enc_->slot(i);
+            const int k = std::min(n, y1 - next_);
+            std::memcpy(s.copy.data() + std::size_t(next_ - c0) * sb, in, sb * std::size_t(k));
+            in += sb * std::size_t(k), next_ += k, n -= k;
+            if (next_ == y1) enc_->submit(i);
+        }
+    }
+    void start(int i) {
+        const Plan& p = enc_->plan();
+        const std::size_t sb = p.coder.source_bytes();
+        const int c0 = p.first_row(i), y0 = i * p.rows_per_band;
+        PngEncoder::Slot& s = enc_->reserve(i);
+        s.copy.resize(s.rows.size() * sb);
+        for (int y = c0; y < y0; ++y) std::memcpy(s.copy.data() + std::size_t(y - c0) * sb, enc_->row(y), sb);
+        for (std::size_t k = 0; k < s.rows.size(); ++k) s.rows[k] = s.copy.data() + k * sb;
+    }
+
+    std::string shown_;
+    std::optional<PngEncoder> enc_;
+    int next_ = 0;
+};
+
+}  // namespace
+
+bool write_png(const std::string& file, const std::string& shown, const ImageRows& img, const WriteOptions& opt) {
+    std::optional<Plan> p = png_plan(file, img.spec, img.storage, opt);
+    if (!p) return false;
+    writing(shown, [&] {
+        PngEncoder enc(file, shown, std::move(*p));
+        const Plan& q = enc.plan();
+        for (int i = 0; i < q.bands; ++i) {  // the image's own rows, no copy
+            PngEncoder::Slot& s = enc.reserve(i);
+            for (int y = q.first_row(i); y < q.end_row(i); ++y)
+                s.rows[std::size_t(y - q.first_row(i))] = static_cast<const u8*>(img.row(y));
+            enc.submit(i);
+        }
+        enc.finish();
+    });
     return true;
+}
+
+std::unique_ptr<RowSink> png_row_sink(const std::string& file, const std::string& shown, const ImageSpec& s,
+                                      DataType storage, const WriteOptions& opt) {
+    std::optional<Plan> p = png_plan(file, s, storage, opt);
+    if (!p) return nullptr;
+    return std::make_unique<PngRowSink>(file, shown, std::move(*p));
+}
+
+std::optional<std::size_t> png_sink_bytes(const std::string& file, const ImageSpec& s, DataType storage,
+                                          const WriteOptions& opt) {
+    const std::optional<Plan> p = png_plan(file, s, storage, opt);
+    if (!p) return std::nullopt;
+    return PngRowSink::sink_bytes(*p);
 }
 
 }  // namespace parvo::detail

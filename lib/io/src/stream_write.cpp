@@ -1,8 +1,10 @@
-// RowWriter (parvo/stream.h): scanline OpenEXR through io_exr_scanline.cpp's row sink, into an
-// AtomicOutput; every other output collected whole and handed to write_image.
+// RowWriter (parvo/stream.h): scanline OpenEXR and PNG through io_exr_scanline.cpp's and
+// io_png_write.cpp's row sinks, into an AtomicOutput; every other output collected whole and
+// handed to write_image.
 #include <parvo/stream.h>
 
 #include "io_internal.h"
+#include "io_png_write.h"
 
 #include <fmt/format.h>
 
@@ -33,12 +35,18 @@ bool exr_streams(const std::string& path, const Target& t) {
     const std::string ext = path == "-" ? t.ext : file_extension(path);
     return detail::own_exr() && (ext == "exr" || ext == "sxr" || ext == "mxr");
 }
+bool png_streams(const std::string& path, const Target& t) {
+    return detail::own_png() && (path == "-" ? t.ext : file_extension(path)) == "png";
+}
+
+using SinkMaker = std::unique_ptr<detail::RowSink> (*)(const std::string&, const std::string&, const ImageSpec&,
+                                                       DataType, const WriteOptions&);
 
 class StreamWriter final : public RowWriter {
 public:
-    StreamWriter(const std::string& path, const Target& t, const ImageSpec& spec, DataType storage)
+    StreamWriter(const std::string& path, const Target& t, const ImageSpec& spec, DataType storage, SinkMaker make)
         : out_(path, t.ext), height_(spec.height) {
-        sink_ = detail::exr_row_sink(out_.path(), t.shown, spec, storage, t.wo);
+        sink_ = make(out_.path(), t.shown, spec, storage, t.wo);
     }
     bool ok() const { return sink_ != nullptr; }
     void write(int n, const void* src) override {
@@ -92,8 +100,9 @@ private:
 std::unique_ptr<RowWriter> RowWriter::create(const std::string& path, const ImageSpec& spec, DataType storage,
                                              const WriteOptions& wo) {
     const Target t = target(path, wo);
-    if (exr_streams(path, t)) {
-        auto w = std::make_unique<StreamWriter>(path, t, spec, storage);
+    const SinkMaker make = exr_streams(path, t) ? detail::exr_row_sink : png_streams(path, t) ? detail::png_row_sink : nullptr;
+    if (make) {
+        auto w = std::make_unique<StreamWriter>(path, t, spec, storage, make);
         if (w->ok()) return w;
     }
     return std::make_unique<WholeWriter>(path, spec, storage, wo);
@@ -102,8 +111,10 @@ std::unique_ptr<RowWriter> RowWriter::create(const std::string& path, const Imag
 std::optional<std::size_t> row_writer_bytes(const std::string& path, const ImageSpec& spec, DataType storage,
                                             const WriteOptions& wo) {
     const Target t = target(path, wo);
+    const std::string file = path == "-" ? "x." + t.ext : path;
+    if (png_streams(path, t)) return detail::png_sink_bytes(file, spec, storage, t.wo);
     if (!exr_streams(path, t)) return std::nullopt;
-    return detail::exr_sink_bytes(path == "-" ? "x." + t.ext : path, spec, storage, t.wo);
+    return detail::exr_sink_bytes(file, spec, storage, t.wo);
 }
 
 }  // namespace parvo

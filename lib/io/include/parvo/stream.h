@@ -58,10 +58,15 @@ public:
 // An image written row by row, top to bottom, atomically: nothing appears at `path` until
 // close() (temporary + rename, AtomicOutput); destroyed without close() (an exception, a
 // producer's error), it leaves no output. The bytes are write_image's for the same image and
-// options. Streamed: plain scanline OpenEXR in zip, zips or none (the chunks of a band encoded
-// in parallel as rows arrive, at most 2 × threads + 1 bands in flight). Every other output (TIFF,
-// PNG, tiles, what OIIO writes) is collected whole and written by write_image at close():
-// streamed() false, working_bytes() the image.
+// options. Streamed, at most 2 × threads + 1 bands in flight, encoded in parallel as rows arrive:
+// - plain scanline OpenEXR in zip, zips or none (the chunks of a band);
+// - PNG that parvo's own writer takes (1-4 channels, no tiles, metadata it maps itself: see
+//   write_image's PNG rules): the head chunks at create(), then an IDAT a band of about
+//   256 KiB of filtered rows as soon as it and those before it are encoded; each band keeps a
+//   copy of the rows above it that its filters and deflate dictionary read. Same conversion,
+//   rounding and division by alpha as write_image, one encoder for both.
+// Every other output (TIFF, tiles, what OIIO writes) is collected whole and written by
+// write_image at close(): streamed() false, working_bytes() the image.
 //
 //   auto out = parvo::RowWriter::create("out.exr", spec, parvo::DataType::half);
 //   for (...) out->write(n, rows);                           // width × channels samples each
