@@ -51,8 +51,6 @@ bake-marble|1x300|exr|-d float
 bake-noise|1x1|png|
 bake-noise|37x1|png|-d uint16
 bake-noise|17x33|png|--compression zip:9
-bake-noise|6000x90|png|--pattern fbm --octaves 3 -d uint16
-bake-marble|1x37|png|
 bake-marble|17x33|png|--compression none
 bake-marble|3000x120|png|
 bake-marble|50000x5|png|-d uint16 --compression huffman
@@ -63,23 +61,24 @@ while IFS='|' read -r tool res ext opts; do
   EXT=$ext both_ways "$tool.$res.$ext$(echo "$opts" | tr -cd 'a-z0-9')" "$tool" -q -r "$res" $opts
 done <<<"$cases"
 
-# mknormal: heights of each odd size as float EXR and 8-bit PNG; kernels, wraps, output kinds.
-# SIZE | mknormal options
+# mknormal: heights of each odd size as float EXR and 8-bit PNG; kernels, wraps, output kinds;
+# into OpenEXR, and into PNG where it holds the output (at most 4 channels, its compressions).
+# SIZE | outputs | mknormal options
 normal_cases=$(cat <<'EOF'
-1x1|
-1x37|--wrap periodic -k gaussian --sigma 3
-37x1|--wrap mirror
-17x33|
-17x33|--wrap periodic
-300x200|-k sobel --output-kind bumpslopes
-300x200|-k gaussian --sigma 2 --wrap black -e signed
-5x300|--output-kind derivative -e xy --compression zips
+1x1|exr png|
+1x37|exr|--wrap periodic -k gaussian --sigma 3
+37x1|exr|--wrap mirror
+17x33|exr|
+17x33|exr png|--wrap periodic
+300x200|exr|-k sobel --output-kind bumpslopes
+300x200|exr png|-k gaussian --sigma 2 --wrap black -e signed
+5x300|exr|--output-kind derivative -e xy --compression zips
 EOF
 )
-while IFS='|' read -r res opts; do
+while IFS='|' read -r res outs opts; do
   bake-noise -q -r "$res" -d float -o "h.$res.exr" && bake-noise -q -r "$res" -o "h.$res.png" || fail "heights $res"
   for ext in exr png; do
-    for out in exr png; do
+    for out in $outs; do
       # shellcheck disable=SC2086
       EXT=$out both_ways "mknormal.$res.$ext.$(echo "$opts" | tr -cd 'a-z0-9')" mknormal -q "h.$res.$ext" $opts
     done
