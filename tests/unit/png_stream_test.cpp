@@ -135,7 +135,7 @@ TEST_CASE("RowWriter streams write_image's PNG bytes: many bands", "[stream][io]
 
 TEST_CASE("RowWriter streams PNG on one thread as on many", "[stream][io][png]") {
     const fs::path dir = test::temp_dir("png_stream_one");
-    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);  // 3 slots
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);  // bands encoded in the waits
     for (const char* comp : {"zip:6", "none"}) {
         check(dir, 40000, 9, kKinds[1], {4, -1}, comp);  // 320 KB rows: a band each
         check(dir, 5000, 200, kKinds[2], {3, -1}, comp);
