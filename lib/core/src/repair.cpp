@@ -29,8 +29,10 @@ NonFinite find_nonfinite(const Image& img) {
     return nf;
 }
 
-std::string describe(const NonFinite& nf, const Image& img) {
-    const auto& names = img.spec().channel_names;
+std::string describe(const NonFinite& nf, const Image& img) { return describe(nf, img.spec()); }
+
+std::string describe(const NonFinite& nf, const ImageSpec& spec) {
+    const auto& names = spec.channel_names;
     const std::string ch = nf.c >= 0 && std::size_t(nf.c) < names.size() ? names[std::size_t(nf.c)] : std::to_string(nf.c);
     return fmt::format("{} non-finite value{} (first at x={}, y={}, channel {})", nf.count, nf.count == 1 ? "" : "s",
                        nf.x, nf.y, ch);

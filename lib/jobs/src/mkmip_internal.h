@@ -2,6 +2,7 @@
 #pragma once
 #include <parvo/image.h>
 #include <parvo/mkmip.h>
+#include <parvo/repair.h>
 
 #include <memory>
 #include <optional>
@@ -22,6 +23,10 @@ public:
     ~SourceScan();
     void band(int i, const Image& rows, bool fingerprint);
     Json finish(ImageSpec& spec, const MakeTextureOptions& o);
+    // After the bands: what build_mip measures of its source (the values as stored): the largest
+    // finite magnitude (filters_in_double) and the non-finite census, first in row-major order.
+    double max_abs() const;
+    NonFinite nonfinite() const;
 
 private:
     struct Impl;

@@ -247,18 +247,25 @@ struct SourceScan::Impl {
     std::vector<std::string> blocks;  // per band's fingerprint
     Image whole;  // a source of at most one block: fingerprinted whole
     std::vector<double> fingerprint_s;
+    std::vector<NonFinite> nf;  // per band, its y in the image
 };
 
 SourceScan::SourceScan(int channels, int bands) : impl_(std::make_unique<Impl>()) {
     impl_->st.assign(std::size_t(bands), Stats(channels));
     impl_->blocks.resize(std::size_t(bands));
     impl_->fingerprint_s.assign(std::size_t(bands), 0.0);
+    impl_->nf.resize(std::size_t(bands));
 }
 SourceScan::~SourceScan() = default;
 
 void SourceScan::band(int i, const Image& rows, bool fingerprint) {
     Impl& m = *impl_;
-    m.st[std::size_t(i)] = pixel_stats(rows);
+    const Stats& st = m.st[std::size_t(i)] = pixel_stats(rows);
+    const std::size_t finite = std::accumulate(st.finite.begin(), st.finite.end(), std::size_t(0));
+    if (finite < std::size_t(rows.width()) * rows.height() * rows.channels()) {  // rare: find the first
+        NonFinite& nf = m.nf[std::size_t(i)] = find_nonfinite(rows);
+        nf.y += i * 256;  // the class's bands of 256 rows
+    }
     if (!fingerprint) return;
     Stopwatch sw;
     if (m.blocks.size() == 1) m.whole = rows;
@@ -283,6 +290,25 @@ Json SourceScan::finish(ImageSpec& spec, const MakeTextureOptions& o) {
     }
     stamp_source(spec, st.mean(), constant, sha1, o);
     return j;
+}
+
+double SourceScan::max_abs() const {
+    double m = 0;
+    for (const Stats& st : impl_->st)
+        for (std::size_t c = 0; c < st.min.size(); ++c)
+            if (st.finite[c]) m = std::max({m, -st.min[c], st.max[c]});
+    return m;
+}
+
+NonFinite SourceScan::nonfinite() const {
+    NonFinite first;
+    std::size_t n = 0;
+    for (const NonFinite& nf : impl_->nf) {
+        if (nf.count && !first.count) first = nf;
+        n += nf.count;
+    }
+    first.count = n;
+    return first;
 }
 
 void restate_hints(Image& level0, const MakeTextureOptions& o) {

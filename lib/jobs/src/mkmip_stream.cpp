@@ -48,7 +48,14 @@ Image band_of(const ImageSpec& spec, DataType storage, int n) {
 // read in order and measured on other threads, kInFlight at most.
 constexpr int kBlock = 256, kInFlight = 3;  // pixel_fingerprint's block
 
-Json scan_source(const std::string& input, const ReadOptions& ro, const MakeTextureOptions& o, ImageSpec& spec) {
+// What pass 1 measures for pass 2: build_mip's checks of its source (filters_in_double, non-finite).
+struct Level0 {
+    double max_abs = 0;
+    NonFinite nonfinite;
+};
+
+Json scan_source(const std::string& input, const ReadOptions& ro, const MakeTextureOptions& o, ImageSpec& spec,
+                 Level0& level0) {
     auto in = RowReader::open(input, ro);
     const int h = in->spec().height, n = (h + kBlock - 1) / kBlock;
     SourceScan scan(in->spec().channels, n);
@@ -73,6 +80,7 @@ Json scan_source(const std::string& input, const ReadOptions& ro, const MakeText
         throw;
     }
     wait_all();
+    level0 = {scan.max_abs(), scan.nonfinite()};
     return scan.finish(spec, o);
 }
 
@@ -102,14 +110,23 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
     auto in = RowReader::open(input, ro);
     po = level_options(in->storage(), output, o);  // the type rows come in, as read_image keeps it
     // pass 2's reader and pipeline; pass 1's band of 256 rows (and its reader, as big as pass 2's)
-    const std::size_t streamed = 2 * in->working_bytes() + mip_file_stream_bytes(spec, in->storage(), po, o.write) +
-                                 std::size_t(kInFlight) * std::size_t(std::min(kBlock, spec.height)) * in->row_bytes();
+    auto working_set = [&](double max_abs) {
+        return 2 * in->working_bytes() + mip_file_stream_bytes(spec, in->storage(), po, o.write, max_abs) +
+               std::size_t(kInFlight) * std::size_t(std::min(kBlock, spec.height)) * in->row_bytes();
+    };
+    std::size_t streamed = working_set(0);
     require_memory(input, double(streamed), cap, "streaming");
     Json rep;
     rep["input"] = input_json(input, spec);
     spec.metadata.erase("parvo:colorspace");  // as the in-memory path: the input's records are not the output's
     erase_build_key(spec);
-    rep["source"] = scan_source(input, ro, o, spec);
+    Level0 level0;
+    rep["source"] = scan_source(input, ro, o, spec, level0);
+    if (level0.nonfinite.count) throw Error(input, nonfinite_refusal(level0.nonfinite, spec));
+    if (filters_in_double(level0.max_abs)) {  // the levels' rows in double: twice the bytes
+        streamed = working_set(level0.max_abs);
+        require_memory(input, double(streamed), cap, "streaming");
+    }
     rep["source"]["seconds"] = sw.seconds();
     const double read_s = sw.seconds();
     rep["settings"] = settings_json(po, o);
@@ -118,7 +135,7 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
     try {
         stream_mip_file(output, spec, in->storage(),
                         [&](int, Image& band) { in->read(band.height(), band.raw()); },
-                        po, o.file_wrap ? *o.file_wrap : po.wrap, o.write);
+                        po, o.file_wrap ? *o.file_wrap : po.wrap, o.write, level0.max_abs);
     } catch (const UsageError&) {
         throw;
     } catch (const Error& e) {

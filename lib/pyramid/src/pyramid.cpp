@@ -23,6 +23,12 @@ std::vector<double> latlong_row_weights(int h) {
     return w;
 }
 
+bool filters_in_double(double max_abs) { return max_abs > 1e30; }
+
+Error nonfinite_refusal(const NonFinite& nf, const ImageSpec& spec) {
+    return Error(describe(nf, spec) + "; a repair mode (black or box3) would replace them", Remedy::repair_nonfinite);
+}
+
 bool cascades(const PyramidOptions& o) {
     return o.construction == Construction::cascade ||
            (o.construction == Construction::auto_ && o.filter == Filter::box);
@@ -100,8 +106,7 @@ Image checked_source(Image src, FixNan fix, double* max_abs) {
     const Scan sc = scan(src);
     *max_abs = sc.max_abs;
     if (sc.nf.count == 0) return src;
-    if (fix == FixNan::none) throw Error(describe(sc.nf, src) + "; a repair mode (black or box3) would replace them",
-                                         Remedy::repair_nonfinite);
+    if (fix == FixNan::none) throw nonfinite_refusal(sc.nf, src.spec());
     Image wide = src.converted(DataType::float32);
     std::size_t repaired = 0;
     Image fixed = repair_nonfinite(wide, fix, repaired);
@@ -165,7 +170,7 @@ struct Builder {
 
     Builder(const Image& s, const PyramidOptions& o, double max_abs)
         : src(s), opt(o), clamp(detail::has_negative_lobes(o.filter) && !o.allow_negative),
-          wide(max_abs > 1e30), storage(o.storage ? *o.storage : s.storage()) {
+          wide(filters_in_double(max_abs)), storage(o.storage ? *o.storage : s.storage()) {
         if (!o.highlight_compress || wide) return;
         make_compress_lut();
         if (cascades(o) || !compress_lut.empty()) return;

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <fmt/format.h>
 
 namespace parvo {
@@ -20,14 +21,17 @@ struct InRow {
     const float* px;
 };
 
-// One level's resampler (nw×nh → mw×mh) over rows that arrive in any order.
+// One level's resampler (nw×nh → mw×mh) over rows that arrive in any order, filtering in T:
+// float, or double where build_mip accumulates in double (its wide levels, clamped to ±FLT_MAX).
+template <class T>
 class LevelStream {
 public:
     LevelStream(int nw, int nh, int nc, int mw, int mh, const PyramidOptions& opt)
         : nw_(nw), nc_(nc), mw_(mw), mh_(mh), out_row_(std::size_t(mw) * nc),
           wx_(resample_weights(nw, mw, kernel(opt.filter), opt.wrap.s)),
           wy_(resample_weights(nh, mh, kernel(opt.filter), opt.wrap.t)),
-          clamp_(detail::has_negative_lobes(opt.filter) && !opt.allow_negative), fast_(detail::fast_taps(wx_, nw, nc)),
+          clamp_(detail::has_negative_lobes(opt.filter) && !opt.allow_negative),
+          fast_(std::is_same_v<T, float> ? detail::fast_taps(wx_, nw, nc) : std::nullopt),
           missing_(std::size_t(mh), 0), uses_(std::size_t(nh), 0), slot_of_(std::size_t(nh), -1) {
         std::vector<std::vector<int>> deps(static_cast<std::size_t>(mh));
         for (int y = 0; y < mh; ++y) {
@@ -48,7 +52,7 @@ public:
         std::vector<int> fill(start_.begin(), start_.end() - 1);
         for (int y = 0; y < mh; ++y)
             for (int iy : deps[std::size_t(y)]) readers_[std::size_t(fill[std::size_t(iy)]++)] = y;
-        black_.assign(out_row_, 0.f);
+        black_.assign(out_row_, T(0));
     }
 
     int width() const { return mw_; }
@@ -63,11 +67,11 @@ public:
             if (uses_[std::size_t(r.y)] > 0) jobs.emplace_back(int(&r - rows.data()), take_slot(r.y));
         tbb::parallel_for(std::size_t(0), jobs.size(), [&](std::size_t j) {
             const InRow& r = rows[std::size_t(jobs[j].first)];
-            std::vector<float>& in = padded_.local();
-            if (in.empty()) in.assign((std::size_t(nw_) + 1) * nc_ + 1, 0.f);  // the black pixel, padding
+            std::vector<T>& in = padded_.local();
+            if (in.empty()) in.assign((std::size_t(nw_) + 1) * nc_ + 1, T(0));  // the black pixel, padding
             std::copy(r.px, r.px + std::size_t(nw_) * nc_, in.data());
             Slot& s = slots_[std::size_t(jobs[j].second)];
-            detail::filter_row_any<float>(in.data(), nc_, wx_, fast_ ? &*fast_ : nullptr, nw_, mw_, s.v.data(),
+            detail::filter_row_any<T>(in.data(), nc_, wx_, fast_ ? &*fast_ : nullptr, nw_, mw_, s.v.data(),
                                           clamp_ ? s.lo.data() : nullptr, clamp_ ? s.hi.data() : nullptr);
         });
         for (const auto& [i, _] : jobs) {
@@ -85,11 +89,11 @@ public:
 
 private:
     struct Slot {
-        std::vector<float> v, lo, hi;
+        std::vector<T> v, lo, hi;
     };
     struct Acc {
         std::vector<double> acc;
-        std::vector<float> olo, ohi;
+        std::vector<T> olo, ohi, res;  // res: a double row before its clamp to float
     };
 
     int take_slot(int iy) {
@@ -99,8 +103,8 @@ private:
             free_.pop_back();
         } else {
             s = int(slots_.size());
-            slots_.push_back({std::vector<float>(out_row_), std::vector<float>(clamp_ ? out_row_ : 0),
-                              std::vector<float>(clamp_ ? out_row_ : 0)});
+            slots_.push_back({std::vector<T>(out_row_), std::vector<T>(clamp_ ? out_row_ : 0),
+                              std::vector<T>(clamp_ ? out_row_ : 0)});
         }
         slot_of_[std::size_t(iy)] = s;
         peak_ = std::max(peak_, slots_.size() - free_.size());
@@ -108,7 +112,7 @@ private:
     }
 
     void combine(const std::vector<int>& ys, std::vector<float>& out) {
-        const detail::RowOf row = [&](int iy, const float*& v, const float*& l, const float*& h) {
+        const detail::RowOf<T> row = [&](int iy, const T*& v, const T*& l, const T*& h) {
             if (iy < 0) {
                 v = l = h = black_.data();
                 return;
@@ -121,8 +125,17 @@ private:
             a.acc.resize(out_row_);
             a.olo.resize(clamp_ ? out_row_ : 0);
             a.ohi.resize(clamp_ ? out_row_ : 0);
-            detail::combine_row_f32(wy_, ys[i], out_row_, clamp_, row, a.acc.data(), out.data() + i * out_row_,
-                                    a.olo.data(), a.ohi.data());
+            float* o = out.data() + i * out_row_;
+            if constexpr (std::is_same_v<T, float>) {
+                detail::combine_row_any<float>(wy_, ys[i], out_row_, clamp_, row, a.acc.data(), o, a.olo.data(),
+                                               a.ohi.data());
+            } else {  // as build_mip's wide store
+                a.res.resize(out_row_);
+                detail::combine_row_any<double>(wy_, ys[i], out_row_, clamp_, row, a.acc.data(), a.res.data(),
+                                                a.olo.data(), a.ohi.data());
+                for (std::size_t j = 0; j < out_row_; ++j)
+                    o[j] = float(std::clamp(a.res[j], -3.4028234663852886e38, 3.4028234663852886e38));
+            }
         });
     }
 
@@ -148,25 +161,26 @@ private:
     std::optional<detail::simd::HorizontalTaps> fast_;
     std::vector<int> missing_, uses_, slot_of_, start_, readers_, ready_, free_, seen_;
     std::vector<Slot> slots_;
-    std::vector<float> black_;
+    std::vector<T> black_;
     std::size_t peak_ = 0;
-    tbb::enumerable_thread_specific<std::vector<float>> padded_;
+    tbb::enumerable_thread_specific<std::vector<T>> padded_;
     tbb::enumerable_thread_specific<Acc> acc_;
 };
 
-// The first non-finite value or magnitude beyond 1e30 in a band, refused.
-void check_band(const float* v, int y0, int n, int w, int nc) {
+// The first non-finite value in a band, refused (a caller that measured level 0 refuses it first,
+// with build_mip's words), and a magnitude beyond 1e30 when level 0 was measured below it.
+void check_band(const float* v, int y0, int n, int w, int nc, bool wide) {
     const std::size_t row = std::size_t(w) * nc;
     for (std::size_t i = 0; i < row * std::size_t(n); ++i) {
-        if (std::isfinite(v[i]) && std::abs(v[i]) <= 1e30f) continue;
+        if (std::isfinite(v[i]) && (wide || !filters_in_double(std::abs(double(v[i]))))) continue;
         const int y = y0 + int(i / row), x = int(i % row) / nc, c = int(i % row) % nc;
         if (!std::isfinite(v[i]))
-            throw Error(fmt::format("non-finite value at x={}, y={}, channel {}; a repair mode (black or box3) would "
-                                    "replace it",
+            throw Error(fmt::format("non-finite value (first at x={}, y={}, channel {}); a repair mode (black or "
+                                    "box3) would replace them",
                                     x, y, c),
                         Remedy::repair_nonfinite);
-        throw Error(fmt::format("value {} at x={}, y={}, channel {} is beyond 1e30, which is filtered in double "
-                                "only in memory",
+        throw Error(fmt::format("value {} at x={}, y={}, channel {} is beyond 1e30, but level 0's largest "
+                                "magnitude was given as at most 1e30 (stream_mip's max_abs): it is filtered in float",
                                 v[i], x, y, c));
     }
 }
@@ -197,12 +211,14 @@ std::string mip_stream_blocker(const PyramidOptions& opt) {
     return "";
 }
 
-void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSource& source, const MipRowSink& sink,
-                int band) {
-    if (const std::string b = mip_stream_blocker(opt); !b.empty()) throw UsageError(b + " needs the whole image");
-    const Chain ch = chain_of(w, h, opt);
+namespace {
+
+// stream_mip's driver over levels filtering in T.
+template <class T>
+void drive(int w, int h, int nc, const PyramidOptions& opt, const Chain& ch, const MipRowSource& source,
+           const MipRowSink& sink, int band) {
     const bool cascade = cascades(opt);
-    std::vector<LevelStream> lv;
+    std::vector<LevelStream<T>> lv;
     lv.reserve(std::size_t(ch.last));
     for (int k = 1; k <= ch.last; ++k) {
         const auto [nw, nh] = cascade ? ch.sizes[std::size_t(k) - 1] : ch.sizes[0];
@@ -219,7 +235,7 @@ void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSou
         emit(k);
     };
     emit = [&](int k) {
-        LevelStream& L = lv[std::size_t(k) - 1];
+        LevelStream<T>& L = lv[std::size_t(k) - 1];
         const std::vector<int>& ys = ys_of[std::size_t(k) - 1];
         const std::vector<float>& out = out_of[std::size_t(k) - 1];
         for (std::size_t i = 0; i < ys.size();) {  // runs of consecutive rows
@@ -239,7 +255,7 @@ void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSou
     for (int y0 = 0; y0 < h && ch.last > 0; y0 += band) {
         const int n = std::min(band, h - y0);
         source(y0, n, buf.data());
-        check_band(buf.data(), y0, n, w, nc);
+        check_band(buf.data(), y0, n, w, nc, std::is_same_v<T, double>);
         std::vector<InRow> rows(static_cast<std::size_t>(n));
         for (int i = 0; i < n; ++i) rows[std::size_t(i)] = {y0 + i, buf.data() + std::size_t(i) * w * nc};
         if (cascade) {
@@ -255,12 +271,23 @@ void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSou
     }
 }
 
-std::size_t mip_stream_bytes(int w, int h, int nc, const PyramidOptions& opt, int band) {
+}  // namespace
+
+void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSource& source, const MipRowSink& sink,
+                int band, double max_abs) {
+    if (const std::string b = mip_stream_blocker(opt); !b.empty()) throw UsageError(b + " needs the whole image");
+    const Chain ch = chain_of(w, h, opt);
+    if (filters_in_double(max_abs)) drive<double>(w, h, nc, opt, ch, source, sink, band);
+    else drive<float>(w, h, nc, opt, ch, source, sink, band);
+}
+
+std::size_t mip_stream_bytes(int w, int h, int nc, const PyramidOptions& opt, int band, double max_abs) {
     const Chain ch = chain_of(w, h, opt);
     const Kernel kr = kernel(opt.filter);
     const bool cascade = cascades(opt);
     std::size_t bytes = std::size_t(band) * w * nc * sizeof(float);  // the level-0 band
     const int planes = detail::has_negative_lobes(opt.filter) && !opt.allow_negative ? 3 : 1;
+    const std::size_t value = filters_in_double(max_abs) ? sizeof(double) : sizeof(float);  // a kept row's
     for (int k = 1; k <= ch.last; ++k) {
         const auto [mw, mh] = ch.sizes[std::size_t(k)];
         const int nh = cascade ? ch.sizes[std::size_t(k) - 1].second : h;
@@ -269,7 +296,7 @@ std::size_t mip_stream_bytes(int w, int h, int nc, const PyramidOptions& opt, in
         // wrap); the band's outputs themselves
         const double scale = double(nh) / mh;
         const std::size_t kept = std::size_t(wy.taps) * 2 + std::size_t(std::ceil(band / (cascade ? 1.0 : scale))) + 2;
-        bytes += std::min<std::size_t>(kept, std::size_t(nh)) * mw * nc * sizeof(float) * planes;
+        bytes += std::min<std::size_t>(kept, std::size_t(nh)) * mw * nc * value * planes;
         bytes += std::size_t(std::ceil(band / scale) + 1) * mw * nc * sizeof(float);
         bytes += std::size_t(wy.taps) * mh * sizeof(int) * 2;  // the dependency tables
         // the weight tables (index, float and double weights; the SIMD taps' two indices), which

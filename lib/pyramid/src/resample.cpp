@@ -254,11 +254,18 @@ void filter_row_any(const T* in, int nc, const Weights& wx, const simd::Horizont
 }
 template void filter_row_any<float>(const float*, int, const Weights&, const simd::HorizontalTaps*, int, int, float*,
                                     float*, float*);
+template void filter_row_any<double>(const double*, int, const Weights&, const simd::HorizontalTaps*, int, int,
+                                     double*, double*, double*);
 
-void combine_row_f32(const Weights& wy, int y, std::size_t out_row, bool clamp, const RowOf& row, double* acc,
-                     float* res, float* olo, float* ohi) {
-    combine_row<float>(wy, y, out_row, clamp, row, acc, res, olo, ohi);
+template <class T>
+void combine_row_any(const Weights& wy, int y, std::size_t out_row, bool clamp, const RowOf<T>& row, double* acc,
+                     T* res, T* olo, T* ohi) {
+    combine_row<T>(wy, y, out_row, clamp, row, acc, res, olo, ohi);
 }
+template void combine_row_any<float>(const Weights&, int, std::size_t, bool, const RowOf<float>&, double*, float*,
+                                     float*, float*);
+template void combine_row_any<double>(const Weights&, int, std::size_t, bool, const RowOf<double>&, double*, double*,
+                                      double*, double*);
 
 std::optional<simd::HorizontalTaps> fast_taps(const Weights& wx, int nw, int nc) {
     std::optional<simd::HorizontalTaps> fast;

@@ -52,17 +52,25 @@ void filter_row_f32(const float* in, int nc, const HorizontalTaps& h, int mw, fl
 
 // Row primitives of the resampler, for the streaming builder (pyramid_stream.cpp), the same
 // code as resample's passes. filter_row_any: one horizontal pass (`in` as filter_row_f32's);
-// fast_taps: the SIMD taps resample uses for float rows of nc channels, or none.
+// fast_taps: the SIMD taps resample uses for float rows of nc channels, or none (double rows
+// take the scalar loop, as resample<double> does).
 template <class T>
 void filter_row_any(const T* in, int nc, const Weights& wx, const simd::HorizontalTaps* fast, int nw, int mw, T* out,
                     T* lo, T* hi);
 extern template void filter_row_any<float>(const float*, int, const Weights&, const simd::HorizontalTaps*, int, int,
                                            float*, float*, float*);
+extern template void filter_row_any<double>(const double*, int, const Weights&, const simd::HorizontalTaps*, int, int,
+                                            double*, double*, double*);
 std::optional<simd::HorizontalTaps> fast_taps(const Weights& wx, int nw, int nc);
 // Output row y of the vertical pass: row(iy, row, lo, hi) names filtered input row iy's values
 // and range (iy < 0: the black row); acc, res (and olo/ohi when clamping) hold out_row values.
-using RowOf = std::function<void(int, const float*&, const float*&, const float*&)>;
-void combine_row_f32(const Weights& wy, int y, std::size_t out_row, bool clamp, const RowOf& row, double* acc,
-                     float* res, float* olo, float* ohi);
+template <class T> using RowOf = std::function<void(int, const T*&, const T*&, const T*&)>;
+template <class T>
+void combine_row_any(const Weights& wy, int y, std::size_t out_row, bool clamp, const RowOf<T>& row, double* acc,
+                     T* res, T* olo, T* ohi);
+extern template void combine_row_any<float>(const Weights&, int, std::size_t, bool, const RowOf<float>&, double*,
+                                            float*, float*, float*);
+extern template void combine_row_any<double>(const Weights&, int, std::size_t, bool, const RowOf<double>&, double*,
+                                             double*, double*, double*);
 
 }  // namespace parvo::detail

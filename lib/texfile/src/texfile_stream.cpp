@@ -46,7 +46,7 @@ std::string mip_file_stream_blocker(const std::string& path, const ImageSpec& sp
 }
 
 void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType storage, const StoredRows& rows,
-                     const PyramidOptions& po, const Wrap& file_wrap, const TextureWriteOptions& o) {
+                     const PyramidOptions& po, const Wrap& file_wrap, const TextureWriteOptions& o, double max_abs) {
     if (const std::string b = mip_file_stream_blocker(path, spec, po, o); !b.empty())
         throw UsageError(path + ": " + b + " is not written in bands");
     const DataType st = level_storage(storage, po), first = st != storage && !po.keep_level0 ? st : storage;
@@ -82,16 +82,16 @@ void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType st
             for (int i = 0; i < n; ++i) store_encoded_row(band, i, px + std::size_t(i) * s.width * nc);
             file.rows(k, y0, band);
         },
-        t.height());
+        t.height(), max_abs);
     file.finish();
     out.commit();
 }
 
 std::size_t mip_file_stream_bytes(const ImageSpec& spec, DataType storage, const PyramidOptions& po,
-                                  const TextureWriteOptions& o) {
+                                  const TextureWriteOptions& o, double max_abs) {
     const TiledOptions t = detail::tiled_options(o);
     const int band = t.height();
-    return mip_stream_bytes(spec.width, spec.height, spec.channels, po, band) +
+    return mip_stream_bytes(spec.width, spec.height, spec.channels, po, band, max_abs) +
            TiledMipStream::working_bytes(level_specs(spec, po), level_storage(storage, po), t) +
            std::size_t(spec.width) * spec.channels * std::size_t(band) * 8;  // level 0's band as stored and converted
 }

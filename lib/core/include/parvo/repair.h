@@ -34,6 +34,7 @@ NonFinite find_nonfinite(const Image& img);
 
 // "N non-finite value(s) (first at x=X, y=Y, channel C)", C the channel's name.
 std::string describe(const NonFinite& nf, const Image& img);
+std::string describe(const NonFinite& nf, const ImageSpec& spec);  // of an image not held (streamed)
 
 // Non-finite values replaced as `mode` says (none: unchanged); `count` gets how many.
 Image repair_nonfinite(const Image& img, FixNan mode, std::size_t& count);

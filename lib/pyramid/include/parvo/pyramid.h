@@ -13,6 +13,7 @@
 // Pitfalls: non-finite input is refused unless fix_nan says how to repair it; negative lobes
 // (lanczos3, kaiser, mitchell) are clamped to the input's local range unless allow_negative.
 #pragma once
+#include <parvo/error.h>
 #include <parvo/filter.h>
 #include <parvo/image.h>
 #include <parvo/levels.h>
@@ -94,6 +95,12 @@ RipMap build_rip(Image src, const PyramidOptions& opt = {});
 // pyramid step does); `ref` variants accumulate in double from the source, for error reports.
 Image resample(const Image& src, int w, int h, const PyramidOptions& opt);
 std::vector<double> resample_reference(const Image& src, int w, int h, const PyramidOptions& opt);
+
+// Whether build_mip filters in double: level 0's largest finite magnitude as stored (max_abs)
+// above 1e30, where float sums could overflow; the levels are then clamped to ±FLT_MAX.
+bool filters_in_double(double max_abs);
+// The Error build_mip throws for non-finite level 0 without a repair mode (spec: the channel names).
+Error nonfinite_refusal(const NonFinite& nf, const ImageSpec& spec);
 
 // Lat-long rows of a level of height h: the mean of sin(pi t) over each row's band [j/h, (j+1)/h].
 std::vector<double> latlong_row_weights(int h);

@@ -17,9 +17,18 @@
 // of a level read its last ones, so they (and, in a cascade, the first rows of every coarser
 // level) arrive after the last. Sink calls are serial, from the calling thread.
 //
+// Wide values: build_mip filters in double when level 0's largest finite magnitude as stored is
+// above 1e30 (filters_in_double, pyramid.h), so sums of ±1e38 do not overflow, and clamps the
+// levels to ±FLT_MAX. stream_mip cannot know that before the last band, so the caller measures
+// it (mkmip's first pass does) and passes it as max_abs: then every level keeps double rows
+// (twice the bytes: mip_stream_bytes with the same max_abs) and the same bits as build_mip's.
+//
 // Pitfalls: options that need the whole image (mip_stream_blocker) are refused; non-finite
-// values and magnitudes above 1e30 (where build_mip accumulates in double) throw an Error at the
-// band that holds them, so a caller keeps its output atomic.
+// values throw an Error at the band that holds them (a caller that measured level 0 refuses
+// them first, with nonfinite_refusal's words), so a caller keeps its output atomic; max_abs is
+// of the stored values (before sRGB decoding), as build_mip measures it; a value beyond 1e30
+// with max_abs at most 1e30 is the caller's mistake (a source that changed between passes) and
+// throws too.
 #pragma once
 #include <parvo/pyramid.h>
 
@@ -38,9 +47,9 @@ std::string mip_stream_blocker(const PyramidOptions& opt);
 
 // Builds levels 1 .. of a w×h image of nc channels; level 0 is read in bands of `band` rows.
 void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSource& source, const MipRowSink& sink,
-                int band = 32);
+                int band = 32, double max_abs = 0);
 
 // The bytes stream_mip holds at most (kept filtered rows of every level, the bands in flight).
-std::size_t mip_stream_bytes(int w, int h, int nc, const PyramidOptions& opt, int band = 32);
+std::size_t mip_stream_bytes(int w, int h, int nc, const PyramidOptions& opt, int band = 32, double max_abs = 0);
 
 }  // namespace parvo

@@ -49,13 +49,15 @@ void write_rip(const std::string& path, const RipMap& r, const TextureWriteOptio
 // rows per level. `rows(y0, band)` fills band.height() rows of level 0 from y0, as stored (`spec`,
 // `storage`: the source's); `file_wrap` is recorded. mip_file_stream_blocker says what of the
 // path and options is not streamed ("" when all is); mip_file_stream_bytes is the memory it holds.
+// max_abs: level 0's largest finite magnitude as stored (stream_mip's: above 1e30, filtered in double).
 using StoredRows = std::function<void(int y0, Image& band)>;
 std::string mip_file_stream_blocker(const std::string& path, const ImageSpec& spec, const PyramidOptions& po,
                                     const TextureWriteOptions& o);
 void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType storage, const StoredRows& rows,
-                     const PyramidOptions& po, const Wrap& file_wrap, const TextureWriteOptions& o);
+                     const PyramidOptions& po, const Wrap& file_wrap, const TextureWriteOptions& o,
+                     double max_abs = 0);
 std::size_t mip_file_stream_bytes(const ImageSpec& spec, DataType storage, const PyramidOptions& po,
-                                  const TextureWriteOptions& o);
+                                  const TextureWriteOptions& o, double max_abs = 0);
 
 // Reads a MIP file (levels of subimage 0), a Williams image (by its metadata), a RIP EXR's
 // diagonal, or a plain image (one level). Levels keep the file's storage type.
