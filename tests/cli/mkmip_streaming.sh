@@ -38,6 +38,30 @@ e8|rgba.png|--colorspace srgb --compression none
 efloat|grey.tif|-d float --filter mitchell
 CASES
 
+# Magnitudes near float's range (up to 3.4e38), which the in-memory build filters in double
+# (float sums would overflow): streamed, the same bytes, into .exr and .tx.
+oiiotool --pattern noise:type=uniform:min=-1:max=1 61x37 3 -d float --mulc 3.4e38 -o "$T/wide.exr"
+while IFS='|' read -r name ext args; do
+  [ -z "$name" ] && continue
+  expect_status 0 mkmip "$T/wide.exr" -o "$T/$name.mem.$ext" --streaming off $args
+  expect_status 0 mkmip "$T/wide.exr" -o "$T/$name.str.$ext" --streaming on $args
+  cmp -s "$T/$name.mem.$ext" "$T/$name.str.$ext" && ok || fail "$name: streamed bytes of 3.4e38 values differ"
+done <<'CASES'
+wide|exr|
+widel|exr|--filter lanczos3 --wrap periodic --round up
+widem|tx|--filter mitchell
+wideh|tx|-d half --filter gaussian --wrap mirror
+CASES
+# Non-finite input: refused in the in-memory words (count, first place past pass 1's first band).
+oiiotool --pattern constant:color=0.5,0.5,0.5 40x300 3 -d float --fill:color=nan,nan,nan 1x1+3+290 \
+  --fill:color=inf,0,0 2x1+7+299 -o "$T/nan.exr"
+expect_status 1 mkmip "$T/nan.exr" -o "$T/nan.tx" --streaming off
+cp "$T/stderr" "$T/nan.mem"
+expect_status 1 mkmip "$T/nan.exr" -o "$T/nan.tx" --streaming on
+expect_stderr "5 non-finite values \(first at x=3, y=290, channel R\)"
+cmp -s "$T/stderr" "$T/nan.mem" && ok || fail "streamed refusal differs: $(cat "$T/stderr") vs $(cat "$T/nan.mem")"
+expect_no_file "$T/nan.tx"
+
 # --max-memory between the streamed and the in-memory working set (as the reports predict them):
 # streamed, same bytes; by default a small file stays in memory.
 oiiotool --pattern checker:width=16:height=16 512x3000 3 -d uint8 -o "$T/tall.png"
