@@ -20,8 +20,9 @@
 // Wide values: build_mip filters in double when level 0's largest finite magnitude as stored is
 // above 1e30 (filters_in_double, pyramid.h), so sums of ±1e38 do not overflow, and clamps the
 // levels to ±FLT_MAX. stream_mip cannot know that before the last band, so the caller measures
-// it (mkmip's first pass does) and passes it as max_abs: then every level keeps double rows
-// (twice the bytes: mip_stream_bytes with the same max_abs) and the same bits as build_mip's.
+// it (mkmip's first pass does; 0 will do for integer data) and passes it as max_abs: then every
+// level keeps double rows (twice the bytes: mip_stream_bytes with the same max_abs) and gives
+// build_mip's bits.
 //
 // Pitfalls: options that need the whole image (mip_stream_blocker) are refused; non-finite
 // values throw an Error at the band that holds them (a caller that measured level 0 refuses
