@@ -8,15 +8,16 @@
 cd "$T"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$1" "$2"; }
 
-# both_ways NAME CMD...: CMD --streaming on and off (-o NAME.MODE.exr, --report NAME.MODE.json)
-# write the same bytes, and the reports say which path ran and what it predicted.
+# both_ways NAME CMD...: CMD --streaming on and off (-o NAME.MODE.EXT, --report NAME.MODE.json;
+# EXT is $EXT, exr by default) write the same bytes, and the reports say which path ran and
+# what it predicted.
 both_ways() {
-  local name=$1 mode
+  local name=$1 mode ext=${EXT:-exr}
   shift
   for mode in on off; do
-    expect_status 0 "$@" --streaming "$mode" -o "$name.$mode.exr" --report "$name.$mode.json"
+    expect_status 0 "$@" --streaming "$mode" -o "$name.$mode.$ext" --report "$name.$mode.json"
   done
-  cmp -s "$name.on.exr" "$name.off.exr" && ok || fail "$*: streamed and in-memory files differ"
+  cmp -s "$name.on.$ext" "$name.off.$ext" && ok || fail "$*: streamed and in-memory files differ"
   [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
   [ "$(json "$name.off.json" 'd["streamed"]')" = False ] && ok || fail "$name: --streaming off streamed"
   [ "$(json "$name.on.json" 'd["working_set_bytes"] > 0')" = True ] && ok || fail "$name: no working set"
@@ -55,6 +56,24 @@ while IFS='|' read -r tool res opts; do
   both_ways "$tool.$res" "$tool" -q -r "$res" $opts
 done <<<"$cases"
 
+# The same into TIFF strips (32 rows each; 4096 wide uint16 RGB: a strip a band, 3 bands).
+# TOOL | resolution | options
+tif_cases=$(cat <<'EOF'
+bake-noise|1x1|
+bake-noise|37x1|--compression none
+bake-noise|1x37|--compression lzw
+bake-noise|17x33|-d uint8
+bake-noise|300x200|-d float --compression lzw
+bake-marble|4096x70|
+bake-marble|17x33|-d half --compression none
+bake-marble|300x200|-d uint8 --compression zip:6
+EOF
+)
+while IFS='|' read -r tool res opts; do
+  # shellcheck disable=SC2086
+  EXT=tif both_ways "$tool.$res.$(echo "$opts" | tr -cd 'a-z0-9')" "$tool" -q -r "$res" $opts
+done <<<"$tif_cases"
+
 # mknormal: heights of each odd size as float EXR and 8-bit PNG; kernels, wraps, output kinds.
 # SIZE | mknormal options
 normal_cases=$(cat <<'EOF'
@@ -74,6 +93,9 @@ while IFS='|' read -r res opts; do
     # shellcheck disable=SC2086
     both_ways "mknormal.$res.$ext.$(echo "$opts" | tr -cd 'a-z0-9')" mknormal -q "h.$res.$ext" $opts
   done
+  case $opts in *compression*) continue ;; esac  # zips is OpenEXR's
+  # shellcheck disable=SC2086
+  EXT=tif both_ways "mknormal.$res.tif.$(echo "$opts" | tr -cd 'a-z0-9')" mknormal -q "h.$res.png" $opts
 done <<<"$normal_cases"
 # 2048² float heights: 48 MiB in memory; auto under 24 MiB streams; 2 MiB is below the stream.
 bake-noise -q -r 2048 -d float -o h2k.exr
@@ -81,8 +103,11 @@ capped mknormal h2k.exr 24M 2M
 expect_status 2 mknormal h2k.exr -o u.exr --streaming on --fixnan black
 expect_stderr "--streaming on.*--fixnan"
 expect_status 2 mknormal h2k.exr -o u.png --streaming on
-expect_stderr "scanline OpenEXR"
+expect_stderr "scanline OpenEXR .* or TIFF strips"
 expect_no_file u.png
+expect_status 2 mknormal h2k.exr -o u.tif --streaming on --compression jpeg  # OIIO's writer
+expect_stderr "TIFF strips \\(zip, none or lzw\\), not 'u.tif'"
+expect_no_file u.tif
 
 # mksat: exact order-1 tables of integer input and of half/float input in fixed point.
 # INPUT (bake: -r SIZE -d TYPE EXT) | mksat options
@@ -141,7 +166,7 @@ expect_stderr "--streaming on.*--box-level"
 expect_status 2 bake-noise -r 8x8x8 -o u.vdb --streaming on
 expect_stderr "--streaming on.*volume"
 expect_status 2 bake-noise -r 16 -o u.png --streaming on
-expect_stderr "scanline OpenEXR"
+expect_stderr "scanline OpenEXR .* or TIFF strips"
 expect_status 2 bake-noise -r 16 -o u.exr --streaming maybe
 expect_stderr "auto, on, off"
 expect_no_file u.exr

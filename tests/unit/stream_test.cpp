@@ -271,7 +271,7 @@ TEST_CASE("RowWriter writes write_image's bytes: scanline EXR streamed, the rest
                     REQUIRE(file_bytes(a) == file_bytes(b));
                     fs::remove(b);
                 }
-    for (const char* ext : {"tif", "png"}) {
+    for (const char* ext : {"png"}) {
         const Image img = test::random_image(19, 23, 3, DataType::uint8);
         const std::string a = (dir / fmt::format("whole.{}", ext)).string(), b = (dir / fmt::format("rows.{}", ext)).string();
         write_image(a, img);
@@ -280,16 +280,62 @@ TEST_CASE("RowWriter writes write_image's bytes: scanline EXR streamed, the rest
     }
 }
 
+TEST_CASE("RowWriter streams TIFF strips: write_image's bytes for every type, channel count and codec", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_writer_tiff");
+    const DataType types[] = {DataType::uint8, DataType::uint16, DataType::uint32, DataType::half, DataType::float32,
+                              DataType::float64};
+    for (DataType t : types)
+        for (int c = 1; c <= 4; ++c)
+            for (const char* comp : {"zip", "none", "lzw"})
+                // 1 row, 7 (part of a strip), 300 (10 strips); 2100 wide: a strip a band, more bands than slots
+                for (auto [w, h] : {std::pair{1, 1}, {37, 1}, {1, 7}, {37, 7}, {53, 300}, {2100, 200}}) {
+                    if (w == 2100 && c != 3 && t != DataType::uint8) continue;
+                    Image img = test::random_image(w, h, c, t, unsigned(w * h * c + int(t)));
+                    img.spec().metadata["DateTime"] = "2026:12:24 20:00:00";
+                    img.spec().metadata["ImageDescription"] = "rows";
+                    WriteOptions wo;
+                    wo.compression = comp;
+                    if (t == DataType::float32 && c == 2) wo.type = DataType::uint16;  // converted strip by strip
+                    const std::string a = (dir / "whole.tif").string(), b = (dir / "rows.tif").string();
+                    write_image(a, img, wo);
+                    write_streamed(b, img, wo, true);
+                    INFO(int(t) << " " << c << " " << comp << " " << w << "x" << h);
+                    REQUIRE(file_bytes(a) == file_bytes(b));
+                    const DataType file = wo.type ? *wo.type : t == DataType::half ? DataType::float32 : t;
+                    if (h == 300) REQUIRE(test::same_pixels(read_image(b), file == t ? img : img.converted(file)));
+                    fs::remove(b);
+                }
+    // Tiles, and what OIIO writes (JPEG, IPTC metadata), are collected whole.
+    const Image img = test::random_image(19, 23, 3, DataType::uint8);
+    WriteOptions tiles;
+    tiles.tile_width = tiles.tile_height = 16;
+    REQUIRE_FALSE(row_writer_bytes((dir / "t.tif").string(), img.spec(), img.storage(), tiles));
+    WriteOptions jpeg;
+    jpeg.compression = "jpeg";
+    REQUIRE_FALSE(row_writer_bytes((dir / "j.tif").string(), img.spec(), img.storage(), jpeg));
+    ImageSpec iptc = img.spec();
+    iptc.metadata["IPTC:Caption"] = "x";
+    REQUIRE_FALSE(row_writer_bytes((dir / "i.tif").string(), iptc, img.storage()));
+    // The working set is a few bands, not the image: 8192 x 65536 RGB uint8 (1.5 GiB).
+    ImageSpec big;
+    big.width = 8192, big.height = 65536, big.channels = 3, big.original_type = DataType::uint8;
+    const auto set = row_writer_bytes((dir / "big.tif").string(), big, DataType::uint8);
+    REQUIRE(set);
+    REQUIRE(*set < (std::size_t(1536) << 20) / 8);
+}
+
 TEST_CASE("RowWriter streams on one thread as on many", "[stream][io]") {
     const fs::path dir = test::temp_dir("stream_writer_one");
     Image img = test::random_image(70, 900, 4, DataType::half, 3);
     img.spec().metadata["DateTime"] = "2026:12:24 20:00:00";
-    const std::string a = (dir / "whole.exr").string(), b = (dir / "rows.exr").string();
-    write_image(a, img);
-    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    write_streamed(b, img, {}, true);
-    REQUIRE(file_bytes(a) == file_bytes(b));
-    REQUIRE(test::same_pixels(read_streamed(b), img));
+    for (const char* ext : {"exr", "tif"}) {
+        const std::string a = (dir / fmt::format("whole.{}", ext)).string(), b = (dir / fmt::format("rows.{}", ext)).string();
+        write_image(a, img);
+        const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        write_streamed(b, img, {}, true);
+        REQUIRE(file_bytes(a) == file_bytes(b));
+        REQUIRE(test::same_pixels(read_streamed(b), std::string(ext) == "exr" ? img : img.converted(DataType::float32)));
+    }
 }
 
 TEST_CASE("RowWriter keeps a band's slot until the band is written (more bands than slots)", "[stream][io]") {

@@ -127,6 +127,12 @@ std::unique_ptr<RowSink> exr_row_sink(const std::string& file, const std::string
                                       DataType storage, const WriteOptions& opt);
 std::optional<std::size_t> exr_sink_bytes(const std::string& file, const ImageSpec& s, DataType storage,
                                           const WriteOptions& opt);  // its working set; nullopt: declined
+// The strips write_tiff makes of the same rows (io_tiff_strips.cpp); null where write_tiff
+// declines or writes tiles.
+std::unique_ptr<RowSink> tiff_row_sink(const std::string& file, const std::string& shown, const ImageSpec& s,
+                                       DataType storage, const WriteOptions& opt);
+std::optional<std::size_t> tiff_sink_bytes(const std::string& file, const ImageSpec& s, DataType storage,
+                                           const WriteOptions& opt);
 
 // Plain PNGs are read by io_png.cpp and written by io_png_write.cpp; PARVO_PNG_OIIO forces OIIO's
 // reader and writer (tests compare the two); PARVO_TIFF_OIIO likewise for TIFF.

@@ -8,6 +8,7 @@
 #include "band_pipeline.h"
 #include "io_internal.h"
 #include "io_tiff_stream.h"
+#include "io_tiff_writer.h"
 
 #include <fmt/format.h>
 #include <libdeflate.h>
@@ -36,12 +37,9 @@ namespace {
 // libdeflate's level 1, not OIIO's 6 (zlib), as the scanline EXR writer: 3-5x the speed of
 // level 6; 16-bit normals +0.9 % against OIIO's file, 16-bit marble +9 %, 8-bit normals +27 %,
 // an 8192² RGB pyramid 3 % smaller (docs/pipelines.md has the table). zip:6 for archives.
-constexpr int kTiffZipLevel = 1;
+static_assert(Codec{}.zip_level == 1);
 
-struct Codec {
-    uint16_t compression = COMPRESSION_NONE;
-    int zip_level = kTiffZipLevel;
-};
+}  // namespace
 
 // "" is zip, as maketx's .tx: 157 MB instead of 269 MB for an 8192² RGB pyramid, in parallel.
 Codec tiff_codec(const std::string& name) {
@@ -53,27 +51,18 @@ Codec tiff_codec(const std::string& name) {
     throw UsageError("TIFF compression '" + name + "' is not one of: none, zip, zip:1 ... zip:9, deflate, lzw");
 }
 
-// One open file: libtiff's messages land here instead of stderr (the library never prints).
-struct TiffFile {
-    TIFF* tif = nullptr;
-    int fd = -1;
-    std::string shown, message;
-    int err = 0;  // errno when libtiff reported the failure (a full disk, say)
-    ~TiffFile() {
-        if (tif) TIFFCleanup(tif);
-        if (fd >= 0) ::close(fd);
-    }
-    [[noreturn]] void fail(const char* what) const {
-        const std::string why = err ? std::strerror(err) : !message.empty() ? message : "libtiff failed";
-        throw Error(shown, fmt::format("{}: {}", what, why));
-    }
-    // Runs one libtiff step; on failure names what failed and why (errno text if libtiff saw one).
-    template <class F> void run(const char* what, F&& step) {
-        message.clear();
-        err = errno = 0;
-        if (!step()) fail(what);
-    }
-};
+TiffFile::~TiffFile() {
+    if (tif) TIFFCleanup(tif);
+    if (fd >= 0) ::close(fd);
+}
+
+void TiffFile::fail(const char* what) const {
+    const std::string why = err ? std::strerror(err) : !message.empty() ? message : "libtiff failed";
+    throw Error(shown, fmt::format("{}: {}", what, why));
+}
+
+namespace {
+
 
 int on_message(TIFF*, void* user, const char*, const char* fmt, va_list ap) {
     auto* f = static_cast<TiffFile*>(user);
@@ -104,15 +93,14 @@ ttag_t string_tag(const std::string& k) {
     return 0;
 }
 
-// Rows per strip of a plain (untiled) file: OIIO's, so the file is the one its writer makes.
-constexpr int kStripRows = 32;
-
 bool floating(DataType t) { return t == DataType::half || t == DataType::float32 || t == DataType::float64; }
+
+}  // namespace
 
 // Half asked for (-d half) is stored as half: 16-bit IEEE floats, what OIIO writes when asked
 // with "tiff:half", half the bytes of float. A type only inherited from the source widens to
 // float, as OIIO's writer and maketx do by default.
-DataType file_type(const ImageSpec& s, const TiledOptions& o) {
+DataType tiff_file_type(const ImageSpec& s, const TiledOptions& o) {
     if (o.type) return *o.type;
     const DataType t = s.original_type;
     return t == DataType::half ? DataType::float32 : t;
@@ -199,6 +187,8 @@ void write_exif(TiffFile& f, const std::map<std::string, std::string>& attrs) {
     f.run("cannot rewrite the first directory", [&] { return TIFFRewriteDirectory(f.tif); });
 }
 
+namespace {
+
 // TIFF predictors, one tile row of `n` samples `nc` apart: horizontal differences of the
 // samples (8/16-bit) or, for floats, of the bytes once split into planes, most significant
 // first (libtiff's fpDiff).
@@ -214,19 +204,6 @@ void float_diff(unsigned char* row, std::size_t n, int nc, std::size_t es, unsig
     for (std::size_t i = n * es; i-- > std::size_t(nc);) row[i] = (unsigned char)(row[i] - row[i - nc]);
 }
 
-struct TileCoder {
-    int T, nc;  // T: tile width (TH its height)
-    std::size_t es;  // bytes per sample
-    DataType type;
-    Codec codec;
-    DataType from;  // the level's storage: rows not in the file's type are converted band by band
-    int TH = 0;
-    bool separate = false;  // PlanarConfig 2: a tile per channel (PRMan's textures)
-    bool predict() const { return codec.compression == COMPRESSION_ADOBE_DEFLATE; }  // libtiff's own for LZW
-    int planes() const { return separate ? nc : 1; }
-    int spp() const { return separate ? 1 : nc; }  // samples per pixel within a tile
-};
-
 // Channel `plane` of `w` interleaved pixels (nc samples of es bytes each) into dst, packed.
 void gather_plane(unsigned char* dst, const unsigned char* src, int w, int nc, std::size_t es) {
     const std::size_t step = es * nc;
@@ -238,6 +215,8 @@ void gather_plane(unsigned char* dst, const unsigned char* src, int w, int nc, s
     else if (es == 4) copy(std::integral_constant<std::size_t, 4>());
     else copy(es);
 }
+
+}  // namespace
 
 // Rows y0 .. y0 + th - 1 of `src` in the file type, `stride` bytes apart: the level's own
 // rows, or those rows converted into `band` (half widened to float directly; other types as
@@ -256,6 +235,8 @@ const unsigned char* band_rows(const TileCoder& k, const Image& src, int y0, int
     std::memcpy(band.data(), conv.raw(), conv.bytes());
     return band.data();
 }
+
+namespace {
 
 // Tile (tx, ty) of the band `rows` (from band_rows), channel `plane` alone if separate, padded
 // with zeros to T×TH, predicted and deflated when zipping, appended to `out`.
@@ -344,6 +325,7 @@ void write_tiles(TiffFile& f, const TileCoder& k, const Image& src, Buffers& buf
     run_bands(nty, bufs.slots, encode, write);
 }
 
+}  // namespace
 
 // Predicts the `th` rows at `rows` (a strip's, packed) in place, as libtiff would per row.
 void predict_rows(const TileCoder& k, unsigned char* rows, int w, int th, Bytes& tmp) {
@@ -355,55 +337,6 @@ void predict_rows(const TileCoder& k, unsigned char* rows, int w, int th, Bytes&
         else if (k.type == DataType::uint16) horizontal_diff<uint16_t>(r, n, k.nc);
         else if (k.type != DataType::uint32) float_diff(r, n, k.nc, k.es, tmp.data());
     }
-}
-
-// A plain image's strips of kStripRows rows. Zip: bands of strips (about 256 KiB of pixels
-// each) predicted and deflated in parallel, written in order. Uncompressed: the rows go out as
-// they are (converted a strip at a time if the file's type differs). LZW: libtiff's, serial.
-void write_strips(TiffFile& f, const TileCoder& k, const Image& src, Buffers& bufs) {
-    const int h = src.height(), nstrips = (h + kStripRows - 1) / kStripRows;
-    const std::size_t strip_bytes = std::size_t(src.width()) * k.nc * k.es * kStripRows;
-    const int per_band = int(std::max<std::size_t>(1, (std::size_t(256) << 10) / strip_bytes));
-    auto rows_of = [&](int strip) { return std::min(kStripRows, h - strip * kStripRows); };
-    if (k.codec.compression != COMPRESSION_ADOBE_DEFLATE) {
-        Buffers::Scratch& s = bufs.scratch.local();
-        for (int i = 0; i < nstrips; ++i) {
-            std::size_t stride = 0;
-            const int th = rows_of(i);
-            const unsigned char* rows = band_rows(k, src, i * kStripRows, th, s.band, stride);
-            const std::size_t n = stride * th;
-            f.run("cannot write a strip", [&] {
-                if (k.codec.compression == COMPRESSION_NONE)
-                    return TIFFWriteRawStrip(f.tif, uint32_t(i), const_cast<unsigned char*>(rows), tmsize_t(n)) >= 0;
-                s.tile.assign(rows, rows + n);  // libtiff predicts in place
-                return TIFFWriteEncodedStrip(f.tif, uint32_t(i), s.tile.data(), tmsize_t(n)) >= 0;
-            });
-        }
-        return;
-    }
-    auto encode = [&](int band, Band& b) {
-        Buffers::Scratch& s = bufs.scratch.local();
-        Deflater& d = bufs.deflaters.local();
-        for (int i = band * per_band; i < std::min(nstrips, (band + 1) * per_band); ++i) {
-            std::size_t stride = 0;
-            const int th = rows_of(i);
-            const unsigned char* rows = band_rows(k, src, i * kStripRows, th, s.band, stride);
-            s.tile.assign(rows, rows + stride * th);
-            predict_rows(k, s.tile.data(), src.width(), th, s.tmp);
-            d.zlib_append(s.tile.data(), s.tile.size(), b.data);
-            b.ends.push_back(b.data.size());
-        }
-    };
-    auto write = [&](int band, Band& b) {
-        for (std::size_t j = 0; j < b.ends.size(); ++j) {
-            const std::size_t from = j ? b.ends[j - 1] : 0;
-            f.run("cannot write a strip", [&] {
-                return TIFFWriteRawStrip(f.tif, uint32_t(band * per_band + int(j)), b.data.data() + from,
-                                         tmsize_t(b.ends[j] - from)) >= 0;
-            });
-        }
-    };
-    run_bands((nstrips + per_band - 1) / per_band, bufs.slots, encode, write);
 }
 
 void open_tiff(TiffFile& f, const std::string& file, bool big) {
@@ -431,43 +364,15 @@ void close_tiff(TiffFile& f) {
     });
 }
 
-// String attributes of a plain image as OIIO's writer passes them (write_oiio): the metadata
-// without its compression and OIIO's bookkeeping, then the colour space.
-Attributes plain_attributes(const ImageSpec& s) {
-    Attributes a;
-    for (const auto& [k, v] : s.metadata)
-        if (k != "compression" && k.rfind("oiio:", 0) != 0) a[k] = v;
-    a["oiio:ColorSpace"] = s.colorspace == ColorSpace::srgb ? "sRGB" : "Linear";
-    return a;
-}
-
-// What only OIIO's writer does: separate planes, CMYK, IPTC and XMP metadata. Other prefixed
-// names ("parvo:...", "openexr:...") have no TIFF tag, and OIIO's writer drops them too.
-bool only_oiio_writes(const ImageSpec& s) {
-    static const char* oiio_only[] = {"IPTC:", "GPS:", "tiff:", "photoshop:", "xmp", "dc:", "Iptc4xmpCore:",
-                                      "aux:", "crs:", "pdf:"};
-    for (const auto& [k, v] : s.metadata) {
-        if (iequals(k, "planarconfig")) {
-            if (!iequals(v, "contig")) return true;
-            continue;
-        }
-        for (const char* p : oiio_only)
-            if (strncasecmp(k.c_str(), p, std::strlen(p)) == 0) return true;
-    }
-    return false;
-}
-
-}  // namespace
-
 void write_tiff_levels(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
                        const Attributes& attrs, const TiledOptions& o, bool first_is_level0, bool tiled) {
     const Codec codec = tiff_codec(o.compression);
-    if (o.tile < (tiled ? 16 : 0) || o.tile % 16 != 0 || (o.tile > 0 && o.height() % 16 != 0))  // 0: strips, plain images
+    if (o.tile < 16 || o.tile % 16 != 0 || o.height() % 16 != 0)  // strips: io_tiff_strips.cpp
         throw UsageError(fmt::format("{}: TIFF tiles are multiples of 16 pixels a side, not {}x{}", shown, o.tile, o.height()));
     // Classic TIFF offsets are 32-bit: BigTIFF when the uncompressed pixels come near 4 GiB
     // (OIIO decides by level 0 alone, and a long chain past 4 GiB then fails).
     std::size_t total = 0;
-    for (const Image* lv : levels) total += std::size_t(lv->width()) * lv->height() * lv->channels() * type_size(file_type(lv->spec(), o));
+    for (const Image* lv : levels) total += std::size_t(lv->width()) * lv->height() * lv->channels() * type_size(tiff_file_type(lv->spec(), o));
     TiffFile f;
     f.shown = shown;
     open_tiff(f, file, tiff_big(total));
@@ -476,33 +381,17 @@ void write_tiff_levels(const std::string& file, const std::string& shown, const 
     const bool separate = tiled && planar != attrs.end() && iequals(planar->second, "separate");
     for (std::size_t i = 0; i < levels.size(); ++i) {
         const Image& lv = *levels[i];
-        const DataType type = file_type(lv.spec(), o);
+        const DataType type = tiff_file_type(lv.spec(), o);
         set_tags(f, lv.spec(), type, codec, o, attrs, i == 0 && first_is_level0, separate);
         // The directory goes before the pixels, as OIIO's writer puts it: a file cut short then
         // loses pixels, which every reader notices, not the tail of a tag it may shrug off.
         f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(f.tif); });
         const TileCoder k{o.tile, lv.channels(), type_size(type), type, codec, lv.storage(), o.height(), separate};
-        if (o.tile > 0) write_tiles(f, k, lv, bufs);
-        else write_strips(f, k, lv, bufs);
+        write_tiles(f, k, lv, bufs);
         f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(f.tif); });
     }
     write_exif(f, attrs);
     close_tiff(f);
-}
-
-bool write_tiff(const std::string& file, const std::string& shown, const Image& img, const WriteOptions& opt) {
-    const std::string ext = file_extension(file);
-    if ((ext != "tif" && ext != "tiff" && ext != "tx") || img.empty() || only_oiio_writes(img.spec())) return false;
-    const std::string& c = opt.compression;
-    if (!(c.empty() || c == "none" || c == "zip" || c == "deflate" || c == "lzw" || (c.size() == 5 && c.rfind("zip:", 0) == 0)))
-        return false;  // jpeg, packbits, ...: OIIO's
-    TiledOptions o;
-    o.type = opt.type;
-    o.compression = c;
-    o.tile = std::max(0, opt.tile_width);
-    o.tile_h = opt.tile_width > 0 ? std::max(0, opt.tile_height) : 0;
-    write_tiff_levels(file, shown, {&img}, plain_attributes(img.spec()), o, true, false);
-    return true;
 }
 
 
@@ -526,11 +415,11 @@ TiffLevels::TiffLevels(const std::string& file, const std::string& shown, const 
 }
 TiffLevels::~TiffLevels() = default;
 
-DataType TiffLevels::type_of(const ImageSpec& s, const TiledOptions& o) { return file_type(s, o); }
+DataType TiffLevels::type_of(const ImageSpec& s, const TiledOptions& o) { return tiff_file_type(s, o); }
 
 void TiffLevels::begin(const ImageSpec& s, DataType storage, const Attributes& attrs, bool windows) {
     Impl& m = *impl_;
-    const DataType type = file_type(s, m.o);
+    const DataType type = tiff_file_type(s, m.o);
     set_tags(m.f, s, type, m.codec, m.o, attrs, windows, false);  // separate planes are not streamed (mip_file_stream_blocker)
     m.f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(m.f.tif); });
     m.k = TileCoder{m.o.tile, s.channels, type_size(type), type, m.codec, storage, m.o.height()};

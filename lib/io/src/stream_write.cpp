@@ -1,5 +1,6 @@
-// RowWriter (parvo/stream.h): scanline OpenEXR through io_exr_scanline.cpp's row sink, into an
-// AtomicOutput; every other output collected whole and handed to write_image.
+// RowWriter (parvo/stream.h): scanline OpenEXR through io_exr_scanline.cpp's row sink and TIFF
+// strips through io_tiff_strips.cpp's, into an AtomicOutput; every other output collected whole
+// and handed to write_image.
 #include <parvo/stream.h>
 
 #include "io_internal.h"
@@ -34,11 +35,16 @@ bool exr_streams(const std::string& path, const Target& t) {
     return detail::own_exr() && (ext == "exr" || ext == "sxr" || ext == "mxr");
 }
 
+bool tiff_streams(const std::string& path, const Target& t) {
+    const std::string ext = path == "-" ? t.ext : file_extension(path);
+    return detail::own_tiff() && (ext == "tif" || ext == "tiff" || ext == "tx");
+}
+
 class StreamWriter final : public RowWriter {
 public:
-    StreamWriter(const std::string& path, const Target& t, const ImageSpec& spec, DataType storage)
+    StreamWriter(const std::string& path, const Target& t, const ImageSpec& spec, DataType storage, bool tiff)
         : out_(path, t.ext), height_(spec.height) {
-        sink_ = detail::exr_row_sink(out_.path(), t.shown, spec, storage, t.wo);
+        sink_ = (tiff ? detail::tiff_row_sink : detail::exr_row_sink)(out_.path(), t.shown, spec, storage, t.wo);
     }
     bool ok() const { return sink_ != nullptr; }
     void write(int n, const void* src) override {
@@ -92,8 +98,8 @@ private:
 std::unique_ptr<RowWriter> RowWriter::create(const std::string& path, const ImageSpec& spec, DataType storage,
                                              const WriteOptions& wo) {
     const Target t = target(path, wo);
-    if (exr_streams(path, t)) {
-        auto w = std::make_unique<StreamWriter>(path, t, spec, storage);
+    if (exr_streams(path, t) || tiff_streams(path, t)) {
+        auto w = std::make_unique<StreamWriter>(path, t, spec, storage, tiff_streams(path, t));
         if (w->ok()) return w;
     }
     return std::make_unique<WholeWriter>(path, spec, storage, wo);
@@ -102,8 +108,10 @@ std::unique_ptr<RowWriter> RowWriter::create(const std::string& path, const Imag
 std::optional<std::size_t> row_writer_bytes(const std::string& path, const ImageSpec& spec, DataType storage,
                                             const WriteOptions& wo) {
     const Target t = target(path, wo);
+    const std::string file = path == "-" ? "x." + t.ext : path;
+    if (tiff_streams(path, t)) return detail::tiff_sink_bytes(file, spec, storage, t.wo);
     if (!exr_streams(path, t)) return std::nullopt;
-    return detail::exr_sink_bytes(path == "-" ? "x." + t.ext : path, spec, storage, t.wo);
+    return detail::exr_sink_bytes(file, spec, storage, t.wo);
 }
 
 }  // namespace parvo

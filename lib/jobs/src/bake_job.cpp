@@ -217,7 +217,9 @@ Choice choose(const BakeJobOptions& o, const Plan& p, const Surface& surface, co
         if (p.volume || surface.kind == SurfaceKind::mesh || o.box_level > 0 || o.color)
             throw UsageError("a streamed bake is a plain image: no volume, mesh, box level or colour conversion");
         const auto set = streamed_set(o, p, surface, bake, wo);
-        if (!set) throw UsageError("a streamed bake writes scanline OpenEXR (zip, zips or none), not '" + o.output + "'");
+        if (!set)
+            throw UsageError("a streamed bake writes scanline OpenEXR (zip, zips or none) or TIFF strips "
+                             "(zip, none or lzw), not '" + o.output + "'");
         require_memory(shown, *set, o.max_memory, "streaming");
         return {true, *set};
     }

@@ -190,7 +190,8 @@ std::optional<JobResult> run_streamed(const std::string& input, const std::strin
     stamp_build_key(plan.spec, o.build_key, output);
     const auto writer = row_writer_bytes(output, plan.spec, plan.type, o.write);
     if (!writer && o.streaming == Streaming::on)
-        throw UsageError("a streamed mknormal writes scanline OpenEXR (zip, zips or none), not '" + output + "'");
+        throw UsageError("a streamed mknormal writes scanline OpenEXR (zip, zips or none) or TIFF strips "
+                         "(zip, none or lzw), not '" + output + "'");
     if (!writer || (!in->streamed() && o.streaming == Streaming::auto_)) return std::nullopt;
     const std::size_t set = detail::streamed_normal_bytes(*in, plan, *writer);
     require_memory(input, double(set), o.read.max_memory, "streaming");

@@ -59,9 +59,11 @@ public:
 // close() (temporary + rename, AtomicOutput); destroyed without close() (an exception, a
 // producer's error), it leaves no output. The bytes are write_image's for the same image and
 // options. Streamed: plain scanline OpenEXR in zip, zips or none (the chunks of a band encoded
-// in parallel as rows arrive, at most 2 × threads + 1 bands in flight). Every other output (TIFF,
-// PNG, tiles, what OIIO writes) is collected whole and written by write_image at close():
-// streamed() false, working_bytes() the image.
+// in parallel as rows arrive, at most 2 × threads + 1 bands in flight) and TIFF strips that
+// parvo's TIFF writer writes (.tif/.tiff/.tx, zip: bands of about 256 KiB of strips deflated in
+// parallel, as many in flight; none and lzw: a strip at a time, in order). Every other output
+// (PNG, tiled TIFF, JPEG or PackBits TIFF, what OIIO writes) is collected whole and written by
+// write_image at close(): streamed() false, working_bytes() the image.
 //
 //   auto out = parvo::RowWriter::create("out.exr", spec, parvo::DataType::half);
 //   for (...) out->write(n, rows);                           // width × channels samples each

@@ -21,7 +21,7 @@
 // what mkmip's level k (and, built on, every coarser level) of the full bake holds; the cost is
 // the full bake's CPU time, not its bytes (texbuild's exact reduced bakes). Report: `box_level`.
 // Streaming (parvo/stream.h): a plain image bake (no mesh, box level or colour conversion) into
-// scanline OpenEXR (zip, zips, none) may go strip by strip (about 1 MiB of float texels, at least
+// scanline OpenEXR (zip, zips, none) or TIFF strips (zip, none, lzw) may go strip by strip (about 1 MiB of float texels, at least
 // 16 rows) into a RowWriter: the same file. auto does so when the image would exceed max_memory;
 // on always (other bakes and outputs are then a UsageError); the cap then applies to the strip
 // and the writer ("streaming needs N MiB"). Report: `streamed`, `working_set_bytes` (the chosen

@@ -37,7 +37,7 @@ struct MakeNormalOptions {
     ColorConversion color;
     std::string build_key;        // recorded in the output (parvo/build_key.h); "" records none
     // Streamed (parvo/stream.h): heights read band by band (RowReader) through a window of
-    // rows, normals written as they complete into scanline OpenEXR (RowWriter): the same file.
+    // rows, normals written as they complete into scanline OpenEXR or TIFF strips (RowWriter): the same file.
     // auto streams when the in-memory set (heights as read, as floats, the output) exceeds
     // read.max_memory; on always (fix_nan, color or another output format are then a UsageError).
     // A streamed report's error_vs_double says it was not measured (it needs the whole map).
