@@ -15,7 +15,9 @@
 #include <tbb/info.h>
 #include <tbb/parallel_pipeline.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -50,6 +52,26 @@ struct Deflater {
 struct Band {
     Bytes data;
     std::vector<std::size_t> ends;
+};
+
+// Rows pushed in order into bands of `lines` rows with `slots` bands in flight at most (the
+// RowSink writers): push() copies rows where row(y) says, calls submit(band) once a band is
+// full, and drain() first when a new band would find every slot busy; drain() writes the
+// submitted bands and advances `written`.
+struct BandCursor {
+    int height = 0, lines = 1, slots = 1;
+    int next = 0, submitted = 0, written = 0;
+    template <class Row, class Submit, class Drain>
+    void push(int n, const unsigned char* in, std::size_t row_bytes, Row&& row, Submit&& submit, Drain&& drain) {
+        while (n > 0) {
+            if (next == submitted * lines && submitted - written == slots) drain();
+            const int band_end = std::min(height, (submitted + 1) * lines);
+            const int k = std::min(n, band_end - next);
+            std::memcpy(row(next), in, row_bytes * std::size_t(k));
+            in += row_bytes * std::size_t(k), next += k, n -= k;
+            if (next == band_end) submit(submitted++);
+        }
+    }
 };
 
 inline std::size_t band_slots() { return std::size_t(2 * tbb::info::default_concurrency() + 1); }

@@ -314,6 +314,7 @@ public:
         sw_.emplace(w_, rows_, p.L, part_);
         lines_ = sw_->per_band * p.L.lines;
         slots_.resize(band_slots());
+        c_ = {s.height, lines_, int(slots_.size())};
         band_rows_.resize(slots_.size());
         for (auto& r : band_rows_) r.resize(rb_ * std::size_t(std::min(lines_, s.height)));
         working = sink_bytes(rb_, std::min(lines_, s.height), sw_->chunk_raw);
@@ -326,17 +327,8 @@ public:
     }
 
     void write(int n, const void* src) override {
-        const auto* in = static_cast<const unsigned char*>(src);
-        const int height = rows_.spec.height;
-        while (n > 0) {
-            // A new band's slot is free only once the band K before it is written.
-            if (next_ == submitted_ * lines_ && submitted_ - written_ == int(slots_.size())) drain();
-            const int band_end = std::min(height, (submitted_ + 1) * lines_);
-            const int k = std::min(n, band_end - next_);
-            std::memcpy(row(next_), in, rb_ * std::size_t(k));
-            in += rb_ * std::size_t(k), next_ += k, n -= k;
-            if (next_ == band_end) submit();
-        }
+        c_.push(n, static_cast<const unsigned char*>(src), rb_, [this](int y) { return row(y); },
+                [this](int i) { submit(i); }, [this] { drain(); });
     }
 
     void finish() override {
@@ -350,8 +342,7 @@ private:
     unsigned char* row(int y) {
         return band_rows_[std::size_t(y / lines_) % slots_.size()].data() + std::size_t(y % lines_) * rb_;
     }
-    void submit() {
-        const int i = submitted_++;
+    void submit(int i) {
         tg_->run([this, i] {
             Band& b = slots_[std::size_t(i) % slots_.size()];
             b.data.clear();
@@ -362,7 +353,8 @@ private:
     void drain() {
         writing(file_, w_.shown, [&] {
             tg_->wait();
-            for (; written_ < submitted_; ++written_) sw_->write_band(written_, slots_[std::size_t(written_) % slots_.size()]);
+            for (; c_.written < c_.submitted; ++c_.written)
+                sw_->write_band(c_.written, slots_[std::size_t(c_.written) % slots_.size()]);
         });
     }
 
@@ -370,7 +362,8 @@ private:
     CoreWriter w_;
     ImageRows rows_;
     std::size_t rb_;
-    int part_ = 0, lines_ = 1, next_ = 0, submitted_ = 0, written_ = 0;
+    int part_ = 0, lines_ = 1;
+    BandCursor c_;
     std::optional<ScanlineWriter> sw_;
     std::vector<Band> slots_;
     std::vector<Bytes> band_rows_;

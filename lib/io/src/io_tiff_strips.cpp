@@ -108,17 +108,9 @@ public:
     }
 
     void write(int n, const void* src) override {
-        const auto* in = static_cast<const unsigned char*>(src);
-        const std::size_t rb = rows_[0].row_bytes();
-        while (n > 0) {
-            // A new band's slot is free only once the band K before it is written.
-            if (next_ == submitted_ * lines_ && submitted_ - written_ == int(slots_.size())) drain();
-            const int band_end = std::min(h_, (submitted_ + 1) * lines_);
-            const int k = std::min(n, band_end - next_);
-            std::memcpy(slot_image(submitted_).row<unsigned char>(next_ - submitted_ * lines_), in, rb * std::size_t(k));
-            in += rb * std::size_t(k), next_ += k, n -= k;
-            if (next_ == band_end) submit();
-        }
+        c_.push(n, static_cast<const unsigned char*>(src), rows_[0].row_bytes(),
+                [this](int y) { return slot_image(y / lines_).row<unsigned char>(y % lines_); },
+                [this](int i) { submit(i); }, [this] { drain(); });
     }
 
     void finish() override {
@@ -136,18 +128,17 @@ private:
     Band& slot(int band) { return slots_[std::size_t(band) % slots_.size()]; }
     int band_rows_of(int band) const { return std::min(lines_, h_ - band * lines_); }
 
-    void submit() {
-        const int i = submitted_++;
+    void submit(int i) {
         if (p_.k.codec.compression == COMPRESSION_ADOBE_DEFLATE) {
             tg_->run([this, i] { encode(i, slot(i)); });
         } else {
             put_plain(i);
-            ++written_;
+            ++c_.written;
         }
     }
     void drain() {
         tg_->wait();
-        for (; written_ < submitted_; ++written_) put_zipped(written_, slot(written_));
+        for (; c_.written < c_.submitted; ++c_.written) put_zipped(c_.written, slot(c_.written));
     }
     // Band i's strips predicted and deflated into b (any thread).
     void encode(int i, Band& b) {
@@ -191,7 +182,8 @@ private:
     }
 
     StripPlan p_;
-    int h_, lines_, next_ = 0, submitted_ = 0, written_ = 0;
+    int h_, lines_;
+    BandCursor c_{h_, lines_, int(p_.slots)};
     Attributes attrs_;
     TiffFile f_;
     std::vector<Image> rows_;  // a band's rows per slot, in the rows' storage
