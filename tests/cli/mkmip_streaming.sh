@@ -26,6 +26,39 @@ half|hdr.exr|--filter gaussian --coarsest 3
 halfd|hdr.exr|-d half --filter triangle --compression zip:6
 grey|grey.tif|--filter bspline --wrap clamp,periodic -d uint16
 CASES
+# Integer inputs into TIFF are read once (the hints measured on the build's bands, level 0's
+# directory after its tiles): odd sizes, 8/16/32-bit, constant images (oiio:ConstantColor as in
+# memory), .tif outputs; float inputs keep the first pass. NAME | INPUT (oiiotool) | mkmip args
+while IFS='|' read -r name make args; do
+  [ -z "$name" ] && continue
+  # shellcheck disable=SC2086
+  oiiotool $make -o "$T/$name.in.tif" || fail "$name: input"
+  for ext in tx tif; do
+    expect_status 0 mkmip "$T/$name.in.tif" -o "$T/$name.mem.$ext" --streaming off $args
+    expect_status 0 mkmip "$T/$name.in.tif" -o "$T/$name.str.$ext" --streaming on --report "$T/$name.json" $args
+    cmp -s "$T/$name.mem.$ext" "$T/$name.str.$ext" && ok || fail "$name.$ext: one-pass streamed bytes differ"
+  done
+  oiiotool --info -v "$T/$name.str.tx" >"$T/$name.info" 2>&1 && ok || fail "$name: OIIO cannot read the streamed file"
+  case $name in
+    const*) grep -q 'oiio:ConstantColor' "$T/$name.info" && ok || fail "$name: no oiio:ConstantColor" ;;
+    *) grep -q 'oiio:ConstantColor' "$T/$name.info" && fail "$name: oiio:ConstantColor on a varying image" || ok ;;
+  esac
+  grep -q 'oiio:AverageColor' "$T/$name.info" && grep -q 'oiio:SHA-1' "$T/$name.info" && ok || fail "$name: hints missing"
+done <<'CASES'
+const1x1|--pattern constant:color=0.2,0.4,0.6 1x1 3 -d uint8|
+const16|--pattern constant:color=0.25,0.5 300x300 2 -d uint16|--filter lanczos3
+constsrgb|--pattern constant:color=0.7,0.1,0.3,1 64x1 4 -d uint8|--colorspace srgb
+tall|--pattern noise:type=uniform 1x700 1 -d uint16|--wrap periodic
+wide|--pattern noise:type=uniform 700x1 3 -d uint8|--round up
+odd32|--pattern noise:type=uniform 257x519 3 -d uint32|--tile 32x16
+CASES
+# A cut .tx (inside level 0's tiles, before its directory) is refused by both readers.
+head -c 20000 "$T/odd32.str.tx" >"$T/short.tx"
+expect_status 1 mkmip "$T/short.tx" -o "$T/short.out.tx"
+expect_stderr "short.tx: "
+expect_no_file "$T/short.out.tx"
+oiiotool --info "$T/short.tx" >/dev/null 2>&1 && fail "OIIO read the cut .tx" || ok
+
 while IFS='|' read -r name input args; do  # the same into OpenEXR MIP files
   [ -z "$name" ] && continue
   expect_status 0 mkmip "$T/$input" -o "$T/$name.mem.exr" --streaming off $args

@@ -18,13 +18,14 @@ public:
     TiffLevels(const std::string& file, const std::string& shown, const TiledOptions& o, bool big);
     ~TiffLevels();
     static DataType type_of(const ImageSpec& level, const TiledOptions& o);  // the file's sample type
-    // A level's tags and its directory, before its pixels; rows come in `storage`.
+    // A level's tags and its directory, before its pixels (level 0's: at end_level, after its
+    // tiles, as write_tiled_tiff puts it); rows come in `storage`.
     void begin(const ImageSpec& level, DataType storage, const Attributes& attrs, bool windows);
     // One row of tiles of the level begun: `band` its rows (tile height, or fewer at the bottom);
     // each tile's bytes appended to out.data, out.ends[i] where tile i ends.
     void encode_row(const Image& band, Band& out);
     void write_tile(uint32_t index, unsigned char* data, std::size_t n);
-    void end_level();
+    void end_level(const Attributes* late = nullptr);  // late: the string tags' final values
     void finish(const Attributes& attrs);
 
 private:

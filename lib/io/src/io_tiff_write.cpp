@@ -149,6 +149,11 @@ void set_tags(TiffFile& f, const ImageSpec& s, DataType type, const Codec& codec
         TIFFSetField(t, TIFFTAG_EXTRASAMPLES, uint16_t(extra.size()), extra.data());
     }
     TIFFSetField(t, TIFFTAG_PLANARCONFIG, uint16_t(separate ? PLANARCONFIG_SEPARATE : PLANARCONFIG_CONTIG));
+    set_attribute_tags(f, attrs);
+}
+
+void set_attribute_tags(TiffFile& f, const std::map<std::string, std::string>& attrs) {
+    TIFF* t = f.tif;
     for (const auto& [k, v] : attrs) {
         if (const ttag_t tag = string_tag(k)) {
             TIFFSetField(t, tag, v.c_str());
@@ -364,6 +369,13 @@ void close_tiff(TiffFile& f) {
     });
 }
 
+// A directory goes before its pixels, as OIIO's writer puts it: a file cut short then loses
+// pixels, which every reader notices, not the tail of a tag it may shrug off. But a MIP file's
+// first directory goes after its tiles (libtiff's default): the streamed writer learns the hints
+// in its ImageDescription only there, and libtiff 4.5 rewrites a checkpointed directory in place,
+// over the tiles, when its values grew. A file cut before that directory has none (rejected).
+bool after_tiles(std::size_t level, bool tiled) { return tiled && level == 0; }
+
 void write_tiff_levels(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
                        const Attributes& attrs, const TiledOptions& o, bool first_is_level0, bool tiled) {
     const Codec codec = tiff_codec(o.compression);
@@ -383,9 +395,7 @@ void write_tiff_levels(const std::string& file, const std::string& shown, const 
         const Image& lv = *levels[i];
         const DataType type = tiff_file_type(lv.spec(), o);
         set_tags(f, lv.spec(), type, codec, o, attrs, i == 0 && first_is_level0, separate);
-        // The directory goes before the pixels, as OIIO's writer puts it: a file cut short then
-        // loses pixels, which every reader notices, not the tail of a tag it may shrug off.
-        f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(f.tif); });
+        if (!after_tiles(i, tiled)) f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(f.tif); });
         const TileCoder k{o.tile, lv.channels(), type_size(type), type, codec, lv.storage(), o.height(), separate};
         write_tiles(f, k, lv, bufs);
         f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(f.tif); });
@@ -402,6 +412,7 @@ struct TiffLevels::Impl {
     TiledOptions o;
     std::optional<TileCoder> k;
     Buffers bufs;
+    std::size_t level = 0;  // begun so far
     Impl(const TiledOptions& opt) : codec(tiff_codec(opt.compression)), o(opt), bufs(codec.zip_level) {}
 };
 
@@ -421,7 +432,7 @@ void TiffLevels::begin(const ImageSpec& s, DataType storage, const Attributes& a
     Impl& m = *impl_;
     const DataType type = tiff_file_type(s, m.o);
     set_tags(m.f, s, type, m.codec, m.o, attrs, windows, false);  // separate planes are not streamed (mip_file_stream_blocker)
-    m.f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(m.f.tif); });
+    if (!after_tiles(m.level++, true)) m.f.run("cannot write a directory", [&] { return TIFFCheckpointDirectory(m.f.tif); });
     m.k = TileCoder{m.o.tile, s.channels, type_size(type), type, m.codec, storage, m.o.height()};
 }
 
@@ -448,7 +459,8 @@ void TiffLevels::write_tile(uint32_t index, unsigned char* data, std::size_t n) 
     impl_->f.run("cannot write a tile", [&] { return TIFFWriteRawTile(impl_->f.tif, index, data, tmsize_t(n)) >= 0; });
 }
 
-void TiffLevels::end_level() {
+void TiffLevels::end_level(const Attributes* late) {
+    if (late) set_attribute_tags(impl_->f, *late);
     impl_->f.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(impl_->f.tif); });
 }
 

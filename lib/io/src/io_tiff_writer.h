@@ -60,6 +60,7 @@ struct TileCoder {
 DataType tiff_file_type(const ImageSpec& s, const TiledOptions& o);  // the file's sample type
 void set_tags(TiffFile& f, const ImageSpec& s, DataType type, const Codec& codec, const TiledOptions& o,
               const std::map<std::string, std::string>& attrs, bool windows, bool separate);
+void set_attribute_tags(TiffFile& f, const std::map<std::string, std::string>& attrs);  // set_tags' strings
 void write_exif(TiffFile& f, const std::map<std::string, std::string>& attrs);
 // Rows y0 .. y0 + th - 1 of `src` in the file type, `stride` bytes apart: src's own rows or
 // those rows converted into `band`.
@@ -67,8 +68,8 @@ const unsigned char* band_rows(const TileCoder& k, const Image& src, int y0, int
 // `th` packed rows of `w` pixels predicted in place as libtiff would (horizontal or floating point).
 void predict_rows(const TileCoder& k, unsigned char* rows, int w, int th, Bytes& tmp);
 
-// Levels (or one plain tiled image: tiled false) as TIFF tiles; every level's directory is
-// checkpointed before its pixels.
+// Levels (or one plain tiled image: tiled false) as TIFF tiles; each directory is checkpointed
+// before its pixels, but a MIP file's first, written after its tiles (after_tiles).
 void write_tiff_levels(const std::string& file, const std::string& shown, const std::vector<const Image*>& levels,
                        const Attributes& attrs, const TiledOptions& o, bool first_is_level0, bool tiled);
 

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstring>
 #include <map>
+#include <stdexcept>
 #include <utility>
 
 namespace parvo {
@@ -45,6 +46,7 @@ struct Sink {
     virtual void write_tile(int k, int tx, int ty, int ntx, unsigned char* data, std::size_t n) = 0;
     virtual void end(int) {}
     virtual void finish() = 0;
+    virtual void late(const Attributes&) { throw std::logic_error("TiledMipStream: late attributes into an OpenEXR file"); }
 };
 
 struct TiffSink : Sink {
@@ -63,8 +65,20 @@ struct TiffSink : Sink {
     void write_tile(int, int tx, int ty, int ntx, unsigned char* d, std::size_t n) override {
         tiff.write_tile(uint32_t(ty) * ntx + tx, d, n);
     }
-    void end(int) override { tiff.end_level(); }
+    void end(int k) override { tiff.end_level(k == 0 && changed ? &attrs : nullptr); }
     void finish() override { tiff.finish(attrs); }
+    void late(const Attributes& a) override {
+        auto keys = [](const Attributes& m) {
+            std::vector<std::string> v;
+            for (const auto& kv : m) v.push_back(kv.first);
+            return v;
+        };
+        // New tags would follow the others in libtiff's order, not write_tiled_tiff's.
+        if (keys(a) != keys(attrs)) throw std::logic_error("TiledMipStream: late attributes change the keys");
+        attrs = a;
+        changed = true;
+    }
+    bool changed = false;
 };
 
 struct ExrSink : Sink {
@@ -199,6 +213,8 @@ void TiledMipStream::Impl::complete(int k, int ty, Image& rows) {
         L.open.erase(it);
     }
 }
+
+void TiledMipStream::late_attributes(const Attributes& attrs) { impl_->sink->late(attrs); }
 
 void TiledMipStream::finish() {
     Impl& m = *impl_;

@@ -28,6 +28,8 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
+void stamp_placeholder_hints(ImageSpec& spec, const MakeTextureOptions& o);  // finish's keys, no values
+
 // mkmip.cpp's pieces that the streamed path shares.
 Json input_json(const std::string& input, const ImageSpec& spec);
 PyramidOptions level_options(DataType source, const std::string& output, const MakeTextureOptions& o);

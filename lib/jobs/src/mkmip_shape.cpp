@@ -298,4 +298,10 @@ void restate_hints(Image& level0, const MakeTextureOptions& o) {
                                                          o.color.to + " ");
 }
 
+// What SourceScan::finish stamps, with hints of no value: the keys the file will carry, for a
+// streamed build whose hints are measured as it goes (mkmip_stream.cpp's single pass).
+void stamp_placeholder_hints(ImageSpec& spec, const MakeTextureOptions& o) {
+    stamp_source(spec, std::vector<double>(std::size_t(spec.channels), 0.0), {}, "", o);
+}
+
 }  // namespace parvo

@@ -1,6 +1,8 @@
-// mkmip streamed: the input read twice in bands (RowReader): first for the hints the file's
-// directories carry before any pixel (average and constant colour, fingerprint), then for the
-// levels, built by stream_mip and written by stream_mip_file as their tile rows complete.
+// mkmip streamed: the input read in bands (RowReader), twice: first for the hints the file
+// carries (average and constant colour, fingerprint; an OpenEXR header holds them before any
+// pixel), then for the levels, built by stream_mip and written by stream_mip_file as their tile
+// rows complete. An integer input into a MIP TIFF is read once (one_pass): the hints are
+// measured on the build's bands and given late, before level 0's directory is written.
 #include "mkmip_internal.h"
 
 #include <parvo/batch_tools.h>
@@ -14,8 +16,9 @@
 #include <tbb/task_group.h>
 
 #include <algorithm>
-#include <memory>
 #include <cstdint>
+#include <cstring>
+#include <memory>
 
 namespace parvo {
 
@@ -76,6 +79,60 @@ Json scan_source(const std::string& input, const ReadOptions& ro, const MakeText
     return scan.finish(spec, o);
 }
 
+// The single pass: integer input (no value needs more than the first pass's float sums hold)
+// into a MIP TIFF, whose level 0 directory is written after its tiles, so the hints can come late.
+bool one_pass(DataType storage, const std::string& output) {
+    const std::string ext = file_extension(output);
+    return is_integer(storage) && (ext == "tx" || ext == "tif" || ext == "tiff");
+}
+
+// scan_source's measures on the rows as the build reads them: re-chunked into its 256-row blocks
+// (bands of any height, in order), each measured on another thread, kInFlight at most.
+class LateScan {
+public:
+    LateScan(const ImageSpec& spec, DataType storage, bool fingerprint)
+        : spec_(spec), storage_(storage), fingerprint_(fingerprint),
+          scan_(spec.channels, (spec.height + kBlock - 1) / kBlock), blocks_(kInFlight), busy_(new tbb::task_group[kInFlight]) {}
+    ~LateScan() {
+        try {
+            wait_all();
+        } catch (...) {  // already failing
+        }
+    }
+    void add(const Image& rows) {
+        for (int y = 0; y < rows.height();) {
+            const int k = next_ % kInFlight;
+            if (filled_ == 0) {
+                busy_[k].wait();  // the buffer's last block is measured
+                blocks_[std::size_t(k)] = band_of(spec_, storage_, std::min(kBlock, spec_.height - next_ * kBlock));
+            }
+            Image& b = blocks_[std::size_t(k)];
+            const int n = std::min(rows.height() - y, b.height() - filled_);
+            std::memcpy(b.row<unsigned char>(filled_), rows.row<unsigned char>(y), b.row_bytes() * std::size_t(n));
+            filled_ += n, y += n;
+            if (filled_ < b.height()) continue;
+            busy_[k].run([this, i = next_, &b] { scan_.band(i, b, fingerprint_); });
+            ++next_, filled_ = 0;
+        }
+    }
+    Json finish(ImageSpec& spec, const MakeTextureOptions& o) {
+        wait_all();
+        return scan_.finish(spec, o);
+    }
+
+private:
+    void wait_all() {
+        for (int k = 0; k < kInFlight; ++k) busy_[k].wait();
+    }
+    ImageSpec spec_;
+    DataType storage_;
+    bool fingerprint_;
+    SourceScan scan_;
+    std::vector<Image> blocks_;
+    std::unique_ptr<tbb::task_group[]> busy_;
+    int next_ = 0, filled_ = 0;
+};
+
 }  // namespace
 
 std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std::string& output,
@@ -102,29 +159,38 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
     auto in = RowReader::open(input, ro);
     po = level_options(in->storage(), output, o);  // the type rows come in, as read_image keeps it
     // pass 2's reader and pipeline; pass 1's band of 256 rows (and its reader, as big as pass 2's)
-    const std::size_t streamed = 2 * in->working_bytes() + mip_file_stream_bytes(spec, in->storage(), po, o.write) +
+    const bool single = one_pass(in->storage(), output);
+    const std::size_t streamed = (single ? 1 : 2) * in->working_bytes() + mip_file_stream_bytes(spec, in->storage(), po, o.write) +
                                  std::size_t(kInFlight) * std::size_t(std::min(kBlock, spec.height)) * in->row_bytes();
     require_memory(input, double(streamed), cap, "streaming");
     Json rep;
     rep["input"] = input_json(input, spec);
     spec.metadata.erase("parvo:colorspace");  // as the in-memory path: the input's records are not the output's
     erase_build_key(spec);
-    rep["source"] = scan_source(input, ro, o, spec);
-    rep["source"]["seconds"] = sw.seconds();
+    std::optional<LateScan> late;
+    if (single) late.emplace(in->spec(), in->storage(), o.fingerprint);
+    else rep["source"] = scan_source(input, ro, o, spec);
+    if (single) stamp_placeholder_hints(spec, o);  // the hints come with the last row
     const double read_s = sw.seconds();
     rep["settings"] = settings_json(po, o);
     stamp_build_key(spec, o.build_key, output);
     sw.reset();
     try {
-        stream_mip_file(output, spec, in->storage(),
-                        [&](int, Image& band) { in->read(band.height(), band.raw()); },
-                        po, o.file_wrap ? *o.file_wrap : po.wrap, o.write);
+        stream_mip_file(
+            output, spec, in->storage(),
+            [&](int, Image& band) {
+                in->read(band.height(), band.raw());
+                if (late) late->add(band);
+            },
+            po, o.file_wrap ? *o.file_wrap : po.wrap, o.write,
+            late ? LateMetadata([&](ImageSpec& s) { rep["source"] = late->finish(s, o); }) : LateMetadata());
     } catch (const UsageError&) {
         throw;
     } catch (const Error& e) {
         throw Error(input, e);
     }
     const double build_s = sw.seconds();
+    rep["source"]["seconds"] = read_s;  // the first pass (none in one pass: measured within the build)
     Json levels = Json::array();
     const auto sizes = mip_sizes(spec.width, spec.height, po.rounding);
     const int last = po.coarsest < 0 ? int(sizes.size()) - 1 : std::min(po.coarsest, int(sizes.size()) - 1);

@@ -236,10 +236,11 @@ void stream_mip(int w, int h, int nc, const PyramidOptions& opt, const MipRowSou
         feed(k + 1, next);
     };
     std::vector<float> buf(std::size_t(std::max(1, band)) * w * nc);
-    for (int y0 = 0; y0 < h && ch.last > 0; y0 += band) {
+    for (int y0 = 0; y0 < h; y0 += band) {  // level 0 is read even when it is the only level (1x1)
         const int n = std::min(band, h - y0);
         source(y0, n, buf.data());
         check_band(buf.data(), y0, n, w, nc);
+        if (ch.last == 0) continue;
         std::vector<InRow> rows(static_cast<std::size_t>(n));
         for (int i = 0; i < n; ++i) rows[std::size_t(i)] = {y0 + i, buf.data() + std::size_t(i) * w * nc};
         if (cascade) {

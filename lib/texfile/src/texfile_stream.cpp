@@ -46,7 +46,8 @@ std::string mip_file_stream_blocker(const std::string& path, const ImageSpec& sp
 }
 
 void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType storage, const StoredRows& rows,
-                     const PyramidOptions& po, const Wrap& file_wrap, const TextureWriteOptions& o) {
+                     const PyramidOptions& po, const Wrap& file_wrap, const TextureWriteOptions& o,
+                     const LateMetadata& late) {
     if (const std::string b = mip_file_stream_blocker(path, spec, po, o); !b.empty())
         throw UsageError(path + ": " + b + " is not written in bands");
     const DataType st = level_storage(storage, po), first = st != storage && !po.keep_level0 ? st : storage;
@@ -83,6 +84,12 @@ void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType st
             file.rows(k, y0, band);
         },
         t.height());
+    if (late) {  // the hints, measured as the rows went by
+        ImageSpec stamped = spec;
+        late(stamped);
+        shell.levels[0].spec().metadata = stamped.metadata;
+        file.late_attributes(detail::tiff_mip_attributes(shell));
+    }
     file.finish();
     out.commit();
 }

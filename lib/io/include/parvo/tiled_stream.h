@@ -5,7 +5,8 @@
 //   out.rows(level, y0, band);   // any level, bands of rows in any order, each row once
 //   out.finish();                // then AtomicOutput::commit
 //
-// The file is byte for byte what write_tiled_tiff / write_tiled_exr write for the same levels:
+// The file is byte for byte what write_tiled_tiff / write_tiled_exr write for the same levels
+// (with late_attributes, for the attributes given there):
 // libtiff writes a file's directories in sequence, and OpenEXR's C core a part's chunks in chunk
 // order (level 0's tiles, then level 1's, ...) unless the line order is RANDOM_Y, which would
 // change the header. So level 0's tiles go to the file as its tile rows complete and the coarser
@@ -36,6 +37,10 @@ public:
     ~TiledMipStream();
     // Rows y0 .. y0 + band.height() - 1 of level `level` (entry of `levels`).
     void rows(int level, int y0, const Image& band);
+    // TIFF: the attributes' final values (the same keys), for hints measured on level 0's rows
+    // as they came: level 0's directory is written by finish(), after its tiles, so it and every
+    // later one carry these. OpenEXR (its header is written first): std::logic_error.
+    void late_attributes(const Attributes& attrs);
     void finish();
     // "" when a file of these options streams, else what does not ("LZW compression").
     static std::string blocker(bool exr, const TiledOptions& o);

@@ -91,8 +91,9 @@ struct MakeTextureOptions {
     bool prman_metadata = false;
     std::string build_key;  // recorded in the output (parvo/build_key.h); "" records none
     // Streamed in bands (parvo/streaming.h): a MIP .tx/.tif/.exr of the plain options (filters, wrap,
-    // rounding, type, compression, tiles, sRGB or linear, fingerprint) read twice in bands (the
-    // hints, then the levels) and written as tile rows complete; the rest needs the whole image.
+    // rounding, type, compression, tiles, sRGB or linear, fingerprint) read in bands, once for an
+    // integer input into TIFF (the hints measured as the levels are built), else twice (the
+    // hints, then the levels), and written as tile rows complete; the rest needs the whole image.
     Streaming streaming = Streaming::auto_;
 };
 

@@ -49,11 +49,16 @@ void write_rip(const std::string& path, const RipMap& r, const TextureWriteOptio
 // rows per level. `rows(y0, band)` fills band.height() rows of level 0 from y0, as stored (`spec`,
 // `storage`: the source's); `file_wrap` is recorded. mip_file_stream_blocker says what of the
 // path and options is not streamed ("" when all is); mip_file_stream_bytes is the memory it holds.
+// `late` (TIFF only), called once every row is read: stamps into a copy of `spec` the metadata
+// measured on the rows (maketx's hints, whose keys `spec` must already carry as placeholders),
+// which level 0's directory, written after its tiles, and every later one then record.
 using StoredRows = std::function<void(int y0, Image& band)>;
+using LateMetadata = std::function<void(ImageSpec& spec)>;
 std::string mip_file_stream_blocker(const std::string& path, const ImageSpec& spec, const PyramidOptions& po,
                                     const TextureWriteOptions& o);
 void stream_mip_file(const std::string& path, const ImageSpec& spec, DataType storage, const StoredRows& rows,
-                     const PyramidOptions& po, const Wrap& file_wrap, const TextureWriteOptions& o);
+                     const PyramidOptions& po, const Wrap& file_wrap, const TextureWriteOptions& o,
+                     const LateMetadata& late = {});
 std::size_t mip_file_stream_bytes(const ImageSpec& spec, DataType storage, const PyramidOptions& po,
                                   const TextureWriteOptions& o);
 
