@@ -191,7 +191,7 @@ TEST_CASE("fingerprints: files parvo encodes (EXR scanline and tiled, TIFF, PNG)
         INFO(k.name << ": " << fnv_file(path));
         CHECK(fnv_file(path) == k.expected);
     }
-    const std::pair<const char*, std::uint64_t> mips[] = {{"m.exr", 3908186347777828356ull}, {"m.tx", 9159062148904775424ull}};
+    const std::pair<const char*, std::uint64_t> mips[] = {{"m.exr", 3908186347777828356ull}, {"m.tx", 17544876653751055053ull}};
     for (const auto& [name, expected] : mips) {
         PyramidOptions o;
         o.filter = Filter::lanczos3;

@@ -110,3 +110,27 @@ TEST_CASE("stream_mip_file refuses what it does not stream", "[texfile][stream]"
     CHECK(mip_file_stream_blocker("a.tx", src.spec(), po, o) == "highlight compression");
     CHECK(mip_file_stream_bytes(src.spec(), DataType::uint8, PyramidOptions{}, o) > 0);
 }
+
+TEST_CASE("stream_mip_file takes late metadata: the file of the stamped spec", "[texfile][stream]") {
+    const auto dir = test::temp_dir("texfile_stream_late");
+    PyramidOptions po;
+    po.storage = DataType::uint16;
+    for (const bool srgb : {false, true}) {  // sRGB: an Exif directory, directory 0 rewritten at the end
+        Image src = source(150, 97, 3, DataType::uint16, 5);
+        if (srgb) src.spec().colorspace = ColorSpace::srgb;
+        ImageSpec early = src.spec();
+        early.metadata["oiio:AverageColor"] = "";  // the keys, values to come
+        src.spec().metadata["oiio:AverageColor"] = "0.123456,0.5,0.987654321";  // longer: the description grows
+        src.spec().metadata["oiio:SHA-1"] = "0123456789ABCDEF0123456789ABCDEF01234567";
+        const std::string a = (dir / "memory.tx").string(), b = (dir / "stream.tx").string();
+        write_pyramid(a, build_mip(src, po), {});
+        stream_mip_file(
+            b, early, src.storage(),
+            [&](int y0, Image& band) { std::memcpy(band.raw(), src.row<unsigned char>(y0), band.bytes()); }, po,
+            po.wrap, {}, [&](ImageSpec& s) { s.metadata = src.spec().metadata; });
+        CHECK(test::slurp(a) == test::slurp(b));
+        const Pyramid back = read_pyramid(b);
+        CHECK(back.levels[0].spec().metadata.at("oiio:AverageColor") == "0.123456,0.5,0.987654321");
+        CHECK(test::same_pixels(back.levels[0], src));
+    }
+}
