@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # --streaming auto|on|off (bake-noise, bake-marble, mknormal, mksat): the streamed path writes the
-# in-memory path's bytes (OpenEXR; PNG too from the bakes and mknormal) on odd sizes
+# in-memory path's bytes (OpenEXR; TIFF strips and PNG too from the bakes and mknormal) on odd sizes
 # (1x1, 1xN, Nx1, 17x33, several strips), reports which path ran, a small --max-memory makes
 # auto stream and pass, one below the streaming set refuses with "streaming needs N MiB", and
 # what the streamed path cannot do is a usage error naming the option.
@@ -8,8 +8,9 @@
 cd "$T"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$1" "$2"; }
 
-# both_ways NAME CMD...: CMD --streaming on and off (-o NAME.MODE.$EXT, --report NAME.MODE.json;
-# EXT exr unless set) write the same bytes, and the reports say which path ran and what it predicted.
+# both_ways NAME CMD...: CMD --streaming on and off (-o NAME.MODE.EXT, --report NAME.MODE.json;
+# EXT is $EXT, exr by default) write the same bytes, and the reports say which path ran and
+# what it predicted.
 both_ways() {
   local name=$1 mode ext=${EXT:-exr}
   shift
@@ -54,6 +55,14 @@ bake-noise|17x33|png|--compression zip:9
 bake-marble|17x33|png|--compression none
 bake-marble|3000x120|png|
 bake-marble|50000x5|png|-d uint16 --compression huffman
+bake-noise|1x1|tif|
+bake-noise|37x1|tif|--compression none
+bake-noise|1x37|tif|--compression lzw
+bake-noise|17x33|tif|-d uint8
+bake-noise|300x200|tif|-d float --compression lzw
+bake-marble|4096x70|tif|
+bake-marble|17x33|tif|-d half --compression none
+bake-marble|300x200|tif|-d uint8 --compression zip:6
 EOF
 )
 while IFS='|' read -r tool res ext opts; do
@@ -62,16 +71,16 @@ while IFS='|' read -r tool res ext opts; do
 done <<<"$cases"
 
 # mknormal: heights of each odd size as float EXR and 8-bit PNG; kernels, wraps, output kinds;
-# into OpenEXR, and into PNG where it holds the output (at most 4 channels, its compressions).
+# into OpenEXR, TIFF strips, and PNG where it holds the output (at most 4 channels, its compressions).
 # SIZE | outputs | mknormal options
 normal_cases=$(cat <<'EOF'
-1x1|exr png|
-1x37|exr|--wrap periodic -k gaussian --sigma 3
-37x1|exr|--wrap mirror
+1x1|exr png tif|
+1x37|exr tif|--wrap periodic -k gaussian --sigma 3
+37x1|exr tif|--wrap mirror
 17x33|exr|
-17x33|exr png|--wrap periodic
-300x200|exr|-k sobel --output-kind bumpslopes
-300x200|exr png|-k gaussian --sigma 2 --wrap black -e signed
+17x33|exr png tif|--wrap periodic
+300x200|exr tif|-k sobel --output-kind bumpslopes
+300x200|exr png tif|-k gaussian --sigma 2 --wrap black -e signed
 5x300|exr|--output-kind derivative -e xy --compression zips
 EOF
 )
@@ -92,6 +101,9 @@ expect_stderr "--streaming on.*--fixnan"
 expect_status 2 mknormal h2k.exr -o u.jpg --streaming on
 expect_stderr "scanline OpenEXR .* or PNG"
 expect_no_file u.jpg
+expect_status 2 mknormal h2k.exr -o u.tif --streaming on --compression jpeg  # OIIO's writer
+expect_stderr "TIFF strips \\(zip, none or lzw\\) or PNG, not 'u.tif'"
+expect_no_file u.tif
 # An 8-bit normal map PNG of 2048² heights, streamed: the in-memory bytes.
 EXT=png both_ways mknormal.2k mknormal -q h2k.exr
 

@@ -1,6 +1,6 @@
-// RowWriter (parvo/stream.h): scanline OpenEXR and PNG through io_exr_scanline.cpp's and
-// io_png_write.cpp's row sinks, into an AtomicOutput; every other output collected whole and
-// handed to write_image.
+// RowWriter (parvo/stream.h): scanline OpenEXR, TIFF strips and PNG through io_exr_scanline.cpp's,
+// io_tiff_strips.cpp's and io_png_write.cpp's row sinks, into an AtomicOutput; every other
+// output collected whole and handed to write_image.
 #include <parvo/stream.h>
 
 #include "io_internal.h"
@@ -41,6 +41,11 @@ bool png_streams(const std::string& path, const Target& t) {
 
 using SinkMaker = std::unique_ptr<detail::RowSink> (*)(const std::string&, const std::string&, const ImageSpec&,
                                                        DataType, const WriteOptions&);
+
+bool tiff_streams(const std::string& path, const Target& t) {
+    const std::string ext = path == "-" ? t.ext : file_extension(path);
+    return detail::own_tiff() && (ext == "tif" || ext == "tiff" || ext == "tx");
+}
 
 class StreamWriter final : public RowWriter {
 public:
@@ -100,7 +105,10 @@ private:
 std::unique_ptr<RowWriter> RowWriter::create(const std::string& path, const ImageSpec& spec, DataType storage,
                                              const WriteOptions& wo) {
     const Target t = target(path, wo);
-    const SinkMaker make = exr_streams(path, t) ? detail::exr_row_sink : png_streams(path, t) ? detail::png_row_sink : nullptr;
+    const SinkMaker make = exr_streams(path, t)    ? detail::exr_row_sink
+                           : tiff_streams(path, t) ? detail::tiff_row_sink
+                           : png_streams(path, t)  ? detail::png_row_sink
+                                                   : nullptr;
     if (make) {
         auto w = std::make_unique<StreamWriter>(path, t, spec, storage, make);
         if (w->ok()) return w;
@@ -113,6 +121,7 @@ std::optional<std::size_t> row_writer_bytes(const std::string& path, const Image
     const Target t = target(path, wo);
     const std::string file = path == "-" ? "x." + t.ext : path;
     if (png_streams(path, t)) return detail::png_sink_bytes(file, spec, storage, t.wo);
+    if (tiff_streams(path, t)) return detail::tiff_sink_bytes(file, spec, storage, t.wo);
     if (!exr_streams(path, t)) return std::nullopt;
     return detail::exr_sink_bytes(file, spec, storage, t.wo);
 }

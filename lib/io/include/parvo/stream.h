@@ -63,12 +63,14 @@ public:
 // producer's error), it leaves no output. The bytes are write_image's for the same image and
 // options. Streamed, at most 2 × threads + 1 bands in flight, encoded in parallel as rows arrive:
 // - plain scanline OpenEXR in zip, zips or none (the chunks of a band);
+// - TIFF strips that parvo's TIFF writer writes (.tif/.tiff/.tx; zip: bands of about 256 KiB
+//   of strips deflated in parallel; none and lzw: a strip at a time, in order);
 // - PNG that parvo's own writer takes (1-4 channels, no tiles, metadata it maps itself: see
 //   write_image's PNG rules): the head chunks at create(), then an IDAT a band of about
 //   256 KiB of filtered rows as soon as it and those before it are encoded; each band keeps a
 //   copy of the rows above it that its filters and deflate dictionary read. Same conversion,
 //   rounding and division by alpha as write_image, one encoder for both.
-// Every other output (TIFF, tiles, what OIIO writes) is collected whole and written by
+// Every other output (tiled TIFF, JPEG or PackBits TIFF, what OIIO writes) is collected whole and written by
 // write_image at close(): streamed() false, working_bytes() the image.
 //
 //   auto out = parvo::RowWriter::create("out.exr", spec, parvo::DataType::half);
