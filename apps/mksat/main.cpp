@@ -48,9 +48,9 @@ int main(int argc, char** argv) {
             if (c.max_memory) o.read.max_memory = o.sat.max_memory = *c.max_memory;
             else o.sat.max_memory = o.read.max_memory;
             o.measure = !c.report.empty();
-            if (o.streaming == parvo::Streaming::on && (o.sat.order > 1 || o.sat.texture_values))
-                throw parvo::UsageError(fmt::format("--streaming on sums stored values in order 1: it takes no {}",
-                                                    o.sat.order > 1 ? "--order 2 or 3" : "--texture"));
+            if (o.streaming == parvo::Streaming::on && o.sat.texture_values && o.color)
+                throw parvo::UsageError("--streaming on decodes texture values by the built-in colour spaces: it "
+                                        "takes no OpenColorIO colour space or --colorconvert");
             o.check.footprints = std::max(10, o.check.boxes / 2);
             auto single = [&](const std::string& input, const std::string& output) {
                 parvo::cli::Progress progress(c, "summing");

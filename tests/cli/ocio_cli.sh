@@ -47,6 +47,10 @@ expect_status 0 mkmip "$T/rgba.png" -o "$T/rgba.exr" --colorconvert "sRGB - Text
 # mksat --texture sums the scene_linear values.
 expect_status 0 mksat "$T/in.png" -o "$T/sat.exr" --texture --colorspace "sRGB - Texture" --ocio-config "$cfg" --report "$T/sat.json"
 python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['source_colorspace']=='linear', r" "$T/sat.json" && ok || fail "mksat did not sum linear values"
+# A streamed table decodes by the built-in spaces only: the conversion is a usage error.
+expect_status 2 mksat "$T/in.png" -o "$T/sat_s.exr" --texture --colorspace "sRGB - Texture" --ocio-config "$cfg" --streaming on
+expect_stderr "--streaming on decodes texture values by the built-in colour spaces"
+expect_no_file "$T/sat_s.exr"
 
 # Bakes: a ramp's linear colours into the output's space, named; noise without a ramp is data.
 expect_status 0 bake-marble -r 32 -o "$T/m.exr" -d float

@@ -107,7 +107,7 @@ expect_no_file u.tif
 # An 8-bit normal map PNG of 2048² heights, streamed: the in-memory bytes.
 EXT=png both_ways mknormal.2k mknormal -q h2k.exr
 
-# mksat: exact order-1 tables of integer input and of half/float input in fixed point.
+# mksat: every storage (exact, fixed point, float32/float64 mean-offset), orders 1-3, texture values.
 # INPUT (bake: -r SIZE -d TYPE EXT) | mksat options
 sat_cases=$(cat <<'EOF'
 1x1 uint8 png|
@@ -117,6 +117,19 @@ sat_cases=$(cat <<'EOF'
 300x200 half exr|
 300x200 float exr|--mode exact64
 120x90 uint16 tif|--mode exact128
+1x1 float exr|
+1x37 float exr|
+37x1 float exr|--mode float64
+300x200 float exr|
+61x47 half exr|--mode float32
+45x38 uint8 png|--mode float64
+37x1 uint8 png|--order 2
+17x33 uint16 tif|--order 3
+61x47 half exr|--order 2
+300x200 float exr|--order 3
+45x38 uint8 png|--texture
+61x47 half exr|--texture
+17x33 uint8 png|--texture --order 2
 EOF
 )
 while IFS='|' read -r input opts; do
@@ -131,11 +144,12 @@ done <<<"$sat_cases"
 # 1024² RGB half: 6 MiB of pixels, a 24 MiB table; auto under 16 MiB streams, 1 MiB refuses.
 bake-marble -q -r 1024 -d half -o s1k.exr
 capped mksat s1k.exr 16M 1M
-expect_status 2 mksat s1k.exr -o u.exr --streaming on --order 2
-expect_stderr "--streaming on.*--order"
+# 2048² RGB float: a float32 table, 96 MiB in memory, about 17 MiB streamed (three passes).
+bake-marble -q -r 2048 -d float -o f2k.exr
+capped mksat f2k.exr 40M 4M
 bake-noise -q -r 16 -d float -o f16.exr
-expect_status 2 mksat f16.exr -o u.exr --streaming on  # float input: a float32 table
-expect_stderr "a streamed table is order 1"
+expect_status 2 mksat f16.exr -o u.exr --streaming on --order 2 --mode float32  # the in-memory usage error
+expect_stderr "f16.exr: this table does not stream"
 expect_no_file u.exr
 
 # 4096² half: 32 MiB in memory, about 20 MiB streamed. auto under a 26 MiB cap streams, within

@@ -38,16 +38,18 @@ Image linear_texture(const std::string& input, const MakeSatOptions& opt) {
 // The streamed run (MakeSatOptions::streaming, parvo/sat_stream.h), or nullopt for the in-memory one.
 std::optional<JobResult> run_streamed(const std::string& input, const std::string& output, const MakeSatOptions& opt) {
     if (opt.streaming == Streaming::off) return std::nullopt;
-    const bool can = opt.sat.order == 1 && !opt.sat.texture_values && !opt.color;
-    const char* what = "a streamed table is order 1 of the stored values, in exact storage (integer input, or float "
-                       "input in fixed point, every value finite)";
-    if (opt.streaming == Streaming::on && !can) throw UsageError(what);
-    if (!can) return std::nullopt;  // a pipe is spooled to disk once (RowReader): it streams too
+    if (opt.color && opt.sat.texture_values) {  // OpenColorIO converts whole images (linear_texture)
+        if (opt.streaming == Streaming::on)
+            throw UsageError("a streamed table of texture values decodes them by the built-in colour spaces, "
+                             "not an OpenColorIO conversion");
+        return std::nullopt;
+    }
     if (opt.streaming == Streaming::auto_) {  // in memory: the image and its table
         ReadOptions probe = opt.read;
         probe.max_memory = SIZE_MAX;
         const ImageSpec s = probe_image(input, probe).spec;
-        const SatStorage st = opt.sat.storage == SatStorage::automatic ? default_storage(s, s.original_type, 1)
+        const DataType summed = opt.sat.texture_values ? DataType::float32 : s.original_type;
+        const SatStorage st = opt.sat.storage == SatStorage::automatic ? default_storage(s, summed, opt.sat.order)
                                                                        : opt.sat.storage;
         const double words = st == SatStorage::exact32 || st == SatStorage::float32 ? 4 : st == SatStorage::exact128 ? 16 : 8;
         const double whole = double(s.width) * s.height * s.channels * type_size(s.original_type) +
@@ -57,7 +59,10 @@ std::optional<JobResult> run_streamed(const std::string& input, const std::strin
     Stopwatch total;
     const auto plan = plan_streamed_sat(input, opt.read, opt.sat, output);
     if (!plan) {
-        if (opt.streaming == Streaming::on) throw UsageError(input + ": " + what);
+        if (opt.streaming == Streaming::on)
+            throw UsageError(input + ": this table does not stream: the in-memory build repairs or refuses non-finite "
+                                     "values, refuses float sums that overflow their storage, and an order 2 or 3 "
+                                     "table of float storage or too narrow an exact word; the in-memory build says which");
         return std::nullopt;
     }
     require_memory(input, double(plan->working_bytes), opt.read.max_memory, "streaming");
@@ -72,14 +77,15 @@ std::optional<JobResult> run_streamed(const std::string& input, const std::strin
     r["output"] = output;
     r["storage"] = to_string(plan->storage);
     r["storage_note"] = plan->note;
-    r["order"] = 1;
-    r["values"] = "stored";
+    r["order"] = plan->order;
+    r["values"] = plan->texture ? "texture" : "stored";
+    if (plan->texture) r["source_colorspace"] = to_string(plan->source);
     r["repaired_nonfinite"] = 0;
     r["table_mib"] = double(plan->table_bytes) / 1048576.0;
     r["table_nonfinite_entries"] = 0;
     r["unit"] = plan->unit;
-    r["offset"] = std::vector<double>(std::size_t(plan->channels), 0.0);
-    r["bounds"] = {{"entry_error", std::vector<double>(std::size_t(plan->channels), plan->entry_error)},
+    r["offset"] = plan->offset.empty() ? std::vector<double>(std::size_t(plan->channels), 0.0) : plan->offset;
+    r["bounds"] = {{"entry_error", plan->entry_error},
                    {"max_exact_area", plan->max_exact_area},
                    {"meaning", kBoundsMeaning}};
     if (opt.measure) r["error"] = "not measured: the table was streamed (the check needs the whole table)";
@@ -89,6 +95,7 @@ std::optional<JobResult> run_streamed(const std::string& input, const std::strin
     r["working_set_bytes"] = plan->working_bytes;
     r["peak_mib"] = peak_memory_mib();
     JobResult res{std::move(r), {}};
+    if (plan->widened) res.warn(WarningKind::overflow, plan->note);
     if (plan->wraps) res.warn(WarningKind::wrap, plan->note);
     return res;
 }

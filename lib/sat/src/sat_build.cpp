@@ -5,6 +5,7 @@
 // (parallel), the running sum of totals above the strip (serial, in order), then the strip's
 // rows (parallel): row prefix sums in registers, added to the column accumulator row. The
 // strip's input is still in cache (L3) for the second read, and every output entry is written once.
+#include "sat_float_kernel.h"
 #include "sat_internal.h"
 #include "sat_kernels.h"
 #include "sat_strips.h"
@@ -161,60 +162,6 @@ struct FixedKernel {
     }
 };
 
-// Float input (half/float/double) into float32 or float64 words via double accumulation.
-template <class InT, class W>
-struct FloatKernel {
-    using In = InT;
-    using A = double;
-    using Word = W;
-    static constexpr bool needs_scratch = std::is_same_v<InT, double>;
-    const Image& img;
-    const double* offset;
-    bool stream = false;
-    const In* row(int y, In* scratch) const {
-        if constexpr (std::is_same_v<InT, float>) {
-            return img.row<float>(y);
-        } else {  // double, or any other type converted exactly to double
-            if (img.storage() == DataType::float64) return img.row<double>(y);
-            img.get_row(y, scratch);
-            return scratch;
-        }
-    }
-    const double* offset_row;  // offset[ch] repeated per pixel: pass 1 is one vector loop
-    bool strip_totals(int y0, int y1, A* tot) const {
-        const int c = img.channels();
-        if constexpr (std::is_same_v<In, float>) {  // AVX-512, AVX2 or the scalar twin: the same bits
-            const std::size_t n = std::size_t(img.width()) * c;
-            const float* in = img.row<float>(y0);
-            if constexpr (kernels::x86) {
-                if ((c == 1 || c == 2 || c == 4) && kernels::avx512::available())
-                    return kernels::avx512::totals_f32(in, n, y1 - y0, tot, n, offset, c), true;
-                if ((c == 1 || c == 2 || c == 4) && kernels::avx2::available())
-                    return kernels::avx2::totals_f32(in, n, y1 - y0, tot, n, offset, c), true;
-            }
-            kernels::float_totals(in, n, y1 - y0, tot, n, offset, c);
-            return true;
-        }
-        return false;
-    }
-    void totals(const In* in, A* tot, int w, int c) const {
-        const std::size_t n = std::size_t(w) * c;
-        for (std::size_t i = 0; i < n; ++i) tot[i] += double(in[i]) - offset_row[i];
-    }
-    void rows(const In* in, const double* prev, double* acc, Word* out, int w, int c, double* mx, double* abs) const {
-        if constexpr (kernels::x86 && std::is_same_v<In, float>) {
-            if (c == 1 && kernels::avx2::available())
-                return kernels::avx2::row_f32_c1(in, prev, acc, out, w, offset[0], mx, abs);
-            if (c == 4 && kernels::avx512::available())
-                return kernels::avx512::row_f32_c4(in, prev, acc, out, w, offset, mx, abs, stream);
-            if (c == 4 && kernels::avx2::available())
-                return kernels::avx2::row_f32_c4(in, prev, acc, out, w, offset, mx, abs, stream);
-        }
-        if (c == 1) kernels::float_row_c1_tail(in, prev, acc, out, w, offset[0], 0.0, mx, abs);
-        else if (c == 4) kernels::float_row_c4(in, prev, acc, out, w, offset, mx, abs);
-        else kernels::float_row_any(in, prev, acc, out, w, c, offset, mx, abs);
-    }
-};
 
 }  // namespace
 }  // namespace detail
@@ -458,32 +405,13 @@ void build_fixed(SatData& d, const Image& img, const std::function<void(double)>
     d.abs_sum.assign(std::size_t(d.c), 0.0);
 }
 
-// An estimate of each channel's mean from up to 64 evenly spaced rows, rounded to float
-// (exact in either word) into d.offset.
+// An estimate of each channel's mean (OffsetEstimate) into d.offset.
 void estimate_offset(SatData& d, const Image& img) {
-    const int samples = std::min(d.h, 64);
-    std::vector<double> row(std::size_t(d.w) * d.c), sum(std::size_t(d.c), 0.0);
-    for (int i = 0; i < samples; ++i) {
-        const int y = int((long(i) * d.h) / samples);
-        const bool f32 = img.storage() == DataType::float32;  // read in place: the same doubles
-        if (!f32) img.get_row(y, row.data());
-        kernels::by_channels(d.c, [&]<int C>() {  // per channel in pixel order, in registers for 1-4
-            const int c = C ? C : d.c;
-            double regs[C ? C : 1];
-            double* s = C ? regs : sum.data();
-            if (C) std::copy(sum.begin(), sum.end(), regs);
-            auto add = [&](const auto* r) {
-                for (std::size_t j = 0; j < row.size(); j += std::size_t(c))
-                    for (int ch = 0; ch < c; ++ch) s[ch] += double(r[j + std::size_t(ch)]);
-            };
-            f32 ? add(img.row<float>(y)) : add(row.data());
-            if (C) std::copy(regs, regs + c, sum.begin());
-        });
-    }
-    for (int ch = 0; ch < d.c; ++ch) {
-        const double m = sum[ch] / (double(samples) * d.w);
-        d.offset[ch] = std::isfinite(m) ? double(float(m)) : 0.0;  // float: exact in either word
-    }
+    OffsetEstimate est(d.w, d.h, d.c);
+    std::vector<double> row(std::size_t(d.w) * d.c);
+    for (int y = 0; y < d.h; ++y)
+        if (est.wants(y)) img.get_row(y, row.data()), est.add(row.data());
+    d.offset = est.offsets();
 }
 
 // Float storage: subtract an estimate of the mean (any value near it keeps |T| small; the

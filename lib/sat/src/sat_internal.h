@@ -66,6 +66,7 @@ struct SatData {
     }
     // Bound on any entry's accumulated rounding error (float storage), before storing.
     double accumulation_error(int ch) const;
+    double entry_error(int ch) const;  // Sat::entry_error
     std::uint64_t max_exact_area() const;
 };
 
@@ -83,6 +84,8 @@ double max_abs_value(const Image& img);
 // The file write_sat writes for a table: its spec (uint32 words, the description attribute).
 ImageSpec sat_file_spec(const SatData& d, const std::map<std::string, std::string>& metadata);
 int words_per_entry(SatStorage s);
+// Row y of texture_values(src) (sat_values.cpp), into width x channels floats.
+void texture_row(const Image& src, int y, float* row);
 
 std::size_t word_size(SatStorage s);
 bool is_exact(SatStorage s);

@@ -46,11 +46,12 @@ const void* Sat::entry(int x, int y) const {
     return d_->table.data() + (std::size_t(y) * d_->row_words() + std::size_t(x) * d_->c) * d_->word();
 }
 
-double Sat::entry_error(int c) const {
-    const auto& d = *d_;
-    if (detail::is_exact(d.storage)) return d.is_signed && !d.lossless ? 0.5 * d.unit * d.w * d.h : 0.0;
-    double e = d.accumulation_error(c);
-    if (d.storage == SatStorage::float32) e += 0x1p-24 * d.max_abs.at(std::size_t(c));
+double Sat::entry_error(int c) const { return d_->entry_error(c); }
+
+double detail::SatData::entry_error(int c) const {
+    if (is_exact(storage)) return is_signed && !lossless ? 0.5 * unit * w * h : 0.0;
+    double e = accumulation_error(c);
+    if (storage == SatStorage::float32) e += 0x1p-24 * max_abs.at(std::size_t(c));
     return e;
 }
 

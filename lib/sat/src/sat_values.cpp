@@ -12,20 +12,20 @@
 
 namespace parvo {
 
+void detail::texture_row(const Image& src, int y, float* row) {
+    src.get_row(y, row);
+    decode_row(src.spec(), row, src.width(), true);
+    // The lookups clamp finite texels to 1e38 (differences stay finite); NaN and Inf stay
+    // for the table's own non-finite policy.
+    for (std::size_t i = 0, n = std::size_t(src.width()) * src.channels(); i < n; ++i)
+        if (std::isfinite(row[i])) row[i] = std::clamp(row[i], -1e38f, 1e38f);
+}
+
 Image texture_values(const Image& src) {
     ImageSpec spec = src.spec();
     Image out(spec, DataType::float32, Uninitialized{});
     out.spec().colorspace = ColorSpace::linear;
-    const int w = src.width();
-    tbb::parallel_for(0, src.height(), [&](int y) {
-        float* row = out.row<float>(y);
-        src.get_row(y, row);
-        decode_row(spec, row, w, true);
-        // The lookups clamp finite texels to 1e38 (differences stay finite); NaN and Inf stay
-        // for the table's own non-finite policy.
-        for (std::size_t i = 0, n = std::size_t(w) * spec.channels; i < n; ++i)
-            if (std::isfinite(row[i])) row[i] = std::clamp(row[i], -1e38f, 1e38f);
-    });
+    tbb::parallel_for(0, src.height(), [&](int y) { detail::texture_row(src, y, out.row<float>(y)); });
     return out;
 }
 
