@@ -1,43 +1,12 @@
 #!/usr/bin/env bash
-# --streaming auto|on|off (bake-noise, bake-marble, mknormal, mksat): the streamed path writes the
+# --streaming auto|on|off (bake-noise, bake-marble, mknormal; mksat: streaming_sat.sh): the streamed path writes the
 # in-memory path's bytes (OpenEXR; TIFF strips and PNG too from the bakes and mknormal) on odd sizes
 # (1x1, 1xN, Nx1, 17x33, several strips), reports which path ran, a small --max-memory makes
 # auto stream and pass, one below the streaming set refuses with "streaming needs N MiB", and
 # what the streamed path cannot do is a usage error naming the option.
 . "$(dirname "$0")/../lib/common.sh"
+. "$(dirname "$0")/../lib/streaming.sh"
 cd "$T"
-json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$1" "$2"; }
-
-# both_ways NAME CMD...: CMD --streaming on and off (-o NAME.MODE.EXT, --report NAME.MODE.json;
-# EXT is $EXT, exr by default) write the same bytes, and the reports say which path ran and
-# what it predicted.
-both_ways() {
-  local name=$1 mode ext=${EXT:-exr}
-  shift
-  for mode in on off; do
-    expect_status 0 "$@" --streaming "$mode" -o "$name.$mode.$ext" --report "$name.$mode.json"
-  done
-  cmp -s "$name.on.$ext" "$name.off.$ext" && ok || fail "$* (.$ext): streamed and in-memory files differ"
-  [ "$(json "$name.on.json" 'd["streamed"]')" = True ] && ok || fail "$name: --streaming on did not stream"
-  [ "$(json "$name.off.json" 'd["streamed"]')" = False ] && ok || fail "$name: --streaming off streamed"
-  [ "$(json "$name.on.json" 'd["working_set_bytes"] > 0')" = True ] && ok || fail "$name: no working set"
-}
-
-# capped TOOL INPUT FITS BELOW: under --max-memory FITS (below the in-memory set) auto streams
-# and writes the in-memory bytes; under BELOW (below the streaming set) it refuses, naming
-# that set ("streaming needs N MiB"; the reader's own check says "streaming WxH with C
-# channels needs"), and writes nothing.
-capped() {
-  local tool=$1 in=$2 fits=$3 below=$4
-  expect_status 0 "$tool" -q "$in" -o "$in.off.exr" --streaming off
-  expect_status 0 "$tool" -q "$in" -o "$in.auto.exr" --max-memory "$fits" --report "$in.json"
-  cmp -s "$in.auto.exr" "$in.off.exr" && ok || fail "$tool auto under --max-memory $fits: different bytes"
-  [ "$(json "$in.json" 'd["streamed"]')" = True ] && ok || fail "$tool --max-memory $fits should stream"
-  expect_status 1 "$tool" -q "$in" -o "$in.small.exr" --max-memory "$below"
-  expect_stderr "$in: streaming( [0-9x]+ with [0-9] channels)? needs [0-9]+ MiB, over the memory cap of ${below%M} MiB"
-  expect_no_file "$in.small.exr"
-}
-
 # TOOL | resolution | output extension | options
 cases=$(cat <<'EOF'
 bake-noise|1x1|exr|
@@ -106,51 +75,6 @@ expect_stderr "TIFF strips \\(zip, none or lzw\\) or PNG, not 'u.tif'"
 expect_no_file u.tif
 # An 8-bit normal map PNG of 2048² heights, streamed: the in-memory bytes.
 EXT=png both_ways mknormal.2k mknormal -q h2k.exr
-
-# mksat: every storage (exact, fixed point, float32/float64 mean-offset), orders 1-3, texture values.
-# INPUT (bake: -r SIZE -d TYPE EXT) | mksat options
-sat_cases=$(cat <<'EOF'
-1x1 uint8 png|
-1x37 half exr|
-37x1 uint16 tif|
-17x33 uint8 png|--mode exact64
-300x200 half exr|
-300x200 float exr|--mode exact64
-120x90 uint16 tif|--mode exact128
-1x1 float exr|
-1x37 float exr|
-37x1 float exr|--mode float64
-300x200 float exr|
-61x47 half exr|--mode float32
-45x38 uint8 png|--mode float64
-37x1 uint8 png|--order 2
-17x33 uint16 tif|--order 3
-61x47 half exr|--order 2
-300x200 float exr|--order 3
-45x38 uint8 png|--texture
-61x47 half exr|--texture
-17x33 uint8 png|--texture --order 2
-EOF
-)
-while IFS='|' read -r input opts; do
-  read -r res type ext <<<"$input"
-  src=sat.$res.$type.$ext
-  bake-marble -q -r "$res" -d "$type" -o "$src" || fail "input $src"
-  name=mksat.$res.$type.$(echo "$opts" | tr -cd 'a-z0-9')
-  # shellcheck disable=SC2086
-  both_ways "$name" mksat -q "$src" $opts
-  [ "$(json "$name.on.json" 'd["storage"]')" = "$(json "$name.off.json" 'd["storage"]')" ] && ok || fail "$name: storage differs"
-done <<<"$sat_cases"
-# 1024² RGB half: 6 MiB of pixels, a 24 MiB table; auto under 16 MiB streams, 1 MiB refuses.
-bake-marble -q -r 1024 -d half -o s1k.exr
-capped mksat s1k.exr 16M 1M
-# 2048² RGB float: a float32 table, 96 MiB in memory, about 17 MiB streamed (three passes).
-bake-marble -q -r 2048 -d float -o f2k.exr
-capped mksat f2k.exr 40M 4M
-bake-noise -q -r 16 -d float -o f16.exr
-expect_status 2 mksat f16.exr -o u.exr --streaming on --order 2 --mode float32  # the in-memory usage error
-expect_stderr "f16.exr: this table does not stream"
-expect_no_file u.exr
 
 # 4096² half: 32 MiB in memory, about 20 MiB streamed. auto under a 26 MiB cap streams, within
 # its prediction, and writes what the unconstrained run writes.

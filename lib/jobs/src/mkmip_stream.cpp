@@ -140,6 +140,17 @@ private:
     int next_ = 0, filled_ = 0;
 };
 
+// The report's levels: sizes only (a streamed level's rows are built as level 0's arrive).
+Json level_sizes_json(const ImageSpec& spec, const PyramidOptions& po) {
+    Json levels = Json::array();
+    const auto sizes = mip_sizes(spec.width, spec.height, po.rounding);
+    const int last = po.coarsest < 0 ? int(sizes.size()) - 1 : std::min(po.coarsest, int(sizes.size()) - 1);
+    for (int k = 0; k <= last; ++k)
+        levels.push_back({{"level", k}, {"width", sizes[std::size_t(k)].first}, {"height", sizes[std::size_t(k)].second},
+                          {"seconds", 0.0}});
+    return levels;
+}
+
 }  // namespace
 
 std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std::string& output,
@@ -210,13 +221,7 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
     }
     const double build_s = sw.seconds();
     rep["source"]["seconds"] = read_s;  // the first pass (none in one pass: measured within the build)
-    Json levels = Json::array();
-    const auto sizes = mip_sizes(spec.width, spec.height, po.rounding);
-    const int last = po.coarsest < 0 ? int(sizes.size()) - 1 : std::min(po.coarsest, int(sizes.size()) - 1);
-    for (int k = 0; k <= last; ++k)
-        levels.push_back({{"level", k}, {"width", sizes[std::size_t(k)].first}, {"height", sizes[std::size_t(k)].second},
-                          {"seconds", 0.0}});
-    rep["levels"] = levels;
+    rep["levels"] = level_sizes_json(spec, po);
     rep["output"] = output;
     rep["seconds"] = {{"read", read_s}, {"build", build_s}, {"write", 0.0}, {"total", total.seconds()}};
     rep["peak_mib"] = peak_memory_mib();
