@@ -1,6 +1,7 @@
 // RowReader (parvo/stream.h): rows bit-identical to read_image's over every type, channel
 // count, compression and strip/tile layout parvo writes, over the corpus, and errors (never
 // crashes) over the Damaged corpus and cut files.
+#include "craft.h"
 #include "test_util.h"
 
 #include <parvo/io.h>
@@ -185,6 +186,37 @@ TEST_CASE("RowReader reports damage as parvo::Error: cut and flipped files", "[s
             if (!msg.empty()) REQUIRE_THAT(msg, Catch::StartsWith(q + ": "));
             else require_same(q);
         }
+    }
+}
+
+TEST_CASE("read_ahead gives the reader's rows and its errors, a band ahead", "[stream][io]") {
+    const fs::path dir = test::temp_dir("stream_ahead");
+    const Image img = test::random_image(37, 203, 3, DataType::uint16, 11);
+    for (const char* ext : {"exr", "tif", "png"}) {
+        const std::string p = (dir / fmt::format("a.{}", ext)).string();
+        write_image(p, img);
+        const Image whole = read_image(p);
+        for (int ahead : {1, 7, 64, 500}) {
+            auto r = read_ahead(RowReader::open(p), ahead);
+            INFO(p << " ahead " << ahead);
+            REQUIRE(r->working_bytes() > std::size_t(ahead) * r->row_bytes());
+            Image out(r->spec(), r->storage(), Uninitialized{});
+            for (int n = 1; r->next_row() < out.height(); ++n)  // reads of 1..7 rows across its bands
+                r->read(std::min(n % 7 + 1, out.height() - r->next_row()), out.row<unsigned char>(r->next_row()));
+            REQUIRE(test::same_pixels(whole, out));
+            REQUIRE_THROWS_AS(r->read(1, out.raw()), std::logic_error);
+        }
+        const std::string bytes = test::slurp(p), cut = (dir / fmt::format("cut.{}", ext)).string();
+        std::ofstream(cut, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size() * 6 / 10));
+        std::string msg;
+        try {
+            auto r = read_ahead(RowReader::open(cut), 16);
+            std::vector<unsigned char> rows(r->row_bytes() * 203);
+            r->read(203, rows.data());
+        } catch (const Error& e) {
+            msg = e.what();
+        }
+        REQUIRE_THAT(msg, Catch::StartsWith(cut + ": "));
     }
 }
 

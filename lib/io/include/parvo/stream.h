@@ -58,6 +58,12 @@ public:
     }
 };
 
+// `in` with its next `rows` rows read on another thread while the caller works on the last
+// ones (a reader read whole at open is returned as it is): the decode overlaps the caller's
+// passes. working_bytes() adds the two bands; a read error surfaces in the read() that needs
+// those rows.
+std::unique_ptr<RowReader> read_ahead(std::unique_ptr<RowReader> in, int rows);
+
 // An image written row by row, top to bottom, atomically: nothing appears at `path` until
 // close() (temporary + rename, AtomicOutput); destroyed without close() (an exception, a
 // producer's error), it leaves no output. The bytes are write_image's for the same image and
