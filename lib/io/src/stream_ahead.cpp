@@ -76,6 +76,7 @@ private:
 
 std::unique_ptr<RowReader> read_ahead(std::unique_ptr<RowReader> in, int rows) {
     if (!in->streamed()) return in;  // read whole at open: nothing to overlap
+    if (rows <= 0) rows = std::max(16, int((std::size_t(4) << 20) / std::max<std::size_t>(1, in->row_bytes())));
     return std::make_unique<AheadReader>(std::move(in), rows);
 }
 

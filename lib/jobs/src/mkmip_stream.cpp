@@ -175,8 +175,7 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
     if (!streams(o.streaming, double(memory), cap)) return {};
     Stopwatch total, sw;
     auto in = RowReader::open(input, ro);
-    const int ahead = std::max(16, int((std::size_t(4) << 20) / std::max<std::size_t>(1, in->row_bytes())));
-    in = read_ahead(std::move(in), ahead);  // not in one call: `in` may be moved from before its row_bytes() is read
+    in = read_ahead(std::move(in));
     po = level_options(in->storage(), output, o);  // the type rows come in, as read_image keeps it
     // pass 2's reader and pipeline; pass 1's band of 256 rows (and its reader, as big as pass 2's)
     const bool single = one_pass(in->storage(), output);

@@ -185,8 +185,7 @@ std::optional<JobResult> run_streamed(const std::string& input, const std::strin
     }
     Stopwatch total;
     auto in = RowReader::open(input, ro);
-    const int ahead = std::max(16, int((std::size_t(4) << 20) / std::max<std::size_t>(1, in->row_bytes())));
-    in = read_ahead(std::move(in), ahead);  // not in one call: `in` may be moved from before its row_bytes() is read
+    in = read_ahead(std::move(in));
     NormalPlan plan = plan_normals(in->spec(), in->storage(), o.normal);
     stamp_build_key(plan.spec, o.build_key, output);
     const auto writer = row_writer_bytes(output, plan.spec, plan.type, o.write);

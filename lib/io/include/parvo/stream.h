@@ -58,11 +58,11 @@ public:
     }
 };
 
-// `in` with its next `rows` rows read on another thread while the caller works on the last
-// ones (a reader read whole at open is returned as it is): the decode overlaps the caller's
-// passes. working_bytes() adds the two bands; a read error surfaces in the read() that needs
-// those rows.
-std::unique_ptr<RowReader> read_ahead(std::unique_ptr<RowReader> in, int rows);
+// `in` with its next `rows` rows (0: about 4 MiB of them, at least 16) read on another thread
+// while the caller works on the last ones (a reader read whole at open is returned as it is):
+// the decode overlaps the caller's passes. working_bytes() adds the two bands; a read error
+// surfaces in the read() that needs those rows.
+std::unique_ptr<RowReader> read_ahead(std::unique_ptr<RowReader> in, int rows = 0);
 
 // An image written row by row, top to bottom, atomically: nothing appears at `path` until
 // close() (temporary + rename, AtomicOutput); destroyed without close() (an exception, a
