@@ -31,6 +31,7 @@ void decode_row(const ImageSpec& spec, float* row, int width, bool premultiply) 
     const int nc = spec.channels, a = spec.alpha_channel;
     const bool srgb = spec.colorspace == ColorSpace::srgb;
     const bool premul = premultiply && a >= 0 && !spec.alpha_premultiplied && spec.colorspace != ColorSpace::raw;
+    if (!srgb && !premul) return;  // raw data, or linear premultiplied: 13 loads a pyramid, no work
     for (int x = 0; x < width; ++x) {
         float* p = row + std::size_t(x) * nc;
         for (int c = 0; c < nc; ++c) {
@@ -45,6 +46,7 @@ void encode_row(const ImageSpec& spec, float* row, int width, bool unpremultiply
     const int nc = spec.channels, a = spec.alpha_channel;
     const bool srgb = spec.colorspace == ColorSpace::srgb;
     const bool premul = unpremultiply && a >= 0 && !spec.alpha_premultiplied && spec.colorspace != ColorSpace::raw;
+    if (!srgb && !premul) return;
     for (int x = 0; x < width; ++x) {
         float* p = row + std::size_t(x) * nc;
         const float inv = premul && p[a] > 0.f ? 1.f / p[a] : 1.f;

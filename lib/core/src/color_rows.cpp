@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace parvo {
@@ -29,10 +30,14 @@ void load_linear_row_impl(const Image& src, int y, T* out) {
         }
         return;
     }
+    if constexpr (std::is_same_v<T, float>) {  // decoded in place: no row copy (direct filters load rows once per level)
+        src.get_row(y, out);
+        decode_row(s, out, src.width());
+        return;
+    }
     std::vector<float> tmp(n);
     src.get_row(y, tmp.data());
-    if (s.colorspace != ColorSpace::linear || (s.alpha_channel >= 0 && !s.alpha_premultiplied))
-        decode_row(s, tmp.data(), src.width());
+    decode_row(s, tmp.data(), src.width());
     std::copy(tmp.begin(), tmp.end(), out);
 }
 }  // namespace

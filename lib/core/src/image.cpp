@@ -48,7 +48,7 @@ void* allocate_pixels(std::size_t bytes) {
     const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     void* p = std::aligned_alloc(kHugePage, rounded);
     if (!p) throw std::bad_alloc();
-    madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without THP it is plain memory
+    madvise(p, rounded, MADV_NOHUGEPAGE);  // advice only (see allocate_pixels in image.h)
     return p;
 }
 

@@ -32,7 +32,7 @@ SatBuffer::SatBuffer(std::size_t bytes) : n_(bytes) {
     const std::size_t rounded = (bytes + align - 1) / align * align;
     p_ = static_cast<unsigned char*>(std::aligned_alloc(align, std::max<std::size_t>(rounded, align)));
     if (!p_) throw std::bad_alloc();
-    if (align == huge) ::madvise(p_, rounded, MADV_HUGEPAGE);
+    if (align == huge) ::madvise(p_, rounded, MADV_NOHUGEPAGE);  // as detail::allocate_pixels
 }
 SatBuffer::~SatBuffer() { std::free(p_); }
 SatBuffer& SatBuffer::operator=(SatBuffer&& o) noexcept {

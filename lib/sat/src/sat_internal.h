@@ -19,7 +19,7 @@ namespace parvo::detail {
 using u128 = unsigned __int128;
 using i128 = __int128;
 
-// Uninitialised, 2 MiB-aligned storage (transparent huge pages where allowed): the builder
+// Uninitialised, 2 MiB-aligned storage (no huge pages: see detail::allocate_pixels): the builder
 // writes every entry, so zero-filling first would only double the memory traffic.
 class SatBuffer {
 public:

@@ -65,8 +65,9 @@ struct ImageSpec {
 struct Uninitialized {};
 
 namespace detail {
-// Blocks of 4 MiB and more come 2 MiB-aligned with transparent huge pages requested: a 4096²
-// level then costs a few dozen page faults instead of tens of thousands.
+// Blocks of 4 MiB and more come 2 MiB-aligned and without transparent huge pages: on a VM that
+// hands freed memory back to its host, a new 2 MiB page is cleared at ~0.4 GB/s against ~1.5 GB/s
+// for 4 KiB pages (measured here); mksat 4096² RGBA went 3.39 -> 2.82 s, mkmip lanczos 2.85 -> 2.54.
 void* allocate_pixels(std::size_t bytes);
 void free_pixels(void* p, std::size_t bytes);
 }  // namespace detail
