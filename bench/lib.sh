@@ -18,12 +18,17 @@ peak_mib() {
   /usr/bin/time -f '%M' "$@" 2>&1 >/dev/null | tail -n 1 | awk '{printf "%.1f", $1/1024}'
 }
 
-# bench_pair CASE PEER OURS_CMD PEER_CMD: alternate ours/peer BENCH_RUNS times, medians + peaks.
+# bench_pair CASE PEER OURS_CMD PEER_CMD: ours and peer BENCH_RUNS times each, alternating (and who goes first), medians + peaks.
 bench_pair() {
   local name=$1 peer=$2 ours=$3 theirs=$4 i to=() tp=()
-  for ((i = 0; i < BENCH_RUNS; i++)); do
-    to+=("$(wall bash -c "$ours")")
-    tp+=("$(wall bash -c "$theirs")")
+  for ((i = 0; i < BENCH_RUNS; i++)); do  # who goes first alternates too: no order bias
+    if ((i % 2)); then
+      tp+=("$(wall bash -c "$theirs")")
+      to+=("$(wall bash -c "$ours")")
+    else
+      to+=("$(wall bash -c "$ours")")
+      tp+=("$(wall bash -c "$theirs")")
+    fi
   done
   local mo mp po pp
   mo=$(printf '%s\n' "${to[@]}" | median)

@@ -8,10 +8,12 @@
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -106,22 +108,25 @@ std::string join(const std::vector<double>& v) {
     return s;
 }
 
-// The first n channels of img, new ones 0; the alpha kept where it still is one.
+// The first n channels of img, new ones 0; the alpha kept where it still is one. The samples
+// are copied as stored, rows in parallel: a 4096² RGBA half source lost its alpha in 0.2 s serial.
 Image first_channels(const Image& img, int n) {
     ImageSpec spec = img.spec();
     spec.channels = n;
     spec.channel_names = default_channel_names(n);
     for (int c = 0; c < std::min(n, img.channels()); ++c) spec.channel_names[c] = img.spec().channel_names[c];
     if (spec.alpha_channel >= n) spec.alpha_channel = -1;
-    Image out(spec, img.storage());
-    const int nc = img.channels(), w = img.width();
-    std::vector<float> in(std::size_t(w) * nc), row(std::size_t(w) * n, 0.0f);
-    for (int y = 0; y < img.height(); ++y) {
-        img.get_row(y, in.data());
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < std::min(n, nc); ++c) row[std::size_t(x) * n + c] = in[std::size_t(x) * nc + c];
-        out.set_row(y, row.data());
-    }
+    Image out(spec, img.storage(), Uninitialized{});
+    const std::size_t es = type_size(img.storage()), in_px = es * img.channels(), out_px = es * n;
+    const std::size_t kept = es * std::min(n, img.channels());
+    tbb::parallel_for(0, img.height(), [&](int y) {
+        const unsigned char* in = img.row<unsigned char>(y);
+        unsigned char* o = out.row<unsigned char>(y);
+        for (int x = 0; x < img.width(); ++x, in += in_px, o += out_px) {
+            std::memcpy(o, in, kept);
+            std::memset(o + kept, 0, out_px - kept);
+        }
+    });
     return out;
 }
 
