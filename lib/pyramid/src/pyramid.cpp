@@ -270,14 +270,23 @@ struct Builder {
             };
             detail::resample(job);
         }
-        if (encoded) *encoded = opt.sharpen > 0 ? encode(sharpened(out)) : encode(out);
+        if (encoded && opt.sharpen > 0 && !cascades(opt)) {  // no level is made from this one: in place
+            sharpen(out);
+            *encoded = encode(out);
+        } else if (encoded) {
+            *encoded = opt.sharpen > 0 ? encode(sharpened(out)) : encode(out);
+        }
         return out;
     }
 
     // The level as stored: out sharpened (a copy: the cascade goes on from the unsharpened level).
     Working sharpened(const Working& out) const {
-        Stopwatch sw;
         Working s = out;
+        sharpen(s);
+        return s;
+    }
+    void sharpen(Working& s) const {
+        Stopwatch sw;
         if (wide) {  // values near float's range: the differences in double, as the filter's sums
             std::vector<double> d(s.px.begin(), s.px.end());
             sharpen_level(d.data(), s.w, s.h, src.spec(), opt);
@@ -286,7 +295,6 @@ struct Builder {
             sharpen_level(s.px.data(), s.w, s.h, src.spec(), opt);
         }
         sharpen_seconds += sw.seconds();
-        return s;
     }
     mutable double sharpen_seconds = 0;
 

@@ -32,7 +32,9 @@ void sharpen(T* px, int w, int h, const ImageSpec& spec, const PyramidOptions& o
     const WrapMode ms = mask_mode(opt.wrap.s), mt = mask_mode(opt.wrap.t);
     std::vector<int> left(static_cast<std::size_t>(w)), right(static_cast<std::size_t>(w));
     for (int x = 0; x < w; ++x) left[x] = wrap_index(x - 1, w, ms), right[x] = wrap_index(x + 1, w, ms);
-    std::vector<T> across(n * std::size_t(h));  // the horizontal pass of G
+    // The horizontal pass of G, unfilled: every entry is written below, and a zero fill was a serial
+    // pass (with its page faults) over a level-sized buffer.
+    std::vector<T, NoFill<T>> across(n * std::size_t(h));
     tbb::parallel_for(0, h, [&](int y) {
         T* row = px + std::size_t(y) * n;
         if (hc) range_row(spec, row, w, false);
