@@ -163,6 +163,13 @@ template <class F> void set_row_impl(unsigned char* dst, DataType t, std::size_t
         }
         case DataType::half: {
             auto* p = reinterpret_cast<uint16_t*>(dst);
+            if constexpr (std::is_same_v<F, float>) {  // F16C/NEON: the same bits as Imath (simd.h)
+                static const bool fast = detail::simd::available();
+                if (fast) {
+                    detail::simd::float_to_half(in, p, n);
+                    break;
+                }
+            }
             for (std::size_t i = 0; i < n; ++i) p[i] = Imath::half(float(in[i])).bits();
             break;
         }
@@ -213,6 +220,10 @@ Image Image::converted(DataType storage) const {
         // Exactly what get_row(float*) gives, so a converted level and one read row by row hold
         // the same texels (a summed-area table file then matches the texture's own).
         tbb::parallel_for(0, height(), [&](int y) { get_row(y, out.row<float>(y)); });
+        return out;
+    }
+    if (storage_ == DataType::float32 && storage != DataType::uint32) {  // exact in float: no double row
+        tbb::parallel_for(0, height(), [&](int y) { out.set_row(y, row<float>(y)); });
         return out;
     }
     tbb::parallel_for(0, height(), [&](int y) {
