@@ -222,7 +222,7 @@ Image Image::converted(DataType storage) const {
         tbb::parallel_for(0, height(), [&](int y) { get_row(y, out.row<float>(y)); });
         return out;
     }
-    if (storage_ == DataType::float32 && storage != DataType::uint32) {  // exact in float: no double row
+    if (storage_ == DataType::float32 && storage == DataType::half) {  // as float_to_half: no double row
         tbb::parallel_for(0, height(), [&](int y) { out.set_row(y, row<float>(y)); });
         return out;
     }

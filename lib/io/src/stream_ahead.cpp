@@ -4,13 +4,11 @@
 // in-memory one, whose reader runs alone first.
 #include <parvo/stream.h>
 
-#include <fmt/format.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
 #include <memory>
 #include <cstring>
-#include <stdexcept>
 #include <vector>
 
 namespace parvo {
@@ -38,9 +36,7 @@ public:
     }
 
     void read(int n, void* dst) override {
-        if (n < 0 || n > spec().height - next_)
-            throw std::logic_error(fmt::format("RowReader::read({}) with {} of {} rows left", n, spec().height - next_,
-                                               spec().height));
+        check_read(n);
         auto* out = static_cast<unsigned char*>(dst);
         const std::size_t rb = in_->row_bytes();
         while (n > 0) {

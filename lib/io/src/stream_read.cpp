@@ -14,12 +14,12 @@
 
 namespace parvo {
 
-namespace {
-
-void check_count(int n, int next, int height) {
-    if (n < 0 || n > height - next)
-        throw std::logic_error(fmt::format("RowReader::read({}) with {} of {} rows left", n, height - next, next));
+void RowReader::check_read(int n) const {
+    const int height = spec().height, left = height - next_row();
+    if (n < 0 || n > left) throw std::logic_error(fmt::format("RowReader::read({}) with {} of {} rows left", n, left, height));
 }
+
+namespace {
 
 // Bands decoded one after another into `band_`, copied out (converted to float32 when asked:
 // Image::converted's rows, so the bits are read_image's).
@@ -40,7 +40,7 @@ public:
     }
 
     void read(int n, void* dst) override {
-        check_count(n, next_, spec().height);
+        check_read(n);
         auto* out = static_cast<unsigned char*>(dst);
         const std::size_t rb = row_bytes();
         while (n > 0) {
@@ -83,7 +83,7 @@ public:
     bool streamed() const override { return false; }
     std::size_t working_bytes() const override { return img_.bytes(); }
     void read(int n, void* dst) override {
-        check_count(n, next_, img_.height());
+        check_read(n);
         std::memcpy(dst, img_.row<unsigned char>(next_), img_.row_bytes() * std::size_t(n));
         next_ += n;
     }

@@ -56,6 +56,9 @@ public:
     std::size_t row_bytes() const {
         return std::size_t(spec().width) * std::size_t(spec().channels) * type_size(storage());
     }
+
+protected:
+    void check_read(int n) const;  // read(n)'s contract: n of the rows left, else std::logic_error
 };
 
 // `in` with its next `rows` rows (0: about 4 MiB of them, at least 16) read on another thread
