@@ -113,6 +113,14 @@ public:
                 [this](int i) { submit(i); }, [this] { drain(); });
     }
 
+    // A whole image, zipped: bands deflated straight from its rows (no copy into slots) on
+    // run_bands' pipeline, with no barrier per round of slots as push() and drain() have.
+    void write_whole(const Image& img) {
+        if (p_.k.codec.compression != COMPRESSION_ADOBE_DEFLATE) return write(img.height(), img.raw());
+        run_bands((h_ + lines_ - 1) / lines_, slots_, [&](int i, Band& b) { encode(img, i * lines_, band_rows_of(i), b); },
+                  [&](int i, Band& b) { put_zipped(i, b); });
+    }
+
     void finish() override {
         drain();
         f_.run("cannot write a level's directory", [&] { return TIFFWriteDirectory(f_.tif); });
@@ -130,7 +138,12 @@ private:
 
     void submit(int i) {
         if (p_.k.codec.compression == COMPRESSION_ADOBE_DEFLATE) {
-            tg_->run([this, i] { encode(i, slot(i)); });
+            tg_->run([this, i] {
+                Band& b = slot(i);
+                b.data.clear();
+                b.ends.clear();
+                encode(slot_image(i), 0, band_rows_of(i), b);
+            });
         } else {
             put_plain(i);
             ++c_.written;
@@ -140,17 +153,14 @@ private:
         tg_->wait();
         for (; c_.written < c_.submitted; ++c_.written) put_zipped(c_.written, slot(c_.written));
     }
-    // Band i's strips predicted and deflated into b (any thread).
-    void encode(int i, Band& b) {
-        b.data.clear();
-        b.ends.clear();
+    // The strips of rows y0 .. y0 + n - 1 of img predicted and deflated, appended to b (any thread).
+    void encode(const Image& img, int y0, int n, Band& b) {
         Scratch& s = scratch_.local();
         Deflater& d = deflaters_.local();
-        const Image& img = slot_image(i);
-        for (int y = 0; y < band_rows_of(i); y += kStripRows) {
-            const int th = std::min(kStripRows, band_rows_of(i) - y);
+        for (int y = 0; y < n; y += kStripRows) {
+            const int th = std::min(kStripRows, n - y);
             std::size_t stride = 0;
-            const unsigned char* rows = band_rows(p_.k, img, y, th, s.band, stride);
+            const unsigned char* rows = band_rows(p_.k, img, y0 + y, th, s.band, stride);
             s.strip.assign(rows, rows + stride * th);
             predict_rows(p_.k, s.strip.data(), img.width(), th, s.tmp);
             d.zlib_append(s.strip.data(), s.strip.size(), b.data);
@@ -217,7 +227,7 @@ bool write_tiff(const std::string& file, const std::string& shown, const Image& 
         return true;
     }
     StripSink sink(file, shown, img.spec(), StripPlan(img.spec(), img.storage(), *o));
-    sink.write(img.height(), img.raw());
+    sink.write_whole(img);
     sink.finish();
     return true;
 }

@@ -202,11 +202,22 @@ template <class T> void horizontal_diff(unsigned char* row, std::size_t n, int n
     for (std::size_t i = n; i-- > std::size_t(nc);) s[i] = T(s[i] - s[i - nc]);
 }
 
-void float_diff(unsigned char* row, std::size_t n, int nc, std::size_t es, unsigned char* tmp) {
-    std::memcpy(tmp, row, n * es);
+// TIFF's floating-point predictor (Adobe TN3): bytes split into planes, most significant
+// first, then each byte less the one nc before it. The planes go to `tmp` and the difference
+// back into `row` in one forward pass, es a constant: loops the compiler vectorizes.
+template <std::size_t ES>
+void float_diff(unsigned char* row, std::size_t n, int nc, unsigned char* tmp) {
     for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t b = 0; b < es; ++b) row[(es - b - 1) * n + i] = tmp[es * i + b];
-    for (std::size_t i = n * es; i-- > std::size_t(nc);) row[i] = (unsigned char)(row[i] - row[i - nc]);
+        for (std::size_t b = 0; b < ES; ++b) tmp[(ES - b - 1) * n + i] = row[ES * i + b];
+    const std::size_t k = std::size_t(nc);
+    std::memcpy(row, tmp, k);
+    for (std::size_t i = k; i < n * ES; ++i) row[i] = (unsigned char)(tmp[i] - tmp[i - k]);
+}
+
+void float_diff(unsigned char* row, std::size_t n, int nc, std::size_t es, unsigned char* tmp) {
+    if (es == 2) float_diff<2>(row, n, nc, tmp);
+    else if (es == 4) float_diff<4>(row, n, nc, tmp);
+    else float_diff<8>(row, n, nc, tmp);
 }
 
 // Channel `plane` of `w` interleaved pixels (nc samples of es bytes each) into dst, packed.

@@ -450,7 +450,7 @@ NormalResult height_to_normal(const Image& height, const NormalOptions& o) {
     res.wrap = plan.wrap;
     res.strength = plan.strength;
     res.warnings = std::move(plan.warnings);
-    res.image = Image(plan.spec, plan.type);
+    res.image = Image(plan.spec, plan.type, Uninitialized{});  // normal_rows writes every texel, in parallel
     res.image.spec().alpha_channel = -1;
     height_to_normal(h, w, hgt, o, res.wrap, res.image);
     return res;

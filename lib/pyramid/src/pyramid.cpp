@@ -9,6 +9,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <fmt/format.h>
@@ -77,17 +78,22 @@ Scan scan(const Image& img) {
                 }
                 return s;
             }
-            std::vector<float> row(std::size_t(img.width()) * nc);
+            const std::size_t n = std::size_t(img.width()) * nc;
+            std::vector<float> buf(img.storage() == DataType::float32 ? 0 : n);
             for (int y = r.begin(); y < r.end(); ++y) {
-                img.get_row(y, row.data());
-                for (std::size_t i = 0; i < row.size(); ++i) {
-                    const float v = row[i];
-                    if (std::isfinite(v)) {
-                        s.max_abs = std::max(s.max_abs, double(std::abs(v)));
-                    } else if (s.nf.count++ == 0 || y < s.nf.y) {
-                        s.nf.x = int(i / nc), s.nf.y = y, s.nf.c = int(i % nc);
-                    }
+                const float* v = buf.empty() ? img.row<float>(y) : (img.get_row(y, buf.data()), buf.data());
+                uint32_t top = 0;  // as for half: finite magnitudes order like their bits
+                bool bad = false;
+                for (std::size_t i = 0; i < n; ++i) {
+                    const uint32_t m = std::bit_cast<uint32_t>(v[i]) & 0x7fffffffu;
+                    bad |= m >= 0x7f800000u;
+                    top = std::max(top, m < 0x7f800000u ? m : 0u);
                 }
+                s.max_abs = std::max(s.max_abs, double(std::bit_cast<float>(top)));
+                if (bad)
+                    for (std::size_t i = 0; i < n; ++i)
+                        if (!std::isfinite(v[i]) && (s.nf.count++ == 0 || y < s.nf.y))
+                            s.nf.x = int(i / nc), s.nf.y = y, s.nf.c = int(i % nc);
             }
             return s;
         },
