@@ -4,6 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
 
 using namespace parvo;
 
@@ -34,4 +37,31 @@ TEST_CASE("premultiply and encode invert each other, alpha untouched", "[color]"
     float h[4] = {0.5f, 0.5f, 0.5f, 0.0f};
     decode_row(s, h, 1);
     CHECK(h[0] == 0.5f);  // raw data: no premultiply by a zero "alpha"
+}
+
+// The count of thresholds (c + 0.5) / 255 on the curve, as floats, at or below v: the exact code.
+static int brute_srgb8(float v) {
+    int k = 0;
+    for (int c = 0; c < 255; ++c) k += v >= float(srgb_to_linear((c + 0.5) / 255.0));
+    return k;
+}
+
+TEST_CASE("8-bit sRGB encoding picks the exact code, at every threshold and across the range", "[color]") {
+    std::vector<float> v = {0.f, -0.f, -1.f, 1.f, 2.f, INFINITY, -INFINITY, NAN, 1e-30f, 1e30f};
+    for (int c = 0; c < 255; ++c) {  // the floats around each threshold
+        float t = float(srgb_to_linear((c + 0.5) / 255.0));
+        for (int i = 0; i < 8; ++i) t = std::nextafter(t, 0.f);
+        for (int i = 0; i < 16; ++i, t = std::nextafter(t, 2.f)) v.push_back(t);
+    }
+    for (uint32_t b = 0x37000000u; b < 0x3f810000u; b += 4099u) {  // 7.6e-6 .. 1.008, every 4099th float
+        float f;
+        std::memcpy(&f, &b, 4);
+        v.push_back(f);
+    }
+    Image img(int(v.size()), 1, 1, DataType::uint8);
+    img.spec().colorspace = ColorSpace::srgb;
+    store_encoded_row(img, 0, v.data());
+    int wrong = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) wrong += img.row<uint8_t>(0)[i] != (v[i] != v[i] ? 0 : brute_srgb8(v[i]));
+    CHECK(wrong == 0);
 }

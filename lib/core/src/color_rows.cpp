@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -52,14 +53,35 @@ void load_linear_row(const Image& src, int y, double* out) {
 }
 
 namespace {
-// Thresholds for exact linear -> 8-bit sRGB: code c when T[c-1] <= v < T[c].
-const std::array<float, 255>& srgb8_thresholds() {
-    static const auto t = [] {
-        std::array<float, 255> a{};
-        for (int c = 0; c < 255; ++c) a[c] = float(srgb_to_linear((c + 0.5) / 255.0));
-        return a;
-    }();
-    return t;
+// Exact linear -> 8-bit sRGB: code c when T[c-1] <= v < T[c], i.e. the count of thresholds
+// T[c] = srgb_to_linear((c + 0.5) / 255) <= v. A table on v's exponent and top 7 mantissa bits
+// gives the count at its bucket's lowest value; within a bucket the code moves by at most one
+// (the curve is steepest at 0.0031: 3300 codes per unit, buckets there 3e-5 wide), so one or two
+// compares finish it. An 8-step binary search was 14% of an 8192² sRGB mkmip's CPU time.
+struct Srgb8Encoder {
+    std::array<float, 255> th{};
+    std::vector<uint8_t> start;
+    uint32_t first = 0;  // bucket of th[0]
+    Srgb8Encoder() {
+        for (int c = 0; c < 255; ++c) th[c] = float(srgb_to_linear((c + 0.5) / 255.0));
+        first = std::bit_cast<uint32_t>(th[0]) >> 16;
+        const uint32_t last = std::bit_cast<uint32_t>(th[254]) >> 16;
+        for (uint32_t b = first; b <= last; ++b) {
+            const float lo = std::bit_cast<float>(b << 16);
+            start.push_back(uint8_t(std::upper_bound(th.begin(), th.end(), lo) - th.begin()));
+        }
+    }
+    uint8_t operator()(float v) const {
+        if (!(v >= th[0])) return 0;  // NaN and negatives too
+        if (v >= th[254]) return 255;
+        int k = start[(std::bit_cast<uint32_t>(v) >> 16) - first];
+        while (v >= th[std::size_t(k)]) ++k;  // stops by th[254] > v
+        return uint8_t(k);
+    }
+};
+const Srgb8Encoder& srgb8_encoder() {
+    static const Srgb8Encoder e;
+    return e;
 }
 }  // namespace
 
@@ -67,8 +89,12 @@ void store_encoded_row(Image& dst, int y, const float* row, float alpha_scale) {
     const ImageSpec& s = dst.spec();
     const int nc = s.channels, a = s.alpha_channel, w = dst.width();
     const std::size_t n = std::size_t(w) * nc;
-    std::vector<float> tmp(row, row + n);
     const bool unpremul = a >= 0 && !s.alpha_premultiplied && s.colorspace != ColorSpace::raw;
+    std::vector<float> tmp;  // a copy only where the row is changed before encoding
+    if (unpremul || alpha_scale != 1.f || s.colorspace != ColorSpace::srgb || dst.storage() != DataType::uint8) {
+        tmp.assign(row, row + n);
+        row = tmp.data();
+    }
     if (unpremul || alpha_scale != 1.f) {
         for (int x = 0; x < w; ++x) {
             float* p = tmp.data() + std::size_t(x) * nc;
@@ -83,19 +109,12 @@ void store_encoded_row(Image& dst, int y, const float* row, float alpha_scale) {
         }
     }
     if (s.colorspace == ColorSpace::srgb && dst.storage() == DataType::uint8) {
-        const float* th = srgb8_thresholds().data();
+        const Srgb8Encoder& code = srgb8_encoder();
         uint8_t* o = dst.row<uint8_t>(y);
         for (std::size_t i = 0; i < n; i += nc)
             for (int c = 0; c < nc; ++c) {
-                const float v = tmp[i + c];
-                if (c == a) {
-                    o[i + c] = uint8_t(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f);
-                    continue;
-                }
-                // Branchless binary search: the count of thresholds <= v (NaN compares false: 0).
-                int k = 0;
-                for (int step = 128; step > 0; step >>= 1) k += v >= th[k + step - 1] ? step : 0;
-                o[i + c] = uint8_t(k);
+                const float v = row[i + c];
+                o[i + c] = c == a ? uint8_t(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f) : code(v);
             }
         return;
     }

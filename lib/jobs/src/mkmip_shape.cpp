@@ -123,16 +123,23 @@ Image first_channels(const Image& img, int n) {
     for (int c = 0; c < std::min(n, img.channels()); ++c) spec.channel_names[c] = img.spec().channel_names[c];
     if (spec.alpha_channel >= n) spec.alpha_channel = -1;
     Image out(spec, img.storage(), Uninitialized{});
-    const std::size_t es = type_size(img.storage()), in_px = es * img.channels(), out_px = es * n;
-    const std::size_t kept = es * std::min(n, img.channels());
-    tbb::parallel_for(0, img.height(), [&](int y) {
-        const unsigned char* in = img.row<unsigned char>(y);
-        unsigned char* o = out.row<unsigned char>(y);
-        for (int x = 0; x < img.width(); ++x, in += in_px, o += out_px) {
-            std::memcpy(o, in, kept);
-            std::memset(o + kept, 0, out_px - kept);
-        }
-    });
+    const int inc = img.channels(), kept = std::min(n, inc);
+    auto copy = [&]<class T>(T) {  // samples as same-sized words: no memcpy call per pixel
+        tbb::parallel_for(0, img.height(), [&](int y) {
+            const T* in = img.row<T>(y);
+            T* o = out.row<T>(y);
+            for (int x = 0; x < img.width(); ++x, in += inc, o += n) {
+                for (int c = 0; c < kept; ++c) o[c] = in[c];
+                for (int c = kept; c < n; ++c) o[c] = T(0);
+            }
+        });
+    };
+    switch (type_size(img.storage())) {
+        case 1: copy(uint8_t()); break;
+        case 2: copy(uint16_t()); break;
+        case 4: copy(uint32_t()); break;
+        default: copy(uint64_t());
+    }
     return out;
 }
 

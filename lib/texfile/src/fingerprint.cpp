@@ -41,24 +41,16 @@ private:
 
 // Row y as OIIO's float conversion gives it: integers times 1/max in float (not a division,
 // whose last bit differs for half of the 8-bit values), half and float exactly.
+template <class T> void scaled(const T* in, std::size_t n, float k, float* out) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = float(in[i]) * k;
+}
+
 void float_row(const Image& img, int y, float* out) {
     const std::size_t n = std::size_t(img.width()) * img.channels();
     switch (img.storage()) {
-        case DataType::uint8: {
-            const float k = 1.0f / 255.0f;
-            for (std::size_t i = 0; i < n; ++i) out[i] = float(img.row<uint8_t>(y)[i]) * k;
-            return;
-        }
-        case DataType::uint16: {
-            const float k = 1.0f / 65535.0f;
-            for (std::size_t i = 0; i < n; ++i) out[i] = float(img.row<uint16_t>(y)[i]) * k;
-            return;
-        }
-        case DataType::uint32: {
-            const float k = float(1.0 / 4294967295.0);
-            for (std::size_t i = 0; i < n; ++i) out[i] = float(img.row<uint32_t>(y)[i]) * k;
-            return;
-        }
+        case DataType::uint8: return scaled(img.row<uint8_t>(y), n, 1.0f / 255.0f, out);
+        case DataType::uint16: return scaled(img.row<uint16_t>(y), n, 1.0f / 65535.0f, out);
+        case DataType::uint32: return scaled(img.row<uint32_t>(y), n, float(1.0 / 4294967295.0), out);
         default: img.get_row(y, out);
     }
 }
