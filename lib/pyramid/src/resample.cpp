@@ -123,11 +123,25 @@ void rows_needed(const Weights& wy, int y0, int y1, std::vector<int>& need) {
 // The two passes are kept out of line ([[gnu::noinline]]): a split whose passes the compiler
 // inlined back into one function made mkmip on a 4096² image 28% slower.
 
+// Needed input rows need[r0 .. r1) loaded into `in` and filtered into their slots.
+template <class T, int NC>
+void filter_rows(const ResampleJob<T>& job, const Weights& wx, const simd::HorizontalTaps* fast, Scratch<T>& sc,
+                 std::vector<T>& in, std::size_t r0, std::size_t r1) {
+    const std::size_t out_row = std::size_t(job.mw) * job.nc;
+    const bool clamp = job.clamp_to_range;
+    for (std::size_t r = r0; r < r1; ++r) {
+        job.load(sc.need[r], in.data());
+        filter_row<T, NC>(in.data(), job.nc, wx, fast, job.nw, job.mw, sc.rows.data() + r * out_row,
+                          clamp ? sc.lo.data() + r * out_row : nullptr, clamp ? sc.hi.data() + r * out_row : nullptr);
+    }
+}
+
 // Horizontal pass: needed input row need[r] filtered into slot r of sc.rows (with its
-// footprint's range in lo/hi when clamping); slot need.size() is the black row.
+// footprint's range in lo/hi when clamping); slot need.size() is the black row. `parallel`:
+// the rows on the pool (one block of output rows for the whole level).
 template <class T, int NC>
 [[gnu::noinline]] void horizontal_pass(const ResampleJob<T>& job, const Weights& wx, const simd::HorizontalTaps* fast,
-                                       Scratch<T>& sc) {
+                                       Scratch<T>& sc, bool parallel) {
     const int nc = job.nc, mw = job.mw;
     const std::size_t out_row = std::size_t(mw) * nc;
     const bool clamp = job.clamp_to_range;
@@ -146,11 +160,11 @@ template <class T, int NC>
         std::fill(lo.end() - std::ptrdiff_t(out_row), lo.end(), T(0));
         std::fill(hi.end() - std::ptrdiff_t(out_row), hi.end(), T(0));
     }
-    for (std::size_t r = 0; r < need.size(); ++r) {
-        job.load(need[r], in.data());
-        filter_row<T, NC>(in.data(), nc, wx, fast, job.nw, mw, rows.data() + r * out_row,
-                          clamp ? lo.data() + r * out_row : nullptr, clamp ? hi.data() + r * out_row : nullptr);
-    }
+    if (!parallel) return filter_rows<T, NC>(job, wx, fast, sc, in, 0, need.size());
+    tbb::enumerable_thread_specific<std::vector<T>> ins(in);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, need.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        filter_rows<T, NC>(job, wx, fast, sc, ins.local(), r.begin(), r.end());
+    });
 }
 
 // Output row y of the vertical pass from its filtered input rows (slot(iy) gives the row, and
@@ -186,10 +200,11 @@ inline void combine_row(const Weights& wy, int y, std::size_t out_row, bool clam
 // Vertical pass: output rows y0 .. y1 - 1 combined from the filtered rows (clamped to their
 // footprint's range when asked) and stored.
 template <class T>
-[[gnu::noinline]] void vertical_pass(const ResampleJob<T>& job, const Weights& wy, int y0, int y1, Scratch<T>& sc) {
+[[gnu::noinline]] void vertical_pass(const ResampleJob<T>& job, const Weights& wy, int y0, int y1, const Scratch<T>& from,
+                                     Scratch<T>& sc) {
     const std::size_t out_row = std::size_t(job.mw) * job.nc;
     const bool clamp = job.clamp_to_range;
-    const std::vector<int>& need = sc.need;
+    const std::vector<int>& need = from.need;
     sc.out.resize(out_row);
     sc.res.resize(out_row);
     sc.olo.resize(clamp ? out_row : 0);
@@ -197,9 +212,9 @@ template <class T>
     auto slot = [&](int iy, const T*& src, const T*& l, const T*& h) {
         const std::size_t s =
             iy < 0 ? need.size() : std::size_t(std::lower_bound(need.begin(), need.end(), iy) - need.begin());
-        src = sc.rows.data() + s * out_row;
-        l = clamp ? sc.lo.data() + s * out_row : nullptr;
-        h = clamp ? sc.hi.data() + s * out_row : nullptr;
+        src = from.rows.data() + s * out_row;
+        l = clamp ? from.lo.data() + s * out_row : nullptr;
+        h = clamp ? from.hi.data() + s * out_row : nullptr;
     };
     for (int y = y0; y < y1; ++y) {
         combine_row<T>(wy, y, out_row, clamp, slot, sc.out.data(), sc.res.data(), sc.olo.data(), sc.ohi.data());
@@ -216,13 +231,25 @@ void run(const ResampleJob<T>& job) {
     const std::size_t out_row = std::size_t(job.mw) * job.nc;
     // Blocks of output rows sized so one block's input rows are a few MiB.
     const int block = std::max(1, std::min(64, int((8u << 20) / (sizeof(T) * (out_row + 1) * std::max(1, wy.taps)))));
-    tbb::enumerable_thread_specific<Scratch<T>> scratch;
-    tbb::parallel_for(0, (job.mh + block - 1) / block, [&](int b) {
+    tbb::enumerable_thread_specific<Scratch<T>> scratch, work;
+    const int blocks = (job.mh + block - 1) / block;
+    // Small levels: all input rows filtered once, in parallel, then the output rows. In blocks a
+    // small level was one task (64 rows or fewer: one core), or its blocks' footprints overlapped
+    // (Lanczos-3 at 128²: each input row filtered 1.5 times). The filtered rows must fit 32 MiB.
+    const std::size_t whole = (std::size_t(job.nh) + 1) * out_row * sizeof(T) * (job.clamp_to_range ? 3 : 1);
+    if (blocks == 1 || whole <= (std::size_t(32) << 20)) {
+        Scratch<T>& sc = scratch.local();
+        rows_needed(wy, 0, job.mh, sc.need);
+        horizontal_pass<T, NC>(job, wx, fast ? &*fast : nullptr, sc, true);
+        tbb::parallel_for(0, job.mh, [&](int y) { vertical_pass<T>(job, wy, y, y + 1, sc, work.local()); });
+        return;
+    }
+    tbb::parallel_for(0, blocks, [&](int b) {
         Scratch<T>& sc = scratch.local();
         const int y0 = b * block, y1 = std::min(job.mh, y0 + block);
         rows_needed(wy, y0, y1, sc.need);
-        horizontal_pass<T, NC>(job, wx, fast ? &*fast : nullptr, sc);
-        vertical_pass<T>(job, wy, y0, y1, sc);
+        horizontal_pass<T, NC>(job, wx, fast ? &*fast : nullptr, sc, false);
+        vertical_pass<T>(job, wy, y0, y1, sc, sc);
     });
 }
 
