@@ -65,18 +65,6 @@ void float_to_half(const float* in, std::uint16_t* out, std::size_t n) {
                                 : std::uint16_t(_mm_extract_epi16(_mm_cvtps_ph(_mm_set_ss(in[i]), round), 0));
 }
 
-void table_lookup(const std::uint16_t* in, const float* table, const std::uint32_t offset[8], float* out,
-                  std::size_t n) {
-    const __m256i off = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(offset));
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-        const __m256i idx = _mm256_add_epi32(
-            _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i))), off);
-        _mm256_storeu_ps(out + i, _mm256_i32gather_ps(table, idx, 4));
-    }
-    for (; i < n; ++i) out[i] = table[in[i] + offset[i % 8]];
-}
-
 }  // namespace parvo::detail::simd
 
 #if defined(__clang__)

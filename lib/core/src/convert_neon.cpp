@@ -49,9 +49,4 @@ void float_to_half(const float* in, std::uint16_t* out, std::size_t n) {
     for (; i < n; ++i) out[i] = imath_float_to_half(in[i]);
 }
 
-void table_lookup(const std::uint16_t* in, const float* table, const std::uint32_t offset[8], float* out,
-                  std::size_t n) {  // NEON has no gather
-    for (std::size_t i = 0; i < n; ++i) out[i] = table[in[i] + offset[i % 8]];
-}
-
 }  // namespace parvo::detail::simd

@@ -2,7 +2,6 @@
 
 #include <Imath/half.h>
 #include <parvo/stopwatch.h>
-#include <parvo/detail/simd.h>
 
 #include "resample_internal.h"
 
@@ -10,7 +9,6 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <cmath>
 #include <numbers>
@@ -199,18 +197,12 @@ struct Builder {
             return;
         Image all(65536, 1, 1, DataType::half);
         for (int i = 0; i < 65536; ++i) all.row<uint16_t>(0)[i] = uint16_t(i);
-        compress_lut.resize(2 * 65536);
-        float* widen = compress_lut.data() + 65536;
-        all.get_row(0, widen);  // the source's own conversion
-        for (int i = 0; i < 65536; ++i) compress_lut[std::size_t(i)] = float(range_compress(double(widen[i])));
-        const int nc = src.channels(), a = s.alpha_channel;
-        gather = detail::simd::available() && (a < 0 || 8 % nc == 0);
-        for (int i = 0; i < 8; ++i) lane_table[std::size_t(i)] = i % nc == a ? 65536u : 0u;
+        widen_lut.resize(65536);
+        all.get_row(0, widen_lut.data());  // the source's own conversion
+        compress_lut.resize(65536);
+        for (int i = 0; i < 65536; ++i) compress_lut[std::size_t(i)] = float(range_compress(double(widen_lut[std::size_t(i)])));
     }
-    // compress_lut's second half is the alpha channel's table: each half value widened. With AVX2
-    // the lookups gather 8 at a time (13 direct levels load level 0 13 times).
-    bool gather = false;
-    std::array<uint32_t, 8> lane_table{};
+    std::vector<float> widen_lut;  // the alpha channel's: each half value widened
 
     // Source row y in linear light, its colour channels range-compressed (as range_row).
     void load_compressed_row(int y, float* row) const {
@@ -220,13 +212,11 @@ struct Builder {
         }
         const uint16_t* bits = src.row<uint16_t>(y);
         const int nc = src.channels(), a = src.spec().alpha_channel;
-        if (gather) return detail::simd::table_lookup(bits, compress_lut.data(), lane_table.data(), row, std::size_t(src.width()) * nc);
-        const float* widen = compress_lut.data() + 65536;
         const float* lut[4] = {compress_lut.data(), compress_lut.data(), compress_lut.data(), compress_lut.data()};
-        if (nc <= 4 && a >= 0) lut[a] = widen;
+        if (nc <= 4 && a >= 0) lut[a] = widen_lut.data();
         if (nc > 4) {
             for (std::size_t i = 0; i < std::size_t(src.width()) * nc; ++i)
-                row[i] = (int(i % nc) == a ? widen : compress_lut.data())[bits[i]];
+                row[i] = (int(i % nc) == a ? widen_lut : compress_lut)[bits[i]];
             return;
         }
         for (std::size_t i = 0; i < std::size_t(src.width()) * nc; i += nc)

@@ -16,9 +16,4 @@ void half_to_float(const std::uint16_t* in, float* out, std::size_t n);
 // nearest even; NaNs keep their top mantissa bits, not quietened as F16C would).
 void float_to_half(const float* in, std::uint16_t* out, std::size_t n);
 
-// out[i] = table[in[i] + offset[i % 8]]: a 16-bit table lookup (AVX2 gathers 8 at a time),
-// offset choosing a table per lane (interleaved channels whose count divides 8).
-void table_lookup(const std::uint16_t* in, const float* table, const std::uint32_t offset[8], float* out,
-                  std::size_t n);
-
 }  // namespace parvo::detail::simd
