@@ -235,9 +235,11 @@ void run(const ResampleJob<T>& job) {
     const int blocks = (job.mh + block - 1) / block;
     // Small levels: all input rows filtered once, in parallel, then the output rows. In blocks a
     // small level was one task (64 rows or fewer: one core), or its blocks' footprints overlapped
-    // (Lanczos-3 at 128²: each input row filtered 1.5 times). The filtered rows must fit 32 MiB.
+    // (Lanczos-3 at 128²: each input row filtered 1.5 times). The filtered rows must fit 32 MiB
+    // and a quarter of the input's floats, within what mkmip's memory model gives the resampler.
     const std::size_t whole = (std::size_t(job.nh) + 1) * out_row * sizeof(T) * (job.clamp_to_range ? 3 : 1);
-    if (blocks == 1 || whole <= (std::size_t(32) << 20)) {
+    const std::size_t cap = std::min(std::size_t(32) << 20, std::size_t(job.nw) * job.nh * job.nc * sizeof(T) / 4);
+    if (blocks == 1 || whole <= cap) {
         Scratch<T>& sc = scratch.local();
         rows_needed(wy, 0, job.mh, sc.need);
         horizontal_pass<T, NC>(job, wx, fast ? &*fast : nullptr, sc, true);
