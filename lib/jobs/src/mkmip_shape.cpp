@@ -76,19 +76,13 @@ Stats pixel_stats(const Image& img) {
             std::vector<std::size_t> n(k);
             for (int y = r.begin(); y < r.end(); ++y) {
                 img.get_row(y, row.data());
-                switch (nc) {
-                    case 1: row_stats<1>(row.data(), w, 1, lo.data(), hi.data(), sum.data(), n.data()); break;
-                    case 2: row_stats<2>(row.data(), w, 2, lo.data(), hi.data(), sum.data(), n.data()); break;
-                    case 3: row_stats<3>(row.data(), w, 3, lo.data(), hi.data(), sum.data(), n.data()); break;
-                    case 4: row_stats<4>(row.data(), w, 4, lo.data(), hi.data(), sum.data(), n.data()); break;
-                    default:  // groups of 4 channels: 4 chains in flight, not 1 (bump slopes have 6)
-                        for (int c = 0; c < nc; c += 4) {
-                            const auto at = std::size_t(c);
-                            if (nc - c >= 4) row_stats<4>(row.data() + c, w, nc, &lo[at], &hi[at], &sum[at], &n[at]);
-                            else if (nc - c == 3) row_stats<3>(row.data() + c, w, nc, &lo[at], &hi[at], &sum[at], &n[at]);
-                            else if (nc - c == 2) row_stats<2>(row.data() + c, w, nc, &lo[at], &hi[at], &sum[at], &n[at]);
-                            else row_stats<1>(row.data() + c, w, nc, &lo[at], &hi[at], &sum[at], &n[at]);
-                        }
+                for (int c = 0; c < nc; c += 4) {  // 4 channels' chains in flight (bump slopes: 4 + 2)
+                    const auto at = std::size_t(c);
+                    float *l = &lo[at], *u = &hi[at];
+                    if (nc - c >= 4) row_stats<4>(row.data() + c, w, nc, l, u, &sum[at], &n[at]);
+                    else if (nc - c == 3) row_stats<3>(row.data() + c, w, nc, l, u, &sum[at], &n[at]);
+                    else if (nc - c == 2) row_stats<2>(row.data() + c, w, nc, l, u, &sum[at], &n[at]);
+                    else row_stats<1>(row.data() + c, w, nc, l, u, &sum[at], &n[at]);
                 }
                 for (int c = 0; c < nc; ++c) {
                     s.min[c] = std::min(s.min[c], double(lo[c])), s.max[c] = std::max(s.max[c], double(hi[c]));

@@ -231,7 +231,6 @@ void run(const ResampleJob<T>& job) {
     const std::size_t out_row = std::size_t(job.mw) * job.nc;
     // Blocks of output rows sized so one block's input rows are a few MiB.
     const int block = std::max(1, std::min(64, int((8u << 20) / (sizeof(T) * (out_row + 1) * std::max(1, wy.taps)))));
-    tbb::enumerable_thread_specific<Scratch<T>> scratch, work;
     const int blocks = (job.mh + block - 1) / block;
     // Small levels: all input rows filtered once, in parallel, then the output rows. In blocks a
     // small level was one task (64 rows or fewer: one core), or its blocks' footprints overlapped
@@ -240,12 +239,14 @@ void run(const ResampleJob<T>& job) {
     const std::size_t whole = (std::size_t(job.nh) + 1) * out_row * sizeof(T) * (job.clamp_to_range ? 3 : 1);
     const std::size_t cap = std::min(std::size_t(32) << 20, std::size_t(job.nw) * job.nh * job.nc * sizeof(T) / 4);
     if (blocks == 1 || whole <= cap) {
-        Scratch<T>& sc = scratch.local();
-        rows_needed(wy, 0, job.mh, sc.need);
-        horizontal_pass<T, NC>(job, wx, fast ? &*fast : nullptr, sc, true);
-        tbb::parallel_for(0, job.mh, [&](int y) { vertical_pass<T>(job, wy, y, y + 1, sc, work.local()); });
+        Scratch<T> all;  // the level's filtered rows, shared; each thread combines into its own
+        tbb::enumerable_thread_specific<Scratch<T>> work;
+        rows_needed(wy, 0, job.mh, all.need);
+        horizontal_pass<T, NC>(job, wx, fast ? &*fast : nullptr, all, true);
+        tbb::parallel_for(0, job.mh, [&](int y) { vertical_pass<T>(job, wy, y, y + 1, all, work.local()); });
         return;
     }
+    tbb::enumerable_thread_specific<Scratch<T>> scratch;
     tbb::parallel_for(0, blocks, [&](int b) {
         Scratch<T>& sc = scratch.local();
         const int y0 = b * block, y1 = std::min(job.mh, y0 + block);

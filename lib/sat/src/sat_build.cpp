@@ -198,6 +198,7 @@ int fixed_exponent(int w, int h, double vmax, int order, int bits) {
     return e;
 }
 
+namespace {
 // Rows in parallel (a serial pass was 8% of mksat's CPU at 4096² RGBA half); float rows hold
 // half and float32 values exactly, double rows everything else.
 template <class T>
@@ -216,6 +217,7 @@ double max_abs_rows(const Image& img) {
         },
         [](double a, double b) { return std::max(a, b); });
 }
+}  // namespace
 
 double max_abs_value(const Image& img) {
     const DataType t = img.storage();
