@@ -8,7 +8,8 @@ oiiotool --pattern fill:topleft=0,0,0,1:topright=1,0,0,0.5:bottomleft=0,1,0,0:bo
 oiiotool --pattern noise:type=uniform:min=0:max=4 190x260 3 -d half -o "$T/hdr.exr"
 oiiotool --pattern noise:type=uniform 333x129 1 -d float -tile 64 64 -o "$T/grey.tif"
 
-# Same bytes, streamed and in memory: filters, wraps, rounding, types, compression, tiles, colour.
+# Same bytes, streamed and in memory: filters, wraps, rounding, types, compression, tiles, colour
+# (narrow: in memory, the TIFF writer narrows the float level 0 to half tile by tile).
 while IFS='|' read -r name input args; do
   [ -z "$name" ] && continue
   expect_status 0 mkmip "$T/$input" -o "$T/$name.mem.tx" --streaming off $args
@@ -25,6 +26,7 @@ float|rgb.png|-d float --compression none
 half|hdr.exr|--filter gaussian --coarsest 3
 halfd|hdr.exr|-d half --filter triangle --compression zip:6
 grey|grey.tif|--filter bspline --wrap clamp,periodic -d uint16
+narrow|grey.tif|-d half --filter lanczos3
 CASES
 # Integer inputs into TIFF are read once (the hints measured on the build's bands, level 0's
 # directory after its tiles): odd sizes, 8/16/32-bit, constant images (oiio:ConstantColor as in

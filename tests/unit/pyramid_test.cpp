@@ -5,8 +5,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <tuple>
 
 using namespace parvo;
 
@@ -234,5 +237,41 @@ TEST_CASE("cascade drifts little from direct construction", "[pyramid]") {
             INFO(to_string(f) << " level " << k);
             CHECK(maxd < (f == Filter::box ? 1e-5 : 0.3));  // box cascades exactly on even sizes
         }
+    }
+}
+
+TEST_CASE("the SIMD resampler gives the scalar loop's bits, signed zeros included", "[pyramid]") {
+    // Power-of-two sizes (whole runs of equal taps, whose ranges go by chunks) and an odd one;
+    // +0 and -0 side by side, so a range that took the wrong one of two equal values would
+    // change the sign of a clamped overshoot.
+    for (auto [w, h, nc] : {std::tuple{256, 64, 4}, {128, 96, 3}, {97, 33, 4}}) {
+        Image img = test::random_image(w, h, nc, DataType::float32, 11);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                for (int c = 0; c < nc; ++c)
+                    if ((x / 3 + y) % 4 == 0) img.set(x, y, c, (x + c) % 2 ? -0.f : 0.f);
+        for (Filter f : {Filter::lanczos3, Filter::mitchell, Filter::triangle})
+            for (WrapMode wm : {WrapMode::black, WrapMode::periodic, WrapMode::clamp}) {
+                PyramidOptions o;
+                o.filter = f;
+                o.construction = Construction::direct;
+                o.wrap = {wm, wm};
+                const Pyramid simd = build_mip(img, o);
+                Pyramid scalar;
+                {
+                    test::ScopedEnv off("PARVO_NO_SIMD", "1");
+                    scalar = build_mip(img, o);
+                }
+                INFO(w << "x" << h << "x" << nc << " " << to_string(f) << " wrap " << int(wm));
+                REQUIRE(simd.levels.size() == scalar.levels.size());
+                std::size_t differ = 0;
+                for (std::size_t l = 0; l < simd.levels.size(); ++l)
+                    for (int y = 0; y < simd.levels[l].height(); ++y)
+                        for (int x = 0; x < simd.levels[l].width(); ++x)
+                            for (int c = 0; c < nc; ++c)
+                                differ += std::bit_cast<uint32_t>(simd.levels[l].get(x, y, c)) !=
+                                          std::bit_cast<uint32_t>(scalar.levels[l].get(x, y, c));
+                CHECK(differ == 0);
+            }
     }
 }

@@ -56,7 +56,10 @@ std::size_t predict_mkmip(const ImageSpec& input, const std::string& output, con
     const double in = double(type_size(s.type));
     double level = o.write.type ? double(type_size(*o.write.type)) : in;
     if (s.type == DataType::half && file_extension(output) != "exr") level = 4;
-    double c = s.channels, extra = 0, band = 1.5 * c;  // band: the resampler's rows, per pixel
+    // band: the resampler's rows and the float level, per pixel; a direct build without a
+    // sharpened copy or an alpha scale encodes its rows as they come, holding no float level.
+    const bool float_level = cascades(o.pyramid) || o.pyramid.sharpen > 0 || o.pyramid.coverage_alpha;
+    double c = s.channels, extra = 0, band = (float_level ? 1.5 : 0.5) * c;
     if (o.bumpslopes) c = 6, level = 4, extra = 8, band = 0;  // float heights and a gradient
     if (o.normal_map) c = 4, level = std::max(level, 4.0);
     // An input in the levels' type becomes level 0; a converted one is held beside the chain.

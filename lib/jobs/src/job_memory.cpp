@@ -67,6 +67,12 @@ std::size_t predict_mkmip_job(const AssetJob& j, const Shapes& shape, int thread
     if (auto t = enum_word<DataType>(value(j.args, {"-d", "--type"}))) o.write.type = *t;
     if (auto l = enum_word<Layout>(value(j.args, {"--layout"}))) o.write.layout = *l;
     if (const std::string c = value(j.args, {"--coarsest"}); !c.empty()) o.pyramid.coarsest = std::atoi(c.c_str());
+    // What decides whether the build holds a float level (predict_mkmip): the filter and the
+    // construction, sharpening, alpha coverage.
+    if (auto f = enum_word<Filter>(value(j.args, {"-f", "--filter"}))) o.pyramid.filter = *f;
+    if (auto c = enum_word<Construction>(value(j.args, {"--construction"}))) o.pyramid.construction = *c;
+    if (const std::string a = value(j.args, {"--sharpen"}); !a.empty()) o.pyramid.sharpen = float(std::atof(a.c_str()));
+    if (const std::string a = value(j.args, {"--coverage"}); !a.empty()) o.pyramid.coverage_alpha = float(std::atof(a.c_str()));
     const std::string out = value(j.args, {"-o", "--output"});
     std::vector<std::size_t> tiles;
     for (const std::string& in : j.inputs) tiles.push_back(predict_mkmip(shape(in), out, o));

@@ -111,13 +111,17 @@ Json input_json(const std::string& input, const ImageSpec& spec) {
 }
 
 // The pyramid options as built: level storage from the output, level 0 kept where it can be.
-PyramidOptions level_options(DataType source, const std::string& output, const MakeTextureOptions& o) {
+PyramidOptions level_options(DataType source, const std::string& output, const MakeTextureOptions& o,
+                             bool streamed) {
     PyramidOptions po = o.pyramid;
     if (!po.storage) po.storage = level_storage(source, output, o.write);
-    // A half source in a float TIFF: the TIFF writer widens level 0 tile by tile, to the same
-    // values, without a full-size float copy (201 MiB for 4096² RGB).
-    po.keep_level0 = o.write.layout == Layout::mip && source == DataType::half &&
-                     po.storage == DataType::float32 && file_extension(output) != "exr" && output != "-";
+    // A half source in a float TIFF, or a float one in a half TIFF (-d half): the TIFF writer
+    // converts level 0 tile by tile, to the same values, without a full-size copy (201 MiB for
+    // 4096² RGB widened; as much for bump slopes narrowed to half; the streamed writer widens only).
+    const bool widen = source == DataType::half && po.storage == DataType::float32,
+               narrow = !streamed && source == DataType::float32 && po.storage == DataType::half &&
+                        o.write.type == DataType::half;
+    po.keep_level0 = o.write.layout == Layout::mip && (widen || narrow) && file_extension(output) != "exr" && output != "-";
     return po;
 }
 

@@ -37,7 +37,8 @@ void stamp_placeholder_hints(ImageSpec& spec, const MakeTextureOptions& o);  // 
 
 // mkmip.cpp's pieces that the streamed path shares.
 Json input_json(const std::string& input, const ImageSpec& spec);
-PyramidOptions level_options(DataType source, const std::string& output, const MakeTextureOptions& o);
+PyramidOptions level_options(DataType source, const std::string& output, const MakeTextureOptions& o,
+                              bool streamed = false);
 Json settings_json(const PyramidOptions& po, const MakeTextureOptions& o);
 
 // mkmip streamed (mkmip_stream.cpp): the job's result when the options and the memory cap choose

@@ -166,7 +166,7 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
     ro.max_memory = SIZE_MAX;  // the readers hold bands: the streamed working set is checked below
     ImageSpec spec = probe_image(input, ro).spec;
     const DataType storage = o.read.keep_storage ? spec.original_type : DataType::float32;
-    PyramidOptions po = level_options(storage, output, o);
+    PyramidOptions po = level_options(storage, output, o, true);
     ImageSpec hinted = spec;
     hinted.metadata["oiio:AverageColor"] = "";  // what the first pass adds
     if (const std::string b = mip_file_stream_blocker(output, hinted, po, o.write); !b.empty()) return refuse(b);
@@ -176,7 +176,7 @@ std::optional<JobResult> run_mkmip_streamed(const std::string& input, const std:
     Stopwatch total, sw;
     auto in = RowReader::open(input, ro);
     in = read_ahead(std::move(in));
-    po = level_options(in->storage(), output, o);  // the type rows come in, as read_image keeps it
+    po = level_options(in->storage(), output, o, true);  // the type rows come in, as read_image keeps it
     // pass 2's reader and pipeline; pass 1's band of 256 rows (and its reader, as big as pass 2's)
     const bool single = one_pass(in->storage(), output);
     auto working_set = [&](double max_abs) {

@@ -5,6 +5,7 @@
 
 #include "resample_internal.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
@@ -236,17 +237,32 @@ struct Builder {
         if (opt.progress && pixels_total > 0) opt.progress(std::min(1.0, pixels_done / pixels_total));
     }
 
-    // Resamples from `from` (the source when null) to w×h: float result, optionally encoded.
+    // Whether a level goes straight into its encoded image, row by row, with no float level: no
+    // later level is made from it (direct), nor its sharpened copy, nor an alpha scale that needs
+    // the whole level. (The float level was a 64 MiB buffer at 2048² RGBA, and a pass.)
+    bool encodes_rows(const Image* encoded) const {
+        return encoded && !wide && !cascades(opt) && opt.sharpen <= 0 && !(opt.coverage_alpha && src.spec().alpha_channel >= 0);
+    }
+
+    // Resamples from `from` (the source when null) to w×h: float result, optionally encoded (the
+    // float result is then empty where encodes_rows).
     Working step(const Working* from, int w, int h, Image* encoded) const {
+        const bool direct_out = encodes_rows(encoded);
         Working out{w, h, src.channels(), {}};
-        out.px.resize(std::size_t(w) * h * out.nc);
+        if (direct_out) *encoded = Image(level_spec(w, h), storage, Uninitialized{});
+        else out.px.resize(std::size_t(w) * h * out.nc);
         const int nw = from ? from->w : src.width(), nh = from ? from->h : src.height();
         const bool hc = opt.highlight_compress;
         const Rows rows_in(opt, nh, std::size_t(nw) * out.nc), rows_out(opt, h, std::size_t(w) * out.nc);
+        tbb::enumerable_thread_specific<std::vector<float>> rows;  // direct_out: a row to finish
         auto put = [&](int y, const float* row) {
-            float* o = std::copy(row, row + std::size_t(w) * out.nc, out.row(y)) - std::size_t(w) * out.nc;
+            const std::size_t n = std::size_t(w) * out.nc;
+            std::vector<float>* local = direct_out ? &rows.local() : nullptr;
+            if (local) local->resize(n);
+            float* o = std::copy(row, row + n, local ? local->data() : out.row(y)) - n;
             rows_out.unweight(y, o);
-            if (hc) range_row(src.spec(), o, w, true), clamp_below(o, std::size_t(w) * out.nc);
+            if (hc) range_row(src.spec(), o, w, true), clamp_below(o, n);
+            if (local) store_encoded_row(*encoded, y, o, 1.f);  // encode()'s, with no alpha scale
         };
         if (wide) {  // double accumulation so sums of ±1e38 don't overflow on the way
             ResampleJob<double> job{nw, nh, out.nc, w, h, kernel(opt.filter), opt.wrap, clamp, {}, {}};
@@ -276,7 +292,8 @@ struct Builder {
             };
             detail::resample(job);
         }
-        if (encoded && opt.sharpen > 0 && !cascades(opt)) {  // no level is made from this one: in place
+        if (direct_out) {
+        } else if (encoded && opt.sharpen > 0 && !cascades(opt)) {  // no level is made from this one: in place
             sharpen(out);
             *encoded = encode(out);
         } else if (encoded) {
@@ -356,6 +373,10 @@ Pyramid build_mip(Image source, const PyramidOptions& opt) {
         Image enc;
         Stopwatch sw;
         const bool keep = k >= opt.finest;
+        if (!keep && !cascades(opt)) {  // a direct level below finest feeds no other: not made
+            b.tick(sizes[k].first, sizes[k].second);
+            continue;
+        }
         Working cur = b.step(cascades(opt) && k > 1 ? &prev : nullptr, sizes[k].first, sizes[k].second,
                              keep ? &enc : nullptr);
         if (keep) {

@@ -22,7 +22,7 @@ bool has_negative_lobes(Filter f) {
 }
 
 simd::HorizontalTaps::HorizontalTaps(const Weights& w, int nw)
-    : taps(w.taps), index(w.index), range_index(w.index), weight(w.weight_d.data()) {
+    : taps(w.taps), nw(nw), index(w.index), range_index(w.index), weight(w.weight_d.data()) {
     for (std::size_t x = 0; x * taps < index.size(); ++x) {
         const std::size_t b = x * taps;
         int counts = -1;  // a tap of this output with a nonzero weight
@@ -32,6 +32,34 @@ simd::HorizontalTaps::HorizontalTaps(const Weights& w, int nw)
             if (index[b + t] < 0) index[b + t] = nw;
         for (int t = 0; t < taps; ++t) range_index[b + t] = w.weight_d[b + t] == 0 && counts >= 0 ? index[b + counts] : index[b + t];
     }
+    find_run(w);
+}
+
+void simd::HorizontalTaps::find_run(const Weights& w) {
+    const int m = taps > 0 ? int(index.size() / std::size_t(taps)) : 0;
+    start.assign(m, -1), first.assign(m, 0), last.assign(m, -1), same_weights.assign(m, 0);
+    for (int x = 0, begin = 0; x < m; ++x) {
+        const std::size_t b = std::size_t(x) * taps;
+        bool ok = w.index[b] >= 0;
+        for (int t = 1; t < taps && ok; ++t) ok = w.index[b + t] == w.index[b] + t;
+        int t0 = 0, t1 = taps - 1;
+        while (t0 < taps && w.weight_d[b + t0] == 0) ++t0;
+        while (t1 > t0 && w.weight_d[b + t1] == 0) --t1;
+        for (int t = t0; t <= t1 && ok; ++t) ok = w.weight_d[b + t] != 0;  // zero taps only at the ends
+        if (!ok || t0 == taps) {
+            begin = x + 1;
+            continue;
+        }
+        start[x] = w.index[b], first[x] = t0, last[x] = t1;
+        same_weights[x] = x > 0 && std::equal(w.weight_d.begin() + b, w.weight_d.begin() + b + taps, w.weight_d.begin() + (b - taps));
+        if (x + 1 - begin > run_end - run_begin) run_begin = begin, run_end = x + 1;
+    }
+    if (run_end - run_begin < 2) return;
+    const int b = run_begin, step = start[b + 1] - start[b], counted = last[b] - first[b] + 1;
+    bool chunks = step > 0 && counted % step == 0;
+    for (int x = b + 1; x < run_end && chunks; ++x)
+        chunks = first[x] == first[b] && last[x] == last[b] && start[x] - start[x - 1] == step;
+    range_step = chunks ? step : 0;
 }
 
 namespace {

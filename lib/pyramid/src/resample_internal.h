@@ -39,10 +39,22 @@ namespace simd {
 // for the footprint's range a zero-weight tap points at a tap that counts (duplicates leave a
 // min/max unchanged), so both loops run over every tap.
 struct HorizontalTaps {
-    int taps = 0;
+    int taps = 0, nw = 0;
     std::vector<int> index, range_index;
     const double* weight = nullptr;
+    // Outputs run_begin .. run_end - 1 read pixels start[x] .. start[x] + taps - 1 (no black or
+    // wrapped tap), and the taps that count are first[x] .. last[x]: the longest such run, where
+    // a pass may read pixels by offset rather than by index (empty when there is none);
+    // same_weights[x]: output x's weights are output x - 1's, bit for bit. range_step: the run's
+    // outputs count the same taps, a whole number of range_step pixels, range_step pixels apart
+    // (0 when not).
+    int run_begin = 0, run_end = 0, range_step = 0;
+    std::vector<int> start, first, last;
+    std::vector<char> same_weights;
     HorizontalTaps(const Weights& w, int nw);
+
+  private:
+    void find_run(const Weights& w);
 };
 
 // filter_row for 3 or 4 float channels (resample_avx2.cpp): same bits as the scalar loop. `in`

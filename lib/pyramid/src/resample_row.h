@@ -1,7 +1,7 @@
-// The end of resample_avx2.cpp and resample_neon.cpp, included by each after its kernel
+// The end of resample_neon.cpp, included after its kernel
 // outputs<NC, G> (and after its target pragma, so that this code is compiled for the same
-// target): groups of four outputs, then one at a time, and the entry point. One of the two files
-// is built per architecture, so filter_row_f32 is defined once.
+// target): groups of four outputs, then one at a time, and the entry point. (resample_avx2.cpp
+// has its own, with a by-offset run.)
 #pragma once
 
 namespace parvo::detail::simd {
