@@ -202,6 +202,19 @@ TEST_CASE("finest/coarsest keep only the asked levels", "[pyramid]") {
     o.finest = 9;
     o.coarsest = -1;
     CHECK_THROWS_AS(build_mip(img, o), UsageError);
+    // A direct build skips the levels before finest: the kept ones are the full build's, bit
+    // for bit (leaving out what is not stored changes no texel).
+    PyramidOptions d;
+    d.filter = Filter::lanczos3;
+    const Pyramid full = build_mip(img, d);
+    d.finest = 2;
+    const Pyramid part = build_mip(img, d);
+    REQUIRE(part.levels.size() + 2 == full.levels.size());
+    for (std::size_t l = 0; l < part.levels.size(); ++l)
+        for (int y = 0; y < part.levels[l].height(); ++y)
+            for (int x = 0; x < part.levels[l].width(); ++x)
+                REQUIRE(std::bit_cast<uint32_t>(part.levels[l].get(x, y, 0)) ==
+                        std::bit_cast<uint32_t>(full.levels[l + 2].get(x, y, 0)));
 }
 
 TEST_CASE("RIP maps hold every width/height combination", "[pyramid]") {

@@ -72,7 +72,8 @@ std::size_t predict_mkmip_job(const AssetJob& j, const Shapes& shape, int thread
     if (auto f = enum_word<Filter>(value(j.args, {"-f", "--filter"}))) o.pyramid.filter = *f;
     if (auto c = enum_word<Construction>(value(j.args, {"--construction"}))) o.pyramid.construction = *c;
     if (const std::string a = value(j.args, {"--sharpen"}); !a.empty()) o.pyramid.sharpen = float(std::atof(a.c_str()));
-    if (const std::string a = value(j.args, {"--coverage"}); !a.empty()) o.pyramid.coverage_alpha = float(std::atof(a.c_str()));
+    if (const std::string a = value(j.args, {"--coverage"}); !a.empty())
+        o.pyramid.coverage_alpha = float(std::atof(a.c_str()));
     const std::string out = value(j.args, {"-o", "--output"});
     std::vector<std::size_t> tiles;
     for (const std::string& in : j.inputs) tiles.push_back(predict_mkmip(shape(in), out, o));

@@ -121,7 +121,8 @@ PyramidOptions level_options(DataType source, const std::string& output, const M
     const bool widen = source == DataType::half && po.storage == DataType::float32,
                narrow = !streamed && source == DataType::float32 && po.storage == DataType::half &&
                         o.write.type == DataType::half;
-    po.keep_level0 = o.write.layout == Layout::mip && (widen || narrow) && file_extension(output) != "exr" && output != "-";
+    po.keep_level0 =
+        o.write.layout == Layout::mip && (widen || narrow) && file_extension(output) != "exr" && output != "-";
     return po;
 }
 

@@ -241,7 +241,8 @@ struct Builder {
     // later level is made from it (direct), nor its sharpened copy, nor an alpha scale that needs
     // the whole level. (The float level was a 64 MiB buffer at 2048² RGBA, and a pass.)
     bool encodes_rows(const Image* encoded) const {
-        return encoded && !wide && !cascades(opt) && opt.sharpen <= 0 && !(opt.coverage_alpha && src.spec().alpha_channel >= 0);
+        const bool alpha_scale = opt.coverage_alpha && src.spec().alpha_channel >= 0;
+        return encoded && !wide && !cascades(opt) && opt.sharpen <= 0 && !alpha_scale;
     }
 
     // Resamples from `from` (the source when null) to w×h: float result, optionally encoded (the
@@ -292,8 +293,8 @@ struct Builder {
             };
             detail::resample(job);
         }
-        if (direct_out) {
-        } else if (encoded && opt.sharpen > 0 && !cascades(opt)) {  // no level is made from this one: in place
+        if (direct_out) return out;  // encoded row by row
+        if (encoded && opt.sharpen > 0 && !cascades(opt)) {  // no level is made from this one: in place
             sharpen(out);
             *encoded = encode(out);
         } else if (encoded) {

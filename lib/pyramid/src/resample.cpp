@@ -51,7 +51,8 @@ void simd::HorizontalTaps::find_run(const Weights& w) {
             continue;
         }
         start[x] = w.index[b], first[x] = t0, last[x] = t1;
-        same_weights[x] = x > 0 && std::equal(w.weight_d.begin() + b, w.weight_d.begin() + b + taps, w.weight_d.begin() + (b - taps));
+        const auto wx = w.weight_d.begin() + std::ptrdiff_t(b);
+        same_weights[x] = x > 0 && std::equal(wx, wx + taps, wx - taps);
         if (x + 1 - begin > run_end - run_begin) run_begin = begin, run_end = x + 1;
     }
     if (run_end - run_begin < 2) return;

@@ -93,8 +93,10 @@ void run_sums(const double* d, const HorizontalTaps& h, int x, float* out) {
     }
     for (int t = 0; t < taps; ++t) {
         const __m256d w0 = _mm256_broadcast_sd(w[0] + t);
-        for (int g = 0; g < G; ++g)
-            acc[g] = _mm256_add_pd(acc[g], _mm256_mul_pd(one_w ? w0 : _mm256_broadcast_sd(w[g] + t), _mm256_loadu_pd(p[g] + 4 * t)));
+        for (int g = 0; g < G; ++g) {
+            const __m256d wg = one_w ? w0 : _mm256_broadcast_sd(w[g] + t);
+            acc[g] = _mm256_add_pd(acc[g], _mm256_mul_pd(wg, _mm256_loadu_pd(p[g] + 4 * t)));
+        }
     }
     for (int g = 0; g < G; ++g) store<NC>(out + std::size_t(x + g) * NC, _mm256_cvtpd_ps(acc[g]));
 }
@@ -147,8 +149,8 @@ void run_ranges(const float* in, const HorizontalTaps& h, int b, int e, float* l
     }
     for (int x = b; x < e; ++x) {
         __m128 l = big, u = low;
-        for (int j = x - b; j < x - b + per; ++j)
-            l = _mm_min_ps(_mm_loadu_ps(&cl[std::size_t(j) * 4]), l), u = _mm_max_ps(_mm_loadu_ps(&cu[std::size_t(j) * 4]), u);
+        for (std::size_t j = std::size_t(x - b) * 4; j < std::size_t(x - b + per) * 4; j += 4)
+            l = _mm_min_ps(_mm_loadu_ps(&cl[j]), l), u = _mm_max_ps(_mm_loadu_ps(&cu[j]), u);
         store_range(x, l, u);
     }
 }
