@@ -147,4 +147,15 @@ expect_status 1 mkmip "$T/cut.png" -o "$T/cut.tx" --streaming on
 expect_stderr "cut.png"
 expect_no_file "$T/cut.tx"
 [ -z "$(ls "$T" | grep -E 'cut\.tx.+')" ] && ok || fail "temporaries left: $(ls "$T" | grep cut)"
+# A whole zlib stream with half the rows fails in the streamed decode, naming the file once.
+python3 - "$T/short.png" <<'PY'
+import struct, sys, zlib
+def chunk(t, d): return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d))
+rows = zlib.compress(b"".join(b"\0" + bytes(64 * 3) for _ in range(32)))
+open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 64, 64, 8, 2, 0, 0, 0)) +
+                              chunk(b"IDAT", rows) + chunk(b"IEND", b""))
+PY
+expect_status 1 mkmip "$T/short.png" -o "$T/short.tx" --streaming on
+expect_stderr "^mkmip: error: [^ ]*short\.png: corrupt PNG data \(the zlib stream ends early\)$"
+[ "$(grep -o "short\.png" "$T/stderr" | wc -l)" = 1 ] && ok || fail "the file named more than once: $(cat "$T/stderr")"
 finish

@@ -49,6 +49,18 @@ TEST_CASE("half storage keeps infinities and NaN", "[image]") {
     CHECK(nf.x == 0);
 }
 
+TEST_CASE("keep_rows drops the spare rows below an image and keeps the rest", "[image]") {
+    Image a(3, 5, 2, DataType::uint16);
+    for (int y = 0; y < 5; ++y)
+        for (int x = 0; x < 3; ++x) a.set(x, y, 1, float(y * 3 + x) / 65535.f);
+    a.keep_rows(2);
+    REQUIRE(a.height() == 2);
+    CHECK(a.bytes() == a.row_bytes() * 2);
+    CHECK(a.get(2, 1, 1) == 5.f / 65535.f);
+    CHECK_THROWS_AS(a.keep_rows(3), Error);
+    CHECK_THROWS_AS(a.keep_rows(0), Error);
+}
+
 TEST_CASE("empty images are refused", "[image]") {
     CHECK_THROWS_AS(Image(0, 0, 3), Error);
     CHECK_THROWS_AS(Image(4, 0, 3), Error);

@@ -1,5 +1,7 @@
 #include <parvo/image.h>
 
+#include <fmt/format.h>
+
 #include <parvo/detail/simd.h>
 
 #include <Imath/half.h>
@@ -82,6 +84,12 @@ Image::Image(const ImageSpec& spec, DataType storage, Uninitialized) {
     allocate(spec.width, spec.height, spec.channels, storage, false);
     spec_ = spec;
     if (int(spec_.channel_names.size()) != spec_.channels) spec_.channel_names = default_channel_names(spec_.channels);
+}
+
+void Image::keep_rows(int height) {
+    if (height <= 0 || height > spec_.height) throw Error(fmt::format("keep_rows: {} rows of {}", height, spec_.height));
+    spec_.height = height;
+    data_.resize(row_bytes() * std::size_t(height));  // the allocator keeps the block; the spare rows are few
 }
 
 Image::Image(const ImageSpec& spec, DataType storage) : Image(spec.width, spec.height, spec.channels, storage) {

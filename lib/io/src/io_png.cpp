@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <memory>
@@ -227,34 +228,41 @@ std::optional<Image> read_png(const std::string& path, const std::string& shown,
     const int bps = int(type_size(spec.original_type)), bpp = nc * bps;
     const std::size_t rowbytes = std::size_t(width) * bpp;
     const DataType st = opt.keep_storage ? spec.original_type : DataType::float32;
-    // Counted in double before any size_t product can wrap: the rows as stored, the image, and
-    // its float copy when one is asked for.
+    // Counted in double before any size_t product can wrap: the image with its rows as stored,
+    // and its float copy when one is asked for.
     const double pixels = double(width) * height * nc;
-    require_memory(shown, (double(rowbytes) + 1) * height + pixels * bps + (st != spec.original_type ? pixels * 4 : 0),
-                   opt.max_memory, fmt::format("{}x{} with {} channels", width, height, nc));
+    require_memory(shown, (double(rowbytes) + 1) * height + (st != spec.original_type ? pixels * 4 : 0), opt.max_memory,
+                   fmt::format("{}x{} with {} channels", width, height, nc));
+    const int64_t spare = (int64_t(height) + int64_t(rowbytes) - 1) / int64_t(rowbytes);
+    if (height + spare > std::numeric_limits<int>::max()) return std::nullopt;
+    // The rows as stored (a filter byte each) are inflated into the image itself, into spare rows
+    // below it, and unfiltered in place: one buffer of the image's size rather than two (an 8192²
+    // RGB read held 402 MB at its peak, 201 MB of them page faults that bought nothing).
     const std::size_t filtered = (rowbytes + 1) * std::size_t(height);
-    Bytes raw(filtered);
+    ImageSpec tall = spec;
+    tall.height = height + int(spare);
+    Image img(tall, spec.original_type, Uninitialized{});
+    auto* px = static_cast<unsigned char*>(img.raw());
     {
         std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> z(libdeflate_alloc_decompressor(),
                                                                                       libdeflate_free_decompressor);
         // Exactly the rows' bytes, or OIIO decides what is wrong with the stream.
-        if (!z || libdeflate_zlib_decompress(z.get(), file.data(), packed, raw.data(), filtered, nullptr) !=
-                      LIBDEFLATE_SUCCESS)
+        if (!z || libdeflate_zlib_decompress(z.get(), file.data(), packed, px, filtered, nullptr) != LIBDEFLATE_SUCCESS)
             return std::nullopt;
     }
     Bytes().swap(file);
-    Image img(spec, spec.original_type, Uninitialized{});
-    auto* px = static_cast<unsigned char*>(img.raw());
     const Unfilter f = unfilter_for(bpp);
     const std::vector<unsigned char> zeros(rowbytes, 0);
-    for (int y = 0; y < height; ++y) {
-        const unsigned char* in = raw.data() + std::size_t(y) * (rowbytes + 1);
-        if (in[0] > 4) return std::nullopt;  // libpng: "bad adaptive filter value"
+    for (int y = 0; y < height; ++y) {  // row y moves y + 1 bytes up, below the rows not yet moved
+        const unsigned char* in = px + std::size_t(y) * (rowbytes + 1);
+        const unsigned char filter = in[0];
+        if (filter > 4) return std::nullopt;  // libpng: "bad adaptive filter value"
         unsigned char* row = px + std::size_t(y) * rowbytes;
-        std::memcpy(row, in + 1, rowbytes);
-        f(in[0], row, y ? row - rowbytes : zeros.data(), rowbytes);
+        std::memmove(row, in + 1, rowbytes);
+        f(filter, row, y ? row - rowbytes : zeros.data(), rowbytes);
     }
-    Bytes().swap(raw);
+    img.keep_rows(height);
+    img.spec() = spec;
     if (bps == 2) {  // big-endian samples
         auto* p = static_cast<uint16_t*>(img.raw());
         const std::size_t n = std::size_t(width) * height * nc;

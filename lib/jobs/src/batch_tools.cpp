@@ -65,12 +65,12 @@ std::size_t predict_mkmip(const ImageSpec& input, const std::string& output, con
     // An input in the levels' type becomes level 0; a converted one is held beside the chain.
     const bool converted = o.bumpslopes || o.normal_map || level != in;
     // The chain: 4/3 of level 0 (4× for RIP), less when it stops at a coarsest level; level 0
-    // alone needs no resampler rows, only the writer's.
+    // alone needs no resampler rows, only the writer's (kFile).
     double levels = 4.0 / 3.0;
     if (o.pyramid.coarsest >= 0) {
         levels = 0;
         for (int l = 0; l <= o.pyramid.coarsest; ++l) levels += std::pow(0.25, l);
-        if (o.pyramid.coarsest == 0) band /= 2;
+        if (o.pyramid.coarsest == 0) band = 0;  // (a PNG read held its rows as stored beside the image)
     }
     const double chain = c * level * (o.write.layout == Layout::rip ? 4.0 : levels);
     double peak = s.pixels * ((converted ? s.in_bytes / s.pixels : 0) + extra + chain + band) + kFile;

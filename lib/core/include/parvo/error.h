@@ -10,7 +10,7 @@
 // Either may carry a Remedy: what setting would get past the failure, named in the library's
 // terms. The library never names an option; a front end that has one for the remedy adds it
 // (cli::run appends " (--max-memory)" for Remedy::memory_cap). Wrapping an error with its file
-// keeps the remedy: throw Error(file, e).
+// keeps the remedy: throw Error(file, e) (and names the file once).
 #pragma once
 #include <stdexcept>
 #include <string>
@@ -34,7 +34,10 @@ public:
     explicit Error(const std::string& reason, Remedy r = Remedy::none) : std::runtime_error(reason), remedy_(r) {}
     Error(const std::string& file, const std::string& reason, Remedy r = Remedy::none)
         : std::runtime_error(file.empty() ? reason : file + ": " + reason), file_(file), remedy_(r) {}
-    Error(const std::string& file, const Error& inner) : Error(file, inner.what(), inner.remedy()) {}
+    // An error that names its file already is not named again ("a.png: a.png: ...").
+    Error(const std::string& file, const Error& inner)
+        : std::runtime_error(file.empty() || inner.file() == file ? inner.what() : file + ": " + inner.what()),
+          file_(file.empty() ? inner.file() : file), remedy_(inner.remedy()) {}
     const std::string& file() const { return file_; }
     Remedy remedy() const { return remedy_; }
 

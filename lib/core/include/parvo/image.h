@@ -116,6 +116,8 @@ public:
     const void* raw() const { return data_.data(); }
 
     Image converted(DataType storage) const;  // same pixels in another storage type
+    // Drops the rows from `height` on: for a reader that decodes into spare rows below the image.
+    void keep_rows(int height);
 
 private:
     ImageSpec spec_;
