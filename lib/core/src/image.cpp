@@ -1,10 +1,9 @@
 #include <parvo/image.h>
 
-#include <fmt/format.h>
-
 #include <parvo/detail/simd.h>
 
 #include <Imath/half.h>
+#include <fmt/format.h>
 #include <sys/mman.h>
 
 #include <cstdlib>

@@ -70,7 +70,7 @@ std::size_t predict_mkmip(const ImageSpec& input, const std::string& output, con
     if (o.pyramid.coarsest >= 0) {
         levels = 0;
         for (int l = 0; l <= o.pyramid.coarsest; ++l) levels += std::pow(0.25, l);
-        if (o.pyramid.coarsest == 0) band = 0;  // (a PNG read held its rows as stored beside the image)
+        if (o.pyramid.coarsest == 0) band = 0;
     }
     const double chain = c * level * (o.write.layout == Layout::rip ? 4.0 : levels);
     double peak = s.pixels * ((converted ? s.in_bytes / s.pixels : 0) + extra + chain + band) + kFile;
