@@ -261,8 +261,7 @@ std::optional<Image> read_png(const std::string& path, const std::string& shown,
         std::memmove(row, in + 1, rowbytes);
         f(filter, row, y ? row - rowbytes : zeros.data(), rowbytes);
     }
-    img.keep_rows(height);
-    img.spec() = spec;
+    img.keep_rows(height);  // then its spec is `spec` again
     if (bps == 2) {  // big-endian samples
         auto* p = static_cast<uint16_t*>(img.raw());
         const std::size_t n = std::size_t(width) * height * nc;
