@@ -173,8 +173,16 @@ TEST_CASE("stream_mip: refuses what needs the whole image, and bad values at the
     CHECK_THROWS_WITH(streamed(img, PyramidOptions{}, 4), Catch::Contains("x=3, y=5, channel 0"));
     img.set(3, 5, 0, 1e35f);
     CHECK_THROWS_WITH(streamed(img, PyramidOptions{}, 4), Catch::Contains("beyond 1e30"));  // measured as narrow
+    img.set(3, 5, 0, -1e35f);
+    CHECK_THROWS_WITH(streamed(img, PyramidOptions{}, 4), Catch::Contains("beyond 1e30"));
     img.set(3, 5, 0, 1e30f);  // float's 1e30 is above 1e30: wide, as build_mip says
+    CHECK_THROWS_WITH(streamed(img, PyramidOptions{}, 4), Catch::Contains("beyond 1e30"));
     check_same(img, PyramidOptions{}, 4, max_abs(img));
+    img.set(3, 5, 0, std::nextafter(1e30f, 0.f));  // the largest float at most 1e30: narrow
+    check_same(img, PyramidOptions{}, 4);
+    img.set(6, 7, 0, -std::numeric_limits<float>::infinity());  // non-finite, narrow or wide
+    CHECK_THROWS_WITH(streamed(img, PyramidOptions{}, 4), Catch::Contains("x=6, y=7, channel 0"));
+    CHECK_THROWS_WITH(streamed(img, PyramidOptions{}, 4, nullptr, 1e35), Catch::Contains("x=6, y=7, channel 0"));
 }
 
 TEST_CASE("stream_mip: magnitudes above 1e30 filter in double, as build_mip's", "[pyramid][stream]") {

@@ -103,19 +103,35 @@ long long reference_box_codes(const Image& img, long x0, long y0, long x1, long 
     }
 }
 
-double reference_box_sum(const Image& img, long x0, long y0, long x1, long y1, int c, Wrap w) {
-    long double s = 0;
-    if (x0 >= 0 && y0 >= 0 && x1 <= img.width() && y1 <= img.height()) {  // inside: whole rows at once
-        std::vector<double> row(std::size_t(img.width()) * img.channels());
+namespace {
+
+// Every channel's sum over [x0,x1) x [y0,y1). Inside the image a box converts only its own span
+// of each row, and once for all channels: a whole row per channel per box was 90% of
+// mksat --report's measuring (1.2 s at 4096² RGBA, mostly 1x1 and 8x8 boxes).
+std::vector<long double> box_sums(const Image& img, long x0, long y0, long x1, long y1, Wrap w) {
+    const int nc = img.channels();
+    std::vector<long double> s(std::size_t(nc), 0.0L);
+    if (x0 >= 0 && y0 >= 0 && x1 <= img.width() && y1 <= img.height()) {
+        const bool whole_rows = 4 * (x1 - x0) >= img.width();
+        std::vector<double> row(whole_rows ? std::size_t(img.width()) * nc : 0);
         for (long y = y0; y < y1; ++y) {
-            img.get_row(int(y), row.data());
-            for (long x = x0; x < x1; ++x) s += row[std::size_t(x) * img.channels() + c];
+            if (whole_rows) img.get_row(int(y), row.data());
+            for (long x = x0; x < x1; ++x)
+                for (int c = 0; c < nc; ++c)
+                    s[std::size_t(c)] += whole_rows ? row[std::size_t(x) * nc + c] : reference_texel(img, x, y, c, w);
         }
-        return double(s);
+        return s;
     }
     for (long y = y0; y < y1; ++y)
-        for (long x = x0; x < x1; ++x) s += reference_texel(img, x, y, c, w);
-    return double(s);
+        for (long x = x0; x < x1; ++x)
+            for (int c = 0; c < nc; ++c) s[std::size_t(c)] += reference_texel(img, x, y, c, w);
+    return s;
+}
+
+}  // namespace
+
+double reference_box_sum(const Image& img, long x0, long y0, long x1, long y1, int c, Wrap w) {
+    return double(box_sums(img, x0, y0, x1, y1, w).at(std::size_t(c)));
 }
 
 double reference_box_average(const Image& img, double x0, double y0, double x1, double y1, int c, Wrap w) {
@@ -202,6 +218,8 @@ Json measure_sat(const Sat& t, const Image& img, const SatCheckOptions& opt) {
             t.box_sum(x0, y0, x0 + sx, y0 + sy, {}, got.data(), err.data());
             std::vector<__int128> exact(static_cast<std::size_t>(nc));
             if (codes) t.box_sum_codes(x0, y0, x0 + sx, y0 + sy, {}, exact.data());
+            const std::vector<long double> ref_sums =
+                codes ? std::vector<long double>() : box_sums(img, x0, y0, x0 + sx, y0 + sy, {});
             for (int c = 0; c < nc; ++c) {
                 if (codes) {
                     const long long ref = reference_box_codes(img, x0, y0, x0 + sx, y0 + sy, c);
@@ -209,7 +227,7 @@ Json measure_sat(const Sat& t, const Image& img, const SatCheckOptions& opt) {
                     if (fits && (long long)exact[std::size_t(c)] != ref) ++wrong_codes;
                     tally.add(got[std::size_t(c)], double(ref) * t.unit(), err[std::size_t(c)]);
                 } else {
-                    tally.add(got[std::size_t(c)], reference_box_sum(img, x0, y0, x0 + sx, y0 + sy, c, {}), err[std::size_t(c)]);
+                    tally.add(got[std::size_t(c)], double(ref_sums[std::size_t(c)]), err[std::size_t(c)]);
                 }
             }
         }

@@ -25,8 +25,6 @@ std::vector<double> latlong_row_weights(int h) {
     return w;
 }
 
-bool filters_in_double(double max_abs) { return max_abs > 1e30; }
-
 Error nonfinite_refusal(const NonFinite& nf, const ImageSpec& spec) {
     return Error(describe(nf, spec) + "; a repair mode (black or box3) would replace them", Remedy::repair_nonfinite);
 }

@@ -9,7 +9,10 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <type_traits>
 #include <fmt/format.h>
 
@@ -171,6 +174,16 @@ private:
 // with build_mip's words), and a magnitude beyond 1e30 when level 0 was measured below it.
 void check_band(const float* v, int y0, int n, int w, int nc, bool wide) {
     const std::size_t row = std::size_t(w) * nc;
+    // First a scan the compiler vectorizes, on the bits of |v| (ordered as the magnitudes, NaN
+    // and infinities above every finite float): over `limit`, the largest float allowed, is
+    // non-finite or (unless wide) beyond the float filter's range. A call per value here was
+    // 0.2 s of the driver's serial time at 8192² RGB.
+    float limit = wide ? std::numeric_limits<float>::max() : float(kFloatFilterMaxAbs);
+    if (double(limit) > kFloatFilterMaxAbs) limit = std::nextafter(limit, 0.f);
+    const std::uint32_t lim = std::bit_cast<std::uint32_t>(limit);
+    std::uint32_t over = 0;
+    for (std::size_t i = 0; i < row * std::size_t(n); ++i) over |= (std::bit_cast<std::uint32_t>(v[i]) & 0x7fffffffu) > lim;
+    if (!over) return;
     for (std::size_t i = 0; i < row * std::size_t(n); ++i) {
         if (std::isfinite(v[i]) && (wide || !filters_in_double(std::abs(double(v[i]))))) continue;
         const int y = y0 + int(i / row), x = int(i % row) / nc, c = int(i % row) % nc;

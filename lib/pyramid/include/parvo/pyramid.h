@@ -98,7 +98,8 @@ std::vector<double> resample_reference(const Image& src, int w, int h, const Pyr
 
 // Whether build_mip filters in double: level 0's largest finite magnitude as stored (max_abs)
 // above 1e30, where float sums could overflow; the levels are then clamped to ±FLT_MAX.
-bool filters_in_double(double max_abs);
+inline constexpr double kFloatFilterMaxAbs = 1e30;
+constexpr bool filters_in_double(double max_abs) { return max_abs > kFloatFilterMaxAbs; }
 // The Error build_mip throws for non-finite level 0 without a repair mode (spec: the channel names).
 Error nonfinite_refusal(const NonFinite& nf, const ImageSpec& spec);
 
