@@ -2,10 +2,15 @@
 #include <parvo/color.h>
 
 #include <catch2/catch.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
+#include <limits>
 #include <vector>
 
 using namespace parvo;
@@ -19,6 +24,32 @@ TEST_CASE("sRGB decode/encode round-trips all 256 codes", "[color]") {
     }
     // The curve is continuous at its knee.
     CHECK(srgb_to_linear(0.04045) == Approx(0.04045 / 12.92));
+}
+
+TEST_CASE("float sRGB decode is the double curve rounded to float, for every float", "[color]") {
+    // Exhaustive over the table-and-series range (0.04045, 1] and its edges; NaN, infinities,
+    // negatives and values above 1 take pow directly.
+    const std::uint32_t first = std::bit_cast<std::uint32_t>(0.0404f), last = std::bit_cast<std::uint32_t>(1.0f) + 64;
+    const std::size_t wrong = tbb::parallel_reduce(
+        tbb::blocked_range<std::uint32_t>(first, last), std::size_t(0),
+        [](const tbb::blocked_range<std::uint32_t>& r, std::size_t n) {
+            for (std::uint32_t b = r.begin(); b != r.end(); ++b) {
+                const float v = std::bit_cast<float>(b);
+                n += std::bit_cast<std::uint32_t>(srgb_to_linear(v)) != std::bit_cast<std::uint32_t>(float(srgb_to_linear(double(v))));
+            }
+            return n;
+        },
+        std::plus<>());
+    CHECK(wrong == 0);
+    std::vector<float> row;
+    for (std::uint32_t b = first; b < last; b += 9973) row.push_back(std::bit_cast<float>(b));
+    std::vector<float> out(row.size());
+    srgb_to_linear(row.data(), out.data(), row.size());
+    srgb_to_linear(row.data(), row.data(), row.size());  // in place
+    for (std::size_t i = 0; i < row.size(); ++i) REQUIRE((out[i] == row[i] && out[i] == srgb_to_linear(std::bit_cast<float>(first + std::uint32_t(i) * 9973))));
+    for (float v : {-0.5f, 0.0f, 0.04045f, 2.0f, std::numeric_limits<float>::infinity()})
+        CHECK(srgb_to_linear(v) == float(srgb_to_linear(double(v))));
+    CHECK(std::isnan(srgb_to_linear(std::numeric_limits<float>::quiet_NaN())));
 }
 
 TEST_CASE("premultiply and encode invert each other, alpha untouched", "[color]") {

@@ -1,7 +1,9 @@
 #include <parvo/color.h>
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace parvo {
 
@@ -11,7 +13,55 @@ double srgb_to_linear(double v) {
 double linear_to_srgb(double v) {
     return v <= 0.0031308 ? v * 12.92 : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
 }
-float srgb_to_linear(float v) { return float(srgb_to_linear(double(v))); }
+
+namespace {
+
+// u^2.4 for u in [2^-4, 2): a point u0 at the middle of each 1/256 of a binade, with 1/u0 and
+// u0^2.4 (std::pow), so u^2.4 = u0^2.4 (1 + t)^2.4 with t = (u - u0) / u0, |t| <= 2^-9.
+struct PowTable {
+    static constexpr int kBits = 8, kLowExp = 1023 - 4, kBinades = 5;
+    double inv[kBinades << kBits], pow0[kBinades << kBits];
+    PowTable() {
+        for (int i = 0; i < (kBinades << kBits); ++i) {
+            const std::uint64_t e = std::uint64_t(kLowExp + (i >> kBits)), m = std::uint64_t(i & ((1 << kBits) - 1));
+            const double u0 = std::bit_cast<double>(e << 52 | m << (52 - kBits) | std::uint64_t(1) << (51 - kBits));
+            inv[i] = 1.0 / u0;
+            pow0[i] = std::pow(u0, 2.4);
+        }
+    }
+};
+const PowTable& pow_table() {  // on first use: other statics may decode before this file's exist
+    static const PowTable t;
+    return t;
+}
+
+// float(srgb_to_linear(double(v))) without a pow per value (it was 38% of a linear marble bake).
+// (1 + t)^2.4 to t^3 is within 5e-13 (the t^4 term) of u^2.4, as std::pow is within an ulp:
+// when every value within kSlack (2^-34, relative) of it rounds to the same float, that float is
+// the pow result's too; otherwise (about 1 value in 500, near a float rounding boundary) pow
+// decides. 1/1.055 as a product moves u by an ulp, far inside the slack.
+inline float decode(float v, const PowTable& table) {
+    const double d = v;
+    if (!(d > 0.04045 && d <= 1.0)) return float(srgb_to_linear(d));
+    constexpr double a = 2.4, c1 = a, c2 = c1 * (a - 1) / 2, c3 = c2 * (a - 2) / 3, kSlack = 0x1p-34;
+    constexpr int kBits = PowTable::kBits;
+    const double u = (d + 0.055) * (1 / 1.055);  // in (0.0905, 1]: binades 2^-4 .. 2^0
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(u);
+    const int i = int((bits >> 52) - PowTable::kLowExp) << kBits | int(bits >> (52 - kBits) & 0xff);
+    const double u0 = std::bit_cast<double>((bits >> (52 - kBits)) << (52 - kBits) | std::uint64_t(1) << (51 - kBits));
+    const double t = (u - u0) * table.inv[i];
+    const double r = table.pow0[i] * (1 + t * (c1 + t * (c2 + t * c3)));
+    const float lo = float(r - r * kSlack), hi = float(r + r * kSlack);
+    return lo == hi ? lo : float(srgb_to_linear(d));
+}
+
+}  // namespace
+
+float srgb_to_linear(float v) { return decode(v, pow_table()); }
+void srgb_to_linear(const float* in, float* out, std::size_t n) {
+    const PowTable& table = pow_table();
+    for (std::size_t i = 0; i < n; ++i) out[i] = decode(in[i], table);
+}
 float linear_to_srgb(float v) { return float(linear_to_srgb(double(v))); }
 
 const float* srgb8_to_linear_table() {
@@ -32,11 +82,12 @@ void decode_row(const ImageSpec& spec, float* row, int width, bool premultiply) 
     const bool srgb = spec.colorspace == ColorSpace::srgb;
     const bool premul = premultiply && a >= 0 && !spec.alpha_premultiplied && spec.colorspace != ColorSpace::raw;
     if (!srgb && !premul) return;  // raw data, or linear premultiplied: 13 loads a pyramid, no work
+    const PowTable& table = pow_table();
     for (int x = 0; x < width; ++x) {
         float* p = row + std::size_t(x) * nc;
         for (int c = 0; c < nc; ++c) {
             if (c == a) continue;
-            if (srgb) p[c] = srgb_to_linear(p[c]);
+            if (srgb) p[c] = decode(p[c], table);
             if (premul) p[c] *= p[a];
         }
     }

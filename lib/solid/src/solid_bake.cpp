@@ -48,14 +48,14 @@ void compose(const BakeOptions& o, bool linear_out, bool alpha, const float* v, 
     if (o.ramp) {
         rgb.resize(3 * std::size_t(n));
         o.ramp->apply(v, std::size_t(n), rgb.data());
+        if (linear_out) srgb_to_linear(rgb.data(), rgb.data(), rgb.size());
     }
     for (int x = 0; x < n; ++x) {
         float* p = out + std::size_t(x) * nc;
         const bool in = covered[x] != 0;
         if (o.ramp)
             for (int c = 0; c < 3; ++c) {
-                const float e = rgb[3 * std::size_t(x) + std::size_t(c)];
-                p[c] = linear_out ? srgb_to_linear(e) : e;
+                p[c] = rgb[3 * std::size_t(x) + std::size_t(c)];
             }
         else
             p[0] = v[x];

@@ -15,7 +15,8 @@
 
 namespace parvo {
 
-float srgb_to_linear(float v);   // IEC 61966-2-1, exact piecewise curve
+float srgb_to_linear(float v);   // IEC 61966-2-1, exact piecewise curve (the double one, rounded)
+void srgb_to_linear(const float* in, float* out, std::size_t n);  // n values (in == out allowed)
 float linear_to_srgb(float v);
 double srgb_to_linear(double v);
 double linear_to_srgb(double v);
