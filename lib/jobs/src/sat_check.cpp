@@ -105,9 +105,9 @@ long long reference_box_codes(const Image& img, long x0, long y0, long x1, long 
 
 namespace {
 
-// Every channel's sum over [x0,x1) x [y0,y1). Inside the image a box converts only its own span
-// of each row, and once for all channels: a whole row per channel per box was 90% of
-// mksat --report's measuring (1.2 s at 4096² RGBA, mostly 1x1 and 8x8 boxes).
+// Every channel's sum over [x0,x1) x [y0,y1). Inside the image a narrow box reads only its own
+// texels, and every box reads once for all channels: a whole row converted per channel per box
+// made mksat --report's measuring 1.2 s at 4096² RGBA (0.42 s now, the same report).
 std::vector<long double> box_sums(const Image& img, long x0, long y0, long x1, long y1, Wrap w) {
     const int nc = img.channels();
     std::vector<long double> s(std::size_t(nc), 0.0L);

@@ -54,9 +54,7 @@ void compose(const BakeOptions& o, bool linear_out, bool alpha, const float* v, 
         float* p = out + std::size_t(x) * nc;
         const bool in = covered[x] != 0;
         if (o.ramp)
-            for (int c = 0; c < 3; ++c) {
-                p[c] = rgb[3 * std::size_t(x) + std::size_t(c)];
-            }
+            std::copy_n(rgb.data() + 3 * std::size_t(x), 3, p);
         else
             p[0] = v[x];
         if (!in)
