@@ -85,7 +85,7 @@ stream_io_cases() {
 
 # The largest files, made by a streaming writer (bench/stream_gen, RowWriter in bands):
 # a 32768² RGBA half EXR (8 GiB of pixels) into MIP .exr and .tx, mknormal and mksat (its exact64
-# table: 32 GiB of entries, about 22 GB zipped: the disk must have room), and a 65536²
+# table: 32 GiB of entries, about 13 GB in PXR24: the disk must have room), and a 65536²
 # one-channel 8-bit TIFF (4 GiB) into .tx within 512 MiB. One run each, against the same
 # command's 8192² rate on the generator's 8192² file.
 large_cases() {

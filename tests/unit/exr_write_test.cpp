@@ -171,7 +171,7 @@ TEST_CASE("exr writer: OIIO's samples for every storage, file type, channel set,
                        DataType::float64})
         for (std::optional<DataType> as : {std::optional<DataType>{}, std::optional{DataType::half},
                                            std::optional{DataType::float32}, std::optional{DataType::uint32}})
-            for (const char* comp : {"", "zip", "zips", "none"}) {
+            for (const char* comp : {"", "zip", "zips", "none", "pxr24"}) {
                 const auto& names = channel_sets[seed % channel_sets.size()];
                 const auto [w, h] = dims[seed % std::size(dims)];
                 CAPTURE(int(t), as ? int(*as) : -1, comp, names.size(), w, h);
@@ -181,7 +181,11 @@ TEST_CASE("exr writer: OIIO's samples for every storage, file type, channel set,
                 o.compression = comp;
                 write_with(ours, img, false, o);
                 write_with(theirs, img, true, o);
-                const bool own = !(as == DataType::uint32 && t != DataType::uint32);  // OIIO rounds via double
+                // OIIO rounds to uint32 via double, and writes PXR24's 24-bit floats
+                const DataType file = as ? *as : t;
+                const bool to_float = file == DataType::float32 || file == DataType::float64;
+                const bool own = !(as == DataType::uint32 && t != DataType::uint32) &&
+                                 !(std::string(comp) == "pxr24" && to_float);
                 check_same_files(ours, theirs, false, own);
             }
 }
@@ -192,7 +196,7 @@ TEST_CASE("exr writer: every channel set at every size, heights across chunk bou
     unsigned seed = 100;
     for (const auto& names : channel_sets)
         for (auto [w, h] : {std::pair{1, 1}, {1, 300}, {300, 1}, {17, 33}, {4096, 17}, {5, 16}, {5, 31}, {64, 1000}})
-            for (const char* comp : {"", "zips", "none"}) {
+            for (const char* comp : {"", "zips", "none", "pxr24"}) {
                 CAPTURE(names.size(), w, h, comp);
                 const Image img = sample_image(w, h, names, DataType::half, ++seed);
                 WriteOptions o;
@@ -326,7 +330,7 @@ TEST_CASE("exr writer: uncompressed files are OIIO's byte for byte, zip files as
     }
     img.spec().original_type = DataType::half;
     img.spec().metadata = {{"DateTime", "2024:05:06 07:08:09"}, {"Software", "parvo"}};
-    for (const char* comp : {"none", "zip", "zips"}) {
+    for (const char* comp : {"none", "zip", "zips", "pxr24"}) {
         CAPTURE(comp);
         WriteOptions o;
         o.compression = comp;
@@ -343,7 +347,37 @@ TEST_CASE("exr writer: uncompressed files are OIIO's byte for byte, zip files as
             CHECK(std::abs(double(a) / double(b) - 1) < 0.04);
         }
         check_same_files(ours, theirs, false);
+        const Image back = read_image(ours);  // half as stored, every codec lossless here
+        CHECK(std::memcmp(back.raw(), img.raw(), img.bytes()) == 0);
     }
+    // Running sums in two 32-bit words (a summed-area table's): PXR24's differences along x
+    // leave the high words nearly constant, and both readers get the words back.
+    Image sums(512, 40, 2, DataType::uint32);
+    sums.spec().channel_names = {"w0.Y", "w1.Y"};
+    sums.spec().original_type = DataType::uint32;
+    sums.spec().metadata = img.spec().metadata;
+    for (int y = 0; y < 40; ++y) {
+        std::uint64_t s = std::uint64_t(y) << 33;
+        for (int x = 0; x < 512; ++x) {
+            s += std::uint64_t(rng() % 4096) << 20;
+            sums.row<std::uint32_t>(y)[2 * x] = std::uint32_t(s), sums.row<std::uint32_t>(y)[2 * x + 1] = std::uint32_t(s >> 32);
+        }
+    }
+    for (const char* comp : {"zip", "pxr24"}) {
+        CAPTURE(comp);
+        WriteOptions o;
+        o.compression = comp;
+        write_with(ours, sums, false, o);
+        write_with(theirs, sums, true, o);
+        sizes()[std::string("uint32 sums, ") + comp] = {std::filesystem::file_size(ours), std::filesystem::file_size(theirs)};
+        check_same_files(ours, theirs, false);
+        for (const std::string& f : {ours, theirs}) {  // the words themselves, both files
+            const Image back = read_image(f);
+            REQUIRE(back.storage() == DataType::uint32);
+            CHECK(std::memcmp(back.raw(), sums.raw(), sums.bytes()) == 0);
+        }
+    }
+    CHECK(sizes()["uint32 sums, pxr24"].first < sizes()["uint32 sums, zip"].first * 3 / 4);
     for (const auto& [comp, s] : sizes()) WARN(comp << ": parvo " << s.first << " bytes, OIIO " << s.second);
 }
 

@@ -108,9 +108,9 @@ TEST_CASE("fingerprints: summed-area tables (8-bit exact, float, order 2)", "[fi
         DataType t;
         int order;
         std::uint64_t expected;
-    } cases[] = {{1, DataType::uint8, 1, 15349282943214459546ull},   {4, DataType::uint8, 1, 5659677649867679062ull},
+    } cases[] = {{1, DataType::uint8, 1, 2966804369349935794ull},    {4, DataType::uint8, 1, 10891570162382438494ull},
                  {1, DataType::float32, 1, 472800794000895411ull}, {4, DataType::float32, 1, 3197794063585619028ull},
-                 {2, DataType::float32, 1, 18202725247192866322ull}, {3, DataType::half, 2, 8921095253202431466ull}};
+                 {2, DataType::float32, 1, 18202725247192866322ull}, {3, DataType::half, 2, 10665110765845946853ull}};
     int i = 0;
     for (const Case& k : cases) {
         SatOptions o;

@@ -43,29 +43,71 @@ void undo_zip_predictor(unsigned char* s, std::size_t n, unsigned char* out) {
     }
 }
 
-// ZIP chunks inflated with libdeflate (about 3x zlib's speed; zlib's inflate was a third of
-// reading a zip EXR), then OpenEXR's delta predictor and byte split undone as the core does.
-// Other cases keep the core's routine.
-exr_result_t inflate_zip(exr_decode_pipeline_t* d) {
+// A chunk's zlib stream inflated with libdeflate (about 3x zlib's speed; zlib's inflate was a
+// third of reading a zip EXR) into a per-thread buffer of the chunk's size; nullptr with *rv
+// set on failure, or when the chunk is stored raw (then copied to the unpacked buffer).
+const unsigned char* inflate_chunk(exr_decode_pipeline_t* d, const char* codec, exr_result_t* rv) {
     thread_local std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> inflater(
         libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
     thread_local std::vector<unsigned char> scratch;
     const std::size_t packed = d->chunk.packed_size, n = d->chunk.unpacked_size;
-    if (packed == 0) return EXR_ERR_SUCCESS;
+    *rv = EXR_ERR_SUCCESS;
     auto* out = static_cast<unsigned char*>(d->unpacked_buffer);
+    if (packed == 0) return nullptr;
     if (packed == n) {  // stored raw: the core points unpacked at packed
         if (out != d->packed_buffer) std::memcpy(out, d->packed_buffer, n);
-        return EXR_ERR_SUCCESS;
+        return nullptr;
     }
-    if (!inflater || !out || !d->packed_buffer) return EXR_ERR_OUT_OF_MEMORY;
+    if (!inflater || !out || !d->packed_buffer) return *rv = EXR_ERR_OUT_OF_MEMORY, nullptr;
     if (scratch.size() < n) scratch.resize(n);
     std::size_t got = 0;
     if (libdeflate_zlib_decompress(inflater.get(), d->packed_buffer, packed, scratch.data(), n, &got) !=
             LIBDEFLATE_SUCCESS || got != n) {
-        g_exr_message = "zip data is corrupt";
-        return EXR_ERR_CORRUPT_CHUNK;
+        g_exr_message = fmt::format("{} data is corrupt", codec);
+        return *rv = EXR_ERR_CORRUPT_CHUNK, nullptr;
     }
-    undo_zip_predictor(scratch.data(), n, out);
+    return scratch.data();
+}
+
+// ZIP chunks: inflated, then OpenEXR's delta predictor and byte split undone as the core does.
+exr_result_t inflate_zip(exr_decode_pipeline_t* d) {
+    exr_result_t rv;
+    if (const unsigned char* s = inflate_chunk(d, "zip", &rv))
+        undo_zip_predictor(const_cast<unsigned char*>(s), d->chunk.unpacked_size, static_cast<unsigned char*>(d->unpacked_buffer));
+    return rv;
+}
+
+// Whether inflate_pxr24 decodes a chunk: half and uint32 channels (PXR24 keeps both exactly, in
+// their own size), not subsampled; 24-bit floats keep the core's routine.
+bool own_pxr24(const exr_decode_pipeline_t& d) {
+    for (int c = 0; c < d.channel_count; ++c) {
+        const exr_coding_channel_info_t& ch = d.channels[c];
+        if (ch.data_type == EXR_PIXEL_FLOAT || ch.x_samples != 1 || ch.y_samples != 1) return false;
+    }
+    return true;
+}
+
+// PXR24 chunks (own_pxr24's): inflated, then each line's channel span summed back along x from
+// its byte planes, most significant first (the core's undo, for the samples it keeps exactly).
+exr_result_t inflate_pxr24(exr_decode_pipeline_t* d) {
+    exr_result_t rv;
+    const unsigned char* in = inflate_chunk(d, "pxr24", &rv);
+    if (!in) return rv;
+    auto* out = static_cast<unsigned char*>(d->unpacked_buffer);
+    const unsigned char* end = in + d->chunk.unpacked_size;
+    for (int y = 0; y < d->chunk.height; ++y)
+        for (int c = 0; c < d->channel_count; ++c) {
+            const std::size_t w = std::size_t(d->channels[c].width), es = d->channels[c].bytes_per_element;
+            if (std::size_t(end - in) < w * es) return g_exr_message = "pxr24 chunk is short", EXR_ERR_CORRUPT_CHUNK;
+            std::uint32_t v = 0;
+            for (std::size_t x = 0; x < w; ++x, out += es) {
+                std::uint32_t diff = 0;
+                for (std::size_t b = 0; b < es; ++b) diff = diff << 8 | in[b * w + x];
+                v += diff;
+                std::memcpy(out, &v, es);  // little-endian, as the file
+            }
+            in += w * es;
+        }
     return EXR_ERR_SUCCESS;
 }
 
@@ -349,6 +391,8 @@ struct ChunkDecoder {
         rv = exr_decoding_choose_default_routines(f.ctx, L.part, &dec);
         if (dec.decompress_fn && (comp == EXR_COMPRESSION_ZIP || comp == EXR_COMPRESSION_ZIPS))
             dec.decompress_fn = inflate_zip;
+        else if (dec.decompress_fn && comp == EXR_COMPRESSION_PXR24 && own_pxr24(dec))
+            dec.decompress_fn = inflate_pxr24;
         else if (dec.decompress_fn && ci.packed_size == ci.unpacked_size) dec.decompress_fn = copy_stored;
         if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(f.ctx, L.part, &dec);
         return rv;

@@ -37,6 +37,11 @@ public:
 // does not shrink is stored raw. Appends the chunk to `dst`.
 void zip_chunk(Deflater& d, const unsigned char* data, std::size_t n, Bytes& dst);
 
+// OpenEXR's PXR24 chunk for half or uint32 samples (es = 2 or 4), lossless for both: each span of
+// `width` samples (a line's channel) as differences along x, split into byte planes, most
+// significant first, deflated; a chunk that does not shrink is stored raw. Appends to `dst`.
+void pxr24_chunk(Deflater& d, const unsigned char* data, std::size_t n, std::size_t width, std::size_t es, Bytes& dst);
+
 // A file's channel order: alphabetical (by byte), as OpenEXR sorts them; order[k] is the image
 // channel stored k-th.
 std::vector<int> exr_channel_order(const std::vector<std::string>& names);

@@ -222,6 +222,34 @@ void zip_chunk(Deflater& d, const unsigned char* data, std::size_t n, Bytes& dst
     }
 }
 
+namespace {
+
+template <std::size_t ES> void pxr24_planes(const unsigned char* data, std::size_t n, std::size_t width, unsigned char* s) {
+    for (std::size_t at = 0; at + width * ES <= n; at += width * ES) {
+        std::uint32_t prev = 0;
+        for (std::size_t x = 0; x < width; ++x) {
+            std::uint32_t v = 0;
+            std::memcpy(&v, data + at + x * ES, ES);  // little-endian, as the file
+            const std::uint32_t diff = v - prev;
+            prev = v;
+            for (std::size_t b = 0; b < ES; ++b) s[at + b * width + x] = (unsigned char)(diff >> (8 * (ES - 1 - b)));
+        }
+    }
+}
+
+}  // namespace
+
+void pxr24_chunk(Deflater& d, const unsigned char* data, std::size_t n, std::size_t width, std::size_t es, Bytes& dst) {
+    unsigned char* s = d.grow(n);
+    if (es == 4) pxr24_planes<4>(data, n, width, s);
+    else pxr24_planes<2>(data, n, width, s);
+    const std::size_t at = dst.size(), m = d.zlib_append(s, n, dst);
+    if (m == 0 || m >= n) {
+        dst.resize(at);
+        dst.insert(dst.end(), data, data + n);
+    }
+}
+
 std::vector<int> exr_channel_order(const std::vector<std::string>& names) {
     std::vector<int> order(names.size());
     std::iota(order.begin(), order.end(), 0);

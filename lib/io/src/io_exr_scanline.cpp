@@ -130,7 +130,8 @@ struct Layout {
     bool direct;     // samples copied as stored
     int lines;       // per chunk
     bool zip;
-    int level;       // libdeflate's, when zip
+    bool pxr24;      // PXR24 (half and uint32 only: lossless) rather than zip
+    int level;       // libdeflate's, when zip or pxr24
 };
 
 // Chunks packed (per line, each file channel's samples), deflated in parallel bands, written
@@ -188,7 +189,8 @@ struct ScanlineWriter {
         for (int ch = band * per_band; ch < std::min(chunks, (band + 1) * per_band); ++ch) {
             const int first = ch * L.lines, n = std::min(L.lines, height - first);
             for (int i = 0; i < n; ++i) pack_line(first + i, raw.data() + line * i);
-            if (L.zip) zip_chunk(deflaters.local(), raw.data(), line * n, b.data);
+            if (L.pxr24) pxr24_chunk(deflaters.local(), raw.data(), line * n, std::size_t(width), L.es, b.data);
+            else if (L.zip) zip_chunk(deflaters.local(), raw.data(), line * n, b.data);
             else b.data.insert(b.data.end(), raw.data(), raw.data() + line * n);
             b.ends.push_back(b.data.size());
         }
@@ -260,7 +262,7 @@ struct Plan {
 std::optional<Plan> plan(const std::string& file, const ImageSpec& s, DataType storage, const WriteOptions& opt) {
     const std::string ext = file_extension(file);
     if ((ext != "exr" && ext != "sxr" && ext != "mxr") || s.width <= 0 || s.height <= 0 || s.channels <= 0 ||
-        opt.tile_width > 0 || !core_encodes(opt.compression) || !plain_names(s))
+        opt.tile_width > 0 || !(core_encodes(opt.compression) || opt.compression == "pxr24") || !plain_names(s))
         return std::nullopt;
     // OIIO's EXR types: uint32 stays, float and double become float, the rest half.
     const DataType type = opt.type ? *opt.type : s.original_type;
@@ -272,11 +274,15 @@ std::optional<Plan> plan(const std::string& file, const ImageSpec& s, DataType s
     L.es = L.pt == EXR_PIXEL_HALF ? 2 : 4;
     L.direct = storage == (L.pt == EXR_PIXEL_HALF ? DataType::half
                            : L.pt == EXR_PIXEL_UINT ? DataType::uint32 : DataType::float32);
-    L.zip = opt.compression != "none";
-    const auto [zip_name, level] = exr_zip(opt.compression, kScanlineZipLevel);
+    L.pxr24 = opt.compression == "pxr24";
+    if (L.pxr24 && L.pt == EXR_PIXEL_FLOAT) return std::nullopt;  // floats rounded to 24 bits: OIIO's
+    L.zip = !L.pxr24 && opt.compression != "none";
+    const auto [zip_name, level] = L.pxr24 ? std::pair<std::string, int>{"zip", kScanlineZipLevel}
+                                           : exr_zip(opt.compression, kScanlineZipLevel);
     L.level = L.zip ? level : kScanlineZipLevel;
-    L.lines = zip_name == "zip" ? 16 : 1;
-    p.comp = !L.zip ? EXR_COMPRESSION_NONE : L.lines == 16 ? EXR_COMPRESSION_ZIP : EXR_COMPRESSION_ZIPS;
+    L.lines = zip_name == "zip" ? 16 : 1;  // PXR24's chunks are ZIP's 16 lines
+    p.comp = L.pxr24 ? EXR_COMPRESSION_PXR24
+             : !L.zip ? EXR_COMPRESSION_NONE : L.lines == 16 ? EXR_COMPRESSION_ZIP : EXR_COMPRESSION_ZIPS;
     auto attrs = header_attributes(s);
     if (!attrs) return std::nullopt;
     p.attrs = std::move(*attrs);

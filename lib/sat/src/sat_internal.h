@@ -1,5 +1,6 @@
 // Shared by the sat sources only: the table in memory and small helpers.
 #pragma once
+#include <parvo/io.h>
 #include <parvo/sat.h>
 
 #include <algorithm>
@@ -84,6 +85,12 @@ double max_abs_value(const Image& img);
 // The file write_sat writes for a table: its spec (uint32 words, the description attribute).
 ImageSpec sat_file_spec(const SatData& d, const std::map<std::string, std::string>& metadata);
 int words_per_entry(SatStorage s);
+// How write_sat and the streamed table write the file: EXR, in the table's words. Tables of
+// 32-bit integer words (exact sums, float64 bits) are PXR24: its differences along x turn the
+// running sums back into column sums, which deflate shrinks (a 4096² RGBA half table: 151 MB
+// against zip's 256 MB, 11% less time) where zip's byte deltas keep the carries; float32 words are zip
+// (PXR24 would round them to 24 bits). A pipe gets them uncompressed, as every output.
+WriteOptions sat_write_options(const std::string& path, SatStorage s);
 // Row y of texture_values(src) (sat_values.cpp), into width x channels floats.
 void texture_row(const Image& src, int y, float* row);
 

@@ -66,6 +66,14 @@ std::string word_name(int k, const std::string& ch, int words) {
 
 }  // namespace
 
+WriteOptions detail::sat_write_options(const std::string& path, SatStorage s) {
+    WriteOptions wo;
+    wo.type = s == SatStorage::float32 ? DataType::float32 : DataType::uint32;
+    wo.format = "exr";
+    if (path != "-" && s != SatStorage::float32) wo.compression = "pxr24";
+    return wo;
+}
+
 int detail::words_per_entry(SatStorage s) {
     return s == SatStorage::exact32 || s == SatStorage::float32 ? 1 : int(detail::word_size(s) / 4);
 }
@@ -123,10 +131,7 @@ void write_sat(const std::string& path, const Sat& sat, const std::map<std::stri
     const std::size_t bytes = d.word(), stride = d.row_words() * bytes;
     const unsigned char* first = d.table.data() + (d.row_words() + std::size_t(d.c)) * bytes;
     img.row = [first, stride](int y) { return first + std::size_t(y) * stride; };
-    WriteOptions wo;
-    wo.type = img.storage;
-    wo.format = "exr";  // zip, the EXR default; none to a pipe
-    write_image(path, img, wo);
+    write_image(path, img, detail::sat_write_options(path, d.storage));
 }
 
 Sat read_sat(const std::string& path, std::size_t max_memory) {

@@ -196,9 +196,7 @@ std::optional<StreamedSat> plan_streamed_sat(const std::string& input, const Rea
     p.unit = d.unit;
     const double row = double(p.width) * p.channels, word = double(detail::word_size(p.storage));
     p.table_bytes = std::size_t(double(p.width + 1) * (p.height + 1) * p.channels * word);
-    WriteOptions wo;
-    wo.type = file_words(p.storage);
-    wo.format = "exr";
+    const WriteOptions wo = detail::sat_write_options(output, p.storage);
     const auto writer = row_writer_bytes(output, detail::sat_file_spec(d, {}), file_words(p.storage), wo);
     // Exact: a band of doubles, a row per order and the output row. Float: a strip of input
     // (build_sat's, about 4 MiB), its copy as texture values or doubles, four rows of doubles.
@@ -219,10 +217,7 @@ void write_streamed_sat(const std::string& input, const ReadOptions& ro, const S
     detail::BandSource in(input, ro, p.texture);
     const detail::SatData d = describe(p);
     const ImageSpec spec = detail::sat_file_spec(d, metadata);
-    WriteOptions wo;
-    wo.type = file_words(p.storage);
-    wo.format = "exr";
-    auto out = RowWriter::create(output, spec, file_words(p.storage), wo);
+    auto out = RowWriter::create(output, spec, file_words(p.storage), detail::sat_write_options(output, p.storage));
     if (!detail::is_exact(p.storage)) {
         detail::write_float_rows(in, p.storage, p.offset, *out);
     } else {

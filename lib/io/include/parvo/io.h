@@ -19,11 +19,11 @@
 // - Pixels are kept in the file's type (uint8/uint16/uint32/half/float/double); signed integer
 //   files are widened to float. A file whose pixels would exceed
 //   `max_memory` is refused before anything is allocated, saying how many MiB it needs.
-// - Plain .exr outputs in zip (the default), zips or none are written by parvo through
-//   OpenEXR's C core, chunks compressed in parallel: the file OIIO's writer makes (types,
-//   windows, channels, header attributes, with its capDate of now when there is no DateTime)
-//   but for attribute order. Other compressions, tiles and metadata OIIO alone maps go to OIIO;
-//   PARVO_EXR_OIIO=1 sends every write there. A failed write is "FILE: <errno text>".
+// - Plain .exr outputs in zip (the default), zips, none or (half and uint32 samples) pxr24 are
+//   written by parvo through OpenEXR's C core, chunks compressed in parallel: the file OIIO's
+//   writer makes (types, windows, channels, header attributes, with its capDate of now when
+//   there is no DateTime) but for attribute order. Other compressions, tiles and metadata
+//   OIIO alone maps go to OIIO; PARVO_EXR_OIIO=1 sends every write there. A failed write is "FILE: <errno text>".
 // - Plain .tif/.tiff/.tx outputs (zip, lzw, none; strips or tiles) and .png are parvo's too
 //   (io_tiff_write.cpp, io_png_write.cpp; PARVO_TIFF_OIIO / PARVO_PNG_OIIO send them to OIIO).
 //   Standard output gets no compression unless asked (output_compression).
