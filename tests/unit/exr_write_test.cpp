@@ -360,7 +360,8 @@ TEST_CASE("exr writer: uncompressed files are OIIO's byte for byte, zip files as
         std::uint64_t s = std::uint64_t(y) << 33;
         for (int x = 0; x < 512; ++x) {
             s += std::uint64_t(rng() % 4096) << 20;
-            sums.row<std::uint32_t>(y)[2 * x] = std::uint32_t(s), sums.row<std::uint32_t>(y)[2 * x + 1] = std::uint32_t(s >> 32);
+            sums.row<std::uint32_t>(y)[2 * x] = std::uint32_t(s);
+            sums.row<std::uint32_t>(y)[2 * x + 1] = std::uint32_t(s >> 32);
         }
     }
     for (const char* comp : {"zip", "pxr24"}) {
@@ -369,7 +370,8 @@ TEST_CASE("exr writer: uncompressed files are OIIO's byte for byte, zip files as
         o.compression = comp;
         write_with(ours, sums, false, o);
         write_with(theirs, sums, true, o);
-        sizes()[std::string("uint32 sums, ") + comp] = {std::filesystem::file_size(ours), std::filesystem::file_size(theirs)};
+        sizes()[std::string("uint32 sums, ") + comp] = {std::filesystem::file_size(ours),
+                                                       std::filesystem::file_size(theirs)};
         check_same_files(ours, theirs, false);
         for (const std::string& f : {ours, theirs}) {  // the words themselves, both files
             const Image back = read_image(f);

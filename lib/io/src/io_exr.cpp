@@ -46,7 +46,7 @@ void undo_zip_predictor(unsigned char* s, std::size_t n, unsigned char* out) {
 // A chunk's zlib stream inflated with libdeflate (about 3x zlib's speed; zlib's inflate was a
 // third of reading a zip EXR) into a per-thread buffer of the chunk's size; nullptr with *rv
 // set on failure, or when the chunk is stored raw (then copied to the unpacked buffer).
-const unsigned char* inflate_chunk(exr_decode_pipeline_t* d, const char* codec, exr_result_t* rv) {
+unsigned char* inflate_chunk(exr_decode_pipeline_t* d, const char* codec, exr_result_t* rv) {
     thread_local std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> inflater(
         libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
     thread_local std::vector<unsigned char> scratch;
@@ -72,8 +72,8 @@ const unsigned char* inflate_chunk(exr_decode_pipeline_t* d, const char* codec, 
 // ZIP chunks: inflated, then OpenEXR's delta predictor and byte split undone as the core does.
 exr_result_t inflate_zip(exr_decode_pipeline_t* d) {
     exr_result_t rv;
-    if (const unsigned char* s = inflate_chunk(d, "zip", &rv))
-        undo_zip_predictor(const_cast<unsigned char*>(s), d->chunk.unpacked_size, static_cast<unsigned char*>(d->unpacked_buffer));
+    if (unsigned char* s = inflate_chunk(d, "zip", &rv))
+        undo_zip_predictor(s, d->chunk.unpacked_size, static_cast<unsigned char*>(d->unpacked_buffer));
     return rv;
 }
 

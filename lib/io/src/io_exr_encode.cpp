@@ -224,7 +224,8 @@ void zip_chunk(Deflater& d, const unsigned char* data, std::size_t n, Bytes& dst
 
 namespace {
 
-template <std::size_t ES> void pxr24_planes(const unsigned char* data, std::size_t n, std::size_t width, unsigned char* s) {
+template <std::size_t ES>
+void pxr24_planes(const unsigned char* data, std::size_t n, std::size_t width, unsigned char* s) {
     for (std::size_t at = 0; at + width * ES <= n; at += width * ES) {
         std::uint32_t prev = 0;
         for (std::size_t x = 0; x < width; ++x) {

@@ -88,8 +88,8 @@ int words_per_entry(SatStorage s);
 // How write_sat and the streamed table write the file: EXR, in the table's words. Tables of
 // 32-bit integer words (exact sums, float64 bits) are PXR24: its differences along x turn the
 // running sums back into column sums, which deflate shrinks (a 4096² RGBA half table: 151 MB
-// against zip's 256 MB, 11% less time) where zip's byte deltas keep the carries; float32 words are zip
-// (PXR24 would round them to 24 bits). A pipe gets them uncompressed, as every output.
+// against zip's 256 MB, 11% less time) where zip's byte deltas keep the carries; float32
+// words are zip (PXR24 would round them to 24 bits). A pipe gets them uncompressed.
 WriteOptions sat_write_options(const std::string& path, SatStorage s);
 // Row y of texture_values(src) (sat_values.cpp), into width x channels floats.
 void texture_row(const Image& src, int y, float* row);

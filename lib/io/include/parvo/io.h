@@ -23,7 +23,8 @@
 //   written by parvo through OpenEXR's C core, chunks compressed in parallel: the file OIIO's
 //   writer makes (types, windows, channels, header attributes, with its capDate of now when
 //   there is no DateTime) but for attribute order. Other compressions, tiles and metadata
-//   OIIO alone maps go to OIIO; PARVO_EXR_OIIO=1 sends every write there. A failed write is "FILE: <errno text>".
+//   OIIO alone maps go to OIIO; PARVO_EXR_OIIO=1 sends every write there. A failed write is
+//   "FILE: <errno text>".
 // - Plain .tif/.tiff/.tx outputs (zip, lzw, none; strips or tiles) and .png are parvo's too
 //   (io_tiff_write.cpp, io_png_write.cpp; PARVO_TIFF_OIIO / PARVO_PNG_OIIO send them to OIIO).
 //   Standard output gets no compression unless asked (output_compression).

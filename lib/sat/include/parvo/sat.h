@@ -144,11 +144,12 @@ Image texture_values(const Image& src);
 SatStorage default_storage(const ImageSpec& spec, DataType input, int order);
 int exact_bits_needed(int width, int height, double max_code, int order, bool is_signed);
 
-// File layout (OpenEXR: PXR24 for UINT words, zip for float32): W x H pixels, NO zero border: pixel (x,y) holds T(x+1, y+1), the
-// sum over i <= x, j <= y. float32 tables are FLOAT channels with the image's channel names;
-// exact32 UINT channels with those names; exact64/float64 (IEEE bits) two UINT words and
-// exact128 four, named "w0.R", "w1.R", ... (w0 least significant). The string attribute
-// "parvo:sat" holds JSON: storage, order, size, channels, input type, unit, offsets, bounds.
+// File layout (OpenEXR; PXR24 for UINT words, zip for float32): W x H pixels, NO zero border:
+// pixel (x,y) holds T(x+1, y+1), the sum over i <= x, j <= y. float32 tables are FLOAT
+// channels with the image's channel names; exact32 UINT channels with those names;
+// exact64/float64 (IEEE bits) two UINT words and exact128 four, named "w0.R", "w1.R", ...
+// (w0 least significant). The string attribute "parvo:sat" holds JSON: storage, order, size,
+// channels, input type, unit, offsets, bounds.
 void write_sat(const std::string& path, const Sat& sat, const std::map<std::string, std::string>& metadata = {});
 Sat read_sat(const std::string& path, std::size_t max_memory = 0);
 
