@@ -20,13 +20,13 @@ namespace {
 // u0^2.4 (std::pow), so u^2.4 = u0^2.4 (1 + t)^2.4 with t = (u - u0) / u0, |t| <= 2^-9.
 struct PowTable {
     static constexpr int kBits = 8, kLowExp = 1023 - 4, kBinades = 5;
-    double inv[kBinades << kBits], pow0[kBinades << kBits];
+    double u0[kBinades << kBits], inv[kBinades << kBits], pow0[kBinades << kBits];
     PowTable() {
         for (int i = 0; i < (kBinades << kBits); ++i) {
             const std::uint64_t e = std::uint64_t(kLowExp + (i >> kBits)), m = std::uint64_t(i & ((1 << kBits) - 1));
-            const double u0 = std::bit_cast<double>(e << 52 | m << (52 - kBits) | std::uint64_t(1) << (51 - kBits));
-            inv[i] = 1.0 / u0;
-            pow0[i] = std::pow(u0, 2.4);
+            u0[i] = std::bit_cast<double>(e << 52 | m << (52 - kBits) | std::uint64_t(1) << (51 - kBits));
+            inv[i] = 1.0 / u0[i];
+            pow0[i] = std::pow(u0[i], 2.4);
         }
     }
 };
@@ -47,9 +47,8 @@ inline float decode(float v, const PowTable& table) {
     constexpr int kBits = PowTable::kBits;
     const double u = (d + 0.055) * (1 / 1.055);  // in (0.0905, 1]: binades 2^-4 .. 2^0
     const std::uint64_t bits = std::bit_cast<std::uint64_t>(u);
-    const int i = int((bits >> 52) - PowTable::kLowExp) << kBits | int(bits >> (52 - kBits) & 0xff);
-    const double u0 = std::bit_cast<double>((bits >> (52 - kBits)) << (52 - kBits) | std::uint64_t(1) << (51 - kBits));
-    const double t = (u - u0) * table.inv[i];
+    const int i = int((bits >> 52) - PowTable::kLowExp) << kBits | int(bits >> (52 - kBits) & ((1 << kBits) - 1));
+    const double t = (u - table.u0[i]) * table.inv[i];
     const double r = table.pow0[i] * (1 + t * (c1 + t * (c2 + t * c3)));
     const float lo = float(r - r * kSlack), hi = float(r + r * kSlack);
     return lo == hi ? lo : float(srgb_to_linear(d));

@@ -277,10 +277,10 @@ std::optional<Plan> plan(const std::string& file, const ImageSpec& s, DataType s
     L.pxr24 = opt.compression == "pxr24";
     if (L.pxr24 && L.pt == EXR_PIXEL_FLOAT) return std::nullopt;  // floats rounded to 24 bits: OIIO's
     L.zip = !L.pxr24 && opt.compression != "none";
-    const auto [zip_name, level] = L.pxr24 ? std::pair<std::string, int>{"zip", kScanlineZipLevel}
-                                           : exr_zip(opt.compression, kScanlineZipLevel);
-    L.level = L.zip ? level : kScanlineZipLevel;
-    L.lines = zip_name == "zip" ? 16 : 1;  // PXR24's chunks are ZIP's 16 lines
+    const auto [zip_name, level] = L.zip ? exr_zip(opt.compression, kScanlineZipLevel)
+                                         : std::pair<std::string, int>{"", kScanlineZipLevel};
+    L.level = level;
+    L.lines = L.pxr24 || zip_name == "zip" ? 16 : 1;  // PXR24's chunks are ZIP's 16 lines
     p.comp = L.pxr24 ? EXR_COMPRESSION_PXR24
              : !L.zip ? EXR_COMPRESSION_NONE : L.lines == 16 ? EXR_COMPRESSION_ZIP : EXR_COMPRESSION_ZIPS;
     auto attrs = header_attributes(s);

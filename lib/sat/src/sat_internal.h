@@ -85,7 +85,8 @@ double max_abs_value(const Image& img);
 // The file write_sat writes for a table: its spec (uint32 words, the description attribute).
 ImageSpec sat_file_spec(const SatData& d, const std::map<std::string, std::string>& metadata);
 int words_per_entry(SatStorage s);
-// How write_sat and the streamed table write the file: EXR, in the table's words. Tables of
+// How write_sat and the streamed table write the file: EXR, in the table's words (`type`:
+// float32 for float32 tables, else uint32). Tables of
 // 32-bit integer words (exact sums, float64 bits) are PXR24: its differences along x turn the
 // running sums back into column sums, which deflate shrinks (a 4096² RGBA half table: 151 MB
 // against zip's 256 MB, 11% less time) where zip's byte deltas keep the carries; float32

@@ -131,8 +131,6 @@ bool choose_storage(const std::string& input, const ReadOptions& ro, const SatOp
     return detail::is_exact(p.storage) || plan_float(input, ro, automatic, p);
 }
 
-DataType file_words(SatStorage s) { return s == SatStorage::float32 ? DataType::float32 : DataType::uint32; }
-
 // Integer codes of a band row: the samples, or round(v * 2^e) of float input.
 template <class W> void add_row(const Image& band, int y, double inv_unit, std::vector<double>& tmp, W* col, int c) {
     const std::size_t n = std::size_t(band.width()) * c;
@@ -197,7 +195,7 @@ std::optional<StreamedSat> plan_streamed_sat(const std::string& input, const Rea
     const double row = double(p.width) * p.channels, word = double(detail::word_size(p.storage));
     p.table_bytes = std::size_t(double(p.width + 1) * (p.height + 1) * p.channels * word);
     const WriteOptions wo = detail::sat_write_options(output, p.storage);
-    const auto writer = row_writer_bytes(output, detail::sat_file_spec(d, {}), file_words(p.storage), wo);
+    const auto writer = row_writer_bytes(output, detail::sat_file_spec(d, {}), *wo.type, wo);
     // Exact: a band of doubles, a row per order and the output row. Float: a strip of input
     // (build_sat's, about 4 MiB), its copy as texture values or doubles, four rows of doubles.
     const double band = detail::is_exact(p.storage)
@@ -217,7 +215,8 @@ void write_streamed_sat(const std::string& input, const ReadOptions& ro, const S
     detail::BandSource in(input, ro, p.texture);
     const detail::SatData d = describe(p);
     const ImageSpec spec = detail::sat_file_spec(d, metadata);
-    auto out = RowWriter::create(output, spec, file_words(p.storage), detail::sat_write_options(output, p.storage));
+    const WriteOptions wo = detail::sat_write_options(output, p.storage);
+    auto out = RowWriter::create(output, spec, *wo.type, wo);
     if (!detail::is_exact(p.storage)) {
         detail::write_float_rows(in, p.storage, p.offset, *out);
     } else {
